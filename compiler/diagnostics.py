@@ -1,0 +1,134 @@
+"""Diagnostics: what users see when a spec or map is wrong, with one rendering for all of them.
+
+A diagnostic has a severity, a stable kebab-case code, a message, a location and a hint. Passes add
+diagnostics to a `Diagnostics` log; the pipeline stops before the next pass when the log has an error.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Literal
+
+from compiler.source import Source, Span
+
+Severity = Literal["error", "warning"]
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    severity: Severity
+    code: str
+    message: str
+    source: Source | None
+    span: Span | None
+    hint: str | None = None
+
+    def sort_key(self) -> tuple[str, int, int, str]:
+        path = self.source.path if self.source else ""
+        start = self.span.start if self.span else -1
+        end = self.span.end if self.span else -1
+        return (path, start, end, self.code)
+
+
+class Diagnostics:
+    """An append-only log of the diagnostics a run produced."""
+
+    def __init__(self) -> None:
+        self._items: list[Diagnostic] = []
+
+    def error(
+        self,
+        code: str,
+        message: str,
+        source: Source | None,
+        span: Span | None,
+        hint: str | None = None,
+    ) -> None:
+        """Record an error."""
+        self._items.append(Diagnostic("error", code, message, source, span, hint))
+
+    def warning(
+        self,
+        code: str,
+        message: str,
+        source: Source | None,
+        span: Span | None,
+        hint: str | None = None,
+    ) -> None:
+        """Record a warning."""
+        self._items.append(Diagnostic("warning", code, message, source, span, hint))
+
+    def extend(self, items: Iterable[Diagnostic]) -> None:
+        """Record diagnostics made elsewhere."""
+        self._items.extend(items)
+
+    @property
+    def has_errors(self) -> bool:
+        return any(item.severity == "error" for item in self._items)
+
+    @property
+    def items(self) -> tuple[Diagnostic, ...]:
+        """Return the diagnostics in source order (stable for equal positions)."""
+        return tuple(sorted(self._items, key=Diagnostic.sort_key))
+
+
+class CompileError(Exception):
+    """Raised by the pipeline when a pass reported errors; carries every diagnostic of the run."""
+
+    def __init__(self, diagnostics: tuple[Diagnostic, ...]) -> None:
+        super().__init__(f"{sum(d.severity == 'error' for d in diagnostics)} error(s)")
+        self.diagnostics = diagnostics
+
+
+def did_you_mean(word: str, candidates: Iterable[str]) -> str | None:
+    """Return a 'did you mean' hint for a misspelt name, or None when nothing is close."""
+    matches = difflib.get_close_matches(word, sorted(set(candidates)), n=1, cutoff=0.6)
+    return f"did you mean '{matches[0]}'?" if matches else None
+
+
+def render(diagnostic: Diagnostic) -> str:
+    """Render a diagnostic as `path:line:col: severity: message [code]`, the line, carets, hint."""
+    source, span = diagnostic.source, diagnostic.span
+    head = f"{diagnostic.severity}: {diagnostic.message} [{diagnostic.code}]"
+    lines: list[str] = []
+    if source is None:
+        lines.append(f"hindsight: {head}")
+    elif span is None:
+        lines.append(f"{source.path}: {head}")
+    else:
+        line, col = source.line_col(span.start)
+        lines.append(f"{source.path}:{line}:{col}: {head}")
+        end_line, end_col = source.line_col(max(span.start, span.end - 1))
+        for number in range(line, end_line + 1):
+            text = source.line_text(number).replace("\t", " ")
+            first = col if number == line else _first_non_blank(text)
+            last = end_col if number == end_line else len(text)
+            width = max(1, last - first + 1)
+            lines.append(f"  {number:>4} | {text}")
+            lines.append(f"       | {' ' * (first - 1)}{'^' * width}")
+    if diagnostic.hint:
+        lines.append(f"  hint: {diagnostic.hint}")
+    return "\n".join(lines)
+
+
+def _first_non_blank(text: str) -> int:
+    stripped = text.lstrip()
+    return len(text) - len(stripped) + 1 if stripped else 1
+
+
+def render_all(diagnostics: Iterable[Diagnostic]) -> str:
+    """Render diagnostics one after another, followed by a count line when there are errors."""
+    items = list(diagnostics)
+    parts = [render(item) for item in items]
+    errors = sum(item.severity == "error" for item in items)
+    warnings = len(items) - errors
+    if items:
+        summary = []
+        if errors:
+            summary.append(f"{errors} error{'s' if errors != 1 else ''}")
+        if warnings:
+            summary.append(f"{warnings} warning{'s' if warnings != 1 else ''}")
+        parts.append(", ".join(summary))
+    return "\n".join(parts) + ("\n" if parts else "")
