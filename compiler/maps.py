@@ -1,0 +1,510 @@
+"""Map files: YAML named polygons in metres in, a `Map` of regions, obstacles and adjacency out.
+
+`load_map` composes the YAML into nodes (so every problem points at the offending name or points),
+checks names and geometry with shapely, reports every error of the file in one run, and computes
+adjacency: two regions are adjacent when their boundaries share a segment of positive length.
+Region order is file order; the binary region encoding numbers regions by it.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import shapely
+import yaml
+from shapely import Polygon, STRtree
+from yaml.constructor import SafeConstructor
+
+from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.source import Source, Span
+
+Point = tuple[float, float]
+
+# Metres. Boundaries closer than TOLERANCE count as touching, so coordinates that differ only by
+# floating-point rounding still share their edge; a shared stretch shorter than MIN_SHARED_LENGTH
+# is a corner touch, not a doorway; an intersection smaller than MIN_OVERLAP_AREA is rounding.
+TOLERANCE = 1e-7
+MIN_SHARED_LENGTH = 1e-4
+MIN_OVERLAP_AREA = 1e-6
+
+NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+RESERVED_WORDS = frozenset({"and", "or", "not", "implies", "iff", "true", "false", "next"})
+BIT_NAME = re.compile(r"bit[0-9]+")  # the binary region encoding's variable names
+
+_ROOT_KEYS = ("regions", "obstacles")
+_REGION_KEYS = ("name", "points")
+
+# ---------------------------------------------------------------- the map
+
+
+@dataclass(frozen=True, slots=True)
+class Region:
+    """A named simple polygon; `span` is where its name is written in the map file."""
+
+    name: str
+    points: tuple[Point, ...]
+    span: Span = field(compare=False)
+
+    @property
+    def polygon(self) -> Polygon:
+        return Polygon(self.points)
+
+
+@dataclass(frozen=True, slots=True)
+class Map:
+    """Regions in file order, obstacles (geometry only, no variable), and sorted neighbour names."""
+
+    source: Source
+    regions: tuple[Region, ...]
+    obstacles: tuple[Region, ...]
+    adjacency: tuple[tuple[str, ...], ...]  # adjacency[i]: the neighbours of regions[i], sorted
+    _index: dict[str, int] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        assert len(self.adjacency) == len(self.regions), "one neighbour list per region"
+        object.__setattr__(self, "_index", {region.name: i for i, region in enumerate(self.regions)})
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(region.name for region in self.regions)
+
+    def index(self, name: str) -> int:
+        """Return the position of a region in the file (its number in the binary encoding)."""
+        return self._index[name]
+
+    def neighbours(self, name: str) -> tuple[str, ...]:
+        """Return the sorted names of the regions adjacent to a region."""
+        return self.adjacency[self._index[name]]
+
+    def area(self, name: str) -> float:
+        """Return the area of a region in square metres."""
+        return float(self.regions[self._index[name]].polygon.area)
+
+
+def build_map(source: Source, regions: Sequence[Region], obstacles: Sequence[Region] = ()) -> Map:
+    """Return the map of already checked regions, with adjacency computed from their polygons."""
+    return Map(source, tuple(regions), tuple(obstacles), compute_adjacency(regions))
+
+
+def compute_adjacency(regions: Sequence[Region]) -> tuple[tuple[str, ...], ...]:
+    """Return, for each region, the sorted names of the regions whose boundary shares a segment with it."""
+    polygons = [region.polygon for region in regions]
+    neighbours: list[set[str]] = [set() for _ in regions]
+    for i, j in _candidate_pairs(polygons):
+        if shared_boundary_length(polygons[i], polygons[j]) > MIN_SHARED_LENGTH:
+            neighbours[i].add(regions[j].name)
+            neighbours[j].add(regions[i].name)
+    return tuple(tuple(sorted(names)) for names in neighbours)
+
+
+def shared_boundary_length(a: Polygon, b: Polygon) -> float:
+    """Return the length of a's boundary that lies on b's boundary (within TOLERANCE)."""
+    return float(a.boundary.intersection(b.boundary.buffer(TOLERANCE)).length)
+
+
+def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
+    """Return the index pairs i < j whose polygons come within TOLERANCE, found with an STRtree."""
+    if len(polygons) < 2:
+        return []
+    tree = STRtree(polygons)
+    grown = [polygon.buffer(TOLERANCE) for polygon in polygons]
+    found = tree.query(grown, predicate="intersects")
+    return sorted({(int(i), int(j)) for i, j in zip(found[0], found[1], strict=True) if i < j})
+
+
+# ---------------------------------------------------------------- loading
+
+
+@dataclass(frozen=True, slots=True)
+class _Entry:
+    """A region or obstacle as read from the file, before its geometry is checked."""
+
+    kind: Literal["region", "obstacle"]
+    name: str
+    name_span: Span
+    points: tuple[Point, ...] | None  # None when the points were malformed (already reported)
+    points_span: Span
+
+
+def load_map(source: Source, diagnostics: Diagnostics) -> Map | None:
+    """Read a map file; report every problem to `diagnostics`; return None when one was an error."""
+    errors_before = sum(d.severity == "error" for d in diagnostics.items)
+    report = _Reporter(source, diagnostics)
+    root = _compose(source, report)
+    if root is None:
+        return None
+    entries = _read_root(root, report)
+    regions = [entry for entry in entries if entry.kind == "region"]
+    _check_names(entries, report)
+    polygons = {id(entry): polygon for entry in entries if (polygon := _check_geometry(entry, report))}
+    _check_overlaps([(entry, polygons[id(entry)]) for entry in regions if id(entry) in polygons], report)
+    if sum(d.severity == "error" for d in diagnostics.items) > errors_before:
+        return None
+    obstacles = [entry for entry in entries if entry.kind == "obstacle"]
+    world = build_map(source, [_region(entry) for entry in regions], [_region(entry) for entry in obstacles])
+    _warn_isolated(world, report)
+    return world
+
+
+def _region(entry: _Entry) -> Region:
+    assert entry.points is not None, "only checked entries become regions"
+    return Region(entry.name, entry.points, entry.name_span)
+
+
+class _Reporter:
+    """Diagnostics for one map file, with the file filled in."""
+
+    def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
+        self.source = source
+        self.diagnostics = diagnostics
+
+    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.diagnostics.error(code, message, self.source, span, hint)
+
+    def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.diagnostics.warning(code, message, self.source, span, hint)
+
+    def line(self, span: Span) -> int:
+        return self.source.line_col(span.start)[0]
+
+
+def _span(node: yaml.Node) -> Span:
+    return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
+
+
+def _compose(source: Source, report: _Reporter) -> yaml.Node | None:
+    """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
+    try:
+        root = yaml.compose(source.text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        offset = mark.index if mark is not None else 0
+        problem = error.problem or error.context or "unreadable YAML"
+        report.error(
+            "map-syntax",
+            f"the map is not valid YAML: {problem}",
+            Span(offset, offset + 1),
+            "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
+        )
+        return None
+    if root is None:
+        report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
+    return root
+
+
+def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
+    """Read the top-level mapping: the regions list and the optional obstacles list."""
+    if not isinstance(root, yaml.MappingNode):
+        report.error(
+            "map-schema",
+            "a map is a mapping with a 'regions' list",
+            _span(root),
+            "start the file with 'regions:'",
+        )
+        return []
+    keys = _read_keys(root, _ROOT_KEYS, "the map", report)
+    entries: list[_Entry] = []
+    if "regions" not in keys:
+        report.error(
+            "map-schema",
+            "the map has no 'regions' list",
+            _span(root.value[0][0]) if root.value else _span(root),
+            "list the regions under 'regions:'",
+        )
+    else:
+        regions = _read_list(keys["regions"], "region", report)
+        if _is_empty(keys["regions"]):
+            report.error(
+                "empty-map",
+                "the map has no regions",
+                _span(keys["regions"]),
+                "a map needs at least one region: '- name: NAME' with 'points: [[x, y], ...]'",
+            )
+        entries.extend(regions)
+    if "obstacles" in keys:
+        entries.extend(_read_list(keys["obstacles"], "obstacle", report))
+    return entries
+
+
+def _is_empty(node: yaml.Node) -> bool:
+    """Return whether a node is an empty list or has no value at all."""
+    if isinstance(node, yaml.ScalarNode):
+        return bool(node.tag == "tag:yaml.org,2002:null")
+    return isinstance(node, yaml.SequenceNode) and not node.value
+
+
+def _read_keys(
+    node: yaml.MappingNode, allowed: tuple[str, ...], where: str, report: _Reporter
+) -> dict[str, yaml.Node]:
+    """Return the values of a mapping by key; report unknown and repeated keys."""
+    values: dict[str, yaml.Node] = {}
+    for key_node, value_node in node.value:
+        key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
+        if key not in allowed:
+            shown = key if isinstance(key, str) else "a non-text key"
+            hint = did_you_mean(key, allowed) if isinstance(key, str) else None
+            report.error(
+                "map-schema",
+                f"unknown key '{shown}' in {where}",
+                _span(key_node),
+                hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
+            )
+        elif key in values:
+            report.error("map-schema", f"key '{key}' appears twice in {where}", _span(key_node))
+        else:
+            values[key] = value_node
+    return values
+
+
+def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> list[_Entry]:
+    """Read a list of regions or obstacles; an empty value is an empty list."""
+    if _is_empty(node):
+        return []
+    if not isinstance(node, yaml.SequenceNode):
+        report.error(
+            "map-schema",
+            f"'{kind}s' must be a list of {kind}s",
+            _span(node),
+            f"write each {kind} as an item '- name: NAME' with 'points: [[x, y], ...]'",
+        )
+        return []
+    entries = (_read_entry(item, kind, report) for item in node.value)
+    return [entry for entry in entries if entry is not None]
+
+
+def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> _Entry | None:
+    """Read one '- name: ..., points: ...' item, or report why it cannot be read."""
+    if not isinstance(node, yaml.MappingNode):
+        report.error(
+            "map-schema",
+            f"a {kind} must be a mapping with 'name' and 'points'",
+            _span(node),
+            f"write the {kind} as '- name: NAME' with 'points: [[x, y], ...]' on the next line",
+        )
+        return None
+    where = f"a {kind}"
+    keys = _read_keys(node, _REGION_KEYS, where, report)
+    name_node, points_node = keys.get("name"), keys.get("points")
+    name = None
+    if name_node is None:
+        report.error(
+            "map-schema", f"{where} has no 'name'", _span(node.value[0][0]) if node.value else _span(node)
+        )
+    elif not isinstance(name_node, yaml.ScalarNode) or not name_node.value:
+        report.error("map-schema", f"{where} needs a name, a single word", _span(name_node))
+    else:
+        name = str(name_node.value)
+    shown = f"{kind} '{name}'" if name else where
+    points = None
+    if points_node is None:
+        report.error(
+            "map-schema",
+            f"{shown} has no 'points'",
+            _span(name_node) if name_node is not None else _span(node),
+            "add 'points: [[x, y], ...]', the corners in order around the boundary",
+        )
+    else:
+        points = _read_points(points_node, shown, report)
+    if name is None or name_node is None or points_node is None:
+        return None
+    return _Entry(kind, name, _span(name_node), points, _span(points_node))
+
+
+def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point, ...] | None:
+    """Read '[[x, y], ...]'; report each malformed point."""
+    if not isinstance(node, yaml.SequenceNode):
+        report.error(
+            "map-schema",
+            f"the points of {shown} must be a list of [x, y] pairs",
+            _span(node),
+            "write the points as [[x1, y1], [x2, y2], ...] in metres",
+        )
+        return None
+    points: list[Point] = []
+    for item in node.value:
+        point = _read_point(item)
+        if point is None:
+            report.error(
+                "map-schema",
+                f"a point of {shown} is not a pair of finite numbers",
+                _span(item),
+                "write each point as [x, y] in metres, for example [2.5, 0]",
+            )
+        else:
+            points.append(point)
+    return tuple(points) if len(points) == len(node.value) else None
+
+
+def _read_point(node: yaml.Node) -> Point | None:
+    if not isinstance(node, yaml.SequenceNode) or len(node.value) != 2:
+        return None
+    x, y = (_read_number(item) for item in node.value)
+    return (x, y) if x is not None and y is not None else None
+
+
+_CONSTRUCTOR = SafeConstructor()
+
+
+def _read_number(node: yaml.Node) -> float | None:
+    """Return the value of a number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
+    if not isinstance(node, yaml.ScalarNode):
+        return None
+    value: float
+    match node.tag:
+        case "tag:yaml.org,2002:int":
+            value = float(_CONSTRUCTOR.construct_yaml_int(node))
+        case "tag:yaml.org,2002:float":
+            value = float(_CONSTRUCTOR.construct_yaml_float(node))
+        case "tag:yaml.org,2002:str" if node.style is None:
+            try:
+                value = float(node.value)
+            except ValueError:
+                return None
+        case _:
+            return None
+    return value if math.isfinite(value) else None
+
+
+# ---------------------------------------------------------------- checks
+
+
+def _check_names(entries: Iterable[_Entry], report: _Reporter) -> None:
+    """Report names that are not identifiers or are reserved, and names given twice."""
+    first: dict[str, _Entry] = {}
+    for entry in entries:
+        problem = name_problem(entry.name)
+        if problem is not None:
+            report.error(
+                "bad-region-name",
+                f"{entry.kind} name '{entry.name}' {problem}",
+                entry.name_span,
+                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
+            )
+        if entry.name in first:
+            earlier = first[entry.name]
+            report.error(
+                "duplicate-region",
+                f"{entry.kind} '{entry.name}' is defined twice",
+                entry.name_span,
+                f"the first '{entry.name}' is the {earlier.kind} on line {report.line(earlier.name_span)}; "
+                "rename one of them",
+            )
+        else:
+            first[entry.name] = entry
+
+
+def name_problem(name: str) -> str | None:
+    """Return why a name cannot name a region (as the end of a sentence), or None when it can."""
+    if NAME_PATTERN.fullmatch(name) is None:
+        return "is not a single word of letters, digits and '_' starting with a letter or '_'"
+    if name.lower() in RESERVED_WORDS:
+        return f"is the reserved word '{name.lower()}'"
+    if BIT_NAME.fullmatch(name):
+        return "is reserved for the binary region encoding (bit0, bit1, ...)"
+    return None
+
+
+def _check_geometry(entry: _Entry, report: _Reporter) -> Polygon | None:
+    """Return the entry's polygon when it is a simple polygon, else report why and return None."""
+    if entry.points is None:
+        return None
+    distinct = _distinct_corners(entry.points)
+    if len(distinct) < 3:
+        report.error(
+            "too-few-points",
+            f"{entry.kind} '{entry.name}' has {_count(len(distinct), 'distinct point')}, "
+            "a polygon needs at least 3",
+            entry.points_span,
+            "list the corners of the polygon in order around its boundary",
+        )
+        return None
+    polygon = Polygon(entry.points)
+    if polygon.is_valid and polygon.area > 0:
+        if entry.kind == "region" and _is_nonconvex(polygon):
+            report.warning(
+                "nonconvex-region",
+                f"region '{entry.name}' is not convex",
+                entry.name_span,
+                "the motion controller drives within convex regions; split it into convex parts",
+            )
+        return polygon
+    reason = shapely.is_valid_reason(polygon)
+    where = _reason_location(reason)
+    if polygon.area == 0:
+        message = f"{entry.kind} '{entry.name}' encloses no area (its points lie on one line)"
+    elif where is not None:
+        message = f"the boundary of {entry.kind} '{entry.name}' crosses or touches itself at {where}"
+    else:
+        message = f"{entry.kind} '{entry.name}' is not a simple polygon ({reason})"
+    report.error(
+        "self-intersecting-region",
+        message,
+        entry.points_span,
+        "list the corners in order around the boundary (clockwise or counter-clockwise), without crossings",
+    )
+    return None
+
+
+def _count(number: int, noun: str) -> str:
+    return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
+def _distinct_corners(points: Sequence[Point]) -> list[Point]:
+    """Drop consecutive repeats and a closing point equal to the first."""
+    corners: list[Point] = []
+    for point in points:
+        if not corners or corners[-1] != point:
+            corners.append(point)
+    while len(corners) > 1 and corners[-1] == corners[0]:
+        corners.pop()
+    return corners
+
+
+def _reason_location(reason: str) -> str | None:
+    """Turn shapely's 'Self-intersection[1 2]' into '(1, 2)'."""
+    found = re.search(r"\[(\S+) (\S+)\]", reason)
+    if found is None:
+        return None
+    return f"({_number_text(float(found[1]))}, {_number_text(float(found[2]))})"
+
+
+def _number_text(value: float) -> str:
+    return str(int(value)) if value == int(value) else f"{value:g}"
+
+
+def _is_nonconvex(polygon: Polygon) -> bool:
+    return bool(polygon.convex_hull.area - polygon.area > MIN_OVERLAP_AREA)
+
+
+def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter) -> None:
+    """Report each pair of regions whose interiors share positive area."""
+    polygons = [polygon for _, polygon in checked]
+    for i, j in _candidate_pairs(polygons):
+        area = float(polygons[i].intersection(polygons[j]).area)
+        if area > MIN_OVERLAP_AREA:
+            first, second = checked[i][0], checked[j][0]
+            report.error(
+                "overlapping-regions",
+                f"regions '{first.name}' and '{second.name}' overlap ({_number_text(round(area, 3))} m²)",
+                second.name_span,
+                f"'{first.name}' is on line {report.line(first.name_span)}; "
+                "regions may share edges but not area: move the shared corners onto one line",
+            )
+
+
+def _warn_isolated(world: Map, report: _Reporter) -> None:
+    """Warn about regions the robot can never leave or reach (a one-region map is exempt)."""
+    if len(world.regions) < 2:
+        return
+    for region, neighbours in zip(world.regions, world.adjacency, strict=True):
+        if not neighbours:
+            report.warning(
+                "isolated-region",
+                f"region '{region.name}' shares no edge with another region",
+                region.span,
+                "the robot can neither reach nor leave it (a corner touch is not adjacency)",
+            )
