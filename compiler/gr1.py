@@ -409,3 +409,42 @@ class Spec:
         """Return one of the six parts by name."""
         value: tuple[Conjunct, ...] = getattr(self, name)
         return value
+
+
+# ---------------------------------------------------------------- dumping
+
+
+def describe(provenance: Provenance) -> str:
+    """Return a short tag saying where a conjunct came from: `s3`, `topology: ...`."""
+    parts = [provenance.origin if provenance.sentence is None else f"s{provenance.sentence}"]
+    if provenance.origin not in ("sentence",) and provenance.sentence is not None:
+        parts.append(provenance.origin)
+    if provenance.note:
+        parts.append(provenance.note)
+    return ": ".join(parts)
+
+
+def dump(spec: Spec) -> str:
+    """Print a spec for --dump-after and golden files: variables, then each part with provenance."""
+    lines = [f"initial: {spec.initial}"]
+    for kind in ("sensor", "action", "custom", "memory", "resynthesize", "region", "region_bit"):
+        names = [v.name for v in spec.variables if v.kind == kind]
+        if names:
+            lines.append(f"{kind}: {' '.join(names)}")
+    if spec.regions is not None:
+        encoding = spec.regions
+        lines.append(f"regions ({encoding.kind}):")
+        for region, code, neighbours in zip(
+            encoding.regions, encoding.codes, encoding.adjacency, strict=True
+        ):
+            bits = "".join("1" if bit else "0" for bit in code)
+            lines.append(f"  {region} = {bits} -> {', '.join(neighbours) or '(none)'}")
+    for name, members in spec.groups:
+        lines.append(f"group {name}: {', '.join(members)}")
+    for rule in spec.resynthesis:
+        lines.append(f"resynthesize on {rule.sensor}" + (f" adding to {rule.group}" if rule.group else ""))
+    for part in PARTS:
+        lines.append(f"[{part}]")
+        for conjunct in spec.part(part):
+            lines.append(f"  {show(conjunct.formula)}    # {describe(conjunct.provenance)}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,221 @@
+"""check_names: every name in a sentence is declared, and its kind fits the phrase that uses it.
+
+In: `syntax.Spec` and the map's region names. Out: the same spec (nothing is rewritten); errors for
+unknown, duplicate or misused names, warnings for declarations no sentence uses.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from typing import Literal, assert_never
+
+from compiler import syntax as s
+from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.source import Source
+
+Kind = Literal["sensor", "action", "custom", "region", "group"]
+KIND_WORDS: dict[Kind, str] = {
+    "sensor": "sensor",
+    "action": "action",
+    "custom": "custom proposition",
+    "region": "region",
+    "group": "group",
+}
+# What each phrase may govern; a group stands for its members.
+PHRASE_KINDS: dict[s.PhraseKind, frozenset[Kind]] = {
+    "region": frozenset({"region", "group"}),
+    "sensor": frozenset({"sensor", "group"}),
+    "action": frozenset({"action", "custom", "group"}),
+}
+PHRASE_WORDS = {"region": "'you are in'", "sensor": "'you are sensing'", "action": "'you are activating'"}
+
+
+@dataclass(frozen=True, slots=True)
+class NameTable:
+    """The declared names of a spec and their kinds."""
+
+    kinds: dict[str, Kind]
+
+    def kind(self, name: str) -> Kind | None:
+        return self.kinds.get(name)
+
+
+def declared_names(spec: s.Spec, regions: tuple[str, ...]) -> NameTable:
+    """Return the kind of every name the header, the map and the group sentences declare."""
+    kinds: dict[str, Kind] = {}
+    for name in regions:
+        kinds.setdefault(name, "region")
+    for declared, kind in _header_names(spec.header):
+        kinds.setdefault(declared.name, kind)
+    for sentence in spec.sentences:
+        if isinstance(sentence.body, s.GroupDef):
+            kinds.setdefault(sentence.body.name.name, "group")
+    return NameTable(kinds)
+
+
+def _header_names(header: s.Header) -> Iterator[tuple[s.Declared, Kind]]:
+    for declared in header.sensors:
+        yield declared, "sensor"
+    for declared in header.actions:
+        yield declared, "action"
+    for declared in header.customs:
+        yield declared, "custom"
+
+
+def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> s.Spec:
+    """Report unknown, duplicate and misused names, and unused declarations."""
+    source = spec.source
+    seen: dict[str, Kind] = {name: "region" for name in regions}
+    for declared, kind in _header_names(spec.header):
+        if declared.name in seen:
+            diagnostics.error(
+                "duplicate-name",
+                f"'{declared.name}' is already a {KIND_WORDS[seen[declared.name]]}",
+                source,
+                declared.span,
+                "each name is one sensor, action, custom proposition or region",
+            )
+        else:
+            seen[declared.name] = kind
+    table = declared_names(spec, regions)
+    used: set[str] = set()
+    for sentence in spec.sentences:
+        _check_sentence(sentence, table, source, diagnostics, used)
+    for declared, kind in _header_names(spec.header):
+        if declared.name not in used:
+            diagnostics.warning(
+                "unused-name",
+                f"{KIND_WORDS[kind]} '{declared.name}' is declared but no sentence uses it",
+                source,
+                declared.span,
+            )
+    return spec
+
+
+def _check_sentence(
+    sentence: s.Sentence, table: NameTable, source: Source, diagnostics: Diagnostics, used: set[str]
+) -> None:
+    def check(expr: s.Expr, allowed: frozenset[Kind] | None, what: str) -> None:
+        for name, phrase_allowed, phrase_what in _names(expr, allowed, what):
+            _check_name(name, phrase_allowed, phrase_what, table, source, diagnostics, used)
+
+    body = sentence.body
+    match body:
+        case s.EnvInit(expr):
+            check(expr, frozenset({"sensor", "group"}), "'Environment starts with' takes sensors")
+        case s.RobotInit(region, actions):
+            if region is not None:
+                check(region, frozenset({"region", "group"}), "'Robot starts in' takes regions")
+            if actions is not None:
+                check(actions, frozenset({"action", "custom", "group"}), "'Robot starts with' takes actions")
+        case s.Requirement(req):
+            _check_req(req, check)
+        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
+            check(cond, None, "")
+            _check_req(req, check)
+        case s.SetReset(target, set_, reset):
+            _check_target(target, table, source, diagnostics, used)
+            check(set_, None, "")
+            check(reset, None, "")
+        case s.Toggle(target, trigger):
+            _check_target(target, table, source, diagnostics, used)
+            check(trigger, None, "")
+        case s.GroupDef(name, members):
+            for member in members:
+                any_kind = frozenset[Kind]({"region", "sensor", "action", "custom"})
+                _check_name(member, any_kind, "", table, source, diagnostics, used)
+            if table.kind(name.name) != "group":
+                diagnostics.error(
+                    "duplicate-name",
+                    f"group '{name.name}' has the name of a {KIND_WORDS[table.kinds[name.name]]}",
+                    source,
+                    name.span,
+                )
+        case _:
+            assert_never(body)
+
+
+Check = Callable[[s.Expr, "frozenset[Kind] | None", str], None]
+
+
+def _check_req(req: s.Req, check: Check) -> None:
+    match req:
+        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
+            check(expr, None, "")
+        case s.StayThere():
+            pass
+        case _:
+            assert_never(req)
+
+
+def _check_target(
+    target: s.Name, table: NameTable, source: Source, diagnostics: Diagnostics, used: set[str]
+) -> None:
+    _check_name(
+        target,
+        frozenset({"action", "custom"}),
+        "only an action or a custom proposition can be set, reset or toggled",
+        table,
+        source,
+        diagnostics,
+        used,
+    )
+
+
+def _names(
+    expr: s.Expr, allowed: frozenset[Kind] | None, what: str
+) -> Iterator[tuple[s.Name, frozenset[Kind] | None, str]]:
+    """Yield each name with the kinds its position allows (None: any kind) and why."""
+    match expr:
+        case s.Name():
+            yield expr, allowed, what
+        case s.Bool():
+            return
+        case s.Phrase(kind, _, _, arg):
+            yield from _names(arg, PHRASE_KINDS[kind], f"{PHRASE_WORDS[kind]} takes a {kind}")
+        case s.Edge(_, name):
+            yield name, allowed, what
+        case s.Quantified(_, group):
+            yield group, frozenset({"group"}), "a quantifier takes a group"
+        case s.Not(arg):
+            yield from _names(arg, allowed, what)
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            yield from _names(left, allowed, what)
+            yield from _names(right, allowed, what)
+        case _:
+            assert_never(expr)
+
+
+def _check_name(
+    name: s.Name,
+    allowed: frozenset[Kind] | None,
+    what: str,
+    table: NameTable,
+    source: Source,
+    diagnostics: Diagnostics,
+    used: set[str],
+) -> None:
+    kind = table.kind(name.name)
+    if kind is None:
+        candidates = [n for n, k in table.kinds.items() if allowed is None or k in allowed]
+        hint = did_you_mean(name.name, candidates) or did_you_mean(name.name, table.kinds)
+        diagnostics.error(
+            "unknown-name",
+            f"unknown name '{name.name}'",
+            source,
+            name.span,
+            hint or "declare it in the header (sensors, actions, customs) or the map",
+        )
+        return
+    used.add(name.name)
+    if allowed is not None and kind not in allowed:
+        candidates = [n for n, k in table.kinds.items() if k in allowed]
+        close = did_you_mean(name.name, candidates)
+        diagnostics.error(
+            "wrong-kind",
+            f"'{name.name}' is a {KIND_WORDS[kind]}; {what}",
+            source,
+            name.span,
+            close,
+        )

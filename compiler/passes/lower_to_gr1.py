@@ -1,0 +1,368 @@
+"""lower_to_gr1: sentences to the six GR(1) parts, with LTLMoP's tense rule for next.
+
+In: a checked `syntax.Spec` (groups expanded) and the map's region names. Out: `gr1.Spec` where each
+region is still a one-hot output of kind "region" and "stay there" is the `Stay` macro; both are
+removed by encode_regions. The tense rule: inside a safety, the requirement and present-tense
+phrases ("you are in", "you are sensing") read the next step, past tense ("you were in", "you
+sensed") the current one, and a bare name takes the tense of the phrase before it; liveness and
+initial conditions never read the next step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal, Protocol, assert_never
+
+from compiler import gr1
+from compiler import syntax as s
+from compiler.diagnostics import Diagnostics
+from compiler.passes.check_names import NameTable, declared_names
+from compiler.source import Source, Span
+
+Mode = Literal["safety", "liveness", "init"]
+Side = Literal["env", "sys"]
+ROBOT_KINDS = frozenset({"action", "custom", "region"})
+
+
+@dataclass(slots=True)
+class _Tense:
+    """The tense a bare name takes: that of the last phrase seen, left to right in the sentence."""
+
+    next_step: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class _Context:
+    mode: Mode
+    side: Side
+    table: NameTable
+    source: Source
+    diagnostics: Diagnostics
+    # set/reset conditions read bare sensors at the next step and robot names now (LTLMoP)
+    sensors_next: bool = False
+    tense: _Tense = field(default_factory=_Tense)
+
+    def fresh(self, next_step: bool) -> _Context:
+        return _Context(
+            self.mode,
+            self.side,
+            self.table,
+            self.source,
+            self.diagnostics,
+            self.sensors_next,
+            _Tense(next_step),
+        )
+
+
+@dataclass(slots=True)
+class _Parts:
+    env_init: list[gr1.Conjunct] = field(default_factory=list)
+    env_safety: list[gr1.Conjunct] = field(default_factory=list)
+    env_liveness: list[gr1.Conjunct] = field(default_factory=list)
+    sys_init: list[gr1.Conjunct] = field(default_factory=list)
+    sys_safety: list[gr1.Conjunct] = field(default_factory=list)
+    sys_liveness: list[gr1.Conjunct] = field(default_factory=list)
+
+    def add(self, side: Side, mode: Mode, formula: gr1.Formula, provenance: gr1.Provenance) -> None:
+        part = {"init": "init", "safety": "safety", "liveness": "liveness"}[mode]
+        target: list[gr1.Conjunct] = getattr(self, f"{side}_{part}")
+        target.append(gr1.Conjunct(formula, provenance))
+
+
+def lower_to_gr1(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> gr1.Spec:
+    """Translate every sentence into GR(1) conjuncts, each with the sentence as its provenance."""
+    table = declared_names(spec, regions)
+    header = spec.header
+    parts = _Parts()
+    groups: list[tuple[str, tuple[str, ...]]] = []
+    for sentence in spec.sentences:
+        provenance = gr1.Provenance("sentence", sentence.index, sentence.span)
+        if isinstance(sentence.body, s.GroupDef):
+            groups.append((sentence.body.name.name, tuple(m.name for m in sentence.body.members)))
+            continue
+        _lower_sentence(sentence.body, provenance, table, spec, parts, diagnostics)
+    variables = (
+        tuple(gr1.Variable(d.name, "sensor") for d in header.sensors)
+        + tuple(gr1.Variable(d.name, "action") for d in header.actions)
+        + tuple(gr1.Variable(d.name, "custom") for d in header.customs)
+        + tuple(gr1.Variable(name, "region") for name in regions)
+    )
+    source = spec.source
+    return gr1.Spec(
+        variables=variables,
+        env_init=tuple(parts.env_init),
+        env_safety=tuple(parts.env_safety),
+        env_liveness=tuple(parts.env_liveness),
+        sys_init=tuple(parts.sys_init),
+        sys_safety=tuple(parts.sys_safety),
+        sys_liveness=tuple(parts.sys_liveness),
+        initial=header.initial,
+        sentences=tuple(
+            gr1.Sentence(sentence.index, source.line_col(sentence.span.start)[0], sentence.text)
+            for sentence in spec.sentences
+        ),
+        groups=tuple(groups),
+    )
+
+
+def _lower_sentence(
+    body: s.Body,
+    provenance: gr1.Provenance,
+    table: NameTable,
+    spec: s.Spec,
+    parts: _Parts,
+    diagnostics: Diagnostics,
+) -> None:
+    source = spec.source
+
+    def context(mode: Mode, side: Side, *, sensors_next: bool = False) -> _Context:
+        return _Context(mode, side, table, source, diagnostics, sensors_next)
+
+    match body:
+        case s.EnvInit(expr):
+            formula = _all_of(expr, spec.header.sensors) or _expr(expr, context("init", "env"), False)
+            parts.add("env", "init", formula, provenance)
+        case s.RobotInit(region, actions):
+            formulas: list[gr1.Formula] = []
+            if region is not None:
+                formulas.append(_expr(region, context("init", "sys"), False))
+            if actions is not None:
+                robot = spec.header.actions + spec.header.customs
+                formulas.append(_all_of(actions, robot) or _expr(actions, context("init", "sys"), False))
+            parts.add("sys", "init", gr1.conj(formulas), provenance)
+        case s.Requirement(req):
+            _lower_conditional(None, req, "if", provenance, parts, context)
+        case s.IfThen(cond, req):
+            _lower_conditional(cond, req, "if", provenance, parts, context)
+        case s.Unless(req, cond):
+            _lower_conditional(cond, req, "unless", provenance, parts, context)
+        case s.IfAndOnlyIf(req, cond):
+            _lower_conditional(cond, req, "iff", provenance, parts, context)
+        case s.SetReset(target, set_, reset):
+            ctx = context("safety", "sys", sensors_next=True)
+            on = _expr(set_, ctx.fresh(False), False)
+            off = _expr(reset, ctx.fresh(False), False)
+            x = gr1.Var(target.name)
+            for formula in (
+                gr1.Implies(gr1.conj((on, gr1.neg(off))), gr1.Next(x)),
+                gr1.Implies(off, gr1.Not(gr1.Next(x))),
+                gr1.Implies(gr1.conj((x, gr1.neg(off))), gr1.Next(x)),
+                gr1.Implies(gr1.conj((gr1.Not(x), gr1.neg(on))), gr1.Not(gr1.Next(x))),
+            ):
+                parts.add("sys", "safety", formula, provenance)
+        case s.Toggle(target, trigger):
+            ctx = context("safety", "sys")
+            t = _expr(trigger, ctx.fresh(False), False)
+            x = gr1.Var(target.name)
+            for formula in (
+                gr1.Implies(gr1.conj((x, t)), gr1.Not(gr1.Next(x))),
+                gr1.Implies(gr1.conj((gr1.Not(x), t)), gr1.Next(x)),
+                gr1.Implies(gr1.conj((x, gr1.neg(t))), gr1.Next(x)),
+                gr1.Implies(gr1.conj((gr1.Not(x), gr1.neg(t))), gr1.Not(gr1.Next(x))),
+            ):
+                parts.add("sys", "safety", formula, provenance)
+        case s.GroupDef():
+            pass
+        case _:
+            assert_never(body)
+
+
+Connective = Literal["if", "unless", "iff"]
+
+
+def _connect(connective: Connective, cond: gr1.Formula | None, req: gr1.Formula) -> gr1.Formula:
+    if cond is None:
+        return req
+    match connective:
+        case "if":
+            return gr1.Implies(cond, req)
+        case "unless":
+            return gr1.disj((req, cond))
+        case "iff":
+            return gr1.Iff(cond, req)
+        case _:
+            assert_never(connective)
+
+
+def _lower_conditional(
+    cond: s.Expr | None,
+    req: s.Req,
+    connective: Connective,
+    provenance: gr1.Provenance,
+    parts: _Parts,
+    context: _ContextFactory,
+) -> None:
+    match req:
+        case s.Safety(expr, side_word):
+            side = _side(expr, side_word, context("safety", "sys"))
+            ctx = context("safety", side)
+            condition = None if cond is None else _expr(cond, ctx.fresh(False), False)
+            requirement = _expr(expr, ctx.fresh(True), True)
+            if side == "env":
+                _check_env_requirement(expr, ctx)
+            parts.add(side, "safety", _connect(connective, condition, requirement), provenance)
+        case s.Liveness(expr, side_word):
+            side = _side(expr, side_word, context("liveness", "sys"))
+            ctx = context("liveness", side)
+            condition = None if cond is None else _expr(cond, ctx.fresh(False), False)
+            requirement = _expr(expr, ctx.fresh(False), False)
+            parts.add(side, "liveness", _connect(connective, condition, requirement), provenance)
+        case s.StayThere():
+            ctx = context("safety", "sys")
+            condition = None if cond is None else _expr(cond, ctx.fresh(False), False)
+            parts.add("sys", "safety", _connect(connective, condition, gr1.Stay()), provenance)
+        case s.GoToAndStay(expr):
+            if connective == "iff":
+                ctx = context("safety", "sys")
+                ctx.diagnostics.error(
+                    "iff-stay",
+                    "'go to ... and stay there' cannot be the requirement of 'if and only if'",
+                    ctx.source,
+                    req.span,
+                    "write 'If <condition> then go to <region> and stay there'",
+                )
+                return
+            # The goal, and a safety reading the condition and the target now (no next, as LTLMoP):
+            # once the robot is in the target while the condition holds, it stays.
+            live_ctx = context("liveness", "sys")
+            condition = None if cond is None else _expr(cond, live_ctx.fresh(False), False)
+            target = _expr(expr, live_ctx.fresh(False), False)
+            stay = gr1.Implies(target, gr1.Stay())
+            parts.add("sys", "safety", _connect(connective, condition, stay), provenance)
+            parts.add("sys", "liveness", _connect(connective, condition, target), provenance)
+        case _:
+            assert_never(req)
+
+
+class _ContextFactory(Protocol):
+    def __call__(self, mode: Mode, side: Side, *, sensors_next: bool = False) -> _Context: ...
+
+
+def _side(expr: s.Expr, word: s.Side, ctx: _Context) -> Side:
+    """Return who a requirement binds: fixed by its keyword, else by its first proposition."""
+    if word != "auto":
+        return word
+    for name in _first_names(expr):
+        kind = ctx.table.kind(name.name)
+        if kind == "sensor":
+            return "env"
+        if kind is not None and kind != "group":
+            return "sys"
+    return "sys"
+
+
+def _first_names(expr: s.Expr) -> list[s.Name]:
+    match expr:
+        case s.Name():
+            return [expr]
+        case s.Bool() | s.Quantified():
+            return []
+        case s.Phrase(_, _, _, arg):
+            return _first_names(arg)
+        case s.Edge(_, name):
+            return [name]
+        case s.Not(arg):
+            return _first_names(arg)
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            return _first_names(left) + _first_names(right)
+        case _:
+            assert_never(expr)
+
+
+def _check_env_requirement(expr: s.Expr, ctx: _Context) -> None:
+    """An environment requirement constrains sensors only; a robot name there is an error."""
+    for name in _first_names(expr):
+        if ctx.table.kind(name.name) in ROBOT_KINDS:
+            ctx.diagnostics.error(
+                "mixed-safety",
+                f"'{name.name}' is a robot proposition in a requirement about sensors",
+                ctx.source,
+                name.span,
+                "an environment assumption constrains sensors; put robot propositions in the condition "
+                "('If you were in ... then do not <sensor>')",
+            )
+
+
+def _all_of(expr: s.Expr, names: tuple[s.Declared, ...]) -> gr1.Formula | None:
+    """`starts with true` / `false`: every listed proposition true or false; None for other forms."""
+    if not isinstance(expr, s.Bool):
+        return None
+    atoms = [gr1.Var(d.name) for d in names]
+    return gr1.conj(atom if expr.value else gr1.Not(atom) for atom in atoms)
+
+
+def _expr(expr: s.Expr, ctx: _Context, default_next: bool) -> gr1.Formula:
+    """Translate an expression; `ctx.tense` carries the tense of the last phrase seen (mutated)."""
+    match expr:
+        case s.Name(name):
+            next_step = ctx.tense.next_step or default_next
+            if ctx.sensors_next:
+                next_step = ctx.table.kind(name) == "sensor"
+            return _atom(name, next_step, expr.span, ctx)
+        case s.Bool(value):
+            return gr1.Const(value)
+        case s.Phrase(_, tense, negated, arg):
+            present = tense == "present" and ctx.mode == "safety"
+            ctx.tense.next_step = present
+            inner = _expr(
+                arg,
+                _Context(ctx.mode, ctx.side, ctx.table, ctx.source, ctx.diagnostics, False, ctx.tense),
+                present,
+            )
+            return gr1.Not(inner) if negated else inner
+        case s.Edge(edge, name):
+            if ctx.mode != "safety":
+                ctx.diagnostics.error(
+                    "edge-outside-safety",
+                    f"'{edge} of' compares two steps and can only be used in a safety",
+                    ctx.source,
+                    expr.span,
+                    "use it in 'Always ...', 'Do ...' or the condition of such a sentence",
+                )
+                return gr1.FALSE
+            if ctx.side == "env" and ctx.table.kind(name.name) in ROBOT_KINDS:
+                ctx.diagnostics.error(
+                    "edge-in-env",
+                    f"an environment assumption cannot use the next value of robot proposition '{name.name}'",
+                    ctx.source,
+                    expr.span,
+                    "use 'you were ...' (the current step) instead",
+                )
+                return gr1.FALSE
+            x = gr1.Var(name.name)
+            if edge == "start":
+                return gr1.And((gr1.Not(x), gr1.Next(x)))
+            return gr1.And((x, gr1.Not(gr1.Next(x))))
+        case s.Quantified():
+            ctx.diagnostics.error(
+                "internal-error", "quantifiers should have been expanded", ctx.source, expr.span
+            )
+            return gr1.FALSE
+        case s.Not(arg):
+            return gr1.Not(_expr(arg, ctx, default_next))
+        case s.And(left, right):
+            return gr1.conj((_expr(left, ctx, default_next), _expr(right, ctx, default_next)))
+        case s.Or(left, right):
+            return gr1.disj((_expr(left, ctx, default_next), _expr(right, ctx, default_next)))
+        case s.Implies(left, right):
+            return gr1.Implies(_expr(left, ctx, default_next), _expr(right, ctx, default_next))
+        case s.Iff(left, right):
+            return gr1.Iff(_expr(left, ctx, default_next), _expr(right, ctx, default_next))
+        case _:
+            assert_never(expr)
+
+
+def _atom(name: str, next_step: bool, span: Span, ctx: _Context) -> gr1.Formula:
+    var = gr1.Var(name)
+    if not next_step or ctx.mode != "safety":
+        return var
+    if ctx.side == "env" and ctx.table.kind(name) in ROBOT_KINDS:
+        ctx.diagnostics.warning(
+            "env-reads-robot-now",
+            f"an environment assumption reads robot proposition '{name}' at the current step",
+            ctx.source,
+            span,
+            "write it in the past tense ('you were in', 'you were activating')",
+        )
+        return var
+    return gr1.Next(var)

@@ -1,0 +1,147 @@
+"""The pipeline: the ordered list of passes from a spec file to an encoded GR(1) spec.
+
+    parse -> check_names -> [expand_groups -> desugar_memory] -> lower_to_gr1 -> encode_regions
+          -> validate_gr1
+
+The bracketed thesis passes (region groups and quantifiers, implicit memory) go where shown. The
+pipeline stops before the next pass when a pass reported an error, and keeps each pass's output as
+a span-free dump for `--dump-after` and the golden files. Reading the map file is the only I/O.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from compiler import gr1, maps
+from compiler import syntax as s
+from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from compiler.parse import parse
+from compiler.passes.check_names import check_names
+from compiler.passes.encode_regions import encode_regions
+from compiler.passes.lower_to_gr1 import lower_to_gr1
+from compiler.passes.validate_gr1 import validate_gr1
+from compiler.source import Source
+
+
+@dataclass(frozen=True, slots=True)
+class Unit:
+    """What the passes work on: the spec's source, its syntax, its map and, once lowered, its GR(1)."""
+
+    source: Source
+    syntax: s.Spec | None = None
+    world: maps.Map | None = None
+    gr1: gr1.Spec | None = None
+
+    @property
+    def regions(self) -> tuple[str, ...]:
+        return self.world.names if self.world is not None else ()
+
+
+ReadFile = Callable[[Path], str]
+Step = Callable[[Unit, Diagnostics, ReadFile], Unit]
+
+
+def _parse(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    spec = parse(unit.source, diagnostics)
+    return replace(unit, syntax=spec, world=_load_map(spec, diagnostics, read))
+
+
+def _check_names(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.syntax is not None
+    return replace(unit, syntax=check_names(unit.syntax, unit.regions, diagnostics))
+
+
+def _lower_to_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.syntax is not None
+    return replace(unit, gr1=lower_to_gr1(unit.syntax, unit.regions, diagnostics))
+
+
+def _encode_regions(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.gr1 is not None and unit.syntax is not None
+    if unit.world is None:
+        return unit
+    return replace(unit, gr1=encode_regions(unit.gr1, unit.world, unit.syntax.header.encoding))
+
+
+def _validate_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.gr1 is not None
+    return replace(unit, gr1=validate_gr1(unit.gr1, unit.source, diagnostics))
+
+
+PASSES: tuple[tuple[str, Step], ...] = (
+    ("parse", _parse),
+    ("check_names", _check_names),
+    ("lower_to_gr1", _lower_to_gr1),
+    ("encode_regions", _encode_regions),
+    ("validate_gr1", _validate_gr1),
+)
+PASS_NAMES = tuple(name for name, _ in PASSES)
+
+
+@dataclass(frozen=True, slots=True)
+class Compilation:
+    """A successful compilation: the GR(1) spec, the pass dumps and the warnings."""
+
+    unit: Unit
+    spec: gr1.Spec
+    dumps: tuple[tuple[str, str], ...]
+    diagnostics: tuple[Diagnostic, ...]
+
+
+def dump_unit(unit: Unit) -> str:
+    """Print the program as it stands: GR(1) once lowered, else the syntax tree."""
+    if unit.gr1 is not None:
+        return gr1.dump(unit.gr1)
+    assert unit.syntax is not None
+    return s.dump(unit.syntax) + "\n"
+
+
+def compile_source(
+    source: Source, read: ReadFile | None = None, *, stop_after: str | None = None
+) -> Compilation:
+    """Run the passes on a spec; raise CompileError with every diagnostic if one reports an error."""
+    reader = read if read is not None else _read_file
+    diagnostics = Diagnostics()
+    unit = Unit(source)
+    dumps: list[tuple[str, str]] = []
+    for name, step in PASSES:
+        unit = step(unit, diagnostics, reader)
+        if diagnostics.has_errors:
+            raise CompileError(diagnostics.items)
+        dumps.append((name, dump_unit(unit)))
+        if name == stop_after:
+            break
+    name = unit.syntax.source.path if unit.syntax else source.path
+    spec = replace(unit.gr1, name=Path(name).stem) if unit.gr1 is not None else gr1.Spec(())
+    return Compilation(unit, spec, tuple(dumps), diagnostics.items)
+
+
+def compile_file(path: str | Path) -> Compilation:
+    """Read and compile a spec file (the map path in its header is relative to the spec)."""
+    path = Path(path)
+    return compile_source(Source(str(path), path.read_text(encoding="utf-8")))
+
+
+def _read_file(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
+def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Map | None:
+    declared = spec.header.map
+    if declared is None:
+        return None
+    path = Path(spec.source.path).parent / declared.name
+    try:
+        text = read(path)
+    except OSError as error:
+        diagnostics.error(
+            "map-not-found",
+            f"cannot read map '{declared.name}': {error.strerror or error}",
+            spec.source,
+            declared.span,
+            "the map path is relative to the spec file",
+        )
+        return None
+    return maps.load_map(Source(str(path), text), diagnostics)

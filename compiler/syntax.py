@@ -1,0 +1,313 @@
+"""The surface language: a spec's header and its sentences, as written, with a span on every node.
+
+    spec      = Spec(header, sentences)
+    header    = Header(map, sensors, actions, customs, dialect, initial, encoding, exploration)
+    sentence  = EnvInit(expr) | RobotInit(region?, actions?) | Requirement(req)
+              | IfThen(cond, req) | Unless(req, cond) | IfAndOnlyIf(req, cond)
+              | SetReset(target, set, reset) | Toggle(target, trigger) | GroupDef(name, members)
+    req       = Safety(expr, side) | Liveness(expr, side) | StayThere() | GoToAndStay(expr)
+    expr      = Name | Bool | Phrase(kind, tense, negated, expr) | Edge(edge, name)
+              | Not(expr) | And(expr, expr) | Or(expr, expr) | Implies(expr, expr) | Iff(expr, expr)
+              | Quantified(quantifier, group)
+
+A `Phrase` is a tense phrase ("you are in", "you sensed", ...) governing the expression after it; a
+bare `Name` takes the tense of the phrase before it in the sentence (LTLMoP's rule). Spans are offsets
+into the spec file and are left out of equality and of `dump`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Literal
+
+from compiler.source import Source, Span
+
+NO_SPAN = Span(0, 0)
+
+
+# ---------------------------------------------------------------- expressions
+
+
+@dataclass(frozen=True, slots=True)
+class Name:
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Bool:
+    value: bool
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+PhraseKind = Literal["region", "sensor", "action"]
+Tense = Literal["present", "past"]
+
+
+@dataclass(frozen=True, slots=True)
+class Phrase:
+    """`you are in R` (region, present), `you sensed S` (sensor, past), `you are activating A`, ..."""
+
+    kind: PhraseKind
+    tense: Tense
+    negated: bool
+    arg: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Edge:
+    """`start of X` (X rises: !X & X') or `end of X` (X falls: X & !X')."""
+
+    edge: Literal["start", "end"]
+    name: Name
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Not:
+    arg: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class And:
+    left: Expr
+    right: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Or:
+    left: Expr
+    right: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Implies:
+    left: Expr
+    right: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Iff:
+    left: Expr
+    right: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Quantified:
+    """`any G`, `all G` or `each G` over a group's members."""
+
+    quantifier: Literal["any", "all", "each"]
+    group: Name
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Expr = Name | Bool | Phrase | Edge | Not | And | Or | Implies | Iff | Quantified
+
+# ---------------------------------------------------------------- requirements
+
+Side = Literal["env", "sys", "auto"]  # "auto": decided by the first proposition (LTLMoP's rule)
+
+
+@dataclass(frozen=True, slots=True)
+class Safety:
+    """`Always φ`, `Do φ`, `Sense φ`: φ must hold at every next step."""
+
+    expr: Expr
+    side: Side
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Liveness:
+    """`Visit φ`, `Go to φ`, `Infinitely often (do|sense) φ`: φ must hold infinitely often."""
+
+    expr: Expr
+    side: Side
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class StayThere:
+    """`stay there`: the robot keeps its region for the step."""
+
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class GoToAndStay:
+    """`Go to φ and stay there`: a goal φ, and once in φ the robot stays."""
+
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Req = Safety | Liveness | StayThere | GoToAndStay
+
+# ---------------------------------------------------------------- sentences
+
+
+@dataclass(frozen=True, slots=True)
+class EnvInit:
+    expr: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class RobotInit:
+    region: Expr | None
+    actions: Expr | None
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Requirement:
+    req: Req
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class IfThen:
+    cond: Expr
+    req: Req
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Unless:
+    req: Req
+    cond: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class IfAndOnlyIf:
+    req: Req
+    cond: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class SetReset:
+    """`X is set on S and reset on R`."""
+
+    target: Name
+    set: Expr
+    reset: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Toggle:
+    """`X is toggled on T` (or `when T`)."""
+
+    target: Name
+    trigger: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class GroupDef:
+    """`Group G is a, b, c`."""
+
+    name: Name
+    members: tuple[Name, ...]
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Body = EnvInit | RobotInit | Requirement | IfThen | Unless | IfAndOnlyIf | SetReset | Toggle | GroupDef
+
+
+@dataclass(frozen=True, slots=True)
+class Sentence:
+    """One sentence: its 0-based index, its text (comments removed) and what it says."""
+
+    index: int
+    text: str
+    body: Body
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+# ---------------------------------------------------------------- the spec
+
+
+@dataclass(frozen=True, slots=True)
+class Declared:
+    """A name declared in the header, with the span where it is declared."""
+
+    name: str
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Dialect = Literal["memory", "classic"]
+Initial = Literal["robotics", "standard"]
+Encoding = Literal["binary", "one-hot"]
+Exploration = Literal["depth-first", "breadth-first"]
+
+
+@dataclass(frozen=True, slots=True)
+class Header:
+    map: Declared | None
+    sensors: tuple[Declared, ...]
+    actions: tuple[Declared, ...]
+    customs: tuple[Declared, ...]
+    dialect: Dialect = "memory"
+    initial: Initial = "robotics"
+    encoding: Encoding = "binary"
+    exploration: Exploration = "depth-first"
+
+
+@dataclass(frozen=True, slots=True)
+class Spec:
+    source: Source = field(compare=False, repr=False)
+    header: Header
+    sentences: tuple[Sentence, ...]
+
+
+# ---------------------------------------------------------------- dumping
+
+
+def dump(node: object, indent: int = 0) -> str:
+    """Print a syntax tree without spans, one field per line, for golden files and --dump-after."""
+    pad = "  " * indent
+    if isinstance(node, Spec):
+        parts = [f"{pad}Spec", dump(node.header, indent + 1)]
+        parts.extend(dump(sentence, indent + 1) for sentence in node.sentences)
+        return "\n".join(parts)
+    if isinstance(node, Sentence):
+        return f"{pad}Sentence {node.index}: {node.text}\n{dump(node.body, indent + 1)}"
+    if isinstance(node, Header):
+        lines = [f"{pad}Header"]
+        lines.append(f"{pad}  map: {node.map.name if node.map else None}")
+        for label in ("sensors", "actions", "customs"):
+            names: tuple[Declared, ...] = getattr(node, label)
+            lines.append(f"{pad}  {label}: [{', '.join(d.name for d in names)}]")
+        for label in ("dialect", "initial", "encoding", "exploration"):
+            lines.append(f"{pad}  {label}: {getattr(node, label)}")
+        return "\n".join(lines)
+    return pad + _inline(node)
+
+
+def _inline(node: object) -> str:
+    match node:
+        case Name(name):
+            return name
+        case Bool(value):
+            return "true" if value else "false"
+        case bool() | None:
+            return repr(node)
+        case str():
+            return node
+        case tuple():
+            return "[" + ", ".join(_inline(item) for item in node) + "]"
+        case _ if dataclasses.is_dataclass(node) and not isinstance(node, type):
+            args = (_inline(getattr(node, f.name)) for f in dataclasses.fields(node) if f.name != "span")
+            return f"{type(node).__name__}({', '.join(args)})"
+        case _:
+            return repr(node)
