@@ -1,0 +1,187 @@
+"""Explanation report: a GR(1) spec (after region encoding) in, text or JSON out.
+
+Each source sentence is listed with the GR(1) conjuncts it produced, grouped by part; then the
+conjuncts no sentence produced (topology, encoding, ...) grouped by origin; then the system goals
+in goal order with the sentence of each. `describe_provenance` is the one-line provenance comment
+that the other text backends write beside each conjunct.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from compiler import gr1
+
+GENERATOR = "hindsight 0.1.0"
+
+PART_TITLES: dict[gr1.Part, str] = {
+    "env_init": "env init",
+    "env_safety": "env safety",
+    "env_liveness": "env liveness",
+    "sys_init": "sys init",
+    "sys_safety": "sys safety",
+    "sys_liveness": "sys liveness",
+}
+
+
+def one_line(text: str) -> str:
+    """Return text with its line breaks replaced by spaces, for a comment."""
+    return " ".join(text.splitlines())
+
+
+def sentence_label(sentence: gr1.Sentence) -> str:
+    """Return how every backend names a sentence: its 1-based number and source line."""
+    return f"s{sentence.index + 1} (line {sentence.line})"
+
+
+def describe_provenance(provenance: gr1.Provenance, sentences: Mapping[int, gr1.Sentence]) -> str:
+    """Return a one-line description: origin, sentence number and line, note, sentence text."""
+    sentence = None if provenance.sentence is None else sentences.get(provenance.sentence)
+    # A plain sentence conjunct is named by its sentence alone; every other one says its origin first.
+    head = [] if provenance.origin == "sentence" and sentence is not None else [provenance.origin]
+    if sentence is not None:
+        head.append(sentence_label(sentence))
+    elif provenance.sentence is not None:
+        head.append(f"s{provenance.sentence + 1}")
+    details = [one_line(text) for text in (provenance.note, sentence.text if sentence else "") if text]
+    text = " ".join(head)
+    return f"{text}: {' -- '.join(details)}" if details else text
+
+
+def memory_variables(spec: gr1.Spec, sentence_index: int) -> tuple[str, ...]:
+    """Return the memory variables that the memory conjuncts of one sentence name in their notes."""
+    notes = [
+        conjunct.provenance.note
+        for part in gr1.PARTS
+        for conjunct in spec.part(part)
+        if conjunct.provenance.origin == "memory" and conjunct.provenance.sentence == sentence_index
+    ]
+    return tuple(
+        variable.name
+        for variable in spec.variables
+        if variable.kind == "memory"
+        and any(re.search(rf"(?<![\w@.]){re.escape(variable.name)}(?![\w@.])", note) for note in notes)
+    )
+
+
+# ---------------------------------------------------------------- the report as data
+
+
+def explain(spec: gr1.Spec) -> dict[str, Any]:
+    """Return the explanation as plain data; both renderings print exactly this."""
+    known = {sentence.index for sentence in spec.sentences}
+    sentences = [
+        {
+            "number": sentence.index + 1,
+            "index": sentence.index,
+            "line": sentence.line,
+            "text": sentence.text,
+            "memory": list(memory_variables(spec, sentence.index)),
+            "parts": _parts(spec, lambda p, i=sentence.index: p.sentence == i),
+        }
+        for sentence in spec.sentences
+    ]
+    origins: list[str] = []
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            origin = conjunct.provenance.origin
+            if conjunct.provenance.sentence not in known and origin not in origins:
+                origins.append(origin)
+    others = [
+        {
+            "origin": origin,
+            "parts": _parts(spec, lambda p, o=origin: p.origin == o and p.sentence not in known),
+        }
+        for origin in origins
+    ]
+    by_index = {sentence.index: sentence for sentence in spec.sentences}
+    goals = []
+    for number, conjunct in enumerate(spec.sys_liveness):
+        provenance = conjunct.provenance
+        sentence = by_index.get(provenance.sentence) if provenance.sentence is not None else None
+        goals.append(
+            {
+                "goal": number,
+                "formula": gr1.show(conjunct.formula),
+                "origin": provenance.origin,
+                "sentence": sentence.index + 1 if sentence else None,
+                "line": sentence.line if sentence else None,
+                "text": sentence.text if sentence else None,
+                "note": provenance.note,
+            }
+        )
+    return {
+        "generator": f"{GENERATOR}: explanation of {spec.name or 'a GR(1) spec'}",
+        "name": spec.name,
+        "initial": spec.initial,
+        "sentences": sentences,
+        "other": others,
+        "goals": goals,
+    }
+
+
+def _parts(spec: gr1.Spec, keep: Callable[[gr1.Provenance], bool]) -> list[dict[str, Any]]:
+    parts = []
+    for part in gr1.PARTS:
+        conjuncts = [
+            {
+                "formula": gr1.show(conjunct.formula),
+                "origin": conjunct.provenance.origin,
+                "note": conjunct.provenance.note,
+            }
+            for conjunct in spec.part(part)
+            if keep(conjunct.provenance)
+        ]
+        if conjuncts:
+            parts.append({"part": part, "conjuncts": conjuncts})
+    return parts
+
+
+# ---------------------------------------------------------------- renderings
+
+
+def emit_explain_json(spec: gr1.Spec) -> str:
+    """Return the explanation as JSON with sorted keys."""
+    return json.dumps(explain(spec), sort_keys=True, indent=2, ensure_ascii=False) + "\n"
+
+
+def emit_explain(spec: gr1.Spec) -> str:
+    """Return the explanation as text: sentences, other conjuncts by origin, goals."""
+    report = explain(spec)
+    lines = [f"# generated by {report['generator']}", f"initial: {spec.initial}", ""]
+    for sentence in report["sentences"]:
+        lines.append(f"s{sentence['number']} (line {sentence['line']}): {one_line(sentence['text'])}")
+        if sentence["memory"]:
+            lines.append(f"  memory: {', '.join(sentence['memory'])}")
+        lines.extend(_render_parts(sentence["parts"], with_origin=True) or ["  (no GR(1) conjuncts)"])
+        lines.append("")
+    for other in report["other"]:
+        lines.append(f"{other['origin']} (no sentence):")
+        lines.extend(_render_parts(other["parts"], with_origin=False))
+        lines.append("")
+    lines.append("goals (system liveness, in goal order):")
+    for goal in report["goals"]:
+        if goal["sentence"] is not None:
+            source = f"s{goal['sentence']} (line {goal['line']}): {one_line(goal['text'])}"
+        else:
+            source = goal["origin"] + (f": {one_line(goal['note'])}" if goal["note"] else "")
+        lines.append(f"  {goal['goal']}: {goal['formula']}    <- {source}")
+    if not report["goals"]:
+        lines.append("  (none: the goal is true)")
+    return "\n".join(lines) + "\n"
+
+
+def _render_parts(parts: list[dict[str, Any]], with_origin: bool) -> list[str]:
+    # Inside a sentence a derived conjunct names its origin (memory, quantifier, stay) and its note.
+    lines = []
+    for part in parts:
+        lines.append(f"  {PART_TITLES[part['part']]}:")
+        for conjunct in part["conjuncts"]:
+            tags = [conjunct["origin"]] if with_origin and conjunct["origin"] != "sentence" else []
+            tags += [one_line(conjunct["note"])] if conjunct["note"] else []
+            suffix = f"    [{': '.join(tags)}]" if tags else ""
+            lines.append(f"    {conjunct['formula']}{suffix}")
+    return lines
