@@ -93,26 +93,31 @@ def build_map(source: Source, regions: Sequence[Region], obstacles: Sequence[Reg
 def compute_adjacency(regions: Sequence[Region]) -> tuple[tuple[str, ...], ...]:
     """Return, for each region, the sorted names of the regions whose boundary shares a segment with it."""
     polygons = [region.polygon for region in regions]
+    pairs = _candidate_pairs(polygons)
     neighbours: list[set[str]] = [set() for _ in regions]
-    for i, j in _candidate_pairs(polygons):
-        if shared_boundary_length(polygons[i], polygons[j]) > MIN_SHARED_LENGTH:
-            neighbours[i].add(regions[j].name)
-            neighbours[j].add(regions[i].name)
+    if pairs:
+        boundaries = shapely.boundary(polygons)
+        near = shapely.buffer(boundaries, TOLERANCE, quad_segs=1)
+        shared = shapely.length(
+            shapely.intersection([boundaries[i] for i, _ in pairs], [near[j] for _, j in pairs])
+        )
+        for (i, j), length in zip(pairs, shared, strict=True):
+            if length > MIN_SHARED_LENGTH:
+                neighbours[i].add(regions[j].name)
+                neighbours[j].add(regions[i].name)
     return tuple(tuple(sorted(names)) for names in neighbours)
 
 
 def shared_boundary_length(a: Polygon, b: Polygon) -> float:
     """Return the length of a's boundary that lies on b's boundary (within TOLERANCE)."""
-    return float(a.boundary.intersection(b.boundary.buffer(TOLERANCE)).length)
+    return float(a.boundary.intersection(b.boundary.buffer(TOLERANCE, quad_segs=1)).length)
 
 
 def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
     """Return the index pairs i < j whose polygons come within TOLERANCE, found with an STRtree."""
     if len(polygons) < 2:
         return []
-    tree = STRtree(polygons)
-    grown = [polygon.buffer(TOLERANCE) for polygon in polygons]
-    found = tree.query(grown, predicate="intersects")
+    found = STRtree(polygons).query(polygons, predicate="dwithin", distance=TOLERANCE)
     return sorted({(int(i), int(j)) for i, j in zip(found[0], found[1], strict=True) if i < j})
 
 
@@ -176,24 +181,50 @@ def _span(node: yaml.Node) -> Span:
     return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
 
 
+# libyaml when PyYAML was built with it (ten times faster on big maps); its marks count characters too.
+_FAST_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def _compose(source: Source, report: _Reporter) -> yaml.Node | None:
     """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
     try:
-        root = yaml.compose(source.text, Loader=yaml.SafeLoader)
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        offset = mark.index if mark is not None else 0
-        problem = error.problem or error.context or "unreadable YAML"
-        report.error(
-            "map-syntax",
-            f"the map is not valid YAML: {problem}",
-            Span(offset, offset + 1),
-            "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
-        )
-        return None
+        root = yaml.compose(source.text, Loader=_FAST_LOADER)
+    except yaml.YAMLError:
+        try:  # the pure-Python reader words its errors the same on every machine
+            root = yaml.compose(source.text, Loader=yaml.SafeLoader)
+        except yaml.YAMLError as error:
+            report.error(
+                "map-syntax",
+                f"the map is not valid YAML: {_yaml_problem(error, report)}",
+                Span(_yaml_offset(error), _yaml_offset(error) + 1),
+                "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
+            )
+            return None
     if root is None:
         report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
     return root
+
+
+def _yaml_offset(error: yaml.YAMLError) -> int:
+    """Return where the YAML reader gave up: the problem's position, else the context's, else 0."""
+    if isinstance(error, yaml.MarkedYAMLError):
+        mark = error.problem_mark or error.context_mark
+        return mark.index if mark is not None else 0
+    position = getattr(error, "position", 0)  # yaml.reader.ReaderError: a character it cannot read
+    return position if isinstance(position, int) else 0
+
+
+def _yaml_problem(error: yaml.YAMLError, report: _Reporter) -> str:
+    """Return the YAML problem in words, with the construct it was reading and where that started."""
+    if not isinstance(error, yaml.MarkedYAMLError):
+        character = getattr(error, "character", None)
+        code = f" (#x{character:04x})" if isinstance(character, int) else ""
+        return f"a character that YAML does not allow{code}"
+    problem = error.problem or error.context or "unreadable YAML"
+    if error.problem and error.context and error.context_mark is not None:
+        line = report.line(Span(error.context_mark.index, error.context_mark.index))
+        return f"{problem} ({error.context} that starts on line {line})"
+    return problem
 
 
 def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
@@ -209,12 +240,13 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
     keys = _read_keys(root, _ROOT_KEYS, "the map", report)
     entries: list[_Entry] = []
     if "regions" not in keys:
-        report.error(
-            "map-schema",
-            "the map has no 'regions' list",
-            _span(root.value[0][0]) if root.value else _span(root),
-            "list the regions under 'regions:'",
-        )
+        if not _misspelt(root, "regions"):
+            report.error(
+                "map-schema",
+                "the map has no 'regions' list",
+                _span(root.value[0][0]) if root.value else _span(root),
+                "list the regions under 'regions:'",
+            )
     else:
         regions = _read_list(keys["regions"], "region", report)
         if _is_empty(keys["regions"]):
@@ -260,6 +292,12 @@ def _read_keys(
     return values
 
 
+def _misspelt(node: yaml.MappingNode, key: str) -> bool:
+    """Return whether the mapping has an unknown key close to `key` (already reported with a hint)."""
+    written = (k.value for k, _ in node.value if isinstance(k, yaml.ScalarNode) and isinstance(k.value, str))
+    return any(word != key and did_you_mean(word, (key,)) for word in written)
+
+
 def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> list[_Entry]:
     """Read a list of regions or obstacles; an empty value is an empty list."""
     if _is_empty(node):
@@ -291,9 +329,10 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     name_node, points_node = keys.get("name"), keys.get("points")
     name = None
     if name_node is None:
-        report.error(
-            "map-schema", f"{where} has no 'name'", _span(node.value[0][0]) if node.value else _span(node)
-        )
+        if not _misspelt(node, "name"):
+            report.error(
+                "map-schema", f"{where} has no 'name'", _span(node.value[0][0]) if node.value else _span(node)
+            )
     elif not isinstance(name_node, yaml.ScalarNode) or not name_node.value:
         report.error("map-schema", f"{where} needs a name, a single word", _span(name_node))
     else:
@@ -301,12 +340,13 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     shown = f"{kind} '{name}'" if name else where
     points = None
     if points_node is None:
-        report.error(
-            "map-schema",
-            f"{shown} has no 'points'",
-            _span(name_node) if name_node is not None else _span(node),
-            "add 'points: [[x, y], ...]', the corners in order around the boundary",
-        )
+        if not _misspelt(node, "points"):
+            report.error(
+                "map-schema",
+                f"{shown} has no 'points'",
+                _span(name_node) if name_node is not None else _span(node),
+                "add 'points: [[x, y], ...]', the corners in order around the boundary",
+            )
     else:
         points = _read_points(points_node, shown, report)
     if name is None or name_node is None or points_node is None:
@@ -359,7 +399,7 @@ def _read_number(node: yaml.Node) -> float | None:
             value = float(_CONSTRUCTOR.construct_yaml_int(node))
         case "tag:yaml.org,2002:float":
             value = float(_CONSTRUCTOR.construct_yaml_float(node))
-        case "tag:yaml.org,2002:str" if node.style is None:
+        case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
             try:
                 value = float(node.value)
             except ValueError:
@@ -434,7 +474,7 @@ def _check_geometry(entry: _Entry, report: _Reporter) -> Polygon | None:
         return polygon
     reason = shapely.is_valid_reason(polygon)
     where = _reason_location(reason)
-    if polygon.area == 0:
+    if polygon.convex_hull.area == 0:
         message = f"{entry.kind} '{entry.name}' encloses no area (its points lie on one line)"
     elif where is not None:
         message = f"the boundary of {entry.kind} '{entry.name}' crosses or touches itself at {where}"
@@ -483,8 +523,14 @@ def _is_nonconvex(polygon: Polygon) -> bool:
 def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter) -> None:
     """Report each pair of regions whose interiors share positive area."""
     polygons = [polygon for _, polygon in checked]
-    for i, j in _candidate_pairs(polygons):
-        area = float(polygons[i].intersection(polygons[j]).area)
+    pairs = _candidate_pairs(polygons)
+    if not pairs:
+        return
+    # One vectorised call for all pairs: shapely's functions take lists of geometries.
+    areas = shapely.area(
+        shapely.intersection([polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs])
+    )
+    for (i, j), area in zip(pairs, areas, strict=True):
         if area > MIN_OVERLAP_AREA:
             first, second = checked[i][0], checked[j][0]
             report.error(
