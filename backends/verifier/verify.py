@@ -1,0 +1,372 @@
+"""The independent strategy verifier: does an explicit automaton implement a GR(1) spec?
+
+In: a `backends.automaton.Automaton` and the `gr1.Spec` it claims to realize. Out: a `Verdict`, a list
+of readable problems (empty when the automaton is correct), each naming states, variables and the part
+of the spec it breaks. Everything is explicit (valuations, graphs, Tarjan); nothing is shared with the
+symbolic solver. docs/verification.md says what each check proves.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from backends.automaton import Automaton
+from backends.verifier.scc import strongly_connected_components
+from backends.verifier.valuations import models, partial_evaluate, project
+from compiler import gr1
+
+Check = str  # a stable kebab-case code, e.g. "unsafe-transition"
+
+
+@dataclass(frozen=True, slots=True)
+class Problem:
+    """One way the automaton fails the spec; `states` are the automaton states involved."""
+
+    check: Check
+    message: str
+    states: tuple[int, ...] = ()
+
+    def __str__(self) -> str:
+        return f"{self.message} [{self.check}]"
+
+
+@dataclass(frozen=True, slots=True)
+class Verdict:
+    """The result of verification: the problems found and how much was looked at."""
+
+    problems: tuple[Problem, ...]
+    reachable_states: int = 0
+    transitions: int = 0
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def verify(automaton: Automaton, spec: gr1.Spec) -> Verdict:
+    """Check that every run of the automaton from its initial states satisfies the spec."""
+    shape = check_shape(automaton, spec) + check_spec(spec)
+    if shape:
+        return Verdict(tuple(shape))
+    reachable, edges, noise = admissible_graph(automaton, spec)
+    problems = [
+        *check_initial(automaton, spec),
+        *noise,
+        *check_transitions(automaton, spec, reachable, edges),
+        *check_goal_cycles(automaton, spec, reachable, edges),
+    ]
+    return Verdict(tuple(problems), len(reachable), sum(len(targets) for targets in edges.values()))
+
+
+# ---------------------------------------------------------------- shape
+
+
+def check_shape(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
+    """Check names, ids, valuation lengths, successor ids, goal numbers and the initial semantics."""
+    problems: list[Problem] = []
+    for role, ours, theirs in (
+        ("input", automaton.inputs, spec.inputs),
+        ("output", automaton.outputs, spec.outputs),
+    ):
+        if set(ours) != set(theirs):
+            missing = sorted(set(theirs) - set(ours))
+            extra = sorted(set(ours) - set(theirs))
+            problems.append(
+                Problem("variables", f"{role}s differ from the spec: missing {missing} extra {extra}")
+            )
+    if automaton.semantics != spec.initial:
+        problems.append(
+            Problem(
+                "semantics",
+                f"automaton was built for {automaton.semantics} initial semantics, spec says {spec.initial}",
+            )
+        )
+    size = len(automaton.states)
+    goals = max(1, len(spec.sys_liveness))
+    width = len(automaton.variables)
+    for position, state in enumerate(automaton.states):
+        if state.id != position:
+            problems.append(Problem("state-id", f"state at position {position} has id {state.id}"))
+        if len(state.values) != width:
+            problems.append(
+                Problem("valuation", f"state {position} has {len(state.values)} values for {width} variables")
+            )
+        bad = [target for target in state.successors if not 0 <= target < size]
+        if bad:
+            problems.append(Problem("successor-id", f"state {position} has unknown successors {bad}"))
+        if not 0 <= state.goal < goals:
+            problems.append(
+                Problem("goal-number", f"state {position} pursues goal {state.goal} of {goals}", (position,))
+            )
+    bad_initial = [target for target in automaton.initial if not 0 <= target < size]
+    if bad_initial:
+        problems.append(Problem("successor-id", f"unknown initial states {bad_initial}"))
+    return problems
+
+
+def check_spec(spec: gr1.Spec) -> list[Problem]:
+    """Refuse specs outside the fragment the checks are sound for (init unprimed, env moves on inputs)."""
+    outputs = set(spec.outputs)
+    problems: list[Problem] = []
+    for part in ("env_init", "sys_init"):
+        for conjunct in spec.part(part):
+            if any(primed for _, primed in gr1.atoms(conjunct.formula)):
+                text = gr1.show(conjunct.formula)
+                problems.append(Problem("spec", f"{part} conjunct {text} reads next values"))
+    for conjunct in spec.env_safety:
+        if any(primed and name in outputs for name, primed in gr1.atoms(conjunct.formula)):
+            problems.append(
+                Problem("spec", f"env_safety conjunct {gr1.show(conjunct.formula)} reads next outputs")
+            )
+    return problems
+
+
+# ---------------------------------------------------------------- the admissible graph
+
+
+def admissible_graph(
+    automaton: Automaton, spec: gr1.Spec
+) -> tuple[list[int], dict[int, list[int]], list[Problem]]:
+    """Return the states reachable by admissible moves, their admissible edges and the inadmissible ones.
+
+    An edge whose next inputs env_safety forbids can never be taken by an admissible environment: it
+    is reported (noise in a strategy) and left out of the graph.
+    """
+    env_safety = _conj(spec.env_safety)
+    inputs = set(spec.inputs)
+    order: list[int] = []
+    edges: dict[int, list[int]] = {}
+    noise: list[Problem] = []
+    queue = deque(dict.fromkeys(automaton.initial))
+    seen = set(queue)
+    while queue:
+        source = queue.popleft()
+        order.append(source)
+        state = automaton.states[source]
+        now = automaton.valuation(state)
+        edges[source] = []
+        for target in dict.fromkeys(state.successors):
+            after = automaton.valuation(automaton.states[target])
+            next_inputs = {name: value for name, value in after.items() if name in inputs}
+            if partial_evaluate(env_safety, now, next_inputs) is not True:
+                noise.append(
+                    Problem(
+                        "inadmissible-successor",
+                        f"state {source} -> {target}: next inputs {_show_values(next_inputs)} violate"
+                        f" env_safety {_failing(spec.env_safety, now, after)}; it can never be taken",
+                        (source, target),
+                    )
+                )
+                continue
+            edges[source].append(target)
+            if target not in seen:
+                seen.add(target)
+                queue.append(target)
+    return order, edges, noise
+
+
+# ---------------------------------------------------------------- (a) initial states
+
+
+def check_initial(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
+    """Check that initial states satisfy env_init & sys_init and cover what the semantics demands."""
+    env_init = _conj(spec.env_init)
+    sys_init = _conj(spec.sys_init)
+    init = gr1.And((env_init, sys_init))
+    problems: list[Problem] = []
+    for index in automaton.initial:
+        now = automaton.valuation(automaton.states[index])
+        if not gr1.evaluate(init, now, now):
+            problems.append(
+                Problem(
+                    "initial-invalid",
+                    f"initial state {index} {_show_values(now)} violates"
+                    f" {_failing(spec.env_init + spec.sys_init, now, now)}",
+                    (index,),
+                )
+            )
+    values = {automaton.states[index].values for index in automaton.initial}
+    variables = automaton.variables
+    limit = 20
+    missing: list[str] = []
+    match spec.initial:
+        case "robotics":
+            for model in models(init, variables, {}, {}, primed=False):
+                if tuple(model[name] for name in variables) not in values:
+                    missing.append(_show_values(model))
+                    if len(missing) > limit:
+                        break
+            what = "valuation satisfying env_init & sys_init has no initial state"
+        case "standard":
+            width = len(automaton.inputs)
+            present = {value[:width] for value in values}
+            for model in project(env_init, automaton.inputs, automaton.outputs):
+                if tuple(model[name] for name in automaton.inputs) not in present:
+                    missing.append(_show_values(model))
+                    if len(missing) > limit:
+                        break
+            what = "input valuation allowed by env_init has no initial state"
+    for text in missing[:limit]:
+        problems.append(Problem("initial-missing", f"{what}: {text}"))
+    if len(missing) > limit:
+        problems.append(Problem("initial-missing", "... and more valuations without an initial state"))
+    return problems
+
+
+# ---------------------------------------------------------------- (b, c) transitions
+
+
+def check_transitions(
+    automaton: Automaton, spec: gr1.Spec, reachable: Sequence[int], edges: Mapping[int, Sequence[int]]
+) -> list[Problem]:
+    """Check sys_safety on every admissible edge and that every admissible next input has a successor."""
+    env_safety = _conj(spec.env_safety)
+    sys_safety = _conj(spec.sys_safety)
+    width = len(automaton.inputs)
+    problems: list[Problem] = []
+    for source in reachable:
+        now = automaton.valuation(automaton.states[source])
+        covered: set[tuple[bool, ...]] = set()
+        for target in edges[source]:
+            state = automaton.states[target]
+            covered.add(state.values[:width])
+            after = automaton.valuation(state)
+            if not gr1.evaluate(sys_safety, now, after):
+                problems.append(
+                    Problem(
+                        "unsafe-transition",
+                        f"state {source} {_show_values(now)} -> {target} {_show_values(after)} violates"
+                        f" sys_safety {_failing(spec.sys_safety, now, after)}",
+                        (source, target),
+                    )
+                )
+        for move in models(env_safety, automaton.inputs, now, {}, primed=True):
+            if tuple(move[name] for name in automaton.inputs) not in covered:
+                problems.append(
+                    Problem(
+                        "missing-successor",
+                        f"state {source} {_show_values(now)} has no successor for the admissible next inputs"
+                        f" {_show_values(move)}",
+                        (source,),
+                    )
+                )
+    return problems
+
+
+# ---------------------------------------------------------------- (d) liveness
+
+
+def check_goal_cycles(
+    automaton: Automaton, spec: gr1.Spec, reachable: Sequence[int], edges: Mapping[int, Sequence[int]]
+) -> list[Problem]:
+    """Check that no reachable cycle satisfies every env goal infinitely often while missing a sys goal.
+
+    Goals are evaluated on transitions (state, successor). For sys goal j, drop the edges satisfying it;
+    a cycle in what remains that contains, for each env goal, an edge satisfying it is a run that keeps
+    every assumption and never reaches goal j. Such a cycle exists iff some strongly connected component
+    of the remaining graph has such edges inside it (all of them lie on one cycle through the component).
+    """
+    env_goals = [conjunct.formula for conjunct in spec.env_liveness] or [gr1.TRUE]
+    sys_goals = [conjunct.formula for conjunct in spec.sys_liveness] or [gr1.TRUE]
+    holds: dict[tuple[int, int], tuple[frozenset[int], frozenset[int]]] = {}
+    for source in reachable:
+        now = automaton.valuation(automaton.states[source])
+        for target in edges[source]:
+            after = automaton.valuation(automaton.states[target])
+            holds[source, target] = (
+                frozenset(i for i, goal in enumerate(env_goals) if gr1.evaluate(goal, now, after)),
+                frozenset(j for j, goal in enumerate(sys_goals) if gr1.evaluate(goal, now, after)),
+            )
+    problems: list[Problem] = []
+    for j, goal in enumerate(sys_goals):
+        remaining = {
+            source: [target for target in edges[source] if j not in holds[source, target][1]]
+            for source in reachable
+        }
+        for component in strongly_connected_components(reachable, remaining.__getitem__):
+            members = set(component)
+            inside = [(a, b) for a in component for b in remaining[a] if b in members]
+            witnesses: list[tuple[int, int]] = []
+            for i in range(len(env_goals)):
+                witness = next((edge for edge in inside if i in holds[edge][0]), None)
+                if witness is None:
+                    break
+                witnesses.append(witness)
+            else:
+                cycle = _cycle_through(witnesses, remaining, members)
+                prefix = _path(automaton.initial, cycle[0], edges, None)
+                problems.append(
+                    Problem(
+                        "goal-cycle",
+                        f"the run {_show_path(prefix)} then forever {_show_path(cycle)} keeps every env goal"
+                        f" infinitely often but never reaches sys goal {j} ({gr1.show(goal)});"
+                        f" component of {len(component)} states {_show_states(component)}",
+                        tuple(cycle),
+                    )
+                )
+    return problems
+
+
+def _cycle_through(
+    through: Sequence[tuple[int, int]], graph: Mapping[int, Sequence[int]], inside: set[int]
+) -> list[int]:
+    """Return a closed walk (first node repeated at the end) inside one component using every given edge."""
+    start = through[0][0]
+    walk = [start]
+    for source, target in through:
+        walk.extend(_path([walk[-1]], source, graph, inside)[1:])
+        walk.append(target)
+    walk.extend(_path([walk[-1]], start, graph, inside)[1:])
+    return walk
+
+
+def _path(
+    sources: Iterable[int], goal: int, graph: Mapping[int, Sequence[int]], inside: set[int] | None
+) -> list[int]:
+    """Return a shortest path from one of `sources` to `goal` (breadth-first), staying `inside` if given."""
+    parent: dict[int, int | None] = {source: None for source in sources}
+    queue = deque(parent)
+    while queue:
+        node = queue.popleft()
+        if node == goal:
+            path = [node]
+            while (previous := parent[path[-1]]) is not None:
+                path.append(previous)
+            return path[::-1]
+        for child in graph.get(node, ()):
+            if child not in parent and (inside is None or child in inside):
+                parent[child] = node
+                queue.append(child)
+    raise AssertionError(f"no path to {goal}: the graph is not what the caller promised")
+
+
+# ---------------------------------------------------------------- helpers
+
+
+def _conj(conjuncts: Sequence[gr1.Conjunct]) -> gr1.Formula:
+    return gr1.conj(conjunct.formula for conjunct in conjuncts)
+
+
+def _failing(conjuncts: Sequence[gr1.Conjunct], now: Mapping[str, bool], after: Mapping[str, bool]) -> str:
+    """Name the conjuncts false on a pair of steps."""
+    false = [
+        f"#{index} {gr1.show(conjunct.formula)}"
+        for index, conjunct in enumerate(conjuncts)
+        if partial_evaluate(conjunct.formula, now, after) is False
+    ]
+    return ", ".join(false) or "(undecided)"
+
+
+def _show_values(values: Mapping[str, bool]) -> str:
+    return "{" + ", ".join(f"{name}={int(value)}" for name, value in values.items()) + "}"
+
+
+def _show_path(path: Sequence[int]) -> str:
+    return " -> ".join(str(node) for node in path)
+
+
+def _show_states(states: Sequence[int], limit: int = 12) -> str:
+    shown = ", ".join(str(state) for state in states[:limit])
+    return "{" + shown + (", ..." if len(states) > limit else "") + "}"

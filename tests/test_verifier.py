@@ -1,0 +1,218 @@
+"""The verifier accepts correct strategies and names what is wrong with broken ones."""
+
+from __future__ import annotations
+
+import dataclasses
+import random
+
+from backends.automaton import Automaton, State
+from backends.verifier import verify
+from backends.verifier.scc import strongly_connected_components
+from backends.verifier.valuations import models, partial_evaluate, project
+from compiler import gr1
+from tests import bruteforce
+from tests.games import seeded_specs
+
+x, y, z = gr1.Var("x"), gr1.Var("y"), gr1.Var("z")
+
+
+def spec(
+    outputs: tuple[str, ...] = ("y",), initial: gr1.Initial = "robotics", **parts: list[gr1.Formula]
+) -> gr1.Spec:
+    """Build a spec with input x and the given outputs from lists of formulas per part."""
+    variables = (gr1.Variable("x", "sensor"), *(gr1.Variable(name, "action") for name in outputs))
+    conjuncts = {
+        name: tuple(gr1.Conjunct(formula, gr1.Provenance("gr1")) for formula in formulas)
+        for name, formulas in parts.items()
+    }
+    return gr1.Spec(variables, initial=initial, **conjuncts)  # type: ignore[arg-type]
+
+
+def automaton(
+    states: list[tuple[tuple[int, ...], list[int]]], initial: list[int], semantics: gr1.Initial = "robotics"
+) -> Automaton:
+    """Build an automaton over input x and output y from (values, successors) per state."""
+    return Automaton(
+        ("x",),
+        ("y",),
+        ("goal",),
+        tuple(initial),
+        tuple(
+            State(i, tuple(bool(v) for v in values), 0, tuple(successors))
+            for i, (values, successors) in enumerate(states)
+        ),
+        semantics,
+    )
+
+
+# y follows x; the robot must see y infinitely often if x comes infinitely often.
+FOLLOW = spec(
+    sys_init=[gr1.Not(y)], sys_safety=[gr1.Iff(gr1.Next(y), gr1.Next(x))], env_liveness=[x], sys_liveness=[y]
+)
+# states: A = (x=0, y=0), B = (1, 0), C = (1, 1); successors for x' = 0 and x' = 1
+FOLLOWER = automaton([((0, 0), [0, 2]), ((1, 0), [0, 2]), ((1, 1), [0, 2])], [0, 1])
+
+
+def checks(verdict_automaton: Automaton, the_spec: gr1.Spec) -> set[str]:
+    return {problem.check for problem in verify(verdict_automaton, the_spec).problems}
+
+
+def test_a_correct_strategy_passes() -> None:
+    verdict = verify(FOLLOWER, FOLLOW)
+    assert verdict.ok, verdict.problems
+    assert (verdict.reachable_states, verdict.transitions) == (3, 6)
+
+
+def test_flipping_an_output_bit_breaks_safety() -> None:
+    broken = automaton([((0, 0), [0, 2]), ((1, 0), [0, 2]), ((1, 0), [0, 2])], [0, 1])
+    verdict = verify(broken, FOLLOW)
+    # y never holds now, so the env's x infinitely often also exposes a cycle without the goal
+    assert {p.check for p in verdict.problems} == {"unsafe-transition", "goal-cycle"}
+    assert any(p.states == (0, 2) and "y' <-> x'" in p.message for p in verdict.problems)
+
+
+def test_dropping_a_successor_leaves_an_input_unanswered() -> None:
+    broken = automaton([((0, 0), [0]), ((1, 0), [0, 2]), ((1, 1), [0, 2])], [0, 1])
+    verdict = verify(broken, FOLLOW)
+    assert [p.check for p in verdict.problems] == ["missing-successor"]
+    assert "x=1" in verdict.problems[0].message and verdict.problems[0].states == (0,)
+
+
+def test_robotics_initial_states_must_cover_every_allowed_valuation() -> None:
+    assert checks(dataclasses.replace(FOLLOWER, initial=(0,)), FOLLOW) == {"initial-missing"}
+    assert checks(dataclasses.replace(FOLLOWER, initial=(0, 1, 2)), FOLLOW) == {"initial-invalid"}
+
+
+def test_standard_initial_states_need_one_per_input_valuation() -> None:
+    standard = dataclasses.replace(FOLLOW, initial="standard")
+    assert checks(dataclasses.replace(FOLLOWER, semantics="standard"), standard) == set()
+    assert checks(dataclasses.replace(FOLLOWER, semantics="standard", initial=(1,)), standard) == {
+        "initial-missing"
+    }
+    # env_init x: only x=1 must be covered
+    standard_x = dataclasses.replace(standard, env_init=(gr1.Conjunct(x, gr1.Provenance("gr1")),))
+    assert checks(dataclasses.replace(FOLLOWER, semantics="standard", initial=(1,)), standard_x) == set()
+    assert checks(FOLLOWER, standard) == {"semantics"}
+
+
+def test_successors_the_environment_cannot_cause_are_reported() -> None:
+    steady = dataclasses.replace(
+        FOLLOW, env_safety=(gr1.Conjunct(gr1.Iff(gr1.Next(x), x), gr1.Provenance("gr1")),)
+    )
+    verdict = verify(FOLLOWER, steady)
+    assert {p.check for p in verdict.problems} == {"inadmissible-successor"}
+    assert {p.states for p in verdict.problems} == {(0, 2), (1, 0), (2, 0)}
+
+
+GOAL_Y = spec(env_liveness=[x], sys_liveness=[y])
+EVERY_VALUATION = [0, 1, 2, 3]
+
+
+def test_a_cycle_that_keeps_the_assumptions_and_misses_a_goal_is_caught() -> None:
+    lazy = automaton(
+        [((0, 0), [0, 1]), ((1, 0), [0, 1]), ((0, 1), [0, 1]), ((1, 1), [0, 1])], EVERY_VALUATION
+    )
+    problems = verify(lazy, GOAL_Y).problems
+    assert [p.check for p in problems] == ["goal-cycle"]
+    assert "sys goal 0 (y)" in problems[0].message
+
+
+def test_a_cycle_missing_a_goal_is_fine_when_it_also_misses_an_assumption() -> None:
+    steady = spec(
+        env_safety=[gr1.Iff(gr1.Next(x), x)], sys_init=[gr1.Iff(x, y)], env_liveness=[x], sys_liveness=[y]
+    )
+    lazy = automaton([((0, 0), [0]), ((1, 1), [1])], [0, 1])
+    assert verify(lazy, steady).ok
+    lazier = automaton([((0, 0), [0]), ((1, 1), [2]), ((1, 0), [2])], [0, 1])
+    assert checks(lazier, steady) == {"goal-cycle"}
+
+
+def test_a_bad_cycle_hidden_inside_a_good_component_is_caught() -> None:
+    # P=(0,0) -> R=(0,1) | Q=(1,0); Q -> P | Q; R -> P | S=(1,1); S -> P | Q. The component {P,Q,R,S}
+    # sees x and y, but the environment alternating x forever keeps the robot on P -> Q -> P without y.
+    hidden = automaton(
+        [((0, 0), [2, 1]), ((1, 0), [0, 1]), ((0, 1), [0, 3]), ((1, 1), [0, 1])], EVERY_VALUATION
+    )
+    problems = verify(hidden, GOAL_Y).problems
+    assert [p.check for p in problems] == ["goal-cycle"]
+    assert "forever 0 -> 1 -> 0" in problems[0].message or "forever 1 -> 0 -> 1" in problems[0].message
+    fixed = automaton(
+        [((0, 0), [2, 3]), ((1, 0), [0, 3]), ((0, 1), [0, 3]), ((1, 1), [0, 3])], EVERY_VALUATION
+    )
+    assert verify(fixed, GOAL_Y).ok
+
+
+def test_a_bad_cycle_must_keep_every_assumption() -> None:
+    # env goals x and !x; initial states (0,1) and (1,0)
+    two = spec(env_liveness=[x, gr1.Not(x)], sys_init=[gr1.Iff(x, gr1.Not(y))], sys_liveness=[y])
+    # staying on x=1 forever keeps only one assumption, so skipping y there is allowed
+    runs = automaton([((0, 1), [0, 1]), ((1, 0), [0, 1])], [0, 1])
+    assert verify(runs, two).ok
+    # alternating x between (1,0) and (0,0) keeps both and never sees y
+    looping = automaton([((0, 1), [0, 1]), ((1, 0), [2, 1]), ((0, 0), [2, 1])], [0, 1])
+    assert checks(looping, two) == {"goal-cycle"}
+
+
+def test_transition_goals_are_read_on_state_and_successor() -> None:
+    # goal y' & !y: the robot must switch y on, infinitely often
+    switch = spec(sys_liveness=[gr1.And((gr1.Next(y), gr1.Not(y)))])
+    toggling = automaton(
+        [((0, 0), [2, 3]), ((1, 0), [2, 3]), ((0, 1), [0, 1]), ((1, 1), [0, 1])], [0, 1, 2, 3]
+    )
+    assert verify(toggling, switch).ok
+    stuck_on = automaton(
+        [((0, 0), [2, 3]), ((1, 0), [2, 3]), ((0, 1), [2, 3]), ((1, 1), [2, 3])], [0, 1, 2, 3]
+    )
+    assert checks(stuck_on, switch) == {"goal-cycle"}
+
+
+def test_shape_problems_stop_the_check() -> None:
+    renamed = dataclasses.replace(FOLLOWER, outputs=("w",))
+    assert checks(renamed, FOLLOW) == {"variables"}
+    dangling = automaton([((0, 0), [0, 7]), ((1, 0), [0, 2]), ((1, 1), [0, 2])], [0, 1])
+    assert checks(dangling, FOLLOW) == {"successor-id"}
+
+
+def test_random_strategies_with_a_dropped_successor_or_initial_state_are_rejected() -> None:
+    rng = random.Random(7)
+    mutated = 0
+    for _, game in seeded_specs(5000, 150):
+        solution = bruteforce.solve(game)
+        if solution.automaton is None:
+            continue
+        strategy = solution.automaton
+        assert verify(strategy, game).ok
+        # every state of a brute-force strategy has one successor per admissible input: drop one
+        candidates = [s for s in strategy.states if s.successors]
+        if candidates:
+            victim = rng.choice(candidates)
+            dropped = rng.randrange(len(victim.successors))
+            shorter = dataclasses.replace(
+                victim, successors=victim.successors[:dropped] + victim.successors[dropped + 1 :]
+            )
+            states = (*strategy.states[: victim.id], shorter, *strategy.states[victim.id + 1 :])
+            problems = verify(dataclasses.replace(strategy, states=states), game).problems
+            assert "missing-successor" in {p.check for p in problems}
+            mutated += 1
+        if game.initial == "robotics" and strategy.initial:
+            fewer = dataclasses.replace(strategy, initial=strategy.initial[1:])
+            assert "initial-missing" in {p.check for p in verify(fewer, game).problems}
+    assert mutated >= 30
+
+
+def test_models_enumerates_in_order_and_prunes() -> None:
+    formula = gr1.Or((x, gr1.And((y, gr1.Next(z)))))
+    found = list(models(formula, ["x", "y"], {}, {"z": True}, primed=False))
+    assert found == [{"x": False, "y": True}, {"x": True, "y": False}, {"x": True, "y": True}]
+    assert list(models(gr1.Next(x), ["x"], {}, {}, primed=True)) == [{"x": True}]
+    assert partial_evaluate(gr1.And((x, y)), {"x": False}, {}) is False
+    assert partial_evaluate(gr1.And((x, y)), {"x": True}, {}) is None
+    assert list(project(gr1.And((x, y)), ["x"], ["y"])) == [{"x": True}]
+
+
+def test_tarjan_handles_deep_graphs_without_recursion() -> None:
+    size = 50_000
+    chain = strongly_connected_components(range(size), lambda n: [n + 1] if n + 1 < size else [0])
+    assert chain == [tuple(range(size))]
+    line = strongly_connected_components(range(size), lambda n: [n + 1] if n + 1 < size else [])
+    assert len(line) == size and line[0] == (size - 1,)
