@@ -526,7 +526,13 @@ def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter
     pairs = _candidate_pairs(polygons)
     if not pairs:
         return
-    # One vectorised call for all pairs: shapely's functions take lists of geometries.
+    # Vectorised over all pairs (shapely's functions take lists): first the cheap test whether the
+    # interiors meet at all, then the area of those intersections, which may be rounding slivers.
+    firsts, seconds = [polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs]
+    meeting = shapely.relate_pattern(firsts, seconds, "T********")
+    pairs = [pair for pair, meets in zip(pairs, meeting, strict=True) if meets]
+    if not pairs:
+        return
     areas = shapely.area(
         shapely.intersection([polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs])
     )
