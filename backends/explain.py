@@ -27,6 +27,10 @@ PART_TITLES: dict[gr1.Part, str] = {
 }
 
 
+# Memory propositions of the robot and, for assumptions over sensor events, of the environment.
+_MEMORY_KINDS = frozenset({"memory", "env_memory"})
+
+
 def one_line(text: str) -> str:
     """Return text with its line breaks replaced by spaces, for a comment."""
     return " ".join(text.splitlines())
@@ -62,7 +66,7 @@ def memory_variables(spec: gr1.Spec, sentence_index: int) -> tuple[str, ...]:
     return tuple(
         variable.name
         for variable in spec.variables
-        if variable.kind == "memory"
+        if variable.kind in _MEMORY_KINDS
         and any(re.search(rf"(?<![\w@.]){re.escape(variable.name)}(?![\w@.])", note) for note in notes)
     )
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import get_args
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -230,7 +232,7 @@ def _file(body: str) -> str:
         (
             "initial: standard\n[inputs]\nsensr s\n",
             "f.gr1:3:1: expected a declaration: KIND NAME with KIND one of "
-            "sensor, action, custom, memory, region, region_bit, resynthesize",
+            + ", ".join(get_args(gr1.VariableKind)),
         ),
         ("initial: standard\n[inputs]\n", "f.gr1:3:1: missing section [outputs]"),
         (
