@@ -1,0 +1,166 @@
+"""Self-checks behind `hindsight compile --check`: the outputs of every pass and every reader agree.
+
+In: a spec's source and its successful `Compilation`. Out: a list of problems, each a sentence about a
+bug in Hindsight (never in the spec). Checked: each pass's output validates in its language (names for
+the syntax tree, the GR(1) fragment once lowered), a second run gives the same dumps, the GR(1) text
+reads back to the same spec, and the slugsin file reads back to equivalent formulas (compared on BDDs).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, assert_never
+
+from compiler import gr1
+from compiler.diagnostics import Diagnostics
+from compiler.passes.check_names import check_names
+from compiler.passes.encode_regions import expand_stay
+from compiler.passes.validate_gr1 import fragment_problems
+from compiler.pipeline import PASSES, Compilation, Unit, dump_unit
+from compiler.source import Source
+
+
+def check_compilation(source: Source, compilation: Compilation) -> list[str]:
+    """Return every disagreement between passes, dumps and readers (empty when all agree)."""
+    problems = check_passes(source, compilation)
+    problems += check_gr1_text(compilation.spec)
+    problems += check_slugsin(compilation.spec)
+    return problems
+
+
+def check_passes(source: Source, compilation: Compilation) -> list[str]:
+    """Re-run the passes one by one, validating each output and comparing it with the first run's dump."""
+    problems: list[str] = []
+    dumps = dict(compilation.dumps)
+    diagnostics = Diagnostics()
+    unit = Unit(source)
+    for name, step in PASSES:
+        unit = step(unit, diagnostics, _read)
+        if diagnostics.has_errors:
+            return [f"after {name}: the second run reported errors the first did not"]
+        problems += [f"after {name}: {problem}" for problem in validate_unit(unit)]
+        if dump_unit(unit) != dumps.get(name):
+            problems.append(f"after {name}: the dump differs between two runs")
+    return problems
+
+
+def validate_unit(unit: Unit) -> list[str]:
+    """Return what is wrong with one pass's output in its own language."""
+    if unit.gr1 is None:
+        assert unit.syntax is not None
+        again = Diagnostics()
+        check_names(unit.syntax, unit.regions, again)
+        return [
+            f"name check fails: {item.code}: {item.message}"
+            for item in again.items
+            if item.severity == "error"
+        ]
+    spec = unit.gr1
+    problems = []
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            # Before encode_regions "stay there" is still a macro; the fragment rules apply to the rest.
+            formula = (
+                conjunct.formula if spec.regions is not None else expand_stay(conjunct.formula, gr1.TRUE)
+            )
+            problems += [
+                f"{part}: {problem} in '{gr1.show(conjunct.formula)}'"
+                for problem in fragment_problems(spec, part, gr1.Conjunct(formula, conjunct.provenance))
+            ]
+    return problems
+
+
+def check_gr1_text(spec: gr1.Spec) -> list[str]:
+    """Emit the spec as GR(1) text and read it back: every field must come back equal."""
+    from backends.gr1_text import emit_gr1, read_gr1
+
+    text = emit_gr1(spec)
+    try:
+        again = read_gr1(text, f"{spec.name}.gr1")
+    except Exception as error:  # any failure of our own reader is the finding
+        return [f"the emitted GR(1) text does not read back: {type(error).__name__}: {error}"]
+    return [
+        f"GR(1) text round trip changes '{field}'"
+        for field in spec.__dataclass_fields__
+        if getattr(spec, field) != getattr(again, field)
+    ]
+
+
+def check_slugsin(spec: gr1.Spec) -> list[str]:
+    """Emit the spec as slugsin and read it back: same variables, equivalent conjuncts part by part."""
+    from backends.slugsin import emit_slugsin, read_slugsin
+
+    try:
+        again = read_slugsin(emit_slugsin(spec), f"{spec.name}.slugsin")
+    except Exception as error:  # any failure of our own reader is the finding
+        return [f"the emitted slugsin does not read back: {type(error).__name__}: {error}"]
+    problems = []
+    if again.inputs != spec.inputs:
+        problems.append(f"slugsin round trip changes the inputs: {spec.inputs} -> {again.inputs}")
+    if again.outputs != spec.outputs:
+        problems.append(f"slugsin round trip changes the outputs: {spec.outputs} -> {again.outputs}")
+    equivalent = _Equivalence(spec.inputs + spec.outputs)
+    for part in gr1.PARTS:
+        ours = [c.formula for c in spec.part(part)] or _empty_part(part)
+        theirs = [c.formula for c in again.part(part)]
+        if len(ours) != len(theirs):
+            problems.append(f"slugsin round trip: {part} has {len(theirs)} conjuncts, not {len(ours)}")
+            continue
+        for index, (mine, read) in enumerate(zip(ours, theirs, strict=True)):
+            if not equivalent(mine, read):
+                problems.append(
+                    f"slugsin round trip: {part}[{index}] '{gr1.show(mine)}' came back as '{gr1.show(read)}'"
+                )
+    return problems
+
+
+def _empty_part(part: gr1.Part) -> list[gr1.Formula]:
+    # slugs reads a missing liveness section as the single goal `1`.
+    return [gr1.TRUE] if part.endswith("_liveness") else []
+
+
+class _Equivalence:
+    """Decide whether two formulas over the same variables (now and next) are equivalent, on BDDs."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        from dd import autoref
+
+        self.bdd = autoref.BDD()
+        self.bdd.declare(*[f"{name}{suffix}" for name in names for suffix in ("", "@next")])
+
+    def __call__(self, left: gr1.Formula, right: gr1.Formula) -> bool:
+        return bool(self._build(left, False) == self._build(right, False))
+
+    def _build(self, formula: gr1.Formula, primed: bool) -> Any:
+        bdd = self.bdd
+        match formula:
+            case gr1.Const(value):
+                return bdd.true if value else bdd.false
+            case gr1.Var(name):
+                return bdd.var(f"{name}@next" if primed else name)
+            case gr1.Next(arg):
+                return self._build(arg, True)
+            case gr1.Not(arg):
+                return ~self._build(arg, primed)
+            case gr1.And(args):
+                result = bdd.true
+                for arg in args:
+                    result &= self._build(arg, primed)
+                return result
+            case gr1.Or(args):
+                result = bdd.false
+                for arg in args:
+                    result |= self._build(arg, primed)
+                return result
+            case gr1.Implies(left, right):
+                return ~self._build(left, primed) | self._build(right, primed)
+            case gr1.Iff(left, right):
+                return self._build(left, primed).equiv(self._build(right, primed))
+            case gr1.Stay():
+                raise ValueError("'stay there' left in an encoded spec")
+            case _:
+                assert_never(formula)
+
+
+def _read(path: Path) -> str:
+    return path.read_text(encoding="utf-8")

@@ -1,0 +1,151 @@
+"""The golden files: what every bundled spec compiles to, computed here, and `make golden` to rewrite them.
+
+In: `specs/**/*.spec`. Out: for a spec `specs/X.spec`, `golden/X/` with `<pass>.txt` (the dump after
+each pass), every file `hindsight compile` writes (text targets; automaton files once the solver is
+installed; never pictures) and `stderr.txt` when the run printed warnings. For `specs/errors/Y.spec`,
+`golden/errors/Y.txt`: the line `exit: N`, then the exact stderr. `python -m tests.golden_update`
+rewrites every golden, deletes orphans and prints what changed; tests/test_golden.py compares.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import shutil
+import sys
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+from compiler.pipeline import PASS_NAMES, compile_file
+from hindsight import cli
+
+REPO = Path(__file__).resolve().parent.parent
+SPECS = REPO / "specs"
+GOLDEN = REPO / "golden"
+ERRORS = "errors"
+PICTURES = (".png", ".svg", ".pdf")
+
+
+def spec_paths() -> list[str]:
+    """Return every bundled spec, relative to the repository, in sorted order."""
+    return sorted(path.relative_to(REPO).as_posix() for path in SPECS.rglob("*.spec"))
+
+
+def is_error_spec(spec: str) -> bool:
+    """Tell whether a spec is an error case (`specs/errors/*.spec`), whose golden is its stderr."""
+    return Path(spec).parent.as_posix() == f"specs/{ERRORS}"
+
+
+def golden_path(spec: str) -> Path:
+    """Return the golden directory of a spec, or the golden file of an error spec."""
+    relative = Path(spec).relative_to("specs").with_suffix("")
+    return GOLDEN / (relative.as_posix() + ".txt" if is_error_spec(spec) else relative)
+
+
+@contextlib.contextmanager
+def in_repo() -> Iterator[None]:
+    """Run with the repository as working directory, so paths in messages are relative to it."""
+    before = Path.cwd()
+    os.chdir(REPO)
+    try:
+        yield
+    finally:
+        os.chdir(before)
+
+
+def run_cli(*argv: str) -> tuple[int, str, str]:
+    """Run the command line in this process; return (exit code, stdout, stderr)."""
+    out, err = io.StringIO(), io.StringIO()
+    with in_repo(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = cli.main(list(argv))
+    return code, out.getvalue(), err.getvalue()
+
+
+def solver_installed() -> bool:
+    """Tell whether `hindsight compile --synth` can run here."""
+    synth = next(plugin for plugin in cli.PLUGINS if plugin.name == "synth")
+    return cli.plugin_available(synth)
+
+
+def expected_error(spec: str) -> str:
+    """Return the golden text of an error spec: `exit: N`, then the stderr of `hindsight compile`."""
+    with tempfile.TemporaryDirectory() as directory:
+        code, _, stderr = run_cli("compile", spec, "-o", str(Path(directory) / "out"))
+    return f"exit: {code}\n{stderr}"
+
+
+def expected_files(spec: str) -> dict[str, str]:
+    """Return the golden files of a spec: pass dumps, every written file, and stderr if not empty."""
+    with in_repo():
+        compilation = compile_file(spec)
+    files = {f"{name}.txt": dump for name, dump in compilation.dumps}
+    assert tuple(name for name, _ in compilation.dumps) == PASS_NAMES
+    with tempfile.TemporaryDirectory() as directory:
+        output = Path(directory) / "out"
+        synth = ("--synth",) if solver_installed() else ()
+        code, _, stderr = run_cli("compile", spec, "-o", str(output), *synth)
+        assert code == 0, f"{spec} does not compile (exit {code}):\n{stderr}"
+        for path in sorted(output.rglob("*")):
+            if path.is_file() and path.suffix not in PICTURES:
+                files[path.relative_to(output).as_posix()] = path.read_text(encoding="utf-8")
+    if stderr:
+        files["stderr.txt"] = stderr
+    return files
+
+
+def expected_goldens() -> dict[Path, str]:
+    """Return every golden file the bundled specs produce, by absolute path."""
+    goldens: dict[Path, str] = {}
+    for spec in spec_paths():
+        if is_error_spec(spec):
+            goldens[golden_path(spec)] = expected_error(spec)
+        else:
+            directory = golden_path(spec)
+            for name, text in expected_files(spec).items():
+                goldens[directory / name] = text
+    return goldens
+
+
+def golden_files() -> list[Path]:
+    """Return every file now under golden/."""
+    return sorted(path for path in GOLDEN.rglob("*") if path.is_file())
+
+
+def orphans(expected: set[Path]) -> list[Path]:
+    """Return the golden files that no spec produces any more."""
+    return [path for path in golden_files() if path not in expected]
+
+
+def update() -> list[str]:
+    """Rewrite every golden and delete orphans; return one line per change."""
+    changes = []
+    expected = expected_goldens()
+    for path, text in sorted(expected.items()):
+        old = path.read_text(encoding="utf-8") if path.exists() else None
+        if old == text:
+            continue
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        changes.append(f"{'new' if old is None else 'changed'}: {path.relative_to(REPO)}")
+    for path in orphans(set(expected)):
+        path.unlink()
+        changes.append(f"deleted: {path.relative_to(REPO)}")
+    for directory in sorted((p for p in GOLDEN.rglob("*") if p.is_dir()), reverse=True):
+        if not any(directory.iterdir()):
+            shutil.rmtree(directory)
+    return changes
+
+
+def main() -> int:
+    """Rewrite the goldens and print what changed."""
+    changes = update()
+    for line in changes:
+        print(line)
+    print(f"golden: {len(changes)} change{'s' if len(changes) != 1 else ''}; review with `git diff golden/`")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

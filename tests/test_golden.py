@@ -1,0 +1,83 @@
+"""Golden files (STYLE 15): each bundled spec's pass dumps, emitted files and error output, byte for byte.
+
+A missing golden is written (so `git diff` shows it) and its test still fails; a golden that no spec
+produces any more fails the run. `make golden` rewrites them all after a deliberate change.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from tests import golden_update as golden
+
+SPECS = golden.spec_paths()
+
+
+def _compare(path: Path, text: str) -> None:
+    shown = path.relative_to(golden.REPO)
+    if not path.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        pytest.fail(f"{shown} was missing and has been written: review it, then commit it")
+    assert path.read_text(encoding="utf-8") == text, (
+        f"{shown} differs; run `make golden` if the change is meant"
+    )
+
+
+@pytest.mark.parametrize("spec", [s for s in SPECS if not golden.is_error_spec(s)])
+def test_spec_matches_its_golden_directory(spec: str) -> None:
+    directory = golden.golden_path(spec)
+    expected = golden.expected_files(spec)
+    stale = sorted(p.name for p in directory.glob("*") if p.is_file() and p.name not in expected)
+    for name, text in sorted(expected.items()):
+        _compare(directory / name, text)
+    assert not stale, f"{directory.relative_to(golden.REPO)} has files this spec no longer produces: {stale}"
+
+
+@pytest.mark.parametrize("spec", [s for s in SPECS if golden.is_error_spec(s)])
+def test_error_spec_matches_its_golden_stderr(spec: str) -> None:
+    _compare(golden.golden_path(spec), golden.expected_error(spec))
+
+
+def test_no_golden_is_an_orphan() -> None:
+    expected: set[Path] = set()
+    for spec in SPECS:
+        path = golden.golden_path(spec)
+        if golden.is_error_spec(spec):
+            expected.add(path)
+        else:
+            expected.update(path / name for name in golden.expected_files(spec))
+    orphans = [str(p.relative_to(golden.REPO)) for p in golden.orphans(expected)]
+    assert not orphans, f"golden files with no spec behind them (run `make golden`): {orphans}"
+
+
+def test_error_goldens_show_an_exit_code_then_the_diagnostics() -> None:
+    for spec in (s for s in SPECS if golden.is_error_spec(s)):
+        path = golden.golden_path(spec)
+        if path.exists():
+            first, _, rest = path.read_text(encoding="utf-8").partition("\n")
+            assert first in ("exit: 0", "exit: 1"), f"{path.name}: {first}"
+            assert rest.startswith("specs/"), f"{path.name}: paths in messages are relative to the repo"
+
+
+# Codes that only a bug of Hindsight produces, and warnings whose demonstration needs a map file that
+# specs/errors/maps/ does not have yet (a non-convex region, an isolated region).
+NO_ERROR_SPEC = frozenset({"internal-error", "invalid-gr1", "nonconvex-region", "isolated-region"})
+
+
+def diagnostic_codes() -> set[str]:
+    """Return every diagnostic code written in compiler/: the first argument of an error or warning."""
+    pattern = re.compile(r"\.(?:error|warning)\(\s*\"([a-z][a-z0-9-]*)\"")
+    files = (golden.REPO / "compiler").rglob("*.py")
+    return {code for path in files for code in pattern.findall(path.read_text(encoding="utf-8"))}
+
+
+def test_every_diagnostic_code_has_an_error_spec() -> None:
+    codes = diagnostic_codes()
+    assert {"unknown-name", "syntax-error", "map-syntax"} <= codes, "the code scan finds the known codes"
+    specs = {Path(spec).stem for spec in SPECS if golden.is_error_spec(spec)}
+    missing = sorted(codes - NO_ERROR_SPEC - specs)
+    assert not missing, f"write specs/errors/<code>.spec for: {missing}"
