@@ -137,20 +137,19 @@ class _Entry:
 
 def load_map(source: Source, diagnostics: Diagnostics) -> Map | None:
     """Read a map file; report every problem to `diagnostics`; return None when one was an error."""
-    errors_before = sum(d.severity == "error" for d in diagnostics.items)
     report = _Reporter(source, diagnostics)
     root = _compose(source, report)
     if root is None:
         return None
     entries = _read_root(root, report)
-    regions = [entry for entry in entries if entry.kind == "region"]
     _check_names(entries, report)
-    polygons = {id(entry): polygon for entry in entries if (polygon := _check_geometry(entry, report))}
-    _check_overlaps([(entry, polygons[id(entry)]) for entry in regions if id(entry) in polygons], report)
-    if sum(d.severity == "error" for d in diagnostics.items) > errors_before:
+    shapes = [(entry, shape) for entry in entries if (shape := _check_geometry(entry, report)) is not None]
+    _check_overlaps([(entry, shape) for entry, shape in shapes if entry.kind == "region"], report)
+    if report.errors:
         return None
-    obstacles = [entry for entry in entries if entry.kind == "obstacle"]
-    world = build_map(source, [_region(entry) for entry in regions], [_region(entry) for entry in obstacles])
+    regions = [_region(entry) for entry in entries if entry.kind == "region"]
+    obstacles = [_region(entry) for entry in entries if entry.kind == "obstacle"]
+    world = build_map(source, regions, obstacles)
     _warn_isolated(world, report)
     return world
 
@@ -166,8 +165,10 @@ class _Reporter:
     def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
         self.source = source
         self.diagnostics = diagnostics
+        self.errors = 0  # errors of this file (the log may hold others)
 
     def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.errors += 1
         self.diagnostics.error(code, message, self.source, span, hint)
 
     def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:

@@ -53,13 +53,26 @@ def user(formula: Formula, sentence: int = 0) -> Conjunct:
     return Conjunct(formula, Provenance("sentence", sentence, Span(sentence, sentence + 1)))
 
 
-def spec_for(world: Map, **parts: tuple[Conjunct, ...]) -> Spec:
+Part = tuple[Conjunct, ...]
+
+
+def spec_for(
+    world: Map,
+    *,
+    env_init: Part = (),
+    env_safety: Part = (),
+    env_liveness: Part = (),
+    sys_init: Part = (),
+    sys_safety: Part = (),
+    sys_liveness: Part = (),
+) -> Spec:
+    """Return a spec over the map's regions, a sensor `person` and an action `radio`."""
     variables = (
         Variable("person", "sensor"),
         *(Variable(name, "region") for name in world.names),
         Variable("radio", "action"),
     )
-    return Spec(variables, **parts)
+    return Spec(variables, env_init, env_safety, env_liveness, sys_init, sys_safety, sys_liveness)
 
 
 def bits(*values: int, primed: bool = False) -> Formula:
