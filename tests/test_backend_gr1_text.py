@@ -9,9 +9,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from backends.gr1_text import ReadError, emit_gr1, escape, parse_formula, read_gr1, unescape
+from backends.slugsin import read_slugsin
 from compiler import gr1
 from compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
-from tests.test_backend_spec import small_spec
+from tests.test_backend_spec import ROOT, small_spec
 
 MEMORY = (
     "# memory s4 (line 8): m_porch: set on entering porch -- After you have been in porch, go to kitchen."
@@ -267,3 +268,12 @@ def test_read_gr1_reads_blank_lines_comments_and_a_hand_written_file() -> None:
     assert spec.sys_safety[0].formula == Implies(Next(Var("person")), Next(Var("radio")))
     assert spec.sys_safety[0].provenance.sentence == 2
     assert spec.regions is None and spec.sentences == () and spec.name == ""
+
+
+@pytest.mark.parametrize(
+    "name", ["firefighting", "two_customer_waiter", "factory_assembly_5x4_1_0errors", "unrealizable1"]
+)
+def test_slugs_bench_specs_round_trip_through_gr1_text(name: str) -> None:
+    path = ROOT / "bench" / "slugs" / f"{name}.slugsin"
+    spec = read_slugsin(path.read_text(), str(path))
+    assert read_gr1(emit_gr1(spec), f"{name}.gr1") == spec
