@@ -304,7 +304,10 @@ Origin = Literal[
     "gr1",  # a line of a GR(1) text file read back
 ]
 
-VariableKind = Literal["sensor", "action", "custom", "memory", "region", "region_bit", "resynthesize"]
+VariableKind = Literal[
+    "sensor", "env_memory", "action", "custom", "memory", "region", "region_bit", "resynthesize"
+]
+INPUT_KINDS = frozenset({"sensor", "env_memory"})
 
 
 @dataclass(frozen=True, slots=True)
@@ -332,7 +335,7 @@ class Variable:
 
     @property
     def is_input(self) -> bool:
-        return self.kind == "sensor"
+        return self.kind in INPUT_KINDS
 
 
 @dataclass(frozen=True, slots=True)
@@ -427,7 +430,16 @@ def describe(provenance: Provenance) -> str:
 def dump(spec: Spec) -> str:
     """Print a spec for --dump-after and golden files: variables, then each part with provenance."""
     lines = [f"initial: {spec.initial}"]
-    for kind in ("sensor", "action", "custom", "memory", "resynthesize", "region", "region_bit"):
+    for kind in (
+        "sensor",
+        "env_memory",
+        "action",
+        "custom",
+        "memory",
+        "resynthesize",
+        "region",
+        "region_bit",
+    ):
         names = [v.name for v in spec.variables if v.kind == kind]
         if names:
             lines.append(f"{kind}: {' '.join(names)}")

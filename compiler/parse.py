@@ -83,6 +83,7 @@ RESERVED = frozenset(
         "next",
     ]
 )
+RESYNTHESIZE = "resynthesize"  # the special action of thesis Section 4.2.1, written re-synthesize
 NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SENTENCE_WORDS = (
     "Always",
@@ -413,7 +414,9 @@ class _Build(Transformer[Token, Any]):
         return s.GroupDef(self._name(children[1]), children[3], self._span(meta))
 
     def members(self, children: list[Token]) -> tuple[s.Name, ...]:
-        return tuple(self._name(c) for c in children if c.type == "NAME")
+        names = tuple(self._name(c) for c in children if c.type == "NAME")
+        # `Group G is empty` (LTLMoP): a group that re-synthesis will fill
+        return () if [n.name.lower() for n in names] == ["empty"] else names
 
     @v_args(meta=True)
     def env_init(self, meta: Any, children: list[Any]) -> s.EnvInit:
@@ -442,15 +445,54 @@ class _Build(Transformer[Token, Any]):
 
     @v_args(meta=True)
     def visit(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "sys", self._span(meta))
+        keyword: s.Keyword = "infinitely" if children[0].type == "INFINITELY_OFTEN" else "visit"
+        return s.Liveness(children[-1], "sys", keyword, self._span(meta))
+
+    @v_args(meta=True)
+    def repeatedly(self, meta: Any, children: list[Any]) -> s.Liveness:
+        return s.Liveness(children[-1], "sys", "repeatedly", self._span(meta))
 
     @v_args(meta=True)
     def infinitely_often(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "auto", self._span(meta))
+        return s.Liveness(children[-1], "auto", "infinitely", self._span(meta))
 
     @v_args(meta=True)
     def infinitely_often_sense(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "env", self._span(meta))
+        return s.Liveness(children[-1], "env", "infinitely", self._span(meta))
+
+    # implicit memory (Table 5.1): conditions and requirements in source order
+    def _memory(self, form: s.MemoryForm, meta: Any, children: list[Any]) -> s.Memory:
+        parts = [c for c in children if not isinstance(c, Token)]
+        is_req = [isinstance(c, s.Safety | s.Liveness | s.StayThere | s.GoToAndStay) for c in parts]
+        req = parts[is_req.index(True)]
+        before = parts[: is_req.index(True)]
+        after = parts[is_req.index(True) + 1 :]
+        cond = before[0] if before else None
+        until = after[0] if after else None
+        return s.Memory(form, cond, req, until, self._span(meta))
+
+    @v_args(meta=True)
+    def memory(self, meta: Any, children: list[Any]) -> Any:
+        return children[0]
+
+    def _form(form: s.MemoryForm) -> Any:  # type: ignore[misc]
+        def build(self: _Build, meta: Any, children: list[Any]) -> s.Memory:
+            return self._memory(form, meta, children)
+
+        return v_args(meta=True)(build)
+
+    once_from_now_on = _form("once_from_now_on")
+    after_repeatedly = _form("after_repeatedly")
+    at_least_once = _form("at_least_once")
+    while_ = _form("while")
+    until = _form("until")
+    only_once_from_now_on = _form("only_once_from_now_on")
+    only_after_repeatedly = _form("only_after_repeatedly")
+    eventually_only_once = _form("eventually_only_once")
+    if_eventually_only_once = _form("if_eventually_only_once")
+    if_only_once = _form("if_only_once")
+    after_each_time = _form("after_each_time")
+    after_first_time = _form("after_first_time")
 
     @v_args(meta=True)
     def go_to_and_stay(self, meta: Any, children: list[Any]) -> s.GoToAndStay:
@@ -478,6 +520,19 @@ class _Build(Transformer[Token, Any]):
     def phrase(self, meta: Any, children: list[Any]) -> s.Phrase:
         kind, tense, negated = _phrase_parts(str(children[0]))
         return s.Phrase(kind, tense, negated, children[1], self._span(meta))
+
+    @v_args(meta=True)
+    def perfect(self, meta: Any, children: list[Any]) -> s.Perfect:
+        words = str(children[0]).lower().split()
+        kind: s.PhraseKind = "sensor" if "sensed" in words else "action" if "activated" in words else "region"
+        return s.Perfect(kind, "not" in words, children[1], self._span(meta))
+
+    def resynthesize(self, children: list[Token]) -> s.Name:
+        return s.Name(RESYNTHESIZE, self._tok(children[0]))
+
+    @v_args(meta=True)
+    def add_to(self, meta: Any, children: list[Token]) -> s.AddTo:
+        return s.AddTo(self._name(children[1]), self._span(meta))
 
     @v_args(meta=True)
     def edge(self, meta: Any, children: list[Any]) -> s.Edge:

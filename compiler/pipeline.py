@@ -1,9 +1,9 @@
 """The pipeline: the ordered list of passes from a spec file to an encoded GR(1) spec.
 
-    parse -> check_names -> [expand_groups -> desugar_memory] -> lower_to_gr1 -> encode_regions
+    parse -> check_names -> expand_groups -> desugar_memory -> lower_to_gr1 -> encode_regions
           -> validate_gr1
 
-The bracketed thesis passes (region groups and quantifiers, implicit memory) go where shown. The
+expand_groups and desugar_memory are the thesis's passes (groups and quantifiers, implicit memory). The
 pipeline stops before the next pass when a pass reported an error, and keeps each pass's output as
 a span-free dump for `--dump-after` and the golden files. Reading the map file is the only I/O.
 """
@@ -14,12 +14,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from compiler import gr1, maps
+from compiler import gr1, ir, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.parse import parse
 from compiler.passes.check_names import check_names
+from compiler.passes.desugar_memory import desugar_memory
 from compiler.passes.encode_regions import encode_regions
+from compiler.passes.expand_groups import expand_groups
 from compiler.passes.lower_to_gr1 import lower_to_gr1
 from compiler.passes.validate_gr1 import validate_gr1
 from compiler.source import Source
@@ -32,6 +34,7 @@ class Unit:
     source: Source
     syntax: s.Spec | None = None
     world: maps.Map | None = None
+    ir: ir.Spec | None = None
     gr1: gr1.Spec | None = None
 
     @property
@@ -53,9 +56,19 @@ def _check_names(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
     return replace(unit, syntax=check_names(unit.syntax, unit.regions, diagnostics))
 
 
-def _lower_to_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+def _expand_groups(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
     assert unit.syntax is not None
-    return replace(unit, gr1=lower_to_gr1(unit.syntax, unit.regions, diagnostics))
+    return replace(unit, syntax=expand_groups(unit.syntax, diagnostics))
+
+
+def _desugar_memory(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.syntax is not None
+    return replace(unit, ir=desugar_memory(unit.syntax, diagnostics))
+
+
+def _lower_to_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
+    assert unit.ir is not None
+    return replace(unit, gr1=lower_to_gr1(unit.ir, unit.regions, diagnostics))
 
 
 def _encode_regions(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
@@ -73,6 +86,8 @@ def _validate_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
 PASSES: tuple[tuple[str, Step], ...] = (
     ("parse", _parse),
     ("check_names", _check_names),
+    ("expand_groups", _expand_groups),
+    ("desugar_memory", _desugar_memory),
     ("lower_to_gr1", _lower_to_gr1),
     ("encode_regions", _encode_regions),
     ("validate_gr1", _validate_gr1),
@@ -94,6 +109,8 @@ def dump_unit(unit: Unit) -> str:
     """Print the program as it stands: GR(1) once lowered, else the syntax tree."""
     if unit.gr1 is not None:
         return gr1.dump(unit.gr1)
+    if unit.ir is not None:
+        return ir.dump(unit.ir)
     assert unit.syntax is not None
     return s.dump(unit.syntax) + "\n"
 

@@ -8,7 +8,8 @@
     req       = Safety(expr, side) | Liveness(expr, side) | StayThere() | GoToAndStay(expr)
     expr      = Name | Bool | Phrase(kind, tense, negated, expr) | Edge(edge, name)
               | Not(expr) | And(expr, expr) | Or(expr, expr) | Implies(expr, expr) | Iff(expr, expr)
-              | Quantified(quantifier, group)
+              | Quantified(quantifier, group) | Perfect(kind, negated, expr) | AddTo(group)
+    memory    = Memory(form, cond?, req, until?)       -- thesis Table 5.1; removed by desugar_memory
 
 A `Phrase` is a tense phrase ("you are in", "you sensed", ...) governing the expression after it; a
 bare `Name` takes the tense of the phrase before it in the sentence (LTLMoP's rule). Spans are offsets
@@ -108,7 +109,25 @@ class Quantified:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-Expr = Name | Bool | Phrase | Edge | Not | And | Or | Implies | Iff | Quantified
+@dataclass(frozen=True, slots=True)
+class Perfect:
+    """`you have sensed S`, `you have activated A`, `you have visited R`: the event has happened."""
+
+    kind: PhraseKind
+    negated: bool
+    arg: Expr
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class AddTo:
+    """`add (it) to G`: the region a re-synthesis discovers joins group G (thesis Section 4.1.2)."""
+
+    group: Name
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+Expr = Name | Bool | Phrase | Edge | Not | And | Or | Implies | Iff | Quantified | Perfect | AddTo
 
 # ---------------------------------------------------------------- requirements
 
@@ -124,12 +143,19 @@ class Safety:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
+Keyword = Literal["visit", "repeatedly", "infinitely"]
+
+
 @dataclass(frozen=True, slots=True)
 class Liveness:
-    """`Visit φ`, `Go to φ`, `Infinitely often (do|sense) φ`: φ must hold infinitely often."""
+    """`Visit φ`, `Go to φ`, `Repeatedly visit φ`, `Infinitely often (do|sense) φ`.
+
+    `keyword` matters in the memory dialect, where a bare unconditional `visit` means at least once.
+    """
 
     expr: Expr
     side: Side
+    keyword: Keyword = "visit"
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -221,7 +247,35 @@ class GroupDef:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-Body = EnvInit | RobotInit | Requirement | IfThen | Unless | IfAndOnlyIf | SetReset | Toggle | GroupDef
+MemoryForm = Literal[
+    "once_from_now_on",  # 1: Once C then R_safe from now on
+    "after_repeatedly",  # 1: After C then R_live repeatedly
+    "at_least_once",  # 2: R (at least once)
+    "while",  # 3: While C then R (at least once)
+    "until",  # 4: After/once C then R until U
+    "only_once_from_now_on",  # *1: Only once C then R_safe from now on
+    "only_after_repeatedly",  # *1: Only after C then R_live repeatedly
+    "eventually_only_once",  # *2: Eventually R_live only once
+    "if_eventually_only_once",  # *3: If C then eventually R_live only once
+    "if_only_once",  # *3: If C then R_safe only once
+    "after_each_time",  # *4: After each time C, R (at least once)
+    "after_first_time",  # *5: After the first time C, R (at least once)
+]
+
+
+@dataclass(frozen=True, slots=True)
+class Memory:
+    """A sentence of the thesis's implicit-memory grammar (Table 5.1)."""
+
+    form: MemoryForm
+    cond: Expr | None
+    req: Req
+    until: Expr | None
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+
+ClassicBody = EnvInit | RobotInit | Requirement | IfThen | Unless | IfAndOnlyIf | SetReset | Toggle | GroupDef
+Body = ClassicBody | Memory
 
 
 @dataclass(frozen=True, slots=True)
@@ -232,6 +286,7 @@ class Sentence:
     text: str
     body: Body
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
+    instance: str = ""  # for a copy made by expand_groups: which members it stands for
 
 
 # ---------------------------------------------------------------- the spec
@@ -281,7 +336,8 @@ def dump(node: object, indent: int = 0) -> str:
         parts.extend(dump(sentence, indent + 1) for sentence in node.sentences)
         return "\n".join(parts)
     if isinstance(node, Sentence):
-        return f"{pad}Sentence {node.index}: {node.text}\n{dump(node.body, indent + 1)}"
+        instance = f" [{node.instance}]" if node.instance else ""
+        return f"{pad}Sentence {node.index}{instance}: {node.text}\n{dump(node.body, indent + 1)}"
     if isinstance(node, Header):
         lines = [f"{pad}Header"]
         lines.append(f"{pad}  map: {node.map.name if node.map else None}")

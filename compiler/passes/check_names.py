@@ -12,6 +12,7 @@ from typing import Literal, assert_never
 
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.parse import RESYNTHESIZE
 from compiler.source import Source
 
 Kind = Literal["sensor", "action", "custom", "region", "group"]
@@ -28,6 +29,11 @@ PHRASE_KINDS: dict[s.PhraseKind, frozenset[Kind]] = {
     "sensor": frozenset({"sensor", "group"}),
     "action": frozenset({"action", "custom", "group"}),
 }
+PERFECT_WORDS = {
+    "region": "'you have visited'",
+    "sensor": "'you have sensed'",
+    "action": "'you have activated'",
+}
 PHRASE_WORDS = {"region": "'you are in'", "sensor": "'you are sensing'", "action": "'you are activating'"}
 
 
@@ -43,7 +49,7 @@ class NameTable:
 
 def declared_names(spec: s.Spec, regions: tuple[str, ...]) -> NameTable:
     """Return the kind of every name the header, the map and the group sentences declare."""
-    kinds: dict[str, Kind] = {}
+    kinds: dict[str, Kind] = {RESYNTHESIZE: "action"}
     for name in regions:
         kinds.setdefault(name, "region")
     for declared, kind in _header_names(spec.header):
@@ -121,6 +127,11 @@ def _check_sentence(
         case s.Toggle(target, trigger):
             _check_target(target, table, source, diagnostics, used)
             check(trigger, None, "")
+        case s.Memory(_, cond, req, until):
+            for expr in (cond, until):
+                if expr is not None:
+                    check(expr, None, "")
+            _check_req(req, check)
         case s.GroupDef(name, members):
             for member in members:
                 any_kind = frozenset[Kind]({"region", "sensor", "action", "custom"})
@@ -178,6 +189,10 @@ def _names(
             yield name, allowed, what
         case s.Quantified(_, group):
             yield group, frozenset({"group"}), "a quantifier takes a group"
+        case s.AddTo(group):
+            yield group, frozenset({"group"}), "'add to' takes a group"
+        case s.Perfect(kind, _, arg):
+            yield from _names(arg, PHRASE_KINDS[kind], f"{PERFECT_WORDS[kind]} takes a {kind}")
         case s.Not(arg):
             yield from _names(arg, allowed, what)
         case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):

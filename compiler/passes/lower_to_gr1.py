@@ -1,6 +1,6 @@
 """lower_to_gr1: sentences to the six GR(1) parts, with LTLMoP's tense rule for next.
 
-In: a checked `syntax.Spec` (groups expanded) and the map's region names. Out: `gr1.Spec` where each
+In: `ir.Spec` (groups expanded, memory desugared) and the map's region names. Out: `gr1.Spec` where each
 region is still a one-hot output of kind "region" and "stay there" is the `Stay` macro; both are
 removed by encode_regions. The tense rule: inside a safety, the requirement and present-tense
 phrases ("you are in", "you are sensing") read the next step, past tense ("you were in", "you
@@ -13,10 +13,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Protocol, assert_never
 
-from compiler import gr1
+from compiler import gr1, ir
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
-from compiler.passes.check_names import NameTable, declared_names
+from compiler.parse import RESYNTHESIZE
+from compiler.passes.check_names import Kind, NameTable
 from compiler.source import Source, Span
 
 Mode = Literal["safety", "liveness", "init"]
@@ -69,25 +70,50 @@ class _Parts:
         target.append(gr1.Conjunct(formula, provenance))
 
 
-def lower_to_gr1(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> gr1.Spec:
-    """Translate every sentence into GR(1) conjuncts, each with the sentence as its provenance."""
-    table = declared_names(spec, regions)
+def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> gr1.Spec:
+    """Translate every sentence and memory rule into GR(1) conjuncts, each with its provenance."""
     header = spec.header
+    kinds: dict[str, Kind] = {name: "region" for name in regions}
+    kinds.update({d.name: "sensor" for d in header.sensors})
+    kinds.update({d.name: "action" for d in header.actions})
+    kinds.update({d.name: "custom" for d in header.customs})
+    kinds.update({m.name: ("sensor" if m.side == "env" else "custom") for m in spec.memories})
+    kinds.setdefault(RESYNTHESIZE, "action")
+    table = NameTable(kinds)
     parts = _Parts()
     groups: list[tuple[str, tuple[str, ...]]] = []
+    resynthesis: list[gr1.Resynthesis] = []
+    uses_resynthesize = False
     for sentence in spec.sentences:
-        provenance = gr1.Provenance("sentence", sentence.index, sentence.span)
-        if isinstance(sentence.body, s.GroupDef):
-            groups.append((sentence.body.name.name, tuple(m.name for m in sentence.body.members)))
+        origin: gr1.Origin = "quantifier" if sentence.instance else "sentence"
+        provenance = gr1.Provenance(origin, sentence.index, sentence.span, sentence.instance)
+        body = sentence.body
+        if isinstance(body, s.GroupDef):
+            groups.append((body.name.name, tuple(m.name for m in body.members)))
             continue
-        _lower_sentence(sentence.body, provenance, table, spec, parts, diagnostics)
+        uses_resynthesize |= any(n == RESYNTHESIZE for n in _body_names(body))
+        resynthesis.extend(_resynthesis_rules(body, table, spec, diagnostics))
+        _lower_sentence(body, provenance, table, spec, parts, diagnostics)
+    for memory in spec.memories:
+        _lower_memory(memory, table, spec, parts, diagnostics)
     variables = (
         tuple(gr1.Variable(d.name, "sensor") for d in header.sensors)
+        + tuple(gr1.Variable(m.name, "env_memory") for m in spec.memories if m.side == "env")
         + tuple(gr1.Variable(d.name, "action") for d in header.actions)
+        + ((gr1.Variable(RESYNTHESIZE, "resynthesize"),) if uses_resynthesize else ())
         + tuple(gr1.Variable(d.name, "custom") for d in header.customs)
+        + tuple(gr1.Variable(m.name, "memory") for m in spec.memories if m.side == "sys")
         + tuple(gr1.Variable(name, "region") for name in regions)
     )
     source = spec.source
+    seen: set[int] = set()
+    sentences: list[gr1.Sentence] = []
+    for sentence in spec.sentences:
+        if sentence.index not in seen:
+            seen.add(sentence.index)
+            sentences.append(
+                gr1.Sentence(sentence.index, source.line_col(sentence.span.start)[0], sentence.text)
+            )
     return gr1.Spec(
         variables=variables,
         env_init=tuple(parts.env_init),
@@ -97,19 +123,121 @@ def lower_to_gr1(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostic
         sys_safety=tuple(parts.sys_safety),
         sys_liveness=tuple(parts.sys_liveness),
         initial=header.initial,
-        sentences=tuple(
-            gr1.Sentence(sentence.index, source.line_col(sentence.span.start)[0], sentence.text)
-            for sentence in spec.sentences
-        ),
+        sentences=tuple(sentences),
+        resynthesis=tuple(dict.fromkeys(resynthesis)),
         groups=tuple(groups),
     )
 
 
+def _lower_memory(
+    memory: ir.MemoryRule, table: NameTable, spec: ir.Spec, parts: _Parts, diagnostics: Diagnostics
+) -> None:
+    """m' <-> ((set' | m) & !reset'), and initially m <-> (set & !reset)."""
+    side: Side = memory.side
+    ctx = _Context("safety", side, table, spec.source, diagnostics)
+    on_next = _expr(memory.set, ctx.fresh(True), True)
+    off_next = None if memory.reset is None else _expr(memory.reset, ctx.fresh(True), True)
+    init_ctx = _Context("init", side, table, spec.source, diagnostics)
+    on_now = _expr(memory.set, init_ctx.fresh(False), False)
+    off_now = None if memory.reset is None else _expr(memory.reset, init_ctx.fresh(False), False)
+    m = gr1.Var(memory.name)
+    update = gr1.disj((on_next, m))
+    initial = on_now
+    if off_next is not None and off_now is not None:
+        update = gr1.conj((update, gr1.neg(off_next)))
+        initial = gr1.conj((on_now, gr1.neg(off_now)))
+    note = f"{memory.name} ({memory.form})"
+    provenance = gr1.Provenance("memory", memory.sentence, memory.span, note)
+    parts.add(side, "init", gr1.Iff(m, initial), provenance)
+    parts.add(side, "safety", gr1.Iff(gr1.Next(m), update), provenance)
+
+
+def _resynthesis_rules(
+    body: s.ClassicBody, table: NameTable, spec: ir.Spec, diagnostics: Diagnostics
+) -> list[gr1.Resynthesis]:
+    """`If you are sensing S then do re-synthesize (and add it to G)`: S adds its new region to G."""
+    if not isinstance(body, s.IfThen | s.IfAndOnlyIf | s.Requirement):
+        return []
+    req_names = _req_names(body.req)
+    groups = [n for n in req_names if isinstance(n, s.AddTo)]
+    if not any(isinstance(n, s.Name) and n.name == RESYNTHESIZE for n in req_names) or _negated_resynthesize(
+        body
+    ):
+        return []
+    cond = body.cond if isinstance(body, s.IfThen | s.IfAndOnlyIf) else None
+    sensors = [n.name for n in _first_names(cond) if table.kind(n.name) == "sensor"] if cond else []
+    if not sensors:
+        if groups:
+            diagnostics.error(
+                "add-to-needs-sensor",
+                "'add to' needs a condition naming the sensor that finds the new region",
+                spec.source,
+                groups[0].span,
+                "write 'If you are sensing <new-region sensor> then do re-synthesize and add it to <group>'",
+            )
+        return []
+    group = groups[0].group.name if groups else None
+    return [gr1.Resynthesis(sensors[0], group)]
+
+
+def _negated_resynthesize(body: s.IfThen | s.IfAndOnlyIf | s.Requirement) -> bool:
+    req = body.req
+    return isinstance(req, s.Safety) and isinstance(req.expr, s.Not)
+
+
+def _req_names(req: s.Req) -> list[s.Name | s.AddTo]:
+    match req:
+        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
+            return _names_and_groups(expr)
+        case s.StayThere():
+            return []
+        case _:
+            assert_never(req)
+
+
+def _names_and_groups(expr: s.Expr) -> list[s.Name | s.AddTo]:
+    match expr:
+        case s.Name() | s.AddTo():
+            return [expr]
+        case s.Bool() | s.Quantified():
+            return []
+        case s.Edge(_, name):
+            return [name]
+        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg) | s.Not(arg):
+            return _names_and_groups(arg)
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            return _names_and_groups(left) + _names_and_groups(right)
+        case _:
+            assert_never(expr)
+
+
+def _body_names(body: s.ClassicBody) -> list[str]:
+    exprs: list[s.Expr] = []
+    match body:
+        case s.EnvInit(expr):
+            exprs = [expr]
+        case s.RobotInit(region, actions):
+            exprs = [e for e in (region, actions) if e is not None]
+        case s.Requirement(req):
+            return [n.name for n in _req_names(req) if isinstance(n, s.Name)]
+        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
+            return [n.name for n in _names_and_groups(cond) + _req_names(req) if isinstance(n, s.Name)]
+        case s.SetReset(target, set_, reset):
+            exprs = [target, set_, reset]
+        case s.Toggle(target, trigger):
+            exprs = [target, trigger]
+        case s.GroupDef():
+            return []
+        case _:
+            assert_never(body)
+    return [n.name for e in exprs for n in _names_and_groups(e) if isinstance(n, s.Name)]
+
+
 def _lower_sentence(
-    body: s.Body,
+    body: s.ClassicBody,
     provenance: gr1.Provenance,
     table: NameTable,
-    spec: s.Spec,
+    spec: ir.Spec,
     parts: _Parts,
     diagnostics: Diagnostics,
 ) -> None:
@@ -255,9 +383,9 @@ def _first_names(expr: s.Expr) -> list[s.Name]:
     match expr:
         case s.Name():
             return [expr]
-        case s.Bool() | s.Quantified():
+        case s.Bool() | s.Quantified() | s.AddTo():
             return []
-        case s.Phrase(_, _, _, arg):
+        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg):
             return _first_names(arg)
         case s.Edge(_, name):
             return [name]
@@ -333,9 +461,14 @@ def _expr(expr: s.Expr, ctx: _Context, default_next: bool) -> gr1.Formula:
             if edge == "start":
                 return gr1.And((gr1.Not(x), gr1.Next(x)))
             return gr1.And((x, gr1.Not(gr1.Next(x))))
-        case s.Quantified():
+        case s.AddTo():
+            return gr1.TRUE  # not a proposition: it tells the runtime where a new region goes
+        case s.Quantified() | s.Perfect():
             ctx.diagnostics.error(
-                "internal-error", "quantifiers should have been expanded", ctx.source, expr.span
+                "internal-error",
+                "quantifiers and perfect tense should have been removed",
+                ctx.source,
+                expr.span,
             )
             return gr1.FALSE
         case s.Not(arg):

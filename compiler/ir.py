@@ -1,0 +1,62 @@
+"""The memory-free IR: the surface language with the implicit-memory phrases gone.
+
+    spec   = Spec(source, header, sentences, memories)
+    memory = MemoryRule(name, side, set, reset?, form, sentence, span)
+
+What changed from `syntax`: `Memory` sentences and `Perfect` phrases are gone (desugar_memory) and
+so are quantifiers (expand_groups); each memory proposition is an explicit rule
+`m' <-> ((set' | m) & !reset')`, initially `m <-> (set & !reset)`, where `set` and `reset` are
+surface expressions read at the next step, and the sentences refer to memories by name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+from compiler import syntax as s
+from compiler.source import Source, Span
+
+
+@dataclass(frozen=True, slots=True)
+class MemoryRule:
+    name: str
+    side: Literal["env", "sys"]  # env memories record sensor events for environment assumptions
+    set: s.Expr
+    reset: s.Expr | None
+    form: str  # the Table 5.1 row that made it, e.g. "*4 after each time"
+    sentence: int
+    span: Span = field(default=s.NO_SPAN, compare=False, repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Sentence:
+    index: int
+    text: str
+    body: s.ClassicBody
+    span: Span = field(default=s.NO_SPAN, compare=False, repr=False)
+    instance: str = ""
+
+
+@dataclass(frozen=True, slots=True)
+class Spec:
+    source: Source = field(compare=False, repr=False)
+    header: s.Header
+    sentences: tuple[Sentence, ...]
+    memories: tuple[MemoryRule, ...] = ()
+
+
+def dump(spec: Spec) -> str:
+    """Print the IR without spans: the syntax dump of each sentence, then the memory rules."""
+    lines = [s.dump(spec.header)]
+    for sentence in spec.sentences:
+        instance = f" [{sentence.instance}]" if sentence.instance else ""
+        lines.append(f"Sentence {sentence.index}{instance}: {sentence.text}")
+        lines.append("  " + s.dump(sentence.body))
+    for memory in spec.memories:
+        reset = "" if memory.reset is None else f" reset on {s.dump(memory.reset)}"
+        lines.append(
+            f"Memory {memory.name} ({memory.side}, {memory.form}, s{memory.sentence}): "
+            f"set on {s.dump(memory.set)}{reset}"
+        )
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,337 @@
+"""desugar_memory: the thesis's implicit memory (Table 5.1) becomes explicit memory propositions.
+
+In: `syntax.Spec` without quantifiers. Out: `ir.Spec`, where each memory sentence is replaced by
+plain sentences over memory propositions and each memory by a rule `m' <-> ((set' | m) & !reset')`.
+"you have sensed / activated / visited X" outside a memory sentence's own condition becomes a Type-1
+memory of X. In the memory dialect a bare unconditional "visit X" is Type 2 (at least once).
+The decisions where the table is ambiguous are written down in docs/language.md.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Literal, assert_never
+
+from compiler import ir
+from compiler import syntax as s
+from compiler.diagnostics import Diagnostics
+
+Side = Literal["env", "sys"]
+
+
+@dataclass(slots=True)
+class _Memories:
+    """The memory rules made so far: one proposition per distinct rule, with readable unique names."""
+
+    taken: set[str]
+    sensors: frozenset[str]
+    rules: list[ir.MemoryRule] = field(default_factory=list)
+
+    def make(
+        self, base: str, set_: s.Expr, reset: s.Expr | None, side: Side, form: str, sentence: s.Sentence
+    ) -> s.Name:
+        """Return the memory proposition for a rule, reusing an equal rule made before."""
+        for rule in self.rules:
+            if (rule.set, rule.reset, rule.side) == (set_, reset, side):
+                return s.Name(rule.name, sentence.span)
+        name = f"m_{base}"
+        suffix = 2
+        while name in self.taken:
+            name, suffix = f"m_{base}_{suffix}", suffix + 1
+        self.taken.add(name)
+        self.rules.append(ir.MemoryRule(name, side, set_, reset, form, sentence.index, sentence.span))
+        return s.Name(name, sentence.span)
+
+
+def desugar_memory(spec: s.Spec, diagnostics: Diagnostics) -> ir.Spec:
+    """Replace memory sentences and perfect-tense phrases by memory propositions and their rules."""
+    header = spec.header
+    declared = {d.name for d in header.sensors + header.actions + header.customs}
+    declared.update(n.name for sentence in spec.sentences for n in _all_names(sentence.body))
+    memories = _Memories(declared, frozenset(d.name for d in header.sensors))
+    sentences: list[ir.Sentence] = []
+    for sentence in spec.sentences:
+        for body in _desugar(sentence, header.dialect, memories, spec, diagnostics):
+            sentences.append(
+                ir.Sentence(sentence.index, sentence.text, body, sentence.span, sentence.instance)
+            )
+    return ir.Spec(spec.source, header, tuple(sentences), tuple(memories.rules))
+
+
+def _desugar(
+    sentence: s.Sentence, dialect: s.Dialect, memories: _Memories, spec: s.Spec, diagnostics: Diagnostics
+) -> list[s.ClassicBody]:
+    body = sentence.body
+
+    def perfect(expr: s.Expr) -> s.Expr:
+        return _replace_perfect(expr, sentence, memories)
+
+    match body:
+        case s.Memory():
+            return _desugar_memory_sentence(body, sentence, memories, spec, diagnostics)
+        case s.Requirement(s.Liveness(expr, "sys", "visit") as live) if dialect == "memory":
+            m = memories.make(_base(expr), perfect(expr), None, "sys", "2 at least once", sentence)
+            return [s.Requirement(replace(live, expr=m), body.span)]
+        case s.EnvInit() | s.RobotInit() | s.GroupDef():
+            return [body]
+        case s.Requirement(req):
+            return [replace(body, req=_req_map(req, perfect))]
+        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
+            return [replace(body, cond=perfect(cond), req=_req_map(req, perfect))]
+        case s.SetReset(_, set_, reset):
+            return [replace(body, set=perfect(set_), reset=perfect(reset))]
+        case s.Toggle(_, trigger):
+            return [replace(body, trigger=perfect(trigger))]
+        case _:
+            assert_never(body)
+
+
+def _desugar_memory_sentence(
+    body: s.Memory, sentence: s.Sentence, memories: _Memories, spec: s.Spec, diagnostics: Diagnostics
+) -> list[s.ClassicBody]:
+    form, req, span = body.form, body.req, body.span
+    cond = None if body.cond is None else _event(body.cond)
+    until = None if body.until is None else _event(body.until)
+    safety = isinstance(req, s.Safety | s.StayThere)
+    target = _req_expr(req)
+
+    def need(kind: Literal["safety", "liveness"], hint: str) -> bool:
+        example = "do ..." if kind == "safety" else "visit ..."
+        if safety == (kind == "safety") and target is not None:
+            return True
+        diagnostics.error(
+            f"memory-needs-{kind}",
+            f"this memory sentence needs a {kind} requirement ({example})",
+            spec.source,
+            req.span,
+            hint,
+        )
+        return False
+
+    side = _side(req, cond, until, memories.sensors)
+
+    def memory(base: str, set_: s.Expr, reset: s.Expr | None, row: str) -> s.Name:
+        return memories.make(base, set_, reset, side, row, sentence)
+
+    def react(m: s.Name) -> s.ClassicBody:
+        """Require R while the memory holds: m' -> R in a safety, []<>(m -> R) in a liveness."""
+        return s.IfThen(_next(m) if safety else m, req, span)
+
+    def never_again(m: s.Name, next_step: bool) -> s.ClassicBody:
+        assert target is not None
+        return s.IfThen(_next(m) if next_step else _now(m), s.Safety(s.Not(target, span), "sys", span), span)
+
+    def never_before(m: s.Name) -> s.ClassicBody:
+        assert target is not None
+        return s.IfThen(s.Not(_next(m), span), s.Safety(s.Not(target, span), "sys", span), span)
+
+    match form:
+        case "once_from_now_on" | "only_once_from_now_on":
+            if cond is None or not need("safety", "for a goal write 'After ... then visit ... repeatedly'"):
+                return []
+            m = memory(_base(cond), cond, None, "1 once ... from now on")
+            return [react(m)] + ([never_before(m)] if form == "only_once_from_now_on" else [])
+        case "after_repeatedly" | "only_after_repeatedly":
+            if cond is None or not need("liveness", "for a safety write 'Once ... then do ... from now on'"):
+                return []
+            m = memory(_base(cond), cond, None, "1 after ... repeatedly")
+            return [react(m)] + ([never_before(m)] if form == "only_after_repeatedly" else [])
+        case "at_least_once" | "eventually_only_once":
+            if target is None or not need("liveness", "write 'Visit <region> at least once'"):
+                return []
+            m = memory(_base(target), target, None, "2 at least once")
+            goal = s.Requirement(s.Liveness(m, "sys", "repeatedly", span), span)
+            return [goal] + ([never_again(m, False)] if form == "eventually_only_once" else [])
+        case "while" | "if_eventually_only_once" | "if_only_once":
+            if cond is None or target is None:
+                return []
+            if form == "if_eventually_only_once" and not need(
+                "liveness", "write 'If ... then do ... only once'"
+            ):
+                return []
+            if form == "if_only_once" and not need(
+                "safety", "write 'If ... then eventually visit ... only once'"
+            ):
+                return []
+            m = memory(f"{_base(cond)}_{_base(target)}", s.And(target, cond, span), None, "3 while ... then")
+            requirement = s.Safety(m, "sys", span) if safety else s.Liveness(m, "sys", "repeatedly", span)
+            done = s.IfThen(body.cond if body.cond is not None else cond, requirement, span)
+            return [done] + ([never_again(m, False)] if form != "while" else [])
+        case "until":
+            if cond is None or until is None or target is None:
+                return []
+            m = memory(f"{_base(cond)}_{_base(until)}", cond, until, "4 after ... until")
+            return [react(m)]
+        case "after_each_time":
+            if cond is None or target is None:
+                return []
+            m = memory(f"{_base(cond)}_{_base(target)}", cond, target, "*4 after each time")
+            return [react(m)]
+        case "after_first_time":
+            if cond is None or target is None:
+                return []
+            first = memory(_base(cond), cond, None, "*5 after the first time")
+            done = memory(
+                f"{_base(cond)}_{_base(target)}", s.And(target, first, span), None, "*5 after the first time"
+            )
+            requirement = (
+                s.Safety(done, "sys", span) if safety else s.Liveness(done, "sys", "repeatedly", span)
+            )
+            return [s.IfThen(_next(first) if safety else first, requirement, span)]
+        case _:
+            assert_never(form)
+
+
+def _side(req: s.Req, cond: s.Expr | None, until: s.Expr | None, sensors: frozenset[str]) -> Side:
+    """A memory is the environment's when it records sensor events for an environment requirement."""
+    names = [n.name for expr in (cond, until, _req_expr(req)) if expr is not None for n in _expr_names(expr)]
+    env_req = isinstance(req, s.Safety | s.Liveness) and (
+        req.side == "env" or (req.side == "auto" and bool(names) and _first_is_sensor(req, sensors))
+    )
+    return "env" if env_req and names and all(name in sensors for name in names) else "sys"
+
+
+def _first_is_sensor(req: s.Safety | s.Liveness, sensors: frozenset[str]) -> bool:
+    names = _expr_names(req.expr)
+    return bool(names) and names[0].name in sensors
+
+
+def _req_expr(req: s.Req) -> s.Expr | None:
+    match req:
+        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
+            return expr
+        case s.StayThere():
+            return None
+        case _:
+            assert_never(req)
+
+
+def _req_map(req: s.Req, rewrite: Callable[[s.Expr], s.Expr]) -> s.Req:
+    match req:
+        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
+            return replace(req, expr=rewrite(expr))
+        case s.StayThere():
+            return req
+        case _:
+            assert_never(req)
+
+
+def _now(m: s.Name) -> s.Expr:
+    return s.Phrase("action", "past", False, m, m.span)
+
+
+def _next(m: s.Name) -> s.Expr:
+    return s.Phrase("action", "present", False, m, m.span)
+
+
+def _event(expr: s.Expr) -> s.Expr:
+    """Return the event a memory sentence's condition names: perfect-tense phrases lose their tense."""
+    match expr:
+        case s.Perfect(_, negated, arg):
+            inner = _event(arg)
+            return s.Not(inner, expr.span) if negated else inner
+        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo():
+            return expr
+        case s.Phrase(_, _, _, arg):
+            return replace(expr, arg=_event(arg))
+        case s.Not(arg):
+            return replace(expr, arg=_event(arg))
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            return replace(expr, left=_event(left), right=_event(right))
+        case _:
+            assert_never(expr)
+
+
+def _replace_perfect(expr: s.Expr, sentence: s.Sentence, memories: _Memories) -> s.Expr:
+    """Outside a memory sentence's condition, `you have sensed X` is a Type-1 memory of X."""
+    match expr:
+        case s.Perfect(_, negated, arg):
+            event = _event(arg)
+            m = memories.make(_base(event), event, None, "sys", "1 perfect tense", sentence)
+            return s.Phrase("action", "present", negated, m, expr.span)
+        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo():
+            return expr
+        case s.Phrase(_, _, _, arg) | s.Not(arg):
+            return replace(expr, arg=_replace_perfect(arg, sentence, memories))
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            return replace(
+                expr,
+                left=_replace_perfect(left, sentence, memories),
+                right=_replace_perfect(right, sentence, memories),
+            )
+        case _:
+            assert_never(expr)
+
+
+def _expr_names(expr: s.Expr) -> list[s.Name]:
+    match expr:
+        case s.Name():
+            return [expr]
+        case s.Bool() | s.Quantified() | s.AddTo():
+            return []
+        case s.Edge(_, name):
+            return [name]
+        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg) | s.Not(arg):
+            return _expr_names(arg)
+        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+            return _expr_names(left) + _expr_names(right)
+        case _:
+            assert_never(expr)
+
+
+def _all_names(body: s.Body) -> list[s.Name]:
+    exprs: list[s.Expr] = []
+    match body:
+        case s.EnvInit(expr):
+            exprs = [expr]
+        case s.RobotInit(region, actions):
+            exprs = [e for e in (region, actions) if e is not None]
+        case s.Requirement(req):
+            exprs = [e for e in (_req_expr(req),) if e is not None]
+        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
+            exprs = [cond] + [e for e in (_req_expr(req),) if e is not None]
+        case s.SetReset(target, set_, reset):
+            exprs = [target, set_, reset]
+        case s.Toggle(target, trigger):
+            exprs = [target, trigger]
+        case s.Memory(_, cond, req, until):
+            exprs = [e for e in (cond, until, _req_expr(req)) if e is not None]
+        case s.GroupDef(name, members):
+            exprs = [name, *members]
+        case _:
+            assert_never(body)
+    return [name for expr in exprs for name in _expr_names(expr)]
+
+
+def _base(expr: s.Expr) -> str:
+    """Return a readable memory name stem for an event: its names, with `not_` for negations."""
+    words: list[str] = []
+
+    def walk(node: s.Expr) -> None:
+        match node:
+            case s.Name(name):
+                words.append(name)
+            case s.Not(arg):
+                words.append("not")
+                walk(arg)
+            case s.Phrase(_, _, negated, arg) | s.Perfect(_, negated, arg):
+                if negated:
+                    words.append("not")
+                walk(arg)
+            case s.Edge(edge, name):
+                words.extend((edge, name.name))
+            case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
+                walk(left)
+                walk(right)
+            case s.Bool(value):
+                words.append("true" if value else "false")
+            case s.Quantified() | s.AddTo():
+                pass
+            case _:
+                assert_never(node)
+
+    walk(expr)
+    stem = re.sub(r"_+", "_", "_".join(w.removeprefix("m_") for w in words)).strip("_")
+    return stem or "event"
