@@ -1,0 +1,57 @@
+"""Determinism (STYLE 16): every bundled spec compiles to the same bytes twice, and under any hash seed."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tests import golden_update as golden
+
+SPECS = golden.spec_paths()
+# One process compiles every bundled spec through the command line, each into its own directory, and
+# saves the stderr and exit code of the error specs beside them.
+SCRIPT = """
+import contextlib, io, pathlib, sys
+from hindsight import cli
+root = pathlib.Path(sys.argv[1])
+for index, spec in enumerate(sys.argv[2:]):
+    out = root / str(index)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        code = cli.main(["compile", spec, "-o", str(out / "files")])
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "status.txt").write_text(f"exit: {code}\\n{err.getvalue()}")
+"""
+
+
+def snapshot(directory: Path) -> dict[str, bytes]:
+    return {p.relative_to(directory).as_posix(): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
+
+
+@pytest.mark.parametrize("spec", SPECS)
+def test_compiling_twice_gives_the_same_output(spec: str) -> None:
+    if golden.is_error_spec(spec):
+        assert golden.expected_error(spec) == golden.expected_error(spec)
+    else:
+        assert golden.expected_files(spec) == golden.expected_files(spec)
+
+
+def test_outputs_do_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
+    outputs = []
+    for seed in ("0", "12345"):
+        root = tmp_path / seed
+        environment = {**os.environ, "PYTHONHASHSEED": seed}
+        subprocess.run(
+            [sys.executable, "-c", SCRIPT, str(root), *SPECS], cwd=golden.REPO, env=environment, check=True
+        )
+        outputs.append(snapshot(root))
+    first, second = outputs
+    assert sorted(first) == sorted(second)
+    assert len([name for name in first if name.endswith("status.txt")]) == len(SPECS)
+    different = sorted(name for name in first if first[name] != second[name])
+    assert not different, f"these outputs depend on PYTHONHASHSEED: {different}"
+    assert any(name.endswith(".slugsin") for name in first), "the compiled files are compared, not just logs"
