@@ -277,3 +277,9 @@ def test_slugs_bench_specs_round_trip_through_gr1_text(name: str) -> None:
     path = ROOT / "bench" / "slugs" / f"{name}.slugsin"
     spec = read_slugsin(path.read_text(), str(path))
     assert read_gr1(emit_gr1(spec), f"{name}.gr1") == spec
+
+
+@pytest.mark.parametrize("name", ["a b", "true", "9lives", "x#"])
+def test_emit_gr1_refuses_names_it_could_not_read_back(name: str) -> None:
+    with pytest.raises(ValueError, match="cannot be written in GR"):
+        emit_gr1(gr1.Spec(variables=(gr1.Variable(name, "action"),)))
