@@ -1,0 +1,211 @@
+"""Encode a GR(1) spec as BDDs: one dd.cudd manager per solve, each variable followed by its primed copy.
+
+In: a `compiler.gr1.Spec`. Out: an `Encoding` holding the manager, the init predicates, the safety parts as
+conjunctively partitioned transition relations (clusters up to a size bound, each with the primed variables
+that may be quantified once it is conjoined), and the liveness goals as predicates over (current, next).
+Formulas are translated once per node (`id`): slugsin DAGs share sub-formulas.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import assert_never
+
+from compiler import gr1
+
+
+def _import_cudd() -> object:
+    # dd imports networkx only to offer graph exports we never use; hiding it saves 0.1-0.2 s of start-up.
+    hidden = "networkx" not in sys.modules
+    if hidden:
+        sys.modules["networkx"] = None  # type: ignore[assignment]
+    try:
+        import dd.cudd
+    finally:
+        if hidden:
+            del sys.modules["networkx"]
+    return dd.cudd
+
+
+cudd = _import_cudd()
+BDD = cudd.BDD  # type: ignore[attr-defined]
+Function = cudd.Function  # type: ignore[attr-defined]
+and_exists: Callable[[Function, Function, Sequence[str]], Function] = cudd.and_exists  # type: ignore[attr-defined]
+
+CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes
+
+
+@dataclass(frozen=True, slots=True)
+class Relation:
+    """A conjunction of `parts`; `quantify[k]` are the primed variables no later part mentions."""
+
+    parts: tuple[Function, ...]
+    quantify: tuple[tuple[str, ...], ...]
+    quantify_first: tuple[str, ...]  # primed variables of its player that no part mentions
+
+
+@dataclass(frozen=True, slots=True)
+class Encoding:
+    bdd: BDD
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    env_init: Function
+    sys_init: Function
+    env_safety: Relation  # over x, y, x'; quantifies x'
+    sys_safety: Relation  # over x, y, x', y'; quantifies y'
+    env_liveness: tuple[Function, ...]  # A_i over (x, y, x', y')
+    sys_liveness: tuple[Function, ...]  # J_j over (x, y, x', y')
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return self.inputs + self.outputs
+
+    @property
+    def primed_inputs(self) -> tuple[str, ...]:
+        return tuple(primed(name) for name in self.inputs)
+
+    @property
+    def primed_outputs(self) -> tuple[str, ...]:
+        return tuple(primed(name) for name in self.outputs)
+
+    def prime(self, u: Function) -> Function:
+        """Return a predicate over current variables read at the next step."""
+        # A swap of x and x' is a cheap permutation in CUDD; u does not mention primed variables.
+        return self.bdd._swap(u, {name: primed(name) for name in self.variables})
+
+
+def primed(name: str) -> str:
+    """Return the BDD name of a variable's next value."""
+    return f"{name}'"
+
+
+def encode_spec(
+    spec: gr1.Spec, *, reorder: bool = True, cluster_nodes: int = CLUSTER_NODES, group_primes: bool = False
+) -> Encoding:
+    """Build the BDD encoding of a spec in a fresh manager."""
+    bdd = BDD()
+    bdd.configure(reordering=reorder)
+    for variable in spec.variables:
+        bdd.declare(variable.name, primed(variable.name))
+        if group_primes:
+            bdd.group({variable.name: 2})
+    memo: dict[tuple[int, bool], Function] = {}
+
+    def translate_all(part: Sequence[gr1.Conjunct]) -> list[Function]:
+        return [translate(bdd, conjunct.formula, memo) for conjunct in part]
+
+    def conjoin(part: Sequence[gr1.Conjunct]) -> Function:
+        result = bdd.true
+        for u in translate_all(part):
+            result &= u
+        return result
+
+    env_primed = tuple(primed(v.name) for v in spec.variables if v.is_input)
+    sys_primed = tuple(primed(v.name) for v in spec.variables if not v.is_input)
+    env_liveness = tuple(translate_all(spec.env_liveness)) or (bdd.true,)
+    sys_liveness = tuple(translate_all(spec.sys_liveness)) or (bdd.true,)
+    return Encoding(
+        bdd=bdd,
+        inputs=spec.inputs,
+        outputs=spec.outputs,
+        env_init=conjoin(spec.env_init),
+        sys_init=conjoin(spec.sys_init),
+        env_safety=partition(bdd, _split(translate_all(spec.env_safety), bdd), env_primed, cluster_nodes),
+        sys_safety=partition(bdd, _split(translate_all(spec.sys_safety), bdd), sys_primed, cluster_nodes),
+        env_liveness=env_liveness,
+        sys_liveness=sys_liveness,
+    )
+
+
+def _split(parts: list[Function], bdd: BDD) -> list[Function]:
+    """Drop parts that are TRUE; a FALSE part makes the whole relation FALSE."""
+    if any(u == bdd.false for u in parts):
+        return [bdd.false]
+    return [u for u in parts if u != bdd.true]
+
+
+def partition(bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cluster_nodes: int) -> Relation:
+    """Cluster conjuncts greedily in order up to a size bound and schedule early quantification."""
+    clusters: list[Function] = []
+    for u in parts:
+        if clusters:
+            merged = clusters[-1] & u
+            if merged.dag_size <= cluster_nodes:
+                clusters[-1] = merged
+                continue
+        clusters.append(u)
+    supports = [bdd.support(u) for u in clusters]
+    last: dict[str, int] = {}
+    for k, support in enumerate(supports):
+        for name in quantified:
+            if name in support:
+                last[name] = k
+    quantify = tuple(tuple(name for name in quantified if last.get(name) == k) for k in range(len(clusters)))
+    quantify_first = tuple(name for name in quantified if name not in last)
+    return Relation(tuple(clusters), quantify, quantify_first)
+
+
+def translate(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
+    """Return the BDD of a formula, reusing `memo` (keyed by node identity and primed-ness)."""
+    # An explicit stack: slugsin formulas nest deeper than Python's recursion limit.
+    stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
+    while stack:
+        node, is_primed, expanded = stack.pop()
+        key = (id(node), is_primed)
+        if key in memo:
+            continue
+        children = _children(node, is_primed)
+        if not expanded and children:
+            stack.append((node, is_primed, True))
+            stack.extend((child, child_primed, False) for child, child_primed in children)
+            continue
+        memo[key] = _combine(bdd, node, is_primed, [memo[(id(c), p)] for c, p in children])
+    return memo[(id(formula), False)]
+
+
+def _children(node: gr1.Formula, is_primed: bool) -> list[tuple[gr1.Formula, bool]]:
+    match node:
+        case gr1.Const() | gr1.Var():
+            return []
+        case gr1.Next(arg):
+            return [(arg, True)]
+        case gr1.Not(arg):
+            return [(arg, is_primed)]
+        case gr1.And(args) | gr1.Or(args):
+            return [(arg, is_primed) for arg in args]
+        case gr1.Implies(left, right) | gr1.Iff(left, right):
+            return [(left, is_primed), (right, is_primed)]
+        case gr1.Stay():
+            raise AssertionError("STAY must be expanded by encode_regions before solving")
+        case _:
+            assert_never(node)
+
+
+def _combine(bdd: BDD, node: gr1.Formula, is_primed: bool, values: list[Function]) -> Function:
+    match node:
+        case gr1.Const(value):
+            return bdd.true if value else bdd.false
+        case gr1.Var(name):
+            return bdd.var(primed(name) if is_primed else name)
+        case gr1.Next() | gr1.Stay():
+            return values[0]
+        case gr1.Not():
+            return ~values[0]
+        case gr1.And():
+            result = bdd.true
+            for u in values:
+                result &= u
+            return result
+        case gr1.Or():
+            result = bdd.false
+            for u in values:
+                result |= u
+            return result
+        case gr1.Implies():
+            return ~values[0] | values[1]
+        case gr1.Iff():
+            return values[0].equiv(values[1])
+        case _:
+            assert_never(node)

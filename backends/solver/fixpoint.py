@@ -1,0 +1,154 @@
+"""The GR(1) fixpoint of Piterman, Pnueli and Sa'ar (2006) and Bloem et al. (2012), with transition goals.
+
+In: an `Encoding`. Out: the winning set Z and, for each system goal j, its iterates Y[r] and X[r][i]
+(which the strategy reads), or `Lost` once an initial state is lost (realizability-only early exit).
+
+    Z = nu Z. AND_j mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X'))
+
+where J_j (goal j) and A_i (assumption i) hold on a pair (current, next), and
+cpre(T) = forall x'. env_safety -> exists y'. sys_safety & T, as two partitioned and_exists passes.
+Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bounds the new one from
+above and is where the new nu X starts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
+
+
+@dataclass(frozen=True, slots=True)
+class GoalIterates:
+    """The iterates of goal j: y[r] is Y after r + 1 steps; x[r][i] is assumption i's nu X at rank r."""
+
+    y: tuple[Function, ...]
+    x: tuple[tuple[Function, ...], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Statistics:
+    z_iterations: int = 0
+    cpre_calls: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Fixpoint:
+    z: Function
+    goals: tuple[GoalIterates, ...]
+    statistics: Statistics = field(default_factory=Statistics)
+
+
+@dataclass(frozen=True, slots=True)
+class Lost:
+    """The winning set no longer covers the initial states; `z` is the Z iterate that showed it."""
+
+    z: Function
+    statistics: Statistics = field(default_factory=Statistics)
+
+
+class _Counter:
+    __slots__ = ("calls",)
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+
+def cpre(encoding: Encoding, target: Function) -> Function:
+    """Return the states from which the system forces a transition into `target` (over current, next)."""
+    some_move = _exists_conjunction(encoding.bdd, encoding.sys_safety, target)
+    return ~_exists_conjunction(encoding.bdd, encoding.env_safety, ~some_move)
+
+
+def _exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
+    """Return exists primed. relation & u, quantifying each variable as soon as no later part needs it."""
+    if relation.quantify_first:
+        u = bdd.exist(relation.quantify_first, u)
+    for part, names in zip(relation.parts, relation.quantify, strict=True):
+        u = and_exists(u, part, names)
+    return u
+
+
+def solve_game(
+    encoding: Encoding,
+    *,
+    lost: Callable[[Function], bool] | None = None,
+    recycle: bool = True,
+) -> Fixpoint | Lost:
+    """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning."""
+    bdd = encoding.bdd
+    counter = _Counter()
+    z = bdd.true
+    previous: list[GoalIterates | None] = [None] * len(encoding.sys_liveness)
+    z_iterations = 0
+    while True:
+        z_iterations += 1
+        z_old = z
+        goals: list[GoalIterates] = []
+        for j, goal in enumerate(encoding.sys_liveness):
+            iterates = reach_goal(encoding, goal, z, previous[j] if recycle else None, counter)
+            goals.append(iterates)
+            z &= iterates.y[-1]
+            if lost is not None and lost(z):
+                return Lost(z, Statistics(z_iterations, counter.calls))
+        previous = list(goals)
+        if z == z_old:
+            return Fixpoint(z, tuple(goals), Statistics(z_iterations, counter.calls))
+
+
+def reach_goal(
+    encoding: Encoding,
+    goal: Function,
+    z: Function,
+    previous: GoalIterates | None,
+    counter: _Counter,
+) -> GoalIterates:
+    """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates."""
+    bdd = encoding.bdd
+    goal_in_z = goal & encoding.prime(z)
+    y = bdd.false
+    ys: list[Function] = []
+    xs: list[tuple[Function, ...]] = []
+    r = 0
+    while True:
+        reach = goal_in_z | encoding.prime(y)
+        x_rank: list[Function] = []
+        y_new = y
+        for i, assumption in enumerate(encoding.env_liveness):
+            start = bdd.true if previous is None else previous.x[min(r, len(previous.x) - 1)][i]
+            x = avoid_assumption(encoding, reach, ~assumption, start, counter)
+            x_rank.append(x)
+            y_new |= x
+        ys.append(y_new)
+        xs.append(tuple(x_rank))
+        r += 1
+        if y_new == y:
+            return GoalIterates(tuple(ys), tuple(xs))
+        y = y_new
+
+
+def avoid_assumption(
+    encoding: Encoding,
+    reach: Function,
+    not_assumption: Function,
+    start: Function,
+    counter: _Counter,
+) -> Function:
+    """Return nu X. cpre(reach | (!A_i & X')), iterating down from `start` (an upper bound)."""
+    x = start
+    while True:
+        counter.calls += 1
+        x_new = cpre(encoding, reach | (not_assumption & encoding.prime(x)))
+        if x_new == x:
+            return x
+        x = x_new
+
+
+def initially_winning(encoding: Encoding, z: Function, semantics: str) -> bool:
+    """Return whether every initial state is winning under robotics or standard semantics."""
+    bdd = encoding.bdd
+    if semantics == "robotics":
+        return (encoding.env_init & encoding.sys_init & ~z) == bdd.false
+    some_output = bdd.exist(encoding.outputs, ~encoding.env_init | (encoding.sys_init & z))
+    return bdd.forall(encoding.inputs, some_output) == bdd.true
