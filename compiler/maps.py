@@ -30,6 +30,10 @@ Point = tuple[float, float]
 TOLERANCE = 1e-7
 MIN_SHARED_LENGTH = 1e-4
 MIN_OVERLAP_AREA = 1e-6
+# Intersections are computed on a nanometre grid: GEOS's floating-point overlay can return a whole
+# polygon as the intersection of two thin neighbours whose shared edge is not axis-aligned (found
+# by the random floor-plan test); with a fixed precision the overlay is robust.
+GRID_SIZE = 1e-9
 
 NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 RESERVED_WORDS = frozenset({"and", "or", "not", "implies", "iff", "true", "false", "next"})
@@ -99,7 +103,9 @@ def compute_adjacency(regions: Sequence[Region]) -> tuple[tuple[str, ...], ...]:
         boundaries = shapely.boundary(polygons)
         near = shapely.buffer(boundaries, TOLERANCE, quad_segs=1)
         shared = shapely.length(
-            shapely.intersection([boundaries[i] for i, _ in pairs], [near[j] for _, j in pairs])
+            shapely.intersection(
+                [boundaries[i] for i, _ in pairs], [near[j] for _, j in pairs], grid_size=GRID_SIZE
+            )
         )
         for (i, j), length in zip(pairs, shared, strict=True):
             if length > MIN_SHARED_LENGTH:
@@ -110,7 +116,8 @@ def compute_adjacency(regions: Sequence[Region]) -> tuple[tuple[str, ...], ...]:
 
 def shared_boundary_length(a: Polygon, b: Polygon) -> float:
     """Return the length of a's boundary that lies on b's boundary (within TOLERANCE)."""
-    return float(a.boundary.intersection(b.boundary.buffer(TOLERANCE, quad_segs=1)).length)
+    near = b.boundary.buffer(TOLERANCE, quad_segs=1)
+    return float(shapely.intersection(a.boundary, near, grid_size=GRID_SIZE).length)
 
 
 def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
@@ -535,7 +542,9 @@ def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter
     if not pairs:
         return
     areas = shapely.area(
-        shapely.intersection([polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs])
+        shapely.intersection(
+            [polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs], grid_size=GRID_SIZE
+        )
     )
     for (i, j), area in zip(pairs, areas, strict=True):
         if area > MIN_OVERLAP_AREA:

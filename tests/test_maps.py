@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import itertools
+import math
 import re
 import time
 from collections import deque
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compiler.diagnostics import Diagnostic, Diagnostics, render
 from compiler.maps import Map, Region, build_map, load_map
@@ -474,3 +477,89 @@ def test_diagnostics_are_added_to_an_existing_log() -> None:
     diagnostics.error("unknown-name", "earlier problem", None, None)
     world = load_map(Source("m.map.yaml", regions(rect("a", 0, 0, 1, 1))), diagnostics)
     assert world is not None  # an earlier error elsewhere does not fail this map
+
+
+# ---------------------------------------------------------------- random floor plans against an oracle
+
+Box = tuple[int, int, int, int]  # x0, y0, x1, y1
+
+
+@st.composite
+def floor_plans(draw: st.DrawFn, most: int) -> list[Box]:
+    """Cut a rectangle by random guillotine cuts into rooms, then knock out a few rooms."""
+    boxes: list[Box] = [(0, 0, draw(st.integers(4, 40)), draw(st.integers(4, 40)))]
+    for _ in range(draw(st.integers(0, most - 1))):
+        index = draw(st.integers(0, len(boxes) - 1))
+        x0, y0, x1, y1 = boxes[index]
+        vertical = draw(st.booleans())
+        low, high = (x0, x1) if vertical else (y0, y1)
+        if high - low < 2:
+            continue
+        cut = draw(st.integers(low + 1, high - 1))
+        first, second = (
+            ((x0, y0, cut, y1), (cut, y0, x1, y1)) if vertical else ((x0, y0, x1, cut), (x0, cut, x1, y1))
+        )
+        boxes[index : index + 1] = [first, second]
+    keep = draw(st.lists(st.booleans(), min_size=len(boxes), max_size=len(boxes)))
+    kept = [box for box, kept in zip(boxes, keep, strict=True) if kept or len(boxes) == 1]
+    return kept or boxes[:1]
+
+
+def boxes_adjacent(a: Box, b: Box) -> bool:
+    """Exact integer oracle: a common vertical or horizontal side of positive length."""
+    ax0, ay0, ax1, ay1 = a
+    bx0, by0, bx1, by1 = b
+    side_by_side = (ax1 == bx0 or bx1 == ax0) and min(ay1, by1) - max(ay0, by0) > 0
+    stacked = (ay1 == by0 or by1 == ay0) and min(ax1, bx1) - max(ax0, bx0) > 0
+    return side_by_side or stacked
+
+
+def plan_text(boxes: list[Box], rotations: list[int], angle: float = 0.0) -> str:
+    """Write the rooms as a map, each polygon starting at a different corner and some clockwise.
+
+    The whole plan is turned by `angle` (radians), which keeps the adjacency but makes every shared
+    edge a pair of floating-point segments that agree only up to rounding.
+    """
+    cos, sin = math.cos(angle), math.sin(angle)
+    items = []
+    for i, ((x0, y0, x1, y1), turn) in enumerate(zip(boxes, rotations, strict=True)):
+        corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+        corners = corners[turn % 4 :] + corners[: turn % 4]
+        if turn >= 4:
+            corners.reverse()
+        turned = [(x * cos - y * sin, x * sin + y * cos) for x, y in corners] if angle else corners
+        points = ", ".join(f"[{x!r}, {y!r}]" for x, y in turned)
+        items.append(f"  - name: room{i}\n    points: [{points}]\n")
+    return regions(*items)
+
+
+def check_plan(boxes: list[Box], rotations: list[int], angle: float = 0.0) -> None:
+    world, items = load(plan_text(boxes, rotations, angle))
+    assert world is not None and errors(items) == []
+    for i, a in enumerate(boxes):
+        expected = tuple(sorted(f"room{j}" for j, b in enumerate(boxes) if j != i and boxes_adjacent(a, b)))
+        assert world.neighbours(f"room{i}") == expected
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_random_floor_plans_match_the_exact_adjacency(data: st.DataObject) -> None:
+    boxes = data.draw(floor_plans(12))
+    rotations = data.draw(st.lists(st.integers(0, 7), min_size=len(boxes), max_size=len(boxes)))
+    check_plan(boxes, rotations, data.draw(st.sampled_from([0.0, 0.3, math.pi / 7, 1.0])))
+
+
+@pytest.mark.fuzz
+@settings(max_examples=2000, deadline=None)
+@given(st.data())
+def test_random_floor_plans_match_the_exact_adjacency_at_length(data: st.DataObject) -> None:
+    boxes = data.draw(floor_plans(60))
+    rotations = data.draw(st.lists(st.integers(0, 7), min_size=len(boxes), max_size=len(boxes)))
+    check_plan(boxes, rotations, data.draw(st.sampled_from([0.0, 0.3, math.pi / 7, 1.0])))
+
+
+def test_thin_neighbours_on_a_turned_plan_share_an_edge_and_do_not_overlap() -> None:
+    # Without a fixed-precision overlay, GEOS returns the whole first room as the intersection.
+    world, items = load(plan_text([(1, 4, 2, 20), (2, 2, 3, 20)], [1, 3], 0.4487989505128276))
+    assert world is not None and items == ()
+    assert world.adjacency == (("room1",), ("room0",))
