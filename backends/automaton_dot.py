@@ -35,7 +35,7 @@ def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> st
         lines.append("actions: " + (", ".join(actions) if actions else "-"))
         lines.append(f"goal {state.goal}")
         extra = {"peripheries": "2"} if state.id in initial else {}
-        graph.node(str(state.id), "\n".join(lines), **extra)
+        graph.node(str(state.id), "\\n".join(lines), **extra)
     for state in automaton.states:
         for target in state.successors:
             graph.edge(str(state.id), str(target), label=_true_inputs(automaton, automaton.states[target]))

@@ -1,0 +1,83 @@
+"""`hindsight synth`: verdicts on stdout, exit codes, and the automaton files it writes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from backends.automaton_dot import can_render
+from hindsight.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+SLUGS = ROOT / "bench" / "slugs"
+
+# The robot copies a sensor; its goal is to be 1 on some step.
+COPY = """[INPUT]
+x
+[OUTPUT]
+y
+[SYS_INIT]
+! y
+[SYS_TRANS]
+| & x' y' & ! x' ! y'
+[SYS_LIVENESS]
+y'
+[ENV_LIVENESS]
+x
+"""
+
+
+@pytest.fixture
+def copy_file(tmp_path: Path) -> Path:
+    path = tmp_path / "copy.slugsin"
+    path.write_text(COPY)
+    return path
+
+
+def test_realizable_writes_every_file(
+    copy_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["synth", str(copy_file), "-o", str(out), "--json-slugs"]) == 0
+    assert capsys.readouterr().out == "realizable\n"
+    names = {path.name for path in out.iterdir()}
+    expected = {"copy.json", "copy.slugs.json", "copy.aut", "copy.dot"}
+    assert expected | ({"copy.svg", "copy.png"} if can_render() else set()) == names
+    automaton = json.loads((out / "copy.json").read_text())
+    assert automaton["semantics"] == "standard"
+    assert automaton["inputs"] == ["x"] and automaton["outputs"] == ["y"]
+
+
+def test_robotics_semantics_option(copy_file: Path, tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    assert main(["synth", str(copy_file), "-o", str(out), "--sys-init-robotics", "--no-reorder"]) == 0
+    assert json.loads((out / "copy.json").read_text())["semantics"] == "robotics"
+
+
+def test_only_realizability_writes_nothing(
+    copy_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["synth", str(copy_file), "-o", str(out), "--only-realizability"]) == 0
+    assert capsys.readouterr().out == "realizable\n"
+    assert not out.exists()
+
+
+def test_unrealizable_exits_1(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(SLUGS / "unrealizable1.slugsin")]) == 1
+    assert capsys.readouterr().out == "unrealizable\n"
+
+
+def test_usage_errors_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(tmp_path / "missing.slugsin")]) == 2
+    assert main(["synth", str(tmp_path / "wrong.txt")]) == 2
+    assert "expected a .slugsin file" in capsys.readouterr().err
+
+
+def test_malformed_slugsin_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "bad.slugsin"
+    path.write_text("[INPUT]\nx\n[SYS_TRANS]\n& x\n")
+    assert main(["synth", str(path)]) == 1
+    assert "bad.slugsin:" in capsys.readouterr().err
