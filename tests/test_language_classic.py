@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compiler import gr1
 from compiler.diagnostics import CompileError, Diagnostic
@@ -206,6 +208,14 @@ STAY = [
     ("If you sensed fire then stay", {"sys_safety": ["fire -> STAY"]}),
     ("Stay there unless you are sensing fire", {"sys_safety": ["STAY | fire'"]}),
     ("Stay there if and only if you are sensing fire", {"sys_safety": ["fire' <-> STAY"]}),
+    (
+        "Go to porch or kitchen and stay there",
+        {"sys_safety": ["porch | kitchen -> STAY"], "sys_liveness": ["porch | kitchen"]},
+    ),
+    (
+        "Go to porch and stay there unless you are sensing fire",
+        {"sys_safety": ["(porch -> STAY) | fire"], "sys_liveness": ["porch | fire"]},
+    ),
 ]
 
 
@@ -265,6 +275,10 @@ CONDITIONALS = [
     ("Do radio if and only if you are sensing person", "sys_safety", "person' <-> radio'"),
     ("Visit porch if and only if you are sensing fire", "sys_liveness", "fire <-> porch"),
     ("Sense fire if and only if you were activating radio", "env_safety", "radio <-> fire'"),
+    # the condition of 'unless' / 'if and only if' comes after the requirement, and starts with no tense
+    ("Do radio unless fire", "sys_safety", "radio' | fire"),
+    ("Do radio if and only if fire", "sys_safety", "fire <-> radio'"),
+    ("If you were activating radio then infinitely often sense fire", "env_liveness", "radio -> fire"),
 ]
 
 
@@ -289,7 +303,10 @@ PHRASES = [
     ("it is in porch", "porch' -> pick_up'"),
     ("the robot is not in porch", "!porch' -> pick_up'"),
     ("you are not in porch", "!porch' -> pick_up'"),
+    ("is in porch", "porch' -> pick_up'"),
+    ("are in porch", "porch' -> pick_up'"),
     # region, past: now
+    ("was in porch", "porch -> pick_up'"),
     ("you were in porch", "porch -> pick_up'"),
     ("the robot was in porch", "porch -> pick_up'"),
     ("it was not in porch", "!porch -> pick_up'"),
@@ -576,6 +593,15 @@ def test_set_reset_mixes_the_two_and_regions_stay_now() -> None:
         "kitchen | person' -> !radio'",
         "radio & !(kitchen | person') -> radio'",
         "!radio & !(fire' & porch) -> !radio'",
+    ]
+
+
+def test_phrases_inside_set_and_reset_follow_the_condition_tense() -> None:
+    assert lowered("carrying is set on you are in porch and reset on you were in kitchen")["sys_safety"] == [
+        "porch' & !kitchen -> carrying'",
+        "kitchen -> !carrying'",
+        "carrying & !kitchen -> carrying'",
+        "!carrying & !porch' -> !carrying'",
     ]
 
 
@@ -954,6 +980,28 @@ def test_each_conjunct_points_back_to_its_sentence() -> None:
     ]
 
 
+def test_the_spec_keeps_its_sentences_lines_and_initial_semantics() -> None:
+    header = HEADER.format(encoding="binary").replace(
+        "dialect: classic", "dialect: classic\ninitial: standard"
+    )
+    spec = compile_body("Visit porch\n# a comment\nIf fire\n  then do radio", header=header).spec
+    assert spec.sentences == (
+        gr1.Sentence(0, 9, "Visit porch"),
+        gr1.Sentence(1, 11, "If fire then do radio"),
+    )
+    assert spec.initial == "standard"
+    assert [(v.name, v.kind) for v in spec.variables] == [
+        ("person", "sensor"),
+        ("fire", "sensor"),
+        ("radio", "action"),
+        ("pick_up", "action"),
+        ("carrying", "custom"),
+        ("porch", "region"),
+        ("living", "region"),
+        ("kitchen", "region"),
+    ]
+
+
 def test_binary_encoding_replaces_a_region_by_its_code() -> None:
     spec = compile_body("If you are in living then do radio\nVisit kitchen", full=True).spec
     sentence = [c for c in spec.sys_safety if c.provenance.origin == "sentence"]
@@ -1100,3 +1148,148 @@ def test_language_reference_example(example: Example) -> None:
     parts = dumped_parts(dump)
     for part, formula in example.expected:
         assert formula in parts.get(part, []), f"docs/language.md:{example.line}: {part} is {parts.get(part)}"
+
+
+# ---------------------------------------------------------------- properties: connectives and tense
+
+ROBOT_NAMES = ("radio", "pick_up", "carrying", "porch", "living", "kitchen")
+ALL_NAMES = ("person", "fire", *ROBOT_NAMES)
+SPELLINGS = {
+    "not": ("not ", "!"),
+    "and": ("and", "&"),
+    "or": ("or", "|"),
+    "implies": ("implies", "->"),
+    "iff": ("iff", "<->"),
+}
+PRECEDENCE = {"iff": 1, "implies": 2, "or": 3, "and": 4, "not": 5, "leaf": 6}
+
+
+@dataclass(frozen=True, slots=True)
+class Tree:
+    """A Boolean expression to render as a sentence; a leaf holds the text and how to evaluate it."""
+
+    op: str
+    args: tuple[Tree, ...] = ()
+    leaf: tuple[str, str, bool, bool] = ("", "", False, False)  # (text, name, next step, negated)
+
+
+def leaves(names: tuple[str, ...]) -> st.SearchStrategy[Tree]:
+    return st.sampled_from(names).map(lambda name: Tree("leaf", leaf=(name, name, False, False)))
+
+
+# kind: (phrase, read at the next step in a safety, negated)
+PHRASE_FORMS: dict[str, list[tuple[str, bool, bool]]] = {
+    "region": [
+        ("you are in", True, False),
+        ("you are not in", True, True),
+        ("you were in", False, False),
+        ("the robot was not in", False, True),
+        ("it is in", True, False),
+    ],
+    "sensor": [
+        ("you are sensing", True, False),
+        ("you sensed", False, False),
+        ("you did not sense", False, True),
+        ("you were not sensing", False, True),
+        ("the robot is not sensing", True, True),
+    ],
+    "action": [
+        ("you are activating", True, False),
+        ("you activated", False, False),
+        ("you did not activate", False, True),
+        ("you were activating", False, False),
+    ],
+}
+PHRASE_NAMES = {
+    "region": ("porch", "living", "kitchen"),
+    "sensor": ("person", "fire"),
+    "action": ("radio", "carrying"),
+}
+
+
+@st.composite
+def phrase_leaf(draw: st.DrawFn) -> Tree:
+    kind = draw(st.sampled_from(sorted(PHRASE_FORMS)))
+    phrase, next_step, negated = draw(st.sampled_from(PHRASE_FORMS[kind]))
+    name = draw(st.sampled_from(PHRASE_NAMES[kind]))
+    return Tree("leaf", leaf=(f"{phrase} {name}", name, next_step, negated))
+
+
+def trees(leaf: st.SearchStrategy[Tree]) -> st.SearchStrategy[Tree]:
+    def extend(children: st.SearchStrategy[Tree]) -> st.SearchStrategy[Tree]:
+        unary = children.map(lambda child: Tree("not", (child,)))
+        binary = st.tuples(st.sampled_from(["and", "or", "implies", "iff"]), children, children)
+        return unary | binary.map(lambda t: Tree(t[0], (t[1], t[2])))
+
+    return st.recursive(leaf, extend, max_leaves=6)
+
+
+@st.composite
+def rendered(draw: st.DrawFn, tree: Tree) -> str:
+    """Render a tree with random spellings and the parentheses its precedence needs, sometimes more."""
+    if tree.op == "leaf":
+        return tree.leaf[0]
+    level = PRECEDENCE[tree.op]
+    parts = []
+    for child in tree.args:
+        text = draw(rendered(child))
+        needs = child.op != "leaf" and PRECEDENCE[child.op] <= level and child.op != "not"
+        if needs or (child.op != "leaf" and draw(st.booleans())):
+            text = f"({text})"
+        parts.append(text)
+    word = draw(st.sampled_from(SPELLINGS[tree.op]))
+    return f"{word}{parts[0]}" if tree.op == "not" else f"{parts[0]} {word} {parts[1]}"
+
+
+def value(tree: Tree, now: dict[str, bool], after: dict[str, bool], *, all_next: bool) -> bool:
+    match tree.op:
+        case "leaf":
+            _, name, next_step, negated = tree.leaf
+            result = (after if next_step or all_next else now)[name]
+            return not result if negated else result
+        case "not":
+            return not value(tree.args[0], now, after, all_next=all_next)
+        case _:
+            left, right = (value(arg, now, after, all_next=all_next) for arg in tree.args)
+            return {
+                "and": left and right,
+                "or": left or right,
+                "implies": not left or right,
+                "iff": left == right,
+            }[tree.op]
+
+
+def assignments(seed: int) -> list[tuple[dict[str, bool], dict[str, bool]]]:
+    """Return 64 (now, next) pairs of values for every name, fixed by the seed."""
+    import random
+
+    generator = random.Random(seed)
+    return [
+        ({n: generator.random() < 0.5 for n in ALL_NAMES}, {n: generator.random() < 0.5 for n in ALL_NAMES})
+        for _ in range(64)
+    ]
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_a_safety_means_its_boolean_expression_at_the_next_step(data: st.DataObject) -> None:
+    tree = data.draw(trees(leaves(ALL_NAMES)))
+    text = data.draw(rendered(tree))
+    (conjunct,) = compile_body(f"Always radio and ({text})").spec.sys_safety
+    for now, after in assignments(len(text)):
+        expected = after["radio"] and value(tree, now, after, all_next=True)
+        assert gr1.evaluate(conjunct.formula, now, after) == expected, text
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_each_phrase_sets_the_step_its_name_is_read_at(data: st.DataObject) -> None:
+    tree = data.draw(trees(phrase_leaf()))
+    text = data.draw(rendered(tree))
+    safety = compile_body(f"If {text} then do pick_up").spec.sys_safety
+    liveness = compile_body(f"If {text} then visit kitchen").spec.sys_liveness
+    for now, after in assignments(len(text)):
+        cond = value(tree, now, after, all_next=False)
+        assert gr1.evaluate(safety[0].formula, now, after) == (not cond or after["pick_up"]), text
+        cond_now = value(tree, now, now, all_next=False)
+        assert gr1.evaluate(liveness[0].formula, now, after) == (not cond_now or now["kitchen"]), text
