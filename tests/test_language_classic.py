@@ -331,6 +331,8 @@ PHRASES = [
     ("you are not activating radio", "!radio' -> pick_up'"),
     # action, past
     ("you activated radio", "radio -> pick_up'"),
+    ("activated radio", "radio -> pick_up'"),
+    ("did not sense fire", "!fire -> pick_up'"),
     ("the robot activated radio", "radio -> pick_up'"),
     ("you did not activate radio", "!radio -> pick_up'"),
     ("the robot did not activate radio", "!radio -> pick_up'"),

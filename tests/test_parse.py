@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import itertools
 import re
+from pathlib import Path
 
 import pytest
 
@@ -292,6 +293,13 @@ def test_reserved_words_cover_the_sentence_keywords() -> None:
         assert word in RESERVED
 
 
+def test_the_language_reference_lists_exactly_the_reserved_words() -> None:
+    doc = (Path(__file__).resolve().parent.parent / "docs" / "language.md").read_text(encoding="utf-8")
+    listed = re.search(r"Reserved words[^`]*`([^`]*)`", doc)
+    assert listed is not None
+    assert sorted(listed.group(1).split()) == sorted(RESERVED)
+
+
 @pytest.mark.parametrize("name", ["9lives", "two words", "a-b", "fire!"])
 def test_bad_names(name: str) -> None:
     (error,) = parsed(f"sensors: [{name}]\n---\n")[1]
@@ -368,6 +376,17 @@ def test_duplicate_names_across_kinds_and_with_regions() -> None:
         ("duplicate-name", (3, 18), "'porch' is already a region"),
         ("duplicate-name", (4, 11), "'fire' is already a sensor"),
     ]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: a sensor, action or custom named like a region bit (bit0, bit1, ...) is not reported by "
+    "parse.py or check_names; with the binary encoding, encode_regions._check_bit_names raises ValueError "
+    "(a crash, not a diagnostic)",
+)
+def test_a_declared_name_that_is_a_region_bit_is_an_error() -> None:
+    found = compile_errors("map: h.map.yaml\nsensors: [bit0]\nactions: [radio]\n---\nIf bit0 then do radio\n")
+    assert [underlined(e) for e in found] == ["bit0"]
 
 
 def test_a_missing_map_is_reported_at_the_map_setting() -> None:
