@@ -442,3 +442,24 @@ def test_a_thousand_regions_encode_quickly() -> None:
     encoded = encode_regions(spec_for(world, sys_liveness=(user(Var("c3_4")),)), world)
     assert encoded.regions is not None and len(encoded.regions.bits) == 10
     assert len(encoded.sys_safety) == side * side  # 1024 codes: all used, no valid-encoding conjunct
+
+
+@pytest.mark.parametrize("n", range(1, 10))
+def test_binary_constraints_allow_exactly_the_region_codes_and_moves(n: int) -> None:
+    world = strip(n)  # r_i next to r_{i-1} and r_{i+1}
+    encoded = encode_regions(spec_for(world), world)
+    assert encoded.regions is not None
+    width = len(encoded.regions.bits)
+    codes = [dict(zip(encoded.regions.bits, binary_code(c, width), strict=True)) for c in range(2**width)]
+    init = [
+        c
+        for c, values in enumerate(codes)
+        if all(gr1.evaluate(x.formula, values, values) for x in encoded.sys_init)
+    ]
+    assert init == list(range(n))
+    assert (len(encoded.sys_init) == 0) == (2**width == n)
+    for i, j in itertools.product(range(2**width), repeat=2):
+        allowed = all(gr1.evaluate(x.formula, codes[i], codes[j]) for x in encoded.sys_safety)
+        # the next code must name a region; from an unused code (never reached) no topology applies
+        expected = j < n and (i >= n or abs(i - j) <= 1)
+        assert allowed == expected, (i, j)
