@@ -84,39 +84,38 @@ Compiled = Callable[[Valuation, Valuation], bool]
 
 
 def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Compiled:
-    """Turn a formula into a function of (current, next) valuation tuples; same value as gr1.evaluate."""
+    """Turn a formula into a function of (current, next) valuation tuples; same value as gr1.evaluate.
+
+    The formula is printed as a Python expression over `now[k]` and `after[k]` and compiled once: the
+    games evaluate safety on every (state, next state) pair, which gr1.evaluate makes slow.
+    """
     position = {name: k for k, name in enumerate(variables)}
 
-    def build(node: gr1.Formula, primed: bool) -> Compiled:
+    def text(node: gr1.Formula, primed: bool) -> str:
         match node:
             case gr1.Const(value):
-                return lambda now, after: value
+                return repr(value)
             case gr1.Var(name):
-                k = position[name]
-                return (lambda now, after: after[k]) if primed else (lambda now, after: now[k])
+                return f"{'after' if primed else 'now'}[{position[name]}]"
             case gr1.Next(arg):
-                return build(arg, True)
+                return text(arg, True)
             case gr1.Not(arg):
-                inner = build(arg, primed)
-                return lambda now, after: not inner(now, after)
+                return f"(not {text(arg, primed)})"
             case gr1.And(args):
-                parts = [build(arg, primed) for arg in args]
-                return lambda now, after: all(part(now, after) for part in parts)
+                return "(" + " and ".join(text(arg, primed) for arg in args) + ")" if args else "True"
             case gr1.Or(args):
-                parts = [build(arg, primed) for arg in args]
-                return lambda now, after: any(part(now, after) for part in parts)
+                return "(" + " or ".join(text(arg, primed) for arg in args) + ")" if args else "False"
             case gr1.Implies(left, right):
-                first, second = build(left, primed), build(right, primed)
-                return lambda now, after: not first(now, after) or second(now, after)
+                return f"((not {text(left, primed)}) or {text(right, primed)})"
             case gr1.Iff(left, right):
-                first, second = build(left, primed), build(right, primed)
-                return lambda now, after: first(now, after) == second(now, after)
+                return f"({text(left, primed)} == {text(right, primed)})"
             case gr1.Stay():
                 raise ValueError("STAY must be expanded before brute force")
             case _:
                 assert_never(node)
 
-    return build(formula, False)
+    function: Compiled = eval(f"lambda now, after: bool({text(formula, False)})")
+    return function
 
 
 def solve(spec: gr1.Spec) -> Solution:
@@ -240,22 +239,35 @@ class ParityGame:
     @staticmethod
     def of(game: Game) -> ParityGame:
         successors: dict[Vertex, tuple[Vertex, ...]] = {WIN: (WIN,), LOSE: (LOSE,)}
-        queue = deque[Vertex](("env", s, 0, 0, 0) for s in range(len(game.states)))
-        while queue:
-            vertex = queue.popleft()
+        goals = _goal_masks(game)
+        stack: list[Vertex] = [("env", s, 0, 0, 0) for s in range(len(game.states))]
+        while stack:
+            vertex = stack.pop()
             if vertex in successors:
                 continue
-            successors[vertex] = following = _parity_successors(game, vertex)
-            queue.extend(following)
+            successors[vertex] = following = _parity_successors(game, goals, vertex)
+            stack.extend(following)
         predecessors: dict[Vertex, list[Vertex]] = {vertex: [] for vertex in successors}
         for vertex, following in successors.items():
             for target in following:
                 predecessors[target].append(vertex)
         owner = {vertex: ENV if vertex[0] == "env" else SYS for vertex in successors}
         priority = {vertex: _priority(vertex) for vertex in successors}
-        return ParityGame(
-            successors, {v: tuple(dict.fromkeys(p)) for v, p in predecessors.items()}, owner, priority
-        )
+        return ParityGame(successors, {v: tuple(p) for v, p in predecessors.items()}, owner, priority)
+
+
+def _goal_masks(game: Game) -> dict[tuple[int, int], tuple[int, int]]:
+    """Return, for each edge, the bit masks of the env goals and of the sys goals it satisfies."""
+    masks: dict[tuple[int, int], tuple[int, int]] = {}
+    for s, moves in enumerate(game.moves):
+        for move in moves:
+            for t in move.targets:
+                edge = (s, t)
+                masks[edge] = (
+                    sum(1 << i for i, goal in enumerate(game.env_goals) if edge in goal),
+                    sum(1 << j for j, goal in enumerate(game.sys_goals) if edge in goal),
+                )
+    return masks
 
 
 def _priority(vertex: Vertex) -> int:
@@ -270,34 +282,32 @@ def _priority(vertex: Vertex) -> int:
             return 0
 
 
-def _parity_successors(game: Game, vertex: Vertex) -> tuple[Vertex, ...]:
-    match vertex:
-        case ("env", int(s), e, k, _):
-            if not game.moves[s]:
-                return (WIN,)
-            return tuple(("sys", s, e, k, m) for m in range(len(game.moves[s])))
-        case ("sys", int(s), int(e), int(k), int(m)):
-            targets = game.moves[s][m].targets
-            if not targets:
-                return (LOSE,)
-            following = []
-            for t in targets:
-                e_next, env_round = _advance(game.env_goals, e, (s, t))
-                k_next, sys_round = _advance(game.sys_goals, k, (s, t))
-                colour = 2 if sys_round else 1 if env_round else 0
-                following.append(("env", t, e_next, k_next, colour))
-            return tuple(dict.fromkeys(following))
-        case _:
-            return (vertex,)
+def _parity_successors(
+    game: Game, goals: dict[tuple[int, int], tuple[int, int]], vertex: Vertex
+) -> tuple[Vertex, ...]:
+    kind, s, e, k, last = vertex
+    assert isinstance(s, int) and isinstance(e, int) and isinstance(k, int) and isinstance(last, int)
+    moves = game.moves[s]
+    if kind == "env":
+        return tuple(("sys", s, e, k, m) for m in range(len(moves))) if moves else (WIN,)
+    targets = moves[last].targets
+    if not targets:
+        return (LOSE,)
+    following: dict[Vertex, None] = {}
+    for t in targets:
+        env_mask, sys_mask = goals[s, t]
+        e_next, env_round = _advance(len(game.env_goals), e, env_mask)
+        k_next, sys_round = _advance(len(game.sys_goals), k, sys_mask)
+        colour = 2 if sys_round else 1 if env_round else 0
+        following["env", t, e_next, k_next, colour] = None
+    return tuple(following)
 
 
-def _advance(
-    goals: Sequence[frozenset[tuple[int, int]]], counter: int, edge: tuple[int, int]
-) -> tuple[int, bool]:
+def _advance(goals: int, counter: int, satisfied: int) -> tuple[int, bool]:
     """Advance a goal counter past goal `counter` if the edge satisfies it; say whether it wrapped."""
-    if edge not in goals[counter]:
+    if not satisfied >> counter & 1:
         return counter, False
-    following = (counter + 1) % len(goals)
+    following = (counter + 1) % goals
     return following, following == 0
 
 
