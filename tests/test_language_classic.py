@@ -425,6 +425,89 @@ def test_not_after_a_phrase() -> None:
     assert only("If you are sensing not fire then do radio") == ("sys_safety", "!fire' -> radio'")
 
 
+# Patterns from LTLMoP's example specs (hide-and-seek, robot waiter, taxi), restated in the house.
+USAGE = [
+    (
+        "If you were activating start of carrying then stay there",
+        "sys_safety",
+        "!carrying & carrying' -> STAY",
+    ),
+    (
+        "Do radio if and only if you were not activating pick_up and you are activating pick_up",
+        "sys_safety",
+        "!pick_up & pick_up' <-> radio'",
+    ),
+    (
+        "If you were activating carrying and you are not activating carrying and you were activating radio "
+        "then do not radio",
+        "sys_safety",
+        "carrying & !carrying' & radio -> !radio'",
+    ),
+    (
+        "Do pick_up if and only if you are not activating carrying and you are in (porch or kitchen)",
+        "sys_safety",
+        "!carrying' & (porch' | kitchen') <-> pick_up'",
+    ),
+    (
+        "If you were in porch or living or kitchen then do not person",
+        "env_safety",
+        "porch | living | kitchen -> !person'",
+    ),
+    (
+        "If you activated carrying and you are not in porch then do carrying",
+        "sys_safety",
+        "carrying & !porch' -> carrying'",
+    ),
+    ("robot starts with false", "sys_init", "!radio & !pick_up & !carrying"),
+    ("infinitely often person", "env_liveness", "person"),
+]
+
+
+@pytest.mark.parametrize(("sentence", "part", "formula"), USAGE)
+def test_usage_patterns_of_ltlmop_examples(sentence: str, part: str, formula: str) -> None:
+    assert only(sentence) == (part, formula)
+
+
+def test_set_reset_with_nested_parentheses() -> None:
+    sentence = "carrying is set on ((radio and fire) or (not radio and person)) and reset on (radio and fire)"
+    assert lowered(sentence)["sys_safety"] == [
+        "(radio & fire' | !radio & person') & !(radio & fire') -> carrying'",
+        "radio & fire' -> !carrying'",
+        "carrying & !(radio & fire') -> carrying'",
+        "!carrying & !(radio & fire' | !radio & person') -> !carrying'",
+    ]
+
+
+# Sentences LTLMoP accepts (its parser deletes commas and, in its original regexes, every safety keyword)
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: LTLMoP accepts these (commas are deleted; 'do not sense X' loses both keywords, as in its "
+    "volcano example); grammar.lark has no comma there and no 'do not sense', so we give syntax errors",
+)
+@pytest.mark.parametrize(
+    ("sentence", "expected"),
+    [
+        ("If you were in porch then do not sense person", {"env_safety": ["porch -> !person'"]}),
+        ("Do radio, unless you are sensing fire", {"sys_safety": ["radio' | fire'"]}),
+        ("Go to porch, and stay there", {"sys_safety": ["porch -> STAY"], "sys_liveness": ["porch"]}),
+        (
+            "carrying is set on pick_up, and reset on radio",
+            {
+                "sys_safety": [
+                    "pick_up & !radio -> carrying'",
+                    "radio -> !carrying'",
+                    "carrying & !radio -> carrying'",
+                    "!carrying & !pick_up -> !carrying'",
+                ]
+            },
+        ),
+    ],
+)
+def test_sentences_ltlmop_accepts(sentence: str, expected: dict[str, list[str]]) -> None:
+    found = {part: texts for part, texts in lowered(sentence).items() if texts}
+    assert found == expected
+
+
 # ---------------------------------------------------------------- the environment safety rule
 
 
