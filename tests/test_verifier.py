@@ -4,12 +4,19 @@ from __future__ import annotations
 
 import dataclasses
 import random
+from pathlib import Path
 
+import pytest
+
+from backends import solver
 from backends.automaton import Automaton, State
+from backends.automaton_json import emit_automaton_json
+from backends.slugsin import emit_slugsin, read_slugsin
 from backends.verifier import verify
 from backends.verifier.scc import strongly_connected_components
 from backends.verifier.valuations import models, partial_evaluate, project
 from compiler import gr1
+from hindsight.cli import main
 from tests import bruteforce
 from tests.games import seeded_specs
 
@@ -216,3 +223,59 @@ def test_tarjan_handles_deep_graphs_without_recursion() -> None:
     assert chain == [tuple(range(size))]
     line = strongly_connected_components(range(size), lambda n: [n + 1] if n + 1 < size else [])
     assert len(line) == size and line[0] == (size - 1,)
+
+
+# ---------------------------------------------------------------- hindsight verify
+
+
+def write_pair(tmp_path: Path, automaton_text: str, spec_text: str) -> tuple[str, str]:
+    automaton_path, spec_path = tmp_path / "strategy.json", tmp_path / "game.slugsin"
+    automaton_path.write_text(automaton_text, encoding="utf-8")
+    spec_path.write_text(spec_text, encoding="utf-8")
+    return str(automaton_path), str(spec_path)
+
+
+FOLLOW_SLUGSIN = dataclasses.replace(FOLLOW, initial="standard")
+
+
+def test_verify_command_accepts_a_correct_automaton(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    solution = bruteforce.solve(FOLLOW_SLUGSIN)
+    assert solution.automaton is not None
+    paths = write_pair(tmp_path, emit_automaton_json(solution.automaton), emit_slugsin(FOLLOW_SLUGSIN))
+    assert main(["verify", *paths]) == 0
+    assert capsys.readouterr().out.startswith("ok: ")
+
+
+def test_verify_command_lists_problems(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    solution = bruteforce.solve(FOLLOW_SLUGSIN)
+    assert solution.automaton is not None
+    first = solution.automaton.states[0]
+    broken = dataclasses.replace(
+        solution.automaton,
+        states=(dataclasses.replace(first, successors=first.successors[1:]), *solution.automaton.states[1:]),
+    )
+    paths = write_pair(tmp_path, emit_automaton_json(broken), emit_slugsin(FOLLOW_SLUGSIN))
+    assert main(["verify", *paths]) == 1
+    out = capsys.readouterr().out
+    assert "[missing-successor]" in out and "problems" in out.splitlines()[-1]
+
+
+def test_verify_command_refuses_unreadable_files(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["verify", str(tmp_path / "none.json"), str(tmp_path / "none.slugsin")]) == 2
+    assert "cannot read" in capsys.readouterr().err
+    paths = write_pair(tmp_path, "{", emit_slugsin(FOLLOW_SLUGSIN))
+    assert main(["verify", *paths]) == 2
+    assert main(["verify", paths[0], str(tmp_path / "spec.txt")]) == 2
+
+
+def test_our_solver_strategy_for_an_ltlmop_spec_passes(tmp_path: Path) -> None:
+    path = Path(__file__).parent.parent / "bench" / "slugs" / "firefighting.slugsin"
+    spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
+    for semantics in ("standard", "robotics"):
+        result = solver.solve(dataclasses.replace(spec, initial=semantics))
+        assert isinstance(result, solver.Realizable) and result.automaton is not None
+        verdict = verify(result.automaton, dataclasses.replace(spec, initial=semantics))
+        assert verdict.ok, verdict.problems[:3]
+        assert verdict.reachable_states == len(result.automaton.states)

@@ -1,0 +1,118 @@
+"""`hindsight verify AUTOMATON SPEC`: check a synthesized automaton against its GR(1) spec.
+
+In: an automaton in Hindsight's JSON (or slugs' JSON with `--slugs-json`) and the spec it claims to
+realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok` and what was checked,
+or every problem the verifier found (states, variables, the broken conjunct) on stdout. Exit code 0 ok,
+1 problems, 2 usage (missing or malformed files).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+from backends.automaton import Automaton
+from compiler import gr1
+
+OK, PROBLEMS, USAGE = 0, 1, 2
+
+
+class UsageError(Exception):
+    """A file that cannot be read as what it should be: one line on stderr, exit code 2."""
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the `verify` subcommand and its options."""
+    parser = subparsers.add_parser("verify", help="check a synthesized automaton against its spec")
+    parser.add_argument("automaton", metavar="AUTOMATON", help="the automaton, Hindsight's .json")
+    parser.add_argument("spec", metavar="SPEC", help="its spec: a .slugsin file or a .spec mission")
+    parser.add_argument(
+        "--slugs-json", action="store_true", help="AUTOMATON is slugs' --explicitStrategy --jsonOutput"
+    )
+    parser.add_argument(
+        "--semantics",
+        choices=("robotics", "standard"),
+        help="initial-state semantics (default: the automaton's for .slugsin, the mission's for .spec)",
+    )
+    parser.add_argument(
+        "--max-problems", metavar="N", type=int, default=20, help="print at most N problems (default 20)"
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run `hindsight verify` on parsed arguments; return the exit code."""
+    from backends.verifier import verify
+
+    try:
+        spec = load_spec(Path(args.spec))
+        automaton = load_automaton(Path(args.automaton), spec, slugs=args.slugs_json)
+    except UsageError as error:
+        print(f"hindsight verify: error: {error}", file=sys.stderr)
+        return USAGE
+    semantics = args.semantics or (
+        automaton.semantics if Path(args.spec).suffix == ".slugsin" else spec.initial
+    )
+    spec = dataclasses.replace(spec, initial=semantics)
+    if args.slugs_json:  # slugs' JSON does not say which semantics it was built for
+        automaton = dataclasses.replace(automaton, semantics=semantics)
+    verdict = verify(automaton, spec)
+    if verdict.ok:
+        print(
+            f"ok: {len(automaton.initial)} initial states, {verdict.reachable_states} reachable states and"
+            f" {verdict.transitions} transitions satisfy {spec.name or args.spec} ({semantics} semantics)"
+        )
+        return OK
+    for problem in verdict.problems[: args.max_problems]:
+        print(problem)
+    hidden = len(verdict.problems) - args.max_problems
+    more = f" ({hidden} not shown)" if hidden > 0 else ""
+    print(f"{len(verdict.problems)} problems{more}: the automaton does not realize {spec.name or args.spec}")
+    return PROBLEMS
+
+
+def load_spec(path: Path) -> gr1.Spec:
+    """Read a .slugsin file or compile a .spec mission; raise UsageError on anything unreadable."""
+    text = _read(path)
+    match path.suffix:
+        case ".slugsin":
+            from backends.slugsin import SlugsinError, read_slugsin
+
+            try:
+                return read_slugsin(text, str(path))
+            except SlugsinError as error:
+                raise UsageError(str(error)) from None
+        case ".spec":
+            from compiler.diagnostics import CompileError, render_all
+            from compiler.pipeline import compile_source
+            from compiler.source import Source
+
+            try:
+                return compile_source(Source(str(path), text)).spec
+            except CompileError as error:
+                raise UsageError(
+                    f"{path} does not compile:\n{render_all(error.diagnostics).rstrip()}"
+                ) from None
+        case _:
+            raise UsageError(f"{path}: expected a .slugsin or .spec file")
+
+
+def load_automaton(path: Path, spec: gr1.Spec, *, slugs: bool) -> Automaton:
+    """Read an automaton in our JSON, or slugs' (its variables split into the spec's inputs and outputs)."""
+    from backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
+
+    text = _read(path)
+    try:
+        return read_slugs_json(text, spec.inputs) if slugs else read_automaton_json(text)
+    except AutomatonFormatError as error:
+        raise UsageError(f"{path}: {error}") from None
+
+
+def _read(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise UsageError(f"cannot read {path}: {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise UsageError(f"{path} is not UTF-8 text: {error.reason}") from None
