@@ -418,6 +418,31 @@ def test_phrase_groups_the_text_up_to_the_next_phrase() -> None:
 
 @pytest.mark.xfail(
     strict=True,
+    reason="BUG: as in LTLMoP's predator example ('you are in Dock or Field or ...'), LTLMoP reads "
+    "'(fire') & (porch' | living' | kitchen')'; grammar.lark's 'PHRASE atom' gives "
+    "\"fire' & porch' | living' | kitchen' -> radio'\", which lets the robot radio from living anywhere",
+)
+def test_a_phrase_governs_a_disjunction_of_regions() -> None:
+    assert only("If you are sensing fire and you are in porch or living or kitchen then do radio") == (
+        "sys_safety",
+        "fire' & (porch' | living' | kitchen') -> radio'",
+    )
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="BUG: as in LTLMoP's grocery example ('you are not activating spill_top and spill_bottom'), "
+    "LTLMoP negates the conjunction: 'radio & !(carrying & pick_up)'; we give 'radio & !carrying & pick_up'",
+)
+def test_a_negated_phrase_in_a_goal_negates_the_conjunction() -> None:
+    sentence = (
+        "If you are activating radio and you are not activating carrying and pick_up then visit kitchen"
+    )
+    assert only(sentence) == ("sys_liveness", "radio & !(carrying & pick_up) -> kitchen")
+
+
+@pytest.mark.xfail(
+    strict=True,
     reason="BUG: LTLMoP accepts 'not' right after a phrase ('you are sensing not fire' gives \"!fire'\"); "
     "grammar.lark's 'PHRASE atom' has no 'not' in atom, so this is a syntax error",
 )
