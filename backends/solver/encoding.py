@@ -35,6 +35,7 @@ Function = cudd.Function  # type: ignore[attr-defined]
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = cudd.and_exists  # type: ignore[attr-defined]
 
 CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes
+REORDER_DURING_ENCODING = 50_000  # a conjunct this big turns dynamic reordering on while encoding
 
 
 @dataclass(frozen=True, slots=True)
@@ -84,9 +85,14 @@ def primed(name: str) -> str:
 def encode_spec(
     spec: gr1.Spec, *, reorder: bool = True, cluster_nodes: int = CLUSTER_NODES, group_primes: bool = False
 ) -> Encoding:
-    """Build the BDD encoding of a spec in a fresh manager."""
+    """Build the BDD encoding of a spec in a fresh manager.
+
+    Dynamic reordering starts after the encoding (or as soon as one conjunct's BDD grows past
+    `REORDER_DURING_ENCODING` nodes): sifting for the sake of the relation alone picked orders that made
+    the fixpoint 2-7x slower on our benchmarks, while the declared order is usually fine to build it.
+    """
     bdd = BDD()
-    bdd.configure(reordering=reorder)
+    bdd.configure(reordering=False)
     for variable in spec.variables:
         bdd.declare(variable.name, primed(variable.name))
         if group_primes:
@@ -94,7 +100,13 @@ def encode_spec(
     memo: dict[tuple[int, bool], Function] = {}
 
     def translate_all(part: Sequence[gr1.Conjunct]) -> list[Function]:
-        return [translate(bdd, conjunct.formula, memo) for conjunct in part]
+        result = []
+        for conjunct in part:
+            u = translate(bdd, conjunct.formula, memo)
+            if reorder and u.dag_size > REORDER_DURING_ENCODING:
+                bdd.configure(reordering=True)
+            result.append(u)
+        return result
 
     def conjoin(part: Sequence[gr1.Conjunct]) -> Function:
         result = bdd.true
@@ -104,9 +116,7 @@ def encode_spec(
 
     env_primed = tuple(primed(v.name) for v in spec.variables if v.is_input)
     sys_primed = tuple(primed(v.name) for v in spec.variables if not v.is_input)
-    env_liveness = tuple(translate_all(spec.env_liveness)) or (bdd.true,)
-    sys_liveness = tuple(translate_all(spec.sys_liveness)) or (bdd.true,)
-    return Encoding(
+    encoding = Encoding(
         bdd=bdd,
         inputs=spec.inputs,
         outputs=spec.outputs,
@@ -114,9 +124,11 @@ def encode_spec(
         sys_init=conjoin(spec.sys_init),
         env_safety=partition(bdd, _split(translate_all(spec.env_safety), bdd), env_primed, cluster_nodes),
         sys_safety=partition(bdd, _split(translate_all(spec.sys_safety), bdd), sys_primed, cluster_nodes),
-        env_liveness=env_liveness,
-        sys_liveness=sys_liveness,
+        env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
+        sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
     )
+    bdd.configure(reordering=reorder)
+    return encoding
 
 
 def _split(parts: list[Function], bdd: BDD) -> list[Function]:
@@ -149,7 +161,86 @@ def partition(bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cl
 
 def translate(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
     """Return the BDD of a formula, reusing `memo` (keyed by node identity and primed-ness)."""
-    # An explicit stack: slugsin formulas nest deeper than Python's recursion limit.
+    try:
+        return _translate_recursive(bdd, formula, False, memo)
+    except RecursionError:
+        # slugsin formulas can nest deeper than Python's recursion limit; the memo keeps what was done
+        return _translate_iterative(bdd, formula, memo)
+
+
+def _literal(node: gr1.Formula, is_primed: bool) -> tuple[str, bool] | None:
+    """Return (BDD variable, value) when the node is a possibly negated, possibly primed variable."""
+    value = True
+    if isinstance(node, gr1.Not):
+        node, value = node.arg, False
+    if isinstance(node, gr1.Next):
+        node, is_primed = node.arg, True
+    if isinstance(node, gr1.Var):
+        return (primed(node.name) if is_primed else node.name), value
+    return None
+
+
+def _translate_recursive(
+    bdd: BDD, node: gr1.Formula, is_primed: bool, memo: dict[tuple[int, bool], Function]
+) -> Function:
+    key = (id(node), is_primed)
+    u = memo.get(key)
+    if u is not None:
+        return u
+    match node:
+        case gr1.Var(name):
+            u = bdd.var(primed(name) if is_primed else name)
+        case gr1.Next(arg):
+            u = _translate_recursive(bdd, arg, True, memo)
+        case gr1.Not(arg):
+            u = ~_translate_recursive(bdd, arg, is_primed, memo)
+        case gr1.And(args):
+            cube = _cube(args, is_primed)
+            if cube is not None:
+                u = bdd.cube(cube) if cube else bdd.false
+            else:
+                u = bdd.true
+                for arg in args:
+                    u &= _translate_recursive(bdd, arg, is_primed, memo)
+                    if u == bdd.false:
+                        break
+        case gr1.Or(args):
+            u = bdd.false
+            for arg in args:
+                u |= _translate_recursive(bdd, arg, is_primed, memo)
+                if u == bdd.true:
+                    break
+        case gr1.Implies(left, right):
+            u = ~_translate_recursive(bdd, left, is_primed, memo) | _translate_recursive(
+                bdd, right, is_primed, memo
+            )
+        case gr1.Iff(left, right):
+            u = _translate_recursive(bdd, left, is_primed, memo).equiv(
+                _translate_recursive(bdd, right, is_primed, memo)
+            )
+        case gr1.Const() | gr1.Stay():
+            u = _combine(bdd, node, is_primed, [])
+        case _:
+            assert_never(node)
+    memo[key] = u
+    return u
+
+
+def _cube(args: tuple[gr1.Formula, ...], is_primed: bool) -> dict[str, bool] | None:
+    """Return a conjunction of literals as a cube (empty when contradictory), or None if it is not one."""
+    cube: dict[str, bool] = {}
+    for arg in args:
+        literal = _literal(arg, is_primed)
+        if literal is None:
+            return None
+        name, value = literal
+        if cube.get(name, value) != value:
+            return {}
+        cube[name] = value
+    return cube
+
+
+def _translate_iterative(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
     stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
     while stack:
         node, is_primed, expanded = stack.pop()
@@ -189,7 +280,7 @@ def _combine(bdd: BDD, node: gr1.Formula, is_primed: bool, values: list[Function
             return bdd.true if value else bdd.false
         case gr1.Var(name):
             return bdd.var(primed(name) if is_primed else name)
-        case gr1.Next() | gr1.Stay():
+        case gr1.Next():
             return values[0]
         case gr1.Not():
             return ~values[0]
@@ -207,5 +298,7 @@ def _combine(bdd: BDD, node: gr1.Formula, is_primed: bool, values: list[Function
             return ~values[0] | values[1]
         case gr1.Iff():
             return values[0].equiv(values[1])
+        case gr1.Stay():
+            raise AssertionError("STAY must be expanded by encode_regions before solving")
         case _:
             assert_never(node)
