@@ -16,10 +16,11 @@ Robot starts in porch with false
 If you were in porch then do not person
 Always not (fire and hazardous_item)
 Infinitely often sense not fire
+Infinitely often sense not person
 If you are sensing fire then sense not hazardous_item
 
 # Safety
-Always not bedroom unless you are sensing person
+Do not extinguish unless you are sensing fire
 Do radio if and only if you are sensing person
 If you are sensing fire then do not living
 If start of fire then do extinguish
@@ -29,7 +30,7 @@ If you are sensing hazardous_item and you are not activating carrying_item then 
 If you did not activate pick_up then do not drop
 carrying_item is set on pick_up and reset on drop
 alarm is toggled on start of fire or end of fire
-If you are sensing fire then stay there
+If you are sensing person and you are not sensing fire then stay there
 
 # Goals
 Visit deck

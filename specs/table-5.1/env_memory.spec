@@ -6,4 +6,5 @@ Robot starts in entrance
 Environment starts with false
 After each time you have sensed alarm, infinitely often sense all_clear
 If you are sensing alarm then stay there
+Infinitely often sense not alarm
 Repeatedly visit kitchen
