@@ -1,15 +1,17 @@
 """The golden files: what every bundled spec compiles to, computed here, and `make golden` to rewrite them.
 
 In: `specs/**/*.spec`. Out: for a spec `specs/X.spec`, `golden/X/` with `<pass>.txt` (the dump after
-each pass), every file `hindsight compile` writes (text targets; automaton files once the solver is
-installed; never pictures) and `stderr.txt` when the run printed warnings. For `specs/errors/Y.spec`,
-`golden/errors/Y.txt`: the line `exit: N`, then the exact stderr. `python -m tests.golden_update`
-rewrites every golden, deletes orphans and prints what changed; tests/test_golden.py compares.
+each pass), every file `hindsight compile --synth` writes (text targets and automaton files; never
+pictures, which are not drawn here) and `run.txt` (its exit code, stdout and stderr). For
+`specs/errors/Y.spec`, `golden/errors/Y.txt`: the line `exit: N`, then the exact stderr.
+`python -m tests.golden_update` rewrites every golden, deletes orphans and prints what changed;
+tests/test_golden.py compares.
 """
 
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import os
 import shutil
@@ -56,11 +58,27 @@ def in_repo() -> Iterator[None]:
 
 
 def run_cli(*argv: str) -> tuple[int, str, str]:
-    """Run the command line in this process; return (exit code, stdout, stderr)."""
+    """Run the command line in this process, drawing no pictures; return (exit code, stdout, stderr)."""
     out, err = io.StringIO(), io.StringIO()
-    with in_repo(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    with in_repo(), no_pictures(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
         code = cli.main(list(argv))
     return code, out.getvalue(), err.getvalue()
+
+
+def path_without_graphviz(path: str) -> str:
+    """Return a PATH without the directories that hold Graphviz's `dot`."""
+    return os.pathsep.join(d for d in path.split(os.pathsep) if d and not shutil.which("dot", path=d))
+
+
+@contextlib.contextmanager
+def no_pictures() -> Iterator[None]:
+    """Hide Graphviz's `dot` for a while: pictures are no goldens, and laying them out takes seconds."""
+    before = os.environ.get("PATH", "")
+    os.environ["PATH"] = path_without_graphviz(before)
+    try:
+        yield
+    finally:
+        os.environ["PATH"] = before
 
 
 def solver_installed() -> bool:
@@ -85,14 +103,17 @@ def expected_files(spec: str) -> dict[str, str]:
     with tempfile.TemporaryDirectory() as directory:
         output = Path(directory) / "out"
         synth = ("--synth",) if solver_installed() else ()
-        code, _, stderr = run_cli("compile", spec, "-o", str(output), *synth)
-        assert code == 0, f"{spec} does not compile (exit {code}):\n{stderr}"
+        code, stdout, stderr = run_cli("compile", spec, "-o", str(output), *synth)
+        unrealizable = code == cli.SPEC_ERROR and stdout.startswith("unrealizable")
+        assert code == cli.OK or unrealizable, f"{spec} does not compile (exit {code}):\n{stderr}"
         for path in sorted(output.rglob("*")):
             if path.is_file() and path.suffix not in PICTURES:
                 files[path.relative_to(output).as_posix()] = path.read_text(encoding="utf-8")
-    if stderr:
-        files["stderr.txt"] = stderr
+    files["run.txt"] = f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
     return files
+
+
+cached_expected_files = functools.cache(expected_files)
 
 
 def expected_goldens() -> dict[Path, str]:
@@ -103,7 +124,7 @@ def expected_goldens() -> dict[Path, str]:
             goldens[golden_path(spec)] = expected_error(spec)
         else:
             directory = golden_path(spec)
-            for name, text in expected_files(spec).items():
+            for name, text in cached_expected_files(spec).items():
                 goldens[directory / name] = text
     return goldens
 

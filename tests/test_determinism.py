@@ -12,17 +12,18 @@ import pytest
 from tests import golden_update as golden
 
 SPECS = golden.spec_paths()
-# One process compiles every bundled spec through the command line, each into its own directory, and
-# saves the stderr and exit code of the error specs beside them.
+SYNTH = ("--synth",) if golden.solver_installed() else ()
+# One process compiles every bundled spec through the command line (with --synth when the solver is
+# installed), each into its own directory, and saves the exit code and stderr beside the files.
 SCRIPT = """
 import contextlib, io, pathlib, sys
 from hindsight import cli
-root = pathlib.Path(sys.argv[1])
-for index, spec in enumerate(sys.argv[2:]):
+root, synth = pathlib.Path(sys.argv[1]), sys.argv[2:3] if sys.argv[2] == "--synth" else []
+for index, spec in enumerate(sys.argv[2 + len(synth):]):
     out = root / str(index)
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
-        code = cli.main(["compile", spec, "-o", str(out / "files")])
+        code = cli.main(["compile", spec, "-o", str(out / "files"), *synth])
     out.mkdir(parents=True, exist_ok=True)
     (out / "status.txt").write_text(f"exit: {code}\\n{err.getvalue()}")
 """
@@ -44,9 +45,14 @@ def test_outputs_do_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
     outputs = []
     for seed in ("0", "12345"):
         root = tmp_path / seed
-        environment = {**os.environ, "PYTHONHASHSEED": seed}
+        # Pictures are not compared, and drawing them takes seconds: hide Graphviz.
+        path = golden.path_without_graphviz(os.environ.get("PATH", ""))
+        environment = {**os.environ, "PYTHONHASHSEED": seed, "PATH": path}
         subprocess.run(
-            [sys.executable, "-c", SCRIPT, str(root), *SPECS], cwd=golden.REPO, env=environment, check=True
+            [sys.executable, "-c", SCRIPT, str(root), *SYNTH, *SPECS],
+            cwd=golden.REPO,
+            env=environment,
+            check=True,
         )
         outputs.append(snapshot(root))
     first, second = outputs

@@ -30,7 +30,7 @@ def _compare(path: Path, text: str) -> None:
 @pytest.mark.parametrize("spec", [s for s in SPECS if not golden.is_error_spec(s)])
 def test_spec_matches_its_golden_directory(spec: str) -> None:
     directory = golden.golden_path(spec)
-    expected = golden.expected_files(spec)
+    expected = golden.cached_expected_files(spec)
     stale = sorted(p.name for p in directory.glob("*") if p.is_file() and p.name not in expected)
     for name, text in sorted(expected.items()):
         _compare(directory / name, text)
@@ -49,7 +49,7 @@ def test_no_golden_is_an_orphan() -> None:
         if golden.is_error_spec(spec):
             expected.add(path)
         else:
-            expected.update(path / name for name in golden.expected_files(spec))
+            expected.update(path / name for name in golden.cached_expected_files(spec))
     orphans = [str(p.relative_to(golden.REPO)) for p in golden.orphans(expected)]
     assert not orphans, f"golden files with no spec behind them (run `make golden`): {orphans}"
 
