@@ -16,7 +16,7 @@ from compiler.pipeline import PASS_NAMES, Unit, compile_file
 from compiler.source import Source, Span
 from hindsight import cli
 from hindsight.check import _Equivalence, check_compilation, validate_unit
-from tests.golden_update import REPO, in_repo
+from tests.golden_update import REPO, in_repo, solver_installed
 
 SPEC = "specs/firefighting.spec"
 BROKEN = "specs/errors/syntax-error.spec"
@@ -211,3 +211,25 @@ def test_help_lists_the_commands(capsys: pytest.CaptureFixture[str]) -> None:
     assert exit_.value.code == 0
     out = capsys.readouterr().out
     assert "compile" in out and "explain" in out
+
+
+@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
+def test_synth_writes_the_automaton_and_its_picture(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    spec = "specs/table-5.1/type2_at_least_once.spec"
+    code, stdout, stderr = run(capsys, "compile", spec, "-o", str(tmp_path), "--synth", "--emit", "gr1")
+    assert (code, stdout, stderr) == (0, "realizable\n", "")
+    names = sorted(snapshot(tmp_path))
+    assert {"type2_at_least_once.gr1", "type2_at_least_once.json", "type2_at_least_once.aut"} <= set(names)
+    assert "type2_at_least_once.dot" in names
+    if shutil.which("dot"):
+        assert "type2_at_least_once.png" in names
+    automaton = json.loads((tmp_path / "type2_at_least_once.json").read_text(encoding="utf-8"))
+    assert automaton["states"], "a realizable spec has a strategy with states"
+
+
+@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
+def test_synth_subcommand_is_wired_in(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    code, stdout, _ = run(capsys, "synth", "bench/slugs/unrealizable1.slugsin", "-o", str(tmp_path))
+    assert (code, stdout) == (cli.SPEC_ERROR, "unrealizable\n")
