@@ -378,6 +378,13 @@ def test_duplicate_names_across_kinds_and_with_regions() -> None:
     ]
 
 
+def test_a_name_listed_twice_is_a_duplicate() -> None:
+    found = compile_errors("map: h.map.yaml\nsensors: [fire, fire]\n---\nIf fire then visit porch\n")
+    assert [(e.code, position(e), e.message) for e in found] == [
+        ("duplicate-name", (2, 17), "'fire' is already a sensor")
+    ]
+
+
 @pytest.mark.xfail(
     strict=True,
     reason="BUG: a sensor, action or custom named like a region bit (bit0, bit1, ...) is not reported by "
