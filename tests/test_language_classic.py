@@ -974,6 +974,13 @@ def test_wrong_kind(sentence: str, name: str, message: str) -> None:
     assert error.message.startswith(message)
 
 
+def test_a_phrase_checks_every_name_of_its_parenthesized_expression() -> None:
+    # Intended difference: LTLMoP's iRobotCreate example writes "you are sensing (abort and
+    # confirmationmode)" with a custom inside and reads both next; we name the misfit.
+    error = one_error("If you are sensing (fire and carrying) then stay there")
+    assert (error.code, marked(error)) == ("wrong-kind", "carrying")
+
+
 @pytest.mark.xfail(
     strict=True,
     reason="BUG: check_names._check_name writes \"'radio' is a action\" (KIND_WORDS needs the article: "
