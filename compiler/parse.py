@@ -84,6 +84,7 @@ RESERVED = frozenset(
     ]
 )
 RESYNTHESIZE = "resynthesize"  # the special action of thesis Section 4.2.1, written re-synthesize
+BIT_PATTERN = re.compile(r"bit[0-9]+\Z")
 NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SENTENCE_WORDS = (
     "Always",
@@ -218,6 +219,14 @@ def _header_value(source: Source, key: str, node: yaml.Node, diagnostics: Diagno
                 item_span,
                 "names are letters, digits and '_', starting with a letter or '_'",
             )
+        elif BIT_PATTERN.match(name):
+            diagnostics.error(
+                "reserved-name",
+                f"'{name}' is the name of a region bit",
+                source,
+                item_span,
+                "binary region encoding names its variables bit0, bit1, ...; choose another name",
+            )
         elif name.lower() in RESERVED:
             diagnostics.error(
                 "reserved-name",
@@ -324,6 +333,13 @@ def _report_syntax_error(
         span = Span(base + max(0, position - 1), base + position)
     else:
         message = f"unexpected '{text[position : position + length]}'"
+    misspelt = _misspelt_start(text)
+    if misspelt is not None:
+        word, hint = misspelt
+        start = len(text) - len(text.lstrip())
+        span = Span(base + start, base + start + len(word))
+        diagnostics.error("syntax-error", f"a sentence cannot start with '{word}'", source, span, hint)
+        return
     expected = sorted(getattr(error, "expected", None) or getattr(error, "allowed", None) or ())
     words = [_TERMINAL_WORDS[name] for name in expected if name in _TERMINAL_WORDS]
     if words and len(words) <= 4:
@@ -331,14 +347,32 @@ def _report_syntax_error(
     diagnostics.error("syntax-error", message, source, span, _hint(text, position))
 
 
+START_WORDS = frozenset(
+    {w.split()[0].lower() for w in SENTENCE_WORDS}
+    | {"environment", "env", "robot", "you", "the", "after", "once", "only", "while", "eventually"}
+    | {"repeatedly", "start", "starts"}
+)
+
+
+def _misspelt_start(text: str) -> tuple[str, str] | None:
+    """Return the first word and a did-you-mean hint when the sentence starts with a misspelt keyword."""
+    words = text.split()
+    if not words or words[0].lower() in START_WORDS or re.search(r"\bis\s+(set|toggled)\b", text.lower()):
+        return None
+    close = did_you_mean(words[0].capitalize(), [w.split()[0] for w in SENTENCE_WORDS])
+    return (words[0], close) if close else None
+
+
 def _hint(text: str, position: int) -> str | None:
     lowered = " ".join(text.lower().split())
     if lowered.startswith("if ") and " then " not in f" {lowered} ":
         return "a conditional reads 'If <condition> then <requirement>'"
-    if re.search(
-        r"\bat least once\b|\bfrom now on\b|\brepeatedly\b|\bonly once\b|\bafter each time\b", lowered
+    if re.search(r"^(once|only once|only after)\b", lowered) and "from now on" not in lowered:
+        return "this memory sentence reads 'Once <condition> then <safety> from now on' (or '... until ...')"
+    if lowered.startswith("after ") and not re.search(
+        r"\brepeatedly\b|\buntil\b|^after (each|the first) time", lowered
     ):
-        return "this memory phrase is not in the classic grammar yet"
+        return "write 'After <condition> then <goal> repeatedly' or '... until <condition>'"
     if position == 0:
         first = text.split()[0] if text.split() else ""
         close = did_you_mean(first, [w.split()[0] for w in SENTENCE_WORDS])
@@ -439,18 +473,28 @@ class _Build(Transformer[Token, Any]):
     always_do = always
     do = always
 
+    sense = always
+
     @v_args(meta=True)
-    def sense(self, meta: Any, children: list[Any]) -> s.Safety:
-        return s.Safety(children[-1], "env", self._span(meta))
+    def do_all(self, meta: Any, children: list[Any]) -> s.Safety:
+        exprs = [c for c in children if not isinstance(c, Token)]
+        result = exprs[0]
+        for expr in exprs[1:]:
+            result = s.And(result, expr, self._span(meta))
+        return s.Safety(result, "auto", self._span(meta))
+
+    @v_args(meta=True)
+    def do_not_sense(self, meta: Any, children: list[Any]) -> s.Safety:
+        return s.Safety(s.Not(children[-1], children[-1].span), "auto", self._span(meta))
 
     @v_args(meta=True)
     def visit(self, meta: Any, children: list[Any]) -> s.Liveness:
         keyword: s.Keyword = "infinitely" if children[0].type == "INFINITELY_OFTEN" else "visit"
-        return s.Liveness(children[-1], "sys", keyword, self._span(meta))
+        return s.Liveness(children[-1], "auto", keyword, self._span(meta))
 
     @v_args(meta=True)
     def repeatedly(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "sys", "repeatedly", self._span(meta))
+        return s.Liveness(children[-1], "auto", "repeatedly", self._span(meta))
 
     @v_args(meta=True)
     def infinitely_often(self, meta: Any, children: list[Any]) -> s.Liveness:
@@ -458,7 +502,7 @@ class _Build(Transformer[Token, Any]):
 
     @v_args(meta=True)
     def infinitely_often_sense(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "env", "infinitely", self._span(meta))
+        return s.Liveness(children[-1], "auto", "infinitely", self._span(meta))
 
     # implicit memory (Table 5.1): conditions and requirements in source order
     def _memory(self, form: s.MemoryForm, meta: Any, children: list[Any]) -> s.Memory:
@@ -497,6 +541,9 @@ class _Build(Transformer[Token, Any]):
     @v_args(meta=True)
     def go_to_and_stay(self, meta: Any, children: list[Any]) -> s.GoToAndStay:
         return s.GoToAndStay(children[1], self._span(meta))
+
+    def scope(self, children: list[Any]) -> Any:
+        return children[0]
 
     @v_args(meta=True)
     def stay(self, meta: Any, children: list[Any]) -> s.StayThere:

@@ -246,12 +246,6 @@ def test_go_to_and_stay_there_is_not_allowed_with_if_and_only_if() -> None:
     assert error.code == "iff-stay"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP rejects 'go to ... and stay there' whose first proposition is a sensor (ERROR(15): "
-    "the requirement is not system liveness); lower_to_gr1._lower_conditional makes a system goal "
-    "'person' and 'person -> STAY', a goal over an input the robot cannot satisfy",
-)
 def test_go_to_a_sensor_and_stay_there_is_an_error() -> None:
     assert errors("Go to person and stay there")
 
@@ -379,12 +373,6 @@ def test_bare_names_take_the_tense_of_the_phrase_before_them(sentence: str, form
 
 # LTLMoP's parseCond splits the condition at each phrase; the text up to the next phrase (minus a
 # trailing and/or) is one parenthesized sub-condition, and a negated phrase negates all of it.
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP negates the whole text governed by 'you are not sensing' ('!(fire | person)'); "
-    "grammar.lark's 'PHRASE atom' makes the phrase govern only the next atom, so we produce "
-    "\"!fire' | person' -> radio'\"",
-)
 def test_negated_phrase_negates_its_whole_sub_condition() -> None:
     assert only("If you are not sensing fire or person then do radio") == (
         "sys_safety",
@@ -392,11 +380,6 @@ def test_negated_phrase_negates_its_whole_sub_condition() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP negates the whole sub-condition ('!(fire & person)'); grammar.lark's 'PHRASE atom' "
-    "gives \"!fire' & person' -> radio'\", which means something else",
-)
 def test_negated_phrase_negates_a_conjunction() -> None:
     assert only("If you are not sensing fire and person then do radio") == (
         "sys_safety",
@@ -404,11 +387,6 @@ def test_negated_phrase_negates_a_conjunction() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP groups the text each phrase governs: '(fire | person) & (porch)'; grammar.lark's "
-    "'PHRASE atom' with 'and' binding tighter gives \"fire' | person' & porch -> radio'\"",
-)
 def test_phrase_groups_the_text_up_to_the_next_phrase() -> None:
     assert only("If you are sensing fire or person and you were in porch then do radio") == (
         "sys_safety",
@@ -416,12 +394,6 @@ def test_phrase_groups_the_text_up_to_the_next_phrase() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: as in LTLMoP's predator example ('you are in Dock or Field or ...'), LTLMoP reads "
-    "'(fire') & (porch' | living' | kitchen')'; grammar.lark's 'PHRASE atom' gives "
-    "\"fire' & porch' | living' | kitchen' -> radio'\", which lets the robot radio from living anywhere",
-)
 def test_a_phrase_governs_a_disjunction_of_regions() -> None:
     assert only("If you are sensing fire and you are in porch or living or kitchen then do radio") == (
         "sys_safety",
@@ -429,11 +401,6 @@ def test_a_phrase_governs_a_disjunction_of_regions() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: as in LTLMoP's grocery example ('you are not activating spill_top and spill_bottom'), "
-    "LTLMoP negates the conjunction: 'radio & !(carrying & pick_up)'; we give 'radio & !carrying & pick_up'",
-)
 def test_a_negated_phrase_in_a_goal_negates_the_conjunction() -> None:
     sentence = (
         "If you are activating radio and you are not activating carrying and pick_up then visit kitchen"
@@ -441,11 +408,6 @@ def test_a_negated_phrase_in_a_goal_negates_the_conjunction() -> None:
     assert only(sentence) == ("sys_liveness", "radio & !(carrying & pick_up) -> kitchen")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP accepts 'not' right after a phrase ('you are sensing not fire' gives \"!fire'\"); "
-    "grammar.lark's 'PHRASE atom' has no 'not' in atom, so this is a syntax error",
-)
 def test_not_after_a_phrase() -> None:
     assert only("If you are sensing not fire then do radio") == ("sys_safety", "!fire' -> radio'")
 
@@ -504,11 +466,6 @@ def test_set_reset_with_nested_parentheses() -> None:
 
 
 # Sentences LTLMoP accepts (its parser deletes commas and, in its original regexes, every safety keyword)
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP accepts these (commas are deleted; 'do not sense X' loses both keywords, as in its "
-    "volcano example); grammar.lark has no comma there and no 'do not sense', so we give syntax errors",
-)
 @pytest.mark.parametrize(
     ("sentence", "expected"),
     [
@@ -589,41 +546,18 @@ def test_the_first_proposition_of_the_requirement_decides_the_player(sentence: s
     assert only(sentence)[0] == part
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: in LTLMoP the liveness keyword never decides the player (parseLiveness: the first "
-    "proposition does), so 'Visit person' is the environment goal []<>(person); parse.py maps "
-    "'visit'/'go to' to side 'sys' and we produce a system goal over an input",
-)
 def test_visit_a_sensor_is_an_environment_goal() -> None:
     assert only("Visit person") == ("env_liveness", "person")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP makes 'Infinitely often do person' the environment goal []<>(person); parse.py "
-    "maps 'infinitely often do' to side 'sys'",
-)
 def test_infinitely_often_do_a_sensor_is_an_environment_goal() -> None:
     assert only("Infinitely often do person") == ("env_liveness", "person")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP makes 'Infinitely often sense radio' the system goal []<>(radio); parse.py maps "
-    "'infinitely often sense' to side 'env' and lower_to_gr1 writes an environment goal over a robot "
-    "output, an assumption about the robot itself",
-)
 def test_infinitely_often_sense_a_robot_proposition_is_a_system_goal() -> None:
     assert only("Infinitely often sense radio") == ("sys_liveness", "radio")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP accepts 'Sense radio' as the system safety [](next(radio)) (the first proposition "
-    "decides, 'sense' is only a keyword); parse.py forces side 'env' and we reject it with mixed-safety "
-    "(plus a misleading env-reads-robot-now warning on the same name)",
-)
 def test_sense_a_robot_proposition_is_a_system_safety() -> None:
     assert only("Sense radio") == ("sys_safety", "radio'")
 
@@ -974,18 +908,16 @@ def test_wrong_kind(sentence: str, name: str, message: str) -> None:
     assert error.message.startswith(message)
 
 
-def test_a_phrase_checks_every_name_of_its_parenthesized_expression() -> None:
-    # Intended difference: LTLMoP's iRobotCreate example writes "you are sensing (abort and
-    # confirmationmode)" with a custom inside and reads both next; we name the misfit.
-    error = one_error("If you are sensing (fire and carrying) then stay there")
+def test_a_phrase_checks_the_kind_of_its_first_name_only() -> None:
+    # As LTLMoP (its iRobotCreate example writes "you are sensing (abort and confirmationmode)" with a
+    # custom inside): the phrase fixes the kind of the name after it; the rest of its scope takes its tense.
+    assert lowered("If you are sensing (fire and carrying) then stay there")["sys_safety"] == [
+        "fire' & carrying' -> STAY"
+    ]
+    error = one_error("If you are sensing (carrying and fire) then stay there")
     assert (error.code, marked(error)) == ("wrong-kind", "carrying")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: check_names._check_name writes \"'radio' is a action\" (KIND_WORDS needs the article: "
-    "'an action')",
-)
 def test_wrong_kind_message_uses_the_right_article() -> None:
     error = one_error("If you are in radio then do pick_up")
     assert error.message.startswith("'radio' is an action;")

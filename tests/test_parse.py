@@ -385,12 +385,6 @@ def test_a_name_listed_twice_is_a_duplicate() -> None:
     ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: a sensor, action or custom named like a region bit (bit0, bit1, ...) is not reported by "
-    "parse.py or check_names; with the binary encoding, encode_regions._check_bit_names raises ValueError "
-    "(a crash, not a diagnostic)",
-)
 def test_a_declared_name_that_is_a_region_bit_is_an_error() -> None:
     found = compile_errors("map: h.map.yaml\nsensors: [bit0]\nactions: [radio]\n---\nIf bit0 then do radio\n")
     assert [underlined(e) for e in found] == ["bit0"]
@@ -468,11 +462,6 @@ def test_a_sentence_with_an_error_is_left_out_and_the_rest_parse() -> None:
     ]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: a misspelt first keyword is lexed as a NAME (the set/toggle target), so parse.py reports "
-    "\"unexpected 'porch'\" at column 6 and never gives the did-you-mean hint for 'Visit'",
-)
 def test_a_misspelt_first_keyword_is_underlined_with_did_you_mean() -> None:
     error = syntax_error("Vist porch")
     assert (position(error), underlined(error), error.hint) == (
@@ -502,11 +491,6 @@ def test_a_doubled_connective_is_underlined() -> None:
     assert (position(error), underlined(error)) == ((BODY_LINE + 1, 7), "and")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: LTLMoP removes every 'do' of a requirement ('do radio and do pick_up': radio' & pick_up'); "
-    "we reject it, and the caret is at 'pick_up' (the second 'do' is lexed as a NAME)",
-)
 def test_do_repeated_inside_a_requirement() -> None:
     _, diagnostics = body("If you are sensing fire then do radio and do pick_up")
     assert diagnostics == ()

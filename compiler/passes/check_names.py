@@ -77,7 +77,7 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
         if declared.name in seen:
             diagnostics.error(
                 "duplicate-name",
-                f"'{declared.name}' is already a {KIND_WORDS[seen[declared.name]]}",
+                f"'{declared.name}' is already {_article(KIND_WORDS[seen[declared.name]])}",
                 source,
                 declared.span,
                 "each name is one sensor, action, custom proposition or region",
@@ -139,7 +139,7 @@ def _check_sentence(
             if table.kind(name.name) != "group":
                 diagnostics.error(
                     "duplicate-name",
-                    f"group '{name.name}' has the name of a {KIND_WORDS[table.kinds[name.name]]}",
+                    f"group '{name.name}' has the name of {_article(KIND_WORDS[table.kinds[name.name]])}",
                     source,
                     name.span,
                 )
@@ -184,7 +184,9 @@ def _names(
         case s.Bool():
             return
         case s.Phrase(kind, _, _, arg):
-            yield from _names(arg, PHRASE_KINDS[kind], f"{PHRASE_WORDS[kind]} takes a {kind}")
+            yield from _scoped(
+                _names(arg, None, ""), PHRASE_KINDS[kind], f"{PHRASE_WORDS[kind]} takes a {kind}"
+            )
         case s.Edge(_, name):
             yield name, allowed, what
         case s.Quantified(_, group):
@@ -192,7 +194,9 @@ def _names(
         case s.AddTo(group):
             yield group, frozenset({"group"}), "'add to' takes a group"
         case s.Perfect(kind, _, arg):
-            yield from _names(arg, PHRASE_KINDS[kind], f"{PERFECT_WORDS[kind]} takes a {kind}")
+            yield from _scoped(
+                _names(arg, None, ""), PHRASE_KINDS[kind], f"{PERFECT_WORDS[kind]} takes a {kind}"
+            )
         case s.Not(arg):
             yield from _names(arg, allowed, what)
         case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
@@ -200,6 +204,17 @@ def _names(
             yield from _names(right, allowed, what)
         case _:
             assert_never(expr)
+
+
+def _scoped(
+    names: Iterator[tuple[s.Name, frozenset[Kind] | None, str]], allowed: frozenset[Kind], what: str
+) -> Iterator[tuple[s.Name, frozenset[Kind] | None, str]]:
+    """A phrase fixes the kind of the name right after it; later names in its scope only take its tense."""
+    for position, (name, inner_allowed, inner_what) in enumerate(names):
+        if position == 0 and inner_allowed is None:
+            yield name, allowed, what
+        else:
+            yield name, inner_allowed, inner_what
 
 
 def _check_name(
@@ -229,8 +244,12 @@ def _check_name(
         close = did_you_mean(name.name, candidates)
         diagnostics.error(
             "wrong-kind",
-            f"'{name.name}' is a {KIND_WORDS[kind]}; {what}",
+            f"'{name.name}' is {_article(KIND_WORDS[kind])}; {what}",
             source,
             name.span,
             close,
         )
+
+
+def _article(word: str) -> str:
+    return f"{'an' if word[0] in 'aeiou' else 'a'} {word}"

@@ -71,7 +71,9 @@ def _desugar(
     match body:
         case s.Memory():
             return _desugar_memory_sentence(body, sentence, memories, spec, diagnostics)
-        case s.Requirement(s.Liveness(expr, "sys", "visit") as live) if dialect == "memory":
+        case s.Requirement(s.Liveness(expr, side, "visit") as live) if dialect == "memory" and not (
+            side == "env" or (side == "auto" and _first_is_sensor(live, memories.sensors))
+        ):
             m = memories.make(_base(expr), perfect(expr), None, "sys", "2 at least once", sentence)
             return [s.Requirement(replace(live, expr=m), body.span)]
         case s.EnvInit() | s.RobotInit() | s.GroupDef():

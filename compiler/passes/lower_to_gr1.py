@@ -350,6 +350,19 @@ def _lower_conditional(
                     "write 'If <condition> then go to <region> and stay there'",
                 )
                 return
+            sensors = [
+                n for n in _first_names(expr) if context("liveness", "sys").table.kind(n.name) == "sensor"
+            ]
+            if sensors:
+                ctx = context("liveness", "sys")
+                ctx.diagnostics.error(
+                    "wrong-kind",
+                    f"'{sensors[0].name}' is a sensor; 'go to ... and stay there' takes regions and actions",
+                    ctx.source,
+                    sensors[0].span,
+                    "the robot can stay in a region, not in a sensor reading",
+                )
+                return
             # The goal, and a safety reading the condition and the target now (no next, as LTLMoP):
             # once the robot is in the target while the condition holds, it stays.
             live_ctx = context("liveness", "sys")
