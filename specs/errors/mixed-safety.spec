@@ -1,8 +1,8 @@
-# 'sense' makes an environment assumption, but radio is the robot's action.
+# An assumption about a sensor cannot also constrain the robot's next action.
 map: ../maps/firefighting.map.yaml
 sensors: [fire]
 actions: [radio]
 ---
 Robot starts in porch
-If you are sensing fire then sense radio
+Always not (fire and radio)
 Visit kitchen
