@@ -104,7 +104,9 @@ SENTENCE_WORDS = (
 @cache
 def _parser() -> lark.Lark:
     grammar = resources.files("compiler").joinpath("grammar.lark").read_text(encoding="utf-8")
-    return lark.Lark(grammar, parser="lalr", propagate_positions=True, maybe_placeholders=False)
+    return lark.Lark(
+        grammar, parser="lalr", lexer="basic", propagate_positions=True, maybe_placeholders=False
+    )
 
 
 def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:

@@ -471,21 +471,11 @@ def test_a_misspelt_first_keyword_is_underlined_with_did_you_mean() -> None:
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: lark's contextual lexer (parse.py _parser) lexes a keyword as NAME where a name may "
-    "follow, so the caret lands one word late: at 'kitchen' instead of the second 'visit'",
-)
 def test_a_keyword_where_a_name_belongs_is_underlined() -> None:
     error = syntax_error("Visit porch and visit kitchen")
     assert (position(error), underlined(error)) == ((BODY_LINE, 17), "visit")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="BUG: the second 'and' is lexed as a NAME (contextual lexer), so the caret is at 'radio' "
-    "(column 11) instead of the second 'and' (column 7)",
-)
 def test_a_doubled_connective_is_underlined() -> None:
     error = syntax_error("Always not porch\n  and and radio")
     assert (position(error), underlined(error)) == ((BODY_LINE + 1, 7), "and")
