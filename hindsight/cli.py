@@ -224,18 +224,26 @@ def report(diagnostics: Sequence[Diagnostic], stream: TextIO) -> None:
 def staging(output: Path) -> Iterator[Path]:
     """Yield a temporary directory next to `output`; its files move into place only if the block succeeds.
 
-    Each file moves with os.replace (atomic on one file system) after every file was written, so a failure
-    leaves the output directory as it was; files of earlier runs that this run does not write stay.
+    A new output directory is the staging directory renamed (one atomic step). Into an existing one,
+    each file moves with os.replace (atomic per file, on one file system) after every file was written;
+    files of earlier runs that this run does not write stay, and nothing else in it is touched.
     """
     parent = output.absolute().parent
     parent.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(prefix=f".{output.name}.", suffix=".tmp", dir=parent))
     try:
         yield stage
+        if not output.exists():
+            umask = os.umask(0)
+            os.umask(umask)
+            stage.chmod(0o777 & ~umask)  # mkdtemp made it private
+            os.replace(stage, output)
+            return
+        if not output.is_dir():
+            raise Failure(f"hindsight: error: cannot write into '{output}': it is not a directory")
         for item in sorted(stage.iterdir()):
-            if (output / item.name).is_dir() and not item.is_dir():
+            if (output / item.name).is_dir():
                 raise Failure(f"hindsight: error: cannot write '{output / item.name}': it is a directory")
-        output.mkdir(parents=True, exist_ok=True)
         for item in sorted(stage.iterdir()):
             os.replace(item, output / item.name)
     finally:

@@ -95,6 +95,14 @@ def test_an_error_leaves_an_existing_output_unchanged(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["firefighting.spec", "maps", "out"]
 
 
+def test_an_output_that_is_a_file_is_refused(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    (tmp_path / "out").write_text("mine")
+    code, _, stderr = run(capsys, "compile", SPEC, "-o", str(tmp_path / "out"))
+    assert code == cli.SPEC_ERROR and "it is not a directory" in stderr
+    assert (tmp_path / "out").read_text() == "mine"
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]
+
+
 def test_warnings_are_printed_and_do_not_fail(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, _, stderr = run(capsys, "compile", "specs/errors/unused-name.spec", "-o", str(tmp_path))
     assert code == 0
