@@ -369,6 +369,8 @@ def _hint(text: str, position: int) -> str | None:
     lowered = " ".join(text.lower().split())
     if lowered.startswith("if ") and " then " not in f" {lowered} ":
         return "a conditional reads 'If <condition> then <requirement>'"
+    if re.match(r"after (each|the first) time\b", lowered):
+        return "write 'After each time <condition>, <requirement>' (or 'After the first time ...')"
     if re.search(r"^(once|only once|only after)\b", lowered) and "from now on" not in lowered:
         return "this memory sentence reads 'Once <condition> then <safety> from now on' (or '... until ...')"
     if lowered.startswith("after ") and not re.search(

@@ -112,6 +112,15 @@ def _desugar_memory_sentence(
         )
         return False
 
+    if target is None:
+        diagnostics.error(
+            "memory-needs-proposition",
+            "a memory sentence remembers whether a requirement was met; 'stay there' is not one",
+            spec.source,
+            req.span,
+            "write what the robot must do or visit ('do <action>', 'visit <region>')",
+        )
+        return []
     side = _side(req, cond, until, memories.sensors)
 
     def memory(base: str, set_: s.Expr, reset: s.Expr | None, row: str) -> s.Name:
@@ -141,7 +150,12 @@ def _desugar_memory_sentence(
             m = memory(_base(cond), cond, None, "1 after ... repeatedly")
             return [react(m)] + ([never_before(m)] if form == "only_after_repeatedly" else [])
         case "at_least_once" | "eventually_only_once":
-            if target is None or not need("liveness", "write 'Visit <region> at least once'"):
+            hint = (
+                "write 'If <condition> then do <action> only once' for an action"
+                if form == "eventually_only_once"
+                else "write 'Visit <region> at least once'"
+            )
+            if not need("liveness", hint):
                 return []
             m = memory(_base(target), target, None, "2 at least once")
             goal = s.Requirement(s.Liveness(m, "sys", "repeatedly", span), span)
