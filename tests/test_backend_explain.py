@@ -6,7 +6,7 @@ import json
 
 from backends.explain import describe_provenance, emit_explain, emit_explain_json, explain, memory_variables
 from compiler import gr1
-from compiler.gr1 import TRUE, Conjunct, Provenance, Var
+from compiler.gr1 import TRUE, Conjunct, Implies, Next, Not, Provenance, Var
 from tests.test_backend_spec import small_spec
 
 MEMORY = "[memory: m_porch: set on entering porch]"
@@ -133,3 +133,85 @@ def test_describe_provenance_forms() -> None:
     )
     assert describe_provenance(Provenance("stay", 5), sentences) == "stay s6"
     assert describe_provenance(Provenance("encoding"), sentences) == "encoding"
+
+
+TINY_JSON = """\
+{
+  "generator": "hindsight 0.1.0: explanation of tiny",
+  "goals": [
+    {
+      "formula": "radio",
+      "goal": 0,
+      "line": 4,
+      "note": "each = x",
+      "origin": "quantifier",
+      "sentence": 1,
+      "text": "If you are sensing fire then activate radio."
+    }
+  ],
+  "initial": "robotics",
+  "name": "tiny",
+  "other": [
+    {
+      "origin": "encoding",
+      "parts": [
+        {
+          "conjuncts": [
+            {
+              "formula": "!radio",
+              "note": "why not",
+              "origin": "encoding"
+            }
+          ],
+          "part": "sys_safety"
+        }
+      ]
+    }
+  ],
+  "sentences": [
+    {
+      "index": 0,
+      "line": 4,
+      "memory": [],
+      "number": 1,
+      "parts": [
+        {
+          "conjuncts": [
+            {
+              "formula": "fire' -> radio'",
+              "note": "",
+              "origin": "sentence"
+            }
+          ],
+          "part": "sys_safety"
+        },
+        {
+          "conjuncts": [
+            {
+              "formula": "radio",
+              "note": "each = x",
+              "origin": "quantifier"
+            }
+          ],
+          "part": "sys_liveness"
+        }
+      ],
+      "text": "If you are sensing fire then activate radio."
+    }
+  ]
+}
+"""
+
+
+def test_emit_explain_json_exact_text_for_a_tiny_spec() -> None:
+    spec = gr1.Spec(
+        variables=(gr1.Variable("fire", "sensor"), gr1.Variable("radio", "action")),
+        sys_safety=(
+            Conjunct(Implies(Next(Var("fire")), Next(Var("radio"))), Provenance("sentence", 0)),
+            Conjunct(Not(Var("radio")), Provenance("encoding", None, None, "why not")),
+        ),
+        sys_liveness=(Conjunct(Var("radio"), Provenance("quantifier", 0, None, "each = x")),),
+        sentences=(gr1.Sentence(0, 4, "If you are sensing fire then activate radio."),),
+        name="tiny",
+    )
+    assert emit_explain_json(spec) == TINY_JSON
