@@ -283,3 +283,13 @@ def test_slugs_bench_specs_round_trip_through_gr1_text(name: str) -> None:
 def test_emit_gr1_refuses_names_it_could_not_read_back(name: str) -> None:
     with pytest.raises(ValueError, match="cannot be written in GR"):
         emit_gr1(gr1.Spec(variables=(gr1.Variable(name, "action"),)))
+
+
+def test_the_example_in_docs_formats_reads() -> None:
+    text = (ROOT / "docs" / "formats.md").read_text(encoding="utf-8")
+    example = text.split("## GR(1) text", 1)[1].split("```\n", 2)[1]
+    spec = read_gr1(example, "docs/formats.md")
+    assert spec.regions is not None and spec.regions.regions == ("kitchen", "hall", "porch")
+    assert spec.outputs == ("radio", "m_porch", "bit0", "bit1")
+    assert [c.provenance.sentence for c in spec.sys_safety] == [1, None, None]
+    assert read_gr1(emit_gr1(spec), "again.gr1") == spec
