@@ -215,6 +215,12 @@ def formula_tokens(text: str) -> int:
     return sum(len(line.split()) for line in lines if line and not line.startswith(("#", "[")))
 
 
+def test_emitting_shared_formulas_is_deterministic() -> None:
+    path = ROOT / "bench" / "slugs" / "cinderella_stepmother_n5c2_6_by_4.slugsin"
+    first, second = (read_slugsin(path.read_text(), str(path)) for _ in range(2))
+    assert emit_slugsin(first) == emit_slugsin(second)  # object ids only key the sharing, never order it
+
+
 def test_bench_variable_counts_match_slugs_readme() -> None:
     counts = {
         path.name: (len(spec.inputs), len(spec.outputs))
