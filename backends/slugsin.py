@@ -210,6 +210,7 @@ class _Scope:
     now: frozenset[str]
     after: frozenset[str]
     rule: str
+    hint: str = ""  # added when an unprimed variable breaks the rule
 
 
 def read_slugsin(text: str, path: str) -> gr1.Spec:
@@ -223,7 +224,12 @@ def read_slugsin(text: str, path: str) -> gr1.Spec:
     every = frozenset(inputs) | frozenset(outputs)
     none: frozenset[str] = frozenset()
     scopes = {
-        "ENV_INIT": _Scope(frozenset(inputs), none, "ENV_INIT may use inputs only, unprimed"),
+        "ENV_INIT": _Scope(
+            frozenset(inputs),
+            none,
+            "ENV_INIT may use inputs only, unprimed",
+            " (LTLMoP's converter writes the sys init here: move such lines to [SYS_INIT])",
+        ),
         "SYS_INIT": _Scope(every, none, "SYS_INIT may use inputs and outputs, unprimed"),
         "ENV_TRANS": _Scope(every, frozenset(inputs), "ENV_TRANS may prime inputs only"),
         "SYS_TRANS": _Scope(every, every, ""),
@@ -399,7 +405,7 @@ class _FormulaReader:
         if primed and name not in scope.after:
             raise self.fail(line, index, f"primed variable not allowed here: {scope.rule}")
         if not primed and name not in scope.now:
-            raise self.fail(line, index, f"variable not allowed here: {scope.rule}")
+            raise self.fail(line, index, f"variable not allowed here: {scope.rule}{scope.hint}")
         return self.after[token] if primed else self.now[name]
 
     @staticmethod

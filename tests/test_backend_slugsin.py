@@ -347,7 +347,8 @@ def test_sections_repeat_comments_blank_lines_and_missing_liveness() -> None:
         ),
         (
             "[OUTPUT]\ny\n[ENV_INIT]\n| 1 y\n",
-            "t.slugsin:4:5: variable not allowed here: ENV_INIT may use inputs only, unprimed (at 'y')",
+            "t.slugsin:4:5: variable not allowed here: ENV_INIT may use inputs only, unprimed (LTLMoP's "
+            "converter writes the sys init here: move such lines to [SYS_INIT]) (at 'y')",
         ),
         (
             "[INPUT]\nx\n[ENV_INIT]\nx'\n",
