@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Iterable, Sequence
+from itertools import product
 
 from backends.automaton import Automaton, State
 from backends.solver.encoding import BDD, Encoding, Function, primed
@@ -82,9 +83,18 @@ def _initial_valuations(encoding: Encoding, z: Function, semantics: gr1.Initial)
 
 
 def _valuations(bdd: BDD, u: Function, names: Sequence[str]) -> Iterable[Valuation]:
-    # CUDD's cube generator (Cudd_FirstCube), expanded to minterms over `names`
-    for assignment in bdd._pick_iter(u, care_vars=set(names)):
-        yield tuple(assignment[name] for name in names)
+    """Yield every valuation of `names` inside u (CUDD's cube generator; free variables expanded here)."""
+    support = bdd.support(u)
+    free = [k for k, name in enumerate(names) if name not in support]
+    for assignment in bdd._pick_iter(u, care_vars=support):
+        values = [assignment.get(name, False) for name in names]
+        if not free:
+            yield tuple(values)
+            continue
+        for bits in product((False, True), repeat=len(free)):
+            for k, bit in zip(free, bits, strict=True):
+                values[k] = bit
+            yield tuple(values)
 
 
 def prefer_zero(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
@@ -132,11 +142,24 @@ class _Moves:
         choice = self._prefer_steady(choice, now)
         choice = prefer_zero(bdd, choice, self.next_outputs)
         result = []
-        for next_values in sorted(_valuations(bdd, choice, self.next_names)):
-            after = dict(zip(encoding.variables, next_values, strict=True))
-            moves_on = bdd.let(dict(zip(self.next_names, next_values, strict=True)), reach) == bdd.true
-            result.append((next_values, self._next_goal(goal, now, after) if moves_on else goal))
-        return result
+        for part, next_goal in self._split_by_next_goal(choice & ~reach, choice & reach, now, goal):
+            result.extend((values, next_goal) for values in _valuations(bdd, part, self.next_names))
+        return sorted(result)
+
+    def _split_by_next_goal(
+        self, staying: Function, reaching: Function, now: dict[str, bool], goal: int
+    ) -> list[tuple[Function, int]]:
+        """Split the chosen moves by the goal pursued next: reaching goal j advances past j and past
+        every following goal that holds on the same transition (a full wrap comes back to j)."""
+        bdd, liveness = self.bdd, self.encoding.sys_liveness
+        parts = [(staying, goal)]
+        for step in range(1, len(liveness)):
+            following = (goal + step) % len(liveness)
+            holds = bdd.let(now, liveness[following])
+            parts.append((reaching & ~holds, following))
+            reaching &= holds
+        parts.append((reaching, (goal + len(liveness)) % len(liveness)))
+        return [(part, next_goal) for part, next_goal in parts if part != bdd.false]
 
     def _by_priority(self, allowed: Function, reach: Function, now: dict[str, bool], goal: int) -> Function:
         bdd = self.bdd
@@ -144,10 +167,18 @@ class _Moves:
         rank = _rank(bdd, iterates.y, now)
         choice = reach
         covered = bdd.exist(self.next_outputs, choice)
-        for lower in range(rank):
-            closer = allowed & self._y_next(goal, lower) & ~covered
-            choice |= closer
-            covered |= bdd.exist(self.next_outputs, closer)
+        if rank > 0:
+            # any lower layer makes progress; then narrow each input's choice to the lowest layer it reaches
+            lower = allowed & self._y_next(goal, rank - 1) & ~covered
+            progress = bdd.exist(self.next_outputs, lower)
+            for layer in range(rank - 2, -1, -1):
+                closer = lower & self._y_next(goal, layer)
+                reaches = bdd.exist(self.next_outputs, closer)
+                if reaches == bdd.false:
+                    break  # layers shrink: no lower one is reachable either
+                lower = closer | (lower & ~reaches)
+            choice |= lower
+            covered |= progress
         # no progress possible for some inputs: stay in the X of the first assumption that holds here
         for i, x in enumerate(iterates.x[rank]):
             if bdd.let(now, x) == bdd.true:
@@ -165,17 +196,6 @@ class _Moves:
             same_region = bdd.cube({primed(bit): now[bit] for bit in self.region_bits})
             choice = prefer(bdd, choice, same_region, self.next_outputs)
         return choice
-
-    def _next_goal(self, goal: int, now: dict[str, bool], after: dict[str, bool]) -> int:
-        """Advance past goal j and past every following goal that holds on the same transition."""
-        bdd, liveness = self.bdd, self.encoding.sys_liveness
-        both = now | {primed(name): value for name, value in after.items()}
-        following = (goal + 1) % len(liveness)
-        for _ in range(len(liveness) - 1):
-            if bdd.let(both, liveness[following]) != bdd.true:
-                break
-            following = (following + 1) % len(liveness)
-        return following
 
     def _y_next(self, goal: int, rank: int) -> Function:
         key = (goal, rank)
