@@ -2,16 +2,19 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import pytest
 from dd import autoref
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from omega.symbolic import bdd as omega_bdd
 
-from backends.slugsin import prefix
+from backends.slugsin import prefix, read_slugsin
 from compiler import gr1
 from compiler.gr1 import And, Iff, Implies, Next, Not, Or, Var
 from tests.test_backend_gr1_text import formulas
-from tests.test_backend_slugsin import one_next
+from tests.test_backend_slugsin import BENCH, one_next
 from tests.test_backend_spec import small_spec
 
 NAMES = ("a", "b", "c_1", "fire", "radio", "m_porch", "bit0", "bit1")
@@ -77,3 +80,52 @@ def test_omega_agrees_on_random_formulas(pool: list[gr1.Formula]) -> None:
     text = prefix(formula).replace("x0@0.0.4", "bit0")
     expected = to_bdd(gr1.map_vars(formula, lambda v: Var("bit0") if v.name == "x0@0.0.4" else v), bdd)
     assert omega_bdd.add_expr(text, bdd) == expected
+
+
+Memo = dict[tuple[int, bool], autoref.Function]
+
+
+def dag_to_bdd(formula: gr1.Formula, bdd: autoref.BDD, memo: Memo) -> autoref.Function:
+    """Build a DAG formula's BDD once per shared node (the read files share buffer formulas)."""
+
+    def walk(node: gr1.Formula, primed: bool) -> autoref.Function:
+        key = (id(node), primed)
+        if key not in memo:
+            match node:
+                case Next(arg):
+                    memo[key] = walk(arg, True)
+                case Not(arg):
+                    memo[key] = ~walk(arg, primed)
+                case And((left, right)):
+                    memo[key] = walk(left, primed) & walk(right, primed)
+                case Or((left, right)):
+                    memo[key] = walk(left, primed) | walk(right, primed)
+                case Iff(left, right):
+                    memo[key] = bdd.apply("<->", walk(left, primed), walk(right, primed))
+                case _:
+                    memo[key] = to_bdd(node, bdd, primed)
+        return memo[key]
+
+    return walk(formula, False)
+
+
+@pytest.mark.parametrize("path", BENCH, ids=lambda path: path.name)
+def test_our_reader_and_omega_agree_on_every_line_of_slugs_files(path: Path) -> None:
+    # omega's lexer takes `@` and `.` as operators, so the integer-bit names are spelt with `_` for it
+    text = path.read_text().replace("@", "_").replace(".", "_")
+    spec = read_slugsin(text, str(path))
+    lines = text.split("\n")
+    bdd = autoref.BDD()
+    bdd.declare(*(name for variable in spec.variables for name in (variable.name, f"{variable.name}'")))
+    memo: Memo = {}
+    checked = 0
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            note = conjunct.provenance.note
+            if not note.startswith("line "):
+                continue  # the implicit goal of a missing liveness section
+            line = lines[int(note.removeprefix("line ")) - 1]
+            assert omega_bdd.add_expr(line, bdd) == dag_to_bdd(conjunct.formula, bdd, memo), line[:60]
+            checked += 1
+    memo.clear()  # dd's manager insists that no node outlives it
+    assert checked > 0
