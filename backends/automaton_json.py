@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from backends.automaton import Automaton, State
+from backends.explain import GENERATOR
 from compiler import gr1
 
 FORMAT = "hindsight-automaton"
@@ -28,6 +29,7 @@ def emit_automaton_json(automaton: Automaton, spec: gr1.Spec | None = None) -> s
     header: dict[str, Any] = {
         "format": FORMAT,
         "version": VERSION,
+        "generator": f"{GENERATOR}: strategy automaton",
         "semantics": automaton.semantics,
         "inputs": list(automaton.inputs),
         "outputs": list(automaton.outputs),
