@@ -14,11 +14,11 @@ from backends.automaton_json import emit_automaton_json
 from backends.slugsin import emit_slugsin, read_slugsin
 from backends.verifier import verify
 from backends.verifier.scc import strongly_connected_components
-from backends.verifier.valuations import models, partial_evaluate, project
+from backends.verifier.valuations import compile_formula, models, partial_evaluate, project
 from compiler import gr1
 from hindsight.cli import main
 from tests import bruteforce
-from tests.games import seeded_specs
+from tests.games import random_formula, seeded_specs
 
 x, y, z = gr1.Var("x"), gr1.Var("y"), gr1.Var("z")
 
@@ -279,3 +279,26 @@ def test_our_solver_strategy_for_an_ltlmop_spec_passes(tmp_path: Path) -> None:
         verdict = verify(result.automaton, dataclasses.replace(spec, initial=semantics))
         assert verdict.ok, verdict.problems[:3]
         assert verdict.reachable_states == len(result.automaton.states)
+
+
+def test_compiled_formulas_agree_with_evaluate_and_share_nodes() -> None:
+    rng = random.Random(3)
+    names = ("x", "y", "z")
+    atoms: list[gr1.Formula] = [gr1.Var(n) for n in names] + [gr1.Next(gr1.Var(n)) for n in names]
+    for _ in range(200):
+        formula = random_formula(rng.randint, atoms, 4)
+        compiled = compile_formula(formula, names)
+        for code in range(64):
+            now = tuple(bool(code >> k & 1) for k in range(3))
+            after = tuple(bool(code >> k & 1) for k in range(3, 6))
+            expected = gr1.evaluate(
+                formula, dict(zip(names, now, strict=True)), dict(zip(names, after, strict=True))
+            )
+            assert compiled(now, after) == expected, gr1.show(formula)
+    # a chain of 60 shared Iff nodes is a tree of 2^60 leaves: compiled, it is 60 lines
+    shared: gr1.Formula = x
+    for _ in range(60):
+        shared = gr1.Iff(shared, shared)
+    assert compile_formula(shared, names)((True, False, False), (False, False, False)) is True
+    assert partial_evaluate(shared, {"x": False}, {}) is True
+    assert partial_evaluate(shared, {}, {}) is None

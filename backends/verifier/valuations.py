@@ -2,12 +2,13 @@
 
 In: a `gr1.Formula` and a partial valuation of the current and next steps. Out: True, False or None
 (undecided), and iterators over the assignments to chosen variables that make a formula true. Pruning on
-undecided prefixes keeps the enumeration proportional to the number of models, not to 2^n.
+undecided prefixes keeps the enumeration proportional to the number of models, not to 2^n. For the many
+evaluations on full valuations, `compile_formula` turns a formula into straight-line Python.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from typing import assert_never
 
 from compiler import gr1
@@ -15,20 +16,37 @@ from compiler import gr1
 
 def partial_evaluate(formula: gr1.Formula, now: Mapping[str, bool], after: Mapping[str, bool]) -> bool | None:
     """Return a formula's value on a partial pair of steps, or None when unassigned variables decide it."""
-    match formula:
+    memo: dict[tuple[int, bool], bool | None] = {}  # shared sub-formulas (DAGs) are evaluated once
+
+    def walk(node: gr1.Formula, primed: bool) -> bool | None:
+        key = (id(node), primed)
+        if key not in memo:
+            memo[key] = _kleene(node, primed, walk, after if primed else now)
+        return memo[key]
+
+    return walk(formula, False)
+
+
+def _kleene(
+    node: gr1.Formula,
+    primed: bool,
+    walk: Callable[[gr1.Formula, bool], bool | None],
+    values: Mapping[str, bool],
+) -> bool | None:
+    match node:
         case gr1.Const(value):
             return value
         case gr1.Var(name):
-            return now.get(name)
+            return values.get(name)
         case gr1.Next(arg):
-            return partial_evaluate(arg, after, after)
+            return walk(arg, True)
         case gr1.Not(arg):
-            value = partial_evaluate(arg, now, after)
+            value = walk(arg, primed)
             return None if value is None else not value
         case gr1.And(args):
             result: bool | None = True
             for arg in args:
-                value = partial_evaluate(arg, now, after)
+                value = walk(arg, primed)
                 if value is False:
                     return False
                 if value is None:
@@ -37,22 +55,26 @@ def partial_evaluate(formula: gr1.Formula, now: Mapping[str, bool], after: Mappi
         case gr1.Or(args):
             result = False
             for arg in args:
-                value = partial_evaluate(arg, now, after)
+                value = walk(arg, primed)
                 if value is True:
                     return True
                 if value is None:
                     result = None
             return result
         case gr1.Implies(left, right):
-            return partial_evaluate(gr1.Or((gr1.Not(left), right)), now, after)
+            first = walk(left, primed)
+            second = walk(right, primed)
+            if first is False or second is True:
+                return True
+            return None if first is None or second is None else False
         case gr1.Iff(left, right):
-            first = partial_evaluate(left, now, after)
-            second = partial_evaluate(right, now, after)
+            first = walk(left, primed)
+            second = walk(right, primed)
             return None if first is None or second is None else first == second
         case gr1.Stay():
             raise ValueError("STAY must be expanded by encode_regions before verification")
         case _:
-            assert_never(formula)
+            assert_never(node)
 
 
 def models(
@@ -107,3 +129,77 @@ def _candidates(
         del slot[names[depth]]
 
     return extend(0)
+
+
+Evaluator = Callable[[Sequence[bool], Sequence[bool]], bool]
+
+
+def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Evaluator:
+    """Return a function of (current values, next values), aligned with `variables`, equal to gr1.evaluate.
+
+    The formula becomes straight-line Python, one line per distinct node, so a formula that shares
+    sub-formulas (slugsin memory buffers make DAGs) costs its DAG size, not its tree size, per call.
+    """
+    position = {name: k for k, name in enumerate(variables)}
+    lines: list[str] = []
+    slots: dict[tuple[int, bool], str] = {}
+    keep: list[gr1.Formula] = []  # ids stay unique while the nodes are alive
+    stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
+    while stack:
+        node, primed, expanded = stack.pop()
+        key = (id(node), primed)
+        if key in slots:
+            continue
+        children = _children(node, primed)
+        if not expanded and children:
+            stack.append((node, primed, True))
+            stack.extend((child, child_primed, False) for child, child_primed in children)
+            continue
+        keep.append(node)
+        values = [slots[id(child), child_primed] for child, child_primed in children]
+        slot = slots[key] = f"v{len(slots)}"
+        lines.append(f"    {slot} = {_operation(node, primed, values, position)}")
+    source = "def evaluate(now, after):\n" + "\n".join(lines) + f"\n    return {slots[id(formula), False]}\n"
+    namespace: dict[str, Evaluator] = {}
+    exec(compile(source, "<compiled formula>", "exec"), namespace)
+    return namespace["evaluate"]
+
+
+def _children(node: gr1.Formula, primed: bool) -> list[tuple[gr1.Formula, bool]]:
+    match node:
+        case gr1.Const() | gr1.Var() | gr1.Stay():
+            return []
+        case gr1.Next(arg):
+            return [(arg, True)]
+        case gr1.Not(arg):
+            return [(arg, primed)]
+        case gr1.And(args) | gr1.Or(args):
+            return [(arg, primed) for arg in args]
+        case gr1.Implies(left, right) | gr1.Iff(left, right):
+            return [(left, primed), (right, primed)]
+        case _:
+            assert_never(node)
+
+
+def _operation(node: gr1.Formula, primed: bool, values: list[str], position: Mapping[str, int]) -> str:
+    match node:
+        case gr1.Const(value):
+            return repr(value)
+        case gr1.Var(name):
+            return f"{'after' if primed else 'now'}[{position[name]}]"
+        case gr1.Next():
+            return values[0]
+        case gr1.Not():
+            return f"not {values[0]}"
+        case gr1.And():
+            return " and ".join(values) if values else "True"
+        case gr1.Or():
+            return " or ".join(values) if values else "False"
+        case gr1.Implies():
+            return f"not {values[0]} or {values[1]}"
+        case gr1.Iff():
+            return f"{values[0]} == {values[1]}"
+        case gr1.Stay():
+            raise ValueError("STAY must be expanded by encode_regions before verification")
+        case _:
+            assert_never(node)

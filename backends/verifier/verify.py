@@ -11,10 +11,11 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import assert_never
 
 from backends.automaton import Automaton
 from backends.verifier.scc import strongly_connected_components
-from backends.verifier.valuations import models, partial_evaluate, project
+from backends.verifier.valuations import Evaluator, compile_formula, models, partial_evaluate, project
 from compiler import gr1
 
 Check = str  # a stable kebab-case code, e.g. "unsafe-transition"
@@ -50,14 +51,42 @@ def verify(automaton: Automaton, spec: gr1.Spec) -> Verdict:
     shape = check_shape(automaton, spec) + check_spec(spec)
     if shape:
         return Verdict(tuple(shape))
-    reachable, edges, noise = admissible_graph(automaton, spec)
+    formulas = Formulas.of(spec, automaton.variables)
+    reachable, edges, noise = admissible_graph(automaton, spec, formulas)
     problems = [
-        *check_initial(automaton, spec),
+        *check_initial(automaton, spec, formulas),
         *noise,
-        *check_transitions(automaton, spec, reachable, edges),
-        *check_goal_cycles(automaton, spec, reachable, edges),
+        *check_transitions(automaton, spec, formulas, reachable, edges),
+        *check_goal_cycles(automaton, spec, formulas, reachable, edges),
     ]
     return Verdict(tuple(problems), len(reachable), sum(len(targets) for targets in edges.values()))
+
+
+@dataclass(frozen=True, slots=True)
+class Formulas:
+    """The spec's parts compiled for evaluation on (state values, successor values) tuples."""
+
+    init: Evaluator
+    env_safety: Evaluator
+    sys_safety: Evaluator
+    env_goals: tuple[Evaluator, ...]  # at least one: no goals means the goal true
+    sys_goals: tuple[Evaluator, ...]
+
+    @staticmethod
+    def of(spec: gr1.Spec, variables: Sequence[str]) -> Formulas:
+        def part(conjuncts: Sequence[gr1.Conjunct]) -> Evaluator:
+            return compile_formula(_conj(conjuncts), variables)
+
+        def goals(conjuncts: Sequence[gr1.Conjunct]) -> tuple[Evaluator, ...]:
+            return tuple(compile_formula(c.formula, variables) for c in conjuncts) or (part(()),)
+
+        return Formulas(
+            part(spec.env_init + spec.sys_init),
+            part(spec.env_safety),
+            part(spec.sys_safety),
+            goals(spec.env_liveness),
+            goals(spec.sys_liveness),
+        )
 
 
 # ---------------------------------------------------------------- shape
@@ -113,12 +142,12 @@ def check_spec(spec: gr1.Spec) -> list[Problem]:
     for part in ("env_init", "sys_init"):
         for conjunct in spec.part(part):
             if any(primed for _, primed in gr1.atoms(conjunct.formula)):
-                text = gr1.show(conjunct.formula)
+                text = describe(conjunct.formula)
                 problems.append(Problem("spec", f"{part} conjunct {text} reads next values"))
     for conjunct in spec.env_safety:
         if any(primed and name in outputs for name, primed in gr1.atoms(conjunct.formula)):
             problems.append(
-                Problem("spec", f"env_safety conjunct {gr1.show(conjunct.formula)} reads next outputs")
+                Problem("spec", f"env_safety conjunct {describe(conjunct.formula)} reads next outputs")
             )
     return problems
 
@@ -127,14 +156,13 @@ def check_spec(spec: gr1.Spec) -> list[Problem]:
 
 
 def admissible_graph(
-    automaton: Automaton, spec: gr1.Spec
+    automaton: Automaton, spec: gr1.Spec, formulas: Formulas
 ) -> tuple[list[int], dict[int, list[int]], list[Problem]]:
     """Return the states reachable by admissible moves, their admissible edges and the inadmissible ones.
 
     An edge whose next inputs env_safety forbids can never be taken by an admissible environment: it
     is reported (noise in a strategy) and left out of the graph.
     """
-    env_safety = _conj(spec.env_safety)
     inputs = set(spec.inputs)
     order: list[int] = []
     edges: dict[int, list[int]] = {}
@@ -145,12 +173,13 @@ def admissible_graph(
         source = queue.popleft()
         order.append(source)
         state = automaton.states[source]
-        now = automaton.valuation(state)
         edges[source] = []
         for target in dict.fromkeys(state.successors):
-            after = automaton.valuation(automaton.states[target])
-            next_inputs = {name: value for name, value in after.items() if name in inputs}
-            if partial_evaluate(env_safety, now, next_inputs) is not True:
+            # env_safety reads no next outputs (check_spec), so the successor's full values are fine
+            if not formulas.env_safety(state.values, automaton.states[target].values):
+                now = automaton.valuation(state)
+                after = automaton.valuation(automaton.states[target])
+                next_inputs = {name: value for name, value in after.items() if name in inputs}
                 noise.append(
                     Problem(
                         "inadmissible-successor",
@@ -170,15 +199,16 @@ def admissible_graph(
 # ---------------------------------------------------------------- (a) initial states
 
 
-def check_initial(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
+def check_initial(automaton: Automaton, spec: gr1.Spec, formulas: Formulas) -> list[Problem]:
     """Check that initial states satisfy env_init & sys_init and cover what the semantics demands."""
     env_init = _conj(spec.env_init)
     sys_init = _conj(spec.sys_init)
     init = gr1.And((env_init, sys_init))
     problems: list[Problem] = []
     for index in automaton.initial:
-        now = automaton.valuation(automaton.states[index])
-        if not gr1.evaluate(init, now, now):
+        values = automaton.states[index].values
+        if not formulas.init(values, values):
+            now = automaton.valuation(automaton.states[index])
             problems.append(
                 Problem(
                     "initial-invalid",
@@ -187,21 +217,21 @@ def check_initial(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
                     (index,),
                 )
             )
-    values = {automaton.states[index].values for index in automaton.initial}
+    initial = {automaton.states[index].values for index in automaton.initial}
     variables = automaton.variables
     limit = 20
     missing: list[str] = []
     match spec.initial:
         case "robotics":
             for model in models(init, variables, {}, {}, primed=False):
-                if tuple(model[name] for name in variables) not in values:
+                if tuple(model[name] for name in variables) not in initial:
                     missing.append(_show_values(model))
                     if len(missing) > limit:
                         break
             what = "valuation satisfying env_init & sys_init has no initial state"
         case "standard":
             width = len(automaton.inputs)
-            present = {value[:width] for value in values}
+            present = {value[:width] for value in initial}
             for model in project(env_init, automaton.inputs, automaton.outputs):
                 if tuple(model[name] for name in automaton.inputs) not in present:
                     missing.append(_show_values(model))
@@ -219,21 +249,25 @@ def check_initial(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
 
 
 def check_transitions(
-    automaton: Automaton, spec: gr1.Spec, reachable: Sequence[int], edges: Mapping[int, Sequence[int]]
+    automaton: Automaton,
+    spec: gr1.Spec,
+    formulas: Formulas,
+    reachable: Sequence[int],
+    edges: Mapping[int, Sequence[int]],
 ) -> list[Problem]:
     """Check sys_safety on every admissible edge and that every admissible next input has a successor."""
     env_safety = _conj(spec.env_safety)
-    sys_safety = _conj(spec.sys_safety)
     width = len(automaton.inputs)
     problems: list[Problem] = []
     for source in reachable:
+        values = automaton.states[source].values
         now = automaton.valuation(automaton.states[source])
         covered: set[tuple[bool, ...]] = set()
         for target in edges[source]:
             state = automaton.states[target]
             covered.add(state.values[:width])
-            after = automaton.valuation(state)
-            if not gr1.evaluate(sys_safety, now, after):
+            if not formulas.sys_safety(values, state.values):
+                after = automaton.valuation(state)
                 problems.append(
                     Problem(
                         "unsafe-transition",
@@ -259,7 +293,11 @@ def check_transitions(
 
 
 def check_goal_cycles(
-    automaton: Automaton, spec: gr1.Spec, reachable: Sequence[int], edges: Mapping[int, Sequence[int]]
+    automaton: Automaton,
+    spec: gr1.Spec,
+    formulas: Formulas,
+    reachable: Sequence[int],
+    edges: Mapping[int, Sequence[int]],
 ) -> list[Problem]:
     """Check that no reachable cycle satisfies every env goal infinitely often while missing a sys goal.
 
@@ -268,16 +306,15 @@ def check_goal_cycles(
     every assumption and never reaches goal j. Such a cycle exists iff some strongly connected component
     of the remaining graph has such edges inside it (all of them lie on one cycle through the component).
     """
-    env_goals = [conjunct.formula for conjunct in spec.env_liveness] or [gr1.TRUE]
     sys_goals = [conjunct.formula for conjunct in spec.sys_liveness] or [gr1.TRUE]
     holds: dict[tuple[int, int], tuple[frozenset[int], frozenset[int]]] = {}
     for source in reachable:
-        now = automaton.valuation(automaton.states[source])
+        now = automaton.states[source].values
         for target in edges[source]:
-            after = automaton.valuation(automaton.states[target])
+            after = automaton.states[target].values
             holds[source, target] = (
-                frozenset(i for i, goal in enumerate(env_goals) if gr1.evaluate(goal, now, after)),
-                frozenset(j for j, goal in enumerate(sys_goals) if gr1.evaluate(goal, now, after)),
+                frozenset(i for i, goal in enumerate(formulas.env_goals) if goal(now, after)),
+                frozenset(j for j, goal in enumerate(formulas.sys_goals) if goal(now, after)),
             )
     problems: list[Problem] = []
     for j, goal in enumerate(sys_goals):
@@ -289,7 +326,7 @@ def check_goal_cycles(
             members = set(component)
             inside = [(a, b) for a in component for b in remaining[a] if b in members]
             witnesses: list[tuple[int, int]] = []
-            for i in range(len(env_goals)):
+            for i in range(len(formulas.env_goals)):
                 witness = next((edge for edge in inside if i in holds[edge][0]), None)
                 if witness is None:
                     break
@@ -301,7 +338,7 @@ def check_goal_cycles(
                     Problem(
                         "goal-cycle",
                         f"the run {_show_path(prefix)} then forever {_show_path(cycle)} keeps every env goal"
-                        f" infinitely often but never reaches sys goal {j} ({gr1.show(goal)});"
+                        f" infinitely often but never reaches sys goal {j} ({describe(goal)});"
                         f" component of {len(component)} states {_show_states(component)}",
                         tuple(cycle),
                     )
@@ -345,6 +382,42 @@ def _path(
 # ---------------------------------------------------------------- helpers
 
 
+SHOW_LIMIT = 200  # formulas larger than this (as trees) are named, not printed
+
+
+def describe(formula: gr1.Formula) -> str:
+    """Print a formula, or only its size when printing would be long (shared nodes make DAGs)."""
+    sizes: dict[int, int] = {}
+    stack: list[tuple[gr1.Formula, bool]] = [(formula, False)]
+    while stack:
+        node, expanded = stack.pop()
+        children = _parts(node)
+        if id(node) in sizes:
+            continue
+        if not expanded and children:
+            stack.append((node, True))
+            stack.extend((child, False) for child in children)
+            continue
+        sizes[id(node)] = min(SHOW_LIMIT + 1, 1 + sum(sizes[id(child)] for child in children))
+    if sizes[id(formula)] > SHOW_LIMIT:
+        return f"(a formula of more than {SHOW_LIMIT} nodes)"
+    return gr1.show(formula)
+
+
+def _parts(node: gr1.Formula) -> tuple[gr1.Formula, ...]:
+    match node:
+        case gr1.Const() | gr1.Var() | gr1.Stay():
+            return ()
+        case gr1.Next(arg) | gr1.Not(arg):
+            return (arg,)
+        case gr1.And(args) | gr1.Or(args):
+            return args
+        case gr1.Implies(left, right) | gr1.Iff(left, right):
+            return (left, right)
+        case _:
+            assert_never(node)
+
+
 def _conj(conjuncts: Sequence[gr1.Conjunct]) -> gr1.Formula:
     return gr1.conj(conjunct.formula for conjunct in conjuncts)
 
@@ -352,7 +425,7 @@ def _conj(conjuncts: Sequence[gr1.Conjunct]) -> gr1.Formula:
 def _failing(conjuncts: Sequence[gr1.Conjunct], now: Mapping[str, bool], after: Mapping[str, bool]) -> str:
     """Name the conjuncts false on a pair of steps."""
     false = [
-        f"#{index} {gr1.show(conjunct.formula)}"
+        f"#{index} {describe(conjunct.formula)}"
         for index, conjunct in enumerate(conjuncts)
         if partial_evaluate(conjunct.formula, now, after) is False
     ]
