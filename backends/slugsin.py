@@ -329,6 +329,7 @@ class _FormulaReader:
         # One object per atom for the whole file: equal atoms are identical, as the solver memoises by id.
         self.now = {name: gr1.Var(name) for name in sorted(variables)}
         self.after = {name + "'": gr1.Next(atom) for name, atom in self.now.items()}
+        self.allowed: dict[tuple[frozenset[str], frozenset[str]], dict[str, gr1.Formula]] = {}
 
     def fail(self, line: _Line, index: int, message: str) -> SlugsinError:
         token = line.tokens[index] if index < len(line.tokens) else None
@@ -338,6 +339,7 @@ class _FormulaReader:
         """Return the formula on one line, checking the section's variable rule."""
         tokens = line.tokens
         count = len(tokens)
+        atoms = self._atoms(scope)
         stack: list[_Frame] = []
         buffers: list[_Frame] = []
         position = 0
@@ -376,7 +378,10 @@ class _FormulaReader:
             elif token == "0":
                 value = gr1.FALSE
             else:
-                value = self._atom(line, position - 1, token, scope)
+                atom = atoms.get(token)
+                if atom is None:
+                    raise self._refuse(line, position - 1, token, scope)
+                value = atom
             while stack:
                 top = stack[-1]
                 top.args.append(value)
@@ -396,17 +401,25 @@ class _FormulaReader:
             raise self.fail(line, index, f"expected {what}")
         return int(line.tokens[index])
 
-    def _atom(self, line: _Line, index: int, token: str, scope: _Scope) -> gr1.Formula:
+    def _atoms(self, scope: _Scope) -> dict[str, gr1.Formula]:
+        """Return the atoms a section may use, by token (`x` or `x'`), built once per rule."""
+        key = (scope.now, scope.after)
+        if key not in self.allowed:
+            atoms: dict[str, gr1.Formula] = {name: self.now[name] for name in scope.now}
+            atoms.update({name + "'": self.after[name + "'"] for name in scope.after})
+            self.allowed[key] = atoms
+        return self.allowed[key]
+
+    def _refuse(self, line: _Line, index: int, token: str, scope: _Scope) -> SlugsinError:
+        """Return the error for a token that is no allowed atom: unknown, or against the section's rule."""
         primed = token.endswith("'")
         name = token[:-1] if primed else token
         if name not in self.variables:
             hint = did_you_mean(name, sorted(self.variables))
-            raise self.fail(line, index, "unknown variable" + (f"; {hint}" if hint else ""))
-        if primed and name not in scope.after:
-            raise self.fail(line, index, f"primed variable not allowed here: {scope.rule}")
-        if not primed and name not in scope.now:
-            raise self.fail(line, index, f"variable not allowed here: {scope.rule}{scope.hint}")
-        return self.after[token] if primed else self.now[name]
+            return self.fail(line, index, "unknown variable" + (f"; {hint}" if hint else ""))
+        if primed:
+            return self.fail(line, index, f"primed variable not allowed here: {scope.rule}")
+        return self.fail(line, index, f"variable not allowed here: {scope.rule}{scope.hint}")
 
     @staticmethod
     def _build(frame: _Frame) -> gr1.Formula:
