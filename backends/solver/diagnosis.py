@@ -1,0 +1,323 @@
+"""Why a spec is unrealizable: `diagnose(spec) -> Diagnosis`, never raising; `check_assumptions(spec)`.
+
+In: a `gr1.Spec` the solver found unrealizable. Out: the category of the failure (LTLMoP's GROneDebug
+checks, computed on BDDs: init, safety, then goals 0..j in order), the minimal cores of user sentences
+(`diagnosis_core`), and a run in which the environment wins (`counterplay`). `check_assumptions` finds
+environment-side problems that make any spec trivially realizable (LTLMoP's "trivial automaton").
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+from typing import Literal, assert_never
+
+from backends.solver.counterplay import Playout, goal_words, play_deadlock, play_goal, play_no_start
+from backends.solver.diagnosis_core import Core, find_core
+from backends.solver.diagnosis_game import (
+    ConjunctBdds,
+    coop,
+    env_can_move,
+    goals_lost,
+    greatest,
+    least_layers,
+    lost_starts,
+    safety_winning,
+    translate_conjuncts,
+)
+from backends.solver.encoding import Encoding, Function
+from backends.solver.fixpoint import cpre
+from compiler import gr1
+
+CategoryKind = Literal[
+    "realizable",
+    "sys-init-unsatisfiable",
+    "sys-safety-unsatisfiable",
+    "sys-safety-dead-end",
+    "init-inconsistent-with-safety",
+    "safety-violation",
+    "goal-unsatisfiable",
+    "goal-unreachable",
+    "goal-unrealizable",
+    "unknown",
+]
+WarningKind = Literal[
+    "env-init-unsatisfiable",
+    "no-start",
+    "env-safety-unsatisfiable",
+    "env-safety-forced",
+    "env-goal-unsatisfiable",
+    "env-goal-preventable",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class Category:
+    """The kind of failure in one plain sentence; `goal` is the 0-based system goal for goal kinds."""
+
+    kind: CategoryKind
+    message: str
+    goal: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class AssumptionWarning:
+    """An environment-side problem: the spec is then realizable for a reason the user did not mean."""
+
+    kind: WarningKind
+    message: str
+    assumption: int | None = None  # 0-based environment goal
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnosis:
+    spec: str
+    initial: gr1.Initial
+    category: Category
+    core: Core | None
+    playout: Playout | None
+    warnings: tuple[AssumptionWarning, ...]
+    problems: tuple[str, ...]  # what the diagnosis itself could not do (it never raises)
+    seconds: float
+
+
+def diagnose(
+    spec: gr1.Spec,
+    *,
+    core_calls: int = 400,
+    core_seconds: float = 20.0,
+    max_cores: int = 4,
+) -> Diagnosis:
+    """Explain why a spec is unrealizable: its category, its cores of sentences and a losing run."""
+    started = time.perf_counter()
+    problems: list[str] = []
+    core: Core | None = None
+    playout: Playout | None = None
+    warnings: tuple[AssumptionWarning, ...] = ()
+    try:
+        bdds = translate_conjuncts(spec)
+        encoding = bdds.encoding(bdds.everything())
+        category = classify(spec, encoding)
+    except Exception as error:  # the diagnosis of a user's spec must never take the command down
+        category = Category("unknown", "The failure could not be classified.")
+        problems.append(f"classification failed: {type(error).__name__}: {error}")
+        return Diagnosis(
+            spec.name, spec.initial, category, None, None, (), tuple(problems), time.perf_counter() - started
+        )
+    if category.kind != "realizable":
+        try:
+            core = find_core(spec, bdds, max_cores=max_cores, max_calls=core_calls, max_seconds=core_seconds)
+        except Exception as error:
+            problems.append(f"core search failed: {type(error).__name__}: {error}")
+        try:
+            playout = make_playout(spec, bdds, encoding, category)
+        except Exception as error:
+            problems.append(f"play-out failed: {type(error).__name__}: {error}")
+    try:
+        warnings = assumption_warnings(spec, encoding)
+    except Exception as error:
+        problems.append(f"assumption checks failed: {type(error).__name__}: {error}")
+    return Diagnosis(
+        spec.name,
+        spec.initial,
+        category,
+        core,
+        playout,
+        warnings,
+        tuple(problems),
+        time.perf_counter() - started,
+    )
+
+
+def make_playout(
+    spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, category: Category
+) -> Playout | None:
+    """Return the run that shows the category: no start, a deadlock, or a loop that avoids goal j."""
+    match category.kind:
+        case "sys-init-unsatisfiable":
+            return play_no_start(spec, bdds, encoding)
+        case (
+            "sys-safety-unsatisfiable"
+            | "sys-safety-dead-end"
+            | "init-inconsistent-with-safety"
+            | "safety-violation"
+        ):
+            return play_deadlock(spec, bdds, encoding)
+        case "goal-unsatisfiable" | "goal-unreachable" | "goal-unrealizable":
+            assert category.goal is not None
+            prefix = bdds.encoding(bdds.everything(), goals=category.goal + 1)
+            return play_goal(spec, bdds, prefix, category.goal)
+        case "realizable" | "unknown":
+            return None
+        case _:
+            assert_never(category.kind)
+
+
+# ---------------------------------------------------------------- categories
+
+
+def classify(spec: gr1.Spec, encoding: Encoding) -> Category:
+    """Return the first of LTLMoP's checks, in its order, that loses the game from some start."""
+    bdd = encoding.bdd
+    semantics = spec.initial
+
+    def lost(winning: Function) -> bool:
+        return lost_starts(encoding, winning, semantics) != bdd.false
+
+    if semantics == "standard" and lost(bdd.true):
+        return Category(
+            "sys-init-unsatisfiable",
+            "The robot's initial conditions cannot all hold: for some start of the sensors that the "
+            "assumptions allow, no start of the robot satisfies them.",
+        )
+    moves = env_can_move(encoding)
+    if coop(encoding, bdd.true) == bdd.false and lost(~moves):
+        return Category(
+            "sys-safety-unsatisfiable",
+            "The robot's safety rules contradict each other: no move at all follows every one of them.",
+        )
+    live = greatest(lambda v: ~moves | coop(encoding, encoding.prime(v)), bdd.true)
+    if lost(live):
+        return Category(
+            "sys-safety-dead-end",
+            "The robot's safety rules cannot be followed for long: whatever the environment and the robot "
+            "do, every run from the start reaches a state where no move follows them all.",
+        )
+    if lost(cpre(encoding, bdd.true)):
+        return Category(
+            "init-inconsistent-with-safety",
+            "The robot can be stuck at the very start: after some first sensor reading that the assumptions "
+            "allow, no move follows every safety rule.",
+        )
+    if lost(safety_winning(encoding)):
+        return Category(
+            "safety-violation",
+            "The environment can force the robot to break a safety rule: the sensors can behave, within the "
+            "assumptions, so that after a few steps the robot has no legal move.",
+        )
+    for j, goal in enumerate(encoding.sys_liveness):
+        if not goals_lost(replace(encoding, sys_liveness=encoding.sys_liveness[: j + 1]), semantics):
+            continue
+        words = goal_words(spec, "sys_liveness", j)
+        earlier = {0: "", 1: "; goal 1 alone can be met"}.get(j, f"; goals 1 to {j} alone can be met")
+        if coop(encoding, goal) == bdd.false:
+            return Category(
+                "goal-unsatisfiable",
+                f"Robot goal {j + 1}, {words}, can never be met: no move that follows the safety rules "
+                f"satisfies it.",
+                j,
+            )
+        reach = least_layers(
+            lambda b, g=goal: coop(encoding, g) | coop(encoding, encoding.prime(b)), bdd.false
+        )
+        if lost(reach[-1]):
+            return Category(
+                "goal-unreachable",
+                f"Robot goal {j + 1}, {words}, cannot be reached from the start, even if the environment "
+                f"helps{earlier}.",
+                j,
+            )
+        return Category(
+            "goal-unrealizable",
+            f"The environment can keep the robot from ever meeting goal {j + 1}, {words}, while keeping "
+            f"all of its own assumptions{earlier}.",
+            j,
+        )
+    return Category("realizable", "The spec is realizable: there is nothing to explain.")
+
+
+# ---------------------------------------------------------------- assumptions
+
+
+def check_assumptions(spec: gr1.Spec) -> tuple[AssumptionWarning, ...]:
+    """Return the environment-side problems of a spec (realizable or not); never raises."""
+    try:
+        bdds = translate_conjuncts(spec)
+        return assumption_warnings(spec, bdds.encoding(bdds.everything()))
+    except Exception:  # a warning pass must not break synthesis of a spec the solver handled
+        return ()
+
+
+def assumption_warnings(spec: gr1.Spec, encoding: Encoding) -> tuple[AssumptionWarning, ...]:
+    """Return warnings for assumptions the environment cannot keep, or that the robot can break."""
+    bdd = encoding.bdd
+    if encoding.env_init == bdd.false:
+        return (
+            AssumptionWarning(
+                "env-init-unsatisfiable",
+                "The environment's initial conditions cannot all hold: any controller is correct, "
+                "because no run ever starts.",
+            ),
+        )
+    starts = encoding.env_init & encoding.sys_init
+    warnings: list[AssumptionWarning] = []
+    if spec.initial == "robotics" and starts == bdd.false:
+        warnings.append(
+            AssumptionWarning(
+                "no-start",
+                "No start satisfies both the environment's and the robot's initial conditions: the "
+                "controller has nothing to do.",
+            )
+        )
+        return tuple(warnings)
+    if env_can_move(encoding) == bdd.false:
+        warnings.append(
+            AssumptionWarning(
+                "env-safety-unsatisfiable",
+                "The environment's safety assumptions contradict each other: the sensors have no legal "
+                "move at all, so any controller is correct.",
+            )
+        )
+        return tuple(warnings)
+    forced = least_layers(lambda v: cpre(encoding, encoding.prime(v)), bdd.false)[-1]
+    if starts & forced != bdd.false:
+        warnings.append(
+            AssumptionWarning(
+                "env-safety-forced",
+                "The robot can force the environment to break its safety assumptions (leave the sensors no "
+                "legal move); a controller may win that way instead of doing its tasks.",
+            )
+        )
+    for i, assumption in enumerate(bdds_of(spec, encoding)):
+        words = goal_words(spec, "env_liveness", i)
+        if coop(encoding, assumption) == bdd.false:
+            warnings.append(
+                AssumptionWarning(
+                    "env-goal-unsatisfiable",
+                    f"Environment assumption {i + 1}, {words}, can never hold: the robot's goals are "
+                    f"then met trivially.",
+                    i,
+                )
+            )
+        elif starts & prevent_assumption(encoding, assumption) != bdd.false:
+            warnings.append(
+                AssumptionWarning(
+                    "env-goal-preventable",
+                    f"The robot can keep environment assumption {i + 1}, {words}, from ever holding again; "
+                    f"a controller may do that instead of its tasks.",
+                    i,
+                )
+            )
+    return tuple(warnings)
+
+
+def bdds_of(spec: gr1.Spec, encoding: Encoding) -> tuple[Function, ...]:
+    """Return the environment goals the user wrote (the encoding adds TRUE when there are none)."""
+    return encoding.env_liveness if spec.env_liveness else ()
+
+
+def prevent_assumption(encoding: Encoding, assumption: Function) -> Function:
+    """Return where the robot can stay legal and keep assumption A_i false forever from some time on.
+
+    mu Y. nu X. cpre((!A_i & X') | Y'): a co-Buchi game for the robot.
+    """
+    bdd = encoding.bdd
+    y = bdd.false
+    while True:
+        below = encoding.prime(y)
+        y_new = greatest(
+            lambda x, below=below: cpre(encoding, (~assumption & encoding.prime(x)) | below), bdd.true
+        )
+        if y_new == y:
+            return y
+        y = y_new

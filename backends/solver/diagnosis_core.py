@@ -1,0 +1,287 @@
+"""A minimal unrealizable core: the fewest user sentences whose guarantees, with everything fixed, still lose.
+
+In: a `gr1.Spec` and its `ConjunctBdds`. Out: a `Core` found by delta debugging (Zeller's ddmin) over the
+removable units: a user sentence is one unit (all of its system conjuncts), a conjunct read from a slugsin
+or GR(1) file without a sentence is one unit. Kept fixed: environment assumptions, map topology and region
+encoding, and under robotics semantics the robot's start (there it only says which starts must be won).
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from backends.solver.diagnosis_game import ConjunctBdds, goals_lost
+from compiler import gr1
+
+FIXED_ORIGINS = frozenset({"topology", "encoding"})
+SYSTEM_PARTS: tuple[gr1.Part, ...] = ("sys_init", "sys_safety", "sys_liveness")
+TEXT_LIMIT = 100  # a formula shown in place of a sentence is cut here
+
+UnitKey = tuple[str, int] | tuple[str, str, int]  # ("sentence", index) or ("conjunct", part, position)
+
+
+@dataclass(frozen=True, slots=True)
+class Unit:
+    """A removable piece of a spec: its sentence (or file line) and the conjuncts it contributes."""
+
+    key: UnitKey
+    sentence: int | None
+    line: int | None
+    text: str
+    conjuncts: tuple[tuple[gr1.Part, int], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Core:
+    """Units that lose together, and other such sets found; `minimal` when each was checked 1-minimal.
+
+    `units` is the smallest core found (ties: the earliest sentences); `alternatives` are the other
+    minimal cores found, `complete` when no further core exists (every way of breaking all known
+    cores was solved and won). `shared` are the units in every core found: editing one of them may
+    fix the spec at once.
+    """
+
+    units: tuple[Unit, ...]
+    alternatives: tuple[tuple[Unit, ...], ...]
+    shared: tuple[Unit, ...]
+    fixed: tuple[Unit, ...]  # sentences kept throughout (environment assumptions, the robot's start)
+    has_map: bool  # map topology and region encoding were kept throughout too
+    minimal: bool
+    complete: bool
+    solver_calls: int
+    seconds: float
+
+
+def removable_units(spec: gr1.Spec) -> tuple[tuple[Unit, ...], tuple[Unit, ...]]:
+    """Return (removable units, fixed sentences), each in source order."""
+    texts = {sentence.index: sentence for sentence in spec.sentences}
+    removable: dict[UnitKey, list[tuple[gr1.Part, int]]] = {}
+    fixed: dict[UnitKey, list[tuple[gr1.Part, int]]] = {}
+    for part in gr1.PARTS:
+        for k, conjunct in enumerate(spec.part(part)):
+            provenance = conjunct.provenance
+            if provenance.origin in FIXED_ORIGINS:
+                continue
+            key: UnitKey = (
+                ("sentence", provenance.sentence)
+                if provenance.sentence is not None
+                else ("conjunct", part, k)
+            )
+            target = removable if _is_removable(part, spec.initial) else fixed
+            target.setdefault(key, []).append((part, k))
+    fixed = {key: value for key, value in fixed.items() if key not in removable}
+
+    def unit(key: UnitKey, conjuncts: list[tuple[gr1.Part, int]]) -> Unit:
+        if key[0] == "sentence":
+            index = key[1]
+            assert isinstance(index, int)
+            if index in texts:
+                return Unit(key, index, texts[index].line, texts[index].text, tuple(conjuncts))
+        part, k = conjuncts[0]
+        conjunct = spec.part(part)[k]
+        return Unit(
+            key, conjunct.provenance.sentence, _line(conjunct), _text(part, conjunct), tuple(conjuncts)
+        )
+
+    def order(units: list[Unit]) -> tuple[Unit, ...]:
+        return tuple(sorted(units, key=lambda u: (u.line is None, u.line or 0, u.sentence or 0, str(u.key))))
+
+    return (
+        order([unit(key, value) for key, value in removable.items()]),
+        order([unit(key, value) for key, value in fixed.items()]),
+    )
+
+
+def _is_removable(part: gr1.Part, semantics: gr1.Initial) -> bool:
+    # removing an assumption (or, under robotics semantics, a start condition) only makes winning harder
+    return part in SYSTEM_PARTS and not (part == "sys_init" and semantics == "robotics")
+
+
+def _line(conjunct: gr1.Conjunct) -> int | None:
+    found = re.match(r"line (\d+)", conjunct.provenance.note)
+    return int(found.group(1)) if found else None
+
+
+PART_WORDS: dict[gr1.Part, str] = {
+    "env_init": "environment init",
+    "env_safety": "environment safety",
+    "env_liveness": "environment goal",
+    "sys_init": "robot init",
+    "sys_safety": "robot safety",
+    "sys_liveness": "robot goal",
+}
+
+
+def _text(part: gr1.Part, conjunct: gr1.Conjunct) -> str:
+    shown = gr1.show(conjunct.formula)
+    if len(shown) > TEXT_LIMIT:
+        shown = shown[: TEXT_LIMIT - 3] + "..."
+    return f"{PART_WORDS[part]}: {shown}"
+
+
+# ---------------------------------------------------------------- delta debugging
+
+
+class Budget(Exception):
+    """The core search ran out of solver calls or time."""
+
+
+def find_core(
+    spec: gr1.Spec,
+    bdds: ConjunctBdds,
+    *,
+    max_cores: int = 4,
+    max_calls: int = 400,
+    max_seconds: float = 20.0,
+) -> Core:
+    """Return the minimal cores of an unrealizable spec (ddmin), the smallest first, within a budget."""
+    units, fixed = removable_units(spec)
+    always = {part: frozenset(_fixed_positions(spec, part)) for part in gr1.PARTS}
+    started = time.perf_counter()
+    calls = 0
+    seen: dict[frozenset[int], bool] = {}
+
+    def loses(chosen: frozenset[int]) -> bool:
+        nonlocal calls
+        if chosen in seen:
+            return seen[chosen]
+        if calls >= max_calls or time.perf_counter() - started > max_seconds:
+            raise Budget
+        calls += 1
+        keep = {part: set(always[part]) for part in gr1.PARTS}
+        for u in chosen:
+            for part, k in units[u].conjuncts:
+                keep[part].add(k)
+        encoding = bdds.encoding({part: frozenset(keep[part]) for part in gr1.PARTS})
+        result = goals_lost(encoding, spec.initial)
+        seen[chosen] = result
+        return result
+
+    everything = list(range(len(units)))
+    cores: list[list[int]] = []
+    progress = list(everything)
+    minimal = complete = False
+    try:
+        cores.append(
+            ddmin(everything, loses, on_progress=lambda found: progress.__setitem__(slice(None), found))
+        )
+        minimal = True
+        complete = _more_cores(everything, cores, loses, max_cores)
+    except Budget:
+        if not cores:
+            cores.append(list(progress))
+    ranked = sorted(cores, key=lambda core: (len(core), [_position(units[u]) for u in core]))
+    shared = set.intersection(*(set(core) for core in cores))
+    return Core(
+        units=tuple(units[u] for u in sorted(ranked[0])),
+        alternatives=tuple(tuple(units[u] for u in sorted(core)) for core in ranked[1:]),
+        shared=tuple(units[u] for u in sorted(shared)),
+        fixed=fixed,
+        has_map=any(
+            conjunct.provenance.origin in FIXED_ORIGINS for part in gr1.PARTS for conjunct in spec.part(part)
+        ),
+        minimal=minimal,
+        complete=complete,
+        solver_calls=calls,
+        seconds=time.perf_counter() - started,
+    )
+
+
+def _position(unit: Unit) -> tuple[bool, int, int]:
+    return (unit.line is None, unit.line or 0, unit.sentence or 0)
+
+
+def _more_cores(
+    everything: list[int],
+    cores: list[list[int]],
+    loses: Callable[[frozenset[int]], bool],
+    max_cores: int,
+) -> bool:
+    """Add cores that avoid the known ones; return whether no other core exists.
+
+    A new minimal core cannot contain a known one, so it misses some unit of each: removing a hitting
+    set of the known cores and solving says whether one remains, and ddmin on the rest finds it.
+    """
+    tried: set[frozenset[int]] = set()
+    while True:
+        found = False
+        for hitting in _hitting_sets(cores):
+            if hitting in tried:
+                continue
+            tried.add(hitting)
+            rest = [u for u in everything if u not in hitting]
+            if loses(frozenset(rest)):
+                if len(cores) >= max_cores:
+                    return False
+                cores.append(ddmin(rest, loses))
+                found = True
+                break
+        if not found:
+            return True
+
+
+def _hitting_sets(cores: list[list[int]]) -> list[frozenset[int]]:
+    """Return the minimal sets that share a unit with every core, smallest first."""
+    sets: set[frozenset[int]] = {frozenset()}
+    for core in cores:
+        sets = {s | {u} if not s & set(core) else s for s in sets for u in core}
+    minimal = [s for s in sets if not any(other < s for other in sets)]
+    return sorted(minimal, key=lambda s: (len(s), sorted(s)))
+
+
+def _fixed_positions(spec: gr1.Spec, part: gr1.Part) -> list[int]:
+    return [
+        k
+        for k, conjunct in enumerate(spec.part(part))
+        if conjunct.provenance.origin in FIXED_ORIGINS or not _is_removable(part, spec.initial)
+    ]
+
+
+def ddmin(
+    items: Sequence[int],
+    loses: Callable[[frozenset[int]], bool],
+    on_progress: Callable[[list[int]], None] = lambda found: None,
+) -> list[int]:
+    """Return a 1-minimal subset of `items` on which `loses` holds (it must hold on all of them).
+
+    Zeller and Hildebrandt's ddmin: split into n chunks; keep a chunk that still loses, else a
+    complement that does, else split finer; stop when n reaches the size (every single removal tried).
+    """
+    current = list(items)
+    if loses(frozenset()):
+        return []
+    n = 2
+    while len(current) >= 2:
+        chunks = _split(current, n)
+        reduced = False
+        for chunk in chunks:
+            if loses(frozenset(chunk)):
+                current, n, reduced = chunk, 2, True
+                break
+        if not reduced:
+            for chunk in chunks:
+                complement = [u for u in current if u not in chunk]
+                if loses(frozenset(complement)):
+                    current, n, reduced = complement, max(n - 1, 2), True
+                    break
+        if reduced:
+            on_progress(current)
+            continue
+        if n >= len(current):
+            break
+        n = min(2 * n, len(current))
+    return current
+
+
+def _split(items: list[int], n: int) -> list[list[int]]:
+    """Split a list into n chunks of nearly equal length, in order."""
+    size, extra = divmod(len(items), n)
+    chunks, start = [], 0
+    for k in range(n):
+        end = start + size + (1 if k < extra else 0)
+        chunks.append(items[start:end])
+        start = end
+    return [chunk for chunk in chunks if chunk]

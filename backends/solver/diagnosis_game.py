@@ -1,0 +1,165 @@
+"""The BDD side of diagnosis: every conjunct translated once, sub-games built from any selection of them.
+
+In: a `gr1.Spec`. Out: `ConjunctBdds` (one manager, one BDD per conjunct of each part) whose `encoding`
+builds the solver's `Encoding` for a chosen subset of conjuncts, so that the core search and the category
+checks solve many related games without translating a formula twice; plus the predecessors they use:
+cpre (the system forces), epre (the environment forces), coop (the two together can), and `lost_starts`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from backends.solver.encoding import (
+    BDD,
+    CLUSTER_NODES,
+    Encoding,
+    Function,
+    Relation,
+    and_exists,
+    partition,
+    primed,
+    translate,
+)
+from backends.solver.fixpoint import Lost, cpre, solve_game
+from compiler import gr1
+
+# Which conjuncts of each part a sub-game keeps: part name -> indices into that part.
+Selection = Mapping[gr1.Part, frozenset[int]]
+
+
+@dataclass(frozen=True, slots=True)
+class ConjunctBdds:
+    """One BDD manager holding each conjunct of a spec, by part and position."""
+
+    spec: gr1.Spec
+    bdd: BDD
+    parts: Mapping[gr1.Part, tuple[Function, ...]]
+
+    def everything(self) -> dict[gr1.Part, frozenset[int]]:
+        """Return the selection that keeps every conjunct."""
+        return {part: frozenset(range(len(self.parts[part]))) for part in gr1.PARTS}
+
+    def encoding(self, keep: Selection, *, goals: int | None = None) -> Encoding:
+        """Return the encoding of the kept conjuncts; with `goals`, only the first that many system goals."""
+        bdd = self.bdd
+
+        def chosen(part: gr1.Part) -> list[Function]:
+            return [u for k, u in enumerate(self.parts[part]) if k in keep.get(part, frozenset())]
+
+        def conjoin(part: gr1.Part) -> Function:
+            result = bdd.true
+            for u in chosen(part):
+                result &= u
+            return result
+
+        def relation(part: gr1.Part, names: tuple[str, ...]) -> Relation:
+            parts = chosen(part)
+            if any(u == bdd.false for u in parts):
+                parts = [bdd.false]
+            return partition(bdd, [u for u in parts if u != bdd.true], names, CLUSTER_NODES)
+
+        spec = self.spec
+        sys_goals = tuple(chosen("sys_liveness"))
+        if goals is not None:
+            sys_goals = sys_goals[:goals]
+        return Encoding(
+            bdd=bdd,
+            inputs=spec.inputs,
+            outputs=spec.outputs,
+            env_init=conjoin("env_init"),
+            sys_init=conjoin("sys_init"),
+            env_safety=relation("env_safety", tuple(primed(name) for name in spec.inputs)),
+            sys_safety=relation("sys_safety", tuple(primed(name) for name in spec.outputs)),
+            env_liveness=tuple(chosen("env_liveness")) or (bdd.true,),
+            sys_liveness=sys_goals or (bdd.true,),
+        )
+
+
+def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds:
+    """Translate every conjunct of a spec into one fresh manager (each variable beside its primed copy)."""
+    bdd = BDD()
+    bdd.configure(reordering=False)
+    for variable in spec.variables:
+        bdd.declare(variable.name, primed(variable.name))
+    memo: dict[tuple[int, bool], Function] = {}
+    parts = {
+        part: tuple(translate(bdd, conjunct.formula, memo) for conjunct in spec.part(part))
+        for part in gr1.PARTS
+    }
+    bdd.configure(reordering=reorder)
+    return ConjunctBdds(spec, bdd, parts)
+
+
+# ---------------------------------------------------------------- predecessors
+
+
+def exists_move(relation: Relation, bdd: BDD, u: Function) -> Function:
+    """Return exists primed. relation & u, quantifying each primed variable once no later part needs it."""
+    if relation.quantify_first:
+        u = bdd.exist(relation.quantify_first, u)
+    for part, names in zip(relation.parts, relation.quantify, strict=True):
+        u = and_exists(u, part, names)
+    return u
+
+
+def coop(encoding: Encoding, target: Function) -> Function:
+    """Return the states with a legal move of both players into `target` (over current, next)."""
+    bdd = encoding.bdd
+    return exists_move(encoding.env_safety, bdd, exists_move(encoding.sys_safety, bdd, target))
+
+
+def epre(encoding: Encoding, target: Function) -> Function:
+    """Return the states where some legal input forces every legal robot move into `target`."""
+    return ~cpre(encoding, ~target)
+
+
+def env_can_move(encoding: Encoding) -> Function:
+    """Return the states where the environment has at least one legal move."""
+    return exists_move(encoding.env_safety, encoding.bdd, encoding.bdd.true)
+
+
+def greatest(step: Callable[[Function], Function], top: Function) -> Function:
+    """Return nu V. step(V), iterating down from `top`."""
+    v = top
+    while True:
+        v_new = step(v)
+        if v_new == v:
+            return v
+        v = v_new
+
+
+def least_layers(step: Callable[[Function], Function], bottom: Function) -> tuple[Function, ...]:
+    """Return the iterates of mu U. step(U) from `bottom`: layers[r] is U after r + 1 steps (growing)."""
+    layers: list[Function] = []
+    u = bottom
+    while True:
+        u_new = step(u) | u
+        layers.append(u_new)
+        if u_new == u:
+            return tuple(layers)
+        u = u_new
+
+
+def safety_winning(encoding: Encoding) -> Function:
+    """Return the states from which the system can follow its safety forever: nu W. cpre(W')."""
+    return greatest(lambda w: cpre(encoding, encoding.prime(w)), encoding.bdd.true)
+
+
+def lost_starts(encoding: Encoding, winning: Function, semantics: gr1.Initial) -> Function:
+    """Return the starts that `winning` fails to cover: states (robotics) or inputs (standard)."""
+    if semantics == "robotics":
+        return encoding.env_init & encoding.sys_init & ~winning
+    return encoding.env_init & ~encoding.bdd.exist(encoding.outputs, encoding.sys_init & winning)
+
+
+def goals_lost(encoding: Encoding, semantics: gr1.Initial) -> bool:
+    """Return whether the GR(1) game of an encoding is lost from some start (early exit as the solver)."""
+    bdd = encoding.bdd
+
+    def lost(z: Function) -> bool:
+        return lost_starts(encoding, z, semantics) != bdd.false
+
+    outcome = solve_game(encoding, lost=lost)
+    return isinstance(outcome, Lost) or lost(outcome.z)
