@@ -160,3 +160,21 @@ def test_backends_package_does_not_load_the_bdd_library() -> None:
         [sys.executable, "-c", program], cwd=ROOT, capture_output=True, text=True, check=True
     )
     assert result.stdout.strip() == "False"
+
+
+BUNDLED = sorted(p for p in (ROOT / "specs").rglob("*.spec") if "errors" not in p.parts)
+
+
+@pytest.mark.parametrize("path", BUNDLED, ids=lambda p: str(p.relative_to(ROOT / "specs")))
+def test_every_bundled_spec_emits_every_target_and_reads_back(path: Path) -> None:
+    from backends.gr1_text import read_gr1
+    from backends.slugsin import read_slugsin
+    from compiler.pipeline import compile_file
+
+    spec = compile_file(path).spec
+    texts = {target: emit(spec) for target, (emit, _) in TARGETS.items()}
+    assert read_gr1(texts["gr1"], f"{spec.name}.gr1") == spec
+    again = read_slugsin(texts["slugsin"], f"{spec.name}.slugsin")
+    assert (again.inputs, again.outputs) == (spec.inputs, spec.outputs)
+    assert [len(again.part(p)) for p in gr1.PARTS] == [max(len(spec.part(p)), 1) for p in gr1.PARTS]
+    assert json.loads(texts["explain-json"])["name"] == spec.name
