@@ -104,7 +104,11 @@ def reach_goal(
     previous: GoalIterates | None,
     counter: _Counter,
 ) -> GoalIterates:
-    """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates."""
+    """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates.
+
+    The iteration stops as soon as Y covers Z: the caller keeps only Z & Y, and the strategy never
+    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z').
+    """
     bdd = encoding.bdd
     goal_in_z = goal & encoding.prime(z)
     y = bdd.false
@@ -117,13 +121,13 @@ def reach_goal(
         y_new = y
         for i, assumption in enumerate(encoding.env_liveness):
             start = bdd.true if previous is None else previous.x[min(r, len(previous.x) - 1)][i]
-            x = avoid_assumption(encoding, reach, ~assumption, start, counter)
+            x = avoid_assumption(encoding, reach, y, ~assumption, start, counter)
             x_rank.append(x)
             y_new |= x
         ys.append(y_new)
         xs.append(tuple(x_rank))
         r += 1
-        if y_new == y:
+        if y_new == y or z <= y_new:
             return GoalIterates(tuple(ys), tuple(xs))
         y = y_new
 
@@ -131,17 +135,23 @@ def reach_goal(
 def avoid_assumption(
     encoding: Encoding,
     reach: Function,
+    y: Function,
     not_assumption: Function,
     start: Function,
     counter: _Counter,
 ) -> Function:
-    """Return nu X. cpre(reach | (!A_i & X')), iterating down from `start` (an upper bound)."""
+    """Return nu X. cpre(reach | (!A_i & X')), iterating down from `start` (an upper bound).
+
+    The result contains Y (Y' is inside `reach`), so an iterate inside Y is the result.
+    """
     x = start
     while True:
         counter.calls += 1
         x_new = cpre(encoding, reach | (not_assumption & encoding.prime(x)))
         if x_new == x:
             return x
+        if x_new <= y:
+            return y
         x = x_new
 
 
