@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from itertools import product
 from typing import assert_never
 
 from backends.automaton import Automaton
@@ -259,6 +260,7 @@ def check_transitions(
     env_safety = _conj(spec.env_safety)
     width = len(automaton.inputs)
     problems: list[Problem] = []
+    moves: dict[tuple[bool, ...], list[tuple[bool, ...]]] = {}  # states share valuations: ask once
     for source in reachable:
         values = automaton.states[source].values
         now = automaton.valuation(automaton.states[source])
@@ -276,17 +278,36 @@ def check_transitions(
                         (source, target),
                     )
                 )
-        for move in models(env_safety, automaton.inputs, now, {}, primed=True):
-            if tuple(move[name] for name in automaton.inputs) not in covered:
+        if values not in moves:
+            moves[values] = admissible_inputs(automaton, formulas, env_safety, values)
+        for move in moves[values]:
+            if move not in covered:
                 problems.append(
                     Problem(
                         "missing-successor",
                         f"state {source} {_show_values(now)} has no successor for the admissible next inputs"
-                        f" {_show_values(move)}",
+                        f" {_show_values(dict(zip(automaton.inputs, move, strict=True)))}",
                         (source,),
                     )
                 )
     return problems
+
+
+ENUMERATE_INPUTS = 10  # up to this many inputs, try every next input; beyond, enumerate with pruning
+
+
+def admissible_inputs(
+    automaton: Automaton, formulas: Formulas, env_safety: gr1.Formula, values: tuple[bool, ...]
+) -> list[tuple[bool, ...]]:
+    """Return every next input valuation env_safety allows from a state's values, in lexicographic order."""
+    width = len(automaton.inputs)
+    if width <= ENUMERATE_INPUTS:
+        padding = (False,) * len(automaton.outputs)  # env_safety reads no next outputs (check_spec)
+        candidates = product((False, True), repeat=width)
+        return [move for move in candidates if formulas.env_safety(values, move + padding)]
+    now = dict(zip(automaton.variables, values, strict=True))
+    found = models(env_safety, automaton.inputs, now, {}, primed=True)
+    return [tuple(move[name] for name in automaton.inputs) for move in found]
 
 
 # ---------------------------------------------------------------- (d) liveness
