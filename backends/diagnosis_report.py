@@ -24,7 +24,12 @@ ENV_PARTS = frozenset({"env_init", "env_safety", "env_liveness"})
 def explain_unrealizable(spec: gr1.Spec, path: str | None = None) -> tuple[str, str]:
     """Diagnose an unrealizable spec; return (text for the user, JSON for the .diagnosis.json file)."""
     diagnosis = diagnose(spec)
-    return render_diagnosis_text(diagnosis, path), diagnosis_json(diagnosis, path)
+    try:
+        return render_diagnosis_text(diagnosis, path), diagnosis_json(diagnosis, path)
+    except Exception as error:  # the command line prints this instead of a traceback
+        problem = f"{type(error).__name__}: {error}"
+        text = f"{path or spec.name}: unrealizable\nnote: the diagnosis could not be rendered: {problem}\n"
+        return text, json.dumps({"version": 1, "spec": spec.name, "problems": [problem]}, indent=2) + "\n"
 
 
 # ---------------------------------------------------------------- text
@@ -82,7 +87,10 @@ def _line_word(unit: Unit) -> str:
 
 
 def _lines_of(units: Sequence[Unit]) -> str:
+    """Return a core in one line: its line numbers, then its sentences (file lines are not repeated)."""
     numbers = [str(unit.line) for unit in units if unit.line is not None]
+    if len(numbers) == len(units) and all(unit.sentence is None for unit in units):
+        return f"lines {', '.join(numbers)}"
     texts = "; ".join(_quoted(unit) for unit in units)
     return f"lines {', '.join(numbers)}: {texts}" if numbers else texts
 

@@ -14,7 +14,7 @@ from backends.slugsin import read_slugsin
 from backends.solver import Realizable, Unrealizable, solve
 from backends.solver.counterplay import Playout
 from backends.solver.diagnosis import check_assumptions, classify, diagnose
-from backends.solver.diagnosis_core import Unit, ddmin
+from backends.solver.diagnosis_core import Unit, ddmin, hitting_sets
 from backends.solver.diagnosis_game import translate_conjuncts
 from backends.solver.encoding import encode_spec, primed
 from compiler import gr1
@@ -344,3 +344,16 @@ def check_core(spec: Spec, core: tuple[Unit, ...]) -> None:
     for unit in core:
         rest = tuple(other for other in core if other is not unit)
         assert isinstance(solve(restrict(spec, rest), strategy=False), Realizable), unit.text
+
+
+def testhitting_sets_are_the_minimal_ways_to_break_every_core() -> None:
+    assert hitting_sets([[1, 2], [2, 3]]) == [frozenset({2}), frozenset({1, 3})]
+    assert hitting_sets([[0]]) == [frozenset({0})]
+    assert hitting_sets([list(range(k * 10, k * 10 + 10)) for k in range(4)]) is None  # 10^4 ways
+
+
+def test_slugsin_cores_are_file_lines() -> None:
+    path = SLUGS / "unrealizable1.slugsin"
+    spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
+    text = render_diagnosis_text(diagnose(spec), "unrealizable1.slugsin")
+    assert "  unrealizable1.slugsin:24: robot goal: a & b\n" in text

@@ -208,7 +208,10 @@ def _more_cores(
     tried: set[frozenset[int]] = set()
     while True:
         found = False
-        for hitting in _hitting_sets(cores):
+        ways = hitting_sets(cores)
+        if ways is None:
+            return False
+        for hitting in ways:
             if hitting in tried:
                 continue
             tried.add(hitting)
@@ -223,13 +226,18 @@ def _more_cores(
             return True
 
 
-def _hitting_sets(cores: list[list[int]]) -> list[frozenset[int]]:
-    """Return the minimal sets that share a unit with every core, smallest first."""
+HITTING_SETS = 200  # beyond this many ways of breaking the known cores, the search stops (incomplete)
+
+
+def hitting_sets(cores: list[list[int]]) -> list[frozenset[int]] | None:
+    """Return the minimal sets that share a unit with every core, smallest first; None if too many."""
     sets: set[frozenset[int]] = {frozenset()}
     for core in cores:
-        sets = {s | {u} if not s & set(core) else s for s in sets for u in core}
-    minimal = [s for s in sets if not any(other < s for other in sets)]
-    return sorted(minimal, key=lambda s: (len(s), sorted(s)))
+        grown = {s if s & set(core) else s | {u} for s in sets for u in core}
+        sets = {s for s in grown if not any(other < s for other in grown)}
+        if len(sets) > HITTING_SETS:
+            return None
+    return sorted(sets, key=lambda s: (len(s), sorted(s)))
 
 
 def _fixed_positions(spec: gr1.Spec, part: gr1.Part) -> list[int]:
