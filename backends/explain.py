@@ -169,7 +169,8 @@ def emit_explain(spec: gr1.Spec) -> str:
     lines.append("goals (system liveness, in goal order):")
     for goal in report["goals"]:
         if goal["sentence"] is not None:
-            source = f"s{goal['sentence']} (line {goal['line']}): {one_line(goal['text'])}"
+            note = f" [{one_line(goal['note'])}]" if goal["origin"] == "quantifier" else ""
+            source = f"s{goal['sentence']} (line {goal['line']}): {one_line(goal['text'])}{note}"
         else:
             source = goal["origin"] + (f": {one_line(goal['note'])}" if goal["note"] else "")
         lines.append(f"  {goal['goal']}: {goal['formula']}    <- {source}")

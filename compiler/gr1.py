@@ -418,8 +418,8 @@ class Spec:
 
 
 def describe(provenance: Provenance) -> str:
-    """Return a short tag saying where a conjunct came from: `s3`, `topology: ...`."""
-    parts = [provenance.origin if provenance.sentence is None else f"s{provenance.sentence}"]
+    """Return a short tag saying where a conjunct came from: `s3` (the third sentence), `topology: ...`."""
+    parts = [provenance.origin if provenance.sentence is None else f"s{provenance.sentence + 1}"]
     if provenance.origin not in ("sentence",) and provenance.sentence is not None:
         parts.append(provenance.origin)
     if provenance.note:

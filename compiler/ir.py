@@ -51,12 +51,12 @@ def dump(spec: Spec) -> str:
     lines = [s.dump(spec.header)]
     for sentence in spec.sentences:
         instance = f" [{sentence.instance}]" if sentence.instance else ""
-        lines.append(f"Sentence {sentence.index}{instance}: {sentence.text}")
+        lines.append(f"Sentence {sentence.index + 1}{instance}: {sentence.text}")
         lines.append("  " + s.dump(sentence.body))
     for memory in spec.memories:
         reset = "" if memory.reset is None else f" reset on {s.dump(memory.reset)}"
         lines.append(
-            f"Memory {memory.name} ({memory.side}, {memory.form}, s{memory.sentence}): "
+            f"Memory {memory.name} ({memory.side}, {memory.form}, s{memory.sentence + 1}): "
             f"set on {s.dump(memory.set)}{reset}"
         )
     return "\n".join(lines) + "\n"

@@ -337,7 +337,7 @@ def dump(node: object, indent: int = 0) -> str:
         return "\n".join(parts)
     if isinstance(node, Sentence):
         instance = f" [{node.instance}]" if node.instance else ""
-        return f"{pad}Sentence {node.index}{instance}: {node.text}\n{dump(node.body, indent + 1)}"
+        return f"{pad}Sentence {node.index + 1}{instance}: {node.text}\n{dump(node.body, indent + 1)}"
     if isinstance(node, Header):
         lines = [f"{pad}Header"]
         lines.append(f"{pad}  map: {node.map.name if node.map else None}")
