@@ -12,7 +12,7 @@ import pytest
 from backends.diagnosis_report import diagnosis_json, explain_unrealizable, render_diagnosis_text
 from backends.slugsin import read_slugsin
 from backends.solver import Realizable, Unrealizable, solve
-from backends.solver.counterplay import Playout
+from backends.solver.counterplay import MAX_STEPS, Playout
 from backends.solver.diagnosis import check_assumptions, classify, diagnose
 from backends.solver.diagnosis_core import Unit, ddmin, hitting_sets
 from backends.solver.diagnosis_game import translate_conjuncts
@@ -145,6 +145,7 @@ def test_firefighting_run_is_a_real_run(firefighting: Spec) -> None:
     diagnosis = diagnose(firefighting)
     assert diagnosis.playout is not None
     check_run(firefighting, diagnosis.playout)
+    assert diagnosis.playout.ending == "deadlock"
     regions = {step.region for step in diagnosis.playout.steps}
     assert regions <= set(firefighting.regions.regions)  # type: ignore[union-attr]
     assert diagnosis.playout.steps[0].region == "porch"
@@ -298,6 +299,8 @@ def check_run(spec: Spec, playout: Playout) -> None:
             assert not any(gr1.evaluate(goal, now, after) for now, after in loop)
             for assumption in spec.env_liveness:
                 assert any(gr1.evaluate(assumption.formula, now, after) for now, after in loop)
+        case "cut":
+            assert len(playout.steps) > MAX_STEPS  # only a long run is cut; its moves were checked above
         case _:
             raise AssertionError(f"unexpected ending {playout.ending}")
 

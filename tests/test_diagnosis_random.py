@@ -1,0 +1,59 @@
+"""Diagnosis on random small games: categories agree with the solver, cores and runs check out."""
+
+from __future__ import annotations
+
+import pytest
+
+from backends.solver import Realizable, solve
+from backends.solver.counterplay import counter_fixpoint
+from backends.solver.diagnosis import diagnose
+from backends.solver.diagnosis_game import translate_conjuncts
+from backends.solver.fixpoint import Fixpoint, solve_game
+from compiler.gr1 import Spec
+from tests.games import seeded_specs
+from tests.test_diagnosis import check_core, check_run
+
+GAMES = 120
+FUZZ_GAMES = 3000
+
+
+def check_game(seed: int, spec: Spec) -> None:
+    verdict = solve(spec, strategy=False)
+    diagnosis = diagnose(spec)
+    assert diagnosis.problems == (), (seed, diagnosis.problems)
+    if isinstance(verdict, Realizable):
+        # every category implies a loss: none may fire on a spec the solver wins
+        assert diagnosis.category.kind == "realizable", seed
+        return
+    assert diagnosis.category.kind not in ("realizable", "unknown"), seed
+    assert diagnosis.core is not None and diagnosis.core.minimal, seed
+    check_core(spec, diagnosis.core.units)
+    assert diagnosis.playout is not None, seed
+    check_run(spec, diagnosis.playout)
+
+
+def run_games(seed: int, count: int) -> int:
+    unrealizable = 0
+    for game_seed, spec in seeded_specs(seed, count):
+        if not isinstance(solve(spec, strategy=False), Realizable):
+            unrealizable += 1
+        check_game(game_seed, spec)
+    return unrealizable
+
+
+def test_random_games() -> None:
+    assert run_games(7_000, GAMES) >= GAMES // 10  # enough unrealizable games to mean something
+
+
+@pytest.mark.fuzz
+def test_random_games_fuzz() -> None:
+    run_games(70_000, FUZZ_GAMES)
+
+
+def test_the_environment_wins_exactly_where_the_system_loses() -> None:
+    for seed, spec in seeded_specs(9_000, 60):
+        bdds = translate_conjuncts(spec)
+        encoding = bdds.encoding(bdds.everything())
+        outcome = solve_game(encoding)
+        assert isinstance(outcome, Fixpoint)
+        assert counter_fixpoint(encoding)[-1].w == ~outcome.z, seed
