@@ -74,6 +74,8 @@ def run(args: argparse.Namespace) -> int:
 
 def load_spec(path: Path) -> gr1.Spec:
     """Read a .slugsin file or compile a .spec mission; raise UsageError on anything unreadable."""
+    if path.suffix not in (".slugsin", ".spec"):
+        raise UsageError(f"{path}: expected a .slugsin or .spec file")
     text = _read(path)
     match path.suffix:
         case ".slugsin":

@@ -267,7 +267,9 @@ def test_verify_command_refuses_unreadable_files(tmp_path: Path, capsys: pytest.
     assert "cannot read" in capsys.readouterr().err
     paths = write_pair(tmp_path, "{", emit_slugsin(FOLLOW_SLUGSIN))
     assert main(["verify", *paths]) == 2
+    (tmp_path / "spec.txt").write_text(emit_slugsin(FOLLOW_SLUGSIN), encoding="utf-8")
     assert main(["verify", paths[0], str(tmp_path / "spec.txt")]) == 2
+    assert "expected a .slugsin or .spec file" in capsys.readouterr().err
 
 
 def test_our_solver_strategy_for_an_ltlmop_spec_passes(tmp_path: Path) -> None:
