@@ -145,7 +145,11 @@ def test_firefighting_run_is_a_real_run(firefighting: Spec) -> None:
     diagnosis = diagnose(firefighting)
     assert diagnosis.playout is not None
     check_run(firefighting, diagnosis.playout)
-    assert diagnosis.playout.ending == "deadlock"
+    # the story of the first core: fire closes the deck, a person pins the robot, in turn, forever
+    assert diagnosis.playout.ending == "loop" and diagnosis.playout.goal == 0
+    loop = diagnosis.playout.steps[diagnosis.playout.loop_start :]
+    assert "deck" not in {step.region for step in loop}
+    assert {"fire", "person"} <= {sensor for step in loop for sensor in step.sensors}
     regions = {step.region for step in diagnosis.playout.steps}
     assert regions <= set(firefighting.regions.regions)  # type: ignore[union-attr]
     assert diagnosis.playout.steps[0].region == "porch"

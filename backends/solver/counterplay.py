@@ -92,12 +92,27 @@ def unit_words(unit: Unit) -> str:
 
 
 class _Board:
-    """Concrete states and moves on an encoding, and the sentences that forbid a set of moves."""
+    """Concrete states and moves, and the sentences that forbid a set of moves.
 
-    def __init__(self, spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding) -> None:
+    Two encodings of one spec: `game`, the (core) game whose counter-strategy the environment plays,
+    and `encoding`, the whole spec, whose rules the robot follows. The robot's legal moves are a subset
+    of the game's, so an input that forces the game forces the run.
+    """
+
+    def __init__(
+        self,
+        spec: gr1.Spec,
+        bdds: ConjunctBdds,
+        game: Encoding,
+        rules: Encoding | None = None,
+        preferred: frozenset[object] = frozenset(),
+    ) -> None:
         self.spec = spec
-        self.bdd: BDD = encoding.bdd
-        self.encoding = encoding
+        self.bdd: BDD = game.bdd
+        self.game = game
+        self.encoding = rules if rules is not None else game
+        encoding = self.encoding
+        self.preferred = preferred  # keys of the units to blame first (the core's)
         self.next_inputs = encoding.primed_inputs
         self.next_outputs = encoding.primed_outputs
         units, _ = removable_units(spec)
@@ -122,7 +137,7 @@ class _Board:
     def forcing(self, now: Mapping[str, bool], target: Function) -> Function:
         """Return the legal inputs after which every legal robot move lands in `target` (over x', y')."""
         bdd = self.bdd
-        allowed = _cofactor_all(bdd, self.encoding.sys_safety.parts, now)
+        allowed = _cofactor_all(bdd, self.game.sys_safety.parts, now)
         escape = bdd.exist(self.next_outputs, allowed & ~bdd.let(now, target))
         return self.env_moves(now) & ~escape
 
@@ -156,7 +171,9 @@ class _Board:
             return ()
         rules = [(unit, _cofactor_all(bdd, parts, given)) for unit, parts in self.units]
         chosen = list(range(len(rules)))
-        for k in reversed(range(len(rules))):
+        # delete the other sentences first, latest first, so that the core's are the ones kept
+        order = sorted(reversed(range(len(rules))), key=lambda k: rules[k][0].key in self.preferred)
+        for k in order:
             rest = base
             for other in chosen:
                 if other != k:
@@ -187,7 +204,7 @@ class _Board:
     def start(self, losing: Function) -> dict[str, bool] | None:
         """Return a start the environment wins from, or None when the robot has no allowed start."""
         bdd, encoding = self.bdd, self.encoding
-        starts = lost_starts(encoding, ~losing, self.spec.initial)
+        starts = lost_starts(self.game, ~losing, self.spec.initial)
         if starts == bdd.false:
             return None
         inputs = _pick(
@@ -283,11 +300,21 @@ def _init_blame(spec: gr1.Spec, bdds: ConjunctBdds, inputs: Mapping[str, bool]) 
 # ---------------------------------------------------------------- deadlock
 
 
-def play_deadlock(spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding) -> Playout:
-    """Return a run in which the environment drives the robot into a state with no legal move."""
-    board = _Board(spec, bdds, encoding)
+def play_deadlock(
+    spec: gr1.Spec,
+    bdds: ConjunctBdds,
+    game: Encoding,
+    rules: Encoding | None = None,
+    preferred: frozenset[object] = frozenset(),
+) -> Playout:
+    """Return a run in which the environment drives the robot into a state with no legal move.
+
+    The environment plays the attractor of `game`; the robot follows `rules` (default: the game's).
+    """
+    board = _Board(spec, bdds, game, rules, preferred)
+    encoding = board.encoding
     bdd = encoding.bdd
-    attractor = least_layers(lambda a: epre(encoding, encoding.prime(a)), bdd.false)
+    attractor = least_layers(lambda a: epre(game, game.prime(a)), bdd.false)
     now = board.start(attractor[-1])
     if now is None:
         return play_no_start(spec, bdds, encoding)
@@ -370,19 +397,33 @@ def _attract(encoding: Encoding, stay: Function, assumption: Function) -> tuple[
     return least_layers(lambda u: epre(encoding, stay & (assumption | encoding.prime(u))), encoding.bdd.false)
 
 
-def play_goal(spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, goal: int) -> Playout:
-    """Return a run in which the environment keeps the robot from system goal `goal` forever."""
-    board = _Board(spec, bdds, encoding)
+def play_goal(
+    spec: gr1.Spec,
+    bdds: ConjunctBdds,
+    game: Encoding,
+    goal: int,
+    rules: Encoding | None = None,
+    goal_numbers: Sequence[int] | None = None,
+    preferred: frozenset[object] = frozenset(),
+) -> Playout:
+    """Return a run in which the environment keeps the robot from goal `goal` of `game` forever.
+
+    The robot follows `rules` (default: the game's) and heads for that goal; `goal_numbers[j]` is the
+    spec's number of the game's goal j (default: the same).
+    """
+    board = _Board(spec, bdds, game, rules, preferred)
+    encoding = board.encoding
+    numbers = list(goal_numbers) if goal_numbers is not None else list(range(len(game.sys_liveness)))
     bdd = encoding.bdd
-    layers = counter_fixpoint(encoding)
+    layers = counter_fixpoint(game)
     losing = layers[-1].w
     now = board.start(losing)
     if now is None:
         return play_no_start(spec, bdds, encoding)
     safe = safety_winning(encoding)
-    goal_bdd = encoding.sys_liveness[goal]
+    goal_bdd = game.sys_liveness[goal]
     closer = least_layers(lambda b: coop(encoding, goal_bdd) | coop(encoding, encoding.prime(b)), bdd.false)
-    words = goal_words(spec, "sys_liveness", goal)
+    words = goal_words(spec, "sys_liveness", numbers[goal])
     steps = [board.step(0, now, "start")]
     seen: dict[tuple[tuple[bool, ...], int, int, int], int] = {}
     memory: tuple[int, int, int] | None = None  # (k, j, i)
@@ -398,18 +439,19 @@ def play_goal(spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, goal: int)
             start = seen[config]
             last = steps[-1]
             steps[-1] = replace(last, note=f"back to step {start}: {last.note}")
-            summary = _loop_summary(spec, goal, words, start)
-            return Playout(tuple(steps), "loop", start, goal, summary)
+            summary = _loop_summary(spec, goal_words(spec, "sys_liveness", numbers[j]), start)
+            return Playout(tuple(steps), "loop", start, numbers[j], summary)
         seen[config] = len(steps) - 1
         if index > MAX_STEPS:
             break
         v, us = layer.goals[j]
-        stay = (~encoding.sys_liveness[j] | encoding.prime(layer.below)) & encoding.prime(v)
+        stay = (~game.sys_liveness[j] | game.prime(layer.below)) & game.prime(v)
         u_layers = us[i]
         rank = _rank(bdd, u_layers, now)
-        assumption = encoding.env_liveness[i]
-        target = stay & (assumption | (encoding.prime(u_layers[rank - 1]) if rank > 0 else bdd.false))
-        inputs = board.pick_inputs(now, board.forcing(now, target))
+        assumption = game.env_liveness[i]
+        target = stay & (assumption | (game.prime(u_layers[rank - 1]) if rank > 0 else bdd.false))
+        progress = _progress(board, now, goal_bdd, closer)
+        inputs = board.pick_inputs(now, _spoiling(board, now, board.forcing(now, target), progress))
         allowed = board.robot_moves(now, inputs)
         if allowed == bdd.false:
             blamed = board.blocking(now, inputs, bdd.true)
@@ -425,18 +467,18 @@ def play_goal(spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, goal: int)
                 "The environment then leaves the robot no legal move: the run cannot go on to meet "
                 f"{words} again and again."
             )
-            return Playout(tuple(steps), "deadlock", None, goal, summary)
-        outputs, note = _head_for(board, now, inputs, allowed, goal_bdd, safe, closer, words)
+            return Playout(tuple(steps), "deadlock", None, numbers[goal], summary)
+        outputs, note = _head_for(board, now, inputs, allowed, goal_bdd, safe, progress, words)
         after = board.after(inputs, outputs)
         if board.holds(assumption, now, after):
-            memory = (k, j, (i + 1) % len(encoding.env_liveness))
+            memory = (k, j, (i + 1) % len(game.env_liveness))
         now = after
         steps.append(board.step(index, now, note))
     return Playout(
         tuple(steps[: MAX_STEPS + 1]),
         "cut",
         None,
-        goal,
+        numbers[goal],
         f"The run is cut; the environment keeps the robot from {words} for as long as it plays.",
     )
 
@@ -448,6 +490,37 @@ def _first_goal(bdd: BDD, layer: CounterLayer, now: Mapping[str, bool]) -> int:
     raise AssertionError("a state in W_k outside every V_kj")
 
 
+def _progress(
+    board: _Board, now: Mapping[str, bool], goal: Function, closer: Sequence[Function]
+) -> Function | None:
+    """Return the moves (over x', y') that meet the goal or get closer to it; None if it is out of reach."""
+    bdd, encoding = board.bdd, board.encoding
+    here = next((r for r, layer in enumerate(closer) if bdd.let(dict(now), layer) == bdd.true), None)
+    if here is None:
+        return None
+    nearer = bdd.let(dict(now), encoding.prime(closer[here - 1])) if here > 0 else bdd.false
+    return bdd.let(dict(now), goal) | nearer
+
+
+def _spoiling(
+    board: _Board, now: Mapping[str, bool], forcing: Function, progress: Function | None
+) -> Function:
+    """Narrow the environment's winning inputs: leave the robot a legal move, then block its progress.
+
+    A goal is lost by a loop the robot cannot leave towards the goal; a deadlock only if no such input.
+    """
+    bdd = board.bdd
+    allowed = _cofactor_all(bdd, board.encoding.sys_safety.parts, now)
+    moving = forcing & bdd.exist(board.next_outputs, allowed)
+    if moving != bdd.false:
+        forcing = moving
+    if progress is not None:
+        blocking = forcing & ~bdd.exist(board.next_outputs, allowed & progress)
+        if blocking != bdd.false:
+            forcing = blocking
+    return forcing
+
+
 def _head_for(
     board: _Board,
     now: Mapping[str, bool],
@@ -455,7 +528,7 @@ def _head_for(
     allowed: Function,
     goal: Function,
     safe: Function,
-    closer: Sequence[Function],
+    progress: Function | None,
     words: str,
 ) -> tuple[dict[str, bool], str]:
     """Return the robot's move: towards the goal the shortest way the rules allow, safe moves first."""
@@ -466,11 +539,10 @@ def _head_for(
     def choose(moves: Function) -> dict[str, bool]:
         return board.pick_outputs(now, moves & safe_next if moves & safe_next != bdd.false else moves)
 
-    here = next((r for r, layer in enumerate(closer) if bdd.let(dict(now), layer) == bdd.true), None)
-    if here is None:
+    if progress is None:
         return choose(allowed), f"the robot cannot reach {words} from here, whatever the environment does"
     reach = bdd.let(given, goal)
-    progress = reach | (bdd.let(given, encoding.prime(closer[here - 1])) if here > 0 else bdd.false)
+    progress = bdd.let(dict(inputs), progress)
     if allowed & progress == bdd.false:
         blamed = board.blocking(now, inputs, progress)
         if not blamed:
@@ -484,7 +556,7 @@ def _head_for(
     return choice, "the robot heads for its goal"
 
 
-def _loop_summary(spec: gr1.Spec, goal: int, words: str, start: int) -> str:
+def _loop_summary(spec: gr1.Spec, words: str, start: int) -> str:
     assumptions = [goal_words(spec, "env_liveness", i) for i in range(len(spec.env_liveness))]
     kept = f", while meeting {', '.join(assumptions)}" if assumptions else ""
     return f"Then the run repeats from step {start}: the robot never meets {words}{kept}."

@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Literal, assert_never
 
 from backends.solver.counterplay import Playout, goal_words, play_deadlock, play_goal, play_no_start
-from backends.solver.diagnosis_core import Core, find_core
+from backends.solver.diagnosis_core import Core, core_selection, find_core
 from backends.solver.diagnosis_game import (
     ConjunctBdds,
     coop,
@@ -110,7 +110,7 @@ def diagnose(
         except Exception as error:
             problems.append(f"core search failed: {type(error).__name__}: {error}")
         try:
-            playout = make_playout(spec, bdds, encoding, category)
+            playout = make_playout(spec, bdds, encoding, category, core)
         except Exception as error:
             problems.append(f"play-out failed: {type(error).__name__}: {error}")
     try:
@@ -130,10 +130,23 @@ def diagnose(
 
 
 def make_playout(
-    spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, category: Category
+    spec: gr1.Spec, bdds: ConjunctBdds, encoding: Encoding, category: Category, core: Core | None
 ) -> Playout | None:
-    """Return the run that shows the category: no start, a deadlock, or a loop that avoids goal j."""
-    match category.kind:
+    """Return the run that shows the failure: no start, a deadlock, or a loop that avoids a goal.
+
+    With a core, the environment plays its counter-strategy in the core's game (the core and what was
+    kept fixed), so the run shows the core's sentences at work, while the robot follows every rule of
+    the spec; the kind of run is then the core game's own category.
+    """
+    game, kind, goal = encoding, category.kind, category.goal
+    keep = bdds.everything()
+    preferred: frozenset[object] = frozenset()
+    if core is not None and category.kind != "sys-init-unsatisfiable":
+        keep = core_selection(spec, core.units)
+        game = bdds.encoding(keep)
+        kind, goal = classify_kind(game, spec.initial)
+        preferred = frozenset(unit.key for unit in core.units)
+    match kind:
         case "sys-init-unsatisfiable":
             return play_no_start(spec, bdds, encoding)
         case (
@@ -142,15 +155,16 @@ def make_playout(
             | "init-inconsistent-with-safety"
             | "safety-violation"
         ):
-            return play_deadlock(spec, bdds, encoding)
+            return play_deadlock(spec, bdds, game, encoding, preferred)
         case "goal-unsatisfiable" | "goal-unreachable" | "goal-unrealizable":
-            assert category.goal is not None
-            prefix = bdds.encoding(bdds.everything(), goals=category.goal + 1)
-            return play_goal(spec, bdds, prefix, category.goal)
+            assert goal is not None
+            prefix = bdds.encoding(keep, goals=goal + 1)
+            numbers = sorted(keep["sys_liveness"]) or [0]
+            return play_goal(spec, bdds, prefix, goal, encoding, numbers, preferred)
         case "realizable" | "unknown":
             return None
         case _:
-            assert_never(category.kind)
+            assert_never(kind)
 
 
 # ---------------------------------------------------------------- categories
@@ -158,72 +172,91 @@ def make_playout(
 
 def classify(spec: gr1.Spec, encoding: Encoding) -> Category:
     """Return the first of LTLMoP's checks, in its order, that loses the game from some start."""
+    kind, goal = classify_kind(encoding, spec.initial)
+    return Category(kind, category_message(spec, kind, goal), goal)
+
+
+def classify_kind(encoding: Encoding, semantics: gr1.Initial) -> tuple[CategoryKind, int | None]:
+    """Return the category of a game and, for goal kinds, the first goal j whose addition loses it."""
     bdd = encoding.bdd
-    semantics = spec.initial
 
     def lost(winning: Function) -> bool:
         return lost_starts(encoding, winning, semantics) != bdd.false
 
     if semantics == "standard" and lost(bdd.true):
-        return Category(
-            "sys-init-unsatisfiable",
-            "The robot's initial conditions cannot all hold: for some start of the sensors that the "
-            "assumptions allow, no start of the robot satisfies them.",
-        )
+        return "sys-init-unsatisfiable", None
     moves = env_can_move(encoding)
     if coop(encoding, bdd.true) == bdd.false and lost(~moves):
-        return Category(
-            "sys-safety-unsatisfiable",
-            "The robot's safety rules contradict each other: no move at all follows every one of them.",
-        )
-    live = greatest(lambda v: ~moves | coop(encoding, encoding.prime(v)), bdd.true)
-    if lost(live):
-        return Category(
-            "sys-safety-dead-end",
-            "The robot's safety rules cannot be followed for long: whatever the environment and the robot "
-            "do, every run from the start reaches a state where no move follows them all.",
-        )
+        return "sys-safety-unsatisfiable", None
+    if lost(greatest(lambda v: ~moves | coop(encoding, encoding.prime(v)), bdd.true)):
+        return "sys-safety-dead-end", None
     if lost(cpre(encoding, bdd.true)):
-        return Category(
-            "init-inconsistent-with-safety",
-            "The robot can be stuck at the very start: after some first sensor reading that the assumptions "
-            "allow, no move follows every safety rule.",
-        )
+        return "init-inconsistent-with-safety", None
     if lost(safety_winning(encoding)):
-        return Category(
-            "safety-violation",
-            "The environment can force the robot to break a safety rule: the sensors can behave, within the "
-            "assumptions, so that after a few steps the robot has no legal move.",
-        )
+        return "safety-violation", None
     for j, goal in enumerate(encoding.sys_liveness):
         if not goals_lost(replace(encoding, sys_liveness=encoding.sys_liveness[: j + 1]), semantics):
             continue
-        words = goal_words(spec, "sys_liveness", j)
-        earlier = {0: "", 1: "; goal 1 alone can be met"}.get(j, f"; goals 1 to {j} alone can be met")
         if coop(encoding, goal) == bdd.false:
-            return Category(
-                "goal-unsatisfiable",
-                f"Robot goal {j + 1}, {words}, can never be met: no move that follows the safety rules "
-                f"satisfies it.",
-                j,
-            )
+            return "goal-unsatisfiable", j
         reach = least_layers(
             lambda b, g=goal: coop(encoding, g) | coop(encoding, encoding.prime(b)), bdd.false
         )
         if lost(reach[-1]):
-            return Category(
-                "goal-unreachable",
-                f"Robot goal {j + 1}, {words}, cannot be reached from the start, even if the environment "
-                f"helps{earlier}.",
-                j,
+            return "goal-unreachable", j
+        return "goal-unrealizable", j
+    return "realizable", None
+
+
+def category_message(spec: gr1.Spec, kind: CategoryKind, goal: int | None) -> str:
+    """Return a category in one plain sentence, naming the goal by its sentence."""
+    j = goal if goal is not None else 0
+    words = goal_words(spec, "sys_liveness", j)
+    earlier = {0: "", 1: "; goal 1 alone can be met"}.get(j, f"; goals 1 to {j} alone can be met")
+    match kind:
+        case "sys-init-unsatisfiable":
+            return (
+                "The robot's initial conditions cannot all hold: for some start of the sensors that the "
+                "assumptions allow, no start of the robot satisfies them."
             )
-        return Category(
-            "goal-unrealizable",
-            f"The environment can keep the robot from ever meeting goal {j + 1}, {words}, while keeping "
-            f"all of its own assumptions{earlier}.",
-            j,
-        )
-    return Category("realizable", "The spec is realizable: there is nothing to explain.")
+        case "sys-safety-unsatisfiable":
+            return "The robot's safety rules contradict each other: no move at all follows every one of them."
+        case "sys-safety-dead-end":
+            return (
+                "The robot's safety rules cannot be followed for long: whatever the environment and the "
+                "robot do, every run from the start reaches a state where no move follows them all."
+            )
+        case "init-inconsistent-with-safety":
+            return (
+                "The robot can be stuck at the very start: after some first sensor reading that the "
+                "assumptions allow, no move follows every safety rule."
+            )
+        case "safety-violation":
+            return (
+                "The environment can force the robot to break a safety rule: the sensors can behave, within "
+                "the assumptions, so that after a few steps the robot has no legal move."
+            )
+        case "goal-unsatisfiable":
+            return (
+                f"Robot goal {j + 1}, {words}, can never be met: no move that follows the safety rules "
+                "satisfies it."
+            )
+        case "goal-unreachable":
+            return (
+                f"Robot goal {j + 1}, {words}, cannot be reached from the start, even if the environment "
+                f"helps{earlier}."
+            )
+        case "goal-unrealizable":
+            return (
+                f"The environment can keep the robot from ever meeting goal {j + 1}, {words}, while keeping "
+                f"all of its own assumptions{earlier}."
+            )
+        case "realizable":
+            return "The spec is realizable: there is nothing to explain."
+        case "unknown":
+            return "The failure could not be classified."
+        case _:
+            assert_never(kind)
 
 
 # ---------------------------------------------------------------- assumptions

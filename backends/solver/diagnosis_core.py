@@ -240,6 +240,15 @@ def hitting_sets(cores: list[list[int]]) -> list[frozenset[int]] | None:
     return sorted(sets, key=lambda s: (len(s), sorted(s)))
 
 
+def core_selection(spec: gr1.Spec, units: Sequence[Unit]) -> dict[gr1.Part, frozenset[int]]:
+    """Return the conjuncts of the sub-spec made of some units and everything kept fixed."""
+    keep = {part: set(_fixed_positions(spec, part)) for part in gr1.PARTS}
+    for unit in units:
+        for part, k in unit.conjuncts:
+            keep[part].add(k)
+    return {part: frozenset(keep[part]) for part in gr1.PARTS}
+
+
 def _fixed_positions(spec: gr1.Spec, part: gr1.Part) -> list[int]:
     return [
         k
