@@ -95,9 +95,15 @@ def measure(tool: str, mode: str, case: str) -> dict[str, Any]:
             "states": len(automaton.states) if automaton is not None else None,
             "cpre": result.statistics.cpre_calls,
         }
+    # imported before the clock starts, as ours
+    import omega.games.gr1
+    import omega.symbolic.temporal  # noqa: F401
+
     started, wall = time.process_time(), time.perf_counter()
     realizable = solve_with_omega(spec)
     seconds, wall = time.process_time() - started, time.perf_counter() - wall
+    if realizable is None:
+        return {"verdict": None}
     return {"verdict": "realizable" if realizable else "unrealizable", "seconds": seconds, "wall": wall}
 
 
@@ -233,7 +239,7 @@ def main() -> None:
         omega = {} if args.no_omega else run_child("omega", "realizability", case, args.timeout)
         profiled = run_child("ours", "realizability", case, args.timeout, perf=True) if has_perf else {}
         ratio = "-"
-        if omega.get("verdict") not in (None, "-") and "seconds" in omega and "seconds" in ours:
+        if omega.get("verdict") is not None and "seconds" in omega and "seconds" in ours:
             if omega["verdict"] != ours["verdict"]:
                 ratio = "DISAGREE"
             else:
