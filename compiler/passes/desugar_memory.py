@@ -49,7 +49,9 @@ def desugar_memory(spec: s.Spec, diagnostics: Diagnostics) -> ir.Spec:
     """Replace memory sentences and perfect-tense phrases by memory propositions and their rules."""
     header = spec.header
     declared = {d.name for d in header.sensors + header.actions + header.customs}
-    declared.update(n.name for sentence in spec.sentences for n in _all_names(sentence.body))
+    declared.update(
+        n.name for sentence in spec.sentences for e in s.body_exprs(sentence.body) for n in s.names(e)
+    )
     memories = _Memories(declared, frozenset(d.name for d in header.sensors))
     sentences: list[ir.Sentence] = []
     for sentence in spec.sentences:
@@ -97,7 +99,7 @@ def _desugar_memory_sentence(
     cond = None if body.cond is None else _event(body.cond)
     until = None if body.until is None else _event(body.until)
     safety = isinstance(req, s.Safety | s.StayThere)
-    target = _req_expr(req)
+    target = s.req_expr(req)
 
     def need(kind: Literal["safety", "liveness"], hint: str) -> bool:
         example = "do ..." if kind == "safety" else "visit ..."
@@ -202,7 +204,7 @@ def _desugar_memory_sentence(
 
 def _side(req: s.Req, cond: s.Expr | None, until: s.Expr | None, sensors: frozenset[str]) -> Side:
     """A memory is the environment's when it records sensor events for an environment requirement."""
-    names = [n.name for expr in (cond, until, _req_expr(req)) if expr is not None for n in _expr_names(expr)]
+    names = [n.name for expr in (cond, until, s.req_expr(req)) if expr is not None for n in s.names(expr)]
     env_req = isinstance(req, s.Safety | s.Liveness) and (
         req.side == "env" or (req.side == "auto" and bool(names) and _first_is_sensor(req, sensors))
     )
@@ -210,18 +212,8 @@ def _side(req: s.Req, cond: s.Expr | None, until: s.Expr | None, sensors: frozen
 
 
 def _first_is_sensor(req: s.Safety | s.Liveness, sensors: frozenset[str]) -> bool:
-    names = _expr_names(req.expr)
+    names = s.names(req.expr)
     return bool(names) and names[0].name in sensors
-
-
-def _req_expr(req: s.Req) -> s.Expr | None:
-    match req:
-        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
-            return expr
-        case s.StayThere():
-            return None
-        case _:
-            assert_never(req)
 
 
 def _req_map(req: s.Req, rewrite: Callable[[s.Expr], s.Expr]) -> s.Req:
@@ -279,46 +271,6 @@ def _replace_perfect(expr: s.Expr, sentence: s.Sentence, memories: _Memories) ->
             )
         case _:
             assert_never(expr)
-
-
-def _expr_names(expr: s.Expr) -> list[s.Name]:
-    match expr:
-        case s.Name():
-            return [expr]
-        case s.Bool() | s.Quantified() | s.AddTo():
-            return []
-        case s.Edge(_, name):
-            return [name]
-        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg) | s.Not(arg):
-            return _expr_names(arg)
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            return _expr_names(left) + _expr_names(right)
-        case _:
-            assert_never(expr)
-
-
-def _all_names(body: s.Body) -> list[s.Name]:
-    exprs: list[s.Expr] = []
-    match body:
-        case s.EnvInit(expr):
-            exprs = [expr]
-        case s.RobotInit(region, actions):
-            exprs = [e for e in (region, actions) if e is not None]
-        case s.Requirement(req):
-            exprs = [e for e in (_req_expr(req),) if e is not None]
-        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
-            exprs = [cond] + [e for e in (_req_expr(req),) if e is not None]
-        case s.SetReset(target, set_, reset):
-            exprs = [target, set_, reset]
-        case s.Toggle(target, trigger):
-            exprs = [target, trigger]
-        case s.Memory(_, cond, req, until):
-            exprs = [e for e in (cond, until, _req_expr(req)) if e is not None]
-        case s.GroupDef(name, members):
-            exprs = [name, *members]
-        case _:
-            assert_never(body)
-    return [name for expr in exprs for name in _expr_names(expr)]
 
 
 def _base(expr: s.Expr) -> str:

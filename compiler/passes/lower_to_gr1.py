@@ -83,7 +83,7 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
     parts = _Parts()
     groups: list[tuple[str, tuple[str, ...]]] = []
     resynthesis: list[gr1.Resynthesis] = []
-    uses_resynthesize = False
+    resynthesize = uses_resynthesize(spec)
     for sentence in spec.sentences:
         origin: gr1.Origin = "quantifier" if sentence.instance else "sentence"
         provenance = gr1.Provenance(origin, sentence.index, sentence.span, sentence.instance)
@@ -91,7 +91,6 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         if isinstance(body, s.GroupDef):
             groups.append((body.name.name, tuple(m.name for m in body.members)))
             continue
-        uses_resynthesize |= any(n == RESYNTHESIZE for n in _body_names(body))
         resynthesis.extend(_resynthesis_rules(body, table, spec, diagnostics))
         _lower_sentence(body, provenance, table, spec, parts, diagnostics)
     for memory in spec.memories:
@@ -100,7 +99,7 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         tuple(gr1.Variable(d.name, "sensor") for d in header.sensors)
         + tuple(gr1.Variable(m.name, "env_memory") for m in spec.memories if m.side == "env")
         + tuple(gr1.Variable(d.name, "action") for d in header.actions)
-        + ((gr1.Variable(RESYNTHESIZE, "resynthesize"),) if uses_resynthesize else ())
+        + ((gr1.Variable(RESYNTHESIZE, "resynthesize"),) if resynthesize else ())
         + tuple(gr1.Variable(d.name, "custom") for d in header.customs)
         + tuple(gr1.Variable(m.name, "memory") for m in spec.memories if m.side == "sys")
         + tuple(gr1.Variable(name, "region") for name in regions)
@@ -126,6 +125,16 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         sentences=tuple(sentences),
         resynthesis=tuple(dict.fromkeys(resynthesis)),
         groups=tuple(groups),
+    )
+
+
+def uses_resynthesize(spec: ir.Spec) -> bool:
+    """Tell whether any sentence names the re-synthesize action."""
+    return any(
+        n.name == RESYNTHESIZE
+        for sentence in spec.sentences
+        for e in s.body_exprs(sentence.body)
+        for n in s.names(e)
     )
 
 
@@ -158,14 +167,14 @@ def _resynthesis_rules(
     """`If you are sensing S then do re-synthesize (and add it to G)`: S adds its new region to G."""
     if not isinstance(body, s.IfThen | s.IfAndOnlyIf | s.Requirement):
         return []
-    req_names = _req_names(body.req)
-    groups = [n for n in req_names if isinstance(n, s.AddTo)]
-    if not any(isinstance(n, s.Name) and n.name == RESYNTHESIZE for n in req_names) or _negated_resynthesize(
-        body
-    ):
+    target = s.req_expr(body.req)
+    if target is None or _negated_resynthesize(body):
+        return []
+    groups = s.added_groups(target)
+    if not any(n.name == RESYNTHESIZE for n in s.names(target)):
         return []
     cond = body.cond if isinstance(body, s.IfThen | s.IfAndOnlyIf) else None
-    sensors = [n.name for n in _first_names(cond) if table.kind(n.name) == "sensor"] if cond else []
+    sensors = [n.name for n in s.names(cond) if table.kind(n.name) == "sensor"] if cond else []
     if not sensors:
         if groups:
             diagnostics.error(
@@ -183,54 +192,6 @@ def _resynthesis_rules(
 def _negated_resynthesize(body: s.IfThen | s.IfAndOnlyIf | s.Requirement) -> bool:
     req = body.req
     return isinstance(req, s.Safety) and isinstance(req.expr, s.Not)
-
-
-def _req_names(req: s.Req) -> list[s.Name | s.AddTo]:
-    match req:
-        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
-            return _names_and_groups(expr)
-        case s.StayThere():
-            return []
-        case _:
-            assert_never(req)
-
-
-def _names_and_groups(expr: s.Expr) -> list[s.Name | s.AddTo]:
-    match expr:
-        case s.Name() | s.AddTo():
-            return [expr]
-        case s.Bool() | s.Quantified():
-            return []
-        case s.Edge(_, name):
-            return [name]
-        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg) | s.Not(arg):
-            return _names_and_groups(arg)
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            return _names_and_groups(left) + _names_and_groups(right)
-        case _:
-            assert_never(expr)
-
-
-def _body_names(body: s.ClassicBody) -> list[str]:
-    exprs: list[s.Expr] = []
-    match body:
-        case s.EnvInit(expr):
-            exprs = [expr]
-        case s.RobotInit(region, actions):
-            exprs = [e for e in (region, actions) if e is not None]
-        case s.Requirement(req):
-            return [n.name for n in _req_names(req) if isinstance(n, s.Name)]
-        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
-            return [n.name for n in _names_and_groups(cond) + _req_names(req) if isinstance(n, s.Name)]
-        case s.SetReset(target, set_, reset):
-            exprs = [target, set_, reset]
-        case s.Toggle(target, trigger):
-            exprs = [target, trigger]
-        case s.GroupDef():
-            return []
-        case _:
-            assert_never(body)
-    return [n.name for e in exprs for n in _names_and_groups(e) if isinstance(n, s.Name)]
 
 
 def _lower_sentence(
@@ -255,7 +216,9 @@ def _lower_sentence(
             if region is not None:
                 formulas.append(_expr(region, context("init", "sys"), False))
             if actions is not None:
-                robot = spec.header.actions + spec.header.customs
+                # "with false" switches off every action and custom, re-synthesize too (thesis Listing 2)
+                resynthesize = s.Declared(RESYNTHESIZE) if uses_resynthesize(spec) else None
+                robot = spec.header.actions + spec.header.customs + ((resynthesize,) if resynthesize else ())
                 formulas.append(_all_of(actions, robot) or _expr(actions, context("init", "sys"), False))
             parts.add("sys", "init", gr1.conj(formulas), provenance)
         case s.Requirement(req):
@@ -350,9 +313,7 @@ def _lower_conditional(
                     "write 'If <condition> then go to <region> and stay there'",
                 )
                 return
-            sensors = [
-                n for n in _first_names(expr) if context("liveness", "sys").table.kind(n.name) == "sensor"
-            ]
+            sensors = [n for n in s.names(expr) if context("liveness", "sys").table.kind(n.name) == "sensor"]
             if sensors:
                 ctx = context("liveness", "sys")
                 ctx.diagnostics.error(
@@ -383,7 +344,7 @@ def _side(expr: s.Expr, word: s.Side, ctx: _Context) -> Side:
     """Return who a requirement binds: fixed by its keyword, else by its first proposition."""
     if word != "auto":
         return word
-    for name in _first_names(expr):
+    for name in s.names(expr):
         kind = ctx.table.kind(name.name)
         if kind == "sensor":
             return "env"
@@ -392,27 +353,9 @@ def _side(expr: s.Expr, word: s.Side, ctx: _Context) -> Side:
     return "sys"
 
 
-def _first_names(expr: s.Expr) -> list[s.Name]:
-    match expr:
-        case s.Name():
-            return [expr]
-        case s.Bool() | s.Quantified() | s.AddTo():
-            return []
-        case s.Phrase(_, _, _, arg) | s.Perfect(_, _, arg):
-            return _first_names(arg)
-        case s.Edge(_, name):
-            return [name]
-        case s.Not(arg):
-            return _first_names(arg)
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            return _first_names(left) + _first_names(right)
-        case _:
-            assert_never(expr)
-
-
 def _check_env_requirement(expr: s.Expr, ctx: _Context) -> None:
     """An environment requirement constrains sensors only; a robot name there is an error."""
-    for name in _first_names(expr):
+    for name in s.names(expr):
         if ctx.table.kind(name.name) in ROBOT_KINDS:
             ctx.diagnostics.error(
                 "mixed-safety",
