@@ -16,6 +16,7 @@ import os
 import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import assert_never
 
 import pytest
@@ -25,6 +26,8 @@ from hypothesis import strategies as st
 from backends import solver
 from backends.verifier import verify
 from compiler import gr1
+from compiler.pipeline import compile_source
+from compiler.source import Source
 from tests import bruteforce
 from tests.games import Shape, random_formula, random_spec, seeded_choice, specs
 
@@ -311,13 +314,18 @@ def test_every_solver_agrees_on_ten_thousand_random_games() -> None:
 
 
 @settings(max_examples=60, deadline=None)
-@given(specs(Shape(max_inputs=2, max_outputs=3)))
-def test_brute_force_and_our_solver_agree_on_hypothesis_games(spec: gr1.Spec) -> None:
+@given(specs(Shape(max_inputs=2, max_outputs=3)), st.booleans(), st.booleans(), st.booleans())
+def test_brute_force_and_our_solver_agree_on_hypothesis_games(
+    spec: gr1.Spec, reorder: bool, recycle: bool, early_exit: bool
+) -> None:
     game = bruteforce.build_game(spec)
     solution = bruteforce.solve(spec)
     assert bruteforce.winning_fixpoint(game) == solution.winning
     result = solver.solve(spec)
     assert isinstance(result, solver.Realizable) == solution.realizable
+    # the solver's options change how it computes, never what it decides
+    decided = solver.solve(spec, strategy=False, reorder=reorder, recycle=recycle, early_exit=early_exit)
+    assert isinstance(decided, solver.Realizable) == solution.realizable
     for automaton in (
         solution.automaton,
         result.automaton if isinstance(result, solver.Realizable) else None,
@@ -427,3 +435,25 @@ def test_robotics_semantics_is_stricter_than_standard() -> None:
             initial="standard",
         )
     ).realizable
+
+
+# ---------------------------------------------------------------- the missions in specs/
+
+SPECS = Path(__file__).parent.parent / "specs"
+MISSIONS = sorted(path for path in SPECS.rglob("*.spec") if "errors" not in path.relative_to(SPECS).parts)
+BRUTE_FORCE_LIMIT = 8  # variables; beyond this the explicit game takes too long for make test
+
+
+@pytest.mark.parametrize("path", MISSIONS, ids=[str(p.relative_to(SPECS)) for p in MISSIONS])
+def test_our_strategies_for_the_example_missions_verify(path: Path) -> None:
+    spec = compile_source(Source(str(path), path.read_text(encoding="utf-8"))).spec
+    result = solver.solve(spec)
+    if isinstance(result, solver.Realizable):
+        assert result.automaton is not None
+        verdict = verify(result.automaton, spec)
+        assert verdict.ok, [str(problem) for problem in verdict.problems[:3]]
+    if len(spec.variables) <= BRUTE_FORCE_LIMIT:
+        solution = bruteforce.solve(spec)
+        assert solution.realizable == isinstance(result, solver.Realizable)
+        if solution.automaton is not None:
+            assert verify(solution.automaton, spec).ok
