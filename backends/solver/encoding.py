@@ -35,6 +35,8 @@ Function = cudd.Function  # type: ignore[attr-defined]
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = cudd.and_exists  # type: ignore[attr-defined]
 
 CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes
+MERGE_NODES = 20_000  # clusters with nothing to quantify merge up to this many nodes
+MERGE_WORK = 300_000  # ... when the product of their sizes is below this
 REORDER_DURING_ENCODING = 50_000  # a conjunct this big turns dynamic reordering on while encoding
 
 
@@ -138,8 +140,19 @@ def _split(parts: list[Function], bdd: BDD) -> list[Function]:
     return [u for u in parts if u != bdd.true]
 
 
-def partition(bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cluster_nodes: int) -> Relation:
-    """Cluster conjuncts greedily in order up to a size bound and schedule early quantification."""
+def partition(
+    bdd: BDD,
+    parts: Sequence[Function],
+    quantified: Sequence[str],
+    cluster_nodes: int,
+    merge_nodes: int = MERGE_NODES,
+) -> Relation:
+    """Cluster conjuncts greedily in order up to a size bound and schedule early quantification.
+
+    A cluster after which no variable can be quantified only adds an intermediate product to every
+    cpre, so it is merged with the next one when that is cheap (the product of their sizes stays under
+    `MERGE_WORK`) and the merged BDD stays under `merge_nodes`.
+    """
     clusters: list[Function] = []
     for u in parts:
         if clusters:
@@ -148,15 +161,31 @@ def partition(bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cl
                 clusters[-1] = merged
                 continue
         clusters.append(u)
-    supports = [bdd.support(u) for u in clusters]
+    quantify, quantify_first = _schedule(bdd, clusters, quantified)
+    k = 0
+    while k + 1 < len(clusters):
+        if not quantify[k] and clusters[k].dag_size * clusters[k + 1].dag_size <= MERGE_WORK:
+            merged = clusters[k] & clusters[k + 1]
+            if merged.dag_size <= merge_nodes:
+                clusters[k : k + 2] = [merged]
+                quantify, quantify_first = _schedule(bdd, clusters, quantified)
+                continue
+        k += 1
+    return Relation(tuple(clusters), quantify, quantify_first)
+
+
+def _schedule(
+    bdd: BDD, clusters: Sequence[Function], quantified: Sequence[str]
+) -> tuple[tuple[tuple[str, ...], ...], tuple[str, ...]]:
+    """Return, per cluster, the variables no later cluster mentions, and those no cluster mentions."""
     last: dict[str, int] = {}
-    for k, support in enumerate(supports):
+    for k, u in enumerate(clusters):
+        support = bdd.support(u)
         for name in quantified:
             if name in support:
                 last[name] = k
     quantify = tuple(tuple(name for name in quantified if last.get(name) == k) for k in range(len(clusters)))
-    quantify_first = tuple(name for name in quantified if name not in last)
-    return Relation(tuple(clusters), quantify, quantify_first)
+    return quantify, tuple(name for name in quantified if name not in last)
 
 
 def translate(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
