@@ -10,7 +10,7 @@ import pytest
 
 from backends import solver
 from backends.automaton import Automaton, State
-from backends.automaton_json import emit_automaton_json
+from backends.automaton_json import emit_automaton_json, emit_slugs_json
 from backends.slugsin import emit_slugsin, read_slugsin
 from backends.verifier import verify
 from backends.verifier.scc import strongly_connected_components
@@ -304,3 +304,18 @@ def test_compiled_formulas_agree_with_evaluate_and_share_nodes() -> None:
     assert compile_formula(shared, names)((True, False, False), (False, False, False)) is True
     assert partial_evaluate(shared, {"x": False}, {}) is True
     assert partial_evaluate(shared, {}, {}) is None
+
+
+def test_verify_command_reads_slugs_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # one initial input valuation and any initial y: under standard semantics the strategy starts in
+    # one state (state 0, which slugs' JSON reader assumes); robotics semantics wants both values of y
+    spec = dataclasses.replace(
+        FOLLOW_SLUGSIN, env_init=(gr1.Conjunct(x, gr1.Provenance("gr1")),), sys_init=()
+    )
+    solution = bruteforce.solve(spec)
+    assert solution.automaton is not None and solution.automaton.initial == (0,)
+    paths = write_pair(tmp_path, emit_slugs_json(solution.automaton), emit_slugsin(spec))
+    assert main(["verify", *paths, "--slugs-json", "--semantics", "standard"]) == 0
+    assert "standard semantics" in capsys.readouterr().out
+    assert main(["verify", *paths, "--slugs-json", "--semantics", "robotics"]) == 1
+    assert "[initial-missing]" in capsys.readouterr().out
