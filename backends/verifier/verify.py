@@ -239,6 +239,8 @@ def check_initial(automaton: Automaton, spec: gr1.Spec, formulas: Formulas) -> l
                     if len(missing) > limit:
                         break
             what = "input valuation allowed by env_init has no initial state"
+        case _:
+            assert_never(spec.initial)
     for text in missing[:limit]:
         problems.append(Problem("initial-missing", f"{what}: {text}"))
     if len(missing) > limit:
