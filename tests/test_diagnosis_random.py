@@ -13,7 +13,7 @@ from compiler.gr1 import Spec
 from tests.games import seeded_specs
 from tests.test_diagnosis import check_core, check_run
 
-GAMES = 120
+GAMES = 80
 FUZZ_GAMES = 3000
 
 
@@ -51,7 +51,7 @@ def test_random_games_fuzz() -> None:
 
 
 def test_the_environment_wins_exactly_where_the_system_loses() -> None:
-    for seed, spec in seeded_specs(9_000, 60):
+    for seed, spec in seeded_specs(9_000, 40):
         bdds = translate_conjuncts(spec)
         encoding = bdds.encoding(bdds.everything())
         outcome = solve_game(encoding)

@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
-from backends.solver.diagnosis_core import Unit, removable_units
+from backends.solver.diagnosis_core import Unit, UnitKey, removable_units
 from backends.solver.diagnosis_game import (
     ConjunctBdds,
     coop,
@@ -105,7 +105,7 @@ class _Board:
         bdds: ConjunctBdds,
         game: Encoding,
         rules: Encoding | None = None,
-        preferred: frozenset[object] = frozenset(),
+        preferred: frozenset[UnitKey] = frozenset(),
     ) -> None:
         self.spec = spec
         self.bdd: BDD = game.bdd
@@ -305,7 +305,7 @@ def play_deadlock(
     bdds: ConjunctBdds,
     game: Encoding,
     rules: Encoding | None = None,
-    preferred: frozenset[object] = frozenset(),
+    preferred: frozenset[UnitKey] = frozenset(),
 ) -> Playout:
     """Return a run in which the environment drives the robot into a state with no legal move.
 
@@ -404,7 +404,7 @@ def play_goal(
     goal: int,
     rules: Encoding | None = None,
     goal_numbers: Sequence[int] | None = None,
-    preferred: frozenset[object] = frozenset(),
+    preferred: frozenset[UnitKey] = frozenset(),
 ) -> Playout:
     """Return a run in which the environment keeps the robot from goal `goal` of `game` forever.
 

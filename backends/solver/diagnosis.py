@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Literal, assert_never
 
 from backends.solver.counterplay import Playout, goal_words, play_deadlock, play_goal, play_no_start
-from backends.solver.diagnosis_core import Core, core_selection, find_core
+from backends.solver.diagnosis_core import Core, UnitKey, core_selection, find_core
 from backends.solver.diagnosis_game import (
     ConjunctBdds,
     coop,
@@ -140,7 +140,7 @@ def make_playout(
     """
     game, kind, goal = encoding, category.kind, category.goal
     keep = bdds.everything()
-    preferred: frozenset[object] = frozenset()
+    preferred: frozenset[UnitKey] = frozenset()
     if core is not None and category.kind != "sys-init-unsatisfiable":
         keep = core_selection(spec, core.units)
         game = bdds.encoding(keep)
