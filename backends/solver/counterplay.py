@@ -170,17 +170,7 @@ class _Board:
         if base == bdd.false:
             return ()
         rules = [(unit, _cofactor_all(bdd, parts, given)) for unit, parts in self.units]
-        chosen = list(range(len(rules)))
-        # delete the other sentences first, latest first, so that the core's are the ones kept
-        order = sorted(reversed(range(len(rules))), key=lambda k: rules[k][0].key in self.preferred)
-        for k in order:
-            rest = base
-            for other in chosen:
-                if other != k:
-                    rest &= rules[other][1]
-            if rest == bdd.false:
-                chosen.remove(k)
-        return tuple(rules[k][0] for k in chosen)
+        return minimal_blame(bdd, base, rules, self.preferred)
 
     def step(self, index: int, values: Mapping[str, bool], note: str, *, stuck: bool = False) -> Step:
         """Return a step of the run in words: true sensors, the region, true actions."""
@@ -286,8 +276,23 @@ def _init_blame(spec: gr1.Spec, bdds: ConjunctBdds, inputs: Mapping[str, bool]) 
         for unit in units
         if any(p == "sys_init" for p, _ in unit.conjuncts)
     ]
+    return minimal_blame(bdd, base, rules)
+
+
+def minimal_blame(
+    bdd: BDD,
+    base: Function,
+    rules: Sequence[tuple[Unit, Function]],
+    preferred: frozenset[UnitKey] = frozenset(),
+) -> tuple[Unit, ...]:
+    """Return a minimal set of the rules whose conjunction with `base` is FALSE (all of them must be).
+
+    Deletion, one rule at a time, latest first and the preferred (the core's) last, so that among
+    several explanations the earliest sentences of the core are the ones kept.
+    """
     chosen = list(range(len(rules)))
-    for k in reversed(range(len(rules))):
+    order = sorted(reversed(range(len(rules))), key=lambda k: rules[k][0].key in preferred)
+    for k in order:
         rest = base
         for other in chosen:
             if other != k:
