@@ -19,7 +19,8 @@ from backends.solver.diagnosis_game import translate_conjuncts
 from backends.solver.encoding import encode_spec, primed
 from compiler import gr1
 from compiler.gr1 import And, Conjunct, Iff, Implies, Next, Not, Provenance, Sentence, Spec, Var, Variable
-from compiler.pipeline import compile_file
+from compiler.pipeline import compile_file, compile_source
+from compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 UNREALIZABLE = ROOT / "specs" / "firefighting_unrealizable.spec"
@@ -364,3 +365,15 @@ def test_slugsin_cores_are_file_lines() -> None:
     spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
     text = render_diagnosis_text(diagnose(spec), "unrealizable1.slugsin")
     assert "  unrealizable1.slugsin:24: robot goal: a & b\n" in text
+
+
+def test_one_hot_regions_give_the_same_core_and_a_real_run() -> None:
+    text = UNREALIZABLE.read_text(encoding="utf-8").replace("encoding: binary", "encoding: one-hot")
+    spec = compile_source(Source(str(UNREALIZABLE), text)).spec
+    assert spec.regions is not None and spec.regions.kind == "one-hot"
+    diagnosis = diagnose(spec)
+    assert diagnosis.core is not None
+    assert [unit.line for unit in diagnosis.core.units] == [23, 33, 36]
+    assert diagnosis.playout is not None
+    check_run(spec, diagnosis.playout)
+    assert all(step.region in spec.regions.regions for step in diagnosis.playout.steps)
