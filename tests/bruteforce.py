@@ -318,7 +318,7 @@ def attractor(
     region = set(target)
     strategy: dict[Vertex, Vertex] = {}
     escapes: dict[Vertex, int] = {}
-    queue = deque(region)
+    queue = deque(sorted(region))  # a fixed order: the same strategy whatever the hash seed
     while queue:
         vertex = queue.popleft()
         for source in game.predecessors[vertex]:

@@ -319,3 +319,87 @@ def test_verify_command_reads_slugs_json(tmp_path: Path, capsys: pytest.CaptureF
     assert "standard semantics" in capsys.readouterr().out
     assert main(["verify", *paths, "--slugs-json", "--semantics", "robotics"]) == 1
     assert "[initial-missing]" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------- an independent oracle for liveness
+
+
+def env_can_break_liveness(strategy: Automaton, spec: gr1.Spec) -> bool:
+    """Decide by a parity game (not by components) whether some admissible run keeps every assumption
+    and misses a goal: the environment picks inputs and every nondeterministic choice of the automaton;
+    goal counters and colours as in tests/bruteforce.py."""
+    names = strategy.variables
+    env_safety = bruteforce.compile_formula(gr1.conj(c.formula for c in spec.env_safety), names)
+    env_goals = [bruteforce.compile_formula(c.formula, names) for c in spec.env_liveness] or [
+        lambda a, b: True
+    ]
+    sys_goals = [bruteforce.compile_formula(c.formula, names) for c in spec.sys_liveness] or [
+        lambda a, b: True
+    ]
+    values = [state.values for state in strategy.states]
+    successors: dict[bruteforce.Vertex, tuple[bruteforce.Vertex, ...]] = {bruteforce.WIN: (bruteforce.WIN,)}
+    stack: list[bruteforce.Vertex] = [("env", q, 0, 0, 0) for q in strategy.initial]
+    while stack:
+        vertex = stack.pop()
+        if vertex in successors:
+            continue
+        _, q, e, k, _ = vertex
+        assert isinstance(q, int) and isinstance(e, int) and isinstance(k, int)
+        following: list[bruteforce.Vertex] = []
+        for t in strategy.states[q].successors:
+            if not env_safety(values[q], values[t]):
+                continue
+            env_held = env_goals[e](values[q], values[t])
+            sys_held = sys_goals[k](values[q], values[t])
+            e_next = (e + 1) % len(env_goals) if env_held else e
+            k_next = (k + 1) % len(sys_goals) if sys_held else k
+            sys_round = sys_held and k == len(sys_goals) - 1
+            env_round = env_held and e == len(env_goals) - 1
+            following.append(("env", t, e_next, k_next, 2 if sys_round else 1 if env_round else 0))
+        successors[vertex] = tuple(dict.fromkeys(following)) or (bruteforce.WIN,)
+        stack.extend(successors[vertex])
+    predecessors: dict[bruteforce.Vertex, list[bruteforce.Vertex]] = {v: [] for v in successors}
+    for vertex, targets in successors.items():
+        for target in targets:
+            predecessors[target].append(vertex)
+    game = bruteforce.ParityGame(
+        successors,
+        {v: tuple(p) for v, p in predecessors.items()},
+        {v: bruteforce.ENV for v in successors},
+        {v: int(v[4]) if v[0] == "env" else 0 for v in successors},  # type: ignore[call-overload]
+    )
+    won, _ = bruteforce.zielonka(game, frozenset(successors))
+    return any(("env", q, 0, 0, 0) in won[bruteforce.ENV] for q in strategy.initial)
+
+
+def test_goal_cycle_check_matches_a_parity_oracle_on_mutated_strategies() -> None:
+    rng = random.Random(11)
+    compared = caught = 0
+    for _, game in seeded_specs(7000, 200):
+        solution = bruteforce.solve(game)
+        if solution.automaton is None or not solution.automaton.states:
+            continue
+        strategy = solution.automaton
+        assert not env_can_break_liveness(strategy, game)
+        for _ in range(3):
+            states = list(strategy.states)
+            for victim in rng.sample(states, max(1, len(states) // 3)):
+                if rng.randrange(3) and victim.successors:
+                    # redirect each successor to a random state with the same inputs (coverage is kept)
+                    width = len(strategy.inputs)
+                    successors = tuple(
+                        rng.choice([s.id for s in states if s.values[:width] == states[t].values[:width]])
+                        for t in victim.successors
+                    )
+                    states[victim.id] = dataclasses.replace(victim, successors=successors)
+                else:
+                    # flip one output bit
+                    bit = len(strategy.inputs) + rng.randrange(len(strategy.outputs))
+                    flipped = tuple(not v if k == bit else v for k, v in enumerate(victim.values))
+                    states[victim.id] = dataclasses.replace(states[victim.id], values=flipped)
+            mutant = dataclasses.replace(strategy, states=tuple(states))
+            expected = env_can_break_liveness(mutant, game)
+            assert ("goal-cycle" in checks(mutant, game)) == expected, game
+            compared += 1
+            caught += expected
+    assert compared >= 150 and caught >= 30, (compared, caught)
