@@ -136,31 +136,44 @@ def make_playout(
 
     With a core, the environment plays its counter-strategy in the core's game (the core and what was
     kept fixed), so the run shows the core's sentences at work, while the robot follows every rule of
-    the spec; the kind of run is then the core game's own category.
+    the spec; the kind of run is then the core game's own category. Without one, the whole spec's.
     """
-    game, kind, goal = encoding, category.kind, category.goal
-    keep = bdds.everything()
-    preferred: frozenset[UnitKey] = frozenset()
     if core is not None and category.kind != "sys-init-unsatisfiable":
         keep = core_selection(spec, core.units)
         game = bdds.encoding(keep)
         kind, goal = classify_kind(game, spec.initial)
         preferred = frozenset(unit.key for unit in core.units)
+        playout = _play(spec, bdds, keep, game, encoding, kind, goal, preferred)
+        if playout is not None:
+            return playout
+    return _play(spec, bdds, bdds.everything(), encoding, encoding, category.kind, category.goal, frozenset())
+
+
+def _play(
+    spec: gr1.Spec,
+    bdds: ConjunctBdds,
+    keep: dict[gr1.Part, frozenset[int]],
+    game: Encoding,
+    rules: Encoding,
+    kind: CategoryKind,
+    goal: int | None,
+    preferred: frozenset[UnitKey],
+) -> Playout | None:
     match kind:
         case "sys-init-unsatisfiable":
-            return play_no_start(spec, bdds, encoding)
+            return play_no_start(spec, bdds, rules)
         case (
             "sys-safety-unsatisfiable"
             | "sys-safety-dead-end"
             | "init-inconsistent-with-safety"
             | "safety-violation"
         ):
-            return play_deadlock(spec, bdds, game, encoding, preferred)
+            return play_deadlock(spec, bdds, game, rules, preferred)
         case "goal-unsatisfiable" | "goal-unreachable" | "goal-unrealizable":
             assert goal is not None
             prefix = bdds.encoding(keep, goals=goal + 1)
             numbers = sorted(keep["sys_liveness"]) or [0]
-            return play_goal(spec, bdds, prefix, goal, encoding, numbers, preferred)
+            return play_goal(spec, bdds, prefix, goal, rules, numbers, preferred)
         case "realizable" | "unknown":
             return None
         case _:
