@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import itertools
 import json
+import os
+import subprocess
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -377,3 +380,24 @@ def test_one_hot_regions_give_the_same_core_and_a_real_run() -> None:
     assert diagnosis.playout is not None
     check_run(spec, diagnosis.playout)
     assert all(step.region in spec.regions.regions for step in diagnosis.playout.steps)
+
+
+def test_the_report_is_the_same_under_other_hash_seeds() -> None:
+    program = (
+        "from compiler.pipeline import compile_file\n"
+        "from backends.diagnosis_report import explain_unrealizable\n"
+        f"text, data = explain_unrealizable(compile_file({str(UNREALIZABLE)!r}).spec, 'x.spec')\n"
+        "print(text + data, end='')\n"
+    )
+    outputs = {
+        subprocess.run(
+            [sys.executable, "-c", program],
+            cwd=ROOT,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for seed in ("1", "2")
+    }
+    assert len(outputs) == 1
