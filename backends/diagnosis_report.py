@@ -56,14 +56,14 @@ def _core_text(core: Core, where: str) -> list[str]:
     if not core.units:
         lines.append("core: the assumptions and the map alone make the spec unrealizable")
     else:
-        proven = "removing any one of them makes the spec realizable" if core.minimal else "not yet minimal"
+        proven = "without any one of them, the others can be" if core.minimal else "maybe not minimal"
         lines.append(f"core: these sentences cannot all be met ({proven}):")
         lines.extend(f"  {_located(unit, where)}" for unit in core.units)
     context = _context(core.fixed, core.has_map)
     if context:
         lines.append(f"  given {context}.")
     if core.alternatives:
-        lines.append("other cores (each must be broken as well):")
+        lines.append("other cores (the spec stays unrealizable until every core is broken):")
         lines.extend(f"  {_lines_of(alternative)}" for alternative in core.alternatives)
         if core.shared:
             shared = "; ".join(f"{_line_word(unit)} {_quoted(unit)}" for unit in core.shared)
