@@ -401,3 +401,9 @@ def test_the_report_is_the_same_under_other_hash_seeds() -> None:
         for seed in ("1", "2")
     }
     assert len(outputs) == 1
+
+
+def test_the_worked_example_in_the_docs_is_the_real_output(firefighting: Spec) -> None:
+    docs = (ROOT / "docs" / "diagnosis.md").read_text(encoding="utf-8")
+    text, _ = explain_unrealizable(firefighting, "specs/firefighting_unrealizable.spec")
+    assert f"```\n{text}```\n" in docs
