@@ -11,6 +11,8 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from backends.diagnosis_report import diagnosis_json, explain_unrealizable, render_diagnosis_text
 from backends.slugsin import read_slugsin
@@ -407,3 +409,20 @@ def test_the_worked_example_in_the_docs_is_the_real_output(firefighting: Spec) -
     docs = (ROOT / "docs" / "diagnosis.md").read_text(encoding="utf-8")
     text, _ = explain_unrealizable(firefighting, "specs/firefighting_unrealizable.spec")
     assert f"```\n{text}```\n" in docs
+
+
+@given(
+    st.lists(st.frozensets(st.integers(0, 11), min_size=1, max_size=4), min_size=1, max_size=4),
+    st.integers(1, 12),
+)
+def test_ddmin_is_one_minimal_on_random_monotone_failures(cores: list[frozenset[int]], size: int) -> None:
+    items = list(range(size))
+
+    def loses(chosen: frozenset[int]) -> bool:
+        return any(core <= chosen for core in cores)
+
+    if not loses(frozenset(items)):
+        return
+    found = frozenset(ddmin(items, loses))
+    assert loses(found)
+    assert all(not loses(found - {u}) for u in found)
