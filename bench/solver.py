@@ -7,6 +7,7 @@ memory is the child's peak resident set (ru_maxrss). The share of time inside CU
 sampling the realizability run, when `perf` is installed. Prints a table; see docs/solver.md.
 
     .venv/bin/python bench/solver.py [--sizes 4,8,12,16,20] [--goals 4] [--timeout 300] [--no-omega]
+                                     [--no-slugs] [--no-strategy] [--no-reorder]
 """
 
 from __future__ import annotations
@@ -85,7 +86,7 @@ def measure(tool: str, mode: str, case: str) -> dict[str, Any]:
 
         started, wall = time.process_time(), time.perf_counter()
         with perf_window():
-            result = solve(spec, strategy=mode == "strategy")
+            result = solve(spec, strategy=mode == "strategy", reorder=mode != "no-reorder")
         seconds, wall = time.process_time() - started, time.perf_counter() - wall
         automaton = result.automaton if isinstance(result, Realizable) else None
         return {
@@ -219,6 +220,7 @@ def main() -> None:
     parser.add_argument("--no-omega", action="store_true", help="skip omega")
     parser.add_argument("--no-slugs", action="store_true", help="skip slugs' example files")
     parser.add_argument("--no-strategy", action="store_true", help="skip strategy extraction runs")
+    parser.add_argument("--no-reorder", action="store_true", help="also time ours with reordering off")
     args = parser.parse_args()
     if args.child:
         child_main(*args.child)
@@ -230,6 +232,7 @@ def main() -> None:
     header = (
         f"{'case':44} {'verdict':12} {'ours s':>8} {'strategy s':>10} {'states':>7} {'omega s':>8} "
         f"{'omega/ours':>10} {'ours MB':>8} {'omega MB':>8} {'in CUDD':>7}"
+        + (f" {'no reorder s':>12}" if args.no_reorder else "")
     )
     print(header)
     print("-" * len(header))
@@ -238,6 +241,7 @@ def main() -> None:
         strategy = {} if args.no_strategy else run_child("ours", "strategy", case, args.timeout)
         omega = {} if args.no_omega else run_child("omega", "realizability", case, args.timeout)
         profiled = run_child("ours", "realizability", case, args.timeout, perf=True) if has_perf else {}
+        unordered = run_child("ours", "no-reorder", case, args.timeout) if args.no_reorder else {}
         ratio = "-"
         if omega.get("verdict") is not None and "seconds" in omega and "seconds" in ours:
             if omega["verdict"] != ours["verdict"]:
@@ -253,7 +257,8 @@ def main() -> None:
             f"{seconds(strategy, args.timeout) if strategy else '-':>10} {strategy.get('states') or '-':>7} "
             f"{seconds(omega, args.timeout) if omega else '-':>8} {ratio:>10} "
             f"{ours.get('maxrss_mb', 0):>8.0f} {omega.get('maxrss_mb', 0) or 0:>8.0f} "
-            f"{f'{share:.0%}' if share is not None else '-':>7}",
+            f"{f'{share:.0%}' if share is not None else '-':>7}"
+            + (f" {seconds(unordered, args.timeout):>12}" if args.no_reorder else ""),
             flush=True,
         )
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import assert_never
 
 from backends.automaton import Automaton
-from backends.solver.encoding import encode_spec
+from backends.solver.encoding import Function, encode_spec
 from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
 from backends.solver.strategy import extract_strategy
 from compiler import gr1
@@ -61,7 +61,7 @@ def solve(
         early_exit = not strategy
     semantics = spec.initial
 
-    def lost(z: object) -> bool:
+    def lost(z: Function) -> bool:
         return not initially_winning(encoding, z, semantics)
 
     outcome = solve_game(encoding, lost=lost if early_exit else None, recycle=recycle)

@@ -15,8 +15,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import assert_never
 
 from backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
+from compiler import gr1
 
 
 @dataclass(frozen=True, slots=True)
@@ -155,10 +157,14 @@ def avoid_assumption(
         x = x_new
 
 
-def initially_winning(encoding: Encoding, z: Function, semantics: str) -> bool:
+def initially_winning(encoding: Encoding, z: Function, semantics: gr1.Initial) -> bool:
     """Return whether every initial state is winning under robotics or standard semantics."""
     bdd = encoding.bdd
-    if semantics == "robotics":
-        return (encoding.env_init & encoding.sys_init & ~z) == bdd.false
-    some_output = bdd.exist(encoding.outputs, ~encoding.env_init | (encoding.sys_init & z))
-    return bdd.forall(encoding.inputs, some_output) == bdd.true
+    match semantics:
+        case "robotics":
+            return (encoding.env_init & encoding.sys_init & ~z) == bdd.false
+        case "standard":
+            some_output = bdd.exist(encoding.outputs, ~encoding.env_init | (encoding.sys_init & z))
+            return bdd.forall(encoding.inputs, some_output) == bdd.true
+        case _:
+            assert_never(semantics)
