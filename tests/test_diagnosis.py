@@ -19,7 +19,7 @@ from backends.slugsin import read_slugsin
 from backends.solver import Realizable, Unrealizable, solve
 from backends.solver.counterplay import MAX_STEPS, Playout
 from backends.solver.diagnosis import check_assumptions, classify, diagnose
-from backends.solver.diagnosis_core import Unit, ddmin, hitting_sets
+from backends.solver.diagnosis_core import Unit, ddmin, hitting_sets, short_formula
 from backends.solver.diagnosis_game import translate_conjuncts
 from backends.solver.encoding import encode_spec, primed
 from compiler import gr1
@@ -426,3 +426,12 @@ def test_ddmin_is_one_minimal_on_random_monotone_failures(cores: list[frozenset[
     found = frozenset(ddmin(items, loses))
     assert loses(found)
     assert all(not loses(found - {u}) for u in found)
+
+
+def test_huge_formulas_are_not_printed() -> None:
+    shared: gr1.Formula = x
+    for _ in range(40):  # a DAG of 40 nodes whose tree has 2^40 leaves
+        shared = And((shared, shared))
+    assert short_formula(shared, 100) is None
+    assert short_formula(And((x, Not(y))), 100) == "x & !y"
+    assert short_formula(And(tuple(Var(f"v{k}") for k in range(50))), 20) == "v0 & v1 & v2 & v3..."

@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
-from backends.solver.diagnosis_core import Unit, UnitKey, removable_units
+from backends.solver.diagnosis_core import Unit, UnitKey, removable_units, short_formula
 from backends.solver.diagnosis_game import (
     ConjunctBdds,
     coop,
@@ -28,6 +28,7 @@ from backends.solver.strategy import prefer, prefer_zero
 from compiler import gr1
 
 MAX_STEPS = 20  # a play-out longer than this is cut: a user reads it as a table
+GOAL_TEXT_LIMIT = 80  # a goal without a sentence is named by its formula up to this length
 
 Ending = Literal["deadlock", "loop", "cut", "no-start"]
 
@@ -77,9 +78,11 @@ def goal_words(spec: gr1.Spec, part: Literal["env_liveness", "sys_liveness"], j:
     goals = spec.part(part)
     if j >= len(goals):
         return '"always true"'
-    shown = gr1.show(goals[j].formula)
-    if len(shown) > 80:
-        shown = f"{'robot' if part == 'sys_liveness' else 'environment'} goal {j}"
+    shown = short_formula(goals[j].formula, GOAL_TEXT_LIMIT)
+    if shown is None or shown.endswith("..."):
+        return sentence_words(
+            spec, goals[j], f"{'robot' if part == 'sys_liveness' else 'environment'} goal {j + 1}"
+        )
     return sentence_words(spec, goals[j], f'"{shown}"')
 
 

@@ -116,10 +116,32 @@ PART_WORDS: dict[gr1.Part, str] = {
 
 
 def _text(part: gr1.Part, conjunct: gr1.Conjunct) -> str:
-    shown = gr1.show(conjunct.formula)
-    if len(shown) > TEXT_LIMIT:
-        shown = shown[: TEXT_LIMIT - 3] + "..."
-    return f"{PART_WORDS[part]}: {shown}"
+    shown = short_formula(conjunct.formula, TEXT_LIMIT)
+    return f"{PART_WORDS[part]}: {shown if shown is not None else 'a formula too large to print'}"
+
+
+PRINT_NODES = 2000  # slugsin formulas are DAGs: printed as trees they can be exponentially large
+
+
+def short_formula(formula: gr1.Formula, limit: int) -> str | None:
+    """Return a formula printed and cut to `limit` characters, or None if its tree is too large to print."""
+    budget = PRINT_NODES
+    stack = [formula]
+    while stack:
+        budget -= 1
+        if budget < 0:
+            return None
+        match stack.pop():
+            case gr1.Next(arg) | gr1.Not(arg):
+                stack.append(arg)
+            case gr1.And(args) | gr1.Or(args):
+                stack.extend(args)
+            case gr1.Implies(left, right) | gr1.Iff(left, right):
+                stack.extend((left, right))
+            case _:
+                pass
+    shown = gr1.show(formula)
+    return shown if len(shown) <= limit else shown[: limit - 3] + "..."
 
 
 # ---------------------------------------------------------------- delta debugging
