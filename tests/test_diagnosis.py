@@ -435,3 +435,19 @@ def test_huge_formulas_are_not_printed() -> None:
     assert short_formula(shared, 100) is None
     assert short_formula(And((x, Not(y))), 100) == "x & !y"
     assert short_formula(And(tuple(Var(f"v{k}") for k in range(50))), 20) == "v0 & v1 & v2 & v3..."
+
+
+def test_the_first_core_fails_the_way_the_spec_does() -> None:
+    # a safety violation (two sentences) and, smaller, a goal the environment controls (one sentence)
+    spec = tiny(
+        sys_init=(y,),
+        sys_safety=(Iff(Next(y), Not(y)), Implies(Next(x), Not(Next(y)))),
+        sys_liveness=(x,),
+    )
+    diagnosis = diagnose(spec)
+    assert diagnosis.category.kind == "safety-violation"
+    assert diagnosis.core is not None
+    assert [unit.line for unit in diagnosis.core.units] == [2, 3]
+    assert [[unit.line for unit in core] for core in diagnosis.core.alternatives] == [[4]]
+    assert diagnosis.playout is not None and diagnosis.playout.ending == "deadlock"
+    check_run(spec, diagnosis.playout)

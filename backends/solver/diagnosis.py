@@ -107,6 +107,7 @@ def diagnose(
     if category.kind != "realizable":
         try:
             core = find_core(spec, bdds, max_cores=max_cores, max_calls=core_calls, max_seconds=core_seconds)
+            core = lead_with_matching_core(spec, bdds, core, category)
         except Exception as error:
             problems.append(f"core search failed: {type(error).__name__}: {error}")
         try:
@@ -127,6 +128,23 @@ def diagnose(
         tuple(problems),
         time.perf_counter() - started,
     )
+
+
+def lead_with_matching_core(spec: gr1.Spec, bdds: ConjunctBdds, core: Core, category: Category) -> Core:
+    """Put first the first core whose own game fails the way the whole spec does, if the first does not.
+
+    With several problems, the smallest core may show a different one (a goal where the spec's first
+    failure is a safety violation); the run is made from the first core, so it should match the why.
+    """
+    cores = (core.units, *core.alternatives)
+    for k, units in enumerate(cores):
+        kind, _ = classify_kind(bdds.encoding(core_selection(spec, units)), spec.initial)
+        if kind == category.kind:
+            if k == 0:
+                return core
+            rest = tuple(c for m, c in enumerate(cores) if m != k)
+            return replace(core, units=units, alternatives=rest)
+    return core
 
 
 def make_playout(
