@@ -403,3 +403,19 @@ def test_goal_cycle_check_matches_a_parity_oracle_on_mutated_strategies() -> Non
             compared += 1
             caught += expected
     assert compared >= 150 and caught >= 30, (compared, caught)
+
+
+def test_strategies_that_ignore_a_goal_are_caught_exactly_when_they_miss_it() -> None:
+    # our solver's strategy for the spec without its last sys goal, checked against the whole spec
+    compared = caught = 0
+    for _, game in seeded_specs(1_000_000, 120):
+        if len(game.sys_liveness) < 2:
+            continue
+        result = solver.solve(dataclasses.replace(game, sys_liveness=game.sys_liveness[:-1]))
+        if not isinstance(result, solver.Realizable) or result.automaton is None:
+            continue
+        expected = env_can_break_liveness(result.automaton, game)
+        assert ("goal-cycle" in checks(result.automaton, game)) == expected
+        compared += 1
+        caught += expected
+    assert compared >= 30 and caught >= 5, (compared, caught)
