@@ -43,6 +43,8 @@ class Game:
 
 @dataclass(frozen=True, slots=True)
 class Solution:
+    """The verdict under the spec's initial semantics, the winning states and a strategy if realizable."""
+
     realizable: bool
     winning: frozenset[int]  # states from which sys wins with both goal counters at 0
     automaton: Automaton | None
@@ -164,6 +166,8 @@ def initial_states(game: Game, winning: frozenset[int]) -> list[int] | None:
                     return None
                 starts.append(good[0])
             return starts
+        case _:
+            assert_never(spec.initial)
 
 
 # ---------------------------------------------------------------- the nested fixpoint
