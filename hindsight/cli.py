@@ -13,6 +13,7 @@ import importlib
 import importlib.util
 import os
 import shutil
+import signal
 import sys
 import tempfile
 from collections.abc import Callable, Iterator, Sequence
@@ -253,9 +254,16 @@ def staging(output: Path) -> Iterator[Path]:
 # ---------------------------------------------------------------- entry point
 
 
+def _interrupt(signum: int, frame: object) -> None:
+    """Turn SIGTERM into KeyboardInterrupt, so that staging directories are removed on the way out."""
+    raise KeyboardInterrupt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     words = list(sys.argv[1:] if argv is None else argv)
+    if argv is None:  # a real command line, not a test: let `kill` clean up like Ctrl-C
+        signal.signal(signal.SIGTERM, _interrupt)
     try:
         args = build_parser(_command_word(words)).parse_args(words)
         status: int | None = args.run(args)
