@@ -211,3 +211,12 @@ def test_firefighting_strategy_matches_slugs_size_and_verifies() -> None:
     assert isinstance(result, Realizable) and result.automaton is not None
     assert len(result.automaton.states) == 53  # slugs --explicitStrategy: 53 states
     assert verify(result.automaton, spec).ok
+
+
+def test_deeply_nested_formulas_translate() -> None:
+    # slugsin's prefix notation nests one binary operator per token: deeper than Python's recursion limit
+    deep: gr1.Formula = Next(y)
+    for _ in range(5000):
+        deep = gr1.Or((Not(Next(x)), gr1.And((Next(x), deep))))
+    result = solve(game(sys_safety=deep, sys_liveness=Next(y)))
+    assert isinstance(result, Realizable)
