@@ -17,7 +17,9 @@ from typing import TextIO
 from compiler import gr1
 
 REALIZABLE, UNREALIZABLE, USAGE = 0, 1, 2
-RENDER_LIMIT = 400  # Graphviz takes minutes to lay out thousands of states; images stop here
+# Graphviz's layout time grows steeply with edges: 364 edges take 2.6 s, 872 edges over 2 minutes
+# (measured on the thesis specs). Above this many transitions only the .dot file is written.
+RENDER_LIMIT = 450
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -80,7 +82,7 @@ def synthesize(
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code."""
     from backends.automaton_aut import emit_aut
-    from backends.automaton_dot import emit_automaton_dot, render_dot
+    from backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
     from backends.automaton_json import emit_automaton_json, emit_slugs_json
     from backends.solver import Realizable, solve
 
@@ -102,10 +104,20 @@ def synthesize(
     stem.with_suffix(".aut").write_text(emit_aut(automaton), encoding="utf-8")
     dot = emit_automaton_dot(automaton, spec)
     stem.with_suffix(".dot").write_text(dot, encoding="utf-8")
-    if len(automaton.states) <= RENDER_LIMIT:
+    regions = emit_region_dot(automaton, spec)
+    if regions is not None:
+        summary = stem.with_name(f"{stem.name}-regions")
+        summary.with_suffix(".dot").write_text(regions, encoding="utf-8")
+        render_dot(regions, summary)
+    transitions = sum(len(state.successors) for state in automaton.states)
+    if transitions <= RENDER_LIMIT:
         render_dot(dot, stem)
     else:
-        print(f"hindsight synth: {len(automaton.states)} states: not drawing .svg/.png", file=sys.stderr)
+        print(
+            f"hindsight synth: {len(automaton.states)} states, {transitions} transitions: too many to draw; "
+            f"`dot -Tsvg {stem.with_suffix('.dot').name}` draws it (slowly)",
+            file=sys.stderr,
+        )
     return REALIZABLE
 
 
