@@ -84,6 +84,10 @@ def primed(name: str) -> str:
     return f"{name}'"
 
 
+SMALL_SPEC = 100  # variables
+SMALL_MEMORY = 2**28  # bytes
+
+
 def encode_spec(
     spec: gr1.Spec, *, reorder: bool = True, cluster_nodes: int = CLUSTER_NODES, group_primes: bool = False
 ) -> Encoding:
@@ -93,7 +97,9 @@ def encode_spec(
     `REORDER_DURING_ENCODING` nodes): sifting for the sake of the relation alone picked orders that made
     the fixpoint 2-7x slower on our benchmarks, while the declared order is usually fine to build it.
     """
-    bdd = BDD()
+    # CUDD sizes its first tables from the memory it may use: the default (all of the machine) costs
+    # 12 ms per manager, 256 MiB costs 2.5 ms and made no difference on slugs' bench files.
+    bdd = BDD(memory_estimate=SMALL_MEMORY) if len(spec.variables) <= SMALL_SPEC else BDD()
     bdd.configure(reordering=False)
     for variable in spec.variables:
         bdd.declare(variable.name, primed(variable.name))
