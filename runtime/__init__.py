@@ -1,0 +1,1 @@
+"""Hindsight's runtime: executing synthesized automata step by step (and, later, in a pymunk world)."""
