@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from typing import Any
 
 from compiler import gr1
@@ -57,12 +57,25 @@ def describe_provenance(provenance: gr1.Provenance, sentences: Mapping[int, gr1.
 
 def memory_variables(spec: gr1.Spec, sentence_index: int) -> tuple[str, ...]:
     """Return the memory variables that the memory conjuncts of one sentence name in their notes."""
-    notes = [
-        conjunct.provenance.note
-        for part in gr1.PARTS
-        for conjunct in spec.part(part)
-        if conjunct.provenance.origin == "memory" and conjunct.provenance.sentence == sentence_index
-    ]
+    return _memory_variables(spec, _by_sentence(spec).get(sentence_index, []))
+
+
+Located = tuple[gr1.Part, gr1.Conjunct]
+
+
+def _by_sentence(spec: gr1.Spec) -> dict[int | None, list[Located]]:
+    """Group every conjunct (with its part) by the sentence it came from, once, in spec order."""
+    groups: dict[int | None, list[Located]] = {}
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            groups.setdefault(conjunct.provenance.sentence, []).append((part, conjunct))
+    return groups
+
+
+def _memory_variables(spec: gr1.Spec, located: list[Located]) -> tuple[str, ...]:
+    notes = [c.provenance.note for _, c in located if c.provenance.origin == "memory"]
+    if not notes:
+        return ()
     return tuple(
         variable.name
         for variable in spec.variables
@@ -77,27 +90,25 @@ def memory_variables(spec: gr1.Spec, sentence_index: int) -> tuple[str, ...]:
 def explain(spec: gr1.Spec) -> dict[str, Any]:
     """Return the explanation as plain data; both renderings print exactly this."""
     known = {sentence.index for sentence in spec.sentences}
+    grouped = _by_sentence(spec)
     sentences = [
         {
             "number": sentence.index + 1,
             "index": sentence.index,
             "line": sentence.line,
             "text": sentence.text,
-            "memory": list(memory_variables(spec, sentence.index)),
-            "parts": _parts(spec, lambda p, i=sentence.index: p.sentence == i),
+            "memory": list(_memory_variables(spec, grouped.get(sentence.index, []))),
+            "parts": _parts(grouped.get(sentence.index, [])),
         }
         for sentence in spec.sentences
     ]
-    origins: list[str] = []
-    for part in gr1.PARTS:
-        for conjunct in spec.part(part):
-            origin = conjunct.provenance.origin
-            if conjunct.provenance.sentence not in known and origin not in origins:
-                origins.append(origin)
+    unplaced = [item for index, items in grouped.items() if index not in known for item in items]
+    unplaced.sort(key=lambda item: gr1.PARTS.index(item[0]))
+    origins = list(dict.fromkeys(conjunct.provenance.origin for _, conjunct in unplaced))
     others = [
         {
             "origin": origin,
-            "parts": _parts(spec, lambda p, o=origin: p.origin == o and p.sentence not in known),
+            "parts": _parts([item for item in unplaced if item[1].provenance.origin == origin]),
         }
         for origin in origins
     ]
@@ -127,7 +138,8 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
     }
 
 
-def _parts(spec: gr1.Spec, keep: Callable[[gr1.Provenance], bool]) -> list[dict[str, Any]]:
+def _parts(located: list[Located]) -> list[dict[str, Any]]:
+    """Return the conjuncts grouped by part, parts in GR(1) order, conjuncts in spec order."""
     parts = []
     for part in gr1.PARTS:
         conjuncts = [
@@ -136,8 +148,8 @@ def _parts(spec: gr1.Spec, keep: Callable[[gr1.Provenance], bool]) -> list[dict[
                 "origin": conjunct.provenance.origin,
                 "note": conjunct.provenance.note,
             }
-            for conjunct in spec.part(part)
-            if keep(conjunct.provenance)
+            for where, conjunct in located
+            if where == part
         ]
         if conjuncts:
             parts.append({"part": part, "conjuncts": conjuncts})
