@@ -37,6 +37,11 @@ def emit_automaton_json(automaton: Automaton, spec: gr1.Spec | None = None) -> s
         "goals": _goals(automaton, spec),
         "initial": list(automaton.initial),
     }
+    if spec is not None and (spec.groups or spec.resynthesis):
+        # for the runtime (thesis Section 4.1.2): which sensor's new region joins which group
+        header["groups"] = {name: list(members) for name, members in spec.groups}
+        header["resynthesis"] = [{"sensor": rule.sensor, "group": rule.group} for rule in spec.resynthesis]
+        header["resynthesize"] = [v.name for v in spec.variables if v.kind == "resynthesize"]
     lines = ["{"]
     for key, value in header.items():
         lines.append(f"  {json.dumps(key)}: {json.dumps(value)},")
