@@ -89,8 +89,15 @@ def synthesize(
     out = stdout or sys.stdout
     result = solve(spec, strategy=not only_realizability and out_dir is not None, reorder=reorder)
     if not isinstance(result, Realizable):
+        from backends.diagnosis_report import explain_unrealizable
+
         print("unrealizable", file=out)
         print(f"hindsight synth: {result.reason}", file=sys.stderr)
+        text, data = explain_unrealizable(spec)  # never raises (docs/diagnosis.md)
+        sys.stderr.write(text)
+        if out_dir is not None:
+            out_dir.mkdir(parents=True, exist_ok=True)
+            (out_dir / f"{spec.name or 'strategy'}.diagnosis.json").write_text(data, encoding="utf-8")
         return UNREALIZABLE
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
