@@ -188,7 +188,7 @@ def synthesize_into(compilation: Compilation, directory: Path) -> int:
     if not plugin_available(plugin):
         raise Failure("hindsight: error: --synth needs the solver (hindsight.synth_command), not installed")
     module = importlib.import_module(plugin.module)
-    status: int = module.synthesize_to(compilation.spec, directory)
+    status: int = module.synthesize_to(compilation.spec, directory, compilation.unit.source.path)
     return status
 
 

@@ -79,6 +79,7 @@ def synthesize(
     json_slugs: bool = False,
     reorder: bool = True,
     stdout: TextIO | None = None,
+    source_path: str | None = None,
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code."""
     from backends.automaton_aut import emit_aut
@@ -93,7 +94,7 @@ def synthesize(
 
         print("unrealizable", file=out)
         print(f"hindsight synth: {result.reason}", file=sys.stderr)
-        text, data = explain_unrealizable(spec)  # never raises (docs/diagnosis.md)
+        text, data = explain_unrealizable(spec, source_path)  # never raises (docs/diagnosis.md)
         sys.stderr.write(text)
         if out_dir is not None:
             out_dir.mkdir(parents=True, exist_ok=True)
@@ -128,6 +129,6 @@ def synthesize(
     return REALIZABLE
 
 
-def synthesize_to(spec: gr1.Spec, directory: Path) -> int:
+def synthesize_to(spec: gr1.Spec, directory: Path, source_path: str | None = None) -> int:
     """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path)."""
-    return synthesize(spec, directory)
+    return synthesize(spec, directory, source_path=source_path)
