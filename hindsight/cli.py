@@ -21,11 +21,13 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 import hindsight
 from compiler.diagnostics import CompileError, Diagnostic, render_all
-from compiler.pipeline import PASS_NAMES, Compilation, compile_source
+
+if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile
+    from compiler.pipeline import Compilation
 from compiler.source import Source
 
 OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
@@ -90,8 +92,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     compile_.add_argument(
         "--dump-after",
         metavar="PASS",
-        choices=PASS_NAMES,
-        help=f"print the program after this pass and write nothing ({', '.join(PASS_NAMES)})",
+        type=_pass_name,
+        help="print the program after this pass and write nothing (a pass of compiler/pipeline.py)",
     )
     compile_.add_argument(
         "--check", action="store_true", help="also check every pass and re-read the outputs"
@@ -205,9 +207,20 @@ def read_spec(path: str) -> Source:
         raise Failure(f"hindsight: error: spec '{path}' is not UTF-8 text: {error.reason}") from None
 
 
+def _pass_name(text: str) -> str:
+    """Accept a pass name of the pipeline (imported here so `synth` and `verify` start fast)."""
+    from compiler.pipeline import PASS_NAMES
+
+    if text not in PASS_NAMES:
+        raise argparse.ArgumentTypeError(f"invalid choice: '{text}' (choose from {', '.join(PASS_NAMES)})")
+    return text
+
+
 def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
     """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
     try:
+        from compiler.pipeline import compile_source
+
         compilation = compile_source(source, stop_after=stop_after)
     except CompileError as error:
         raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
