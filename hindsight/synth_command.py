@@ -103,6 +103,11 @@ def synthesize(
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
         return REALIZABLE
+    from backends.solver.diagnosis import check_assumptions
+
+    # LTLMoP's "trivial automaton" warning: realizable only because the environment cannot keep its word
+    for warning in check_assumptions(spec):
+        print(f"hindsight synth: warning: {warning.message} [{warning.kind}]", file=sys.stderr)
     automaton = result.automaton
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = out_dir / (spec.name or "strategy")

@@ -81,3 +81,19 @@ def test_malformed_slugsin_exits_1(tmp_path: Path, capsys: pytest.CaptureFixture
     path.write_text("[INPUT]\nx\n[SYS_TRANS]\n& x\n")
     assert main(["synth", str(path)]) == 1
     assert "bad.slugsin:" in capsys.readouterr().err
+
+
+def test_a_vacuous_assumption_is_warned_about(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # The environment promises fire infinitely often but may never raise it: realizable, but only vacuously.
+    root = Path(__file__).resolve().parent.parent
+    (tmp_path / "map.yaml").write_text((root / "specs" / "maps" / "example1.map.yaml").read_text())
+    spec = tmp_path / "vacuous.spec"
+    spec.write_text(
+        "map: map.yaml\nsensors: [fire]\n---\nEnvironment starts with false\nAlways not fire\n"
+        "Infinitely often sense fire\nVisit r3\n"
+    )
+    assert main(["compile", str(spec), "-o", str(tmp_path / "out"), "--synth"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.strip().endswith("realizable")
+    assert "warning:" in captured.err and "[env-goal-preventable]" in captured.err
+    assert '"Infinitely often sense fire" (line 6)' in captured.err

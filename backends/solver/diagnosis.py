@@ -357,8 +357,9 @@ def assumption_warnings(spec: gr1.Spec, encoding: Encoding) -> tuple[AssumptionW
             warnings.append(
                 AssumptionWarning(
                     "env-goal-preventable",
-                    f"The robot can keep environment assumption {i + 1}, {words}, from ever holding again; "
-                    f"a controller may do that instead of its tasks.",
+                    f"Environment assumption {i + 1}, {words}, can be kept from ever holding again (by the "
+                    f"robot's moves or by the environment's own safety assumptions); a controller may win "
+                    f"that way instead of doing its tasks.",
                     i,
                 )
             )
