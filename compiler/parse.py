@@ -98,6 +98,12 @@ SENTENCE_WORDS = (
     "Environment starts",
     "Group",
     "Stay there",
+    "Once",
+    "After",
+    "While",
+    "Eventually",
+    "Repeatedly",
+    "Only",
 )
 
 
@@ -357,12 +363,12 @@ START_WORDS = frozenset(
 
 
 def _misspelt_start(text: str) -> tuple[str, str] | None:
-    """Return the first word and a did-you-mean hint when the sentence starts with a misspelt keyword."""
+    """Return the first word and a hint when the sentence does not start with a keyword."""
     words = text.split()
     if not words or words[0].lower() in START_WORDS or re.search(r"\bis\s+(set|toggled)\b", text.lower()):
         return None
     close = did_you_mean(words[0].capitalize(), [w.split()[0] for w in SENTENCE_WORDS])
-    return (words[0], close) if close else None
+    return words[0], close or f"a sentence starts with one of: {', '.join(SENTENCE_WORDS)}"
 
 
 def _hint(text: str, position: int) -> str | None:

@@ -73,8 +73,10 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
     """Report unknown, duplicate and misused names, and unused declarations."""
     source = spec.source
     seen: dict[str, Kind] = {name: "region" for name in regions}
+    duplicated: set[str] = set()
     for declared, kind in _header_names(spec.header):
         if declared.name in seen:
+            duplicated.add(declared.name)
             diagnostics.error(
                 "duplicate-name",
                 f"'{declared.name}' is already {_article(KIND_WORDS[seen[declared.name]])}",
@@ -89,7 +91,7 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
     for sentence in spec.sentences:
         _check_sentence(sentence, table, source, diagnostics, used)
     for declared, kind in _header_names(spec.header):
-        if declared.name not in used:
+        if declared.name not in used and declared.name not in duplicated:
             diagnostics.warning(
                 "unused-name",
                 f"{KIND_WORDS[kind]} '{declared.name}' is declared but no sentence uses it",
