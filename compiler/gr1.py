@@ -201,6 +201,21 @@ def atoms(formula: Formula) -> Iterator[tuple[str, bool]]:
     return walk(formula, False)
 
 
+def children(node: Formula) -> tuple[Formula, ...]:
+    """Return a formula's direct sub-formulas, left to right."""
+    match node:
+        case Const() | Var() | Stay():
+            return ()
+        case Next(arg) | Not(arg):
+            return (arg,)
+        case And(args) | Or(args):
+            return args
+        case Implies(left, right) | Iff(left, right):
+            return (left, right)
+        case _:
+            assert_never(node)
+
+
 def next_depth(formula: Formula) -> int:
     """Return the deepest nesting of Next in a formula."""
     match formula:

@@ -122,27 +122,13 @@ def _tree_size(formula: gr1.Formula) -> int:
         node, expanded = stack.pop()
         if id(node) in sizes:
             continue
-        children = _formula_children(node)
+        children = gr1.children(node)
         if not expanded and children:
             stack.append((node, True))
             stack.extend((child, False) for child in children)
             continue
         sizes[id(node)] = 1 + sum(sizes[id(child)] for child in children)
     return sizes[id(formula)]
-
-
-def _formula_children(node: gr1.Formula) -> tuple[gr1.Formula, ...]:
-    match node:
-        case gr1.Const() | gr1.Var() | gr1.Stay():
-            return ()
-        case gr1.Next(arg) | gr1.Not(arg):
-            return (arg,)
-        case gr1.And(args) | gr1.Or(args):
-            return args
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return (left, right)
-        case _:
-            assert_never(node)
 
 
 __all__ = ["Realizable", "Result", "SolveStatistics", "Unrealizable", "describe_goals", "solve"]

@@ -414,7 +414,7 @@ def describe(formula: gr1.Formula) -> str:
     stack: list[tuple[gr1.Formula, bool]] = [(formula, False)]
     while stack:
         node, expanded = stack.pop()
-        children = _parts(node)
+        children = gr1.children(node)
         if id(node) in sizes:
             continue
         if not expanded and children:
@@ -425,20 +425,6 @@ def describe(formula: gr1.Formula) -> str:
     if sizes[id(formula)] > SHOW_LIMIT:
         return f"(a formula of more than {SHOW_LIMIT} nodes)"
     return gr1.show(formula)
-
-
-def _parts(node: gr1.Formula) -> tuple[gr1.Formula, ...]:
-    match node:
-        case gr1.Const() | gr1.Var() | gr1.Stay():
-            return ()
-        case gr1.Next(arg) | gr1.Not(arg):
-            return (arg,)
-        case gr1.And(args) | gr1.Or(args):
-            return args
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return (left, right)
-        case _:
-            assert_never(node)
 
 
 def _conj(conjuncts: Sequence[gr1.Conjunct]) -> gr1.Formula:
