@@ -19,6 +19,7 @@ into the spec file and are left out of equality and of `dump`.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -409,6 +410,16 @@ def req_expr(req: Req) -> Expr | None:
             return expr
         case StayThere():
             return None
+    raise AssertionError(f"unexpected requirement {req!r}")
+
+
+def map_req(req: Req, rewrite: Callable[[Expr], Expr]) -> Req:
+    """Rebuild a requirement with its expression rewritten (`stay there` has none)."""
+    match req:
+        case Safety(expr) | Liveness(expr) | GoToAndStay(expr):
+            return dataclasses.replace(req, expr=rewrite(expr))
+        case StayThere():
+            return req
     raise AssertionError(f"unexpected requirement {req!r}")
 
 

@@ -10,7 +10,6 @@ The decisions where the table is ambiguous are written down in docs/language.md.
 from __future__ import annotations
 
 import re
-from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Literal, assert_never
 
@@ -81,9 +80,9 @@ def _desugar(
         case s.EnvInit() | s.RobotInit() | s.GroupDef():
             return [body]
         case s.Requirement(req):
-            return [replace(body, req=_req_map(req, perfect))]
+            return [replace(body, req=s.map_req(req, perfect))]
         case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
-            return [replace(body, cond=perfect(cond), req=_req_map(req, perfect))]
+            return [replace(body, cond=perfect(cond), req=s.map_req(req, perfect))]
         case s.SetReset(_, set_, reset):
             return [replace(body, set=perfect(set_), reset=perfect(reset))]
         case s.Toggle(_, trigger):
@@ -214,16 +213,6 @@ def _side(req: s.Req, cond: s.Expr | None, until: s.Expr | None, sensors: frozen
 def _first_is_sensor(req: s.Safety | s.Liveness, sensors: frozenset[str]) -> bool:
     names = s.names(req.expr)
     return bool(names) and names[0].name in sensors
-
-
-def _req_map(req: s.Req, rewrite: Callable[[s.Expr], s.Expr]) -> s.Req:
-    match req:
-        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
-            return replace(req, expr=rewrite(expr))
-        case s.StayThere():
-            return req
-        case _:
-            assert_never(req)
 
 
 def _now(m: s.Name) -> s.Expr:

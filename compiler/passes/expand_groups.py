@@ -122,16 +122,7 @@ def _map_body(body: s.Body, rewrite: Rewrite) -> s.Body:
 
 
 def _map_req(req: s.Req, rewrite: Rewrite) -> s.Req:
-    def requirement(expr: s.Expr) -> s.Expr:
-        return _map_expr(expr, lambda q: rewrite(q, True))
-
-    match req:
-        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
-            return replace(req, expr=requirement(expr))
-        case s.StayThere():
-            return req
-        case _:
-            assert_never(req)
+    return s.map_req(req, lambda expr: _map_expr(expr, lambda q: rewrite(q, True)))
 
 
 def _map_expr(expr: s.Expr, rewrite: Callable[[s.Quantified], s.Expr]) -> s.Expr:
