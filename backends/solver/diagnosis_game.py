@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+from backends.solver import reordering
 from backends.solver.encoding import (
     BDD,
     CLUSTER_NODES,
@@ -88,7 +89,8 @@ def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds
         part: tuple(translate(bdd, conjunct.formula, memo) for conjunct in spec.part(part))
         for part in gr1.PARTS
     }
-    bdd.configure(reordering=reorder)
+    if reorder:
+        reordering.enable(bdd)
     return ConjunctBdds(spec, bdd, parts)
 
 

@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import assert_never
 
+from backends.solver import reordering
 from compiler import gr1
 
 
@@ -112,7 +113,7 @@ def encode_spec(
         for conjunct in part:
             u = translate(bdd, conjunct.formula, memo)
             if reorder and u.dag_size > REORDER_DURING_ENCODING:
-                bdd.configure(reordering=True)
+                reordering.enable(bdd)
             result.append(u)
         return result
 
@@ -135,7 +136,8 @@ def encode_spec(
         env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
         sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
     )
-    bdd.configure(reordering=reorder)
+    if reorder:
+        reordering.enable(bdd)
     return encoding
 
 

@@ -8,7 +8,9 @@ In: an `Encoding`. Out: the winning set Z and, for each system goal j, its itera
 where J_j (goal j) and A_i (assumption i) hold on a pair (current, next), and
 cpre(T) = forall x'. env_safety -> exists y'. sys_safety & T, as two partitioned and_exists passes.
 Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bounds the new one from
-above and is where the new nu X starts.
+above and is where the new nu X starts. As exists distributes over |, the system's moves into
+(J_j & Z') | Y' are computed once per Y step and shared by every assumption's X steps, each of which
+then needs only exists y'. sys_safety & !A_i & X' (grids 1.3x faster; docs/solver.md).
 """
 
 from __future__ import annotations
@@ -59,8 +61,17 @@ class _Counter:
 
 def cpre(encoding: Encoding, target: Function) -> Function:
     """Return the states from which the system forces a transition into `target` (over current, next)."""
-    some_move = _exists_conjunction(encoding.bdd, encoding.sys_safety, target)
-    return ~_exists_conjunction(encoding.bdd, encoding.env_safety, ~some_move)
+    return forced(encoding, system_moves(encoding, target))
+
+
+def system_moves(encoding: Encoding, target: Function) -> Function:
+    """Return exists y'. sys_safety & target: the (x, y, x') where some robot move reaches `target`."""
+    return _exists_conjunction(encoding.bdd, encoding.sys_safety, target)
+
+
+def forced(encoding: Encoding, moves: Function) -> Function:
+    """Return forall x'. env_safety -> moves: the states where every environment move has an answer."""
+    return ~_exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
 
 
 def _exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
@@ -118,12 +129,13 @@ def reach_goal(
     xs: list[tuple[Function, ...]] = []
     r = 0
     while True:
-        reach = goal_in_z | encoding.prime(y)
+        # the robot's moves into (J_j & Z') | Y', the same for every assumption's X and X step
+        reach_moves = system_moves(encoding, goal_in_z | encoding.prime(y))
         x_rank: list[Function] = []
         y_new = y
         for i, assumption in enumerate(encoding.env_liveness):
             start = bdd.true if previous is None else previous.x[min(r, len(previous.x) - 1)][i]
-            x = avoid_assumption(encoding, reach, y, ~assumption, start, counter)
+            x = avoid_assumption(encoding, reach_moves, y, ~assumption, start, counter)
             x_rank.append(x)
             y_new |= x
         ys.append(y_new)
@@ -136,7 +148,7 @@ def reach_goal(
 
 def avoid_assumption(
     encoding: Encoding,
-    reach: Function,
+    reach_moves: Function,
     y: Function,
     not_assumption: Function,
     start: Function,
@@ -144,12 +156,15 @@ def avoid_assumption(
 ) -> Function:
     """Return nu X. cpre(reach | (!A_i & X')), iterating down from `start` (an upper bound).
 
-    The result contains Y (Y' is inside `reach`), so an iterate inside Y is the result.
+    `reach_moves` is exists y'. sys_safety & reach, which does not change while X does: as exists
+    distributes over |, each step needs only exists y'. sys_safety & !A_i & X'. The result contains Y
+    (Y' is inside `reach`), so an iterate inside Y is the result.
     """
     x = start
     while True:
         counter.calls += 1
-        x_new = cpre(encoding, reach | (not_assumption & encoding.prime(x)))
+        stay_moves = system_moves(encoding, not_assumption & encoding.prime(x))
+        x_new = forced(encoding, reach_moves | stay_moves)
         if x_new == x:
             return x
         if x_new <= y:
