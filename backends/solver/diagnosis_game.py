@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from backends.solver import reordering
+from backends.solver import capi
 from backends.solver.encoding import (
     BDD,
     CLUSTER_NODES,
@@ -37,6 +37,7 @@ class ConjunctBdds:
     spec: gr1.Spec
     bdd: BDD
     parts: Mapping[gr1.Part, tuple[Function, ...]]
+    primer: Callable[[Function], Function]  # every variable <-> its primed copy
 
     def everything(self) -> dict[gr1.Part, frozenset[int]]:
         """Return the selection that keeps every conjunct."""
@@ -75,6 +76,7 @@ class ConjunctBdds:
             sys_safety=relation("sys_safety", tuple(primed(name) for name in spec.outputs)),
             env_liveness=tuple(chosen("env_liveness")) or (bdd.true,),
             sys_liveness=sys_goals or (bdd.true,),
+            primer=self.primer,
         )
 
 
@@ -90,8 +92,9 @@ def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds
         for part in gr1.PARTS
     }
     if reorder:
-        reordering.enable(bdd)
-    return ConjunctBdds(spec, bdd, parts)
+        capi.enable_reordering(bdd)
+    primer = capi.primer(bdd, {v.name: primed(v.name) for v in spec.variables})
+    return ConjunctBdds(spec, bdd, parts, primer)
 
 
 # ---------------------------------------------------------------- predecessors

@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import assert_never
 
-from backends.solver import reordering
+from backends.solver import capi
 from compiler import gr1
 
 
@@ -61,6 +61,7 @@ class Encoding:
     sys_safety: Relation  # over x, y, x', y'; quantifies y'
     env_liveness: tuple[Function, ...]  # A_i over (x, y, x', y')
     sys_liveness: tuple[Function, ...]  # J_j over (x, y, x', y')
+    primer: Callable[[Function], Function]  # swaps every variable with its primed copy (capi.primer)
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -76,8 +77,7 @@ class Encoding:
 
     def prime(self, u: Function) -> Function:
         """Return a predicate over current variables read at the next step."""
-        # A swap of x and x' is a cheap permutation in CUDD; u does not mention primed variables.
-        return self.bdd._swap(u, {name: primed(name) for name in self.variables})
+        return self.primer(u)
 
 
 def primed(name: str) -> str:
@@ -107,13 +107,14 @@ def encode_spec(
         if group_primes:
             bdd.group({variable.name: 2})
     memo: dict[tuple[int, bool], Function] = {}
+    primer = capi.primer(bdd, {v.name: primed(v.name) for v in spec.variables})
 
     def translate_all(part: Sequence[gr1.Conjunct]) -> list[Function]:
         result = []
         for conjunct in part:
             u = translate(bdd, conjunct.formula, memo)
             if reorder and u.dag_size > REORDER_DURING_ENCODING:
-                reordering.enable(bdd)
+                capi.enable_reordering(bdd)
             result.append(u)
         return result
 
@@ -135,9 +136,10 @@ def encode_spec(
         sys_safety=partition(bdd, _split(translate_all(spec.sys_safety), bdd), sys_primed, cluster_nodes),
         env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
         sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
+        primer=primer,
     )
     if reorder:
-        reordering.enable(bdd)
+        capi.enable_reordering(bdd)
     return encoding
 
 

@@ -3,55 +3,56 @@
 from __future__ import annotations
 
 import ctypes
+import random
 
 import dd
 import dd.autoref  # its BDD is pure Python: the fallback path
 import pytest
 
-from backends.solver import reordering
+from backends.solver import capi
 from backends.solver.encoding import BDD, encode_spec
 from bench.grid import grid_spec
 
-CHECKED = dd.__version__ in reordering._CHECKED_DD_VERSIONS
+CHECKED = dd.__version__ in capi._CHECKED_DD_VERSIONS
 
 
 @pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
 def test_encoding_reorders_by_sifting_from_the_threshold() -> None:
     encoding = encode_spec(grid_spec(8, 2))
     bdd = encoding.bdd
-    assert reordering.tuned(bdd)
-    lib = reordering._cudd()
-    manager = reordering._manager(bdd)
+    assert capi.tuned(bdd)
+    lib = capi._cudd()
+    manager = capi._manager(bdd)
     assert manager is not None
-    assert lib.Cudd_ReadNextReordering(manager) >= reordering.FIRST_REORDERING
+    assert lib.Cudd_ReadNextReordering(manager) >= capi.FIRST_REORDERING
     method = ctypes.c_int()
     assert lib.Cudd_ReorderingStatus(manager, ctypes.byref(method)) == 1
-    assert method.value == reordering.CUDD_REORDER_SIFT
+    assert method.value == capi.CUDD_REORDER_SIFT
 
 
 @pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
 def test_the_manager_pointer_is_checked_against_the_variable_count() -> None:
     bdd = BDD()
     bdd.declare("a", "b", "c")
-    manager = reordering._manager(bdd)
+    manager = capi._manager(bdd)
     assert manager is not None
-    assert reordering._cudd().Cudd_ReadSize(manager) == 3
+    assert capi._cudd().Cudd_ReadSize(manager) == 3
     bdd.declare("d")
-    assert reordering._cudd().Cudd_ReadSize(reordering._manager(bdd)) == 4
+    assert capi._cudd().Cudd_ReadSize(capi._manager(bdd)) == 4
 
 
 def test_reordering_off_stays_off() -> None:
     encoding = encode_spec(grid_spec(8, 2), reorder=False)
     assert encoding.bdd.configure()["reordering"] is False
-    assert not reordering.tuned(encoding.bdd)
+    assert not capi.tuned(encoding.bdd)
 
 
 def test_other_managers_fall_back_to_dds_own_setting() -> None:
     bdd = dd.autoref.BDD()
     bdd.declare("a")
-    reordering.enable(bdd)
+    capi.enable_reordering(bdd)
     assert bdd.configure()["reordering"] is True
-    assert not reordering.tuned(bdd)
+    assert not capi.tuned(bdd)
 
 
 @pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
@@ -61,9 +62,39 @@ def test_a_bdd_growing_past_the_threshold_is_reordered() -> None:
     bdd = BDD()
     names = [f"v{i}" for i in range(32)]
     bdd.declare(*names)
-    reordering.enable(bdd)
+    capi.enable_reordering(bdd)
     u = bdd.true
     for i in range(16):
         u &= bdd.var(names[i]).equiv(bdd.var(names[i + 16]))
     assert bdd.statistics()["n_reorderings"] >= 1
     assert u.dag_size < 2**12
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_priming_through_the_variable_map_is_dds_swap(seed: int) -> None:
+    rng = random.Random(seed)
+    bdd = BDD()
+    names = [f"v{i}" for i in range(6)]
+    for name in names:
+        bdd.declare(name, f"{name}'")
+    prime = capi.primer(bdd, {name: f"{name}'" for name in names})
+    capi.enable_reordering(bdd)
+    for _ in range(10):
+        u = bdd.false
+        for _ in range(rng.randrange(1, 6)):
+            u |= bdd.cube({name: rng.random() < 0.5 for name in rng.sample(names, rng.randrange(1, 6))})
+        swapped = bdd._swap(u, {name: f"{name}'" for name in names})
+        assert prime(u) == swapped
+        assert prime(prime(u)) == u
+    assert prime(bdd.true) == bdd.true and prime(bdd.false) == bdd.false
+
+
+def test_without_the_checked_layout_both_fall_back_to_dd(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(capi, "_manager", lambda bdd: None)
+    bdd = BDD()
+    bdd.declare("a", "a'", "b", "b'")
+    prime = capi.primer(bdd, {"a": "a'", "b": "b'"})
+    assert prime(bdd.add_expr("a & ~b")) == bdd.add_expr("a' & ~b'")
+    capi.enable_reordering(bdd)
+    assert bdd.configure()["reordering"] is True
+    assert not capi.tuned(bdd)

@@ -1,0 +1,127 @@
+"""The few CUDD functions the solver needs that `dd.cudd` does not wrap, called through ctypes.
+
+- **Reordering** (`enable_reordering`): dd turns dynamic reordering on as group sifting from CUDD's
+  default first threshold of 4,004 live nodes, and offers no way to change either. Both cost us: on the
+  grid benchmark the early reorderings (made while one cpre's intermediate products are alive) pick
+  orders that make the rest of the fixpoint 2-3x slower, and plain sifting beat group sifting on every
+  bench file (docs/solver.md, "Speed"). We ask for `CUDD_REORDER_SIFT`, first once the live nodes pass
+  20,000 or twice those alive when reordering is turned on (the spec's own BDDs), whichever is larger.
+- **Priming** (`primer`): a predicate over current variables read at the next step is a renaming x -> x'.
+  dd's `_swap` (Cudd_bddSwapVariables) rebuilds it on every call; `Cudd_SetVarMap` registers the
+  renaming once per manager and `Cudd_bddVarMap` then goes through CUDD's computed table, so the
+  iterates primed again and again by the fixpoint are cache hits (grid 24: 15% of the fixpoint).
+
+dd's extension module exports CUDD's C symbols; the `DdManager *` is the first field of dd's `BDD`
+object after Cython's vtable pointer, and a `Function` converts to and from its `DdNode *` by
+`int(u)` / `BDD._add_int` (an offset of 2). That layout is private to dd, so it is used only on the dd
+versions it was checked on and when the object has the expected size, after checking that the manager
+found reports as many variables as dd declared; anywhere else both fall back to dd's own calls (the
+same verdicts and strategies at dd's speed). `tuned(bdd)` says which is in effect.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+from collections.abc import Callable, Mapping
+from typing import Any
+
+FIRST_REORDERING = 20_000  # live nodes before the first reordering at least (CUDD's default: 4,004)
+GROWTH = 2  # ... and at least this many times the nodes alive when reordering is turned on
+CUDD_REORDER_SIFT = 4  # Cudd_ReorderingType in cudd.h
+_CHECKED_DD_VERSIONS = ("0.6.0",)
+_POINTER = ctypes.sizeof(ctypes.c_void_p)
+_MANAGER_OFFSET = 3 * _POINTER  # after ob_refcnt, ob_type and Cython's __pyx_vtab
+_BDD_BASICSIZE = 7 * _POINTER  # those, the manager and three object fields
+_NODE_OFFSET = 2  # dd's int(u) is the DdNode pointer plus 2 (0 and 1 name the constants in expressions)
+
+_SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
+    "Cudd_ReadSize": (ctypes.c_int, [ctypes.c_void_p]),
+    "Cudd_AutodynEnable": (None, [ctypes.c_void_p, ctypes.c_int]),
+    "Cudd_ReorderingStatus": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]),
+    "Cudd_SetNextReordering": (None, [ctypes.c_void_p, ctypes.c_uint]),
+    "Cudd_ReadNextReordering": (ctypes.c_uint, [ctypes.c_void_p]),
+    "Cudd_bddIthVar": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_int]),
+    "Cudd_SetVarMap": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]),
+    "Cudd_bddVarMap": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_void_p]),
+}
+
+
+@functools.cache
+def _cudd() -> Any | None:
+    """Return CUDD's C functions from dd's extension (imported already by `encoding`), or None."""
+    import dd
+    import dd.cudd
+
+    if dd.__version__ not in _CHECKED_DD_VERSIONS or dd.cudd.BDD.__basicsize__ != _BDD_BASICSIZE:
+        return None
+    try:
+        lib = ctypes.CDLL(dd.cudd.__file__)
+        for name, (restype, argtypes) in _SIGNATURES.items():
+            function = getattr(lib, name)
+            function.restype, function.argtypes = restype, argtypes
+    except (OSError, AttributeError):
+        return None
+    return lib
+
+
+def _manager(bdd: Any) -> int | None:
+    """Return the `DdManager *` behind a dd.cudd.BDD, or None where its layout is not the checked one."""
+    lib = _cudd()
+    if lib is None or type(bdd).__module__ != "dd.cudd" or type(bdd).__name__ != "BDD":
+        return None
+    pointer = ctypes.c_void_p.from_address(id(bdd) + _MANAGER_OFFSET).value
+    if not pointer or lib.Cudd_ReadSize(pointer) != len(bdd.vars):
+        return None
+    return pointer
+
+
+def enable_reordering(bdd: Any) -> None:
+    """Turn dynamic reordering on: sifting, first past a threshold of live nodes (else dd's way)."""
+    bdd.configure(reordering=True)
+    manager = _manager(bdd)
+    if manager is None:
+        return
+    lib = _cudd()
+    lib.Cudd_AutodynEnable(manager, CUDD_REORDER_SIFT)
+    first_reordering = max(FIRST_REORDERING, GROWTH * len(bdd))
+    if lib.Cudd_ReadNextReordering(manager) < first_reordering:
+        lib.Cudd_SetNextReordering(manager, first_reordering)
+
+
+def tuned(bdd: Any) -> bool:
+    """Return whether `bdd` reorders by plain sifting (this module's setting reached CUDD)."""
+    manager = _manager(bdd)
+    if manager is None:
+        return False
+    method = ctypes.c_int()
+    enabled = _cudd().Cudd_ReorderingStatus(manager, ctypes.byref(method))
+    return bool(enabled) and method.value == CUDD_REORDER_SIFT
+
+
+def primer(bdd: Any, renaming: Mapping[str, str]) -> Callable[[Any], Any]:
+    """Return a function renaming each key of `renaming` to its value in a BDD that mentions only keys.
+
+    The renaming becomes the manager's variable map (one per manager: a later call replaces it).
+    """
+    manager = _manager(bdd)
+    if manager is None:
+        swap = dict(renaming)
+        return lambda u: bdd._swap(u, swap)
+    lib = _cudd()
+    size = len(renaming)
+    sources = (ctypes.c_void_p * size)(*(lib.Cudd_bddIthVar(manager, bdd._index_of_var[v]) for v in renaming))
+    targets = (ctypes.c_void_p * size)(
+        *(lib.Cudd_bddIthVar(manager, bdd._index_of_var[v]) for v in renaming.values())
+    )
+    if lib.Cudd_SetVarMap(manager, sources, targets, size) != 1:
+        raise MemoryError("CUDD could not store the variable map")
+    var_map, wrap = lib.Cudd_bddVarMap, bdd._add_int
+
+    def prime(u: Any) -> Any:
+        node = var_map(manager, int(u) - _NODE_OFFSET)
+        if not node:
+            raise MemoryError("CUDD ran out of memory renaming a BDD")
+        return wrap(node + _NODE_OFFSET)  # wrap references the node before any other CUDD call
+
+    return prime
