@@ -315,6 +315,7 @@ Origin = Literal[
     "topology",  # the map: stay or move to a neighbour
     "encoding",  # valid region encoding / one-hot mutual exclusion
     "stay",  # the "stay there" macro expanded
+    "resynthesis",  # the state a re-synthesis resumes from (compiler/resynthesis.py)
     "slugsin",  # a line of a slugsin file read back
     "gr1",  # a line of a GR(1) text file read back
 ]

@@ -3,7 +3,8 @@
 `load_map` composes the YAML into nodes (so every problem points at the offending name or points),
 checks names and geometry with shapely, reports every error of the file in one run, and computes
 adjacency: two regions are adjacent when their boundaries share a segment of positive length.
-Region order is file order; the binary region encoding numbers regions by it.
+Region order is file order; the binary region encoding numbers regions by it. `add_region`
+appends a region discovered at run time (re-synthesis) after the same checks.
 """
 
 from __future__ import annotations
@@ -126,6 +127,53 @@ def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
         return []
     found = STRtree(polygons).query(polygons, predicate="dwithin", distance=TOLERANCE)
     return sorted({(int(i), int(j)) for i, j in zip(found[0], found[1], strict=True) if i < j})
+
+
+# ---------------------------------------------------------------- discovering
+
+
+def add_region(world: Map, region: Region, source: Source, diagnostics: Diagnostics) -> Map | None:
+    """Return the map with a discovered region appended, checked as a region of a map file would be.
+
+    `source` is where the region was described (its `span` points into it); every problem is
+    reported there: a name that is not an identifier, is reserved or is taken, a polygon that is not
+    simple, an overlap with a known region. Returns None when one of them was an error.
+    """
+    report = _Reporter(source, diagnostics)
+    problem = name_problem(region.name)
+    if problem is not None:
+        report.error(
+            "bad-region-name",
+            f"region name '{region.name}' {problem}",
+            region.span,
+            "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
+        )
+    known = {known.name: known for known in (*world.regions, *world.obstacles)}
+    if region.name in known:
+        line = world.source.line_col(known[region.name].span.start)[0]
+        report.error(
+            "duplicate-region",
+            f"the map already has a region or obstacle '{region.name}'",
+            region.span,
+            f"'{region.name}' is on line {line} of {world.source.path}; give the new region another name",
+        )
+    entry = _Entry("region", region.name, region.span, region.points, region.span)
+    polygon = _check_geometry(entry, report)
+    if polygon is not None:
+        for other in world.regions:
+            area = float(shapely.area(shapely.intersection(other.polygon, polygon, grid_size=GRID_SIZE)))
+            if area > MIN_OVERLAP_AREA:
+                line = world.source.line_col(other.span.start)[0]
+                report.error(
+                    "overlapping-regions",
+                    f"regions '{other.name}' and '{region.name}' overlap ({_number_text(round(area, 3))} m²)",
+                    region.span,
+                    f"'{other.name}' is on line {line} of {world.source.path}; "
+                    "regions may share edges but not area",
+                )
+    if report.errors:
+        return None
+    return build_map(world.source, (*world.regions, region), world.obstacles)
 
 
 # ---------------------------------------------------------------- loading

@@ -1,0 +1,306 @@
+"""Re-synthesis (thesis Section 4.2, Algorithms 2 and 3): a compiled mission plus a discovered region in,
+the mission the robot resumes with out.
+
+In: a `Compilation`, the `Discovery` (the new region's polygon and the new-region sensor that found it)
+and the `Snapshot` of the executing automaton (region, outputs, sensors, goal number). Out: a normal
+`Compilation` of the same spec text over the grown map, with the region added to the group the sensor's
+rule names (so `all G`, `any G`, `each G` range over it), the snapshot as the only initial state (the
+sensor and `resynthesize` reset to false) and the goals in Algorithm 3's order for the header's
+`exploration`. A bad discovery is a diagnostic (`CompileError`); a snapshot that does not fit the
+compilation is a bug of the caller (`ValueError`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Hashable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from typing import assert_never
+
+from compiler import gr1, maps
+from compiler import syntax as s
+from compiler.diagnostics import CompileError, Diagnostics
+from compiler.parse import RESYNTHESIZE, parse
+from compiler.passes.encode_regions import region_cubes
+from compiler.pipeline import PASSES, Compilation, Unit, dump_unit
+from compiler.source import Source, Span
+
+SNAPSHOT_KINDS = frozenset({"action", "custom", "memory", "resynthesize"})  # outputs a snapshot records
+
+
+@dataclass(frozen=True, slots=True)
+class Discovery:
+    """A region found during execution: its geometry and the new-region sensor that reported it.
+
+    `source` is where the region was described (a scenario file, with `region.span` pointing at its
+    name there), for diagnostics; None describes the region in a one-line text of its own.
+    """
+
+    region: maps.Region
+    sensor: str  # which spec.resynthesis rule fired (selects the group, or no group)
+    source: Source | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class Snapshot:
+    """The executing automaton's state at the re-synthesis (thesis Algorithm 2, lines 2-3 and 6)."""
+
+    region: str  # the region the robot is in (by name, not bits: the bit count may grow)
+    outputs: Mapping[str, bool]  # every non-region output: actions, customs, memories, resynthesize
+    sensors: Mapping[str, bool]  # every input: sensors and environment memories
+    goal: int  # gamma_r: the goal being pursued, a 0-based index into the compilation's sys_liveness
+
+
+@dataclass(frozen=True, slots=True)
+class GoalKey:
+    """What identifies a goal across compilations: its provenance, and which of its sentence's goals it is.
+
+    `occurrence` numbers the goals with the same origin, sentence and note (for a quantifier copy the
+    note names the member), in the compilation's order; every bundled spec has at most one.
+    """
+
+    origin: gr1.Origin
+    sentence: int | None
+    note: str
+    occurrence: int
+
+
+# ---------------------------------------------------------------- Algorithm 2
+
+
+def resynthesize_spec(compilation: Compilation, discovery: Discovery, snapshot: Snapshot) -> Compilation:
+    """Return the mission with the region added to the map and to its group, the current state as the
+    initial condition, and the goals reordered by the header's exploration setting (Algorithm 3)."""
+    old = compilation.spec
+    unit = compilation.unit
+    if unit.world is None or unit.syntax is None:
+        raise ValueError("only a spec with a map can discover regions")
+    rule = _rule(old, discovery.sensor)
+    check_snapshot(old, unit.world, snapshot)
+    diagnostics = Diagnostics()
+    world = _grow_map(unit.world, old, discovery, diagnostics)
+    if world is None:
+        raise CompileError(diagnostics.items)
+    groups = dict(old.groups)
+    if rule.group is not None:
+        groups[rule.group] = (*groups[rule.group], discovery.region.name)
+    syntax = grow_groups(parse(unit.source, diagnostics), groups)
+    exploration = syntax.header.exploration
+    grown = Unit(unit.source, syntax=syntax, world=world)
+    dumps = [("parse", dump_unit(grown))]
+    assert PASSES[0][0] == "parse" and PASSES[-1][0] == "validate_gr1", "the rewrite goes before validation"
+    for name, step in PASSES[1:]:
+        if name == "validate_gr1":
+            assert grown.gr1 is not None
+            grown = replace(grown, gr1=restart(grown.gr1, old, discovery.sensor, snapshot, exploration))
+        grown = step(grown, diagnostics, _no_files)
+        if diagnostics.has_errors:
+            raise CompileError(diagnostics.items)
+        dumps.append((name, dump_unit(grown)))
+    assert grown.gr1 is not None
+    return Compilation(grown, replace(grown.gr1, name=old.name), tuple(dumps), diagnostics.items)
+
+
+def _no_files(path: object) -> str:
+    raise AssertionError(f"re-synthesis reads no files (asked for {path})")
+
+
+def _rule(spec: gr1.Spec, sensor: str) -> gr1.Resynthesis:
+    """Return the re-synthesis rule of a new-region sensor."""
+    for rule in spec.resynthesis:
+        if rule.sensor == sensor:
+            return rule
+    known = ", ".join(rule.sensor for rule in spec.resynthesis) or "none"
+    raise ValueError(f"'{sensor}' triggers no re-synthesis rule (the rules' sensors: {known})")
+
+
+def check_snapshot(spec: gr1.Spec, world: maps.Map, snapshot: Snapshot) -> None:
+    """Raise ValueError unless the snapshot gives exactly the spec's inputs, recorded outputs and a goal."""
+    inputs = set(spec.inputs)
+    outputs = {v.name for v in spec.variables if v.kind in SNAPSHOT_KINDS}
+    problems = []
+    if snapshot.region not in world.names:
+        problems.append(f"the robot's region '{snapshot.region}' is not on the map")
+    for given, expected, what in (
+        (snapshot.sensors, inputs, "inputs"),
+        (snapshot.outputs, outputs, "outputs"),
+    ):
+        if missing := sorted(expected - set(given)):
+            problems.append(f"no value for the {what} {', '.join(missing)}")
+        if unknown := sorted(set(given) - expected):
+            problems.append(f"{', '.join(unknown)} are not {what} of the spec")
+    if not 0 <= snapshot.goal < max(1, len(spec.sys_liveness)):
+        problems.append(f"goal {snapshot.goal} is not one of the spec's {len(spec.sys_liveness)} goals")
+    if problems:
+        raise ValueError("the snapshot does not fit the spec: " + "; ".join(problems))
+
+
+# ---------------------------------------------------------------- the map and the groups (Section 4.2.2)
+
+
+def _grow_map(
+    world: maps.Map, spec: gr1.Spec, discovery: Discovery, diagnostics: Diagnostics
+) -> maps.Map | None:
+    """Return the map with the discovered region, or None after reporting why it cannot join."""
+    source, region = _described(discovery)
+    taken = {v.name: v.kind for v in spec.variables if v.kind not in ("region", "region_bit")}
+    taken.update({name: "group" for name, _ in spec.groups})
+    if region.name in taken:
+        diagnostics.error(
+            "duplicate-name",
+            f"the new region '{region.name}' has the name of the {taken[region.name]} '{region.name}'",
+            source,
+            region.span,
+            "each name is one sensor, action, custom proposition, group or region",
+        )
+    grown = maps.add_region(world, region, source, diagnostics)
+    if grown is None or diagnostics.has_errors:
+        return None
+    if not grown.neighbours(region.name):
+        diagnostics.error(
+            "isolated-region",
+            f"the new region '{region.name}' shares no edge with a known region",
+            source,
+            region.span,
+            "the robot could never reach it; a discovered region must border the known map "
+            "(a corner touch is not adjacency)",
+        )
+        return None
+    return grown
+
+
+def _described(discovery: Discovery) -> tuple[Source, maps.Region]:
+    """Return where the region is described: the discovery's source, else a line of text of its own."""
+    region = discovery.region
+    if discovery.source is not None:
+        return discovery.source, region
+    points = ", ".join(f"[{x:g}, {y:g}]" for x, y in region.points)
+    prefix = "- name: "
+    text = f"{prefix}{region.name}\n  points: [{points}]\n"
+    start = len(prefix)
+    span = Span(start, start + max(1, len(region.name)))
+    return Source(f"<region discovered by {discovery.sensor}>", text), replace(region, span=span)
+
+
+def grow_groups(spec: s.Spec, groups: Mapping[str, tuple[str, ...]]) -> s.Spec:
+    """Return the parsed spec with each `Group G is ...` listing `groups[G]` (a grown group's text too)."""
+
+    def grow(sentence: s.Sentence) -> s.Sentence:
+        body = sentence.body
+        if not isinstance(body, s.GroupDef) or body.name.name not in groups:
+            return sentence
+        written = {member.name: member for member in body.members}
+        members = tuple(written.get(name, s.Name(name, body.span)) for name in groups[body.name.name])
+        if members == body.members:
+            return sentence
+        text = f"Group {body.name.name} is {', '.join(m.name for m in members)}"
+        return replace(sentence, text=text, body=replace(body, members=members))
+
+    return replace(spec, sentences=tuple(grow(sentence) for sentence in spec.sentences))
+
+
+# ---------------------------------------------------------------- the restart (Algorithm 2 lines 1-4, 6-7)
+
+
+def restart(
+    spec: gr1.Spec, old: gr1.Spec, sensor: str, snapshot: Snapshot, exploration: s.Exploration
+) -> gr1.Spec:
+    """Return the encoded spec starting in the snapshot, with its goals in Algorithm 3's order."""
+    order = reorder_goals(goal_keys(old), goal_keys(spec), snapshot.goal, exploration)
+    env_init, sys_init = snapshot_init(spec, sensor, snapshot)
+    return replace(
+        spec,
+        env_init=env_init,
+        sys_init=sys_init,
+        sys_liveness=tuple(spec.sys_liveness[j] for j in order),
+    )
+
+
+def snapshot_init(
+    spec: gr1.Spec, sensor: str, snapshot: Snapshot
+) -> tuple[tuple[gr1.Conjunct, ...], tuple[gr1.Conjunct, ...]]:
+    """Return (env init, sys init): every recorded value of the snapshot, trigger reset (Algorithm 2 line 1).
+
+    The region encoding's own init stays; a memory the snapshot cannot know (one the new region
+    brought) keeps the initial rule of its memory sentence.
+    """
+    assert spec.regions is not None, "the spec is encoded"
+    reset = {sensor: False, RESYNTHESIZE: False}
+    values = {**snapshot.sensors, **snapshot.outputs, **reset}
+    env: list[gr1.Conjunct] = []
+    sys: list[gr1.Conjunct] = [c for c in spec.sys_init if c.provenance.origin == "encoding"]
+    cube = region_cubes(spec.regions)[snapshot.region]
+    sys.append(gr1.Conjunct(cube, gr1.Provenance("resynthesis", note=f"the robot is in {snapshot.region}")))
+    for variable in spec.variables:
+        if variable.kind in ("region", "region_bit"):
+            continue
+        target = env if variable.is_input else sys
+        if variable.name in values:
+            value = values[variable.name]
+            why = "reset" if variable.name in reset else "snapshot"
+            literal = gr1.Var(variable.name) if value else gr1.Not(gr1.Var(variable.name))
+            target.append(
+                gr1.Conjunct(
+                    literal, gr1.Provenance("resynthesis", note=f"{_value(variable.name, value)} ({why})")
+                )
+            )
+        else:
+            target.extend(_memory_init(spec, variable))
+    return tuple(env), tuple(sys)
+
+
+def _value(name: str, value: bool) -> str:
+    return f"{name} = {'true' if value else 'false'}"
+
+
+def _memory_init(spec: gr1.Spec, variable: gr1.Variable) -> list[gr1.Conjunct]:
+    """Return the initial rule `m <-> ...` of a memory that did not exist before the re-synthesis."""
+    assert variable.kind in ("memory", "env_memory"), f"the snapshot records every {variable.kind}"
+    part = spec.env_init if variable.is_input else spec.sys_init
+    return [
+        c
+        for c in part
+        if c.provenance.origin == "memory"
+        and isinstance(c.formula, gr1.Iff)
+        and c.formula.left == gr1.Var(variable.name)
+    ]
+
+
+# ---------------------------------------------------------------- Algorithm 3
+
+
+def goal_keys(spec: gr1.Spec) -> tuple[GoalKey, ...]:
+    """Return the key of each system goal, in the spec's goal order."""
+    seen: dict[tuple[gr1.Origin, int | None, str], int] = {}
+    keys = []
+    for conjunct in spec.sys_liveness:
+        provenance = conjunct.provenance
+        base = (provenance.origin, provenance.sentence, provenance.note)
+        seen[base] = seen.get(base, -1) + 1
+        keys.append(GoalKey(*base, seen[base]))
+    return tuple(keys)
+
+
+def reorder_goals(
+    old: Sequence[Hashable], new: Sequence[Hashable], current: int, exploration: s.Exploration
+) -> tuple[int, ...]:
+    """Return the indices of `new` in Algorithm 3's order: the goals old had at numbers >= `current`
+    (incomplete) and < `current` (complete), each class in old's order, and the goals old did not have
+    (new) in new's order: depth-first new, incomplete, complete; breadth-first incomplete, new, complete."""
+    rank = {key: i for i, key in enumerate(old)}
+    if len(rank) != len(old):
+        raise ValueError("the old goals' keys are not distinct")
+    if len(set(new)) != len(new):
+        raise ValueError("the new goals' keys are not distinct")
+    if not 0 <= current < max(1, len(old)):
+        raise ValueError(f"goal {current} is not one of the {len(old)} old goals")
+    fresh = [j for j, key in enumerate(new) if key not in rank]
+    kept = sorted((j for j, key in enumerate(new) if key in rank), key=lambda j: rank[new[j]])
+    incomplete = [j for j in kept if rank[new[j]] >= current]
+    complete = [j for j in kept if rank[new[j]] < current]
+    match exploration:
+        case "depth-first":
+            return (*fresh, *incomplete, *complete)
+        case "breadth-first":
+            return (*incomplete, *fresh, *complete)
+        case _:
+            assert_never(exploration)
