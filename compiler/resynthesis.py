@@ -72,7 +72,7 @@ def resynthesize_spec(compilation: Compilation, discovery: Discovery, snapshot: 
     initial condition, and the goals reordered by the header's exploration setting (Algorithm 3)."""
     old = compilation.spec
     unit = compilation.unit
-    if unit.world is None or unit.syntax is None:
+    if unit.world is None:
         raise ValueError("only a spec with a map can discover regions")
     rule = _rule(old, discovery.sensor)
     check_snapshot(old, unit.world, snapshot)
