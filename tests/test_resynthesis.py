@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from backends import TARGETS
+from backends.gr1_text import read_gr1
 from backends.solver import Realizable, solve
 from backends.verifier.verify import verify
 from compiler import gr1, maps
@@ -445,3 +447,14 @@ def test_the_same_inputs_give_the_same_spec_under_any_hash_seed() -> None:
         outputs.append(run.stdout)
     assert outputs[0] == outputs[1]
     assert outputs[0].startswith(here)
+
+
+def test_every_backend_writes_the_result_and_its_gr1_text_reads_back() -> None:
+    spec = resynthesize_spec(example1(), DANGER1, thesis_snapshot(example1())).spec
+    texts = {name: emit(spec) for name, (emit, _) in TARGETS.items()}
+    assert "resynthesis: dangerous_new_region = false (reset)" in texts["gr1"]
+    assert "resynthesis" in texts["explain"]
+    again = read_gr1(texts["gr1"], "example1.gr1")
+    for part in gr1.PARTS:
+        assert [c.formula for c in again.part(part)] == [c.formula for c in spec.part(part)]
+    assert again.groups == spec.groups and again.regions == spec.regions
