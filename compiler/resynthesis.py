@@ -169,11 +169,11 @@ def _grow_map(
 
 
 def _described(discovery: Discovery) -> tuple[Source, maps.Region]:
-    """Return where the region is described: the discovery's source, else a line of text of its own."""
+    """Return where the region is described: the discovery's source, else a short text of its own."""
     region = discovery.region
     if discovery.source is not None:
         return discovery.source, region
-    points = ", ".join(f"[{x:g}, {y:g}]" for x, y in region.points)
+    points = ", ".join(f"[{x:.10g}, {y:.10g}]" for x, y in region.points)
     prefix = "- name: "
     text = f"{prefix}{region.name}\n  points: [{points}]\n"
     start = len(prefix)
