@@ -1,0 +1,438 @@
+"""The execution loop: a scenario, an automaton and its spec in, a `Trace` of poses and events out.
+
+LTLMoP's control loop (executeStrategy.py) at a fixed timestep: read the sensors (scripted events,
+new-region sensors of hidden regions coming into view), pick the successor with `executor.step`,
+drive towards its region until arrived, then make it the current state. When the successor asks to
+re-synthesize while a discovery is pending, the `resynthesize` hook gets a `Snapshot` and may return
+a new spec and automaton; the run goes on from the new automaton's initial state that matches the
+current readings. Deterministic: the world is pymunk at a fixed timestep, the noise comes from the
+scenario's seed, and nothing reads a clock.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import random
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal, assert_never
+
+from backends.automaton import Automaton, State
+from compiler import gr1, maps
+from runtime import motion
+from runtime.executor import NoMove, initial_state, step
+from runtime.scenario import At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
+from runtime.world import World
+
+# ---------------------------------------------------------------- what the run produces
+
+EventKind = Literal[
+    "state",  # the robot is in a new automaton state (the first one too)
+    "sensor",  # a sensor changed
+    "discovery",  # a hidden region came into view; its new-region sensor is true until re-synthesis
+    "resynthesis",  # the hook returned a new automaton; the hidden region is now known
+    "resynthesis-requested",  # re-synthesis was asked for and there is no hook: the run stops
+    "resynthesis-failed",  # the hook returned None: the run stops
+    "violation",  # no successor fits the sensors: an environment assumption was broken
+    "no-initial-state",  # no initial state fits the start region and the sensors: the run stops
+    "end",  # the run is over
+]
+Detail = str | int | float | bool | tuple[str, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """A discrete event at time t, where the robot was then, and what happened."""
+
+    t: float
+    kind: EventKind
+    x: float
+    y: float
+    detail: Mapping[str, Detail]
+
+
+@dataclass(frozen=True, slots=True)
+class Trace:
+    """A run: the sampled poses (t, x, y), the events in time order, the map known at the end."""
+
+    dt: float
+    ticks: int
+    poses: tuple[tuple[float, float, float], ...]
+    events: tuple[Event, ...]
+    known: maps.Map = field(compare=False)
+
+    @property
+    def end(self) -> str:
+        """Return why the run ended (the reason of its last event)."""
+        last = self.events[-1]
+        assert last.kind == "end", "a trace ends with an end event"
+        return str(last.detail["reason"])
+
+
+# ---------------------------------------------------------------- the re-synthesis hook
+
+
+@dataclass(frozen=True, slots=True)
+class Discovery:
+    """A region found beyond the known map, and the sensor that reported it."""
+
+    region: maps.Region
+    sensor: str
+
+
+@dataclass(frozen=True, slots=True)
+class Snapshot:
+    """Where the run stands when it asks to re-synthesize (thesis Algorithm 2, lines 1-3 and 6).
+
+    The new-region sensor and the re-synthesize outputs are already reset to false.
+    """
+
+    region: str
+    outputs: Mapping[str, bool]  # every robot proposition but the region bits
+    sensors: Mapping[str, bool]
+    goal: int
+    discovery: Discovery
+    spec: gr1.Spec  # the spec being run
+    known: maps.Map  # the map known so far (without the discovered region)
+    time: float
+
+
+Resynthesize = Callable[[Snapshot], tuple[gr1.Spec, Automaton] | None]
+
+# ---------------------------------------------------------------- the loop
+
+
+@dataclass(slots=True)
+class _Run:
+    """The loop's mutable state (one run, never shared)."""
+
+    spec: gr1.Spec
+    automaton: Automaton
+    world: World
+    readings: dict[str, bool]
+    state: State | None = None
+    place: str | None = None  # the known region the robot was last seen in
+    fired: set[int] = field(default_factory=set)  # 'at' events that have happened
+    reverts: list[tuple[float, int, str, bool]] = field(default_factory=list)  # (due, order, sensor, value)
+    discovered: set[str] = field(default_factory=set)
+    pending: list[HiddenRegion] = field(default_factory=list)
+    violation: tuple[int, tuple[tuple[str, bool], ...]] | None = None
+    events: list[Event] = field(default_factory=list)
+
+
+EPSILON = 1e-9
+
+
+def run(
+    scenario: Scenario, automaton: Automaton, spec: gr1.Spec, *, resynthesize: Resynthesize | None = None
+) -> Trace:
+    """Simulate the scenario with the automaton; call `resynthesize` when a discovery asks for it."""
+    start = motion.start_point(scenario.world.regions[scenario.world.index(scenario.start)])
+    world = World(scenario.world, [h.region for h in scenario.hidden], start)
+    state = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start)
+    rng = random.Random(scenario.seed)
+    every = max(1, round(scenario.sample / scenario.dt))
+    ticks = round(scenario.duration / scenario.dt)
+    poses: list[tuple[float, float, float]] = []
+    reason = "duration"
+    for tick in range(ticks + 1):
+        t = round(tick * scenario.dt, 9)
+        pose = world.pose()
+        if tick % every == 0 or tick == ticks:
+            poses.append((t, pose[0], pose[1]))
+        if tick == ticks:
+            break
+        _sense(state, scenario, t, pose)
+        outcome = _decide(state, scenario, t, pose, resynthesize)
+        if isinstance(outcome, str):
+            reason = outcome
+            if poses[-1][0] != t:
+                poses.append((t, pose[0], pose[1]))
+            break
+        vx, vy = outcome
+        if scenario.noise > 0 and (vx, vy) != (0.0, 0.0):
+            vx, vy = vx + rng.gauss(0.0, scenario.noise), vy + rng.gauss(0.0, scenario.noise)
+        world.step((vx, vy), scenario.dt)
+    end = world.pose()
+    state.events.append(Event(round(tick * scenario.dt, 9), "end", end[0], end[1], {"reason": reason}))
+    return Trace(scenario.dt, tick, tuple(poses), tuple(state.events), world.known)
+
+
+def _sense(run: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) -> None:
+    """Update the readings: scripted events, then discoveries; log what changed."""
+    before = dict(run.readings)
+    causes: dict[str, str] = {}
+    here = run.world.region_at(pose)
+    entered = here if here is not None and here != run.place else None
+    left = run.place if entered is not None else None
+    if here is not None:
+        run.place = here
+    due = sorted(r for r in run.reverts if r[0] <= t + EPSILON)
+    run.reverts = [r for r in run.reverts if r[0] > t + EPSILON]
+    for _, _, sensor, value in due:
+        run.readings[sensor] = value
+        causes[sensor] = "end of hold"
+    for order, event in enumerate(scenario.events):
+        if _fires(event, order, run, t, entered, left):
+            run.readings[event.sensor] = event.value
+            causes[event.sensor] = _describe(event)
+            if event.hold is not None:
+                run.reverts.append((t + event.hold, order, event.sensor, not event.value))
+    for hidden in scenario.hidden:
+        if hidden.region.name not in run.discovered and run.place in hidden.seen_from:
+            run.discovered.add(hidden.region.name)
+            run.pending.append(hidden)
+            _log(run, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
+    for sensor in {h.sensor for h in scenario.hidden}:
+        run.readings[sensor] = any(p.sensor == sensor for p in run.pending)
+        causes.setdefault(sensor, "discovery")
+    for name, value in run.readings.items():
+        if before.get(name) != value:
+            _log(run, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
+
+
+def _fires(
+    event: SensorEvent, order: int, run: _Run, t: float, entered: str | None, left: str | None
+) -> bool:
+    match event.trigger:
+        case At(time):
+            if order in run.fired or t + EPSILON < time:
+                return False
+            run.fired.add(order)
+            return True
+        case Entering(region):
+            return entered == region
+        case Leaving(region):
+            return left == region
+        case _:
+            assert_never(event.trigger)
+
+
+def _describe(event: SensorEvent) -> str:
+    match event.trigger:
+        case At(time):
+            return f"at {time:g} s"
+        case Entering(region):
+            return f"entering {region}"
+        case Leaving(region):
+            return f"leaving {region}"
+        case _:
+            assert_never(event.trigger)
+
+
+def _decide(
+    run: _Run, scenario: Scenario, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
+) -> tuple[float, float] | str:
+    """Take one discrete decision; return the velocity to drive with, or why the run stops."""
+    readings = _with_env_memories(run.spec, run.automaton, run.state, run.readings)
+    if run.state is None:
+        return _begin(run, t, pose, readings, scenario.start)
+    current = run.state
+    target = step(run.automaton, current, readings)
+    if isinstance(target, NoMove):
+        key = (current.id, tuple(sorted(readings.items())))
+        if run.violation != key:
+            run.violation = key
+            true = tuple(name for name, value in sorted(readings.items()) if value)
+            _log(run, t, "violation", pose, {"state": current.id, "reason": target.reason, "sensors": true})
+        return (0.0, 0.0)
+    run.violation = None
+    if run.pending and _asks_resynthesis(run.spec, run.automaton, target):
+        return _resynthesize(run, t, pose, resynthesize)
+    here, there = region_of(run.spec, run.automaton, current), region_of(run.spec, run.automaton, target)
+    known = run.world.known
+    if there == here or motion.arrived(known, pose, there):
+        run.state = target
+        if target.id != current.id:
+            _log_state(run, t, pose)
+        return (0.0, 0.0)
+    return motion.velocity(known, pose, here, there, scenario.speed)
+
+
+def _begin(
+    run: _Run, t: float, pose: tuple[float, float], readings: Mapping[str, bool], start: str
+) -> tuple[float, float] | str:
+    """Find the initial state that agrees with the start region and the sensors."""
+    found = initial_state(run.automaton, {**readings, **region_bits(run.spec, start)})
+    if isinstance(found, NoMove):
+        _log(run, t, "no-initial-state", pose, {"region": start, "reason": found.reason})
+        return "no initial state"
+    run.state = found
+    _log_state(run, t, pose)
+    return (0.0, 0.0)
+
+
+def _resynthesize(
+    run: _Run, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
+) -> tuple[float, float] | str:
+    """Hand the pending discovery to the hook; go on with the new automaton it returns."""
+    assert run.state is not None
+    hidden = run.pending[0]
+    region = region_of(run.spec, run.automaton, run.state)
+    detail: dict[str, Detail] = {"region": hidden.region.name, "sensor": hidden.sensor}
+    if resynthesize is None:
+        _log(run, t, "resynthesis-requested", pose, detail)
+        return "resynthesis requested"
+    values = run.automaton.valuation(run.state)
+    bits = set(run.spec.regions.bits) if run.spec.regions is not None else set()
+    resets = {v.name for v in run.spec.variables if v.kind == "resynthesize"}
+    snapshot = Snapshot(
+        region=region,
+        outputs={
+            name: values[name] and name not in resets for name in run.automaton.outputs if name not in bits
+        },
+        sensors={**run.readings, hidden.sensor: False},
+        goal=run.state.goal,
+        discovery=Discovery(hidden.region, hidden.sensor),
+        spec=run.spec,
+        known=run.world.known,
+        time=t,
+    )
+    result = resynthesize(snapshot)
+    if result is None:
+        _log(run, t, "resynthesis-failed", pose, detail)
+        return "resynthesis failed"
+    run.spec, run.automaton = result
+    run.world.reveal(hidden.region.name)
+    run.pending.pop(0)
+    run.readings[hidden.sensor] = any(p.sensor == hidden.sensor for p in run.pending)
+    if not run.readings[hidden.sensor]:
+        _log(run, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
+    _log(run, t, "resynthesis", pose, {**detail, "states": len(run.automaton.states)})
+    readings = _with_env_memories(run.spec, run.automaton, None, run.readings)
+    location = {**readings, **region_bits(run.spec, region)}
+    outputs = {k: v for k, v in snapshot.outputs.items() if k in run.automaton.variables}
+    found = initial_state(run.automaton, {**location, **outputs})
+    if isinstance(found, NoMove):
+        found = initial_state(run.automaton, location)
+    if isinstance(found, NoMove):
+        _log(run, t, "no-initial-state", pose, {"region": region, "reason": found.reason})
+        return "no initial state"
+    run.state = found
+    _log_state(run, t, pose)
+    return (0.0, 0.0)
+
+
+# ---------------------------------------------------------------- reading the automaton
+
+
+def region_of(spec: gr1.Spec, automaton: Automaton, state: State) -> str:
+    """Return the region a state is in, decoded from its region bits with the spec's encoding."""
+    encoding = spec.regions
+    assert encoding is not None, "a spec that runs has regions"
+    values = automaton.valuation(state)
+    code = tuple(values[bit] for bit in encoding.bits)
+    for name, region_code in zip(encoding.regions, encoding.codes, strict=True):
+        if region_code == code:
+            return name
+    raise AssertionError(f"state {state.id} has no valid region encoding {code}")
+
+
+def region_bits(spec: gr1.Spec, region: str) -> dict[str, bool]:
+    """Return the values of the region bits that mean `region`."""
+    encoding = spec.regions
+    assert encoding is not None, "a spec that runs has regions"
+    code = encoding.codes[encoding.regions.index(region)]
+    return dict(zip(encoding.bits, code, strict=True))
+
+
+def _asks_resynthesis(spec: gr1.Spec, automaton: Automaton, state: State) -> bool:
+    values = automaton.valuation(state)
+    return any(values[v.name] for v in spec.variables if v.kind == "resynthesize")
+
+
+def _with_env_memories(
+    spec: gr1.Spec, automaton: Automaton, state: State | None, sensors: Mapping[str, bool]
+) -> dict[str, bool]:
+    """Add the environment memories to the sensor readings: the values the environment safety forces."""
+    memories = [v.name for v in spec.variables if v.kind == "env_memory"]
+    readings = {name: value for name, value in sensors.items() if name in automaton.inputs}
+    if not memories:
+        return readings
+    if state is None:  # initially the environment's init decides; let the initial state choose
+        return readings
+    now = automaton.valuation(state)
+    rules = [c.formula for c in spec.env_safety if any(n in memories and p for n, p in gr1.atoms(c.formula))]
+    for values in itertools.product((False, True), repeat=len(memories)):
+        after = {**now, **readings, **dict(zip(memories, values, strict=True))}
+        if all(gr1.evaluate(rule, now, after) for rule in rules):
+            return {**readings, **dict(zip(memories, values, strict=True))}
+    return {**readings, **{name: now[name] for name in memories}}
+
+
+# ---------------------------------------------------------------- logging
+
+
+def _log(run: _Run, t: float, kind: EventKind, pose: tuple[float, float], detail: dict[str, Detail]) -> None:
+    run.events.append(Event(t, kind, pose[0], pose[1], detail))
+
+
+def _log_state(run: _Run, t: float, pose: tuple[float, float]) -> None:
+    assert run.state is not None
+    values = run.automaton.valuation(run.state)
+    bits = set(run.spec.regions.bits) if run.spec.regions is not None else set()
+    true = tuple(name for name in run.automaton.outputs if values[name] and name not in bits)
+    detail: dict[str, Detail] = {
+        "state": run.state.id,
+        "region": region_of(run.spec, run.automaton, run.state),
+        "goal": run.state.goal,
+        "outputs": true,
+    }
+    _log(run, t, "state", pose, detail)
+
+
+# ---------------------------------------------------------------- the trace as JSON
+
+TRACE_VERSION = 1
+
+
+def trace_to_json(trace: Trace) -> str:
+    """Return the trace as JSON: sorted keys, metres and seconds rounded to 3 places, one item per line."""
+    events = [
+        json.dumps(
+            {
+                "t": _round(event.t),
+                "kind": event.kind,
+                "x": _round(event.x),
+                "y": _round(event.y),
+                "detail": {key: _plain(value) for key, value in event.detail.items()},
+            },
+            sort_keys=True,
+        )
+        for event in trace.events
+    ]
+    poses = [json.dumps([_round(t), _round(x), _round(y)]) for t, x, y in trace.poses]
+    lines = [
+        "{",
+        f'  "dt": {json.dumps(trace.dt)},',
+        f'  "end": {json.dumps(trace.end)},',
+        '  "events": [',
+        *_items(events),
+        "  ],",
+        '  "format": "hindsight-trace",',
+        '  "poses": [',
+        *_items(poses),
+        "  ],",
+        f'  "ticks": {trace.ticks},',
+        f'  "version": {TRACE_VERSION}',
+        "}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _items(lines: Sequence[str]) -> list[str]:
+    return [f"    {line}{',' if i < len(lines) - 1 else ''}" for i, line in enumerate(lines)]
+
+
+def _round(value: float) -> float:
+    rounded = round(value, 3)
+    return 0.0 if rounded == 0 else rounded  # no "-0.0"
+
+
+def _plain(value: Detail) -> str | int | float | bool | list[str]:
+    if isinstance(value, tuple):
+        return list(value)
+    if isinstance(value, float):
+        return _round(value)
+    return value
