@@ -6,7 +6,7 @@ Times are the child's CPU seconds for the solve (Python start-up, imports and re
 memory is the child's peak resident set (ru_maxrss). The share of time inside CUDD comes from `perf`
 sampling the realizability run, when `perf` is installed. Prints a table; see docs/solver.md.
 
-    .venv/bin/python bench/solver.py [--sizes 4,8,12,16,20] [--goals 4] [--timeout 300] [--no-omega]
+    .venv/bin/python bench/solver.py [--sizes 4,8,12,16,20,24,28] [--goals 4] [--timeout 300] [--no-omega]
                                      [--no-slugs] [--no-strategy] [--no-reorder]
 """
 
@@ -214,7 +214,7 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--child", nargs=3, metavar=("TOOL", "MODE", "CASE"), help=argparse.SUPPRESS)
-    parser.add_argument("--sizes", default="4,8,12,16,20", help="grid sides (default 4,8,12,16,20)")
+    parser.add_argument("--sizes", default="4,8,12,16,20,24,28", help="grid sides (default 4,8,12,16,20,24,28)")
     parser.add_argument("--goals", type=int, default=4, help="corners the robot visits (1-4, default 4)")
     parser.add_argument("--timeout", type=float, default=300, help="seconds per run (default 300)")
     parser.add_argument("--no-omega", action="store_true", help="skip omega")
