@@ -27,8 +27,8 @@ from runtime.scenario import HiddenRegion
 REGION_COLOURS = ("#dbe9f6", "#e3f1dc", "#fbe8d3", "#efe0f3", "#f7f3cf", "#d9f0ee", "#f6dede", "#e6e6e6")
 MARKERS = {  # event kind -> (marker, colour, size, label)
     "state": ("o", "#333333", 18, "state change"),
-    "discovery": ("*", "#d62728", 160, "discovery"),
-    "resynthesis": ("D", "#9467bd", 70, "re-synthesis"),
+    "resynthesis": ("D", "#9467bd", 110, "re-synthesis"),
+    "discovery": ("*", "#d62728", 150, "discovery"),
     "resynthesis-requested": ("D", "#9467bd", 70, "re-synthesis requested (no hook)"),
     "resynthesis-failed": ("X", "#9467bd", 90, "re-synthesis failed"),
     "violation": ("x", "#d62728", 60, "assumption broken"),
@@ -39,15 +39,14 @@ def draw_run(world: maps.Map, hidden: Sequence[HiddenRegion], trace: Trace, path
     """Draw the run into a PNG file."""
     figure = Figure(figsize=(8, 7), dpi=110)
     axes = figure.add_subplot()
-    revealed = {str(e.detail["region"]) for e in trace.events if e.kind == "resynthesis"}
+    revealed = {str(e.detail["region"]): e.t for e in trace.events if e.kind == "resynthesis"}
     for index, region in enumerate(world.regions):
         _region(axes, region, REGION_COLOURS[index % len(REGION_COLOURS)], dashed=False)
     for index, entry in enumerate(hidden, start=len(world.regions)):
         known = entry.region.name in revealed
         colour = REGION_COLOURS[index % len(REGION_COLOURS)] if known else "none"
-        _region(
-            axes, entry.region, colour, dashed=not known, note="" if known else f"hidden\n({entry.sensor})"
-        )
+        note = f"revealed at {revealed[entry.region.name]:g} s" if known else f"hidden ({entry.sensor})"
+        _region(axes, entry.region, colour, dashed=not known, note=note)
     for obstacle in world.obstacles:
         axes.add_patch(
             Patch2D(obstacle.points, closed=True, facecolor="#777777", hatch="//", edgecolor="#444444")
@@ -98,7 +97,7 @@ def _region(axes: Axes, region: maps.Region, colour: str, *, dashed: bool, note:
         va="center",
         fontsize=9,
         color="#555555" if dashed else "#222222",
-        alpha=0.8,
+        bbox={"facecolor": "white", "alpha": 0.55, "edgecolor": "none", "boxstyle": "round,pad=0.2"},
         zorder=2,
     )
 
@@ -135,7 +134,7 @@ def _events(axes: Axes, events: Sequence[Event]) -> list[Line2D]:
             marker=marker,
             s=size,
             c=colour,
-            zorder=4 if kind == "state" else 6,
+            zorder=4 if kind == "state" else 6,  # in table order: a discovery's star over its re-synthesis
             linewidths=1.5,
         )
         handles.append(

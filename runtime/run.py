@@ -184,7 +184,7 @@ def _sense(run: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) -
             run.discovered.add(hidden.region.name)
             run.pending.append(hidden)
             _log(run, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
-    for sensor in {h.sensor for h in scenario.hidden}:
+    for sensor in sorted({h.sensor for h in scenario.hidden}):
         run.readings[sensor] = any(p.sensor == sensor for p in run.pending)
         causes.setdefault(sensor, "discovery")
     for name, value in run.readings.items():
@@ -238,16 +238,17 @@ def _decide(
             _log(run, t, "violation", pose, {"state": current.id, "reason": target.reason, "sensors": true})
         return (0.0, 0.0)
     run.violation = None
-    if run.pending and _asks_resynthesis(run.spec, run.automaton, target):
-        return _resynthesize(run, t, pose, resynthesize)
     here, there = region_of(run.spec, run.automaton, current), region_of(run.spec, run.automaton, target)
     known = run.world.known
-    if there == here or motion.arrived(known, pose, there):
-        run.state = target
-        if target.id != current.id:
-            _log_state(run, t, pose)
-        return (0.0, 0.0)
-    return motion.velocity(known, pose, here, there, scenario.speed)
+    if there != here and not motion.arrived(known, pose, there):
+        return motion.velocity(known, pose, here, there, scenario.speed)
+    # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
+    run.state = target
+    if target.id != current.id:
+        _log_state(run, t, pose)
+    if run.pending and _asks_resynthesis(run.spec, run.automaton, target):
+        return _resynthesize(run, t, pose, resynthesize)
+    return (0.0, 0.0)
 
 
 def _begin(

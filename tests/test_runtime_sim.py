@@ -2,19 +2,26 @@
 
 from __future__ import annotations
 
+import itertools
+import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 import shapely
 from shapely import Point
 
-from compiler import maps
+from backends.automaton import Automaton
+from backends.solver import Realizable, solve
+from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostics, render_all
-from compiler.pipeline import compile_file
+from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source
 from runtime import motion
-from runtime.scenario import load_scenario
+from runtime.picture import draw_run
+from runtime.run import Snapshot, Trace, run, trace_to_json
+from runtime.scenario import Scenario, load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 RADIUS = 0.2
@@ -184,3 +191,183 @@ def test_a_scripted_new_region_sensor_is_refused(tmp_path: Path) -> None:
         "hidden:\n  - {name: safe1, points: [[-2, 5], [0, 5], [0, 8], [-2, 8]], sensor: safe_new_region}\n",
     )
     assert "sensor 'safe_new_region' reports hidden region 'safe1' and cannot be scripted" in text
+
+
+# ---------------------------------------------------------------- full runs
+
+
+@pytest.fixture(scope="module")
+def firefighting_run() -> tuple[Scenario, Automaton, Trace]:
+    scenario = load_scenario(ROOT / "specs" / "firefighting.scenario.yaml")
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    return scenario, result.automaton, run(scenario, result.automaton, scenario.spec)
+
+
+def test_the_firefighting_run_stays_inside_the_house(
+    firefighting_run: tuple[Scenario, Automaton, Trace],
+) -> None:
+    scenario, _, trace = firefighting_run
+    assert trace.end == "duration" and trace.ticks == round(scenario.duration / scenario.dt)
+    house = shapely.union_all([r.polygon for r in scenario.world.regions], grid_size=maps.GRID_SIZE)
+    fireplace = scenario.world.obstacles[0].polygon
+    for t, x, y in trace.poses:
+        assert house.contains(Point(x, y)), f"outside the known regions at t={t}: ({x}, {y})"
+        assert house.boundary.distance(Point(x, y)) >= RADIUS - 0.01, f"in a wall at t={t}"
+        assert fireplace.distance(Point(x, y)) >= RADIUS - 0.01, f"in the fireplace at t={t}"
+
+
+def test_every_state_change_is_a_successor_and_every_move_an_edge_of_the_map(
+    firefighting_run: tuple[Scenario, Automaton, Trace],
+) -> None:
+    scenario, automaton, trace = firefighting_run
+    states = [event for event in trace.events if event.kind == "state"]
+    assert len(states) > 20
+    regions = {str(event.detail["region"]) for event in states}
+    assert {"porch", "living", "kitchen", "deck"} <= regions
+    for before, after in itertools.pairwise(states):
+        previous, following = int(before.detail["state"]), int(after.detail["state"])
+        assert following in automaton.states[previous].successors, (before, after)
+        here, there = str(before.detail["region"]), str(after.detail["region"])
+        assert there == here or there in scenario.world.neighbours(here), (before, after)
+        # the robot is where its state says when the state begins (the region it arrived in)
+        assert there == here or motion.arrived(scenario.world, (after.x, after.y), there)
+
+
+def test_the_robot_reacts_to_the_scripted_sensors(
+    firefighting_run: tuple[Scenario, Automaton, Trace],
+) -> None:
+    _, _, trace = firefighting_run
+    sensed = [
+        (e.detail["sensor"], e.detail["value"], e.detail["cause"]) for e in trace.events if e.kind == "sensor"
+    ]
+    assert ("fire", True, "at 20 s") in sensed and ("person", True, "entering kitchen") in sensed
+    outputs = [set(e.detail["outputs"]) for e in trace.events if e.kind == "state"]  # type: ignore[arg-type]
+    assert any("extinguish" in o for o in outputs) and any("radio" in o for o in outputs)
+
+
+def test_runs_are_deterministic_and_drawn(
+    firefighting_run: tuple[Scenario, Automaton, Trace], tmp_path: Path
+) -> None:
+    scenario, automaton, trace = firefighting_run
+    again = run(scenario, automaton, scenario.spec)
+    text = trace_to_json(again)
+    assert text == trace_to_json(trace)
+    data = json.loads(text)
+    assert data["format"] == "hindsight-trace" and len(data["poses"]) == len(trace.poses)
+    picture = tmp_path / "run.png"
+    draw_run(scenario.world, scenario.hidden, trace, picture)
+    assert picture.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and picture.stat().st_size > 20_000
+
+
+def test_a_broken_assumption_is_logged_once_and_the_run_goes_on(tmp_path: Path) -> None:
+    path = tmp_path / "broken.scenario.yaml"
+    path.write_text(
+        f"spec: {FIREFIGHTING}\nstart: porch\nduration: 12\n"
+        "events:\n"  # fire and a hazardous item together break an assumption
+        "  - {sensor: fire, value: true, at: 3, for: 2}\n"
+        "  - {sensor: hazardous_item, value: true, at: 3, for: 2}\n",
+        encoding="utf-8",
+    )
+    scenario = load_scenario(path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.spec)
+    violations = [e for e in trace.events if e.kind == "violation"]
+    assert (
+        len(violations) == 1
+        and violations[0].t == 3.0
+        and "assumption" in str(violations[0].detail["reason"])
+    )
+    assert any(e.kind == "state" and e.t > 5 for e in trace.events) and trace.end == "duration"
+
+
+# ---------------------------------------------------------------- discoveries and re-synthesis
+
+# Thesis Example 1 without the guide action (whose strategy may guide forever and never move): the
+# robot patrols the dangerous rooms and r0; danger1 lies east of the corridor r2 (Section 4.1.2).
+SEARCH = """map: {map}
+sensors: [dangerous_new_region]
+dialect: classic
+---
+Group Dangerous is {dangerous}
+Visit all Dangerous
+Visit r0
+If you are sensing dangerous_new_region then do re-synthesize and add it into Dangerous
+"""
+EXAMPLE1_MAP = ROOT / "specs" / "maps" / "example1.map.yaml"
+DANGER1 = [[6, 3], [8, 3], [8, 5], [6, 5]]
+
+
+def _example1(tmp_path: Path) -> Scenario:
+    (tmp_path / "search.map.yaml").write_text(EXAMPLE1_MAP.read_text(encoding="utf-8"), encoding="utf-8")
+    (tmp_path / "search.spec").write_text(
+        SEARCH.format(map="search.map.yaml", dangerous="r2, r3"), encoding="utf-8"
+    )
+    path = tmp_path / "search.scenario.yaml"
+    path.write_text(
+        "spec: search.spec\nstart: r0\nduration: 40\nsample: 0.2\n"
+        f"hidden:\n  - {{name: danger1, points: {DANGER1}, sensor: dangerous_new_region}}\n",
+        encoding="utf-8",
+    )
+    return load_scenario(path)
+
+
+def _recompile(tmp_path: Path) -> Callable[[Snapshot], tuple[gr1.Spec, Automaton] | None]:
+    """A re-synthesis hook: the spec and map with the region added, starting where the robot is."""
+
+    def hook(snapshot: Snapshot) -> tuple[gr1.Spec, Automaton] | None:
+        region = snapshot.discovery.region
+        points = [list(p) for p in region.points]
+        map_text = (
+            EXAMPLE1_MAP.read_text(encoding="utf-8") + f"  - name: {region.name}\n    points: {points}\n"
+        )
+        (tmp_path / "grown.map.yaml").write_text(map_text, encoding="utf-8")
+        spec_text = SEARCH.format(map="grown.map.yaml", dangerous=f"r2, r3, {region.name}")
+        spec_text += f"Robot starts in {snapshot.region}\n"
+        compilation = compile_source(Source(str(tmp_path / "grown.spec"), spec_text))
+        result = solve(compilation.spec)
+        return (
+            (compilation.spec, result.automaton)
+            if isinstance(result, Realizable) and result.automaton
+            else None
+        )
+
+    return hook
+
+
+def test_a_discovery_without_a_hook_stops_the_run(tmp_path: Path) -> None:
+    scenario = _example1(tmp_path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.spec)
+    kinds = [e.kind for e in trace.events]
+    assert "discovery" in kinds and kinds[-2:] == ["resynthesis-requested", "end"]
+    assert trace.end == "resynthesis requested"
+    discovery = next(e for e in trace.events if e.kind == "discovery")
+    assert discovery.detail == {"region": "danger1", "sensor": "dangerous_new_region"}
+
+
+def test_a_discovered_region_is_revealed_and_visited_after_resynthesis(tmp_path: Path) -> None:
+    scenario = _example1(tmp_path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    seen: list[Snapshot] = []
+    hook = _recompile(tmp_path)
+
+    def recording(snapshot: Snapshot) -> tuple[gr1.Spec, Automaton] | None:
+        seen.append(snapshot)
+        return hook(snapshot)
+
+    trace = run(scenario, result.automaton, scenario.spec, resynthesize=recording)
+    assert len(seen) == 1 and seen[0].discovery.sensor == "dangerous_new_region"
+    assert seen[0].sensors["dangerous_new_region"] is False and seen[0].region == "r2"
+    kinds = [e.kind for e in trace.events]
+    assert kinds.count("resynthesis") == 1 and trace.end == "duration"
+    after = kinds.index("resynthesis")
+    visited = [e.detail["region"] for e in trace.events[after:] if e.kind == "state"]
+    assert "danger1" in visited, visited
+    assert "danger1" in trace.known.names
+    picture = tmp_path / "example1.png"
+    draw_run(scenario.world, scenario.hidden, trace, picture)
+    assert picture.stat().st_size > 20_000
