@@ -248,7 +248,27 @@ def _decide(
         _log_state(run, t, pose)
     if run.pending and _asks_resynthesis(run.spec, run.automaton, target):
         return _resynthesize(run, t, pose, resynthesize)
-    return (0.0, 0.0)
+    return _onwards(run, scenario, pose, readings)
+
+
+def _onwards(
+    run: _Run, scenario: Scenario, pose: tuple[float, float], readings: Mapping[str, bool]
+) -> tuple[float, float]:
+    """Return the velocity towards the next successor's region, so the robot does not halt on arrival.
+
+    Only the motion looks ahead: the next tick picks the successor again (and takes it when arrived).
+    """
+    assert run.state is not None
+    following = step(
+        run.automaton, run.state, _with_env_memories(run.spec, run.automaton, run.state, readings)
+    )
+    if isinstance(following, NoMove):
+        return (0.0, 0.0)
+    here = region_of(run.spec, run.automaton, run.state)
+    there = region_of(run.spec, run.automaton, following)
+    if there == here or motion.arrived(run.world.known, pose, there):
+        return (0.0, 0.0)
+    return motion.velocity(run.world.known, pose, here, there, scenario.speed)
 
 
 def _begin(

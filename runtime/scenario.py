@@ -100,6 +100,7 @@ class Scenario:
         return world
 
 
+MAX_STRIDE = 0.25  # metres per timestep; the motion controller's margins are a few tenths of a metre
 DEFAULTS = {"dt": 0.1, "seed": 0, "speed": 1.0, "noise": 0.0, "sample": 0.5}
 _KEYS = ("spec", "start", "duration", "dt", "seed", "speed", "noise", "sample", "sensors", "events", "hidden")
 _REQUIRED = ("spec", "start", "duration")
@@ -238,6 +239,16 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
     if good and values["dt"] > values["duration"]:
         reader.error("scenario-schema", "'dt' is longer than 'duration'", _span(keys["dt"]))
         good = False
+    stride = values["speed"] * values["dt"]
+    if good and stride > MAX_STRIDE:
+        where = keys.get("speed") or keys.get("dt")
+        reader.diagnostics.warning(
+            "coarse-step",
+            f"the robot moves {stride:g} m in one timestep",
+            reader.source,
+            _span(where) if where is not None else None,
+            f"keep speed × dt under {MAX_STRIDE:g} m, or the robot may jump past where it should stop",
+        )
     return values if good else None
 
 

@@ -8,7 +8,7 @@ dt: 0.1              # the fixed timestep, seconds
 seed: 1
 speed: 1.0           # metres per second
 noise: 0.05          # velocity noise (standard deviation, m/s), drawn from the seed
-sample: 0.5          # seconds between recorded poses
+sample: 0.25         # seconds between recorded poses
 sensors: {person: false, fire: false, hazardous_item: false}
 events:
   - {sensor: person, value: true, on_entering: kitchen, for: 3}

@@ -371,3 +371,10 @@ def test_a_discovered_region_is_revealed_and_visited_after_resynthesis(tmp_path:
     picture = tmp_path / "example1.png"
     draw_run(scenario.world, scenario.hidden, trace, picture)
     assert picture.stat().st_size > 20_000
+
+
+def test_a_coarse_timestep_is_a_warning(tmp_path: Path) -> None:
+    path = tmp_path / "fast.scenario.yaml"
+    path.write_text(f"spec: {FIREFIGHTING}\nstart: porch\nduration: 10\nspeed: 5\n", encoding="utf-8")
+    warnings = [d for d in load_scenario(path).diagnostics if d.code == "coarse-step"]
+    assert len(warnings) == 1 and warnings[0].message == "the robot moves 0.5 m in one timestep"
