@@ -1,6 +1,9 @@
 # A run of LTLMoP's firefighting mission (firefighting.spec) in the simulated house.
 # A person is in the kitchen whenever the robot comes in (it radios and stays until they leave),
-# a fire breaks out twice (it extinguishes), and a hazardous item turns up on the deck.
+# a fire breaks out twice (it extinguishes), and a hazardous item turns up on the deck (it picks it
+# up and carries it to the porch). Around 74 s the item turns up while the second fire burns, which
+# breaks the assumption "Always not (fire and hazardous_item)": the trace shows one violation, and
+# the robot waits until the fire is out, as LTLMoP's executor does.
 spec: firefighting.spec
 start: porch
 duration: 120        # simulated seconds
