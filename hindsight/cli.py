@@ -1,8 +1,8 @@
-"""The command line: `hindsight compile | explain | synth | verify`, a thin layer over the pipeline.
+"""The command line: `hindsight compile | explain | synth | verify | run`, a thin layer over the pipeline.
 
 In: argv. Out: files in the output directory, reports on stdout, diagnostics on stderr, and an exit
 code (0 ok, 1 the spec is wrong or unrealizable, 2 usage, 3 a bug in Hindsight). Choices come from
-`compiler.pipeline.PASS_NAMES` and `backends.TARGETS`; `synth` and `verify` come from their own
+`compiler.pipeline.PASS_NAMES` and `backends.TARGETS`; `synth`, `verify` and `run` come from their own
 modules, imported only when that subcommand runs, so a missing or slow solver never breaks `compile`.
 """
 
@@ -46,6 +46,7 @@ class Plugin:
 PLUGINS = (
     Plugin("synth", "hindsight.synth_command", "synthesize a controller (automaton .json .dot .aut)"),
     Plugin("verify", "hindsight.verify_command", "check a synthesized automaton against its spec"),
+    Plugin("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
 )
 
 

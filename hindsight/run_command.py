@@ -1,0 +1,129 @@
+"""`hindsight run SCENARIO [-o DIR]`: simulate a mission, re-synthesizing when the robot finds a region.
+
+In: a scenario (`*.scenario.yaml`, docs/runtime.md) naming its mission. Out, written all at once into
+DIR (default `build/<scenario name>`): the trace (`NAME.trace.json`), the picture of the run
+(`NAME.png`), the automaton it started with (`NAME.json`) and, for each re-synthesis K, the rewritten
+mission (`NAME.stepK.gr1`) and its automaton (`NAME.stepK.json`); a summary on stdout. Every automaton
+is checked by the independent verifier before the robot runs it. Exit code 0 when the run lasted its
+duration, 1 for a wrong scenario or mission, an unrealizable one, or a run that had to stop.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, TextIO
+
+from compiler import gr1
+
+if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
+    from runtime.resynthesizer import Resynthesizer
+    from runtime.run import Trace
+    from runtime.scenario import Scenario
+
+OK, STOPPED, USAGE = 0, 1, 2
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the `run` subcommand and its options."""
+    parser = subparsers.add_parser(
+        "run", help="simulate a mission on its scenario, re-synthesizing on the way"
+    )
+    parser.add_argument("scenario", metavar="SCENARIO", help="the run to simulate, a .scenario.yaml file")
+    parser.add_argument("-o", "--output", metavar="DIR", help="write the files into DIR")
+    parser.add_argument("--no-picture", action="store_true", help="do not draw the run")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run `hindsight run` on parsed arguments; return the exit code."""
+    from compiler.diagnostics import CompileError
+    from hindsight.cli import report, staging
+    from runtime.scenario import load_scenario
+
+    path = Path(args.scenario)
+    name = path.name.removesuffix(".yaml").removesuffix(".scenario")
+    output = Path(args.output) if args.output else Path("build") / name
+
+    try:
+        scenario = load_scenario(path)
+    except CompileError as error:
+        report(error.diagnostics, sys.stderr)
+        return STOPPED
+    report(scenario.diagnostics, sys.stderr)
+    with staging(output) as stage:
+        status = simulate(scenario, stage, name, picture=not args.no_picture, stdout=sys.stdout)
+    print(f"wrote {output}/", file=sys.stdout)
+    return status
+
+
+def simulate(scenario: Scenario, directory: Path, name: str, *, picture: bool, stdout: TextIO) -> int:
+    """Synthesize the scenario's mission, run it with re-synthesis, write the files; return the code."""
+    from backends.automaton_json import emit_automaton_json
+    from backends.diagnosis_report import explain_unrealizable
+    from backends.gr1_text import emit_gr1
+    from backends.solver import Realizable, solve
+    from backends.verifier.verify import verify
+    from runtime.picture import draw_run
+    from runtime.resynthesizer import Resynthesizer
+    from runtime.run import run as run_scenario
+    from runtime.run import trace_to_json
+
+    compilation = scenario.compilation
+    spec = compilation.spec
+    result = solve(spec)
+    if not isinstance(result, Realizable) or result.automaton is None:
+        text, _ = explain_unrealizable(spec, compilation.unit.source.path)
+        print(f"{name}: the mission is unrealizable, nothing to run", file=stdout)
+        sys.stderr.write(text)
+        return STOPPED
+    automaton = result.automaton
+    verdict = verify(automaton, spec)
+    if not verdict.ok:
+        raise AssertionError(f"the solver's automaton fails verification: {verdict.problems[:3]}")
+    hook = Resynthesizer(compilation, scenario.source)
+    trace = run_scenario(scenario, automaton, spec, resynthesize=hook)
+    (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
+    (directory / f"{name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
+    done = [step for step in hook.steps if step.automaton is not None]
+    for k, step in enumerate(done, start=1):
+        assert step.compilation is not None and step.automaton is not None
+        stem = f"{name}.step{k}"
+        (directory / f"{stem}.gr1").write_text(emit_gr1(step.compilation.spec), encoding="utf-8")
+        (directory / f"{stem}.json").write_text(
+            emit_automaton_json(step.automaton, step.compilation.spec), encoding="utf-8"
+        )
+    if picture:
+        draw_run(scenario.world, scenario.hidden, trace, directory / f"{name}.png")
+    _summarize(name, trace, hook, stdout)
+    return OK if trace.end == "duration" else STOPPED
+
+
+def _summarize(name: str, trace: Trace, hook: Resynthesizer, out: TextIO) -> None:
+    """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended."""
+    states = sum(event.kind == "state" for event in trace.events)
+    violations = sum(event.kind == "violation" for event in trace.events)
+    seconds = trace.ticks * trace.dt
+    print(
+        f"{name}: {seconds:g} simulated s, {states} automaton states entered, ended by {trace.end}", file=out
+    )
+    for step in hook.steps:
+        head = f"  {step.time:g} s: found {step.region} ({step.sensor})"
+        if step.automaton is None or step.compilation is None:
+            print(f"{head}: re-synthesis failed: {step.failure}", file=out)
+            continue
+        print(f"{head}: re-synthesized, {len(step.automaton.states)} states; the goals now:", file=out)
+        for number, goal in enumerate(_goal_texts(step.compilation.spec)):
+            print(f"    {number}. {goal}", file=out)
+    if violations:
+        print(f"  {violations} environment-assumption violations (see the trace)", file=out)
+
+
+def _goal_texts(spec: gr1.Spec) -> list[str]:
+    """Return each system goal as its sentence, with the quantifier member it stands for."""
+    texts = []
+    for conjunct in spec.sys_liveness:
+        why = conjunct.provenance
+        sentence = spec.sentences[why.sentence].text if why.sentence is not None else gr1.describe(why)
+        texts.append(f"{sentence} ({why.note})" if why.note else sentence)
+    return texts

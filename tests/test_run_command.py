@@ -1,0 +1,192 @@
+"""`hindsight run`: a scenario simulated end to end, re-synthesizing when the robot finds a region.
+
+The search-and-rescue scenario (thesis Example 1) discovers danger1 from r2 and safe1 from r3: each
+re-synthesis is written out, its automaton re-read and verified against the rewritten mission read back
+from its GR(1) text, and the goals follow Algorithm 3's depth-first order.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+from backends.automaton_json import read_automaton_json
+from backends.gr1_text import read_gr1
+from backends.solver import Realizable, solve
+from backends.verifier.verify import verify
+from hindsight.cli import main
+from runtime.resynthesizer import Resynthesizer
+from runtime.run import run
+from runtime.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+RESCUE = ROOT / "specs" / "search_and_rescue.scenario.yaml"
+FILES = {
+    "search_and_rescue.trace.json",
+    "search_and_rescue.png",
+    "search_and_rescue.json",
+    "search_and_rescue.step1.gr1",
+    "search_and_rescue.step1.json",
+    "search_and_rescue.step2.gr1",
+    "search_and_rescue.step2.json",
+}
+
+
+@pytest.fixture(scope="module")
+def rescue_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, str, Path]:
+    out = tmp_path_factory.mktemp("run") / "rescue"
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        code = main(["run", str(RESCUE), "-o", str(out)])
+    return code, stdout.getvalue(), out
+
+
+def test_the_run_writes_every_file_and_summarizes(rescue_run: tuple[int, str, Path]) -> None:
+    code, stdout, out = rescue_run
+    assert code == 0
+    assert {path.name for path in out.iterdir()} == FILES
+    lines = stdout.splitlines()
+    assert lines[0].startswith("search_and_rescue: 90 simulated s, ") and lines[0].endswith(
+        "ended by duration"
+    )
+    found = [line for line in lines if ": found " in line]
+    assert len(found) == 2
+    assert "found danger1 (dangerous_new_region): re-synthesized" in found[0]
+    assert "found safe1 (safe_new_region): re-synthesized" in found[1]
+    # Algorithm 3, depth-first: the new room's goal comes first
+    first = lines.index(found[0])
+    assert (
+        lines[first + 1]
+        == "    0. If you are not activating guide then visit all Dangerous (all Dangerous = danger1)"
+    )
+
+
+def test_every_written_automaton_verifies_against_its_written_mission(
+    rescue_run: tuple[int, str, Path],
+) -> None:
+    _, _, out = rescue_run
+    for step in (1, 2):
+        spec = read_gr1((out / f"search_and_rescue.step{step}.gr1").read_text(), f"step{step}.gr1")
+        automaton = read_automaton_json((out / f"search_and_rescue.step{step}.json").read_text())
+        assert verify(automaton, spec).ok
+        # the mission resumes where the robot was: one initial state
+        assert len(automaton.initial) == 1
+    step2 = read_gr1((out / "search_and_rescue.step2.gr1").read_text(), "step2.gr1")
+    assert step2.regions is not None and set(step2.regions.regions) == {
+        "r0",
+        "r1",
+        "r2",
+        "r3",
+        "danger1",
+        "safe1",
+    }
+    assert dict(step2.groups)["Safe"] == ("r0", "r1", "safe1")
+    assert dict(step2.groups)["Dangerous"] == ("r2", "r3", "danger1")
+
+
+def test_the_trace_records_both_discoveries_in_order(rescue_run: tuple[int, str, Path]) -> None:
+    _, _, out = rescue_run
+    trace = json.loads((out / "search_and_rescue.trace.json").read_text())
+    events = trace["events"] if isinstance(trace, dict) else trace
+    kinds = [
+        (e["kind"], e.get("detail", e).get("region"))
+        for e in events
+        if e["kind"] in ("discovery", "resynthesis")
+    ]
+    assert kinds == [
+        ("discovery", "danger1"),
+        ("resynthesis", "danger1"),
+        ("discovery", "safe1"),
+        ("resynthesis", "safe1"),
+    ]
+
+
+def test_each_state_entered_after_a_resynthesis_belongs_to_the_new_automaton() -> None:
+    scenario = load_scenario(RESCUE)
+    result = solve(scenario.compilation.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    hook = Resynthesizer(scenario.compilation, scenario.source)
+    trace = run(scenario, result.automaton, scenario.compilation.spec, resynthesize=hook)
+    automata = [result.automaton] + [step.automaton for step in hook.steps]
+    assert all(automaton is not None for automaton in automata)
+    current, previous_id = 0, None
+    for event in trace.events:
+        if event.kind == "resynthesis":
+            current, previous_id = current + 1, None
+        if event.kind != "state":
+            continue
+        automaton = automata[current]
+        assert automaton is not None
+        state = automaton.states[int(event.detail["state"])]
+        if previous_id is not None:
+            assert state.id in automaton.states[previous_id].successors
+        previous_id = state.id
+    assert current == 2
+
+
+def test_runs_are_byte_identical(rescue_run: tuple[int, str, Path], tmp_path: Path) -> None:
+    _, _, out = rescue_run
+    again = tmp_path / "again"
+    assert main(["run", str(RESCUE), "-o", str(again), "--no-picture"]) == 0
+    for name in FILES - {"search_and_rescue.png"}:
+        assert (again / name).read_bytes() == (out / name).read_bytes(), name
+
+
+def test_a_bad_scenario_is_a_diagnostic_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    bad = tmp_path / "bad.scenario.yaml"
+    bad.write_text(
+        RESCUE.read_text()
+        .replace("duration: 90", "duratoin: 90")
+        .replace("spec: search_and_rescue.spec", f"spec: {ROOT / 'specs' / 'search_and_rescue.spec'}")
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(bad), "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert f"{bad}:" in err and "duratoin" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_a_hidden_region_overlapping_the_map_is_refused_up_front(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    text = RESCUE.read_text().replace("[[6, 3], [8, 3], [8, 5], [6, 5]]", "[[5, 3], [8, 3], [8, 5], [5, 5]]")
+    scenario = tmp_path / "overlap.scenario.yaml"
+    scenario.write_text(
+        text.replace("spec: search_and_rescue.spec", f"spec: {ROOT / 'specs' / 'search_and_rescue.spec'}")
+    )
+    assert main(["run", str(scenario), "-o", str(tmp_path / "out"), "--no-picture"]) == 1
+    err = capsys.readouterr().err
+    assert "error: hidden region 'danger1' overlaps 'r2'" in err and "[overlapping-regions]" in err
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_refused_discovery_stops_the_run_with_its_diagnostic(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """safe1 borders only danger1, but both are seen from r2 and safe1 comes first: it cannot join yet."""
+    text = RESCUE.read_text().replace(
+        "spec: search_and_rescue.spec", f"spec: {ROOT / 'specs' / 'search_and_rescue.spec'}"
+    )
+    head = text[: text.index("hidden:")]
+    scenario = tmp_path / "chain.scenario.yaml"
+    scenario.write_text(
+        head
+        + "hidden:\n"
+        + "  - {name: safe1, points: [[8, 3], [10, 3], [10, 5], [8, 5]],\n"
+        + "     sensor: safe_new_region, seen_from: [r2]}\n"
+        + "  - {name: danger1, points: [[6, 3], [8, 3], [8, 5], [6, 5]],\n"
+        + "     sensor: dangerous_new_region, seen_from: [r2]}\n"
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "-o", str(out), "--no-picture"]) == 1
+    stdout = capsys.readouterr().out
+    assert "ended by resynthesis failed" in stdout
+    assert "found safe1 (safe_new_region): re-synthesis failed" in stdout and "[isolated-region]" in stdout
+    trace = json.loads((out / "chain.trace.json").read_text())
+    assert [e["kind"] for e in trace["events"]][-2:] == ["resynthesis-failed", "end"]
