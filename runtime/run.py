@@ -130,7 +130,7 @@ def run(
     """Simulate the scenario with the automaton; call `resynthesize` when a discovery asks for it."""
     start = motion.start_point(scenario.world.regions[scenario.world.index(scenario.start)])
     world = World(scenario.world, [h.region for h in scenario.hidden], start)
-    state = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start)
+    loop = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start)
     rng = random.Random(scenario.seed)
     every = max(1, round(scenario.sample / scenario.dt))
     ticks = round(scenario.duration / scenario.dt)
@@ -143,8 +143,8 @@ def run(
             poses.append((t, pose[0], pose[1]))
         if tick == ticks:
             break
-        _sense(state, scenario, t, pose)
-        outcome = _decide(state, scenario, t, pose, resynthesize)
+        _sense(loop, scenario, t, pose)
+        outcome = _decide(loop, scenario, t, pose, resynthesize)
         if isinstance(outcome, str):
             reason = outcome
             if poses[-1][0] != t:
@@ -155,51 +155,53 @@ def run(
             vx, vy = vx + rng.gauss(0.0, scenario.noise), vy + rng.gauss(0.0, scenario.noise)
         world.step((vx, vy), scenario.dt)
     end = world.pose()
-    state.events.append(Event(round(tick * scenario.dt, 9), "end", end[0], end[1], {"reason": reason}))
-    return Trace(scenario.dt, tick, tuple(poses), tuple(state.events), world.known)
+    loop.events.append(Event(round(tick * scenario.dt, 9), "end", end[0], end[1], {"reason": reason}))
+    return Trace(scenario.dt, tick, tuple(poses), tuple(loop.events), world.known)
 
 
-def _sense(run: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) -> None:
+def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) -> None:
     """Update the readings: scripted events, then discoveries; log what changed."""
-    before = dict(run.readings)
+    before = dict(loop.readings)
     causes: dict[str, str] = {}
-    here = run.world.region_at(pose)
-    entered = here if here is not None and here != run.place else None
-    left = run.place if entered is not None else None
+    here = loop.world.region_at(pose)
+    entered = here if here is not None and here != loop.place else None
+    left = loop.place if entered is not None else None
     if here is not None:
-        run.place = here
-    due = sorted(r for r in run.reverts if r[0] <= t + EPSILON)
-    run.reverts = [r for r in run.reverts if r[0] > t + EPSILON]
+        loop.place = here
+    due = sorted(r for r in loop.reverts if r[0] <= t + EPSILON)
+    loop.reverts = [r for r in loop.reverts if r[0] > t + EPSILON]
     for _, _, sensor, value in due:
-        run.readings[sensor] = value
+        loop.readings[sensor] = value
         causes[sensor] = "end of hold"
     for order, event in enumerate(scenario.events):
-        if _fires(event, order, run, t, entered, left):
-            run.readings[event.sensor] = event.value
+        if _fires(event, order, loop, t, entered, left):
+            loop.readings[event.sensor] = event.value
             causes[event.sensor] = _describe(event)
+            # the latest event of a sensor decides: an earlier hold no longer ends it
+            loop.reverts = [r for r in loop.reverts if r[2] != event.sensor]
             if event.hold is not None:
-                run.reverts.append((t + event.hold, order, event.sensor, not event.value))
+                loop.reverts.append((t + event.hold, order, event.sensor, not event.value))
     for hidden in scenario.hidden:
-        if hidden.region.name not in run.discovered and run.place in hidden.seen_from:
-            run.discovered.add(hidden.region.name)
-            run.pending.append(hidden)
-            _log(run, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
+        if hidden.region.name not in loop.discovered and loop.place in hidden.seen_from:
+            loop.discovered.add(hidden.region.name)
+            loop.pending.append(hidden)
+            _log(loop, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
     for sensor in sorted({h.sensor for h in scenario.hidden}):
-        run.readings[sensor] = any(p.sensor == sensor for p in run.pending)
+        loop.readings[sensor] = any(p.sensor == sensor for p in loop.pending)
         causes.setdefault(sensor, "discovery")
-    for name, value in run.readings.items():
+    for name, value in loop.readings.items():
         if before.get(name) != value:
-            _log(run, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
+            _log(loop, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
 
 
 def _fires(
-    event: SensorEvent, order: int, run: _Run, t: float, entered: str | None, left: str | None
+    event: SensorEvent, order: int, loop: _Run, t: float, entered: str | None, left: str | None
 ) -> bool:
     match event.trigger:
         case At(time):
-            if order in run.fired or t + EPSILON < time:
+            if order in loop.fired or t + EPSILON < time:
                 return False
-            run.fired.add(order)
+            loop.fired.add(order)
             return True
         case Entering(region):
             return entered == region
@@ -222,116 +224,116 @@ def _describe(event: SensorEvent) -> str:
 
 
 def _decide(
-    run: _Run, scenario: Scenario, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
+    loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
 ) -> tuple[float, float] | str:
     """Take one discrete decision; return the velocity to drive with, or why the run stops."""
-    readings = _with_env_memories(run.spec, run.automaton, run.state, run.readings)
-    if run.state is None:
-        return _begin(run, t, pose, readings, scenario.start)
-    current = run.state
-    target = step(run.automaton, current, readings)
+    readings = _with_env_memories(loop.spec, loop.automaton, loop.state, loop.readings)
+    if loop.state is None:
+        return _begin(loop, t, pose, readings, scenario.start)
+    current = loop.state
+    target = step(loop.automaton, current, readings)
     if isinstance(target, NoMove):
         key = (current.id, tuple(sorted(readings.items())))
-        if run.violation != key:
-            run.violation = key
+        if loop.violation != key:
+            loop.violation = key
             true = tuple(name for name, value in sorted(readings.items()) if value)
-            _log(run, t, "violation", pose, {"state": current.id, "reason": target.reason, "sensors": true})
+            _log(loop, t, "violation", pose, {"state": current.id, "reason": target.reason, "sensors": true})
         return (0.0, 0.0)
-    run.violation = None
-    here, there = region_of(run.spec, run.automaton, current), region_of(run.spec, run.automaton, target)
-    known = run.world.known
+    loop.violation = None
+    here, there = region_of(loop.spec, loop.automaton, current), region_of(loop.spec, loop.automaton, target)
+    known = loop.world.known
     if there != here and not motion.arrived(known, pose, there):
         return motion.velocity(known, pose, here, there, scenario.speed)
     # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
-    run.state = target
+    loop.state = target
     if target.id != current.id:
-        _log_state(run, t, pose)
-    if run.pending and _asks_resynthesis(run.spec, run.automaton, target):
-        return _resynthesize(run, t, pose, resynthesize)
-    return _onwards(run, scenario, pose, readings)
+        _log_state(loop, t, pose)
+    if loop.pending and _asks_resynthesis(loop.spec, loop.automaton, target):
+        return _resynthesize(loop, t, pose, resynthesize)
+    return _onwards(loop, scenario, pose, readings)
 
 
 def _onwards(
-    run: _Run, scenario: Scenario, pose: tuple[float, float], readings: Mapping[str, bool]
+    loop: _Run, scenario: Scenario, pose: tuple[float, float], readings: Mapping[str, bool]
 ) -> tuple[float, float]:
     """Return the velocity towards the next successor's region, so the robot does not halt on arrival.
 
     Only the motion looks ahead: the next tick picks the successor again (and takes it when arrived).
     """
-    assert run.state is not None
+    assert loop.state is not None
     following = step(
-        run.automaton, run.state, _with_env_memories(run.spec, run.automaton, run.state, readings)
+        loop.automaton, loop.state, _with_env_memories(loop.spec, loop.automaton, loop.state, readings)
     )
     if isinstance(following, NoMove):
         return (0.0, 0.0)
-    here = region_of(run.spec, run.automaton, run.state)
-    there = region_of(run.spec, run.automaton, following)
-    if there == here or motion.arrived(run.world.known, pose, there):
+    here = region_of(loop.spec, loop.automaton, loop.state)
+    there = region_of(loop.spec, loop.automaton, following)
+    if there == here or motion.arrived(loop.world.known, pose, there):
         return (0.0, 0.0)
-    return motion.velocity(run.world.known, pose, here, there, scenario.speed)
+    return motion.velocity(loop.world.known, pose, here, there, scenario.speed)
 
 
 def _begin(
-    run: _Run, t: float, pose: tuple[float, float], readings: Mapping[str, bool], start: str
+    loop: _Run, t: float, pose: tuple[float, float], readings: Mapping[str, bool], start: str
 ) -> tuple[float, float] | str:
     """Find the initial state that agrees with the start region and the sensors."""
-    found = initial_state(run.automaton, {**readings, **region_bits(run.spec, start)})
+    found = initial_state(loop.automaton, {**readings, **region_bits(loop.spec, start)})
     if isinstance(found, NoMove):
-        _log(run, t, "no-initial-state", pose, {"region": start, "reason": found.reason})
+        _log(loop, t, "no-initial-state", pose, {"region": start, "reason": found.reason})
         return "no initial state"
-    run.state = found
-    _log_state(run, t, pose)
+    loop.state = found
+    _log_state(loop, t, pose)
     return (0.0, 0.0)
 
 
 def _resynthesize(
-    run: _Run, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
+    loop: _Run, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
 ) -> tuple[float, float] | str:
     """Hand the pending discovery to the hook; go on with the new automaton it returns."""
-    assert run.state is not None
-    hidden = run.pending[0]
-    region = region_of(run.spec, run.automaton, run.state)
+    assert loop.state is not None
+    hidden = loop.pending[0]
+    region = region_of(loop.spec, loop.automaton, loop.state)
     detail: dict[str, Detail] = {"region": hidden.region.name, "sensor": hidden.sensor}
     if resynthesize is None:
-        _log(run, t, "resynthesis-requested", pose, detail)
+        _log(loop, t, "resynthesis-requested", pose, detail)
         return "resynthesis requested"
-    values = run.automaton.valuation(run.state)
-    bits = set(run.spec.regions.bits) if run.spec.regions is not None else set()
-    resets = {v.name for v in run.spec.variables if v.kind == "resynthesize"}
+    values = loop.automaton.valuation(loop.state)
+    bits = set(loop.spec.regions.bits) if loop.spec.regions is not None else set()
+    resets = {v.name for v in loop.spec.variables if v.kind == "resynthesize"}
     snapshot = Snapshot(
         region=region,
         outputs={
-            name: values[name] and name not in resets for name in run.automaton.outputs if name not in bits
+            name: values[name] and name not in resets for name in loop.automaton.outputs if name not in bits
         },
-        sensors={**run.readings, hidden.sensor: False},
-        goal=run.state.goal,
+        sensors={**loop.readings, hidden.sensor: False},
+        goal=loop.state.goal,
         discovery=Discovery(hidden.region, hidden.sensor),
-        spec=run.spec,
-        known=run.world.known,
+        spec=loop.spec,
+        known=loop.world.known,
         time=t,
     )
     result = resynthesize(snapshot)
     if result is None:
-        _log(run, t, "resynthesis-failed", pose, detail)
+        _log(loop, t, "resynthesis-failed", pose, detail)
         return "resynthesis failed"
-    run.spec, run.automaton = result
-    run.world.reveal(hidden.region.name)
-    run.pending.pop(0)
-    run.readings[hidden.sensor] = any(p.sensor == hidden.sensor for p in run.pending)
-    if not run.readings[hidden.sensor]:
-        _log(run, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
-    _log(run, t, "resynthesis", pose, {**detail, "states": len(run.automaton.states)})
-    readings = _with_env_memories(run.spec, run.automaton, None, run.readings)
-    location = {**readings, **region_bits(run.spec, region)}
-    outputs = {k: v for k, v in snapshot.outputs.items() if k in run.automaton.variables}
-    found = initial_state(run.automaton, {**location, **outputs})
+    loop.spec, loop.automaton = result
+    loop.world.reveal(hidden.region.name)
+    loop.pending.pop(0)
+    loop.readings[hidden.sensor] = any(p.sensor == hidden.sensor for p in loop.pending)
+    if not loop.readings[hidden.sensor]:
+        _log(loop, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
+    _log(loop, t, "resynthesis", pose, {**detail, "states": len(loop.automaton.states)})
+    readings = _with_env_memories(loop.spec, loop.automaton, None, loop.readings)
+    location = {**readings, **region_bits(loop.spec, region)}
+    outputs = {k: v for k, v in snapshot.outputs.items() if k in loop.automaton.variables}
+    found = initial_state(loop.automaton, {**location, **outputs})
     if isinstance(found, NoMove):
-        found = initial_state(run.automaton, location)
+        found = initial_state(loop.automaton, location)
     if isinstance(found, NoMove):
-        _log(run, t, "no-initial-state", pose, {"region": region, "reason": found.reason})
+        _log(loop, t, "no-initial-state", pose, {"region": region, "reason": found.reason})
         return "no initial state"
-    run.state = found
-    _log_state(run, t, pose)
+    loop.state = found
+    _log_state(loop, t, pose)
     return (0.0, 0.0)
 
 
@@ -385,22 +387,22 @@ def _with_env_memories(
 # ---------------------------------------------------------------- logging
 
 
-def _log(run: _Run, t: float, kind: EventKind, pose: tuple[float, float], detail: dict[str, Detail]) -> None:
-    run.events.append(Event(t, kind, pose[0], pose[1], detail))
+def _log(loop: _Run, t: float, kind: EventKind, pose: tuple[float, float], detail: dict[str, Detail]) -> None:
+    loop.events.append(Event(t, kind, pose[0], pose[1], detail))
 
 
-def _log_state(run: _Run, t: float, pose: tuple[float, float]) -> None:
-    assert run.state is not None
-    values = run.automaton.valuation(run.state)
-    bits = set(run.spec.regions.bits) if run.spec.regions is not None else set()
-    true = tuple(name for name in run.automaton.outputs if values[name] and name not in bits)
+def _log_state(loop: _Run, t: float, pose: tuple[float, float]) -> None:
+    assert loop.state is not None
+    values = loop.automaton.valuation(loop.state)
+    bits = set(loop.spec.regions.bits) if loop.spec.regions is not None else set()
+    true = tuple(name for name in loop.automaton.outputs if values[name] and name not in bits)
     detail: dict[str, Detail] = {
-        "state": run.state.id,
-        "region": region_of(run.spec, run.automaton, run.state),
-        "goal": run.state.goal,
+        "state": loop.state.id,
+        "region": region_of(loop.spec, loop.automaton, loop.state),
+        "goal": loop.state.goal,
         "outputs": true,
     }
-    _log(run, t, "state", pose, detail)
+    _log(loop, t, "state", pose, detail)
 
 
 # ---------------------------------------------------------------- the trace as JSON

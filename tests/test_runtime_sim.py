@@ -378,3 +378,29 @@ def test_a_coarse_timestep_is_a_warning(tmp_path: Path) -> None:
     path.write_text(f"spec: {FIREFIGHTING}\nstart: porch\nduration: 10\nspeed: 5\n", encoding="utf-8")
     warnings = [d for d in load_scenario(path).diagnostics if d.code == "coarse-step"]
     assert len(warnings) == 1 and warnings[0].message == "the robot moves 0.5 m in one timestep"
+
+
+def test_scripted_events_hold_and_the_latest_event_of_a_sensor_decides(tmp_path: Path) -> None:
+    path = tmp_path / "holds.scenario.yaml"
+    path.write_text(
+        f"spec: {FIREFIGHTING}\nstart: porch\nduration: 8\n"
+        "events:\n"
+        "  - {sensor: fire, value: true, at: 5, for: 2}\n"  # would end at 7, but ...
+        "  - {sensor: fire, value: true, at: 6}\n"  # ... this one keeps it on
+        "  - {sensor: person, value: true, on_leaving: porch, for: 1.5}\n",
+        encoding="utf-8",
+    )
+    scenario = load_scenario(path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.spec)
+    changes = [
+        (e.t, e.detail["sensor"], e.detail["value"], e.detail["cause"])
+        for e in trace.events
+        if e.kind == "sensor"
+    ]
+    fire = [change for change in changes if change[1] == "fire"]
+    assert fire == [(5.0, "fire", True, "at 5 s")]
+    person = [change for change in changes if change[1] == "person"]
+    assert [c[2:] for c in person] == [(True, "leaving porch"), (False, "end of hold")]
+    assert person[1][0] == pytest.approx(person[0][0] + 1.5)
