@@ -404,3 +404,14 @@ def test_scripted_events_hold_and_the_latest_event_of_a_sensor_decides(tmp_path:
     person = [change for change in changes if change[1] == "person"]
     assert [c[2:] for c in person] == [(True, "leaving porch"), (False, "end of hold")]
     assert person[1][0] == pytest.approx(person[0][0] + 1.5)
+
+
+def test_a_start_the_automaton_does_not_allow_ends_the_run_at_once(tmp_path: Path) -> None:
+    path = tmp_path / "deck.scenario.yaml"  # the spec says "Robot starts in porch"
+    path.write_text(f"spec: {FIREFIGHTING}\nstart: deck\nduration: 5\n", encoding="utf-8")
+    scenario = load_scenario(path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.spec)
+    assert [e.kind for e in trace.events] == ["no-initial-state", "end"] and trace.end == "no initial state"
+    assert trace.ticks == 0 and trace.poses == ((0.0, 8.0, 1.5),)
