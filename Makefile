@@ -5,8 +5,9 @@ BIN    := $(VENV)/bin
 READY  := $(VENV)/.ready
 SPEC   ?= specs/firefighting.spec
 NAME    = $(basename $(notdir $(SPEC)))
+SCENARIO ?= specs/search_and_rescue.scenario.yaml
 
-.PHONY: compile test golden fuzz bench lint format clean
+.PHONY: compile run test golden fuzz bench lint format clean
 
 # The virtualenv is created and filled only when it is missing.
 $(READY):
@@ -17,6 +18,9 @@ $(READY):
 
 compile: $(READY)
 	$(BIN)/hindsight compile $(SPEC) -o build/$(NAME) --synth
+
+run: $(READY)
+	$(BIN)/hindsight run $(SCENARIO)
 
 test: $(READY)
 	$(BIN)/ruff check .
