@@ -21,6 +21,7 @@ from shapely import Polygon, STRtree
 from yaml.constructor import SafeConstructor
 
 from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -36,9 +37,6 @@ MIN_OVERLAP_AREA = 1e-6
 # by the random floor-plan test); with a fixed precision the overlay is robust.
 GRID_SIZE = 1e-9
 
-NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-RESERVED_WORDS = frozenset({"and", "or", "not", "implies", "iff", "true", "false", "next"})
-BIT_NAME = re.compile(r"bit[0-9]+")  # the binary region encoding's variable names
 
 _ROOT_KEYS = ("regions", "obstacles")
 _REGION_KEYS = ("name", "points")
@@ -495,11 +493,11 @@ def _check_names(entries: Iterable[_Entry], report: _Reporter) -> None:
 
 def name_problem(name: str) -> str | None:
     """Return why a name cannot name a region (as the end of a sentence), or None when it can."""
-    if NAME_PATTERN.fullmatch(name) is None:
+    if NAME_PATTERN.match(name) is None:
         return "is not a single word of letters, digits and '_' starting with a letter or '_'"
-    if name.lower() in RESERVED_WORDS:
+    if name.lower() in RESERVED:
         return f"is the reserved word '{name.lower()}'"
-    if BIT_NAME.fullmatch(name):
+    if BIT_PATTERN.match(name):
         return "is reserved for the binary region encoding (bit0, bit1, ...)"
     return None
 

@@ -18,6 +18,7 @@ from lark import Token, Transformer, v_args
 
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
 
 HEADER_KEYS = ("map", "sensors", "actions", "customs", "dialect", "initial", "encoding", "exploration")
@@ -27,65 +28,7 @@ CHOICES = {
     "encoding": ("binary", "one-hot"),
     "exploration": ("depth-first", "breadth-first"),
 }
-RESERVED = frozenset(
-    [
-        "if",
-        "then",
-        "unless",
-        "always",
-        "do",
-        "sense",
-        "visit",
-        "go",
-        "to",
-        "infinitely",
-        "often",
-        "and",
-        "or",
-        "not",
-        "implies",
-        "iff",
-        "stay",
-        "there",
-        "with",
-        "in",
-        "group",
-        "is",
-        "are",
-        "any",
-        "all",
-        "each",
-        "true",
-        "false",
-        "start",
-        "starts",
-        "end",
-        "beginning",
-        "of",
-        "you",
-        "robot",
-        "it",
-        "the",
-        "environment",
-        "env",
-        "were",
-        "was",
-        "sensing",
-        "sensed",
-        "activating",
-        "activated",
-        "did",
-        "set",
-        "reset",
-        "toggled",
-        "on",
-        "when",
-        "next",
-    ]
-)
 RESYNTHESIZE = "resynthesize"  # the special action of thesis Section 4.2.1, written re-synthesize
-BIT_PATTERN = re.compile(r"bit[0-9]+\Z")
-NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 SENTENCE_WORDS = (
     "Always",
     "Do",
