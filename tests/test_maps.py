@@ -341,6 +341,8 @@ def test_bad_region_names_all_reported() -> None:
         ("Or", "is the reserved word 'or'"),
         ("bit3", "is reserved for the binary region encoding"),
         ("porch-2", "is not a single word"),
+        ("Visit", "is the reserved word 'visit'"),  # the spec's words, not only the operators
+        ("stay", "is the reserved word 'stay'"),
     ],
 )
 def test_bad_region_name_variants(name: str, problem: str) -> None:
