@@ -5,11 +5,13 @@
 
 expand_groups and desugar_memory are the thesis's passes (groups and quantifiers, implicit memory). The
 pipeline stops before the next pass when a pass reported an error, and keeps each pass's output as
-a span-free dump for `--dump-after` and the golden files. Reading the map file is the only I/O.
+a span-free dump for `--dump-after` and the golden files. Reading the map file is the only I/O (and,
+when it is missing, listing its folder for a close name).
 """
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -158,7 +160,19 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
             f"cannot read map '{declared.name}': {error.strerror or error}",
             spec.source,
             declared.span,
-            "the map path is relative to the spec file",
+            _map_hint(path, declared.name),
         )
         return None
     return maps.load_map(Source(str(path), text), diagnostics)
+
+
+def _map_hint(path: Path, written: str) -> str:
+    """Suggest a map file of the same folder with a close name (the one place that lists a folder)."""
+    try:
+        neighbours = sorted(p.name for p in path.parent.iterdir() if p.name.endswith(".map.yaml"))
+    except OSError:
+        neighbours = []
+    close = difflib.get_close_matches(path.name, neighbours, n=1, cutoff=0.6)
+    if not close:
+        return "the map path is relative to the spec file"
+    return f"did you mean '{(Path(written).parent / close[0]).as_posix()}'? (paths are relative to the spec)"
