@@ -78,6 +78,18 @@ def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:
 # ---------------------------------------------------------------- header
 
 
+def _unclosed_bracket(error: yaml.YAMLError) -> int | None:
+    """Return where a flow list or mapping opened when YAML's complaint is that it never closed."""
+    context, where, found = (
+        getattr(error, name, None) for name in ("context", "context_mark", "problem_mark")
+    )
+    if not isinstance(context, str) or where is None or found is None:
+        return None
+    if not context.startswith(("while parsing a flow sequence", "while parsing a flow mapping")):
+        return None
+    return int(where.index) if where.line < found.line else None
+
+
 def _parse_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
     text = source.text[:end]
     try:
@@ -86,6 +98,18 @@ def _parse_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Heade
         mark = getattr(error, "problem_mark", None)
         offset = mark.index if mark is not None else 0
         problem = getattr(error, "problem", None) or str(error)
+        opened = _unclosed_bracket(error)
+        if opened is not None:  # YAML notices a missing ']' or '}' only on a later line: point at the opening
+            bracket = source.text[opened]
+            closing = "]" if bracket == "[" else "}"
+            diagnostics.error(
+                "header-syntax",
+                f"the header is not valid YAML: this '{bracket}' is never closed",
+                source,
+                Span(opened, opened + 1),
+                f"close it with '{closing}' on the same line, e.g. 'sensors: [person, fire]'",
+            )
+            return s.Header(None, (), (), ())
         diagnostics.error(
             "header-syntax", f"the header is not valid YAML: {problem}", source, Span(offset, offset + 1)
         )

@@ -326,10 +326,18 @@ def test_header_schema(text: str, word: str) -> None:
     assert marked(error).startswith(word)
 
 
-def test_header_syntax_points_at_the_problem() -> None:
+def test_header_syntax_points_at_an_unclosed_bracket_not_where_yaml_noticed() -> None:
     (error,) = parsed("sensors: [fire\nactions: [radio]\n---\n")[1]
     assert error.code == "header-syntax"
-    assert error.message.startswith("the header is not valid YAML")
+    assert error.message == "the header is not valid YAML: this '[' is never closed"
+    assert position(error) == (1, 10)
+    assert error.hint is not None and "']'" in error.hint
+
+
+def test_header_syntax_points_at_the_problem() -> None:
+    (error,) = parsed("sensors: [fire]\nactions: radio: pump\n---\n")[1]
+    assert error.code == "header-syntax"
+    assert error.message.startswith("the header is not valid YAML: mapping values are not allowed")
     assert position(error)[0] == 2
 
 
