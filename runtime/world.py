@@ -21,6 +21,7 @@ from compiler import maps
 
 ROBOT_RADIUS = 0.2  # metres
 ROBOT_MASS = 10.0  # kg; the body is driven by its velocity, the mass only matters in contacts
+_SEAM = 10 * maps.TOLERANCE  # metres
 SUBSTEP = 0.01  # seconds: pymunk moves before it resolves contacts, so small steps keep walls tight
 
 
@@ -103,8 +104,10 @@ def wall_segments(
     known: maps.Map, hidden: Sequence[maps.Region]
 ) -> tuple[tuple[tuple[float, float], tuple[float, float]], ...]:
     """Return the straight wall segments: the boundary of all regions' union and the obstacles' edges."""
-    polygons = [region.polygon for region in (*known.regions, *hidden)]
-    union = shapely.union_all(polygons, grid_size=maps.GRID_SIZE)
+    # Grown by a hair before the union and shrunk after, so that neighbours whose shared edges differ
+    # by rounding (the map loader counts them as touching) leave no sliver, and so no wall, between them.
+    grown = [region.polygon.buffer(_SEAM, join_style="mitre") for region in (*known.regions, *hidden)]
+    union = shapely.union_all(grown).buffer(-_SEAM, join_style="mitre")
     boundaries = [union.boundary, *(Polygon(o.points).boundary for o in known.obstacles)]
     segments: list[tuple[tuple[float, float], tuple[float, float]]] = []
     for boundary in boundaries:

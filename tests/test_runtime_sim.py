@@ -17,11 +17,12 @@ from backends.solver import Realizable, solve
 from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostics, render_all
 from compiler.pipeline import compile_file, compile_source
-from compiler.source import Source
+from compiler.source import Source, Span
 from runtime import motion
 from runtime.picture import draw_run
 from runtime.run import Snapshot, Trace, run, trace_to_json
 from runtime.scenario import Scenario, load_scenario
+from runtime.world import World, wall_segments
 
 ROOT = Path(__file__).resolve().parent.parent
 RADIUS = 0.2
@@ -98,6 +99,41 @@ def test_the_robot_goes_round_an_obstacle_in_its_way() -> None:
         "  - name: crate\n    points: [[4, 1], [5, 1], [5, 3], [4, 3]]\n"
     )
     _drive(world, (1.0, 2.0), "hall", "room", limit=20)
+
+
+# ---------------------------------------------------------------- the pymunk world
+
+
+def test_the_walls_keep_the_robot_in_and_a_revealed_region_becomes_known() -> None:
+    world_map = _map_of("firefighting.spec")
+    yard = maps.Region("yard", ((4.0, 0.0), (6.0, 0.0), (6.0, 3.0), (4.0, 3.0)), Span(0, 1))
+    world = World(world_map, [yard], (2.0, 1.5))
+    for _ in range(50):  # 5 s against the south wall of the porch
+        world.step((0.0, -1.0), DT)
+    x, y = world.pose()
+    assert x == pytest.approx(2.0) and y == pytest.approx(RADIUS, abs=2e-3)
+    for _ in range(30):  # east along the wall into the hidden yard: part of the world, not of the map
+        world.step((1.0, 0.0), DT)
+    assert world.pose()[0] == pytest.approx(5.0, abs=0.02) and world.region_at(world.pose()) is None
+    world.reveal("yard")
+    assert world.region_at(world.pose()) == "yard" and "yard" in world.known.names
+    for _ in range(100):  # on through the deck to its east wall
+        world.step((1.0, 0.0), DT)
+    assert world.pose()[0] == pytest.approx(10.0 - RADIUS, abs=2e-3)
+
+
+def test_neighbours_whose_edges_differ_by_rounding_have_no_wall_between_them() -> None:
+    world_map = _map_text(
+        "regions:\n"
+        "  - name: a\n    points: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
+        "  - name: b\n    points: [[2.00000003, 0], [4, 0], [4, 2], [2.00000003, 2]]\n"
+    )
+    assert world_map.neighbours("a") == ("b",)
+    assert len(wall_segments(world_map, ())) == 4
+    world = World(world_map, [], (1.0, 1.0))
+    for _ in range(40):
+        world.step((1.0, 0.0), DT)
+    assert world.pose()[0] == pytest.approx(4.0 - RADIUS, abs=2e-3) and world.region_at(world.pose()) == "b"
 
 
 # ---------------------------------------------------------------- scenario files
