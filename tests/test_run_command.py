@@ -190,3 +190,27 @@ def test_a_refused_discovery_stops_the_run_with_its_diagnostic(
     assert "found safe1 (safe_new_region): re-synthesis failed" in stdout and "[isolated-region]" in stdout
     trace = json.loads((out / "chain.trace.json").read_text())
     assert [e["kind"] for e in trace["events"]][-2:] == ["resynthesis-failed", "end"]
+
+
+def test_the_classroom_assistant_finds_an_office_then_a_classroom(tmp_path: Path) -> None:
+    """Thesis Example 2 (Listing 2): each discovery joins its group and becomes the first goal."""
+    scenario = ROOT / "specs" / "thesis" / "listing2_classroom.scenario.yaml"
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        assert main(["run", str(scenario), "-o", str(tmp_path / "out"), "--no-picture"]) == 0
+    lines = stdout.getvalue().splitlines()
+    found = [k for k, line in enumerate(lines) if ": found " in line]
+    assert [lines[k].split(": found ")[1].split(" ")[0] for k in found] == ["office2", "classroom3"]
+    assert lines[found[0] + 1].endswith("(all Offices = office2)")
+    assert lines[found[1] + 1].endswith("(all Classrooms = classroom3)")
+    step2 = read_gr1((tmp_path / "out" / "listing2_classroom.step2.gr1").read_text(), "step2.gr1")
+    assert dict(step2.groups) == {
+        "Classrooms": ("classroom1", "classroom3"),
+        "Offices": ("office1", "office2"),
+    }
+    for step in (1, 2):
+        automaton = read_automaton_json(
+            (tmp_path / "out" / f"listing2_classroom.step{step}.json").read_text()
+        )
+        spec = read_gr1((tmp_path / "out" / f"listing2_classroom.step{step}.gr1").read_text(), "step.gr1")
+        assert verify(automaton, spec).ok
