@@ -182,7 +182,11 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
             if event.hold is not None:
                 loop.reverts.append((t + event.hold, order, event.sensor, not event.value))
     for hidden in scenario.hidden:
-        if hidden.region.name not in loop.discovered and loop.place in hidden.seen_from:
+        if (
+            hidden.region.name not in loop.discovered
+            and loop.place in hidden.seen_from
+            and _borders_known_map(loop.world.known, hidden.region)
+        ):
             loop.discovered.add(hidden.region.name)
             loop.pending.append(hidden)
             _log(loop, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
@@ -192,6 +196,16 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
     for name, value in loop.readings.items():
         if before.get(name) != value:
             _log(loop, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
+
+
+def _borders_known_map(known: maps.Map, region: maps.Region) -> bool:
+    """Return whether a hidden region opens onto the known map (a region beyond another hidden one
+    cannot be seen, nor join the map, until that one is known)."""
+    polygon = region.polygon
+    return any(
+        maps.shared_boundary_length(polygon, other.polygon) > maps.MIN_SHARED_LENGTH
+        for other in known.regions
+    )
 
 
 def _fires(

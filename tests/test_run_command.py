@@ -18,9 +18,11 @@ from backends.automaton_json import read_automaton_json
 from backends.gr1_text import read_gr1
 from backends.solver import Realizable, solve
 from backends.verifier.verify import verify
+from compiler import maps
+from compiler.source import Span
 from hindsight.cli import main
 from runtime.resynthesizer import Resynthesizer
-from runtime.run import run
+from runtime.run import Discovery, Snapshot, run
 from runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -166,13 +168,12 @@ def test_a_hidden_region_overlapping_the_map_is_refused_up_front(
     assert not (tmp_path / "out").exists()
 
 
-def test_a_refused_discovery_stops_the_run_with_its_diagnostic(
+def test_a_region_beyond_a_hidden_one_is_seen_once_that_one_is_known(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """safe1 borders only danger1, but both are seen from r2 and safe1 comes first: it cannot join yet."""
-    text = RESCUE.read_text().replace(
-        "spec: search_and_rescue.spec", f"spec: {ROOT / 'specs' / 'search_and_rescue.spec'}"
-    )
+    """safe1 borders only danger1; both are seen from r2, safe1 listed first: danger1 must come first."""
+    spec = ROOT / "specs" / "search_and_rescue.spec"
+    text = RESCUE.read_text().replace("spec: search_and_rescue.spec", f"spec: {spec}")
     head = text[: text.index("hidden:")]
     scenario = tmp_path / "chain.scenario.yaml"
     scenario.write_text(
@@ -184,12 +185,38 @@ def test_a_refused_discovery_stops_the_run_with_its_diagnostic(
         + "     sensor: dangerous_new_region, seen_from: [r2]}\n"
     )
     out = tmp_path / "out"
-    assert main(["run", str(scenario), "-o", str(out), "--no-picture"]) == 1
+    assert main(["run", str(scenario), "-o", str(out), "--no-picture"]) == 0
     stdout = capsys.readouterr().out
-    assert "ended by resynthesis failed" in stdout
-    assert "found safe1 (safe_new_region): re-synthesis failed" in stdout and "[isolated-region]" in stdout
-    trace = json.loads((out / "chain.trace.json").read_text())
-    assert [e["kind"] for e in trace["events"]][-2:] == ["resynthesis-failed", "end"]
+    found = [line.split(": found ")[1].split(" ")[0] for line in stdout.splitlines() if ": found " in line]
+    assert found == ["danger1", "safe1"]
+    step2 = read_gr1((out / "chain.step2.gr1").read_text(), "step2.gr1")
+    assert step2.regions is not None
+    assert dict(zip(step2.regions.regions, step2.regions.adjacency, strict=True))["safe1"] == ("danger1",)
+
+
+def test_the_hook_refuses_a_region_that_cannot_join_the_map() -> None:
+    """Called directly with a region bordering nothing known, the hook says why and returns None."""
+    scenario = load_scenario(RESCUE)
+    spec = scenario.compilation.spec
+    result = solve(spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    hook = Resynthesizer(scenario.compilation, scenario.source)
+    far = maps.Region("safe1", ((20.0, 20.0), (22.0, 20.0), (22.0, 22.0), (20.0, 22.0)), Span(0, 0))
+    outputs = {name: False for name in result.automaton.outputs if not name.startswith("bit")}
+    snapshot = Snapshot(
+        region="r2",
+        outputs=outputs,
+        sensors={name: False for name in spec.inputs},
+        goal=0,
+        discovery=Discovery(far, "safe_new_region"),
+        spec=spec,
+        known=scenario.world,
+        time=3.0,
+    )
+    assert hook(snapshot) is None
+    (step,) = hook.steps
+    assert step.automaton is None and step.failure is not None and "[isolated-region]" in step.failure
+    assert hook.compilation is scenario.compilation  # the mission is unchanged
 
 
 def test_the_classroom_assistant_finds_an_office_then_a_classroom(tmp_path: Path) -> None:
