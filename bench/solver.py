@@ -214,7 +214,7 @@ def main() -> None:
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--child", nargs=3, metavar=("TOOL", "MODE", "CASE"), help=argparse.SUPPRESS)
-    parser.add_argument("--sizes", default="4,8,12,16,20,24,28", help="grid sides (default 4,8,12,16,20,24,28)")
+    parser.add_argument("--sizes", default="4,8,12,16,20,24,28", help="grid sides (default: 4 to 28 by 4)")
     parser.add_argument("--goals", type=int, default=4, help="corners the robot visits (1-4, default 4)")
     parser.add_argument("--timeout", type=float, default=300, help="seconds per run (default 300)")
     parser.add_argument("--no-omega", action="store_true", help="skip omega")
