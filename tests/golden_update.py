@@ -1,9 +1,11 @@
 """The golden files: what every bundled spec compiles to, computed here, and `make golden` to rewrite them.
 
-In: `specs/**/*.spec`. Out: for a spec `specs/X.spec`, `golden/X/` with `<pass>.txt` (the dump after
-each pass), every file `hindsight compile --synth` writes (text targets and automaton files; never
-pictures, which are not drawn here) and `run.txt` (its exit code, stdout and stderr). For
-`specs/errors/Y.spec`, `golden/errors/Y.txt`: the line `exit: N`, then the exact stderr.
+In: `specs/**/*.spec` and `specs/**/*.scenario.yaml`. Out: for a spec `specs/X.spec`, `golden/X/` with
+`<pass>.txt` (the dump after each pass), every file `hindsight compile --synth` writes (text targets and
+automaton files; never pictures, which are not drawn here) and `run.txt` (its exit code, stdout and
+stderr). For `specs/errors/Y.spec`, `golden/errors/Y.txt`: the line `exit: N`, then the exact stderr.
+For a scenario `specs/Z.scenario.yaml`, `golden/scenarios/Z/`: every file `hindsight run --no-picture`
+writes (the trace, the first automaton, each re-synthesis's mission and automaton) and `run.txt`.
 `python -m tests.golden_update` rewrites every golden, deletes orphans and prints what changed;
 tests/test_golden.py compares.
 """
@@ -33,6 +35,35 @@ PICTURES = (".png", ".svg", ".pdf")
 def spec_paths() -> list[str]:
     """Return every bundled spec, relative to the repository, in sorted order."""
     return sorted(path.relative_to(REPO).as_posix() for path in SPECS.rglob("*.spec"))
+
+
+def scenario_paths() -> list[str]:
+    """Return every bundled scenario, relative to the repository, in sorted order."""
+    return sorted(path.relative_to(REPO).as_posix() for path in SPECS.rglob("*.scenario.yaml"))
+
+
+def scenario_golden_path(scenario: str) -> Path:
+    """Return the golden directory of a scenario: golden/scenarios/<its path under specs/, no suffix>."""
+    relative = Path(scenario).relative_to("specs").as_posix().removesuffix(".scenario.yaml")
+    return GOLDEN / "scenarios" / relative
+
+
+def expected_scenario_files(scenario: str) -> dict[str, str]:
+    """Return the golden files of a scenario: what `hindsight run --no-picture` writes, and run.txt."""
+    with tempfile.TemporaryDirectory() as directory:
+        output = Path(directory) / "out"
+        code, stdout, stderr = run_cli("run", scenario, "-o", str(output), "--no-picture")
+        files = {
+            path.relative_to(output).as_posix(): path.read_text(encoding="utf-8")
+            for path in sorted(output.rglob("*"))
+            if path.is_file()
+        }
+    stdout = stdout.replace(str(output), "OUT")
+    files["run.txt"] = f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
+    return files
+
+
+cached_expected_scenario_files = functools.cache(expected_scenario_files)
 
 
 def is_error_spec(spec: str) -> bool:
@@ -126,6 +157,10 @@ def expected_goldens() -> dict[Path, str]:
             directory = golden_path(spec)
             for name, text in cached_expected_files(spec).items():
                 goldens[directory / name] = text
+    for scenario in scenario_paths():
+        directory = scenario_golden_path(scenario)
+        for name, text in cached_expected_scenario_files(scenario).items():
+            goldens[directory / name] = text
     return goldens
 
 

@@ -42,6 +42,17 @@ def test_error_spec_matches_its_golden_stderr(spec: str) -> None:
     _compare(golden.golden_path(spec), golden.expected_error(spec))
 
 
+@pytest.mark.parametrize("scenario", golden.scenario_paths())
+def test_scenario_run_matches_its_golden_directory(scenario: str) -> None:
+    """A run is deterministic (fixed timestep, seeded noise), so its trace and automata are goldens."""
+    directory = golden.scenario_golden_path(scenario)
+    expected = golden.cached_expected_scenario_files(scenario)
+    stale = sorted(p.name for p in directory.glob("*") if p.is_file() and p.name not in expected)
+    for name, text in sorted(expected.items()):
+        _compare(directory / name, text)
+    assert not stale, f"{directory.relative_to(golden.REPO)} has files this run no longer writes: {stale}"
+
+
 def test_no_golden_is_an_orphan() -> None:
     expected: set[Path] = set()
     for spec in SPECS:
@@ -50,6 +61,9 @@ def test_no_golden_is_an_orphan() -> None:
             expected.add(path)
         else:
             expected.update(path / name for name in golden.cached_expected_files(spec))
+    for scenario in golden.scenario_paths():
+        directory = golden.scenario_golden_path(scenario)
+        expected.update(directory / name for name in golden.cached_expected_scenario_files(scenario))
     orphans = [str(p.relative_to(golden.REPO)) for p in golden.orphans(expected)]
     assert not orphans, f"golden files with no spec behind them (run `make golden`): {orphans}"
 
