@@ -2,7 +2,8 @@
 
 In: the map the run started with, the hidden regions of the scenario and the `Trace`. Out: a PNG.
 Regions are filled and labelled, obstacles hatched, hidden regions dashed until the trace reveals
-them; markers show state changes, discoveries, re-syntheses and broken assumptions. A matplotlib
+them; markers show state changes, sensors turning on, discoveries, re-syntheses and broken
+assumptions. A matplotlib
 `Figure` without pyplot, so it draws with the Agg canvas and needs no display.
 """
 
@@ -140,4 +141,31 @@ def _events(axes: Axes, events: Sequence[Event]) -> list[Line2D]:
         handles.append(
             Line2D([], [], marker=marker, color=colour, linestyle="none", markersize=size**0.5, label=label)
         )
+    handles.extend(_sensor_onsets(axes, events))
     return handles
+
+
+def _sensor_onsets(axes: Axes, events: Sequence[Event]) -> list[Line2D]:
+    """Mark where each sensor turned true (not by a discovery), labelled with its name and time, as the
+    thesis's Fig. 5.2 marks the events that set a memory."""
+    onsets = [
+        event
+        for event in events
+        if event.kind == "sensor"
+        and event.detail.get("value") is True
+        and event.detail.get("cause") != "discovery"
+    ]
+    if not onsets:
+        return []
+    axes.scatter([e.x for e in onsets], [e.y for e in onsets], marker="v", s=70, c="#ff7f0e", zorder=5)
+    for event in onsets:
+        axes.annotate(
+            f"{event.detail['sensor']} ({event.t:g} s)",
+            (event.x, event.y),
+            xytext=(6, -12),
+            textcoords="offset points",
+            fontsize=7,
+            color="#a04e00",
+            zorder=7,
+        )
+    return [Line2D([], [], marker="v", color="#ff7f0e", linestyle="none", markersize=8, label="sensor on")]
