@@ -9,7 +9,6 @@ appends a region discovered at run time (re-synthesis) after the same checks.
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -18,11 +17,11 @@ from typing import Literal
 import shapely
 import yaml
 from shapely import Polygon, STRtree
-from yaml.constructor import SafeConstructor
 
 from compiler.diagnostics import Diagnostics, did_you_mean
 from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
+from compiler.yaml_nodes import error_offset, node_span, read_point
 
 Point = tuple[float, float]
 
@@ -231,10 +230,6 @@ class _Reporter:
         return self.source.line_col(span.start)[0]
 
 
-def _span(node: yaml.Node) -> Span:
-    return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
-
-
 # libyaml when PyYAML was built with it (ten times faster on big maps); its marks count characters too.
 _FAST_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
@@ -250,22 +245,13 @@ def _compose(source: Source, report: _Reporter) -> yaml.Node | None:
             report.error(
                 "map-syntax",
                 f"the map is not valid YAML: {_yaml_problem(error, report)}",
-                Span(_yaml_offset(error), _yaml_offset(error) + 1),
+                Span(error_offset(error), error_offset(error) + 1),
                 "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
             )
             return None
     if root is None:
         report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
     return root
-
-
-def _yaml_offset(error: yaml.YAMLError) -> int:
-    """Return where the YAML reader gave up: the problem's position, else the context's, else 0."""
-    if isinstance(error, yaml.MarkedYAMLError):
-        mark = error.problem_mark or error.context_mark
-        return mark.index if mark is not None else 0
-    position = getattr(error, "position", 0)  # yaml.reader.ReaderError: a character it cannot read
-    return position if isinstance(position, int) else 0
 
 
 def _yaml_problem(error: yaml.YAMLError, report: _Reporter) -> str:
@@ -287,7 +273,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
         report.error(
             "map-schema",
             "a map is a mapping with a 'regions' list",
-            _span(root),
+            node_span(root),
             "start the file with 'regions:'",
         )
         return []
@@ -298,7 +284,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
             report.error(
                 "map-schema",
                 "the map has no 'regions' list",
-                _span(root.value[0][0]) if root.value else _span(root),
+                node_span(root.value[0][0]) if root.value else node_span(root),
                 "list the regions under 'regions:'",
             )
     else:
@@ -307,7 +293,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
             report.error(
                 "empty-map",
                 "the map has no regions",
-                _span(keys["regions"]),
+                node_span(keys["regions"]),
                 "a map needs at least one region: '- name: NAME' with 'points: [[x, y], ...]'",
             )
         entries.extend(regions)
@@ -336,11 +322,11 @@ def _read_keys(
             report.error(
                 "map-schema",
                 f"unknown key '{shown}' in {where}",
-                _span(key_node),
+                node_span(key_node),
                 hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
             )
         elif key in values:
-            report.error("map-schema", f"key '{key}' appears twice in {where}", _span(key_node))
+            report.error("map-schema", f"key '{key}' appears twice in {where}", node_span(key_node))
         else:
             values[key] = value_node
     return values
@@ -360,7 +346,7 @@ def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Re
         report.error(
             "map-schema",
             f"'{kind}s' must be a list of {kind}s",
-            _span(node),
+            node_span(node),
             f"write each {kind} as an item '- name: NAME' with 'points: [[x, y], ...]'",
         )
         return []
@@ -374,7 +360,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
         report.error(
             "map-schema",
             f"a {kind} must be a mapping with 'name' and 'points'",
-            _span(node),
+            node_span(node),
             f"write the {kind} as '- name: NAME' with 'points: [[x, y], ...]' on the next line",
         )
         return None
@@ -385,10 +371,12 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     if name_node is None:
         if not _misspelt(node, "name"):
             report.error(
-                "map-schema", f"{where} has no 'name'", _span(node.value[0][0]) if node.value else _span(node)
+                "map-schema",
+                f"{where} has no 'name'",
+                node_span(node.value[0][0]) if node.value else node_span(node),
             )
     elif not isinstance(name_node, yaml.ScalarNode) or not name_node.value:
-        report.error("map-schema", f"{where} needs a name, a single word", _span(name_node))
+        report.error("map-schema", f"{where} needs a name, a single word", node_span(name_node))
     else:
         name = str(name_node.value)
     shown = f"{kind} '{name}'" if name else where
@@ -398,14 +386,14 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
             report.error(
                 "map-schema",
                 f"{shown} has no 'points'",
-                _span(name_node) if name_node is not None else _span(node),
+                node_span(name_node) if name_node is not None else node_span(node),
                 "add 'points: [[x, y], ...]', the corners in order around the boundary",
             )
     else:
         points = _read_points(points_node, shown, report)
     if name is None or name_node is None or points_node is None:
         return None
-    return _Entry(kind, name, _span(name_node), points, _span(points_node))
+    return _Entry(kind, name, node_span(name_node), points, node_span(points_node))
 
 
 def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point, ...] | None:
@@ -414,53 +402,23 @@ def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point,
         report.error(
             "map-schema",
             f"the points of {shown} must be a list of [x, y] pairs",
-            _span(node),
+            node_span(node),
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
         )
         return None
     points: list[Point] = []
     for item in node.value:
-        point = _read_point(item)
+        point = read_point(item)
         if point is None:
             report.error(
                 "map-schema",
                 f"a point of {shown} is not a pair of finite numbers",
-                _span(item),
+                node_span(item),
                 "write each point as [x, y] in metres, for example [2.5, 0]",
             )
         else:
             points.append(point)
     return tuple(points) if len(points) == len(node.value) else None
-
-
-def _read_point(node: yaml.Node) -> Point | None:
-    if not isinstance(node, yaml.SequenceNode) or len(node.value) != 2:
-        return None
-    x, y = (_read_number(item) for item in node.value)
-    return (x, y) if x is not None and y is not None else None
-
-
-_CONSTRUCTOR = SafeConstructor()
-
-
-def _read_number(node: yaml.Node) -> float | None:
-    """Return the value of a number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
-    if not isinstance(node, yaml.ScalarNode):
-        return None
-    value: float
-    match node.tag:
-        case "tag:yaml.org,2002:int":
-            value = float(_CONSTRUCTOR.construct_yaml_int(node))
-        case "tag:yaml.org,2002:float":
-            value = float(_CONSTRUCTOR.construct_yaml_float(node))
-        case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
-            try:
-                value = float(node.value)
-            except ValueError:
-                return None
-        case _:
-            return None
-    return value if math.isfinite(value) else None
 
 
 # ---------------------------------------------------------------- checks

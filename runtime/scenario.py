@@ -9,7 +9,6 @@ at the offending key or value (docs/runtime.md describes the format).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -17,12 +16,12 @@ from pathlib import Path
 import shapely
 import yaml
 from shapely import Polygon
-from yaml.constructor import SafeConstructor
 
 from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, did_you_mean
 from compiler.pipeline import Compilation, compile_file
 from compiler.source import Source, Span
+from compiler.yaml_nodes import error_offset, node_span, read_boolean, read_number, read_point, scalar
 
 # ---------------------------------------------------------------- the scenario
 
@@ -138,7 +137,9 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> Scenario | None:
     keys = reader.keys(root, _KEYS, "the scenario")
     for key in _REQUIRED:
         if key not in keys and not reader.misspelt(root, key):
-            reader.error("scenario-schema", f"the scenario has no '{key}'", _span(root), _REQUIRED_HINTS[key])
+            reader.error(
+                "scenario-schema", f"the scenario has no '{key}'", node_span(root), _REQUIRED_HINTS[key]
+            )
     compilation = _compile(reader, keys.get("spec"))
     numbers = _read_numbers(reader, keys)
     if compilation is None:
@@ -148,7 +149,7 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> Scenario | None:
         reader.error(
             "scenario-schema",
             "the scenario's spec has no map, so there is nowhere to drive",
-            _span(keys["spec"]),
+            node_span(keys["spec"]),
             "give the spec a 'map:' in its header",
         )
         return None
@@ -199,7 +200,7 @@ def _compile(reader: _Reader, node: yaml.Node | None) -> Compilation | None:
         reader.error(
             "spec-not-found",
             f"cannot read spec '{name}'",
-            _span(node),
+            node_span(node),
             f"the spec path is relative to the scenario file (looked for {path})",
         )
         return None
@@ -230,14 +231,14 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
         if node is None:
             good = good and key in values
             continue
-        value = _number(node)
+        value = read_number(node)
         if value is None or not fits(value):
-            reader.error("scenario-schema", f"'{key}' must be {wanted}", _span(node))
+            reader.error("scenario-schema", f"'{key}' must be {wanted}", node_span(node))
             good = False
         else:
             values[key] = value
     if good and values["dt"] > values["duration"]:
-        reader.error("scenario-schema", "'dt' is longer than 'duration'", _span(keys["dt"]))
+        reader.error("scenario-schema", "'dt' is longer than 'duration'", node_span(keys["dt"]))
         good = False
     stride = values["speed"] * values["dt"]
     if good and stride > MAX_STRIDE:
@@ -246,7 +247,7 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
             "coarse-step",
             f"the robot moves {stride:g} m in one timestep",
             reader.source,
-            _span(where) if where is not None else None,
+            node_span(where) if where is not None else None,
             f"keep speed × dt under {MAX_STRIDE:g} m, or the robot may jump past where it should stop",
         )
     return values if good else None
@@ -272,22 +273,24 @@ def _read_initial(
         reader.error(
             "scenario-schema",
             "'sensors' must map sensor names to their initial values",
-            _span(node),
+            node_span(node),
             "write for example 'sensors: {fire: false, person: true}'",
         )
         return {}
     values: dict[str, bool] = {}
     for key_node, value_node in node.value:
-        name = _scalar(key_node)
+        name = scalar(key_node)
         if name is None or not _sensor_fits(reader, key_node, name, sensors, driven):
             continue
-        value = _boolean(value_node)
+        value = read_boolean(value_node)
         if value is None:
             reader.error(
-                "scenario-schema", f"the initial value of '{name}' must be true or false", _span(value_node)
+                "scenario-schema",
+                f"the initial value of '{name}' must be true or false",
+                node_span(value_node),
             )
         elif name in values:
-            reader.error("scenario-schema", f"sensor '{name}' is given twice", _span(key_node))
+            reader.error("scenario-schema", f"sensor '{name}' is given twice", node_span(key_node))
         else:
             values[name] = value
     return values
@@ -301,7 +304,7 @@ def _sensor_fits(
         reader.error(
             "scenario-schema",
             f"sensor '{name}' reports hidden region '{driven[name]}' and cannot be scripted",
-            _span(node),
+            node_span(node),
             "a new-region sensor is true from when its region is seen until the robot re-synthesizes",
         )
         return False
@@ -339,7 +342,7 @@ def _read_event(
         reader.error(
             "scenario-schema",
             "an event must be a mapping",
-            _span(node),
+            node_span(node),
             "write for example '- {sensor: fire, value: true, at: 12.5}'",
         )
         return None
@@ -348,7 +351,7 @@ def _read_event(
     sensor = None
     if "sensor" not in keys:
         if not reader.misspelt(node, "sensor"):
-            reader.error("scenario-schema", "the event has no 'sensor'", _span(node))
+            reader.error("scenario-schema", "the event has no 'sensor'", node_span(node))
         good = False
     else:
         sensor = reader.text(keys["sensor"], "the event's sensor", "write the name of a sensor of the spec")
@@ -359,23 +362,25 @@ def _read_event(
             reader.error(
                 "scenario-schema",
                 "the event has no 'value'",
-                _span(node),
+                node_span(node),
                 "add 'value: true' or 'value: false'",
             )
         good = False
-    elif (value := _boolean(keys["value"])) is None:
-        reader.error("scenario-schema", "the event's 'value' must be true or false", _span(keys["value"]))
+    elif (value := read_boolean(keys["value"])) is None:
+        reader.error("scenario-schema", "the event's 'value' must be true or false", node_span(keys["value"]))
         good = False
     trigger = _read_trigger(reader, node, keys, regions)
     hold = None
     if "for" in keys:
-        hold = _number(keys["for"])
+        hold = read_number(keys["for"])
         if hold is None or hold <= 0:
-            reader.error("scenario-schema", "'for' must be a positive number of seconds", _span(keys["for"]))
+            reader.error(
+                "scenario-schema", "'for' must be a positive number of seconds", node_span(keys["for"])
+            )
             good = False
     if not good or trigger is None or sensor is None or value is None:
         return None
-    return SensorEvent(sensor, value, trigger, hold, _span(node))
+    return SensorEvent(sensor, value, trigger, hold, node_span(node))
 
 
 def _read_trigger(
@@ -387,15 +392,17 @@ def _read_trigger(
             "scenario-schema",
             "an event needs exactly one of 'at', 'on_entering', 'on_leaving'"
             + (f" (it has {', '.join(repr(k) for k in given)})" if given else ""),
-            _span(keys[given[1]]) if len(given) > 1 else _span(node),
+            node_span(keys[given[1]]) if len(given) > 1 else node_span(node),
             "'at: SECONDS' for a time, 'on_entering: REGION' or 'on_leaving: REGION' for the robot's moves",
         )
         return None
     key = given[0]
     if key == "at":
-        time = _number(keys[key])
+        time = read_number(keys[key])
         if time is None or time < 0:
-            reader.error("scenario-schema", "'at' must be a time in seconds, zero or more", _span(keys[key]))
+            reader.error(
+                "scenario-schema", "'at' must be a time in seconds, zero or more", node_span(keys[key])
+            )
             return None
         return At(time)
     name = reader.text(keys[key], f"'{key}'", "write the name of a region")
@@ -460,7 +467,7 @@ def _read_hidden_entry(
         reader.error(
             "scenario-schema",
             "a hidden region must be a mapping with 'name', 'points' and 'sensor'",
-            _span(node),
+            node_span(node),
             "write '- name: NAME', 'points: [[x, y], ...]' and 'sensor: SENSOR' on separate lines",
         )
         return None
@@ -468,7 +475,7 @@ def _read_hidden_entry(
     for key in ("name", "points", "sensor"):
         if key not in keys and not reader.misspelt(node, key):
             reader.error(
-                "scenario-schema", f"the hidden region has no '{key}'", _span(node), _HIDDEN_HINTS[key]
+                "scenario-schema", f"the hidden region has no '{key}'", node_span(node), _HIDDEN_HINTS[key]
             )
     name = reader.text(keys["name"], "a hidden region's name", "a single word") if "name" in keys else None
     points = _read_points(reader, keys["points"], name) if "points" in keys else None
@@ -484,11 +491,11 @@ def _read_hidden_entry(
     if name is None or points is None or sensor is None or ("seen_from" in keys and seen_from is None):
         return None
     return _HiddenEntry(
-        maps.Region(name, points, _span(keys["name"])),
+        maps.Region(name, points, node_span(keys["name"])),
         sensor,
         seen_from,
-        _span(keys["points"]),
-        _span(keys["seen_from"]) if "seen_from" in keys else None,
+        node_span(keys["points"]),
+        node_span(keys["seen_from"]) if "seen_from" in keys else None,
     )
 
 
@@ -502,12 +509,12 @@ _HIDDEN_HINTS = {
 def _read_points(reader: _Reader, node: yaml.Node, name: str | None) -> tuple[maps.Point, ...] | None:
     shown = f"hidden region '{name}'" if name else "a hidden region"
     pairs = node.value if isinstance(node, yaml.SequenceNode) else None
-    points = [_point(item) for item in pairs] if pairs is not None else [None]
+    points = [read_point(item) for item in pairs] if pairs is not None else [None]
     if pairs is None or any(point is None for point in points):
         reader.error(
             "scenario-schema",
             f"the points of {shown} must be a list of [x, y] pairs of numbers",
-            _span(node),
+            node_span(node),
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
         )
         return None
@@ -519,7 +526,7 @@ def _read_names(reader: _Reader, node: yaml.Node, names: Sequence[str]) -> tuple
         reader.error(
             "scenario-schema",
             "'seen_from' must be a list of region names",
-            _span(node),
+            node_span(node),
             "write [REGION, ...]",
         )
         return None
@@ -622,8 +629,7 @@ class _Reader:
         try:
             root = yaml.compose(self.source.text, Loader=yaml.SafeLoader)
         except yaml.MarkedYAMLError as error:
-            mark = error.problem_mark or error.context_mark
-            offset = mark.index if mark is not None else 0
+            offset = error_offset(error)
             problem = error.problem or error.context or "unreadable YAML"
             self.error(
                 "scenario-syntax", f"the scenario is not valid YAML: {problem}", Span(offset, offset + 1)
@@ -636,7 +642,7 @@ class _Reader:
             self.error(
                 "scenario-schema",
                 "a scenario is a mapping with 'spec', 'start' and 'duration'",
-                _span(root) if root is not None else Span(0, 1),
+                node_span(root) if root is not None else Span(0, 1),
                 "start the file with 'spec: PATH'",
             )
             return None
@@ -646,25 +652,25 @@ class _Reader:
         """Return a mapping's values by key; report unknown and repeated keys."""
         values: dict[str, yaml.Node] = {}
         for key_node, value_node in node.value:
-            key = _scalar(key_node)
+            key = scalar(key_node)
             if key not in allowed:
                 shown = key if key is not None else "a non-text key"
                 hint = did_you_mean(key, allowed) if key is not None else None
                 self.error(
                     "scenario-schema",
                     f"unknown key '{shown}' in {where}",
-                    _span(key_node),
+                    node_span(key_node),
                     hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
                 )
             elif key in values:
-                self.error("scenario-schema", f"key '{key}' appears twice in {where}", _span(key_node))
+                self.error("scenario-schema", f"key '{key}' appears twice in {where}", node_span(key_node))
             else:
                 values[key] = value_node
         return values
 
     def misspelt(self, node: yaml.MappingNode, key: str) -> bool:
         """Tell whether the mapping has an unknown key close to `key` (already reported with a hint)."""
-        written = (word for k, _ in node.value if (word := _scalar(k)) is not None)
+        written = (word for k, _ in node.value if (word := scalar(k)) is not None)
         return any(word != key and did_you_mean(word, (key,)) for word in written)
 
     def items(self, node: yaml.Node | None, key: str, hint: str) -> list[yaml.Node]:
@@ -672,18 +678,18 @@ class _Reader:
         if node is None or _is_empty(node):
             return []
         if not isinstance(node, yaml.SequenceNode):
-            self.error("scenario-schema", f"'{key}' must be a list", _span(node), hint)
+            self.error("scenario-schema", f"'{key}' must be a list", node_span(node), hint)
             return []
         return list(node.value)
 
     def text(self, node: yaml.Node, what: str, hint: str) -> str | None:
         """Return a plain text value, or report that it must be one."""
-        value = _scalar(node)
+        value = scalar(node)
         if value is None or not value:
             self.error(
                 "scenario-schema",
                 f"{what} must be a name or a path, not a list or mapping",
-                _span(node),
+                node_span(node),
                 hint,
             )
             return None
@@ -694,56 +700,12 @@ class _Reader:
         self.error(
             "unknown-name",
             f"unknown {kind} '{name}'",
-            _span(node),
+            node_span(node),
             did_you_mean(name, known) or f"the {kind}s of the spec are: {listed}",
         )
-
-
-def _span(node: yaml.Node) -> Span:
-    return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
-
-
-def _scalar(node: yaml.Node) -> str | None:
-    return str(node.value) if isinstance(node, yaml.ScalarNode) else None
 
 
 def _is_empty(node: yaml.Node) -> bool:
     if isinstance(node, yaml.ScalarNode):
         return bool(node.tag == "tag:yaml.org,2002:null")
     return isinstance(node, yaml.SequenceNode | yaml.MappingNode) and not node.value
-
-
-_CONSTRUCTOR = SafeConstructor()
-
-
-def _number(node: yaml.Node) -> float | None:
-    """Return the value of a number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
-    if not isinstance(node, yaml.ScalarNode):
-        return None
-    value: float
-    match node.tag:
-        case "tag:yaml.org,2002:int":
-            value = float(_CONSTRUCTOR.construct_yaml_int(node))
-        case "tag:yaml.org,2002:float":
-            value = float(_CONSTRUCTOR.construct_yaml_float(node))
-        case "tag:yaml.org,2002:str" if not node.style:
-            try:
-                value = float(node.value)
-            except ValueError:
-                return None
-        case _:
-            return None
-    return value if math.isfinite(value) else None
-
-
-def _boolean(node: yaml.Node) -> bool | None:
-    if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:bool":
-        return bool(_CONSTRUCTOR.construct_yaml_bool(node))
-    return None
-
-
-def _point(node: yaml.Node) -> maps.Point | None:
-    if not isinstance(node, yaml.SequenceNode) or len(node.value) != 2:
-        return None
-    x, y = (_number(item) for item in node.value)
-    return (x, y) if x is not None and y is not None else None

@@ -1,0 +1,73 @@
+"""Values read from PyYAML node trees, with the source span of each node: shared by the YAML readers.
+
+The map reader (`maps.py`) and the runtime's scenario reader compose YAML into nodes (not Python
+values) so that every diagnostic can point at the node it is about; these helpers read numbers, points,
+booleans and text from nodes the same way in both, and find where a YAML error happened.
+"""
+
+from __future__ import annotations
+
+import math
+
+import yaml
+from yaml.constructor import SafeConstructor
+
+from compiler.source import Span
+
+Point = tuple[float, float]
+
+_CONSTRUCTOR = SafeConstructor()
+
+
+def node_span(node: yaml.Node) -> Span:
+    """Return the node's place in the text (at least one character, for the carets)."""
+    return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
+
+
+def scalar(node: yaml.Node) -> str | None:
+    """Return a scalar node's text, or None for a list or mapping."""
+    return str(node.value) if isinstance(node, yaml.ScalarNode) else None
+
+
+def read_number(node: yaml.Node) -> float | None:
+    """Return the value of a finite number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
+    if not isinstance(node, yaml.ScalarNode):
+        return None
+    value: float
+    match node.tag:
+        case "tag:yaml.org,2002:int":
+            value = float(_CONSTRUCTOR.construct_yaml_int(node))
+        case "tag:yaml.org,2002:float":
+            value = float(_CONSTRUCTOR.construct_yaml_float(node))
+        case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
+            try:
+                value = float(node.value)
+            except ValueError:
+                return None
+        case _:
+            return None
+    return value if math.isfinite(value) else None
+
+
+def read_point(node: yaml.Node) -> Point | None:
+    """Return an [x, y] pair of finite numbers, or None."""
+    if not isinstance(node, yaml.SequenceNode) or len(node.value) != 2:
+        return None
+    x, y = (read_number(item) for item in node.value)
+    return (x, y) if x is not None and y is not None else None
+
+
+def read_boolean(node: yaml.Node) -> bool | None:
+    """Return a YAML boolean's value (true, false, yes, no, ...), or None for anything else."""
+    if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:bool":
+        return bool(_CONSTRUCTOR.construct_yaml_bool(node))
+    return None
+
+
+def error_offset(error: yaml.YAMLError) -> int:
+    """Return where the YAML reader gave up: the problem's position, else the context's, else 0."""
+    if isinstance(error, yaml.MarkedYAMLError):
+        mark = error.problem_mark or error.context_mark
+        return mark.index if mark is not None else 0
+    position = getattr(error, "position", 0)  # yaml.reader.ReaderError: a character it cannot read
+    return position if isinstance(position, int) else 0
