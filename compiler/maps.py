@@ -9,6 +9,7 @@ appends a region discovered at run time (re-synthesis) after the same checks.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -18,10 +19,10 @@ import shapely
 import yaml
 from shapely import Polygon, STRtree
 
-from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.diagnostics import Diagnostics
 from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
-from compiler.yaml_nodes import error_offset, node_span, read_point
+from compiler.yaml_nodes import error_offset, has_misspelt_key, node_span, read_keys, read_point
 
 Point = tuple[float, float]
 
@@ -280,7 +281,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
     keys = _read_keys(root, _ROOT_KEYS, "the map", report)
     entries: list[_Entry] = []
     if "regions" not in keys:
-        if not _misspelt(root, "regions"):
+        if not has_misspelt_key(root, "regions"):
             report.error(
                 "map-schema",
                 "the map has no 'regions' list",
@@ -312,30 +313,8 @@ def _is_empty(node: yaml.Node) -> bool:
 def _read_keys(
     node: yaml.MappingNode, allowed: tuple[str, ...], where: str, report: _Reporter
 ) -> dict[str, yaml.Node]:
-    """Return the values of a mapping by key; report unknown and repeated keys."""
-    values: dict[str, yaml.Node] = {}
-    for key_node, value_node in node.value:
-        key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
-        if key not in allowed:
-            shown = key if isinstance(key, str) else "a non-text key"
-            hint = did_you_mean(key, allowed) if isinstance(key, str) else None
-            report.error(
-                "map-schema",
-                f"unknown key '{shown}' in {where}",
-                node_span(key_node),
-                hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
-            )
-        elif key in values:
-            report.error("map-schema", f"key '{key}' appears twice in {where}", node_span(key_node))
-        else:
-            values[key] = value_node
-    return values
-
-
-def _misspelt(node: yaml.MappingNode, key: str) -> bool:
-    """Return whether the mapping has an unknown key close to `key` (already reported with a hint)."""
-    written = (k.value for k, _ in node.value if isinstance(k, yaml.ScalarNode) and isinstance(k.value, str))
-    return any(word != key and did_you_mean(word, (key,)) for word in written)
+    """Return the values of a mapping by key; report unknown and repeated keys as map-schema."""
+    return read_keys(node, allowed, where, functools.partial(report.error, "map-schema"))
 
 
 def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> list[_Entry]:
@@ -369,7 +348,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     name_node, points_node = keys.get("name"), keys.get("points")
     name = None
     if name_node is None:
-        if not _misspelt(node, "name"):
+        if not has_misspelt_key(node, "name"):
             report.error(
                 "map-schema",
                 f"{where} has no 'name'",
@@ -382,7 +361,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     shown = f"{kind} '{name}'" if name else where
     points = None
     if points_node is None:
-        if not _misspelt(node, "points"):
+        if not has_misspelt_key(node, "points"):
             report.error(
                 "map-schema",
                 f"{shown} has no 'points'",

@@ -8,13 +8,16 @@ booleans and text from nodes the same way in both, and find where a YAML error h
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import yaml
 from yaml.constructor import SafeConstructor
 
+from compiler.diagnostics import did_you_mean
 from compiler.source import Span
 
 Point = tuple[float, float]
+Report = Callable[[str, Span, str | None], None]  # (message, span, hint): an error of the reader's code
 
 _CONSTRUCTOR = SafeConstructor()
 
@@ -71,3 +74,31 @@ def error_offset(error: yaml.YAMLError) -> int:
         return mark.index if mark is not None else 0
     position = getattr(error, "position", 0)  # yaml.reader.ReaderError: a character it cannot read
     return position if isinstance(position, int) else 0
+
+
+def read_keys(
+    node: yaml.MappingNode, allowed: tuple[str, ...], where: str, report: Report
+) -> dict[str, yaml.Node]:
+    """Return a mapping's values by key; report unknown keys (with a close one) and repeated keys."""
+    values: dict[str, yaml.Node] = {}
+    for key_node, value_node in node.value:
+        key = scalar(key_node)
+        if key not in allowed:
+            shown = key if key is not None else "a non-text key"
+            hint = did_you_mean(key, allowed) if key is not None else None
+            report(
+                f"unknown key '{shown}' in {where}",
+                node_span(key_node),
+                hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
+            )
+        elif key in values:
+            report(f"key '{key}' appears twice in {where}", node_span(key_node), None)
+        else:
+            values[key] = value_node
+    return values
+
+
+def has_misspelt_key(node: yaml.MappingNode, key: str) -> bool:
+    """Tell whether the mapping has an unknown key close to `key` (which read_keys reported with a hint)."""
+    written = (word for k, _ in node.value if (word := scalar(k)) is not None)
+    return any(word != key and did_you_mean(word, (key,)) for word in written)

@@ -9,6 +9,7 @@ at the offending key or value (docs/runtime.md describes the format).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +22,16 @@ from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, did_you_mean
 from compiler.pipeline import Compilation, compile_file
 from compiler.source import Source, Span
-from compiler.yaml_nodes import error_offset, node_span, read_boolean, read_number, read_point, scalar
+from compiler.yaml_nodes import (
+    error_offset,
+    has_misspelt_key,
+    node_span,
+    read_boolean,
+    read_keys,
+    read_number,
+    read_point,
+    scalar,
+)
 
 # ---------------------------------------------------------------- the scenario
 
@@ -649,29 +659,12 @@ class _Reader:
         return root
 
     def keys(self, node: yaml.MappingNode, allowed: tuple[str, ...], where: str) -> dict[str, yaml.Node]:
-        """Return a mapping's values by key; report unknown and repeated keys."""
-        values: dict[str, yaml.Node] = {}
-        for key_node, value_node in node.value:
-            key = scalar(key_node)
-            if key not in allowed:
-                shown = key if key is not None else "a non-text key"
-                hint = did_you_mean(key, allowed) if key is not None else None
-                self.error(
-                    "scenario-schema",
-                    f"unknown key '{shown}' in {where}",
-                    node_span(key_node),
-                    hint or f"the keys of {where} are {', '.join(repr(k) for k in allowed)}",
-                )
-            elif key in values:
-                self.error("scenario-schema", f"key '{key}' appears twice in {where}", node_span(key_node))
-            else:
-                values[key] = value_node
-        return values
+        """Return a mapping's values by key; report unknown and repeated keys as scenario-schema."""
+        return read_keys(node, allowed, where, functools.partial(self.error, "scenario-schema"))
 
     def misspelt(self, node: yaml.MappingNode, key: str) -> bool:
         """Tell whether the mapping has an unknown key close to `key` (already reported with a hint)."""
-        written = (word for k, _ in node.value if (word := scalar(k)) is not None)
-        return any(word != key and did_you_mean(word, (key,)) for word in written)
+        return has_misspelt_key(node, key)
 
     def items(self, node: yaml.Node | None, key: str, hint: str) -> list[yaml.Node]:
         """Return the items of a list value; an absent or empty value is an empty list."""
