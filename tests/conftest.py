@@ -1,10 +1,35 @@
-"""Shared pytest configuration: tests marked `fuzz` run only when HINDSIGHT_FUZZ=1 (`make fuzz`)."""
+"""Shared pytest configuration.
+
+- Tests marked `fuzz` run only when HINDSIGHT_FUZZ=1 (`make fuzz`).
+- Every automaton the solver produces while the tests run is checked by the independent verifier
+  (`backends.verifier`): `backends.solver.solve` is wrapped here, before any test module imports it, so
+  a test cannot forget. A strategy the verifier rejects fails the test that asked for it.
+"""
 
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import pytest
+
+import backends.solver
+from backends.verifier.verify import verify
+from compiler import gr1
+
+
+def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
+    result = _solve_and_verify.__wrapped_solve__(spec, **options)  # type: ignore[attr-defined]
+    if isinstance(result, backends.solver.Realizable) and result.automaton is not None:
+        verdict = verify(result.automaton, spec)
+        assert verdict.ok, (
+            f"the solver's strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
+        )
+    return result
+
+
+_solve_and_verify.__wrapped_solve__ = backends.solver.solve  # type: ignore[attr-defined]
+backends.solver.solve = _solve_and_verify  # type: ignore[assignment]
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:

@@ -1,0 +1,42 @@
+"""The conftest's wrapper is what every test and the runtime reach as `solve`, and it does verify."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+import backends.solver
+import runtime.resynthesizer
+from backends.solver import Realizable
+from compiler import gr1
+from compiler.gr1 import Conjunct, Next, Provenance, Var, Variable
+from tests import test_run_command, test_solver_games, test_thesis_runs
+
+WHY = Provenance("sentence")
+
+
+def test_every_importer_gets_the_verifying_solve() -> None:
+    wrapper = backends.solver.solve
+    assert wrapper.__name__ == "_solve_and_verify"
+    for module in (runtime.resynthesizer, test_solver_games, test_run_command, test_thesis_runs):
+        assert module.solve is wrapper, module.__name__
+
+
+def test_a_wrong_strategy_fails_the_test(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Swap in a strategy that breaks the spec's safety: the wrapper must raise."""
+    spec = gr1.Spec(
+        variables=(Variable("x", "sensor"), Variable("y", "action")),
+        sys_safety=(Conjunct(gr1.Iff(Next(Var("y")), Next(Var("x"))), WHY),),  # y copies x
+    )
+    real = backends.solver.solve.__wrapped_solve__  # type: ignore[attr-defined]
+    good = real(spec)
+    assert isinstance(good, Realizable) and good.automaton is not None
+    flipped = tuple(
+        dataclasses.replace(state, values=(state.values[0], not state.values[1]))
+        for state in good.automaton.states
+    )
+    bad = Realizable(dataclasses.replace(good.automaton, states=flipped), good.statistics)
+    monkeypatch.setattr(backends.solver.solve, "__wrapped_solve__", lambda spec, **options: bad)
+    with pytest.raises(AssertionError, match="fails verification"):
+        backends.solver.solve(spec)
