@@ -6,13 +6,19 @@ initial states in lexicographic order. For each admissible next input the system
 reach goal j inside Z (then advance j, skipping goals that hold on the same transition), move to the
 lowest Y rank below the current one, or stay in the X of an assumption i it falsifies. Ties prefer
 keeping the outputs, then the region, then 0 per output bit.
+
+The priorities are computed symbolically for all next inputs at once; the ties are then broken per
+admissible next input (one successor each), which reads the successor off directly instead of
+enumerating the chosen moves. Cofactors by the current valuation are memoized on the values of the
+variables each BDD depends on (docs/solver.md, "Speed").
 """
 
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from itertools import product
+from operator import itemgetter
 
 from backends.automaton import Automaton, State
 from backends.solver.encoding import BDD, Encoding, Function, primed
@@ -46,8 +52,7 @@ def extract_strategy(
     while queue:
         values, goal = found[queue.popleft()]
         ids = []
-        for next_values, next_goal in moves.successors(values, goal):
-            key = (next_values, next_goal)
+        for key in moves.successors(values, goal):
             is_new = key not in index
             ids.append(number(key))
             if is_new:
@@ -98,11 +103,23 @@ def _valuations(bdd: BDD, u: Function, names: Sequence[str]) -> Iterable[Valuati
 
 
 def prefer_zero(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
-    """Return u with each of `names` in turn set to 0 wherever the others (so far) allow it."""
+    """Return u with each of `names` in turn set to 0 wherever the others (so far) allow it.
+
+    For each valuation of the other variables this keeps the lexicographically least valuation of
+    `names` (in their order, 0 first) inside u. A name u does not depend on is simply set to 0 (the
+    support only grows by names already handled, and setting a free name commutes with the later
+    steps), and a step where u already fixes the name changes nothing.
+    """
+    support = bdd.support(u)
+    free = {name: False for name in names if name not in support}
     for name in names:
+        if name in free:
+            continue
         zero = u & ~bdd.var(name)
+        if zero == u or zero == bdd.false:
+            continue  # the name is 0 everywhere in u, or 1 everywhere: nothing to prefer
         u = zero | (u & ~bdd.exist(names, zero))
-    return u
+    return u & bdd.cube(free) if free else u
 
 
 def prefer(bdd: BDD, u: Function, preferred: Function, names: Sequence[str]) -> Function:
@@ -111,12 +128,47 @@ def prefer(bdd: BDD, u: Function, preferred: Function, names: Sequence[str]) -> 
     return inside | (u & ~bdd.exist(names, inside))
 
 
+class _Cofactor:
+    """A BDD cofactored by current valuations, memoized on the values of the variables it depends on."""
+
+    __slots__ = ("bdd", "memo", "names", "project", "u")
+
+    def __init__(self, bdd: BDD, u: Function, variables: Sequence[str]) -> None:
+        support = bdd.support(u)
+        positions = [k for k, name in enumerate(variables) if name in support]
+        self.bdd, self.u = bdd, u
+        self.names = tuple(variables[k] for k in positions)
+        self.project = _projection(positions)
+        self.memo: dict[tuple[bool, ...], Function] = {}
+
+    def at(self, values: Valuation) -> Function:
+        """Return u with the current variables set as in `values` (a valuation of `variables`)."""
+        key = self.project(values)
+        result = self.memo.get(key)
+        if result is None:
+            result = self.bdd.let(dict(zip(self.names, key, strict=True)), self.u) if key else self.u
+            self.memo[key] = result
+        return result
+
+
+def _projection(positions: Sequence[int]) -> Callable[[Valuation], tuple[bool, ...]]:
+    """Return the function picking `positions` out of a valuation, as a tuple."""
+    if len(positions) == 0:
+        return lambda values: ()
+    if len(positions) == 1:
+        (position,) = positions
+        return lambda values: (values[position],)
+    return itemgetter(*positions)  # type: ignore[return-value]
+
+
 class _Moves:
     """The system's move from a state, symbolically for all next inputs at once."""
 
     def __init__(self, encoding: Encoding, fixpoint: Fixpoint, region_bits: tuple[str, ...]) -> None:
+        bdd = encoding.bdd
+        variables = encoding.variables
         self.encoding = encoding
-        self.bdd = encoding.bdd
+        self.bdd = bdd
         self.goals: tuple[GoalIterates, ...] = fixpoint.goals
         self.z_next = encoding.prime(fixpoint.z)
         # primed Y and X iterates, computed on first use
@@ -124,47 +176,131 @@ class _Moves:
         self.x_next: dict[tuple[int, int, int], Function] = {}
         self.next_inputs = encoding.primed_inputs
         self.next_outputs = encoding.primed_outputs
-        self.next_names = self.next_inputs + self.next_outputs
         self.next_region = tuple(primed(bit) for bit in region_bits)
         self.region_bits = region_bits
+        self.env_safety = tuple(_Cofactor(bdd, u, variables) for u in encoding.env_safety.parts)
+        self.sys_safety = tuple(_Cofactor(bdd, u, variables) for u in encoding.sys_safety.parts)
+        self.sys_liveness = tuple(_Cofactor(bdd, u, variables) for u in encoding.sys_liveness)
+        self.env_liveness = tuple(_Cofactor(bdd, u, variables) for u in encoding.env_liveness)
+        # the admissible next inputs (a BDD over x') as sorted valuations with their cubes
+        self.inputs: dict[Function, tuple[tuple[Valuation, Function], ...]] = {}
+        # the cubes "outputs unchanged" and "region unchanged" (over y'), per current output values
+        n = len(encoding.inputs)
+        self.outputs_of = _projection(range(n, len(variables)))
+        self.region_of = _projection([variables.index(bit) for bit in region_bits])
+        self.same: dict[tuple[bool, ...], Function] = {}
+        self.same_region: dict[tuple[bool, ...], Function] = {}
+        self.literals = tuple((~bdd.var(name), bdd.var(name)) for name in self.next_outputs)
+        # whether each Y or X iterate is over current variables only (membership is then `cube <= u`)
+        self.state_sets: dict[Function, bool] = {}
 
     def successors(self, values: Valuation, goal: int) -> list[tuple[Valuation, int]]:
         """Return (next valuation, next goal) for each admissible next input, in lexicographic order."""
-        bdd, encoding = self.bdd, self.encoding
-        now = dict(zip(encoding.variables, values, strict=True))
-        admissible = _conjoin_cofactors(bdd, encoding.env_safety.parts, now)
+        bdd = self.bdd
+        admissible = _conjoin(bdd, self.env_safety, values)
         if admissible == bdd.false:
             return []
-        allowed = _conjoin_cofactors(bdd, encoding.sys_safety.parts, now) & admissible
-        reach = allowed & bdd.let(now, encoding.sys_liveness[goal]) & self.z_next
-        choice = self._by_priority(allowed, reach, now, goal)
+        allowed = _conjoin(bdd, self.sys_safety, values) & admissible
+        reach = allowed & self.sys_liveness[goal].at(values) & self.z_next
+        now = dict(zip(self.encoding.variables, values, strict=True))
+        here = bdd.cube(now)
+        choice = self._by_priority(allowed, reach, values, here, now, goal)
         assert bdd.exist(self.next_outputs, choice) == admissible, "a state outside the winning region"
-        choice = self._prefer_steady(choice, now)
-        choice = prefer_zero(bdd, choice, self.next_outputs)
+        same = self._same(values)
+        same_region = self._same_region(values) if self.region_bits else None
+        outputs = self.outputs_of(values)
         result = []
-        for part, next_goal in self._split_by_next_goal(choice & ~reach, choice & reach, now, goal):
-            result.extend((values, next_goal) for values in _valuations(bdd, part, self.next_names))
+        for inputs, cube in self._inputs(admissible):
+            move, next_outputs = self._tie_break(choice & cube, same, same_region, outputs)
+            result.append((inputs + next_outputs, self._next_goal(move, reach, values, goal)))
         return sorted(result)
 
-    def _split_by_next_goal(
-        self, staying: Function, reaching: Function, now: dict[str, bool], goal: int
-    ) -> list[tuple[Function, int]]:
-        """Split the chosen moves by the goal pursued next: reaching goal j advances past j and past
-        every following goal that holds on the same transition (a full wrap comes back to j)."""
-        bdd, liveness = self.bdd, self.encoding.sys_liveness
-        parts = [(staying, goal)]
+    def _tie_break(
+        self, u: Function, same: Function, same_region: Function | None, outputs: tuple[bool, ...]
+    ) -> tuple[Function, tuple[bool, ...]]:
+        """Return the one move `prefer` (outputs, then region) and `prefer_zero` keep of u, the moves
+        for one next input (every input bit fixed), and its output values.
+
+        Per next input, `prefer(u, same, outputs)` is u & same where that is not empty, else u, and
+        `prefer_zero` keeps the lexicographically least outputs; with the input fixed both are a walk.
+        """
+        false = self.bdd.false
+        steady = u & same
+        if steady != false:
+            return steady, outputs
+        if same_region is not None:
+            steady = u & same_region
+            if steady != false:
+                u = steady
+        bits = []
+        for zero, one in self.literals:
+            low = u & zero
+            if low == false:
+                u &= one
+                bits.append(True)
+            else:
+                u = low
+                bits.append(False)
+        return u, tuple(bits)
+
+    def _next_goal(self, move: Function, reach: Function, values: Valuation, goal: int) -> int:
+        """Return the goal pursued after `move` (one transition, as a cube over x', y'): reaching goal j
+        advances past j and past every following goal that holds on the same transition (a full wrap
+        comes back to j)."""
+        if not move <= reach:
+            return goal
+        liveness = self.sys_liveness
         for step in range(1, len(liveness)):
             following = (goal + step) % len(liveness)
-            holds = bdd.let(now, liveness[following])
-            parts.append((reaching & ~holds, following))
-            reaching &= holds
-        parts.append((reaching, (goal + len(liveness)) % len(liveness)))
-        return [(part, next_goal) for part, next_goal in parts if part != bdd.false]
+            if not move <= liveness[following].at(values):
+                return following
+        return goal
 
-    def _by_priority(self, allowed: Function, reach: Function, now: dict[str, bool], goal: int) -> Function:
+    def _inputs(self, admissible: Function) -> tuple[tuple[Valuation, Function], ...]:
+        """Return the valuations of the next inputs inside `admissible`, sorted, with their cubes."""
+        found = self.inputs.get(admissible)
+        if found is None:
+            bdd, names = self.bdd, self.next_inputs
+            found = tuple(
+                (inputs, bdd.cube(dict(zip(names, inputs, strict=True))))
+                for inputs in sorted(_valuations(bdd, admissible, names))
+            )
+            self.inputs[admissible] = found
+        return found
+
+    def _same(self, values: Valuation) -> Function:
+        key = self.outputs_of(values)
+        cube = self.same.get(key)
+        if cube is None:
+            cube = self.same[key] = self.bdd.cube(dict(zip(self.next_outputs, key, strict=True)))
+        return cube
+
+    def _same_region(self, values: Valuation) -> Function:
+        key = self.region_of(values)
+        cube = self.same_region.get(key)
+        if cube is None:
+            cube = self.same_region[key] = self.bdd.cube(dict(zip(self.next_region, key, strict=True)))
+        return cube
+
+    def _holds(self, u: Function, here: Function, now: dict[str, bool]) -> bool:
+        """Return whether the current state (`here`, its cube over x, y) is in the state set u."""
+        is_state_set = self.state_sets.get(u)
+        if is_state_set is None:
+            is_state_set = self.state_sets[u] = self.bdd.support(u) <= set(self.encoding.variables)
+        return here <= u if is_state_set else self.bdd.let(now, u) == self.bdd.true
+
+    def _by_priority(
+        self,
+        allowed: Function,
+        reach: Function,
+        values: Valuation,
+        here: Function,
+        now: dict[str, bool],
+        goal: int,
+    ) -> Function:
         bdd = self.bdd
         iterates = self.goals[goal]
-        rank = _rank(bdd, iterates.y, now)
+        rank = self._rank(iterates.y, here, now)
         choice = reach
         covered = bdd.exist(self.next_outputs, choice)
         if rank > 0:
@@ -181,21 +317,23 @@ class _Moves:
             covered |= progress
         # no progress possible for some inputs: stay in the X of the first assumption that holds here
         for i, x in enumerate(iterates.x[rank]):
-            if bdd.let(now, x) == bdd.true:
-                not_assumption = ~bdd.let(now, self.encoding.env_liveness[i])
+            if self._holds(x, here, now):
+                not_assumption = ~self.env_liveness[i].at(values)
                 choice |= allowed & not_assumption & self._x_next(goal, rank, i) & ~covered
                 break
         return choice
 
-    def _prefer_steady(self, choice: Function, now: dict[str, bool]) -> Function:
-        """Prefer keeping all outputs, then the region, to avoid wobbling."""
-        bdd, encoding = self.bdd, self.encoding
-        same = bdd.cube({primed(name): now[name] for name in encoding.outputs})
-        choice = prefer(bdd, choice, same, self.next_outputs)
-        if self.region_bits:
-            same_region = bdd.cube({primed(bit): now[bit] for bit in self.region_bits})
-            choice = prefer(bdd, choice, same_region, self.next_outputs)
-        return choice
+    def _rank(self, layers: Sequence[Function], here: Function, now: dict[str, bool]) -> int:
+        """Return the first layer holding the state (layers grow), by binary search."""
+        low, high = 0, len(layers) - 1
+        assert self._holds(layers[high], here, now), "a state outside the goal's attractor"
+        while low < high:
+            middle = (low + high) // 2
+            if self._holds(layers[middle], here, now):
+                high = middle
+            else:
+                low = middle + 1
+        return low
 
     def _y_next(self, goal: int, rank: int) -> Function:
         key = (goal, rank)
@@ -210,21 +348,8 @@ class _Moves:
         return self.x_next[key]
 
 
-def _conjoin_cofactors(bdd: BDD, parts: Sequence[Function], now: dict[str, bool]) -> Function:
+def _conjoin(bdd: BDD, parts: Sequence[_Cofactor], values: Valuation) -> Function:
     result = bdd.true
     for part in parts:
-        result &= bdd.let(now, part)
+        result &= part.at(values)
     return result
-
-
-def _rank(bdd: BDD, layers: Sequence[Function], now: dict[str, bool]) -> int:
-    """Return the first layer holding the state (layers grow), by binary search."""
-    low, high = 0, len(layers) - 1
-    assert bdd.let(now, layers[high]) == bdd.true, "a state outside the goal's attractor"
-    while low < high:
-        middle = (low + high) // 2
-        if bdd.let(now, layers[middle]) == bdd.true:
-            high = middle
-        else:
-            low = middle + 1
-    return low
