@@ -27,6 +27,8 @@ from compiler import gr1
 
 Valuation = tuple[bool, ...]
 
+GROUP_INPUTS = 8  # from this many admissible next inputs on, inputs with the same successor are grouped
+
 
 def extract_strategy(
     encoding: Encoding,
@@ -191,8 +193,10 @@ class _Moves:
         self.same: dict[tuple[bool, ...], Function] = {}
         self.same_region: dict[tuple[bool, ...], Function] = {}
         self.literals = tuple((~bdd.var(name), bdd.var(name)) for name in self.next_outputs)
-        # whether each Y or X iterate is over current variables only (membership is then `cube <= u`)
+        # whether each Y or X iterate is over current variables only (membership is then `cube & u != FALSE`)
         self.state_sets: dict[Function, bool] = {}
+        self.supports: dict[Function, set[str]] = {}
+        self.false = bdd.false
 
     def successors(self, values: Valuation, goal: int) -> list[tuple[Valuation, int]]:
         """Return (next valuation, next goal) for each admissible next input, in lexicographic order."""
@@ -206,55 +210,57 @@ class _Moves:
         here = bdd.cube(now)
         choice = self._by_priority(allowed, reach, values, here, now, goal)
         assert bdd.exist(self.next_outputs, choice) == admissible, "a state outside the winning region"
-        same = self._same(values)
-        same_region = self._same_region(values) if self.region_bits else None
-        outputs = self.outputs_of(values)
+        tie_break = _TieBreak(self, choice, values)
+        inputs_allowed = self._inputs(admissible)
+        # in the order of the inputs, which is lexicographic: each input has exactly one successor
+        if len(inputs_allowed) < GROUP_INPUTS:
+            result = []
+            for inputs, cube in inputs_allowed:
+                outputs, next_goal = self._successor(choice & cube, tie_break, reach, values, goal)
+                result.append((inputs + outputs, next_goal))
+            return result
+        # many inputs: the successor depends on an input only through the bits the moves depend on
+        depends = bdd.support(choice) | bdd.support(reach)
+        if reach != bdd.false:
+            for holds in self._following(values, goal):
+                depends |= self._support(holds)
+        project = _projection([k for k, name in enumerate(self.next_inputs) if name in depends])
+        found: dict[tuple[bool, ...], tuple[tuple[bool, ...], int]] = {}
         result = []
-        for inputs, cube in self._inputs(admissible):
-            move, next_outputs = self._tie_break(choice & cube, same, same_region, outputs)
-            result.append((inputs + next_outputs, self._next_goal(move, reach, values, goal)))
-        return sorted(result)
+        for inputs, cube in inputs_allowed:
+            key = project(inputs)
+            successor = found.get(key)
+            if successor is None:
+                successor = found[key] = self._successor(choice & cube, tie_break, reach, values, goal)
+            result.append((inputs + successor[0], successor[1]))
+        return result
 
-    def _tie_break(
-        self, u: Function, same: Function, same_region: Function | None, outputs: tuple[bool, ...]
-    ) -> tuple[Function, tuple[bool, ...]]:
-        """Return the one move `prefer` (outputs, then region) and `prefer_zero` keep of u, the moves
-        for one next input (every input bit fixed), and its output values.
-
-        Per next input, `prefer(u, same, outputs)` is u & same where that is not empty, else u, and
-        `prefer_zero` keeps the lexicographically least outputs; with the input fixed both are a walk.
-        """
-        false = self.bdd.false
-        steady = u & same
-        if steady != false:
-            return steady, outputs
-        if same_region is not None:
-            steady = u & same_region
-            if steady != false:
-                u = steady
-        bits = []
-        for zero, one in self.literals:
-            low = u & zero
-            if low == false:
-                u &= one
-                bits.append(True)
-            else:
-                u = low
-                bits.append(False)
-        return u, tuple(bits)
-
-    def _next_goal(self, move: Function, reach: Function, values: Valuation, goal: int) -> int:
-        """Return the goal pursued after `move` (one transition, as a cube over x', y'): reaching goal j
-        advances past j and past every following goal that holds on the same transition (a full wrap
-        comes back to j)."""
-        if not move <= reach:
-            return goal
+    def _successor(
+        self, u: Function, tie_break: _TieBreak, reach: Function, values: Valuation, goal: int
+    ) -> tuple[tuple[bool, ...], int]:
+        """Return the outputs kept of u (the chosen moves for one next input) and the next goal."""
+        move, outputs = tie_break.move(u)
+        if move & reach == self.false:
+            return outputs, goal
+        # reaching goal j advances past j and past every following goal that holds on the same
+        # transition (a full wrap comes back to j)
         liveness = self.sys_liveness
         for step in range(1, len(liveness)):
             following = (goal + step) % len(liveness)
-            if not move <= liveness[following].at(values):
-                return following
-        return goal
+            if move & liveness[following].at(values) == self.false:
+                return outputs, following
+        return outputs, goal
+
+    def _following(self, values: Valuation, goal: int) -> list[Function]:
+        """Return the cofactors by `values` of the goals after `goal`."""
+        liveness = self.sys_liveness
+        return [liveness[(goal + step) % len(liveness)].at(values) for step in range(1, len(liveness))]
+
+    def _support(self, u: Function) -> set[str]:
+        support = self.supports.get(u)
+        if support is None:
+            support = self.supports[u] = self.bdd.support(u)
+        return support
 
     def _inputs(self, admissible: Function) -> tuple[tuple[Valuation, Function], ...]:
         """Return the valuations of the next inputs inside `admissible`, sorted, with their cubes."""
@@ -268,14 +274,14 @@ class _Moves:
             self.inputs[admissible] = found
         return found
 
-    def _same(self, values: Valuation) -> Function:
+    def same_cube(self, values: Valuation) -> Function:
         key = self.outputs_of(values)
         cube = self.same.get(key)
         if cube is None:
             cube = self.same[key] = self.bdd.cube(dict(zip(self.next_outputs, key, strict=True)))
         return cube
 
-    def _same_region(self, values: Valuation) -> Function:
+    def same_region_cube(self, values: Valuation) -> Function:
         key = self.region_of(values)
         cube = self.same_region.get(key)
         if cube is None:
@@ -287,7 +293,8 @@ class _Moves:
         is_state_set = self.state_sets.get(u)
         if is_state_set is None:
             is_state_set = self.state_sets[u] = self.bdd.support(u) <= set(self.encoding.variables)
-        return here <= u if is_state_set else self.bdd.let(now, u) == self.bdd.true
+        # dd's `<=` builds `u | ~here`; a conjunction with a cube only follows the cube's path
+        return (here & u) != self.false if is_state_set else self.bdd.let(now, u) == self.bdd.true
 
     def _by_priority(
         self,
@@ -346,6 +353,63 @@ class _Moves:
         if key not in self.x_next:
             self.x_next[key] = self.encoding.prime(self.goals[goal].x[rank][assumption])
         return self.x_next[key]
+
+
+class _TieBreak:
+    """The tie-breaking of one state's chosen moves, applied to the moves for one next input at a time.
+
+    Per next input (every input bit fixed), `prefer(u, same, outputs)` is u & same where that is not
+    empty, else u, and `prefer_zero(u, outputs)` keeps the lexicographically least outputs: a walk over
+    the output bits, 0 first. Bits that every chosen move fixes to one value keep it without a BDD
+    operation.
+    """
+
+    __slots__ = ("bits", "choice", "false", "moves", "outputs", "same", "same_region", "walk")
+
+    def __init__(self, moves: _Moves, choice: Function, values: Valuation) -> None:
+        self.moves, self.choice = moves, choice
+        self.false = moves.false
+        self.outputs = moves.outputs_of(values)
+        self.same = moves.same_cube(values)
+        self.same_region = moves.same_region_cube(values) if moves.region_bits else None
+        self.bits: list[bool] | None = None  # found on the first input that needs the walk
+        self.walk: tuple[tuple[int, Function, Function], ...] = ()
+
+    def move(self, u: Function) -> tuple[Function, tuple[bool, ...]]:
+        """Return the one move kept of u, the chosen moves for one next input, and its outputs."""
+        false = self.false
+        steady = u & self.same
+        if steady != false:
+            return steady, self.outputs
+        if self.same_region is not None:
+            steady = u & self.same_region
+            if steady != false:
+                u = steady
+        bits = list(self.bits if self.bits is not None else self._fixed())
+        for k, zero, one in self.walk:
+            low = u & zero
+            if low == false:
+                u &= one
+                bits[k] = True
+            else:
+                u = low
+        return u, tuple(bits)
+
+    def _fixed(self) -> list[bool]:
+        """Return the output bits every chosen move fixes (the others 0), and set the bits to walk."""
+        moves, choice, false = self.moves, self.choice, self.false
+        bits: list[bool] = []
+        walk: list[tuple[int, Function, Function]] = []
+        for k, (zero, one) in enumerate(moves.literals):
+            bits.append(False)
+            if choice & one == false:
+                continue  # 0 in every chosen move
+            if choice & zero == false:
+                bits[k] = True  # 1 in every chosen move
+                continue
+            walk.append((k, zero, one))
+        self.bits, self.walk = bits, tuple(walk)
+        return bits
 
 
 def _conjoin(bdd: BDD, parts: Sequence[_Cofactor], values: Valuation) -> Function:
