@@ -2,15 +2,18 @@
 
 In: a scenario (`*.scenario.yaml`, docs/runtime.md) naming its mission. Out, written all at once into
 DIR (default `build/<scenario name>`): the trace (`NAME.trace.json`), the picture of the run
-(`NAME.png`), the automaton it started with (`NAME.json`) and, for each re-synthesis K, the rewritten
-mission (`NAME.stepK.gr1`) and its automaton (`NAME.stepK.json`); a summary on stdout. Every automaton
-is checked by the independent verifier before the robot runs it. Exit code 0 when the run lasted its
-duration, 1 for a wrong scenario or mission, an unrealizable one, or a run that had to stop.
+(`NAME.png`), the automaton it started with (`NAME.json`: synthesized, or the `--automaton` given, ours
+or slugs' JSON) and, for each re-synthesis K, the rewritten mission (`NAME.stepK.gr1`) and its
+automaton (`NAME.stepK.json`); a summary on stdout. Every automaton is checked by the independent
+verifier before the robot runs it. Exit code 0 when the run lasted its duration, 1 for a wrong
+scenario or mission, an unrealizable one, an automaton that does not realize it, or a run that had to
+stop; 2 for an unreadable --automaton file.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -18,6 +21,7 @@ from typing import TYPE_CHECKING, TextIO
 from compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
+    from backends.automaton import Automaton
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import Trace
     from runtime.scenario import Scenario
@@ -33,6 +37,16 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("scenario", metavar="SCENARIO", help="the run to simulate, a .scenario.yaml file")
     parser.add_argument("-o", "--output", metavar="DIR", help="write the files into DIR")
     parser.add_argument("--no-picture", action="store_true", help="do not draw the run")
+    parser.add_argument(
+        "--automaton",
+        metavar="FILE",
+        help="run this automaton (Hindsight's JSON) instead of synthesizing one; it is verified first",
+    )
+    parser.add_argument(
+        "--slugs-json",
+        action="store_true",
+        help="the --automaton FILE is slugs' --explicitStrategy --jsonOutput",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -51,19 +65,55 @@ def run(args: argparse.Namespace) -> int:
         report(error.diagnostics, sys.stderr)
         return STOPPED
     report(scenario.diagnostics, sys.stderr)
+    automaton = _given(args, scenario) if args.automaton is not None else _synthesized(scenario, name)
+    if isinstance(automaton, int):
+        return automaton
     with staging(output) as stage:
-        status = simulate(scenario, stage, name, picture=not args.no_picture, stdout=sys.stdout)
+        status = simulate(scenario, automaton, stage, name, picture=not args.no_picture, stdout=sys.stdout)
     print(f"wrote {output}/", file=sys.stdout)
     return status
 
 
-def simulate(scenario: Scenario, directory: Path, name: str, *, picture: bool, stdout: TextIO) -> int:
-    """Synthesize the scenario's mission, run it with re-synthesis, write the files; return the code."""
-    from backends.automaton_json import emit_automaton_json
+def _given(args: argparse.Namespace, scenario: Scenario) -> Automaton | int:
+    """Read the --automaton file and verify it against the mission; an exit code when it cannot run."""
+    from hindsight.verify_command import UsageError, load_automaton
+
+    spec = scenario.compilation.spec
+    try:
+        automaton = load_automaton(Path(args.automaton), spec, slugs=args.slugs_json)
+    except UsageError as error:
+        print(f"hindsight run: error: {error}", file=sys.stderr)
+        return USAGE
+    if args.slugs_json:  # slugs' JSON does not say which initial semantics it was built for
+        automaton = dataclasses.replace(automaton, semantics=spec.initial)
+    return automaton if _realizes(automaton, scenario) else STOPPED
+
+
+def _synthesized(scenario: Scenario, name: str) -> Automaton | int:
+    """Solve the mission and verify its automaton; an exit code (and the explanation) when unrealizable."""
     from backends.diagnosis_report import explain_unrealizable
-    from backends.gr1_text import emit_gr1
     from backends.solver import Realizable, solve
     from backends.verifier.verify import verify
+
+    spec = scenario.compilation.spec
+    result = solve(spec)
+    if not isinstance(result, Realizable) or result.automaton is None:
+        text, _ = explain_unrealizable(spec, scenario.compilation.unit.source.path)
+        print(f"{name}: the mission is unrealizable, nothing to run", file=sys.stdout)
+        sys.stderr.write(text)
+        return STOPPED
+    verdict = verify(result.automaton, spec)
+    if not verdict.ok:
+        raise AssertionError(f"the solver's automaton fails verification: {verdict.problems[:3]}")
+    return result.automaton
+
+
+def simulate(
+    scenario: Scenario, automaton: Automaton, directory: Path, name: str, *, picture: bool, stdout: TextIO
+) -> int:
+    """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code."""
+    from backends.automaton_json import emit_automaton_json
+    from backends.gr1_text import emit_gr1
     from runtime.picture import draw_run
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import run as run_scenario
@@ -71,16 +121,6 @@ def simulate(scenario: Scenario, directory: Path, name: str, *, picture: bool, s
 
     compilation = scenario.compilation
     spec = compilation.spec
-    result = solve(spec)
-    if not isinstance(result, Realizable) or result.automaton is None:
-        text, _ = explain_unrealizable(spec, compilation.unit.source.path)
-        print(f"{name}: the mission is unrealizable, nothing to run", file=stdout)
-        sys.stderr.write(text)
-        return STOPPED
-    automaton = result.automaton
-    verdict = verify(automaton, spec)
-    if not verdict.ok:
-        raise AssertionError(f"the solver's automaton fails verification: {verdict.problems[:3]}")
     hook = Resynthesizer(compilation, scenario.source)
     trace = run_scenario(scenario, automaton, spec, resynthesize=hook)
     (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
@@ -97,6 +137,23 @@ def simulate(scenario: Scenario, directory: Path, name: str, *, picture: bool, s
         draw_run(scenario.world, scenario.hidden, trace, directory / f"{name}.png")
     _summarize(name, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
+
+
+def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
+    """Verify a given automaton against the scenario's mission; print its problems when it fails."""
+    from backends.verifier.verify import verify
+
+    verdict = verify(automaton, scenario.compilation.spec)
+    if verdict.ok:
+        return True
+    for problem in verdict.problems[:10]:
+        print(problem, file=sys.stderr)
+    print(
+        f"hindsight run: {len(verdict.problems)} problems: the automaton does not realize the mission"
+        f" {scenario.compilation.unit.source.path}; nothing was run",
+        file=sys.stderr,
+    )
+    return False
 
 
 def _summarize(name: str, trace: Trace, hook: Resynthesizer, out: TextIO) -> None:

@@ -241,3 +241,48 @@ def test_the_classroom_assistant_finds_an_office_then_a_classroom(tmp_path: Path
         )
         spec = read_gr1((tmp_path / "out" / f"listing2_classroom.step{step}.gr1").read_text(), "step.gr1")
         assert verify(automaton, spec).ok
+
+
+def test_an_automaton_from_slugs_runs_after_it_is_verified(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """slugs' JSON layout (written here by `synth --json-slugs`, as slugs would) drives the same run."""
+    built = tmp_path / "built"
+    assert (
+        main(
+            ["compile", str(ROOT / "specs" / "search_and_rescue.spec"), "-o", str(built), "--emit", "slugsin"]
+        )
+        == 0
+    )
+    slugsin = str(built / "search_and_rescue.slugsin")
+    assert main(["synth", slugsin, "--sys-init-robotics", "--json-slugs", "-o", str(built)]) == 0
+    capsys.readouterr()
+    out = tmp_path / "out"
+    given = str(built / "search_and_rescue.slugs.json")
+    assert (
+        main(["run", str(RESCUE), "--automaton", given, "--slugs-json", "-o", str(out), "--no-picture"]) == 0
+    )
+    assert "found danger1" in capsys.readouterr().out
+    automaton = read_automaton_json((out / "search_and_rescue.json").read_text())
+    assert automaton.semantics == "robotics"
+
+
+def test_an_automaton_for_another_mission_is_refused(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    other = tmp_path / "firefighting"
+    assert main(["compile", str(ROOT / "specs" / "firefighting.spec"), "-o", str(other), "--synth"]) == 0
+    capsys.readouterr()
+    out = tmp_path / "out"
+    code = main(["run", str(RESCUE), "--automaton", str(other / "firefighting.json"), "-o", str(out)])
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "the automaton does not realize the mission" in err and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_an_unreadable_automaton_is_a_usage_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    broken = tmp_path / "broken.json"
+    broken.write_text("{ not json")
+    assert main(["run", str(RESCUE), "--automaton", str(broken), "-o", str(tmp_path / "out")]) == 2
+    assert "hindsight run: error:" in capsys.readouterr().err
