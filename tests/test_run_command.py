@@ -286,3 +286,17 @@ def test_an_unreadable_automaton_is_a_usage_error(tmp_path: Path, capsys: pytest
     broken.write_text("{ not json")
     assert main(["run", str(RESCUE), "--automaton", str(broken), "-o", str(tmp_path / "out")]) == 2
     assert "hindsight run: error:" in capsys.readouterr().err
+
+
+def test_an_unrealizable_mission_is_explained_and_nothing_is_written(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    scenario = tmp_path / "broken.scenario.yaml"
+    spec = ROOT / "specs" / "firefighting_unrealizable.spec"
+    scenario.write_text(f"spec: {spec}\nstart: porch\nduration: 10\n")
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "-o", str(out)]) == 1
+    captured = capsys.readouterr()
+    assert "the mission is unrealizable, nothing to run" in captured.out
+    assert "unrealizable" in captured.err and "Traceback" not in captured.err
+    assert not out.exists()
