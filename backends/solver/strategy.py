@@ -55,10 +55,12 @@ def extract_strategy(
         values, goal = found[queue.popleft()]
         ids = []
         for key in moves.successors(values, goal):
-            is_new = key not in index
-            ids.append(number(key))
-            if is_new:
-                queue.append(index[key])
+            k = index.get(key)
+            if k is None:
+                k = index[key] = len(found)
+                found.append(key)
+                queue.append(k)
+            ids.append(k)
         successors.append(tuple(ids))
     states = tuple(
         State(id=k, values=values, goal=goal, successors=successors[k])
@@ -193,6 +195,8 @@ class _Moves:
         self.same: dict[tuple[bool, ...], Function] = {}
         self.same_region: dict[tuple[bool, ...], Function] = {}
         self.literals = tuple((~bdd.var(name), bdd.var(name)) for name in self.next_outputs)
+        self.no_bits = [False] * len(self.literals)
+        self.every_bit = tuple((k, zero, one) for k, (zero, one) in enumerate(self.literals))
         # whether each Y or X iterate is over current variables only (membership is then `cube & u != FALSE`)
         self.state_sets: dict[Function, bool] = {}
         self.supports: dict[Function, set[str]] = {}
@@ -209,21 +213,20 @@ class _Moves:
         now = dict(zip(self.encoding.variables, values, strict=True))
         here = bdd.cube(now)
         choice = self._by_priority(allowed, reach, values, here, now, goal)
-        assert bdd.exist(self.next_outputs, choice) == admissible, "a state outside the winning region"
         tie_break = _TieBreak(self, choice, values)
+        following = self._following(values, goal) if reach != bdd.false else []
         inputs_allowed = self._inputs(admissible)
         # in the order of the inputs, which is lexicographic: each input has exactly one successor
         if len(inputs_allowed) < GROUP_INPUTS:
             result = []
             for inputs, cube in inputs_allowed:
-                outputs, next_goal = self._successor(choice & cube, tie_break, reach, values, goal)
+                outputs, next_goal = self._successor(choice & cube, tie_break, reach, following, goal)
                 result.append((inputs + outputs, next_goal))
             return result
         # many inputs: the successor depends on an input only through the bits the moves depend on
         depends = bdd.support(choice) | bdd.support(reach)
-        if reach != bdd.false:
-            for holds in self._following(values, goal):
-                depends |= self._support(holds)
+        for holds in following:
+            depends |= self._support(holds)
         project = _projection([k for k, name in enumerate(self.next_inputs) if name in depends])
         found: dict[tuple[bool, ...], tuple[tuple[bool, ...], int]] = {}
         result = []
@@ -231,28 +234,29 @@ class _Moves:
             key = project(inputs)
             successor = found.get(key)
             if successor is None:
-                successor = found[key] = self._successor(choice & cube, tie_break, reach, values, goal)
+                successor = found[key] = self._successor(choice & cube, tie_break, reach, following, goal)
             result.append((inputs + successor[0], successor[1]))
         return result
 
     def _successor(
-        self, u: Function, tie_break: _TieBreak, reach: Function, values: Valuation, goal: int
+        self, u: Function, tie_break: _TieBreak, reach: Function, following: list[Function], goal: int
     ) -> tuple[tuple[bool, ...], int]:
         """Return the outputs kept of u (the chosen moves for one next input) and the next goal."""
+        # every admissible input has a move (choice lies inside admissible by construction, so this is
+        # exists y'. choice == admissible, checked input by input)
+        assert u != self.false, "a state outside the winning region"
         move, outputs = tie_break.move(u)
         if move & reach == self.false:
             return outputs, goal
         # reaching goal j advances past j and past every following goal that holds on the same
         # transition (a full wrap comes back to j)
-        liveness = self.sys_liveness
-        for step in range(1, len(liveness)):
-            following = (goal + step) % len(liveness)
-            if move & liveness[following].at(values) == self.false:
-                return outputs, following
+        for step, holds in enumerate(following, 1):
+            if move & holds == self.false:
+                return outputs, (goal + step) % len(self.sys_liveness)
         return outputs, goal
 
     def _following(self, values: Valuation, goal: int) -> list[Function]:
-        """Return the cofactors by `values` of the goals after `goal`."""
+        """Return the cofactors by `values` of the goals after `goal`, in turn (wrapping around)."""
         liveness = self.sys_liveness
         return [liveness[(goal + step) % len(liveness)].at(values) for step in range(1, len(liveness))]
 
@@ -305,21 +309,20 @@ class _Moves:
         now: dict[str, bool],
         goal: int,
     ) -> Function:
-        bdd = self.bdd
+        bdd, false = self.bdd, self.false
         iterates = self.goals[goal]
         rank = self._rank(iterates.y, here, now)
         choice = reach
-        covered = bdd.exist(self.next_outputs, choice)
+        covered = self._inputs_of(choice)
         if rank > 0:
             # any lower layer makes progress; then narrow each input's choice to the lowest layer it reaches
             lower = allowed & self._y_next(goal, rank - 1) & ~covered
-            progress = bdd.exist(self.next_outputs, lower)
+            progress = self._inputs_of(lower)
             for layer in range(rank - 2, -1, -1):
                 closer = lower & self._y_next(goal, layer)
-                reaches = bdd.exist(self.next_outputs, closer)
-                if reaches == bdd.false:
+                if closer == false:
                     break  # layers shrink: no lower one is reachable either
-                lower = closer | (lower & ~reaches)
+                lower = closer | (lower & ~bdd.exist(self.next_outputs, closer))
             choice |= lower
             covered |= progress
         # no progress possible for some inputs: stay in the X of the first assumption that holds here
@@ -329,6 +332,10 @@ class _Moves:
                 choice |= allowed & not_assumption & self._x_next(goal, rank, i) & ~covered
                 break
         return choice
+
+    def _inputs_of(self, moves: Function) -> Function:
+        """Return the next inputs for which some move is in `moves` (exists y')."""
+        return moves if moves == self.false else self.bdd.exist(self.next_outputs, moves)
 
     def _rank(self, layers: Sequence[Function], here: Function, now: dict[str, bool]) -> int:
         """Return the first layer holding the state (layers grow), by binary search."""
@@ -360,11 +367,11 @@ class _TieBreak:
 
     Per next input (every input bit fixed), `prefer(u, same, outputs)` is u & same where that is not
     empty, else u, and `prefer_zero(u, outputs)` keeps the lexicographically least outputs: a walk over
-    the output bits, 0 first. Bits that every chosen move fixes to one value keep it without a BDD
-    operation.
+    the output bits, 0 first. From the state's second walk on, bits that every chosen move fixes to
+    one value keep it without a BDD operation.
     """
 
-    __slots__ = ("bits", "choice", "false", "moves", "outputs", "same", "same_region", "walk")
+    __slots__ = ("bits", "choice", "false", "moves", "outputs", "same", "same_region", "walk", "walks")
 
     def __init__(self, moves: _Moves, choice: Function, values: Valuation) -> None:
         self.moves, self.choice = moves, choice
@@ -372,8 +379,8 @@ class _TieBreak:
         self.outputs = moves.outputs_of(values)
         self.same = moves.same_cube(values)
         self.same_region = moves.same_region_cube(values) if moves.region_bits else None
-        self.bits: list[bool] | None = None  # found on the first input that needs the walk
-        self.walk: tuple[tuple[int, Function, Function], ...] = ()
+        self.bits, self.walk = moves.no_bits, moves.every_bit
+        self.walks = 0
 
     def move(self, u: Function) -> tuple[Function, tuple[bool, ...]]:
         """Return the one move kept of u, the chosen moves for one next input, and its outputs."""
@@ -385,7 +392,10 @@ class _TieBreak:
             steady = u & self.same_region
             if steady != false:
                 u = steady
-        bits = list(self.bits if self.bits is not None else self._fixed())
+        self.walks += 1
+        if self.walks == 2:
+            self.bits, self.walk = self._fixed()
+        bits = list(self.bits)
         for k, zero, one in self.walk:
             low = u & zero
             if low == false:
@@ -395,8 +405,8 @@ class _TieBreak:
                 u = low
         return u, tuple(bits)
 
-    def _fixed(self) -> list[bool]:
-        """Return the output bits every chosen move fixes (the others 0), and set the bits to walk."""
+    def _fixed(self) -> tuple[list[bool], tuple[tuple[int, Function, Function], ...]]:
+        """Return the output bits every chosen move fixes (the others 0), and the bits to walk."""
         moves, choice, false = self.moves, self.choice, self.false
         bits: list[bool] = []
         walk: list[tuple[int, Function, Function]] = []
@@ -408,8 +418,7 @@ class _TieBreak:
                 bits[k] = True  # 1 in every chosen move
                 continue
             walk.append((k, zero, one))
-        self.bits, self.walk = bits, tuple(walk)
-        return bits
+        return bits, tuple(walk)
 
 
 def _conjoin(bdd: BDD, parts: Sequence[_Cofactor], values: Valuation) -> Function:
