@@ -106,8 +106,14 @@ def primer(bdd: Any, renaming: Mapping[str, str]) -> Callable[[Any], Any]:
     """
     manager = _manager(bdd)
     if manager is None:
-        swap = dict(renaming)
-        return lambda u: bdd._swap(u, swap)
+        if hasattr(bdd, "_swap"):  # dd.cudd on a layout we did not check
+            swap = dict(renaming)
+            return lambda u: bdd._swap(u, swap)
+        both = {
+            **{a: bdd.var(b) for a, b in renaming.items()},
+            **{b: bdd.var(a) for a, b in renaming.items()},
+        }
+        return lambda u: bdd.let(both, u)  # dd.autoref: a simultaneous substitution
     lib = _cudd()
     size = len(renaming)
     sources = (ctypes.c_void_p * size)(*(lib.Cudd_bddIthVar(manager, bdd._index_of_var[v]) for v in renaming))

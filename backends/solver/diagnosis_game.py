@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
-from backends.solver import capi
+from backends.solver import capi, engine
 from backends.solver.encoding import (
     BDD,
     CLUSTER_NODES,
@@ -82,7 +82,7 @@ class ConjunctBdds:
 
 def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds:
     """Translate every conjunct of a spec into one fresh manager (each variable beside its primed copy)."""
-    bdd = BDD()
+    bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
     for variable in spec.variables:
         bdd.declare(variable.name, primed(variable.name))

@@ -1,4 +1,4 @@
-"""Encode a GR(1) spec as BDDs: one dd.cudd manager per solve, each variable followed by its primed copy.
+"""Encode a GR(1) spec as BDDs: one manager per solve (engine.py), each variable followed by its primed copy.
 
 In: a `compiler.gr1.Spec`. Out: an `Encoding` holding the manager, the init predicates, the safety parts as
 conjunctively partitioned transition relations (clusters up to a size bound, each with the primed variables
@@ -8,32 +8,16 @@ Formulas are translated once per node (`id`): slugsin DAGs share sub-formulas.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import assert_never
 
-from backends.solver import capi
+from backends.solver import capi, engine
 from compiler import gr1
 
-
-def _import_cudd() -> object:
-    # dd imports networkx only to offer graph exports we never use; hiding it saves 0.1-0.2 s of start-up.
-    hidden = "networkx" not in sys.modules
-    if hidden:
-        sys.modules["networkx"] = None  # type: ignore[assignment]
-    try:
-        import dd.cudd
-    finally:
-        if hidden:
-            del sys.modules["networkx"]
-    return dd.cudd
-
-
-cudd = _import_cudd()
-BDD = cudd.BDD  # type: ignore[attr-defined]
-Function = cudd.Function  # type: ignore[attr-defined]
-and_exists: Callable[[Function, Function, Sequence[str]], Function] = cudd.and_exists  # type: ignore[attr-defined]
+BDD = engine.BDD
+Function = engine.Function
+and_exists: Callable[[Function, Function, Sequence[str]], Function] = engine.and_exists
 
 CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes
 MERGE_NODES = 20_000  # clusters with nothing to quantify merge up to this many nodes
@@ -85,10 +69,6 @@ def primed(name: str) -> str:
     return f"{name}'"
 
 
-SMALL_SPEC = 100  # variables
-SMALL_MEMORY = 2**28  # bytes
-
-
 def encode_spec(
     spec: gr1.Spec, *, reorder: bool = True, cluster_nodes: int = CLUSTER_NODES, group_primes: bool = False
 ) -> Encoding:
@@ -98,9 +78,7 @@ def encode_spec(
     `REORDER_DURING_ENCODING` nodes): sifting for the sake of the relation alone picked orders that made
     the fixpoint 2-7x slower on our benchmarks, while the declared order is usually fine to build it.
     """
-    # CUDD sizes its first tables from the memory it may use: the default (all of the machine) costs
-    # 12 ms per manager, 256 MiB costs 2.5 ms and made no difference on slugs' bench files.
-    bdd = BDD(memory_estimate=SMALL_MEMORY) if len(spec.variables) <= SMALL_SPEC else BDD()
+    bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
     for variable in spec.variables:
         bdd.declare(variable.name, primed(variable.name))

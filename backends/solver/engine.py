@@ -1,0 +1,79 @@
+"""The BDD engine under the solver: CUDD through `dd.cudd` when it can be had, else dd's pure Python BDDs.
+
+Out: `BDD` and `Function` (the classes), `NAME` ("cudd" or "autoref"), `new_manager(variables)`,
+`and_exists(u, v, names)` (exists names. u & v in one pass where the engine has it) and
+`pick_iter(bdd, u, care_vars)` (the satisfying assignments over `care_vars`). dd's PyPI wheels carry
+CUDD on Linux; elsewhere `pip install dd` may build dd without it, and the solver then runs on
+`dd.autoref` (the same results, orders of magnitude slower) after saying so once on stderr.
+`HINDSIGHT_BDD=autoref` chooses the fallback on purpose (the tests do, to keep it working).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Collection, Iterable, Sequence
+from typing import Any, Literal
+
+
+def _import_cudd() -> Any | None:
+    """Import dd.cudd, hiding networkx (dd imports it for graph exports we never use: 0.1-0.2 s)."""
+    hidden = "networkx" not in sys.modules
+    if hidden:
+        sys.modules["networkx"] = None  # type: ignore[assignment]
+    try:
+        import dd.cudd
+    except ImportError:
+        return None
+    finally:
+        if hidden:
+            del sys.modules["networkx"]
+    return dd.cudd
+
+
+def _choose() -> tuple[Literal["cudd", "autoref"], Any]:
+    wanted = os.environ.get("HINDSIGHT_BDD", "cudd")
+    cudd = _import_cudd() if wanted != "autoref" else None
+    if cudd is not None:
+        return "cudd", cudd
+    import dd.autoref
+
+    if wanted != "autoref":
+        print(
+            "hindsight: warning: dd was installed without CUDD; the solver uses dd's pure Python BDDs "
+            "(dd.autoref), which are much slower. Install dd with CUDD for speed: see docs/solver.md.",
+            file=sys.stderr,
+        )
+    return "autoref", dd.autoref
+
+
+NAME, _MODULE = _choose()
+BDD: Any = _MODULE.BDD
+Function: Any = _MODULE.Function
+
+SMALL_SPEC = 100  # variables
+SMALL_MEMORY = 2**28  # bytes
+
+
+def new_manager(variables: int) -> Any:
+    """Return a fresh manager for a spec with this many variables (primed copies not counted)."""
+    if NAME == "cudd" and variables <= SMALL_SPEC:
+        # CUDD sizes its first tables from the memory it may use: the default (all of the machine)
+        # costs 12 ms per manager, 256 MiB costs 2.5 ms and made no difference on slugs' bench files.
+        return BDD(memory_estimate=SMALL_MEMORY)
+    return BDD()
+
+
+def and_exists(u: Any, v: Any, names: Sequence[str]) -> Any:
+    """Return exists names. u & v (CUDD's Cudd_bddAndAbstract, without building u & v, where it exists)."""
+    if NAME == "cudd":
+        return _MODULE.and_exists(u, v, names)
+    conjunction = u & v
+    return conjunction.bdd.exist(names, conjunction) if names else conjunction
+
+
+def pick_iter(bdd: Any, u: Any, care_vars: Collection[str]) -> Iterable[dict[str, bool]]:
+    """Yield u's satisfying assignments over `care_vars` (CUDD's cube generator where it exists)."""
+    if NAME == "cudd":
+        return bdd._pick_iter(u, care_vars=care_vars)  # dd.cudd's faster generator
+    return bdd.pick_iter(u, care_vars=set(care_vars))
