@@ -200,6 +200,9 @@ class _Moves:
         # whether each Y or X iterate is over current variables only (membership is then `cube & u != FALSE`)
         self.state_sets: dict[Function, bool] = {}
         self.supports: dict[Function, set[str]] = {}
+        # cubes of the current inputs' and outputs' valuations
+        self.input_cubes: dict[Valuation, Function] = {}
+        self.output_cubes: dict[Valuation, Function] = {}
         self.false = bdd.false
 
     def successors(self, values: Valuation, goal: int) -> list[tuple[Valuation, int]]:
@@ -210,9 +213,8 @@ class _Moves:
             return []
         allowed = _conjoin(bdd, self.sys_safety, values) & admissible
         reach = allowed & self.sys_liveness[goal].at(values) & self.z_next
-        now = dict(zip(self.encoding.variables, values, strict=True))
-        here = bdd.cube(now)
-        choice = self._by_priority(allowed, reach, values, here, now, goal)
+        here = self._state_cube(values)
+        choice = self._by_priority(allowed, reach, values, here, goal)
         tie_break = _TieBreak(self, choice, values)
         following = self._following(values, goal) if reach != bdd.false else []
         inputs_allowed = self._inputs(admissible)
@@ -220,7 +222,7 @@ class _Moves:
         if len(inputs_allowed) < GROUP_INPUTS:
             result = []
             for inputs, cube in inputs_allowed:
-                outputs, next_goal = self._successor(choice & cube, tie_break, reach, following, goal)
+                outputs, next_goal = self._successor(cube, tie_break, reach, following, goal)
                 result.append((inputs + outputs, next_goal))
             return result
         # many inputs: the successor depends on an input only through the bits the moves depend on
@@ -234,19 +236,16 @@ class _Moves:
             key = project(inputs)
             successor = found.get(key)
             if successor is None:
-                successor = found[key] = self._successor(choice & cube, tie_break, reach, following, goal)
+                successor = found[key] = self._successor(cube, tie_break, reach, following, goal)
             result.append((inputs + successor[0], successor[1]))
         return result
 
     def _successor(
-        self, u: Function, tie_break: _TieBreak, reach: Function, following: list[Function], goal: int
+        self, cube: Function, tie_break: _TieBreak, reach: Function, following: list[Function], goal: int
     ) -> tuple[tuple[bool, ...], int]:
-        """Return the outputs kept of u (the chosen moves for one next input) and the next goal."""
-        # every admissible input has a move (choice lies inside admissible by construction, so this is
-        # exists y'. choice == admissible, checked input by input)
-        assert u != self.false, "a state outside the winning region"
-        move, outputs = tie_break.move(u)
-        if move & reach == self.false:
+        """Return the outputs chosen for one next input (its cube) and the next goal."""
+        move, outputs = tie_break.move(cube)
+        if not following or move & reach == self.false:
             return outputs, goal
         # reaching goal j advances past j and past every following goal that holds on the same
         # transition (a full wrap comes back to j)
@@ -292,13 +291,28 @@ class _Moves:
             cube = self.same_region[key] = self.bdd.cube(dict(zip(self.next_region, key, strict=True)))
         return cube
 
-    def _holds(self, u: Function, here: Function, now: dict[str, bool]) -> bool:
+    def _state_cube(self, values: Valuation) -> Function:
+        """Return the cube of a current valuation, as its inputs' cube & its outputs' (both memoized)."""
+        n = len(self.encoding.inputs)
+        return self._cube(self.input_cubes, self.encoding.inputs, values[:n]) & self._cube(
+            self.output_cubes, self.encoding.outputs, values[n:]
+        )
+
+    def _cube(self, cubes: dict[Valuation, Function], names: Sequence[str], values: Valuation) -> Function:
+        cube = cubes.get(values)
+        if cube is None:
+            cube = cubes[values] = self.bdd.cube(dict(zip(names, values, strict=True)))
+        return cube
+
+    def _holds(self, u: Function, here: Function, values: Valuation) -> bool:
         """Return whether the current state (`here`, its cube over x, y) is in the state set u."""
         is_state_set = self.state_sets.get(u)
         if is_state_set is None:
             is_state_set = self.state_sets[u] = self.bdd.support(u) <= set(self.encoding.variables)
         # dd's `<=` builds `u | ~here`; a conjunction with a cube only follows the cube's path
-        return (here & u) != self.false if is_state_set else self.bdd.let(now, u) == self.bdd.true
+        if is_state_set:
+            return (here & u) != self.false
+        return self.bdd.let(dict(zip(self.encoding.variables, values, strict=True)), u) == self.bdd.true
 
     def _by_priority(
         self,
@@ -306,12 +320,11 @@ class _Moves:
         reach: Function,
         values: Valuation,
         here: Function,
-        now: dict[str, bool],
         goal: int,
     ) -> Function:
         bdd, false = self.bdd, self.false
         iterates = self.goals[goal]
-        rank = self._rank(iterates.y, here, now)
+        rank = self._rank(iterates.y, here, values)
         choice = reach
         covered = self._inputs_of(choice)
         if rank > 0:
@@ -327,7 +340,7 @@ class _Moves:
             covered |= progress
         # no progress possible for some inputs: stay in the X of the first assumption that holds here
         for i, x in enumerate(iterates.x[rank]):
-            if self._holds(x, here, now):
+            if self._holds(x, here, values):
                 not_assumption = ~self.env_liveness[i].at(values)
                 choice |= allowed & not_assumption & self._x_next(goal, rank, i) & ~covered
                 break
@@ -337,13 +350,13 @@ class _Moves:
         """Return the next inputs for which some move is in `moves` (exists y')."""
         return moves if moves == self.false else self.bdd.exist(self.next_outputs, moves)
 
-    def _rank(self, layers: Sequence[Function], here: Function, now: dict[str, bool]) -> int:
+    def _rank(self, layers: Sequence[Function], here: Function, values: Valuation) -> int:
         """Return the first layer holding the state (layers grow), by binary search."""
         low, high = 0, len(layers) - 1
-        assert self._holds(layers[high], here, now), "a state outside the goal's attractor"
+        assert self._holds(layers[high], here, values), "a state outside the goal's attractor"
         while low < high:
             middle = (low + high) // 2
-            if self._holds(layers[middle], here, now):
+            if self._holds(layers[middle], here, values):
                 high = middle
             else:
                 low = middle + 1
@@ -371,23 +384,27 @@ class _TieBreak:
     one value keep it without a BDD operation.
     """
 
-    __slots__ = ("bits", "choice", "false", "moves", "outputs", "same", "same_region", "walk", "walks")
+    __slots__ = ("bits", "choice", "false", "moves", "outputs", "same_region", "steady", "walk", "walks")
 
     def __init__(self, moves: _Moves, choice: Function, values: Valuation) -> None:
         self.moves, self.choice = moves, choice
         self.false = moves.false
         self.outputs = moves.outputs_of(values)
-        self.same = moves.same_cube(values)
+        self.steady = choice & moves.same_cube(values)  # the moves keeping every output
         self.same_region = moves.same_region_cube(values) if moves.region_bits else None
         self.bits, self.walk = moves.no_bits, moves.every_bit
         self.walks = 0
 
-    def move(self, u: Function) -> tuple[Function, tuple[bool, ...]]:
-        """Return the one move kept of u, the chosen moves for one next input, and its outputs."""
+    def move(self, cube: Function) -> tuple[Function, tuple[bool, ...]]:
+        """Return the one move kept for a next input (its cube over x'), and its outputs."""
         false = self.false
-        steady = u & self.same
+        steady = self.steady & cube
         if steady != false:
             return steady, self.outputs
+        u = self.choice & cube
+        # every admissible input has a move (choice lies inside admissible by construction, so this is
+        # exists y'. choice == admissible, checked input by input)
+        assert u != false, "a state outside the winning region"
         if self.same_region is not None:
             steady = u & self.same_region
             if steady != false:
