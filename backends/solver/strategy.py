@@ -36,9 +36,14 @@ def extract_strategy(
     semantics: gr1.Initial,
     goals: tuple[str, ...],
     region_bits: tuple[str, ...] = (),
+    *,
+    group_inputs: int = GROUP_INPUTS,
 ) -> Automaton:
-    """Return the strategy automaton from every initial state the semantics requires."""
-    moves = _Moves(encoding, fixpoint, region_bits)
+    """Return the strategy automaton from every initial state the semantics requires.
+
+    `group_inputs` only chooses how the same moves are computed (tests set it to exercise both ways).
+    """
+    moves = _Moves(encoding, fixpoint, region_bits, group_inputs)
     index: dict[tuple[Valuation, int], int] = {}
     found: list[tuple[Valuation, int]] = []
     successors: list[tuple[int, ...]] = []
@@ -168,7 +173,13 @@ def _projection(positions: Sequence[int]) -> Callable[[Valuation], tuple[bool, .
 class _Moves:
     """The system's move from a state, symbolically for all next inputs at once."""
 
-    def __init__(self, encoding: Encoding, fixpoint: Fixpoint, region_bits: tuple[str, ...]) -> None:
+    def __init__(
+        self,
+        encoding: Encoding,
+        fixpoint: Fixpoint,
+        region_bits: tuple[str, ...],
+        group_inputs: int = GROUP_INPUTS,
+    ) -> None:
         bdd = encoding.bdd
         variables = encoding.variables
         self.encoding = encoding
@@ -204,6 +215,7 @@ class _Moves:
         self.input_cubes: dict[Valuation, Function] = {}
         self.output_cubes: dict[Valuation, Function] = {}
         self.false = bdd.false
+        self.group_inputs = group_inputs
 
     def successors(self, values: Valuation, goal: int) -> list[tuple[Valuation, int]]:
         """Return (next valuation, next goal) for each admissible next input, in lexicographic order."""
@@ -219,7 +231,7 @@ class _Moves:
         following = self._following(values, goal) if reach != bdd.false else []
         inputs_allowed = self._inputs(admissible)
         # in the order of the inputs, which is lexicographic: each input has exactly one successor
-        if len(inputs_allowed) < GROUP_INPUTS:
+        if len(inputs_allowed) < self.group_inputs:
             result = []
             for inputs, cube in inputs_allowed:
                 outputs, next_goal = self._successor(cube, tie_break, reach, following, goal)
