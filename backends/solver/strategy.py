@@ -227,11 +227,12 @@ class _Moves:
         reach = allowed & self.sys_liveness[goal].at(values) & self.z_next
         here = self._state_cube(values)
         choice = self._by_priority(allowed, reach, values, here, goal)
-        tie_break = _TieBreak(self, choice, values)
         following = self._following(values, goal) if reach != bdd.false else []
         inputs_allowed = self._inputs(admissible)
+        grouped = len(inputs_allowed) >= self.group_inputs
+        tie_break = _TieBreak(self, choice, values, find_fixed=grouped)
         # in the order of the inputs, which is lexicographic: each input has exactly one successor
-        if len(inputs_allowed) < self.group_inputs:
+        if not grouped:
             result = []
             for inputs, cube in inputs_allowed:
                 outputs, next_goal = self._successor(cube, tie_break, reach, following, goal)
@@ -392,20 +393,21 @@ class _TieBreak:
 
     Per next input (every input bit fixed), `prefer(u, same, outputs)` is u & same where that is not
     empty, else u, and `prefer_zero(u, outputs)` keeps the lexicographically least outputs: a walk over
-    the output bits, 0 first. From the state's second walk on, bits that every chosen move fixes to
-    one value keep it without a BDD operation.
+    the output bits, 0 first. With `find_fixed` (many inputs), from the state's second walk on, bits
+    that every chosen move fixes to one value keep it without a BDD operation (finding them costs two
+    conjunctions per bit: on the grids, with at most 4 inputs a state, that did not pay).
     """
 
     __slots__ = ("bits", "choice", "false", "moves", "outputs", "same_region", "steady", "walk", "walks")
 
-    def __init__(self, moves: _Moves, choice: Function, values: Valuation) -> None:
+    def __init__(self, moves: _Moves, choice: Function, values: Valuation, *, find_fixed: bool) -> None:
         self.moves, self.choice = moves, choice
         self.false = moves.false
         self.outputs = moves.outputs_of(values)
         self.steady = choice & moves.same_cube(values)  # the moves keeping every output
         self.same_region = moves.same_region_cube(values) if moves.region_bits else None
         self.bits, self.walk = moves.no_bits, moves.every_bit
-        self.walks = 0
+        self.walks = 0 if find_fixed else -1  # -1: walk every bit
 
     def move(self, cube: Function) -> tuple[Function, tuple[bool, ...]]:
         """Return the one move kept for a next input (its cube over x'), and its outputs."""
@@ -421,7 +423,8 @@ class _TieBreak:
             steady = u & self.same_region
             if steady != false:
                 u = steady
-        self.walks += 1
+        if self.walks >= 0:
+            self.walks += 1
         if self.walks == 2:
             self.bits, self.walk = self._fixed()
         bits = list(self.bits)
