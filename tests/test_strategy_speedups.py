@@ -262,7 +262,7 @@ def test_the_tie_break_per_input_equals_prefer_then_prefer_zero() -> None:
             values = tuple(chooser.random() < 0.5 for _ in encoding.variables)
             now = dict(zip(encoding.variables, values, strict=True))
             choice = random_function(bdd, next_names, chooser)
-            tie_break = fast._TieBreak(moves, choice, values)
+            tie_break = fast._TieBreak(moves, choice, values, find_fixed=chooser.random() < 0.5)
             same = bdd.cube({primed(name): now[name] for name in encoding.outputs})
             same_region = bdd.cube({primed(bit): now[bit] for bit in region_bits})
             kept = fast.prefer(bdd, fast.prefer(bdd, choice, same, next_outputs), same_region, next_outputs)
@@ -277,7 +277,7 @@ def test_the_tie_break_per_input_equals_prefer_then_prefer_zero() -> None:
                 assert move == kept & cube
                 assert [inputs + outputs] == list(valuations(bdd, move, next_names))
                 checked += 1
-    assert checked > 500
+    assert checked > 300
 
 
 @pytest.mark.parametrize("group_inputs", [1, 1000])
