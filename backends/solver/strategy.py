@@ -21,6 +21,7 @@ from itertools import product
 from operator import itemgetter
 
 from backends.automaton import Automaton, State
+from backends.solver import engine
 from backends.solver.encoding import BDD, Encoding, Function, primed
 from backends.solver.fixpoint import Fixpoint, GoalIterates
 from compiler import gr1
@@ -97,10 +98,11 @@ def _initial_valuations(encoding: Encoding, z: Function, semantics: gr1.Initial)
 
 
 def _valuations(bdd: BDD, u: Function, names: Sequence[str]) -> Iterable[Valuation]:
-    """Yield every valuation of `names` inside u (CUDD's cube generator; free variables expanded here)."""
+    """Yield every valuation of `names` inside u (CUDD's cube generator, via `engine`; free variables
+    expanded here)."""
     support = bdd.support(u)
     free = [k for k, name in enumerate(names) if name not in support]
-    for assignment in bdd._pick_iter(u, care_vars=support):
+    for assignment in engine.pick_iter(bdd, u, support):
         values = [assignment.get(name, False) for name in names]
         if not free:
             yield tuple(values)
