@@ -9,8 +9,9 @@ keeping the outputs, then the region, then 0 per output bit.
 
 The priorities are computed symbolically for all next inputs at once; the ties are then broken per
 admissible next input (one successor each), which reads the successor off directly instead of
-enumerating the chosen moves. Cofactors by the current valuation are memoized on the values of the
-variables each BDD depends on (docs/solver.md, "Speed").
+enumerating the chosen moves, once per group of inputs that agree on the bits the moves depend on.
+Cofactors by the current valuation are memoized on the values of the variables each BDD depends on
+(docs/solver.md, "Modules"; tests/test_strategy_speedups.py checks each shortcut against its definition).
 """
 
 from __future__ import annotations
@@ -275,6 +276,7 @@ class _Moves:
         return [liveness[(goal + step) % len(liveness)].at(values) for step in range(1, len(liveness))]
 
     def _support(self, u: Function) -> set[str]:
+        """Return the variables u depends on (memoized: the goals' cofactors recur)."""
         support = self.supports.get(u)
         if support is None:
             support = self.supports[u] = self.bdd.support(u)
@@ -293,6 +295,7 @@ class _Moves:
         return found
 
     def same_cube(self, values: Valuation) -> Function:
+        """Return the cube over y' keeping every output of the current valuation."""
         key = self.outputs_of(values)
         cube = self.same.get(key)
         if cube is None:
@@ -300,6 +303,7 @@ class _Moves:
         return cube
 
     def same_region_cube(self, values: Valuation) -> Function:
+        """Return the cube over the region bits' y' keeping the current region."""
         key = self.region_of(values)
         cube = self.same_region.get(key)
         if cube is None:
