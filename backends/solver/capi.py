@@ -51,8 +51,11 @@ _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
 def _cudd() -> Any | None:
     """Return CUDD's C functions from dd's extension (imported already by `encoding`), or None."""
     import dd
-    import dd.cudd
 
+    try:
+        import dd.cudd
+    except ImportError:  # dd built without CUDD: the solver runs on dd.autoref (engine.py)
+        return None
     if dd.__version__ not in _CHECKED_DD_VERSIONS or dd.cudd.BDD.__basicsize__ != _BDD_BASICSIZE:
         return None
     try:
@@ -67,8 +70,10 @@ def _cudd() -> Any | None:
 
 def _manager(bdd: Any) -> int | None:
     """Return the `DdManager *` behind a dd.cudd.BDD, or None where its layout is not the checked one."""
+    if type(bdd).__module__ != "dd.cudd" or type(bdd).__name__ != "BDD":
+        return None
     lib = _cudd()
-    if lib is None or type(bdd).__module__ != "dd.cudd" or type(bdd).__name__ != "BDD":
+    if lib is None:
         return None
     pointer = ctypes.c_void_p.from_address(id(bdd) + _MANAGER_OFFSET).value
     if not pointer or lib.Cudd_ReadSize(pointer) != len(bdd.vars):
