@@ -117,24 +117,46 @@ def dump_unit(unit: Unit) -> str:
     return s.dump(unit.syntax) + "\n"
 
 
-def compile_source(
-    source: Source, read: ReadFile | None = None, *, stop_after: str | None = None
-) -> Compilation:
-    """Run the passes on a spec; raise CompileError with every diagnostic if one reports an error."""
-    reader = read if read is not None else _read_file
-    diagnostics = Diagnostics()
-    unit = Unit(source)
+Rewrite = Callable[[str, Unit], Unit]  # (the next pass's name, the unit it is about to get) -> that unit
+
+
+def run_passes(
+    unit: Unit,
+    diagnostics: Diagnostics,
+    read: ReadFile,
+    *,
+    start: str = PASS_NAMES[0],
+    stop_after: str | None = None,
+    before: Rewrite | None = None,
+) -> tuple[Unit, tuple[tuple[str, str], ...]]:
+    """Run the passes from `start` (to `stop_after`), dumping after each; raise CompileError on an error.
+
+    `before` may rewrite the unit just before a pass (re-synthesis puts its new initial state and goal
+    order in before `validate_gr1`, so the result is validated like any other).
+    """
     dumps: list[tuple[str, str]] = []
-    for name, step in PASSES:
-        unit = step(unit, diagnostics, reader)
+    for name, step in PASSES[PASS_NAMES.index(start) :]:
+        if before is not None:
+            unit = before(name, unit)
+        unit = step(unit, diagnostics, read)
         if diagnostics.has_errors:
             raise CompileError(diagnostics.items)
         dumps.append((name, dump_unit(unit)))
         if name == stop_after:
             break
+    return unit, tuple(dumps)
+
+
+def compile_source(
+    source: Source, read: ReadFile | None = None, *, stop_after: str | None = None
+) -> Compilation:
+    """Run the passes on a spec; raise CompileError with every diagnostic if one reports an error."""
+    diagnostics = Diagnostics()
+    reader = read if read is not None else _read_file
+    unit, dumps = run_passes(Unit(source), diagnostics, reader, stop_after=stop_after)
     name = unit.syntax.source.path if unit.syntax else source.path
     spec = replace(unit.gr1, name=Path(name).stem) if unit.gr1 is not None else gr1.Spec(())
-    return Compilation(unit, spec, tuple(dumps), diagnostics.items)
+    return Compilation(unit, spec, dumps, diagnostics.items)
 
 
 def compile_file(path: str | Path) -> Compilation:

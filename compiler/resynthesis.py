@@ -21,7 +21,7 @@ from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostics
 from compiler.parse import RESYNTHESIZE, parse
 from compiler.passes.encode_regions import region_cubes
-from compiler.pipeline import PASSES, Compilation, Unit, dump_unit
+from compiler.pipeline import Compilation, Unit, dump_unit, run_passes
 from compiler.source import Source, Span
 
 SNAPSHOT_KINDS = frozenset({"action", "custom", "memory", "resynthesize"})  # outputs a snapshot records
@@ -86,18 +86,21 @@ def resynthesize_spec(compilation: Compilation, discovery: Discovery, snapshot: 
     syntax = grow_groups(parse(unit.source, diagnostics), groups)
     exploration = syntax.header.exploration
     grown = Unit(unit.source, syntax=syntax, world=world)
-    dumps = [("parse", dump_unit(grown))]
-    assert PASSES[0][0] == "parse" and PASSES[-1][0] == "validate_gr1", "the rewrite goes before validation"
-    for name, step in PASSES[1:]:
-        if name == "validate_gr1":
-            assert grown.gr1 is not None
-            grown = replace(grown, gr1=restart(grown.gr1, old, discovery.sensor, snapshot, exploration))
-        grown = step(grown, diagnostics, _no_files)
-        if diagnostics.has_errors:
-            raise CompileError(diagnostics.items)
-        dumps.append((name, dump_unit(grown)))
+
+    def restarted(name: str, before: Unit) -> Unit:
+        if name != "validate_gr1":
+            return before
+        assert before.gr1 is not None
+        return replace(before, gr1=restart(before.gr1, old, discovery.sensor, snapshot, exploration))
+
+    grown, dumps = run_passes(grown, diagnostics, _no_files, start="check_names", before=restarted)
     assert grown.gr1 is not None
-    return Compilation(grown, replace(grown.gr1, name=old.name), tuple(dumps), diagnostics.items)
+    return Compilation(
+        grown,
+        replace(grown.gr1, name=old.name),
+        (("parse", dump_unit(Unit(unit.source, syntax))), *dumps),
+        diagnostics.items,
+    )
 
 
 def _no_files(path: object) -> str:
