@@ -33,6 +33,7 @@ MARKERS = {  # event kind -> (marker, colour, size, label)
     "resynthesis-requested": ("D", "#9467bd", 70, "re-synthesis requested (no hook)"),
     "resynthesis-failed": ("X", "#9467bd", 90, "re-synthesis failed"),
     "violation": ("x", "#d62728", 60, "assumption broken"),
+    "stuck": ("X", "#d62728", 110, "stuck"),
 }
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ EventKind = Literal[
     "resynthesis-requested",  # re-synthesis was asked for and there is no hook: the run stops
     "resynthesis-failed",  # the hook returned None: the run stops
     "violation",  # no successor fits the sensors: an environment assumption was broken
+    "stuck",  # the robot has been driving towards a region far longer than the way should take: stops
     "no-initial-state",  # no initial state fits the start region and the sensors: the run stops
     "end",  # the run is over
 ]
@@ -118,6 +120,7 @@ class _Run:
     discovered: set[str] = field(default_factory=set)
     pending: list[HiddenRegion] = field(default_factory=list)
     violation: tuple[int, tuple[tuple[str, bool], ...]] | None = None
+    heading: tuple[str, str, float] | None = None  # (from region, to region, since when)
     events: list[Event] = field(default_factory=list)
 
 
@@ -198,6 +201,16 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
             _log(loop, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
 
 
+def patience(world: maps.Map, here: str, there: str, speed: float) -> float:
+    """Return how long a move between two neighbouring regions may take before the robot counts as stuck:
+    5 s plus three times the time to cross both regions' bounding boxes diagonally."""
+    diagonals = 0.0
+    for name in (here, there):
+        x0, y0, x1, y1 = world.regions[world.index(name)].polygon.bounds
+        diagonals += math.hypot(x1 - x0, y1 - y0)
+    return 5.0 + 3.0 * diagonals / speed
+
+
 def _borders_known_map(known: maps.Map, region: maps.Region) -> bool:
     """Return whether a hidden region opens onto the known map (a region beyond another hidden one
     cannot be seen, nor join the map, until that one is known)."""
@@ -257,7 +270,14 @@ def _decide(
     here, there = region_of(loop.spec, loop.automaton, current), region_of(loop.spec, loop.automaton, target)
     known = loop.world.known
     if there != here and not motion.arrived(known, pose, there):
+        if loop.heading is None or loop.heading[:2] != (here, there):
+            loop.heading = (here, there, t)
+        elif t - loop.heading[2] > patience(known, here, there, scenario.speed):
+            detail: dict[str, Detail] = {"from": here, "to": there, "seconds": round(t - loop.heading[2], 3)}
+            _log(loop, t, "stuck", pose, detail)
+            return "stuck"
         return motion.velocity(known, pose, here, there, scenario.speed)
+    loop.heading = None
     # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
     loop.state = target
     if target.id != current.id:

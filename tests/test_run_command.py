@@ -300,3 +300,40 @@ def test_an_unrealizable_mission_is_explained_and_nothing_is_written(
     assert "the mission is unrealizable, nothing to run" in captured.out
     assert "unrealizable" in captured.err and "Traceback" not in captured.err
     assert not out.exists()
+
+
+BLOCKED_MAP = """regions:
+  - name: a
+    points: [[0, 0], [4, 0], [4, 4], [0, 4]]
+  - name: b
+    points: [[4, 0], [8, 0], [8, 4], [4, 4]]
+obstacles:
+  - name: wall
+    points: [[3.6, 0], [4.4, 0], [4.4, 4], [3.6, 4]]
+"""
+BLOCKED_SPEC = """map: blocked.map.yaml
+sensors: []
+actions: []
+dialect: classic
+---
+Robot starts in a
+Visit b
+Visit a
+"""
+
+
+def test_a_robot_that_cannot_get_through_is_reported_stuck(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """An obstacle fills the door between a and b: the run stops with a `stuck` event, not a silent wait."""
+    (tmp_path / "blocked.map.yaml").write_text(BLOCKED_MAP)
+    (tmp_path / "blocked.spec").write_text(BLOCKED_SPEC)
+    scenario = tmp_path / "blocked.scenario.yaml"
+    scenario.write_text("spec: blocked.spec\nstart: a\nduration: 300\n")
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "-o", str(out), "--no-picture"]) == 1
+    assert "ended by stuck" in capsys.readouterr().out
+    trace = json.loads((out / "blocked.trace.json").read_text())
+    stuck = [e for e in trace["events"] if e["kind"] == "stuck"]
+    assert len(stuck) == 1 and stuck[0]["detail"]["from"] == "a" and stuck[0]["detail"]["to"] == "b"
+    assert stuck[0]["t"] < 300  # it gave up well before the duration
