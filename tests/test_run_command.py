@@ -93,10 +93,9 @@ def test_every_written_automaton_verifies_against_its_written_mission(
 def test_the_trace_records_both_discoveries_in_order(rescue_run: tuple[int, str, Path]) -> None:
     _, _, out = rescue_run
     trace = json.loads((out / "search_and_rescue.trace.json").read_text())
-    events = trace["events"] if isinstance(trace, dict) else trace
     kinds = [
-        (e["kind"], e.get("detail", e).get("region"))
-        for e in events
+        (e["kind"], e["detail"]["region"])
+        for e in trace["events"]
         if e["kind"] in ("discovery", "resynthesis")
     ]
     assert kinds == [
