@@ -40,7 +40,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--automaton",
         metavar="FILE",
-        help="run this automaton (Hindsight's JSON) instead of synthesizing one; it is verified first",
+        help="run this automaton (Hindsight's JSON, slugs' JSON or .aut) instead of synthesizing one",
     )
     parser.add_argument(
         "--slugs-json",

@@ -1,8 +1,8 @@
 """`hindsight verify AUTOMATON SPEC`: check a synthesized automaton against its GR(1) spec.
 
-In: an automaton in Hindsight's JSON (or slugs' JSON with `--slugs-json`) and the spec it claims to
-realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok` and what was checked,
-or every problem the verifier found (states, variables, the broken conjunct) on stdout. Exit code 0 ok,
+In: an automaton in Hindsight's JSON (slugs' JSON with `--slugs-json`; `.aut` text by its suffix) and
+the spec it claims to realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok`
+and what was checked, or every problem the verifier found (states, variables, the broken conjunct) on stdout. Exit code 0 ok,
 1 problems, 2 usage (missing or malformed files).
 """
 
@@ -26,7 +26,9 @@ class UsageError(Exception):
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `verify` subcommand and its options."""
     parser = subparsers.add_parser("verify", help="check a synthesized automaton against its spec")
-    parser.add_argument("automaton", metavar="AUTOMATON", help="the automaton, Hindsight's .json")
+    parser.add_argument(
+        "automaton", metavar="AUTOMATON", help="the automaton: Hindsight's .json, slugs' JSON, or .aut text"
+    )
     parser.add_argument("spec", metavar="SPEC", help="its spec: a .slugsin file or a .spec mission")
     parser.add_argument(
         "--slugs-json", action="store_true", help="AUTOMATON is slugs' --explicitStrategy --jsonOutput"
@@ -101,14 +103,31 @@ def load_spec(path: Path) -> gr1.Spec:
 
 
 def load_automaton(path: Path, spec: gr1.Spec, *, slugs: bool) -> Automaton:
-    """Read an automaton in our JSON, or slugs' (its variables split into the spec's inputs and outputs)."""
+    """Read an automaton in our JSON, slugs' JSON, or JTLV/slugs/LTLMoP `.aut` text (by its suffix).
+
+    slugs' JSON and `.aut` split their variables into the spec's inputs and outputs by name. `.aut`
+    marks no initial states; as LTLMoP's executor, every state whose values satisfy both initial
+    conditions counts as one.
+    """
+    from backends.automaton_aut import read_aut
     from backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
 
     text = _read(path)
     try:
+        if path.suffix == ".aut":
+            automaton = read_aut(text, spec.inputs)
+            starts = tuple(s.id for s in automaton.states if _satisfies_init(automaton, s.values, spec))
+            return dataclasses.replace(automaton, initial=starts)
         return read_slugs_json(text, spec.inputs) if slugs else read_automaton_json(text)
     except AutomatonFormatError as error:
         raise UsageError(f"{path}: {error}") from None
+
+
+def _satisfies_init(automaton: Automaton, values: tuple[bool, ...], spec: gr1.Spec) -> bool:
+    now = dict(zip(automaton.variables, values, strict=True))
+    if set(spec.inputs + spec.outputs) - set(now):
+        return False  # the verifier reports the missing variables
+    return all(gr1.evaluate(c.formula, now, now) for c in spec.env_init + spec.sys_init)
 
 
 def _read(path: Path) -> str:
