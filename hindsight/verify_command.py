@@ -2,8 +2,8 @@
 
 In: an automaton in Hindsight's JSON (slugs' JSON with `--slugs-json`; `.aut` text by its suffix) and
 the spec it claims to realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok`
-and what was checked, or every problem the verifier found (states, variables, the broken conjunct) on stdout. Exit code 0 ok,
-1 problems, 2 usage (missing or malformed files).
+and what was checked, or every problem the verifier found (states, variables, the broken conjunct) on
+stdout. Exit code 0 ok, 1 problems, 2 usage (missing or malformed files).
 """
 
 from __future__ import annotations
