@@ -22,6 +22,7 @@ from compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
     from backends.automaton import Automaton
+    from compiler.pipeline import Compilation
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import Trace
     from runtime.scenario import Scenario
@@ -135,7 +136,7 @@ def simulate(
         )
     if picture:
         draw_run(scenario.world, scenario.hidden, trace, directory / f"{name}.png")
-    _summarize(name, trace, hook, stdout)
+    _summarize(name, compilation, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
 
 
@@ -156,7 +157,7 @@ def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
     return False
 
 
-def _summarize(name: str, trace: Trace, hook: Resynthesizer, out: TextIO) -> None:
+def _summarize(name: str, compilation: Compilation, trace: Trace, hook: Resynthesizer, out: TextIO) -> None:
     """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended."""
     states = sum(event.kind == "state" for event in trace.events)
     violations = sum(event.kind == "violation" for event in trace.events)
@@ -174,6 +175,12 @@ def _summarize(name: str, trace: Trace, hook: Resynthesizer, out: TextIO) -> Non
             print(f"    {number}. {goal}", file=out)
     if violations:
         print(f"  {violations} environment-assumption violations (see the trace)", file=out)
+    from runtime.progress import goals_met
+
+    specs = [compilation.spec, *(s.compilation.spec for s in hook.steps if s.compilation and s.automaton)]
+    print("  goals met (times):", file=out)
+    for text, times in goals_met(trace, specs, _goal_texts):
+        print(f"    {times:4d}  {text}" if times else f"   never  {text}", file=out)
 
 
 def _goal_texts(spec: gr1.Spec) -> list[str]:
