@@ -1,9 +1,11 @@
-"""`hindsight synth FILE.slugsin`: solve a GR(1) spec and write its controller.
+"""`hindsight synth FILE.slugsin | SPEC.spec`: solve a GR(1) spec and write its controller.
 
-In: a slugsin file (standard initial semantics unless `--sys-init-robotics`) or, through `synthesize`,
-a compiled `gr1.Spec`. Out: the verdict on stdout (`realizable` / `unrealizable`), and for a realizable
-spec the automaton as .json (ours; with `--json-slugs` also slugs' layout), .aut, .dot and, when Graphviz's
-`dot` exists, .svg and .png. Exit code 0 realizable, 1 unrealizable or a malformed file, 2 usage.
+In: a slugsin file (standard initial semantics unless `--sys-init-robotics`), a mission (compiled by
+the pipeline; its header's `initial` decides) or, through `synthesize`, a compiled `gr1.Spec`. Out: the
+verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the automaton as .json
+(ours; with `--json-slugs` also slugs' layout), .aut, .dot and, when Graphviz's `dot` exists, .svg and
+.png; for an unrealizable one the explanation. Exit code 0 realizable, 1 unrealizable, a malformed
+file or a mission with errors, 2 usage.
 """
 
 from __future__ import annotations
@@ -25,7 +27,9 @@ RENDER_LIMIT = 450
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `synth` subcommand and its options."""
     parser = subparsers.add_parser("synth", help="synthesize a controller (automaton .json .dot .aut)")
-    parser.add_argument("file", metavar="FILE", help="a GR(1) spec in slugs' format (.slugsin)")
+    parser.add_argument(
+        "file", metavar="FILE", help="a GR(1) spec in slugs' format (.slugsin) or a mission (.spec)"
+    )
     parser.add_argument("-o", "--output", metavar="DIR", help="write the automaton files into DIR")
     parser.add_argument(
         "--only-realizability", action="store_true", help="decide realizability only (no automaton)"
@@ -46,8 +50,10 @@ def run(args: argparse.Namespace) -> int:
     from backends.slugsin import SlugsinError, read_slugsin
 
     path = Path(args.file)
+    if path.suffix == ".spec":
+        return _synthesize_mission(args, path)
     if path.suffix != ".slugsin":
-        print(f"hindsight synth: error: {path}: expected a .slugsin file", file=sys.stderr)
+        print(f"hindsight synth: error: {path}: expected a .slugsin file or a .spec mission", file=sys.stderr)
         return USAGE
     try:
         text = path.read_text(encoding="utf-8")
@@ -68,6 +74,28 @@ def run(args: argparse.Namespace) -> int:
         only_realizability=args.only_realizability,
         json_slugs=args.json_slugs,
         reorder=not args.no_reorder,
+    )
+
+
+def _synthesize_mission(args: argparse.Namespace, path: Path) -> int:
+    """Compile a mission (diagnostics as `compile` gives them) and solve it with its own initial semantics."""
+    from hindsight.cli import compile_or_fail, read_spec
+
+    if args.sys_init_robotics:
+        print(
+            "hindsight synth: error: --sys-init-robotics is for .slugsin files; a mission's header says"
+            " 'initial: robotics' or 'initial: standard'",
+            file=sys.stderr,
+        )
+        return USAGE
+    compilation = compile_or_fail(read_spec(str(path)))
+    return synthesize(
+        compilation.spec,
+        Path(args.output) if args.output else None,
+        only_realizability=args.only_realizability,
+        json_slugs=args.json_slugs,
+        reorder=not args.no_reorder,
+        source_path=str(path),
     )
 
 

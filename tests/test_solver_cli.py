@@ -97,3 +97,44 @@ def test_a_vacuous_assumption_is_warned_about(tmp_path: Path, capsys: pytest.Cap
     assert captured.out.strip().endswith("realizable")
     assert "warning:" in captured.err and "[env-goal-preventable]" in captured.err
     assert '"Infinitely often sense fire" (line 6)' in captured.err
+
+
+MISSIONS = ROOT / "specs"
+
+
+def test_synth_on_a_mission_compiles_then_writes_the_automaton(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["synth", str(MISSIONS / "search_and_rescue.spec"), "-o", str(out)]) == 0
+    assert capsys.readouterr().out == "realizable\n"
+    automaton = json.loads((out / "search_and_rescue.json").read_text())
+    assert automaton["semantics"] == "robotics"  # the mission's header, not slugs' default
+    assert {"search_and_rescue.json", "search_and_rescue.aut", "search_and_rescue.dot"} <= {
+        path.name for path in out.iterdir()
+    }
+
+
+def test_synth_on_an_unrealizable_mission_explains_it(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(MISSIONS / "firefighting_unrealizable.spec")]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == "unrealizable\n"
+    assert "core:" in captured.err and "Traceback" not in captured.err
+
+
+def test_synth_on_a_mission_with_errors_shows_the_diagnostics(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(MISSIONS / "errors" / "unknown-name.spec")]) == 1
+    err = capsys.readouterr().err
+    assert "error: unknown name 'kitchn' [unknown-name]" in err and "did you mean 'kitchen'?" in err
+
+
+def test_synth_robotics_flag_is_for_slugsin_only(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(MISSIONS / "search_and_rescue.spec"), "--sys-init-robotics"]) == 2
+    assert "--sys-init-robotics is for .slugsin files" in capsys.readouterr().err
+
+
+def test_synth_on_another_suffix_is_a_usage_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    other = tmp_path / "game.txt"
+    other.write_text("x")
+    assert main(["synth", str(other)]) == 2
+    assert "expected a .slugsin file or a .spec mission" in capsys.readouterr().err
