@@ -27,14 +27,16 @@ def _compare(path: Path, text: str) -> None:
     )
 
 
-@pytest.mark.parametrize("spec", [s for s in SPECS if not golden.is_error_spec(s)])
-def test_spec_matches_its_golden_directory(spec: str) -> None:
-    directory = golden.golden_path(spec)
-    expected = golden.cached_expected_files(spec)
+def _compare_directory(directory: Path, expected: dict[str, str], what: str) -> None:
     stale = sorted(p.name for p in directory.glob("*") if p.is_file() and p.name not in expected)
     for name, text in sorted(expected.items()):
         _compare(directory / name, text)
-    assert not stale, f"{directory.relative_to(golden.REPO)} has files this spec no longer produces: {stale}"
+    assert not stale, f"{directory.relative_to(golden.REPO)} has files {what} no longer writes: {stale}"
+
+
+@pytest.mark.parametrize("spec", [s for s in SPECS if not golden.is_error_spec(s)])
+def test_spec_matches_its_golden_directory(spec: str) -> None:
+    _compare_directory(golden.golden_path(spec), golden.cached_expected_files(spec), "this spec")
 
 
 @pytest.mark.parametrize("spec", [s for s in SPECS if golden.is_error_spec(s)])
@@ -45,12 +47,8 @@ def test_error_spec_matches_its_golden_stderr(spec: str) -> None:
 @pytest.mark.parametrize("scenario", golden.scenario_paths())
 def test_scenario_run_matches_its_golden_directory(scenario: str) -> None:
     """A run is deterministic (fixed timestep, seeded noise), so its trace and automata are goldens."""
-    directory = golden.scenario_golden_path(scenario)
     expected = golden.cached_expected_scenario_files(scenario)
-    stale = sorted(p.name for p in directory.glob("*") if p.is_file() and p.name not in expected)
-    for name, text in sorted(expected.items()):
-        _compare(directory / name, text)
-    assert not stale, f"{directory.relative_to(golden.REPO)} has files this run no longer writes: {stale}"
+    _compare_directory(golden.scenario_golden_path(scenario), expected, "this run")
 
 
 def test_no_golden_is_an_orphan() -> None:

@@ -18,12 +18,11 @@ from backends.solver.encoding import (
     Encoding,
     Function,
     Relation,
-    and_exists,
     partition,
     primed,
     translate,
 )
-from backends.solver.fixpoint import Lost, cpre, solve_game
+from backends.solver.fixpoint import Lost, cpre, exists_conjunction, solve_game
 from compiler import gr1
 
 # Which conjuncts of each part a sub-game keeps: part name -> indices into that part.
@@ -100,19 +99,10 @@ def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds
 # ---------------------------------------------------------------- predecessors
 
 
-def exists_move(relation: Relation, bdd: BDD, u: Function) -> Function:
-    """Return exists primed. relation & u, quantifying each primed variable once no later part needs it."""
-    if relation.quantify_first:
-        u = bdd.exist(relation.quantify_first, u)
-    for part, names in zip(relation.parts, relation.quantify, strict=True):
-        u = and_exists(u, part, names)
-    return u
-
-
 def coop(encoding: Encoding, target: Function) -> Function:
     """Return the states with a legal move of both players into `target` (over current, next)."""
     bdd = encoding.bdd
-    return exists_move(encoding.env_safety, bdd, exists_move(encoding.sys_safety, bdd, target))
+    return exists_conjunction(bdd, encoding.env_safety, exists_conjunction(bdd, encoding.sys_safety, target))
 
 
 def epre(encoding: Encoding, target: Function) -> Function:
@@ -122,7 +112,7 @@ def epre(encoding: Encoding, target: Function) -> Function:
 
 def env_can_move(encoding: Encoding) -> Function:
     """Return the states where the environment has at least one legal move."""
-    return exists_move(encoding.env_safety, encoding.bdd, encoding.bdd.true)
+    return exists_conjunction(encoding.bdd, encoding.env_safety, encoding.bdd.true)
 
 
 def greatest(step: Callable[[Function], Function], top: Function) -> Function:

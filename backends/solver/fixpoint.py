@@ -66,15 +66,15 @@ def cpre(encoding: Encoding, target: Function) -> Function:
 
 def system_moves(encoding: Encoding, target: Function) -> Function:
     """Return exists y'. sys_safety & target: the (x, y, x') where some robot move reaches `target`."""
-    return _exists_conjunction(encoding.bdd, encoding.sys_safety, target)
+    return exists_conjunction(encoding.bdd, encoding.sys_safety, target)
 
 
 def forced(encoding: Encoding, moves: Function) -> Function:
     """Return forall x'. env_safety -> moves: the states where every environment move has an answer."""
-    return ~_exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
+    return ~exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
 
 
-def _exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
+def exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
     """Return exists primed. relation & u, quantifying each variable as soon as no later part needs it."""
     if relation.quantify_first:
         u = bdd.exist(relation.quantify_first, u)
