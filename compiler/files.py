@@ -1,0 +1,149 @@
+"""Reading a user's file: a regular file, within a size cap, UTF-8 text, and inside the root if one is set.
+
+In: a path, and the reading limits (`ReadLimits`: the size cap and the optional root).
+Out: the file's text, or a `FileProblem` saying in one sentence what is wrong with it.
+
+Every file Hindsight reads on a user's behalf (spec, map, scenario, slugsin, automaton) goes through
+`read_text`, so `/dev/zero`, a FIFO, a directory or a 2 GB log named as a map gets a clear error instead
+of filling memory or blocking. The cap is 16 MiB unless `HINDSIGHT_MAX_FILE_MB` says otherwise. A root
+(`--root DIR` or `HINDSIGHT_ROOT`) confines the files a spec or scenario refers to: a path that leaves
+it, through `..` or a symbolic link, is refused with `path-outside-root`. `FileProblem` is an `OSError`,
+so callers that already report unreadable files report these the same way.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+from dataclasses import dataclass
+from pathlib import Path
+from typing import BinaryIO, Literal
+
+DEFAULT_MAX_MB = 16
+MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"
+ROOT_ENV = "HINDSIGHT_ROOT"
+
+Problem = Literal["file-not-regular", "file-too-large", "file-not-text", "path-outside-root"]
+
+
+class FileProblem(OSError):
+    """A file Hindsight will not read, with the diagnostic code that names why."""
+
+    def __init__(self, code: Problem, path: str | Path, message: str) -> None:
+        super().__init__(message)
+        self.code: Problem = code
+        self.path = str(path)
+        self.message = message
+        self.strerror = message  # what `cannot read 'x': <strerror>` messages print
+
+    def __str__(self) -> str:
+        return self.message
+
+
+@dataclass(frozen=True, slots=True)
+class ReadLimits:
+    """How much one file may hold, and the folder referenced files must stay inside (None: anywhere)."""
+
+    max_bytes: int = DEFAULT_MAX_MB * 1024 * 1024
+    root: Path | None = None
+
+
+def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
+    """The limits in force: `root` if given, else HINDSIGHT_ROOT; the cap from HINDSIGHT_MAX_FILE_MB.
+
+    A malformed HINDSIGHT_MAX_FILE_MB raises ValueError with a sentence for the user.
+    """
+    cap = os.environ.get(MAX_FILE_ENV, "").strip()
+    max_bytes = ReadLimits().max_bytes
+    if cap:
+        try:
+            megabytes = float(cap)
+        except ValueError:
+            raise ValueError(f"{MAX_FILE_ENV} must be a number of megabytes, not {cap!r}") from None
+        if not megabytes > 0:
+            raise ValueError(f"{MAX_FILE_ENV} must be a positive number of megabytes, not {cap!r}")
+        max_bytes = int(megabytes * 1024 * 1024)
+    chosen = root if root is not None else (os.environ.get(ROOT_ENV) or None)
+    return ReadLimits(max_bytes, Path(chosen).resolve() if chosen is not None else None)
+
+
+def confine(path: str | Path, root: Path | None) -> Path:
+    """Return `path` with its links resolved; refuse it when it lies outside `root` (when one is set)."""
+    resolved = Path(path).resolve()
+    if root is not None and not resolved.is_relative_to(root.resolve()):
+        raise FileProblem(
+            "path-outside-root",
+            path,
+            f"'{path}' is outside the folder files may be read from ({root})",
+        )
+    return resolved
+
+
+def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> bytes:
+    """Read a regular file of at most `limits.max_bytes` bytes (`confined`: it must lie inside the root)."""
+    target = confine(path, limits.root) if confined else Path(path)
+    # O_NONBLOCK: opening a FIFO must not wait for a writer; the check below refuses it anyway
+    descriptor = os.open(target, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    try:
+        mode = os.fstat(descriptor).st_mode
+        if not stat.S_ISREG(mode):
+            raise FileProblem("file-not-regular", path, f"'{path}' is {_kind(mode)}, not a regular file")
+        os.set_blocking(descriptor, True)
+    except BaseException:
+        os.close(descriptor)
+        raise
+    with open(descriptor, "rb", buffering=0) as handle:
+        data = _read_at_most(handle, limits.max_bytes + 1)
+    if len(data) > limits.max_bytes:
+        raise FileProblem(
+            "file-too-large",
+            path,
+            f"'{path}' is larger than {_size(limits.max_bytes)} (set {MAX_FILE_ENV} to read larger files)",
+        )
+    return data
+
+
+def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> str:
+    """Read a file as UTF-8 text (see `read_bytes`); a file that is not text gets `file-not-text`."""
+    data = read_bytes(path, limits, confined=confined)
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise FileProblem(
+            "file-not-text",
+            path,
+            f"'{path}' is not UTF-8 text (byte 0x{data[error.start]:02x} at offset {error.start})",
+        ) from None
+    nul = text.find("\0")
+    if nul >= 0:
+        raise FileProblem("file-not-text", path, f"'{path}' is not text (a NUL byte at offset {nul})")
+    return text
+
+
+def _read_at_most(handle: BinaryIO, count: int) -> bytes:
+    chunks: list[bytes] = []
+    remaining = count
+    while remaining > 0:
+        chunk = handle.read(min(remaining, 1 << 20))
+        if not chunk:
+            break
+        chunks.append(chunk)
+        remaining -= len(chunk)
+    return b"".join(chunks)
+
+
+def _kind(mode: int) -> str:
+    if stat.S_ISDIR(mode):
+        return "a directory"
+    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
+        return "a device"
+    if stat.S_ISFIFO(mode):
+        return "a pipe"
+    if stat.S_ISSOCK(mode):
+        return "a socket"
+    return "not a regular file"
+
+
+def _size(count: int) -> str:
+    megabytes = count / (1024 * 1024)
+    return f"{megabytes:g} MB" if megabytes >= 1 else f"{count} bytes"
