@@ -14,6 +14,12 @@
 A `Phrase` is a tense phrase ("you are in", "you sensed", ...) governing the expression after it; a
 bare `Name` takes the tense of the phrase before it in the sentence (LTLMoP's rule). Spans are offsets
 into the spec file and are left out of equality and of `dump`.
+
+The node classes are shared by the three front languages: each class is generic in the expression
+type of its children (`Not[E]`), so `expanded.Expr` (no `Quantified`) and `ir.Expr` (no `Perfect`)
+are unions over the same classes and mypy proves a pass removed what it should. An unparameterized
+class (`Not`, `Safety`, `Sentence`) means the surface language. The traversal kit (`children`,
+`map_children`, `postorder`, `map_req`, `map_body`) is in `compiler.walk`, next to these types.
 """
 
 from __future__ import annotations
@@ -21,9 +27,21 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Generic, Literal, TypeAlias, Union
 
 from compiler.source import Source, Span
+
+if TYPE_CHECKING:
+    # PEP 696 defaults (mypy reads them): an unparameterized node class means the surface language.
+    from typing_extensions import TypeVar
+
+    E = TypeVar("E", covariant=True, default="Expr")
+    B = TypeVar("B", covariant=True, default="Body")
+else:
+    from typing import TypeVar
+
+    E = TypeVar("E", covariant=True)
+    B = TypeVar("B", covariant=True)
 
 NO_SPAN = Span(0, 0)
 
@@ -48,13 +66,13 @@ Tense = Literal["present", "past"]
 
 
 @dataclass(frozen=True, slots=True)
-class Phrase:
+class Phrase(Generic[E]):
     """`you are in R` (region, present), `you sensed S` (sensor, past), `you are activating A`, ..."""
 
     kind: PhraseKind
     tense: Tense
     negated: bool
-    arg: Expr
+    arg: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -68,36 +86,36 @@ class Edge:
 
 
 @dataclass(frozen=True, slots=True)
-class Not:
-    arg: Expr
+class Not(Generic[E]):
+    arg: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class And:
-    left: Expr
-    right: Expr
+class And(Generic[E]):
+    left: E
+    right: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Or:
-    left: Expr
-    right: Expr
+class Or(Generic[E]):
+    left: E
+    right: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Implies:
-    left: Expr
-    right: Expr
+class Implies(Generic[E]):
+    left: E
+    right: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Iff:
-    left: Expr
-    right: Expr
+class Iff(Generic[E]):
+    left: E
+    right: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -111,12 +129,12 @@ class Quantified:
 
 
 @dataclass(frozen=True, slots=True)
-class Perfect:
+class Perfect(Generic[E]):
     """`you have sensed S`, `you have activated A`, `you have visited R`: the event has happened."""
 
     kind: PhraseKind
     negated: bool
-    arg: Expr
+    arg: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -128,7 +146,20 @@ class AddTo:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-Expr = Name | Bool | Phrase | Edge | Not | And | Or | Implies | Iff | Quantified | Perfect | AddTo
+Expr: TypeAlias = Union[
+    Name,
+    Bool,
+    "Phrase[Expr]",
+    Edge,
+    "Not[Expr]",
+    "And[Expr]",
+    "Or[Expr]",
+    "Implies[Expr]",
+    "Iff[Expr]",
+    Quantified,
+    "Perfect[Expr]",
+    AddTo,
+]
 
 # ---------------------------------------------------------------- requirements
 
@@ -136,10 +167,10 @@ Side = Literal["env", "sys", "auto"]  # "auto": decided by the first proposition
 
 
 @dataclass(frozen=True, slots=True)
-class Safety:
+class Safety(Generic[E]):
     """`Always φ`, `Do φ`, `Sense φ`: φ must hold at every next step."""
 
-    expr: Expr
+    expr: E
     side: Side
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
@@ -148,13 +179,13 @@ Keyword = Literal["visit", "repeatedly", "infinitely"]
 
 
 @dataclass(frozen=True, slots=True)
-class Liveness:
+class Liveness(Generic[E]):
     """`Visit φ`, `Go to φ`, `Repeatedly visit φ`, `Infinitely often (do|sense) φ`.
 
     `keyword` matters in the memory dialect, where a bare unconditional `visit` means at least once.
     """
 
-    expr: Expr
+    expr: E
     side: Side
     keyword: Keyword = "visit"
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
@@ -168,74 +199,75 @@ class StayThere:
 
 
 @dataclass(frozen=True, slots=True)
-class GoToAndStay:
+class GoToAndStay(Generic[E]):
     """`Go to φ and stay there`: a goal φ, and once in φ the robot stays."""
 
-    expr: Expr
+    expr: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-Req = Safety | Liveness | StayThere | GoToAndStay
+ReqOf: TypeAlias = Safety[E] | Liveness[E] | StayThere | GoToAndStay[E]
+Req: TypeAlias = ReqOf[Expr]
 
 # ---------------------------------------------------------------- sentences
 
 
 @dataclass(frozen=True, slots=True)
-class EnvInit:
-    expr: Expr
+class EnvInit(Generic[E]):
+    expr: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class RobotInit:
-    region: Expr | None
-    actions: Expr | None
+class RobotInit(Generic[E]):
+    region: E | None
+    actions: E | None
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Requirement:
-    req: Req
+class Requirement(Generic[E]):
+    req: ReqOf[E]
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class IfThen:
-    cond: Expr
-    req: Req
+class IfThen(Generic[E]):
+    cond: E
+    req: ReqOf[E]
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Unless:
-    req: Req
-    cond: Expr
+class Unless(Generic[E]):
+    req: ReqOf[E]
+    cond: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class IfAndOnlyIf:
-    req: Req
-    cond: Expr
+class IfAndOnlyIf(Generic[E]):
+    req: ReqOf[E]
+    cond: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class SetReset:
+class SetReset(Generic[E]):
     """`X is set on S and reset on R`."""
 
     target: Name
-    set: Expr
-    reset: Expr
+    set: E
+    reset: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
 @dataclass(frozen=True, slots=True)
-class Toggle:
+class Toggle(Generic[E]):
     """`X is toggled on T` (or `when T`)."""
 
     target: Name
-    trigger: Expr
+    trigger: E
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -265,27 +297,38 @@ MemoryForm = Literal[
 
 
 @dataclass(frozen=True, slots=True)
-class Memory:
+class Memory(Generic[E]):
     """A sentence of the thesis's implicit-memory grammar (Table 5.1)."""
 
     form: MemoryForm
-    cond: Expr | None
-    req: Req
-    until: Expr | None
+    cond: E | None
+    req: ReqOf[E]
+    until: E | None
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
-ClassicBody = EnvInit | RobotInit | Requirement | IfThen | Unless | IfAndOnlyIf | SetReset | Toggle | GroupDef
-Body = ClassicBody | Memory
+ClassicOf: TypeAlias = (
+    EnvInit[E]
+    | RobotInit[E]
+    | Requirement[E]
+    | IfThen[E]
+    | Unless[E]
+    | IfAndOnlyIf[E]
+    | SetReset[E]
+    | Toggle[E]
+    | GroupDef
+)
+ClassicBody: TypeAlias = ClassicOf[Expr]
+Body: TypeAlias = ClassicOf[Expr] | Memory[Expr]
 
 
 @dataclass(frozen=True, slots=True)
-class Sentence:
+class Sentence(Generic[B]):
     """One sentence: its 0-based index, its text (comments removed) and what it says."""
 
     index: int
     text: str
-    body: Body
+    body: B
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
     instance: str = ""  # for a copy made by expand_groups: which members it stands for
 
@@ -320,10 +363,10 @@ class Header:
 
 
 @dataclass(frozen=True, slots=True)
-class Spec:
+class Spec(Generic[B]):
     source: Source = field(compare=False, repr=False)
     header: Header
-    sentences: tuple[Sentence, ...]
+    sentences: tuple[Sentence[B], ...]
 
 
 # ---------------------------------------------------------------- dumping

@@ -56,7 +56,7 @@ def desugar_memory(spec: s.Spec, diagnostics: Diagnostics) -> ir.Spec:
     for sentence in spec.sentences:
         for body in _desugar(sentence, header.dialect, memories, spec, diagnostics):
             sentences.append(
-                ir.Sentence(sentence.index, sentence.text, body, sentence.span, sentence.instance)
+                s.Sentence(sentence.index, sentence.text, body, sentence.span, sentence.instance)
             )
     return ir.Spec(spec.source, header, tuple(sentences), tuple(memories.rules))
 
