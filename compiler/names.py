@@ -1,5 +1,8 @@
 """The words of the structured-English language and the rules for names, shared by spec and map readers.
 
+RESYNTHESIZE is the name of the special action of thesis Section 4.2.1: the parser makes it of the
+words `re-synthesize`, and check_names, lower_to_gr1 and re-synthesis know it by this name.
+
 A proposition (sensor, action, custom) and a region share one name space in sentences, so the spec
 parser (`parse.py`) and the map reader (`maps.py`) refuse the same words: a map cannot name a region
 `visit` any more than a header can name a sensor so. Kept free of lark so that the map reader does not
@@ -66,5 +69,6 @@ RESERVED = frozenset(
         "next",
     ]
 )
+RESYNTHESIZE = "resynthesize"  # the special action of thesis Section 4.2.1, written re-synthesize
 BIT_PATTERN = re.compile(r"bit[0-9]+\Z")  # the binary region encoding's variable names
 NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")

@@ -18,7 +18,7 @@ from lark import Token, Transformer, v_args
 
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
-from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
+from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED, RESYNTHESIZE
 from compiler.source import Source, Span
 
 HEADER_KEYS = ("map", "sensors", "actions", "customs", "dialect", "initial", "encoding", "exploration")
@@ -28,7 +28,6 @@ CHOICES = {
     "encoding": ("binary", "one-hot"),
     "exploration": ("depth-first", "breadth-first"),
 }
-RESYNTHESIZE = "resynthesize"  # the special action of thesis Section 4.2.1, written re-synthesize
 SENTENCE_WORDS = (
     "Always",
     "Do",
