@@ -32,9 +32,14 @@ ERRORS = "errors"
 PICTURES = (".png", ".svg", ".pdf")
 
 
+# specs/ltlmop/ holds LTLMoP projects, golden/ltlmop/ their goldens (tests/test_ltlmop_golden.py).
+LTLMOP = "ltlmop"
+
+
 def spec_paths() -> list[str]:
-    """Return every bundled spec, relative to the repository, in sorted order."""
-    return sorted(path.relative_to(REPO).as_posix() for path in SPECS.rglob("*.spec"))
+    """Return every bundled spec (not the LTLMoP projects), relative to the repository, in sorted order."""
+    paths = (path for path in SPECS.rglob("*.spec") if not path.is_relative_to(SPECS / LTLMOP))
+    return sorted(path.relative_to(REPO).as_posix() for path in paths)
 
 
 def scenario_paths() -> list[str]:
@@ -165,8 +170,10 @@ def expected_goldens() -> dict[Path, str]:
 
 
 def golden_files() -> list[Path]:
-    """Return every file now under golden/."""
-    return sorted(path for path in GOLDEN.rglob("*") if path.is_file())
+    """Return every file now under golden/ (but golden/ltlmop/, which tests/test_ltlmop_golden.py checks)."""
+    return sorted(
+        path for path in GOLDEN.rglob("*") if path.is_file() and not path.is_relative_to(GOLDEN / LTLMOP)
+    )
 
 
 def orphans(expected: set[Path]) -> list[Path]:
