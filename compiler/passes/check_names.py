@@ -6,13 +6,14 @@ unknown, duplicate or misused names, warnings for declarations no sentence uses.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Literal, assert_never
+from typing import Literal
 
 from compiler import syntax as s
+from compiler import walk
 from compiler.diagnostics import Diagnostics, did_you_mean
-from compiler.parse import RESYNTHESIZE
+from compiler.names import RESYNTHESIZE
 from compiler.source import Source
 
 Kind = Literal["sensor", "action", "custom", "region", "group"]
@@ -117,23 +118,10 @@ def _check_sentence(
                 check(region, frozenset({"region", "group"}), "'Robot starts in' takes regions")
             if actions is not None:
                 check(actions, frozenset({"action", "custom", "group"}), "'Robot starts with' takes actions")
-        case s.Requirement(req):
-            _check_req(req, check)
-        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
-            check(cond, None, "")
-            _check_req(req, check)
-        case s.SetReset(target, set_, reset):
+        case s.SetReset(target) | s.Toggle(target):
             _check_target(target, table, source, diagnostics, used)
-            check(set_, None, "")
-            check(reset, None, "")
-        case s.Toggle(target, trigger):
-            _check_target(target, table, source, diagnostics, used)
-            check(trigger, None, "")
-        case s.Memory(_, cond, req, until):
-            for expr in (cond, until):
-                if expr is not None:
-                    check(expr, None, "")
-            _check_req(req, check)
+            for expr in walk.body_exprs(body)[1:]:
+                check(expr, None, "")
         case s.GroupDef(name, members):
             for member in members:
                 any_kind = frozenset[Kind]({"region", "sensor", "action", "custom"})
@@ -145,21 +133,9 @@ def _check_sentence(
                     source,
                     name.span,
                 )
-        case _:
-            assert_never(body)
-
-
-Check = Callable[[s.Expr, "frozenset[Kind] | None", str], None]
-
-
-def _check_req(req: s.Req, check: Check) -> None:
-    match req:
-        case s.Safety(expr) | s.Liveness(expr) | s.GoToAndStay(expr):
-            check(expr, None, "")
-        case s.StayThere():
-            pass
-        case _:
-            assert_never(req)
+        case _:  # requirements, conditions and memory sentences: any kind, as the phrases allow
+            for expr in walk.body_exprs(body):
+                check(expr, None, "")
 
 
 def _check_target(
@@ -183,29 +159,21 @@ def _names(
     match expr:
         case s.Name():
             yield expr, allowed, what
-        case s.Bool():
-            return
-        case s.Phrase(kind, _, _, arg):
-            yield from _scoped(
-                _names(arg, None, ""), PHRASE_KINDS[kind], f"{PHRASE_WORDS[kind]} takes a {kind}"
-            )
         case s.Edge(_, name):
             yield name, allowed, what
         case s.Quantified(_, group):
             yield group, frozenset({"group"}), "a quantifier takes a group"
         case s.AddTo(group):
             yield group, frozenset({"group"}), "'add to' takes a group"
+        case s.Phrase(kind, _, _, arg):
+            words = f"{PHRASE_WORDS[kind]} takes a {kind}"
+            yield from _scoped(_names(arg, None, ""), PHRASE_KINDS[kind], words)
         case s.Perfect(kind, _, arg):
-            yield from _scoped(
-                _names(arg, None, ""), PHRASE_KINDS[kind], f"{PERFECT_WORDS[kind]} takes a {kind}"
-            )
-        case s.Not(arg):
-            yield from _names(arg, allowed, what)
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            yield from _names(left, allowed, what)
-            yield from _names(right, allowed, what)
-        case _:
-            assert_never(expr)
+            words = f"{PERFECT_WORDS[kind]} takes a {kind}"
+            yield from _scoped(_names(arg, None, ""), PHRASE_KINDS[kind], words)
+        case _:  # connectives pass the position on; true and false name nothing
+            for child in walk.children(expr):
+                yield from _names(child, allowed, what)
 
 
 def _scoped(

@@ -1,19 +1,21 @@
 """desugar_memory: the thesis's implicit memory (Table 5.1) becomes explicit memory propositions.
 
-In: `syntax.Spec` without quantifiers. Out: `ir.Spec`, where each memory sentence is replaced by
-plain sentences over memory propositions and each memory by a rule `m' <-> ((set' | m) & !reset')`.
-"you have sensed / activated / visited X" outside a memory sentence's own condition becomes a Type-1
-memory of X. In the memory dialect a bare unconditional "visit X" is Type 2 (at least once).
-The decisions where the table is ambiguous are written down in docs/language.md.
+In: `expanded.Spec` (no quantifiers). Out: `ir.Spec` (no `Memory`, no `Perfect`), where each memory
+sentence is replaced by plain sentences over memory propositions and each memory by a rule
+`m' <-> ((set' | m) & !reset')`. "you have sensed / activated / visited X" outside a memory
+sentence's own condition becomes a Type-1 memory of X. In the memory dialect a bare unconditional
+"visit X" is Type 2 (at least once). The decisions where the table is ambiguous are written down in
+docs/language.md.
 """
 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal, assert_never
 
-from compiler import ir
+from compiler import expanded as x
+from compiler import ir, walk
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
 
@@ -29,7 +31,7 @@ class _Memories:
     rules: list[ir.MemoryRule] = field(default_factory=list)
 
     def make(
-        self, base: str, set_: s.Expr, reset: s.Expr | None, side: Side, form: str, sentence: s.Sentence
+        self, base: str, set_: ir.Expr, reset: ir.Expr | None, side: Side, form: str, sentence: x.Sentence
     ) -> s.Name:
         """Return the memory proposition for a rule, reusing an equal rule made before."""
         for rule in self.rules:
@@ -44,12 +46,12 @@ class _Memories:
         return s.Name(name, sentence.span)
 
 
-def desugar_memory(spec: s.Spec, diagnostics: Diagnostics) -> ir.Spec:
+def desugar_memory(spec: x.Spec, diagnostics: Diagnostics) -> ir.Spec:
     """Replace memory sentences and perfect-tense phrases by memory propositions and their rules."""
     header = spec.header
     declared = {d.name for d in header.sensors + header.actions + header.customs}
     declared.update(
-        n.name for sentence in spec.sentences for e in s.body_exprs(sentence.body) for n in s.names(e)
+        n.name for sentence in spec.sentences for e in walk.body_exprs(sentence.body) for n in walk.names(e)
     )
     memories = _Memories(declared, frozenset(d.name for d in header.sensors))
     sentences: list[ir.Sentence] = []
@@ -62,12 +64,15 @@ def desugar_memory(spec: s.Spec, diagnostics: Diagnostics) -> ir.Spec:
 
 
 def _desugar(
-    sentence: s.Sentence, dialect: s.Dialect, memories: _Memories, spec: s.Spec, diagnostics: Diagnostics
-) -> list[s.ClassicBody]:
+    sentence: x.Sentence, dialect: s.Dialect, memories: _Memories, spec: x.Spec, diagnostics: Diagnostics
+) -> list[ir.Body]:
     body = sentence.body
 
-    def perfect(expr: s.Expr) -> s.Expr:
+    def perfect(expr: x.Expr) -> ir.Expr:
         return _replace_perfect(expr, sentence, memories)
+
+    def plain(expr: x.Expr) -> ir.Expr:
+        return _without_perfect(expr, spec, diagnostics)
 
     match body:
         case s.Memory():
@@ -76,29 +81,24 @@ def _desugar(
             side == "env" or (side == "auto" and _first_is_sensor(live, memories.sensors))
         ):
             m = memories.make(_base(expr), perfect(expr), None, "sys", "2 at least once", sentence)
-            return [s.Requirement(replace(live, expr=m), body.span)]
-        case s.EnvInit() | s.RobotInit() | s.GroupDef():
-            return [body]
-        case s.Requirement(req):
-            return [replace(body, req=s.map_req(req, perfect))]
-        case s.IfThen(cond, req) | s.Unless(req, cond) | s.IfAndOnlyIf(req, cond):
-            return [replace(body, cond=perfect(cond), req=s.map_req(req, perfect))]
-        case s.SetReset(_, set_, reset):
-            return [replace(body, set=perfect(set_), reset=perfect(reset))]
-        case s.Toggle(_, trigger):
-            return [replace(body, trigger=perfect(trigger))]
+            return [s.Requirement(s.Liveness(m, live.side, live.keyword, live.span), body.span)]
+        case s.EnvInit() | s.RobotInit():
+            return [walk.map_body(body, plain, plain)]
         case _:
-            assert_never(body)
+            return [walk.map_body(body, perfect, perfect)]
 
 
 def _desugar_memory_sentence(
-    body: s.Memory, sentence: s.Sentence, memories: _Memories, spec: s.Spec, diagnostics: Diagnostics
-) -> list[s.ClassicBody]:
+    body: s.Memory[x.Expr], sentence: x.Sentence, memories: _Memories, spec: x.Spec, diagnostics: Diagnostics
+) -> list[ir.Body]:
     form, req, span = body.form, body.req, body.span
     cond = None if body.cond is None else _event(body.cond)
     until = None if body.until is None else _event(body.until)
     safety = isinstance(req, s.Safety | s.StayThere)
-    target = s.req_expr(req)
+    target = walk.req_expr(req)
+
+    def plain(expr: x.Expr) -> ir.Expr:
+        return _without_perfect(expr, spec, diagnostics)
 
     def need(kind: Literal["safety", "liveness"], hint: str) -> bool:
         example = "do ..." if kind == "safety" else "visit ..."
@@ -124,20 +124,21 @@ def _desugar_memory_sentence(
         return []
     side = _side(req, cond, until, memories.sensors)
 
-    def memory(base: str, set_: s.Expr, reset: s.Expr | None, row: str) -> s.Name:
+    def memory(base: str, set_: ir.Expr, reset: ir.Expr | None, row: str) -> s.Name:
         return memories.make(base, set_, reset, side, row, sentence)
 
-    def react(m: s.Name) -> s.ClassicBody:
+    def react(m: s.Name) -> ir.Body:
         """Require R while the memory holds: m' -> R in a safety, []<>(m -> R) in a liveness."""
-        return s.IfThen(_next(m) if safety else m, req, span)
+        return s.IfThen(_next(m) if safety else m, walk.map_req(req, plain), span)
 
-    def never_again(m: s.Name, next_step: bool) -> s.ClassicBody:
+    def never_again(m: s.Name, next_step: bool) -> ir.Body:
         assert target is not None
-        return s.IfThen(_next(m) if next_step else _now(m), s.Safety(s.Not(target, span), "sys", span), span)
+        never = s.Safety(s.Not(plain(target), span), "sys", span)
+        return s.IfThen(_next(m) if next_step else _now(m), never, span)
 
-    def never_before(m: s.Name) -> s.ClassicBody:
+    def never_before(m: s.Name) -> ir.Body:
         assert target is not None
-        return s.IfThen(s.Not(_next(m), span), s.Safety(s.Not(target, span), "sys", span), span)
+        return s.IfThen(s.Not(_next(m), span), s.Safety(s.Not(plain(target), span), "sys", span), span)
 
     match form:
         case "once_from_now_on" | "only_once_from_now_on":
@@ -158,7 +159,7 @@ def _desugar_memory_sentence(
             )
             if not need("liveness", hint):
                 return []
-            m = memory(_base(target), target, None, "2 at least once")
+            m = memory(_base(target), plain(target), None, "2 at least once")
             goal = s.Requirement(s.Liveness(m, "sys", "repeatedly", span), span)
             return [goal] + ([never_again(m, False)] if form == "eventually_only_once" else [])
         case "while" | "if_eventually_only_once" | "if_only_once":
@@ -172,9 +173,10 @@ def _desugar_memory_sentence(
                 "safety", "write 'If ... then eventually visit ... only once'"
             ):
                 return []
-            m = memory(f"{_base(cond)}_{_base(target)}", s.And(target, cond, span), None, "3 while ... then")
+            both = s.And(plain(target), cond, span)
+            m = memory(f"{_base(cond)}_{_base(target)}", both, None, "3 while ... then")
             requirement = s.Safety(m, "sys", span) if safety else s.Liveness(m, "sys", "repeatedly", span)
-            done = s.IfThen(body.cond if body.cond is not None else cond, requirement, span)
+            done = s.IfThen(plain(body.cond) if body.cond is not None else cond, requirement, span)
             return [done] + ([never_again(m, False)] if form != "while" else [])
         case "until":
             if cond is None or until is None or target is None:
@@ -184,111 +186,97 @@ def _desugar_memory_sentence(
         case "after_each_time":
             if cond is None or target is None:
                 return []
-            m = memory(f"{_base(cond)}_{_base(target)}", cond, target, "*4 after each time")
+            m = memory(f"{_base(cond)}_{_base(target)}", cond, plain(target), "*4 after each time")
             return [react(m)]
         case "after_first_time":
             if cond is None or target is None:
                 return []
             first = memory(_base(cond), cond, None, "*5 after the first time")
-            done = memory(
-                f"{_base(cond)}_{_base(target)}", s.And(target, first, span), None, "*5 after the first time"
+            met = memory(
+                f"{_base(cond)}_{_base(target)}",
+                s.And(plain(target), first, span),
+                None,
+                "*5 after the first time",
             )
-            requirement = (
-                s.Safety(done, "sys", span) if safety else s.Liveness(done, "sys", "repeatedly", span)
-            )
+            requirement = s.Safety(met, "sys", span) if safety else s.Liveness(met, "sys", "repeatedly", span)
             return [s.IfThen(_next(first) if safety else first, requirement, span)]
         case _:
             assert_never(form)
 
 
-def _side(req: s.Req, cond: s.Expr | None, until: s.Expr | None, sensors: frozenset[str]) -> Side:
+def _side(req: x.Req, cond: ir.Expr | None, until: ir.Expr | None, sensors: frozenset[str]) -> Side:
     """A memory is the environment's when it records sensor events for an environment requirement."""
-    names = [n.name for expr in (cond, until, s.req_expr(req)) if expr is not None for n in s.names(expr)]
+    names = [
+        n.name for expr in (cond, until, walk.req_expr(req)) if expr is not None for n in walk.names(expr)
+    ]
     env_req = isinstance(req, s.Safety | s.Liveness) and (
         req.side == "env" or (req.side == "auto" and bool(names) and _first_is_sensor(req, sensors))
     )
     return "env" if env_req and names and all(name in sensors for name in names) else "sys"
 
 
-def _first_is_sensor(req: s.Safety | s.Liveness, sensors: frozenset[str]) -> bool:
-    names = s.names(req.expr)
+def _first_is_sensor(req: s.Safety[x.Expr] | s.Liveness[x.Expr], sensors: frozenset[str]) -> bool:
+    names = walk.names(req.expr)
     return bool(names) and names[0].name in sensors
 
 
-def _now(m: s.Name) -> s.Expr:
+def _now(m: s.Name) -> ir.Expr:
     return s.Phrase("action", "past", False, m, m.span)
 
 
-def _next(m: s.Name) -> s.Expr:
+def _next(m: s.Name) -> ir.Expr:
     return s.Phrase("action", "present", False, m, m.span)
 
 
-def _event(expr: s.Expr) -> s.Expr:
+def _event(expr: x.Expr) -> ir.Expr:
     """Return the event a memory sentence's condition names: perfect-tense phrases lose their tense."""
     match expr:
         case s.Perfect(_, negated, arg):
             inner = _event(arg)
             return s.Not(inner, expr.span) if negated else inner
-        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo():
-            return expr
-        case s.Phrase(_, _, _, arg):
-            return replace(expr, arg=_event(arg))
-        case s.Not(arg):
-            return replace(expr, arg=_event(arg))
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            return replace(expr, left=_event(left), right=_event(right))
         case _:
-            assert_never(expr)
+            return walk.map_children(expr, _event)
 
 
-def _replace_perfect(expr: s.Expr, sentence: s.Sentence, memories: _Memories) -> s.Expr:
+def _replace_perfect(expr: x.Expr, sentence: x.Sentence, memories: _Memories) -> ir.Expr:
     """Outside a memory sentence's condition, `you have sensed X` is a Type-1 memory of X."""
     match expr:
         case s.Perfect(_, negated, arg):
             event = _event(arg)
             m = memories.make(_base(event), event, None, "sys", "1 perfect tense", sentence)
             return s.Phrase("action", "present", negated, m, expr.span)
-        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo():
-            return expr
-        case s.Phrase(_, _, _, arg) | s.Not(arg):
-            return replace(expr, arg=_replace_perfect(arg, sentence, memories))
-        case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-            return replace(
-                expr,
-                left=_replace_perfect(left, sentence, memories),
-                right=_replace_perfect(right, sentence, memories),
-            )
         case _:
-            assert_never(expr)
+            return walk.map_children(expr, lambda child: _replace_perfect(child, sentence, memories))
 
 
-def _base(expr: s.Expr) -> str:
+def _without_perfect(expr: x.Expr, spec: x.Spec, diagnostics: Diagnostics) -> ir.Expr:
+    """Where the language gives perfect tense no meaning yet (an initial condition, a memory sentence's
+    requirement, a `while` condition), report it: an error of Hindsight, not of the spec."""
+    match expr:
+        case s.Perfect():
+            diagnostics.error(
+                "internal-error",
+                "quantifiers and perfect tense should have been removed",
+                spec.source,
+                expr.span,
+            )
+            return s.Bool(False, expr.span)
+        case _:
+            return walk.map_children(expr, lambda child: _without_perfect(child, spec, diagnostics))
+
+
+def _base(expr: x.Expr) -> str:
     """Return a readable memory name stem for an event: its names, with `not_` for negations."""
     words: list[str] = []
-
-    def walk(node: s.Expr) -> None:
+    for node in walk.preorder(expr):
         match node:
             case s.Name(name):
                 words.append(name)
-            case s.Not(arg):
+            case s.Not() | s.Phrase(negated=True) | s.Perfect(negated=True):
                 words.append("not")
-                walk(arg)
-            case s.Phrase(_, _, negated, arg) | s.Perfect(_, negated, arg):
-                if negated:
-                    words.append("not")
-                walk(arg)
             case s.Edge(edge, name):
                 words.extend((edge, name.name))
-            case s.And(left, right) | s.Or(left, right) | s.Implies(left, right) | s.Iff(left, right):
-                walk(left)
-                walk(right)
             case s.Bool(value):
                 words.append("true" if value else "false")
-            case s.Quantified() | s.AddTo():
-                pass
-            case _:
-                assert_never(node)
-
-    walk(expr)
     stem = re.sub(r"_+", "_", "_".join(w.removeprefix("m_") for w in words)).strip("_")
     return stem or "event"
