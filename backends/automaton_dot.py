@@ -15,9 +15,8 @@ from pathlib import Path
 import graphviz
 
 from backends.automaton import Automaton, State
-from backends.automaton_json import decode_region
 from backends.explain import GENERATOR
-from compiler import gr1
+from compiler import gr1, maps
 
 
 def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> str:
@@ -34,7 +33,7 @@ def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> st
         values = automaton.valuation(state)
         lines = [f"{state.id}"]
         if regions is not None:
-            lines.append(f"region: {decode_region(regions, values) or '?'}")
+            lines.append(f"region: {maps.decode(regions, values) or '?'}")
         actions = [name for name in automaton.outputs if values[name] and name not in hidden]
         lines.append("actions: " + (", ".join(actions) if actions else "-"))
         lines.append(f"goal {state.goal}")
@@ -52,7 +51,7 @@ def emit_region_dot(automaton: Automaton, spec: gr1.Spec) -> str | None:
     if regions is None:
         return None
     region_of = {
-        state.id: decode_region(regions, automaton.valuation(state)) or "?" for state in automaton.states
+        state.id: maps.decode(regions, automaton.valuation(state)) or "?" for state in automaton.states
     }
     goals: dict[str, set[int]] = {name: set() for name in regions.regions}
     moves: dict[tuple[str, str], int] = {}

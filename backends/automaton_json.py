@@ -13,7 +13,7 @@ from typing import Any
 
 from backends.automaton import Automaton, State
 from backends.explain import GENERATOR
-from compiler import gr1
+from compiler import gr1, maps
 
 FORMAT = "hindsight-automaton"
 VERSION = 1
@@ -50,7 +50,7 @@ def emit_automaton_json(automaton: Automaton, spec: gr1.Spec | None = None) -> s
     for k, state in enumerate(automaton.states):
         entry: dict[str, Any] = {"id": state.id, "goal": state.goal}
         if regions is not None:
-            entry["region"] = decode_region(regions, dict(zip(variables, state.values, strict=True)))
+            entry["region"] = maps.decode(regions, dict(zip(variables, state.values, strict=True)))
         entry["values"] = [int(value) for value in state.values]
         entry["successors"] = list(state.successors)
         comma = "," if k + 1 < len(automaton.states) else ""
@@ -58,15 +58,6 @@ def emit_automaton_json(automaton: Automaton, spec: gr1.Spec | None = None) -> s
     lines.append("  ]")
     lines.append("}")
     return "\n".join(lines) + "\n"
-
-
-def decode_region(regions: gr1.RegionEncoding, values: dict[str, bool]) -> str | None:
-    """Return the region whose code the state's bits hold, or None when no region has that code."""
-    bits = tuple(values[bit] for bit in regions.bits)
-    for name, code in zip(regions.regions, regions.codes, strict=True):
-        if code == bits:
-            return name
-    return None
 
 
 def _regions(regions: gr1.RegionEncoding | None) -> dict[str, Any] | None:

@@ -1,28 +1,24 @@
-"""Map files: YAML named polygons in metres in, a `Map` of regions, obstacles and adjacency out.
+"""The map domain: regions, obstacles, adjacency and the region encoding, apart from any file format.
 
-`load_map` composes the YAML into nodes (so every problem points at the offending name or points),
-checks names and geometry with shapely, reports every error of the file in one run, and computes
-adjacency: two regions are adjacent when their boundaries share a segment of positive length.
-Region order is file order; the binary region encoding numbers regions by it. `add_region`
-appends a region discovered at run time (re-synthesis) after the same checks.
+In: named simple polygons in metres (from a map file, an LTLMoP project, a scenario or a discovery).
+Out: a `Map` of regions in order, obstacles and adjacency (two regions are adjacent when their
+boundaries share a segment of positive length), and `code`/`decode` between a region's name and the
+values of its encoding variables. The geometry constants say when shapes touch or overlap. Region
+order is the order given; the binary region encoding numbers regions by it. Readers with diagnostics
+live elsewhere (`map_reader.py` for map files).
 """
 
 from __future__ import annotations
 
-import functools
-import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
 
 import shapely
-import yaml
 from shapely import Polygon, STRtree
 
-from compiler.diagnostics import Diagnostics
+from compiler.gr1 import RegionEncoding
 from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
-from compiler.yaml_nodes import error_offset, has_misspelt_key, node_span, read_keys, read_point
 
 Point = tuple[float, float]
 
@@ -38,15 +34,12 @@ MIN_OVERLAP_AREA = 1e-6
 GRID_SIZE = 1e-9
 
 
-_ROOT_KEYS = ("regions", "obstacles")
-_REGION_KEYS = ("name", "points")
-
 # ---------------------------------------------------------------- the map
 
 
 @dataclass(frozen=True, slots=True)
 class Region:
-    """A named simple polygon; `span` is where its name is written in the map file."""
+    """A named simple polygon; `span` is where its name is written in the file that described it."""
 
     name: str
     points: tuple[Point, ...]
@@ -59,7 +52,7 @@ class Region:
 
 @dataclass(frozen=True, slots=True)
 class Map:
-    """Regions in file order, obstacles (geometry only, no variable), and sorted neighbour names."""
+    """Regions in order, obstacles (geometry only, no variable), and sorted neighbour names."""
 
     source: Source
     regions: tuple[Region, ...]
@@ -76,7 +69,7 @@ class Map:
         return tuple(region.name for region in self.regions)
 
     def index(self, name: str) -> int:
-        """Return the position of a region in the file (its number in the binary encoding)."""
+        """Return the position of a region in the map (its number in the binary encoding)."""
         return self._index[name]
 
     def neighbours(self, name: str) -> tuple[str, ...]:
@@ -93,10 +86,29 @@ def build_map(source: Source, regions: Sequence[Region], obstacles: Sequence[Reg
     return Map(source, tuple(regions), tuple(obstacles), compute_adjacency(regions))
 
 
+def add_region(world: Map, region: Region) -> Map:
+    """Return the map with an already checked region appended after the others (a discovery)."""
+    return build_map(world.source, (*world.regions, region), world.obstacles)
+
+
+def name_problem(name: str) -> str | None:
+    """Return why a name cannot name a region (as the end of a sentence), or None when it can."""
+    if NAME_PATTERN.match(name) is None:
+        return "is not a single word of letters, digits and '_' starting with a letter or '_'"
+    if name.lower() in RESERVED:
+        return f"is the reserved word '{name.lower()}'"
+    if BIT_PATTERN.match(name):
+        return "is reserved for the binary region encoding (bit0, bit1, ...)"
+    return None
+
+
+# ---------------------------------------------------------------- geometry
+
+
 def compute_adjacency(regions: Sequence[Region]) -> tuple[tuple[str, ...], ...]:
     """Return, for each region, the sorted names of the regions whose boundary shares a segment with it."""
     polygons = [region.polygon for region in regions]
-    pairs = _candidate_pairs(polygons)
+    pairs = candidate_pairs(polygons)
     neighbours: list[set[str]] = [set() for _ in regions]
     if pairs:
         boundaries = shapely.boundary(polygons)
@@ -119,7 +131,12 @@ def shared_boundary_length(a: Polygon, b: Polygon) -> float:
     return float(shapely.intersection(a.boundary, near, grid_size=GRID_SIZE).length)
 
 
-def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
+def overlap_area(a: Polygon, b: Polygon) -> float:
+    """Return the area two polygons share (overlap when above MIN_OVERLAP_AREA)."""
+    return float(shapely.area(shapely.intersection(a, b, grid_size=GRID_SIZE)))
+
+
+def candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
     """Return the index pairs i < j whose polygons come within TOLERANCE, found with an STRtree."""
     if len(polygons) < 2:
         return []
@@ -127,429 +144,18 @@ def _candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
     return sorted({(int(i), int(j)) for i, j in zip(found[0], found[1], strict=True) if i < j})
 
 
-# ---------------------------------------------------------------- discovering
+# ---------------------------------------------------------------- the region encoding
 
 
-def add_region(world: Map, region: Region, source: Source, diagnostics: Diagnostics) -> Map | None:
-    """Return the map with a discovered region appended, checked as a region of a map file would be.
-
-    `source` is where the region was described (its `span` points into it); every problem is
-    reported there: a name that is not an identifier, is reserved or is taken, a polygon that is not
-    simple, an overlap with a known region. Returns None when one of them was an error.
-    """
-    report = _Reporter(source, diagnostics)
-    problem = name_problem(region.name)
-    if problem is not None:
-        report.error(
-            "bad-region-name",
-            f"region name '{region.name}' {problem}",
-            region.span,
-            "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-        )
-    known = {known.name: known for known in (*world.regions, *world.obstacles)}
-    if region.name in known:
-        line = world.source.line_col(known[region.name].span.start)[0]
-        report.error(
-            "duplicate-region",
-            f"the map already has a region or obstacle '{region.name}'",
-            region.span,
-            f"'{region.name}' is on line {line} of {world.source.path}; give the new region another name",
-        )
-    entry = _Entry("region", region.name, region.span, region.points, region.span)
-    polygon = _check_geometry(entry, report)
-    if polygon is not None:
-        for other in world.regions:
-            area = float(shapely.area(shapely.intersection(other.polygon, polygon, grid_size=GRID_SIZE)))
-            if area > MIN_OVERLAP_AREA:
-                line = world.source.line_col(other.span.start)[0]
-                report.error(
-                    "overlapping-regions",
-                    f"regions '{other.name}' and '{region.name}' overlap ({_number_text(round(area, 3))} m²)",
-                    region.span,
-                    f"'{other.name}' is on line {line} of {world.source.path}; "
-                    "regions may share edges but not area",
-                )
-    if report.errors:
-        return None
-    return build_map(world.source, (*world.regions, region), world.obstacles)
+def code(encoding: RegionEncoding, region: str) -> dict[str, bool]:
+    """Return the values of the encoding variables that mean `region`."""
+    return dict(zip(encoding.bits, encoding.codes[encoding.regions.index(region)], strict=True))
 
 
-# ---------------------------------------------------------------- loading
-
-
-@dataclass(frozen=True, slots=True)
-class _Entry:
-    """A region or obstacle as read from the file, before its geometry is checked."""
-
-    kind: Literal["region", "obstacle"]
-    name: str
-    name_span: Span
-    points: tuple[Point, ...] | None  # None when the points were malformed (already reported)
-    points_span: Span
-
-
-def load_map(source: Source, diagnostics: Diagnostics) -> Map | None:
-    """Read a map file; report every problem to `diagnostics`; return None when one was an error."""
-    report = _Reporter(source, diagnostics)
-    root = _compose(source, report)
-    if root is None:
-        return None
-    entries = _read_root(root, report)
-    _check_names(entries, report)
-    shapes = [(entry, shape) for entry in entries if (shape := _check_geometry(entry, report)) is not None]
-    _check_overlaps([(entry, shape) for entry, shape in shapes if entry.kind == "region"], report)
-    if report.errors:
-        return None
-    regions = [_region(entry) for entry in entries if entry.kind == "region"]
-    obstacles = [_region(entry) for entry in entries if entry.kind == "obstacle"]
-    world = build_map(source, regions, obstacles)
-    _warn_isolated(world, report)
-    return world
-
-
-def _region(entry: _Entry) -> Region:
-    assert entry.points is not None, "only checked entries become regions"
-    return Region(entry.name, entry.points, entry.name_span)
-
-
-class _Reporter:
-    """Diagnostics for one map file, with the file filled in."""
-
-    def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
-        self.source = source
-        self.diagnostics = diagnostics
-        self.errors = 0  # errors of this file (the log may hold others)
-
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
-
-    def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.diagnostics.warning(code, message, self.source, span, hint)
-
-    def line(self, span: Span) -> int:
-        return self.source.line_col(span.start)[0]
-
-
-# libyaml when PyYAML was built with it (ten times faster on big maps); its marks count characters too.
-_FAST_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
-def _compose(source: Source, report: _Reporter) -> yaml.Node | None:
-    """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
-    try:
-        root = yaml.compose(source.text, Loader=_FAST_LOADER)
-    except yaml.YAMLError:
-        try:  # the pure-Python reader words its errors the same on every machine
-            root = yaml.compose(source.text, Loader=yaml.SafeLoader)
-        except yaml.YAMLError as error:
-            report.error(
-                "map-syntax",
-                f"the map is not valid YAML: {_yaml_problem(error, report)}",
-                Span(error_offset(error), error_offset(error) + 1),
-                "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
-            )
-            return None
-    if root is None:
-        report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
-    return root
-
-
-def _yaml_problem(error: yaml.YAMLError, report: _Reporter) -> str:
-    """Return the YAML problem in words, with the construct it was reading and where that started."""
-    if not isinstance(error, yaml.MarkedYAMLError):
-        character = getattr(error, "character", None)
-        code = f" (#x{character:04x})" if isinstance(character, int) else ""
-        return f"a character that YAML does not allow{code}"
-    problem = error.problem or error.context or "unreadable YAML"
-    if error.problem and error.context and error.context_mark is not None:
-        line = report.line(Span(error.context_mark.index, error.context_mark.index))
-        return f"{problem} ({error.context} that starts on line {line})"
-    return problem
-
-
-def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
-    """Read the top-level mapping: the regions list and the optional obstacles list."""
-    if not isinstance(root, yaml.MappingNode):
-        report.error(
-            "map-schema",
-            "a map is a mapping with a 'regions' list",
-            node_span(root),
-            "start the file with 'regions:'",
-        )
-        return []
-    keys = _read_keys(root, _ROOT_KEYS, "the map", report)
-    entries: list[_Entry] = []
-    if "regions" not in keys:
-        if not has_misspelt_key(root, "regions"):
-            report.error(
-                "map-schema",
-                "the map has no 'regions' list",
-                node_span(root.value[0][0]) if root.value else node_span(root),
-                "list the regions under 'regions:'",
-            )
-    else:
-        regions = _read_list(keys["regions"], "region", report)
-        if _is_empty(keys["regions"]):
-            report.error(
-                "empty-map",
-                "the map has no regions",
-                node_span(keys["regions"]),
-                "a map needs at least one region: '- name: NAME' with 'points: [[x, y], ...]'",
-            )
-        entries.extend(regions)
-    if "obstacles" in keys:
-        entries.extend(_read_list(keys["obstacles"], "obstacle", report))
-    return entries
-
-
-def _is_empty(node: yaml.Node) -> bool:
-    """Return whether a node is an empty list or has no value at all."""
-    if isinstance(node, yaml.ScalarNode):
-        return bool(node.tag == "tag:yaml.org,2002:null")
-    return isinstance(node, yaml.SequenceNode) and not node.value
-
-
-def _read_keys(
-    node: yaml.MappingNode, allowed: tuple[str, ...], where: str, report: _Reporter
-) -> dict[str, yaml.Node]:
-    """Return the values of a mapping by key; report unknown and repeated keys as map-schema."""
-    return read_keys(node, allowed, where, functools.partial(report.error, "map-schema"))
-
-
-def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> list[_Entry]:
-    """Read a list of regions or obstacles; an empty value is an empty list."""
-    if _is_empty(node):
-        return []
-    if not isinstance(node, yaml.SequenceNode):
-        report.error(
-            "map-schema",
-            f"'{kind}s' must be a list of {kind}s",
-            node_span(node),
-            f"write each {kind} as an item '- name: NAME' with 'points: [[x, y], ...]'",
-        )
-        return []
-    entries = (_read_entry(item, kind, report) for item in node.value)
-    return [entry for entry in entries if entry is not None]
-
-
-def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> _Entry | None:
-    """Read one '- name: ..., points: ...' item, or report why it cannot be read."""
-    if not isinstance(node, yaml.MappingNode):
-        report.error(
-            "map-schema",
-            f"a {kind} must be a mapping with 'name' and 'points'",
-            node_span(node),
-            f"write the {kind} as '- name: NAME' with 'points: [[x, y], ...]' on the next line",
-        )
-        return None
-    where = f"a {kind}"
-    keys = _read_keys(node, _REGION_KEYS, where, report)
-    name_node, points_node = keys.get("name"), keys.get("points")
-    name = None
-    if name_node is None:
-        if not has_misspelt_key(node, "name"):
-            report.error(
-                "map-schema",
-                f"{where} has no 'name'",
-                node_span(node.value[0][0]) if node.value else node_span(node),
-            )
-    elif not isinstance(name_node, yaml.ScalarNode) or not name_node.value:
-        report.error("map-schema", f"{where} needs a name, a single word", node_span(name_node))
-    else:
-        name = str(name_node.value)
-    shown = f"{kind} '{name}'" if name else where
-    points = None
-    if points_node is None:
-        if not has_misspelt_key(node, "points"):
-            report.error(
-                "map-schema",
-                f"{shown} has no 'points'",
-                node_span(name_node) if name_node is not None else node_span(node),
-                "add 'points: [[x, y], ...]', the corners in order around the boundary",
-            )
-    else:
-        points = _read_points(points_node, shown, report)
-    if name is None or name_node is None or points_node is None:
-        return None
-    return _Entry(kind, name, node_span(name_node), points, node_span(points_node))
-
-
-def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point, ...] | None:
-    """Read '[[x, y], ...]'; report each malformed point."""
-    if not isinstance(node, yaml.SequenceNode):
-        report.error(
-            "map-schema",
-            f"the points of {shown} must be a list of [x, y] pairs",
-            node_span(node),
-            "write the points as [[x1, y1], [x2, y2], ...] in metres",
-        )
-        return None
-    points: list[Point] = []
-    for item in node.value:
-        point = read_point(item)
-        if point is None:
-            report.error(
-                "map-schema",
-                f"a point of {shown} is not a pair of finite numbers",
-                node_span(item),
-                "write each point as [x, y] in metres, for example [2.5, 0]",
-            )
-        else:
-            points.append(point)
-    return tuple(points) if len(points) == len(node.value) else None
-
-
-# ---------------------------------------------------------------- checks
-
-
-def _check_names(entries: Iterable[_Entry], report: _Reporter) -> None:
-    """Report names that are not identifiers or are reserved, and names given twice."""
-    first: dict[str, _Entry] = {}
-    for entry in entries:
-        problem = name_problem(entry.name)
-        if problem is not None:
-            report.error(
-                "bad-region-name",
-                f"{entry.kind} name '{entry.name}' {problem}",
-                entry.name_span,
-                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-            )
-        if entry.name in first:
-            earlier = first[entry.name]
-            report.error(
-                "duplicate-region",
-                f"{entry.kind} '{entry.name}' is defined twice",
-                entry.name_span,
-                f"the first '{entry.name}' is the {earlier.kind} on line {report.line(earlier.name_span)}; "
-                "rename one of them",
-            )
-        else:
-            first[entry.name] = entry
-
-
-def name_problem(name: str) -> str | None:
-    """Return why a name cannot name a region (as the end of a sentence), or None when it can."""
-    if NAME_PATTERN.match(name) is None:
-        return "is not a single word of letters, digits and '_' starting with a letter or '_'"
-    if name.lower() in RESERVED:
-        return f"is the reserved word '{name.lower()}'"
-    if BIT_PATTERN.match(name):
-        return "is reserved for the binary region encoding (bit0, bit1, ...)"
+def decode(encoding: RegionEncoding, values: Mapping[str, bool]) -> str | None:
+    """Return the region whose code the encoding variables hold, or None when no region has that code."""
+    bits = tuple(values[bit] for bit in encoding.bits)
+    for name, region_code in zip(encoding.regions, encoding.codes, strict=True):
+        if region_code == bits:
+            return name
     return None
-
-
-def _check_geometry(entry: _Entry, report: _Reporter) -> Polygon | None:
-    """Return the entry's polygon when it is a simple polygon, else report why and return None."""
-    if entry.points is None:
-        return None
-    distinct = _distinct_corners(entry.points)
-    if len(distinct) < 3:
-        report.error(
-            "too-few-points",
-            f"{entry.kind} '{entry.name}' has {_count(len(distinct), 'distinct point')}, "
-            "a polygon needs at least 3",
-            entry.points_span,
-            "list the corners of the polygon in order around its boundary",
-        )
-        return None
-    polygon = Polygon(entry.points)
-    if polygon.is_valid and polygon.area > 0:
-        if entry.kind == "region" and _is_nonconvex(polygon):
-            report.warning(
-                "nonconvex-region",
-                f"region '{entry.name}' is not convex",
-                entry.name_span,
-                "the motion controller drives within convex regions; split it into convex parts",
-            )
-        return polygon
-    reason = shapely.is_valid_reason(polygon)
-    where = _reason_location(reason)
-    if polygon.convex_hull.area == 0:
-        message = f"{entry.kind} '{entry.name}' encloses no area (its points lie on one line)"
-    elif where is not None:
-        message = f"the boundary of {entry.kind} '{entry.name}' crosses or touches itself at {where}"
-    else:
-        message = f"{entry.kind} '{entry.name}' is not a simple polygon ({reason})"
-    report.error(
-        "self-intersecting-region",
-        message,
-        entry.points_span,
-        "list the corners in order around the boundary (clockwise or counter-clockwise), without crossings",
-    )
-    return None
-
-
-def _count(number: int, noun: str) -> str:
-    return f"{number} {noun}{'' if number == 1 else 's'}"
-
-
-def _distinct_corners(points: Sequence[Point]) -> list[Point]:
-    """Drop consecutive repeats and a closing point equal to the first."""
-    corners: list[Point] = []
-    for point in points:
-        if not corners or corners[-1] != point:
-            corners.append(point)
-    while len(corners) > 1 and corners[-1] == corners[0]:
-        corners.pop()
-    return corners
-
-
-def _reason_location(reason: str) -> str | None:
-    """Turn shapely's 'Self-intersection[1 2]' into '(1, 2)'."""
-    found = re.search(r"\[(\S+) (\S+)\]", reason)
-    if found is None:
-        return None
-    return f"({_number_text(float(found[1]))}, {_number_text(float(found[2]))})"
-
-
-def _number_text(value: float) -> str:
-    return str(int(value)) if value == int(value) else f"{value:g}"
-
-
-def _is_nonconvex(polygon: Polygon) -> bool:
-    return bool(polygon.convex_hull.area - polygon.area > MIN_OVERLAP_AREA)
-
-
-def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter) -> None:
-    """Report each pair of regions whose interiors share positive area."""
-    polygons = [polygon for _, polygon in checked]
-    pairs = _candidate_pairs(polygons)
-    if not pairs:
-        return
-    # Vectorised over all pairs (shapely's functions take lists): first the cheap test whether the
-    # interiors meet at all, then the area of those intersections, which may be rounding slivers.
-    firsts, seconds = [polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs]
-    meeting = shapely.relate_pattern(firsts, seconds, "T********")
-    pairs = [pair for pair, meets in zip(pairs, meeting, strict=True) if meets]
-    if not pairs:
-        return
-    areas = shapely.area(
-        shapely.intersection(
-            [polygons[i] for i, _ in pairs], [polygons[j] for _, j in pairs], grid_size=GRID_SIZE
-        )
-    )
-    for (i, j), area in zip(pairs, areas, strict=True):
-        if area > MIN_OVERLAP_AREA:
-            first, second = checked[i][0], checked[j][0]
-            report.error(
-                "overlapping-regions",
-                f"regions '{first.name}' and '{second.name}' overlap ({_number_text(round(area, 3))} m²)",
-                second.name_span,
-                f"'{first.name}' is on line {report.line(first.name_span)}; "
-                "regions may share edges but not area: move the shared corners onto one line",
-            )
-
-
-def _warn_isolated(world: Map, report: _Reporter) -> None:
-    """Warn about regions the robot can never leave or reach (a one-region map is exempt)."""
-    if len(world.regions) < 2:
-        return
-    for region, neighbours in zip(world.regions, world.adjacency, strict=True):
-        if not neighbours:
-            report.warning(
-                "isolated-region",
-                f"region '{region.name}' shares no edge with another region",
-                region.span,
-                "the robot can neither reach nor leave it (a corner touch is not adjacency)",
-            )

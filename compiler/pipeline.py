@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from compiler import gr1, ir, maps
+from compiler import gr1, ir, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.parse import parse
@@ -185,7 +185,7 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
             _map_hint(path, declared.name),
         )
         return None
-    return maps.load_map(Source(str(path), text), diagnostics)
+    return map_reader.load_map(Source(str(path), text), diagnostics)
 
 
 def _map_hint(path: Path, written: str) -> str:

@@ -16,7 +16,7 @@ from collections.abc import Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import assert_never
 
-from compiler import gr1, maps
+from compiler import gr1, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostics
 from compiler.parse import RESYNTHESIZE, parse
@@ -155,7 +155,7 @@ def _grow_map(
             region.span,
             "each name is one sensor, action, custom proposition, group or region",
         )
-    grown = maps.add_region(world, region, source, diagnostics)
+    grown = map_reader.add_checked_region(world, region, source, diagnostics)
     if grown is None or diagnostics.has_errors:
         return None
     if not grown.neighbours(region.name):

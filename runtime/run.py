@@ -378,20 +378,16 @@ def region_of(spec: gr1.Spec, automaton: Automaton, state: State) -> str:
     """Return the region a state is in, decoded from its region bits with the spec's encoding."""
     encoding = spec.regions
     assert encoding is not None, "a spec that runs has regions"
-    values = automaton.valuation(state)
-    code = tuple(values[bit] for bit in encoding.bits)
-    for name, region_code in zip(encoding.regions, encoding.codes, strict=True):
-        if region_code == code:
-            return name
-    raise AssertionError(f"state {state.id} has no valid region encoding {code}")
+    region = maps.decode(encoding, automaton.valuation(state))
+    assert region is not None, f"state {state.id} has no valid region encoding"
+    return region
 
 
 def region_bits(spec: gr1.Spec, region: str) -> dict[str, bool]:
     """Return the values of the region bits that mean `region`."""
     encoding = spec.regions
     assert encoding is not None, "a spec that runs has regions"
-    code = encoding.codes[encoding.regions.index(region)]
-    return dict(zip(encoding.bits, code, strict=True))
+    return maps.code(encoding, region)
 
 
 def _asks_resynthesis(spec: gr1.Spec, automaton: Automaton, state: State) -> bool:

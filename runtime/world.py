@@ -88,9 +88,7 @@ class World:
     def reveal(self, name: str) -> maps.Region:
         """Add a hidden region to the known map and return it."""
         region = self._hidden.pop(name)
-        self._known = maps.build_map(
-            self._known.source, (*self._known.regions, region), self._known.obstacles
-        )
+        self._known = maps.add_region(self._known, region)
         self._prepare()
         return region
 

@@ -27,7 +27,8 @@ from compiler.gr1 import (
     Var,
     Variable,
 )
-from compiler.maps import Map, Region, build_map, load_map
+from compiler.map_reader import load_map
+from compiler.maps import Map, Region, build_map
 from compiler.passes.encode_regions import binary_code, bit_count, encode_regions
 from compiler.source import Source, Span
 

@@ -14,7 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler.diagnostics import Diagnostic, Diagnostics, render
-from compiler.maps import Map, Region, build_map, load_map
+from compiler.map_reader import load_map
+from compiler.maps import Map, Region, build_map
 from compiler.source import Source, Span
 
 ROOT = Path(__file__).resolve().parent.parent

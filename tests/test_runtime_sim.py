@@ -14,7 +14,7 @@ from shapely import Point
 
 from backends.automaton import Automaton
 from backends.solver import Realizable, solve
-from compiler import gr1, maps
+from compiler import gr1, map_reader, maps
 from compiler.diagnostics import CompileError, Diagnostics, render_all
 from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source, Span
@@ -37,7 +37,7 @@ def _map_of(spec: str) -> maps.Map:
 
 def _map_text(text: str) -> maps.Map:
     diagnostics = Diagnostics()
-    world = maps.load_map(Source("test.map.yaml", text), diagnostics)
+    world = map_reader.load_map(Source("test.map.yaml", text), diagnostics)
     assert world is not None, diagnostics.items
     return world
 
