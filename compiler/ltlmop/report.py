@@ -1,0 +1,133 @@
+"""The import report: what each LTLMoP setting, region and sentence became, and why.
+
+In: the project, its regions file, the pixel transform, the decomposition and the sentence rewrites.
+Out: plain text, byte-stable: the settings (each with its counterpart, or "no counterpart" and what
+that means), the map (scale, pieces of each region, every repair and cut), then each sentence beside
+the sentence it became, with one line per change.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from compiler.ltlmop.decompose import Decomposition
+from compiler.ltlmop.regions_file import RegionsFile
+from compiler.ltlmop.sections import Line
+from compiler.ltlmop.sentences import Rewrite
+from compiler.ltlmop.spec_file import DEFAULT_OPTIONS, Project
+from compiler.ltlmop.units import PixelTransform
+
+_OPTION_MEANING: dict[tuple[str, str], str] = {
+    ("decompose", "true"): "the map is decomposed: free space 'others' = boundary - regions - obstacles, "
+    "overlaps split into pieces",
+    ("decompose", "false"): "regions are used as drawn (the boundary and obstacles are not regions)",
+    ("convexify", "true"): "non-convex pieces are cut into convex parts (triangles merged, Hertel-Mehlhorn)",
+    ("convexify", "false"): "pieces are kept as they are (the map loader warns about non-convex ones)",
+    ("use_region_bit_encoding", "true"): "encoding: binary (bit0 the most significant bit, as LTLMoP)",
+    ("use_region_bit_encoding", "false"): "encoding: one-hot (one variable per region, mutual exclusion)",
+    ("fastslow", "false"): "nothing to do (actions and motion change in the same step)",
+    ("fastslow", "true"): "NO COUNTERPART: Hindsight synthesizes without the fast/slow split "
+    "(JTLV's --fastslow); realizable without it implies realizable with it, not the other way",
+    ("symbolic", "false"): "the explicit automaton (our .json and LTLMoP's .aut)",
+    ("symbolic", "true"): "NO COUNTERPART: no .bdd strategy file; Hindsight writes the explicit automaton",
+    ("parser", "structured"): "dialect: classic (LTLMoP's structured English)",
+}
+
+
+def _option_meaning(key: str, value: str) -> str:
+    lowered = value.strip().lower()
+    if key == "synthesizer":
+        return (
+            f"Hindsight's own GR(1) solver instead of {value}, with robotics initial semantics "
+            "(initial: robotics, as LTLMoP and slugs --sysInitRoboticsSemantics)"
+        )
+    if (key, lowered) in _OPTION_MEANING:
+        return _OPTION_MEANING[(key, lowered)]
+    if (key, "true" if lowered in ("1", "yes") else lowered) in _OPTION_MEANING:
+        return _OPTION_MEANING[(key, "true")]
+    return "NO COUNTERPART: an option Hindsight does not know (ignored)"
+
+
+def write_report(
+    project: Project,
+    regions: RegionsFile,
+    transform: PixelTransform,
+    decomposition: Decomposition,
+    rewrites: Sequence[tuple[Line, Rewrite]],
+    renames: dict[str, str],
+) -> str:
+    """Return the import report."""
+    out: list[str] = [f"Import of the LTLMoP project {Path(project.source.path).name}", ""]
+    out += ["Settings", "--------"]
+    for label, props in (("Sensors", project.sensors), ("Actions", project.actions)):
+        enabled = [p.name for p in props if p.enabled]
+        disabled = [p.name for p in props if not p.enabled]
+        out.append(f"{label}: {', '.join(enabled) or '(none)'} -> {label.lower()}")
+        if disabled:
+            out.append(
+                f"  disabled in LTLMoP, left out (a sentence naming one is an error): {', '.join(disabled)}"
+            )
+    out.append(f"Customs: {', '.join(c.name for c in project.customs) or '(none)'} -> customs")
+    if project.region_file is not None:
+        out.append(f"RegionFile: {project.region_file.value} -> the map ({regions.layout} layout)")
+    if project.config_name is not None:
+        out.append(
+            f"CurrentConfigName: {project.config_name.value} -> NO COUNTERPART: robot handlers are not "
+            "imported (a CalibrationMatrix in the config sets the map's scale)"
+        )
+    out.append("CompileOptions:")
+    written = {s.key: s.value for s in project.options}
+    for key in sorted(set(DEFAULT_OPTIONS) | set(written)):
+        value = written.get(key, DEFAULT_OPTIONS.get(key, ""))
+        origin = "" if key in written else " (LTLMoP's default)"
+        out.append(f"  {key}: {value}{origin} -> {_option_meaning(key, value)}")
+    if project.region_mapping:
+        listed = "; ".join(f"{name} = {', '.join(pieces)}" for name, pieces, _ in project.region_mapping)
+        out.append(f"RegionMapping: recomputed by our decomposition (LTLMoP's: {listed})")
+    for experiment in project.experiments:
+        out.append(f"{experiment.title}:")
+        for setting in experiment.settings:
+            meaning = {
+                "Calibration": "the map's scale (pixels -> metres) unless --scale is given",
+                "InitialRegion": "NO COUNTERPART: where the simulated robot starts; "
+                "write 'Robot starts in ...' to make it part of the mission",
+                "InitialTruths": "NO COUNTERPART: the executor's initial outputs",
+            }.get(setting.key, "NO COUNTERPART: execution settings are not imported")
+            value = setting.value.replace("\n", ", ")
+            out.append(f"  {setting.key}: {value} -> {meaning}")
+    for setting in project.unknown:
+        out.append(f"{setting.key}: {setting.value} -> NO COUNTERPART: a section Hindsight does not know")
+    if renames:
+        out.append("Renamed (keywords or names our language refuses):")
+        out.extend(f"  {old} -> {new}" for old, new in sorted(renames.items()))
+    out += ["", "Map", "---"]
+    boundary = any(r.is_boundary for r in regions.regions)
+    users = [r for r in regions.regions if not r.is_boundary]
+    out.append(
+        f"{regions.source.path}: {len(users)} regions{' and a boundary' if boundary else ''}, "
+        f"{len(regions.obstacles)} obstacles, {len(regions.transitions)} transitions"
+    )
+    out.append(f"pixels -> metres: {transform.description}")
+    out.append(f"pieces (the regions of our map): {len(decomposition.pieces)}")
+    for region, pieces in decomposition.mapping:
+        out.append(f"  {region} = {', '.join(pieces) if pieces else '(nothing: written false)'}")
+    if decomposition.notes:
+        out.append("changes:")
+        out.extend(f"  - {note}" for note in decomposition.notes)
+    out += ["", "Sentences", "---------"]
+    changed = 0
+    for line, rewrite in rewrites:
+        if not rewrite.text:
+            continue
+        number = project.source.line_col(line.start)[0]
+        out.append(f"{number:>4}: {line.text.strip()}")
+        if rewrite.text == line.text.partition("#")[0].strip():
+            out.append("   =  (unchanged)")
+        else:
+            changed += 1
+            out.append(f"   -> {rewrite.text}")
+        out.extend(f"      * {note}" for note in rewrite.notes)
+    total = sum(1 for _, rewrite in rewrites if rewrite.text)
+    out += ["", f"{total} sentences, {changed} rewritten, {total - changed} unchanged"]
+    return "\n".join(out) + "\n"
