@@ -53,7 +53,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight run` on parsed arguments; return the exit code."""
     from compiler.diagnostics import CompileError
-    from hindsight.cli import report, staging
+    from hindsight.common import report, staging
     from runtime.scenario import load_scenario
 
     path = Path(args.scenario)
@@ -92,20 +92,14 @@ def _given(args: argparse.Namespace, scenario: Scenario) -> Automaton | int:
 
 def _synthesized(scenario: Scenario, name: str) -> Automaton | int:
     """Solve the mission and verify its automaton; an exit code (and the explanation) when unrealizable."""
-    from backends.diagnosis_report import explain_unrealizable
-    from backends.solver import Realizable, solve
-    from backends.verifier.verify import verify
+    from backends.synthesis import Unrealized, synthesize_verified
 
-    spec = scenario.compilation.spec
-    result = solve(spec)
-    if not isinstance(result, Realizable) or result.automaton is None:
-        text, _ = explain_unrealizable(spec, scenario.compilation.unit.source.path)
+    result = synthesize_verified(scenario.compilation.spec, source_path=scenario.compilation.unit.source.path)
+    if isinstance(result, Unrealized):
         print(f"{name}: the mission is unrealizable, nothing to run", file=sys.stdout)
-        sys.stderr.write(text)
+        sys.stderr.write(result.explanation.text if result.explanation else "")
         return STOPPED
-    verdict = verify(result.automaton, spec)
-    if not verdict.ok:
-        raise AssertionError(f"the solver's automaton fails verification: {verdict.problems[:3]}")
+    assert result.automaton is not None, "a strategy was asked for"
     return result.automaton
 
 

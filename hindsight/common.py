@@ -1,0 +1,163 @@
+"""What every subcommand shares: exit codes, failures, reading a spec, compiling it, atomic output.
+
+In: paths and sources from a subcommand. Out: a `Source`, a `Compilation` (warnings rendered to
+stderr), a staging directory whose files move into place only when the command succeeds, or a
+`Failure` (a message and an exit code). This module sits below every `*_command` module and
+hindsight/cli.py, and imports none of them.
+"""
+
+from __future__ import annotations
+
+import errno
+import os
+import re
+import shutil
+import sys
+import tempfile
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import TYPE_CHECKING, TextIO
+
+from compiler.diagnostics import CompileError, Diagnostic, render_all
+from compiler.source import Source
+
+if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile
+    from compiler.pipeline import Compilation
+
+OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
+PIPE_CLOSED = 128 + 13  # what a shell reports for a program ended by SIGPIPE
+REPORT = "please report it, with the spec and this message, to the Hindsight maintainers"
+
+
+class Failure(Exception):
+    """A run that ends with a message on stderr and an exit code, not a traceback."""
+
+    def __init__(self, message: str, code: int = SPEC_ERROR) -> None:
+        super().__init__(message)
+        self.code = code
+
+
+def read_text(path: Path, what: str) -> str:
+    """Read a UTF-8 text file, or fail with `cannot read WHAT 'PATH': why` (exit 1)."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as error:
+        raise Failure(f"hindsight: error: cannot read {what} '{path}': {error.strerror or error}") from None
+    except UnicodeDecodeError as error:
+        raise Failure(f"hindsight: error: {what} '{path}' is not UTF-8 text: {error.reason}") from None
+
+
+def read_spec(path: str) -> Source:
+    """Read a spec file, or fail with a one-line message."""
+    return Source(path, read_text(Path(path), "spec"))
+
+
+def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
+    """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
+    from compiler.pipeline import compile_source
+
+    try:
+        compilation = compile_source(source, stop_after=stop_after)
+    except CompileError as error:
+        raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
+    report(compilation.diagnostics, sys.stderr)
+    return compilation
+
+
+def report(diagnostics: Sequence[Diagnostic], stream: TextIO) -> None:
+    """Write rendered diagnostics (warnings of a successful run) to a stream."""
+    if diagnostics:
+        stream.write(render_all(diagnostics))
+
+
+# ---------------------------------------------------------------- atomic output
+
+# A staging directory is named `.NAME.PID-XXXX.tmp`: the process that made it, so that a later run
+# can tell one left behind by a killed process (its PID is gone) from one still being written.
+_STAGE = re.compile(r"\.(?P<pid>[0-9]+)-[^.]+\.tmp")
+
+
+@contextmanager
+def staging(output: Path) -> Iterator[Path]:
+    """Yield a temporary directory next to `output`; its files move into place only if the block succeeds.
+
+    A new output directory is the staging directory renamed (one atomic step). Into an existing one,
+    each file moves with os.replace (atomic per file, on one file system) after every file was written;
+    files of earlier runs that this run does not write stay, and nothing else in it is touched. Staging
+    directories of the same output left by a process that no longer runs are removed first, saying so.
+    """
+    parent = output.absolute().parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        remove_stale_stages(output, sys.stderr)
+        stage = Path(tempfile.mkdtemp(prefix=f".{output.name}.{os.getpid()}-", suffix=".tmp", dir=parent))
+    except OSError as error:
+        raise _cannot_write(output, error) from None
+    try:
+        yield stage
+        _move_into_place(stage, output)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+
+
+def _move_into_place(stage: Path, output: Path) -> None:
+    try:
+        if not output.exists():
+            umask = os.umask(0)
+            os.umask(umask)
+            stage.chmod(0o777 & ~umask)  # mkdtemp made it private
+            os.replace(stage, output)
+            return
+        if not output.is_dir():
+            raise Failure(f"hindsight: error: cannot write into '{output}': it is not a directory")
+        for item in sorted(stage.iterdir()):
+            if (output / item.name).is_dir():
+                raise Failure(f"hindsight: error: cannot write '{output / item.name}': it is a directory")
+        for item in sorted(stage.iterdir()):
+            os.replace(item, output / item.name)
+    except OSError as error:
+        raise _cannot_write(output, error) from None
+
+
+def _cannot_write(output: Path, error: OSError) -> Failure:
+    return Failure(f"hindsight: error: cannot write '{output}': {error.strerror or error}")
+
+
+def remove_stale_stages(output: Path, stream: TextIO) -> list[Path]:
+    """Remove the staging directories of `output` whose process has ended; say so on `stream`."""
+    parent = output.absolute().parent
+    prefix = f".{output.name}"
+    removed = []
+    for path in sorted(parent.glob(f"{glob_escape(prefix)}.*.tmp")):
+        match = _STAGE.fullmatch(path.name[len(prefix) :])
+        if match is None or not path.is_dir() or path.is_symlink() or _running(int(match["pid"])):
+            continue
+        shutil.rmtree(path, ignore_errors=True)
+        if not path.exists():
+            removed.append(path)
+            print(
+                f"hindsight: removed '{path}', left behind by an earlier run that was stopped"
+                f" (process {match['pid']})",
+                file=stream,
+            )
+    return removed
+
+
+def glob_escape(text: str) -> str:
+    """Escape glob's special characters in a file name."""
+    return re.sub(r"([*?\[])", r"[\1]", text)
+
+
+def _running(pid: int) -> bool:
+    if pid <= 0 or pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process: alive
+        return True
+    except OSError as error:
+        return error.errno != errno.ESRCH
+    return True
