@@ -4,8 +4,11 @@ In: a slugsin file (standard initial semantics unless `--sys-init-robotics`), a 
 the pipeline; its header's `initial` decides) or, through `synthesize`, a compiled `gr1.Spec`. Out: the
 verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the automaton as .json
 (ours; with `--json-slugs` also slugs' layout), .aut, .dot and, when Graphviz's `dot` exists, .svg and
-.png; for an unrealizable one the explanation. Exit code 0 realizable, 1 unrealizable, a malformed
-file or a mission with errors, 2 usage.
+.png; for an unrealizable one the explanation (with `--explain`, the default for a mission unless only
+realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
+says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
+default when stderr is a terminal) shows a status line once the solve takes more than 2 s. Exit
+code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
 
 from __future__ import annotations
@@ -13,12 +16,16 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from collections.abc import Callable
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
 
-REALIZABLE, UNREALIZABLE, USAGE = 0, 1, 2
+if TYPE_CHECKING:
+    from backends.solver.limits import Limits, ProgressCallback
+
+REALIZABLE, UNREALIZABLE, USAGE, LIMIT = 0, 1, 2, 4
 # Graphviz's layout time grows steeply with edges: 364 edges take 2.6 s, 872 edges over 2 minutes
 # (measured on the thesis specs). Above this many transitions only the .dot file is written.
 RENDER_LIMIT = 450
@@ -43,6 +50,59 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--no-reorder", action="store_true", help="turn off CUDD's dynamic variable reordering"
     )
+    add_limit_options(parser)
+    parser.add_argument(
+        "--explain",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="explain an unrealizable spec on stderr (default: for a .spec mission, unless"
+        " --only-realizability)",
+    )
+    parser.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="show a status line on stderr during a long solve (default: when stderr is a terminal)",
+    )
+
+
+def add_limit_options(parser: argparse.ArgumentParser) -> None:
+    """Add `--timeout SECONDS` and `--max-memory MB` (also for `compile --synth` and `run`)."""
+    parser.add_argument(
+        "--timeout",
+        type=_positive(float),
+        metavar="SECONDS",
+        help=f"stop the solve after this many seconds (exit code {LIMIT}, nothing written)",
+    )
+    parser.add_argument(
+        "--max-memory",
+        type=_positive(int),
+        metavar="MB",
+        help=f"stop the solve past this much memory (CUDD's limit; exit code {LIMIT}, nothing written)",
+    )
+
+
+def limits_of(args: argparse.Namespace) -> Limits | None:
+    """Return the solver limits the parsed `--timeout` / `--max-memory` ask for (None: no limit)."""
+    from backends.solver.limits import Limits
+
+    timeout, max_memory = getattr(args, "timeout", None), getattr(args, "max_memory", None)
+    if timeout is None and max_memory is None:
+        return None
+    return Limits(timeout=timeout, max_memory=max_memory)
+
+
+def _positive(kind: type[float] | type[int]) -> Callable[[str], float | int]:
+    def parse(text: str) -> float | int:
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+        return value
+
+    return parse
 
 
 def run(args: argparse.Namespace) -> int:
@@ -58,7 +118,10 @@ def run(args: argparse.Namespace) -> int:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as error:
-        print(f"hindsight synth: error: {path}: {error.strerror}", file=sys.stderr)
+        print(f"hindsight synth: error: cannot read {path}: {error.strerror or error}", file=sys.stderr)
+        return USAGE
+    except UnicodeDecodeError as error:
+        print(f"hindsight synth: error: cannot read {path}: not UTF-8 text ({error.reason})", file=sys.stderr)
         return USAGE
     try:
         spec = read_slugsin(text, str(path))
@@ -68,18 +131,40 @@ def run(args: argparse.Namespace) -> int:
     spec = dataclasses.replace(
         spec, name=spec.name or path.stem, initial="robotics" if args.sys_init_robotics else "standard"
     )
-    return synthesize(
-        spec,
-        Path(args.output) if args.output else None,
-        only_realizability=args.only_realizability,
-        json_slugs=args.json_slugs,
-        reorder=not args.no_reorder,
-    )
+    return _synthesize_args(args, spec, explain_default=False)
+
+
+def _synthesize_args(
+    args: argparse.Namespace, spec: gr1.Spec, *, explain_default: bool, source_path: str | None = None
+) -> int:
+    """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
+    explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
+    show = args.progress if args.progress is not None else sys.stderr.isatty()
+    status = None
+    if show:
+        from backends.solver.progress import StatusLine
+
+        status = StatusLine()
+    try:
+        return synthesize(
+            spec,
+            Path(args.output) if args.output else None,
+            only_realizability=args.only_realizability,
+            json_slugs=args.json_slugs,
+            reorder=not args.no_reorder,
+            source_path=source_path,
+            explain=explain,
+            limits=limits_of(args),
+            progress=status,
+        )
+    finally:
+        if status is not None:
+            status.close()
 
 
 def _synthesize_mission(args: argparse.Namespace, path: Path) -> int:
     """Compile a mission (diagnostics as `compile` gives them) and solve it with its own initial semantics."""
-    from hindsight.cli import compile_or_fail, read_spec
+    from hindsight.common import compile_or_fail, read_spec
 
     if args.sys_init_robotics:
         print(
@@ -89,14 +174,7 @@ def _synthesize_mission(args: argparse.Namespace, path: Path) -> int:
         )
         return USAGE
     compilation = compile_or_fail(read_spec(str(path)))
-    return synthesize(
-        compilation.spec,
-        Path(args.output) if args.output else None,
-        only_realizability=args.only_realizability,
-        json_slugs=args.json_slugs,
-        reorder=not args.no_reorder,
-        source_path=str(path),
-    )
+    return _synthesize_args(args, compilation.spec, explain_default=True, source_path=str(path))
 
 
 def synthesize(
@@ -108,29 +186,54 @@ def synthesize(
     reorder: bool = True,
     stdout: TextIO | None = None,
     source_path: str | None = None,
+    explain: bool = True,
+    limits: Limits | None = None,
+    progress: ProgressCallback | None = None,
 ) -> int:
-    """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code."""
-    from backends.automaton_aut import emit_aut
-    from backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
-    from backends.automaton_json import emit_automaton_json, emit_slugs_json
-    from backends.solver import Realizable, solve
+    """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code.
+
+    Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
+    written, exit code `LIMIT`.
+    """
+    from backends.solver.limits import LimitExceeded
+    from backends.synthesis import Unrealized, synthesize_verified
 
     out = stdout or sys.stdout
-    result = solve(spec, strategy=not only_realizability and out_dir is not None, reorder=reorder)
-    if not isinstance(result, Realizable):
-        from backends.diagnosis_report import explain_unrealizable
-
+    strategy = not only_realizability and out_dir is not None
+    try:
+        result = synthesize_verified(
+            spec,
+            strategy=strategy,
+            explain=explain,
+            reorder=reorder,
+            source_path=source_path,
+            limits=limits,
+            progress=progress,
+        )
+    except LimitExceeded as stopped:
+        if progress is not None and hasattr(progress, "close"):
+            progress.close()
+        print(f"hindsight synth: {stopped}", file=sys.stderr)
+        return LIMIT
+    if progress is not None and hasattr(progress, "close"):
+        progress.close()
+    if isinstance(result, Unrealized):
         print("unrealizable", file=out)
+        if result.explanation is None:
+            return UNREALIZABLE
         print(f"hindsight synth: {result.reason}", file=sys.stderr)
-        text, data = explain_unrealizable(spec, source_path)  # never raises (docs/diagnosis.md)
-        sys.stderr.write(text)
+        sys.stderr.write(result.explanation.text)
         if out_dir is not None:
             out_dir.mkdir(parents=True, exist_ok=True)
-            (out_dir / f"{spec.name or 'strategy'}.diagnosis.json").write_text(data, encoding="utf-8")
+            diagnosis = out_dir / f"{spec.name or 'strategy'}.diagnosis.json"
+            diagnosis.write_text(result.explanation.json, encoding="utf-8")
         return UNREALIZABLE
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
         return REALIZABLE
+    from backends.automaton_aut import emit_aut
+    from backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
+    from backends.automaton_json import emit_automaton_json, emit_slugs_json
     from backends.solver.diagnosis import check_assumptions
 
     # LTLMoP's "trivial automaton" warning: realizable only because the environment cannot keep its word
@@ -162,6 +265,8 @@ def synthesize(
     return REALIZABLE
 
 
-def synthesize_to(spec: gr1.Spec, directory: Path, source_path: str | None = None) -> int:
+def synthesize_to(
+    spec: gr1.Spec, directory: Path, source_path: str | None = None, *, limits: Limits | None = None
+) -> int:
     """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path)."""
-    return synthesize(spec, directory, source_path=source_path)
+    return synthesize(spec, directory, source_path=source_path, limits=limits)
