@@ -45,6 +45,7 @@ COMMANDS = (
     Command("synth", "hindsight.synth_command", "synthesize a controller (automaton .json .dot .aut)"),
     Command("verify", "hindsight.verify_command", "check a synthesized automaton against its spec"),
     Command("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
+    Command("studio", "studio.command", "write, check, solve, simulate and play missions in the browser"),
 )
 PLUGINS = COMMANDS  # the name tests/golden_update.py looks the solver up by
 
