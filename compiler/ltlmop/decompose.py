@@ -303,12 +303,11 @@ def convex_parts(polygon: Polygon) -> list[Polygon]:
 
 
 def _name_pieces(pieces: list[tuple[tuple[str, ...], Polygon]], users: list[str]) -> list[Piece]:
-    """Name each piece by the regions it lies in; a region that is one whole piece keeps its name."""
+    """Name each piece by the regions it lies in; a region that is one whole piece gives it its name."""
     count: dict[tuple[str, ...], int] = {}
-    for cover, _ in pieces:
-        count[cover] = count.get(cover, 0) + 1
     pieces_per_region: dict[str, int] = {}
     for cover, _ in pieces:
+        count[cover] = count.get(cover, 0) + 1
         for name in cover:
             pieces_per_region[name] = pieces_per_region.get(name, 0) + 1
     taken: set[str] = set()
@@ -316,14 +315,15 @@ def _name_pieces(pieces: list[tuple[tuple[str, ...], Polygon]], users: list[str]
     seen: dict[tuple[str, ...], int] = {}
     for cover, polygon in pieces:
         seen[cover] = seen.get(cover, 0) + 1
+        whole = next((name for name in cover if pieces_per_region[name] == 1 and name not in taken), None)
         if not cover:
             base = OTHERS
-        elif len(cover) == 1 and pieces_per_region[cover[0]] == 1:
-            base = cover[0]
+        elif whole is not None:
+            base = whole
         else:
             base = "_".join(cover) + ("_only" if len(cover) == 1 else "")
-        name = base if count[cover] == 1 and seen[cover] == 1 else f"{base}_{seen[cover]}"
-        while name in taken or (name in users and cover != (name,)):
+        name = base if whole is not None or (count[cover] == 1) else f"{base}_{seen[cover]}"
+        while name in taken or (name in users and name != whole):
             name += "_"
         taken.add(name)
         named.append(Piece(name, _oriented(polygon), cover))

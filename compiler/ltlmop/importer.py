@@ -94,9 +94,9 @@ def import_project(
     header = _header(project, map_name, renames, customs)
     mission = _mission(project, header, rewrites)
     aligned = _aligned(project, header, rewrites)
-    map_text = map_yaml(
-        decomposition, f"{regions.source.path} ({regions.layout} layout), {transform.description}"
-    )
+    units = "topology only: synthetic geometry in metres" if regions.topology_only else transform.description
+    origin = f"{Path(regions.source.path).name} ({regions.layout} layout), {units}"
+    map_text = map_yaml(decomposition, origin)
     report = write_report(project, regions, transform, decomposition, rewrites, renames)
     return Imported(project, mission, aligned, map_name, map_text, report, decomposition)
 

@@ -19,7 +19,7 @@ from compiler.source import Source
 
 ReadFile = Callable[[Path], str]
 
-__all__ = ["Translation", "is_ltlmop_spec", "translate_project"]
+__all__ = ["Translation", "imported_files", "is_ltlmop_spec", "translate_project"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -50,3 +50,12 @@ def translate_project(
         return read(path)
 
     return Translation(Source(source.path, imported.aligned), reader, imported)
+
+
+def imported_files(imported: Imported, stem: str) -> dict[str, str]:
+    """Return the files `hindsight import-ltlmop` writes: the mission, its map and the report."""
+    return {
+        f"{stem}.spec": imported.mission,
+        imported.map_name: imported.map_text,
+        f"{stem}.import.txt": imported.report,
+    }

@@ -49,7 +49,14 @@ def synthetic_plan(names: Sequence[str], pairs: Sequence[tuple[str, str]]) -> di
         union = shapely.union_all([shapely.set_precision(p, GRID) for p in parts], grid_size=GRID)
         assert isinstance(union, Polygon), "a star of strips around one vertex is one polygon"
         polygons[name] = union
-    return polygons
+    # Shift the plan onto x, y >= 0 (by a grid multiple, so caps that coincide still coincide).
+    left = min(p.bounds[0] for p in polygons.values())
+    bottom = min(p.bounds[1] for p in polygons.values())
+    dx, dy = round(-left, 6), round(-bottom, 6)
+    return {
+        name: Polygon([(round(x + dx, 6), round(y + dy, 6)) for x, y in polygon.exterior.coords])
+        for name, polygon in polygons.items()
+    }
 
 
 def _midpoint(a: Coordinate, b: Coordinate) -> Coordinate:

@@ -1,0 +1,80 @@
+"""export-ltlmop: our mission out as an LTLMoP project; import, export, import gives the same mission."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from compiler.diagnostics import Diagnostics, render_all
+from compiler.ltlmop.exporter import export_mission
+from compiler.ltlmop.project import imported_files, translate_project
+from compiler.ltlmop.regions_file import read_regions
+from compiler.pipeline import compile_file, compile_source
+from compiler.source import Source
+
+REPO = Path(__file__).resolve().parent.parent
+PROJECTS = ["firefighting", "gaps", "walls", "topology", "compat", "locatives", "groups", "customs"]
+
+
+def import_into(spec: Path, directory: Path) -> dict[str, str]:
+    diagnostics = Diagnostics()
+    translation = translate_project(
+        Source(str(spec), spec.read_text(encoding="utf-8")),
+        lambda p: Path(p).read_text(encoding="utf-8"),
+        diagnostics,
+    )
+    assert translation is not None, render_all(diagnostics.items)
+    files = imported_files(translation.imported, spec.stem)
+    directory.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (directory / name).write_text(text, encoding="utf-8")
+    return files
+
+
+def without_comments(text: str) -> list[str]:
+    return [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+
+
+@pytest.mark.parametrize("name", PROJECTS)
+def test_import_export_import_gives_the_same_mission(name: str, tmp_path: Path) -> None:
+    first = import_into(REPO / "specs" / "ltlmop" / name / f"{name}.spec", tmp_path / "first")
+    compilation = compile_file(tmp_path / "first" / f"{name}.spec")
+    exported = export_mission(compilation, name)
+    project = tmp_path / "project"
+    project.mkdir()
+    (project / f"{name}.spec").write_text(exported.spec, encoding="utf-8")
+    (project / f"{name}.regions").write_text(exported.regions, encoding="utf-8")
+    second = import_into(project / f"{name}.spec", tmp_path / "second")
+    assert without_comments(second[f"{name}.spec"]) == without_comments(first[f"{name}.spec"])
+    assert without_comments(second[f"{name}.map.yaml"]) == without_comments(first[f"{name}.map.yaml"])
+    again = compile_file(tmp_path / "second" / f"{name}.spec")
+    assert again.spec.part("sys_safety") == compilation.spec.part("sys_safety")
+
+
+def test_the_exported_regions_are_ltlmop_json_with_transitions(tmp_path: Path) -> None:
+    compilation = compile_file(REPO / "specs" / "firefighting.spec")
+    exported = export_mission(compilation, "firefighting")
+    diagnostics = Diagnostics()
+    regions = read_regions(Source("firefighting.regions", exported.regions), diagnostics)
+    assert regions is not None and not diagnostics.items
+    assert regions.layout == "json" and regions.names[0] == "boundary"
+    assert [name for name, _ in regions.obstacles] == ["fireplace"]
+    pairs = {frozenset((t.first, t.second)) for t in regions.transitions}
+    assert frozenset(("living", "kitchen")) in pairs and frozenset(("living", "deck")) not in pairs
+    assert "======== SETTINGS ========" in exported.spec and "decompose: False" in exported.spec
+    assert re.search(r"^Sensors:.*\nperson, 1\nfire, 1\nhazardous_item, 1$", exported.spec, re.MULTILINE)
+
+
+def test_the_memory_dialect_is_flagged_on_export() -> None:
+    compilation = compile_source(
+        Source(
+            str(REPO / "specs" / "x.spec"),
+            "map: maps/firefighting.map.yaml\nsensors: [fire]\n---\nVisit porch\nAfter each time you have "
+            "sensed fire, visit deck\n",
+        )
+    )
+    notes = export_mission(compilation, "x").notes
+    assert any("memory dialect" in note for note in notes)
+    assert any("After each time" in note for note in notes)

@@ -1,0 +1,216 @@
+"""LTLMoP projects compiled as they are: fixture verdicts, parity with LTLMoP's own slugsin, rewrites."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+import backends.solver
+from backends.slugsin import read_slugsin
+from compiler import gr1
+from compiler.diagnostics import CompileError, Diagnostics, render_all
+from compiler.ltlmop import codes
+from compiler.ltlmop.project import Translation, translate_project
+from compiler.ltlmop.sentences import Context, rewrite_line
+from compiler.pipeline import Compilation, compile_source
+from compiler.source import Source
+
+REPO = Path(__file__).resolve().parent.parent
+FIXTURES = REPO / "specs" / "ltlmop"
+LTLMOP_SLUGSIN = REPO.parent / "shared" / "bench" / "slugs" / "firefighting.slugsin"
+
+# The verdict LTLMoP gives: firefighting's is its own (slugs, ../shared/bench/slugs); the others are the
+# fixtures' design (LTLMoP's test set names a spec that must fail 'unreal').
+VERDICTS = {
+    "firefighting/firefighting.spec": "realizable",
+    "gaps/gaps.spec": "realizable",
+    "walls/walls.spec": "realizable",
+    "topology/topology.spec": "realizable",
+    "compat/compat.spec": "realizable",
+    "locatives/locatives.spec": "realizable",
+    "groups/groups.spec": "realizable",
+    "customs/customs.spec": "realizable",
+    "conflict_unreal/conflict_unreal.spec": "unrealizable",
+}
+
+
+def read_file(path: Path) -> str:
+    return Path(path).read_text(encoding="utf-8")
+
+
+def translate(name: str, text: str | None = None) -> tuple[Translation | None, Diagnostics]:
+    path = FIXTURES / name
+    diagnostics = Diagnostics()
+    source = Source(f"specs/ltlmop/{name}", text if text is not None else read_file(path))
+    return translate_project(source, lambda p: read_file(REPO / p), diagnostics), diagnostics
+
+
+def compiled(name: str, text: str | None = None) -> Compilation:
+    translation, diagnostics = translate(name, text)
+    assert translation is not None, render_all(diagnostics.items)
+    return compile_source(translation.source, translation.read)
+
+
+def verdict(spec: gr1.Spec) -> str:
+    result = backends.solver.solve(spec, strategy=False)
+    return "realizable" if isinstance(result, backends.solver.Realizable) else "unrealizable"
+
+
+@pytest.mark.parametrize("name", sorted(VERDICTS))
+def test_every_fixture_compiles_and_gets_ltlmops_verdict(name: str) -> None:
+    compilation = compiled(name)
+    assert compilation.spec.initial == "robotics"
+    assert verdict(compilation.spec) == VERDICTS[name]
+
+
+def test_gaps_need_the_free_space_without_it_the_goals_are_unreachable() -> None:
+    text = read_file(FIXTURES / "gaps/gaps.spec").replace("decompose: True", "decompose: False")
+    assert verdict(compiled("gaps/gaps.spec", text).spec) == "unrealizable"
+
+
+class _Bdd:
+    """Formulas over now/next variables as BDDs (dd.autoref), to compare specs part by part."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        from dd import autoref
+
+        self.bdd = autoref.BDD()
+        self.bdd.declare(*[f"{name}{suffix}" for name in names for suffix in ("", "'")])
+
+    def build(self, formula: gr1.Formula, primed: bool = False) -> Any:
+        bdd = self.bdd
+        match formula:
+            case gr1.Const(value):
+                return bdd.true if value else bdd.false
+            case gr1.Var(name):
+                return bdd.var(f"{name}'" if primed else name)
+            case gr1.Next(arg):
+                return self.build(arg, True)
+            case gr1.Not(arg):
+                return ~self.build(arg, primed)
+            case gr1.And(args):
+                result = bdd.true
+                for arg in args:
+                    result &= self.build(arg, primed)
+                return result
+            case gr1.Or(args):
+                result = bdd.false
+                for arg in args:
+                    result |= self.build(arg, primed)
+                return result
+            case gr1.Implies(left, right):
+                return ~self.build(left, primed) | self.build(right, primed)
+            case gr1.Iff(left, right):
+                return self.build(left, primed).equiv(self.build(right, primed))
+        raise AssertionError(f"unexpected formula {formula!r}")
+
+    def conjunction(self, conjuncts: tuple[gr1.Conjunct, ...], primed: bool = False) -> Any:
+        result = self.bdd.true
+        for conjunct in conjuncts:
+            result &= self.build(conjunct.formula, primed)
+        return result
+
+
+@pytest.mark.skipif(not LTLMOP_SLUGSIN.exists(), reason="../shared/bench/slugs is not beside the repository")
+def test_firefighting_compiles_to_the_formulas_ltlmop_wrote_for_slugs() -> None:
+    ours = compiled("firefighting/firefighting.spec").spec
+    theirs = read_slugsin(read_file(LTLMOP_SLUGSIN), str(LTLMOP_SLUGSIN))
+    assert set(ours.inputs) == set(theirs.inputs) and set(ours.outputs) == set(theirs.outputs)
+    bdd = _Bdd(ours.inputs + ours.outputs)
+    # LTLMoP's converter writes the system init into [ENV_INIT] (robotics semantics): compare the inits
+    # together, then each other part as a whole.
+    our_init = bdd.conjunction(ours.part("env_init")) & bdd.conjunction(ours.part("sys_init"))
+    their_init = bdd.conjunction(theirs.part("env_init")) & bdd.conjunction(theirs.part("sys_init"))
+    assert our_init == their_init
+    # Our encoding also says "the next region code is valid" as a safety; LTLMoP's slugsin leaves it
+    # to the topology, which keeps a robot in valid codes: the safeties agree wherever the code is valid.
+    assert ours.regions is not None
+    valid = bdd.bdd.false
+    for code in ours.regions.codes:
+        cube = bdd.bdd.true
+        for bit, value in zip(ours.regions.bits, code, strict=True):
+            cube &= bdd.bdd.var(bit) if value else ~bdd.bdd.var(bit)
+        valid |= cube
+    for part in ("env_safety", "sys_safety"):
+        assert bdd.conjunction(ours.part(part)) & valid == bdd.conjunction(theirs.part(part)) & valid, part
+    # slugs primes system goals (read at the next state); ours are read now: the same goals, in order.
+    our_goals = [bdd.build(c.formula, True) for c in ours.part("sys_liveness")]
+    their_goals = [bdd.build(c.formula) for c in theirs.part("sys_liveness")]
+    assert our_goals == their_goals
+    assert verdict(ours) == "realizable"
+
+
+def test_a_syntax_error_is_reported_on_the_line_of_the_ltlmop_file() -> None:
+    text = read_file(FIXTURES / "customs/customs.spec").replace("Visit dock", "Visit dock dock")
+    with pytest.raises(CompileError) as raised:
+        compiled("customs/customs.spec", text)
+    line = text.splitlines().index("Visit dock dock") + 1
+    assert render_all(raised.value.diagnostics).startswith(
+        f"specs/ltlmop/customs/customs.spec:{line}:12: error:"
+    )
+
+
+def test_slurp_projects_get_not_supported_at_the_parser_option() -> None:
+    text = read_file(FIXTURES / "customs/customs.spec").replace("parser: structured", "parser: slurp")
+    translation, diagnostics = translate("customs/customs.spec", text)
+    assert translation is None
+    (error,) = [d for d in diagnostics.items if d.severity == "error"]
+    assert error.code == codes.UNSUPPORTED_PARSER and "'slurp' parser is not supported" in error.message
+    assert render_all([error]).splitlines()[1].strip().endswith("parser: slurp")
+
+
+def test_a_missing_region_file_is_reported_at_the_setting() -> None:
+    text = read_file(FIXTURES / "customs/customs.spec").replace("customs.regions", "custom.regions")
+    translation, diagnostics = translate("customs/customs.spec", text)
+    assert translation is None and diagnostics.items[0].code == codes.REGION_FILE_MISSING
+    assert "custom.regions" in render_all(diagnostics.items)
+
+
+def test_disabled_propositions_are_left_out() -> None:
+    spec = compiled("firefighting/firefighting.spec").spec
+    assert "fire" not in spec.inputs and "extinguish" not in spec.outputs
+
+
+def context(**kinds: str) -> Context:
+    return Context(
+        kinds=dict(kinds),
+        renames={"start": "start_"},
+        region_words={"living": "(living_1 or living_2)", "kitchen": "kitchen", "near_kitchen": "(k or n)"},
+        region_pieces={
+            "living": ("living_1", "living_2"),
+            "kitchen": ("kitchen",),
+            "near_kitchen": ("k", "n"),
+        },
+        singular={"Corner": "Corners"},
+    )
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("Visit living", "Visit (living_1 or living_2)"),
+        ("If you were in near kitchen then do radio", "If you were in (k or n) then do radio"),
+        ("Group Rooms is living, kitchen", "Group Rooms is living_1, living_2, kitchen"),
+        ("If you are in any Corner then do radio", "If you are in any Corners then do radio"),
+        (
+            "Add to Corners if and only if you are sensing s",
+            "Do _add_to_Corners if and only if you are sensing s",
+        ),
+        (
+            "If you are sensing s then remove from group Corners",
+            "If you are sensing s then do _remove_from_Corners",
+        ),
+        ("Always do radio and do not beep", "Do radio and do not beep"),
+        ("If you are activating fire then do radio", "If you are sensing fire then do radio"),
+        ("If you did not activate fire then do radio", "If you did not sense fire then do radio"),
+        ("If you sensed radio then do beep", "If you activated radio then do beep"),
+        ("Do radio if and only if you are sensing start", "Do radio if and only if you are sensing start_"),
+        ("Visit kitchen  # the kitchen", "Visit kitchen"),
+    ],
+)
+def test_rewrites(line: str, expected: str) -> None:
+    rewrite = rewrite_line(line, context(fire="sensor", radio="action", beep="action", start_="sensor"))
+    assert rewrite.text == expected
+    assert bool(rewrite.notes) == (line.partition("#")[0].strip() != expected)
