@@ -1,0 +1,402 @@
+// Hindsight Studio: the page. Files, live checks, explanations, the map, synthesis, simulation, play.
+// Talks to the server's JSON API only; every text from a file or a result is put in as text.
+"use strict";
+
+var HS = window.HS || (window.HS = {});
+
+(function () {
+  var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null };
+  HS.app = app;
+  var $ = function (id) { return document.getElementById(id); };
+
+  function call(method, url, body) {
+    var init = { method: method, credentials: "same-origin", headers: {} };
+    if (body !== undefined) { init.headers["Content-Type"] = "application/json"; init.body = JSON.stringify(body); }
+    return fetch(url, init).then(function (response) {
+      return response.json().catch(function () { return { error: "HTTP " + response.status }; }).then(function (data) {
+        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
+        return data;
+      });
+    });
+  }
+  function status(text, isError) {
+    var node = $("status");
+    node.textContent = text;
+    node.classList.toggle("error", !!isError);
+  }
+  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+
+  // ---------------------------------------------------------------- tabs
+
+  function showTab(name) {
+    Array.prototype.forEach.call(document.querySelectorAll(".tab"), function (tab) {
+      tab.classList.toggle("active", tab.dataset.tab === name);
+    });
+    Array.prototype.forEach.call(document.querySelectorAll(".panel"), function (panel) {
+      panel.classList.toggle("active", panel.id === "panel-" + name);
+    });
+  }
+  HS.showTab = showTab;
+  Array.prototype.forEach.call(document.querySelectorAll(".tab"), function (tab) {
+    tab.addEventListener("click", function () { showTab(tab.dataset.tab); });
+  });
+
+  // ---------------------------------------------------------------- editor and files
+
+  var timer = null;
+  var editor = new HS.Editor($("editor-host"), {
+    change: function () {
+      $("save").disabled = editor.value() === app.saved;
+      window.clearTimeout(timer);
+      timer = window.setTimeout(check, 300);
+    },
+    caret: function (offset) { explainAt(offset); },
+    save: function () { save(); }
+  });
+  HS.editor = editor;
+
+  function loadFiles() {
+    return call("GET", "/api/files").then(function (data) {
+      app.files = data.files;
+      var select = clear($("file"));
+      [["spec", "Missions"], ["map", "Maps"], ["scenario", "Scenarios"]].forEach(function (pair) {
+        var group = HS.el("optgroup", { label: pair[1] }, select);
+        data.files[pair[0]].forEach(function (path) { HS.el("option", { value: path }, group, path); });
+      });
+      var scenarios = clear($("scenario"));
+      data.files.scenario.forEach(function (path) { HS.el("option", { value: path }, scenarios, path); });
+      return data;
+    });
+  }
+
+  function open(path) {
+    return call("GET", "/api/file?path=" + encodeURIComponent(path)).then(function (data) {
+      app.path = data.path; app.kind = data.kind; app.saved = data.text; app.synth = null;
+      $("file").value = data.path;
+      editor.setValue(data.text);
+      $("save").disabled = true;
+      clear($("synth-result")); clear($("verdict")); clear($("play")); clear($("explain"));
+      $("verdict").className = "verdict";
+      status("opened " + data.path);
+      if (data.kind === "scenario") $("scenario").value = data.path;
+      return check();
+    }).catch(function (error) { status(error.message, true); });
+  }
+  HS.open = open;
+  $("file").addEventListener("change", function () { open($("file").value); });
+
+  function save() {
+    if (!app.path) return;
+    var text = editor.value();
+    call("PUT", "/api/file", { path: app.path, text: text }).then(function () {
+      app.saved = text;
+      $("save").disabled = true;
+      status("saved " + app.path);
+    }).catch(function (error) { status(error.message, true); });
+  }
+  $("save").addEventListener("click", save);
+
+  // ---------------------------------------------------------------- live checks
+
+  function check() {
+    if (!app.path || app.kind === "scenario") { editor.setDiagnostics([]); showProblems([]); return Promise.resolve(); }
+    var seq = ++app.seq, text = editor.value();
+    return call("POST", "/api/check", { path: app.path, text: text }).then(function (result) {
+      if (seq !== app.seq) return;
+      app.check = result;
+      if (result.names) { editor.names = result.names; editor.keywords = result.keywords || []; }
+      editor.setDiagnostics(result.diagnostics);
+      showProblems(result.diagnostics);
+      drawMap(result.map);
+      explainAt(editor.area.selectionStart);
+      makeForm();
+    }).catch(function (error) { status(error.message, true); });
+  }
+  HS.check = check;
+
+  function showProblems(items) {
+    var box = clear($("problems"));
+    if (!items.length) {
+      HS.el("div", { class: "ok" }, box, app.kind === "scenario" ? "" : "no problems");
+      return;
+    }
+    items.forEach(function (d) {
+      var node = HS.el("pre", { class: "problem " + d.severity }, box, d.rendered);
+      node.addEventListener("click", function () { if (d.start !== null) editor.reveal(d.start, d.end); });
+    });
+  }
+
+  // ---------------------------------------------------------------- explain
+
+  function sentenceAt(offset) {
+    var places = (app.check && app.check.sentences) || [];
+    for (var i = 0; i < places.length; i++) {
+      if (offset >= places[i].start && offset <= places[i].end) return places[i];
+    }
+    return null;
+  }
+
+  function explainAt(offset) {
+    if (!app.check || !app.check.explain) return;
+    var place = sentenceAt(offset), box = $("explain");
+    if (!place) return;
+    var sentence = app.check.explain.sentences.filter(function (s) { return s.index === place.index; })[0];
+    if (!sentence) return;
+    clear(box);
+    HS.el("div", { class: "explain-sentence" }, box, "s" + sentence.number + " (line " + sentence.line + "): " + sentence.text);
+    if (sentence.memory.length) HS.el("div", { class: "memory" }, box, "memory introduced: " + sentence.memory.join(", "));
+    if (!sentence.parts.length) HS.el("div", { class: "muted" }, box, "(no GR(1) conjuncts)");
+    sentence.parts.forEach(function (part) {
+      var block = HS.el("div", { class: "explain-part" }, box);
+      HS.el("div", { class: "part" }, block, part.part.replace("_", " "));
+      part.conjuncts.forEach(function (c) {
+        var line = HS.el("div", { class: "conjunct" }, block, c.formula);
+        if (c.origin !== "sentence" || c.note) HS.el("span", { class: "origin" }, line, "   [" + c.origin + (c.note ? ": " + c.note : "") + "]");
+      });
+    });
+    var goals = app.check.explain.goals.filter(function (g) { return g.sentence === sentence.number; });
+    goals.forEach(function (g) { HS.el("div", { class: "muted" }, box, "system goal " + g.goal + (g.note ? " (" + g.note + ")" : "")); });
+  }
+
+  // ---------------------------------------------------------------- map
+
+  var mapView = null;
+  function groupsOf() { return (app.check && app.check.explain && app.check.groups) || (app.check && app.check.groups) || []; }
+  function drawMap(map) {
+    if (HS.mapEditor && HS.mapEditor.active) return;
+    var host = clear($("map"));
+    mapView = null;
+    if (!map) { HS.el("p", { class: "muted" }, host, "no map"); return; }
+    mapView = new HS.MapView(host, map, { groups: groupsOf() });
+    mapView.onRegionClick(function (name) { mentions(name); });
+  }
+  HS.currentMap = function () { return app.check && app.check.map; };
+
+  function mentions(region) {
+    mapView.highlight([region]);
+    var places = (app.check && app.check.sentences) || [], lines = [], box = clear($("mentions"));
+    var text = editor.value();
+    HS.el("h4", {}, box, "sentences that mention " + region);
+    var list = HS.el("ul", {}, box);
+    places.forEach(function (p) {
+      if (p.regions.indexOf(region) < 0) return;
+      var line = text.slice(0, p.start).split("\n").length;
+      lines.push(line);
+      var item = HS.el("li", { class: "mention-item" }, list, "line " + line + ": " + text.slice(p.start, p.end));
+      item.addEventListener("click", function () { editor.reveal(p.start, p.end); });
+    });
+    if (!lines.length) HS.el("li", { class: "muted" }, list, "none");
+    editor.markLines("mention", lines);
+  }
+  HS.mentions = mentions;
+
+  // ---------------------------------------------------------------- jobs
+
+  function poll(job, onProgress) {
+    return new Promise(function (resolve, reject) {
+      function again() {
+        call("GET", "/api/jobs/" + job.id).then(function (view) {
+          onProgress(view);
+          if (view.status === "running") window.setTimeout(again, 120);
+          else resolve(view);
+        }).catch(reject);
+      }
+      again();
+    });
+  }
+
+  // ---------------------------------------------------------------- synthesize
+
+  var running = null;
+  $("synthesize").addEventListener("click", synthesize);
+  $("cancel").addEventListener("click", function () {
+    if (running) call("DELETE", "/api/jobs/" + running.id).catch(function () {});
+  });
+
+  function synthesize() {
+    if (!app.path || app.kind !== "spec") { status("open a mission (.spec) to synthesize", true); return; }
+    var verdict = $("verdict");
+    verdict.className = "verdict"; verdict.textContent = "solving...";
+    clear($("synth-result"));
+    editor.markLines("core", []);
+    $("synthesize").disabled = true; $("cancel").disabled = false;
+    call("POST", "/api/synthesize", { path: app.path, text: editor.value() }).then(function (job) {
+      running = job;
+      return poll(job, function (view) {
+        $("progress-bar").style.width = (100 * view.progress).toFixed(0) + "%";
+        $("stage").textContent = view.stage + " " + view.elapsed.toFixed(1) + " s";
+      });
+    }).then(function (view) { showSynthesis(view); }).catch(function (error) {
+      verdict.className = "verdict failed"; verdict.textContent = error.message;
+    }).then(function () { running = null; $("synthesize").disabled = false; $("cancel").disabled = true; });
+  }
+  HS.synthesize = synthesize;
+
+  function showSynthesis(view) {
+    var verdict = $("verdict"), box = clear($("synth-result"));
+    if (view.status !== "done") {
+      verdict.className = "verdict failed";
+      verdict.textContent = view.status + ": " + (view.error || "");
+      return;
+    }
+    var result = view.result;
+    if (result.kind === "error") {
+      verdict.className = "verdict failed";
+      verdict.textContent = "the mission has errors: fix them first";
+      return;
+    }
+    if (result.kind === "limit") {
+      verdict.className = "verdict failed";
+      verdict.textContent = "no verdict: " + result.message;
+      return;
+    }
+    verdict.className = "verdict " + result.kind;
+    verdict.textContent = result.kind + " (solved in " + result.seconds.toFixed(2) + " s; " + view.elapsed.toFixed(1) + " s in all)";
+    app.synth = { job: view.id, result: result };
+    if (result.kind === "realizable") showRealizable(result, box);
+    else showUnrealizable(result, box);
+    HS.setupPlay();
+  }
+
+  function picture(svgText, box, label) {
+    var url = URL.createObjectURL(new Blob([svgText], { type: "image/svg+xml" }));
+    var image = HS.el("img", { class: "picture", alt: label, src: url }, box);
+    return image;
+  }
+
+  function showRealizable(result, box) {
+    HS.el("p", { class: "muted" }, box, result.automaton.states.length + " states, checked by the independent verifier.");
+    result.warnings.forEach(function (w) { HS.el("p", { class: "problem warning" }, box, "warning: " + w); });
+    var pictures = result.pictures || {};
+    if (pictures.regions) { HS.el("h4", {}, box, "moves between regions"); picture(pictures.regions, box, "region-level strategy"); }
+    if (pictures.automaton) { HS.el("h4", {}, box, "automaton"); picture(pictures.automaton, box, "automaton"); }
+    if (pictures.note) HS.el("p", { class: "muted" }, box, pictures.note);
+    HS.el("h4", {}, box, "states by goal");
+    result.by_goal.forEach(function (row) {
+      var details = HS.el("details", { class: "goal-states" }, box);
+      HS.el("summary", {}, details, "goal " + row.goal + ": " + row.text + " (" + row.states.length + " states)");
+      row.states.forEach(function (s) {
+        HS.el("span", { class: "state-chip" }, details, s.id + " " + (s.region || "") + (s.actions.length ? " [" + s.actions.join(",") + "]" : ""));
+      });
+    });
+  }
+
+  function showUnrealizable(result, box) {
+    var diagnosis = result.diagnosis;
+    if (!diagnosis) { HS.el("pre", { class: "explanation" }, box, result.reason); return; }
+    HS.el("p", { class: "why" }, box, "why: " + diagnosis.category.message);
+    var core = diagnosis.core;
+    if (core) {
+      var lines = core.sentences.map(function (u) { return u.line; }).filter(function (l) { return l; });
+      editor.markLines("core", lines);
+      HS.el("h4", {}, box, "core: these sentences cannot all be met");
+      var list = HS.el("ul", { class: "core-list" }, box);
+      core.sentences.forEach(function (u) {
+        var item = HS.el("li", {}, list, "line " + u.line + ": " + u.text);
+        item.addEventListener("click", function () { editor.revealLine(u.line); });
+      });
+      if (core.alternatives.length) HS.el("p", { class: "muted" }, box, core.alternatives.length + " other core(s): see the explanation below");
+      if (lines.length) editor.revealLine(lines[0]);
+    }
+    var playout = diagnosis.playout;
+    if (playout) {
+      HS.el("h4", {}, box, "how the environment wins");
+      var table = HS.el("table", { class: "playout" }, box);
+      var head = HS.el("tr", {}, HS.el("thead", {}, table));
+      ["step", "sensors", "region", "actions", "what happens"].forEach(function (h) { HS.el("th", {}, head, h); });
+      var body = HS.el("tbody", {}, table);
+      playout.steps.forEach(function (step) {
+        var row = HS.el("tr", { class: step.stuck ? "stuck" : "" }, body);
+        [step.index, step.sensors.join(", ") || "-", step.region || "?", step.actions.join(", ") || "-", step.note].forEach(function (v) { HS.el("td", {}, row, v); });
+      });
+      HS.el("p", {}, box, playout.summary);
+    }
+    HS.el("h4", {}, box, "explanation");
+    HS.el("pre", { class: "explanation" }, box, result.text);
+  }
+
+  // ---------------------------------------------------------------- simulate
+
+  $("run").addEventListener("click", function () {
+    var path = $("scenario").value;
+    if (path) simulate({ path: path });
+  });
+  $("make-add").addEventListener("click", function () { addEventRow(); });
+  $("make-run").addEventListener("click", function () {
+    var made = madeScenario();
+    if (made) simulate(made);
+  });
+
+  function makeForm() {
+    var map = app.check && app.check.map, start = $("make-start");
+    if (!map) return;
+    var chosen = start.value;
+    clear(start);
+    map.regions.forEach(function (r) { HS.el("option", { value: r.name }, start, r.name); });
+    if (chosen) start.value = chosen;
+  }
+
+  function addEventRow() {
+    var sensors = (app.check && app.check.names && app.check.names.sensors) || [];
+    var row = HS.el("tr", {}, $("make-events"));
+    var sensor = HS.el("select", { class: "ev-sensor" }, HS.el("td", {}, row));
+    sensors.forEach(function (s) { HS.el("option", { value: s }, sensor, s); });
+    var value = HS.el("select", { class: "ev-value" }, HS.el("td", {}, row));
+    HS.el("option", { value: "true" }, value, "true"); HS.el("option", { value: "false" }, value, "false");
+    HS.el("input", { class: "ev-at", type: "number", min: 0, step: 0.5, value: 10 }, HS.el("td", {}, row));
+    HS.el("input", { class: "ev-for", type: "number", min: 0, step: 0.5, value: 5 }, HS.el("td", {}, row));
+    var remove = HS.el("button", { type: "button" }, HS.el("td", {}, row), "remove");
+    remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
+  }
+
+  function madeScenario() {
+    if (!app.path || app.kind !== "spec") { status("open a mission to make a scenario for it", true); return null; }
+    var name = app.path.split("/").pop();
+    var lines = ["# made in Hindsight Studio", "spec: " + JSON.stringify(name), "start: " + JSON.stringify($("make-start").value),
+      "duration: " + Number($("make-duration").value || 60)];
+    var rows = document.querySelectorAll("#make-events tr");
+    if (rows.length) {
+      lines.push("events:");
+      Array.prototype.forEach.call(rows, function (row) {
+        var forValue = Number(row.querySelector(".ev-for").value);
+        lines.push("  - {sensor: " + JSON.stringify(row.querySelector(".ev-sensor").value) + ", value: " + row.querySelector(".ev-value").value +
+          ", at: " + Number(row.querySelector(".ev-at").value) + (forValue > 0 ? ", for: " + forValue : "") + "}");
+      });
+    }
+    var folder = app.path.indexOf("/") >= 0 ? app.path.slice(0, app.path.lastIndexOf("/") + 1) : "";
+    return { path: folder + "studio.scenario.yaml", text: lines.join("\n") + "\n" };
+  }
+
+  function simulate(body) {
+    var note = $("sim-status");
+    note.textContent = "running...";
+    clear($("replay"));
+    $("run").disabled = true;
+    call("POST", "/api/simulate", body).then(function (job) {
+      return poll(job, function (view) { note.textContent = view.stage + " " + view.elapsed.toFixed(1) + " s"; });
+    }).then(function (view) {
+      if (view.status !== "done") { note.textContent = view.status + ": " + (view.error || ""); return; }
+      var result = view.result;
+      if (result.kind === "error") {
+        note.textContent = "the scenario has errors:";
+        var box = $("replay");
+        result.diagnostics.forEach(function (d) { HS.el("pre", { class: "problem " + d.severity }, box, d.rendered); });
+        return;
+      }
+      if (result.kind !== "run") { note.textContent = result.message; return; }
+      note.textContent = result.replay.name + ": " + result.replay.duration + " simulated s, ended by " + result.replay.end;
+      result.replay.groups = groupsOf();
+      HS.replay = new HS.Replay($("replay"), result.replay);
+    }).catch(function (error) { note.textContent = error.message; }).then(function () { $("run").disabled = false; });
+  }
+  HS.simulate = simulate;
+
+  // ---------------------------------------------------------------- start
+
+  loadFiles().then(function (data) {
+    var first = data.files.spec.filter(function (p) { return p.indexOf("errors/") !== 0; })[0] || data.files.spec[0];
+    var wanted = new URLSearchParams(window.location.hash.slice(1)).get("open");
+    if (wanted) return open(wanted);
+    if (first) return open(first);
+  }).catch(function (error) { status(error.message, true); });
+})();

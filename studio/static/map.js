@@ -1,0 +1,160 @@
+// Hindsight Studio: drawing a map (regions, doors, groups, obstacles) as SVG, shared by the Studio and
+// the static replay export. Every text from a file goes in through textContent, never as markup.
+"use strict";
+
+var HS = window.HS || (window.HS = {});
+
+HS.svg = function (name, attributes, parent) {
+  var node = document.createElementNS("http://www.w3.org/2000/svg", name);
+  Object.keys(attributes || {}).forEach(function (key) {
+    node.setAttribute(key, String(attributes[key]));
+  });
+  if (parent) parent.appendChild(node);
+  return node;
+};
+
+HS.el = function (name, attributes, parent, text) {
+  var node = document.createElement(name);
+  Object.keys(attributes || {}).forEach(function (key) {
+    if (key === "class") node.className = attributes[key];
+    else node.setAttribute(key, String(attributes[key]));
+  });
+  if (text !== undefined && text !== null) node.textContent = String(text);
+  if (parent) parent.appendChild(node);
+  return node;
+};
+
+HS.GROUP_COLOURS = ["#cfe3f7", "#f9dcc4", "#d8f0d2", "#eadcf5", "#fbf3c4", "#d4efee", "#f6d4dc"];
+
+HS.centroid = function (points) {
+  var area = 0, cx = 0, cy = 0;
+  for (var i = 0; i < points.length; i++) {
+    var p = points[i], q = points[(i + 1) % points.length];
+    var cross = p[0] * q[1] - q[0] * p[1];
+    area += cross; cx += (p[0] + q[0]) * cross; cy += (p[1] + q[1]) * cross;
+  }
+  if (Math.abs(area) < 1e-12) return points[0];
+  return [cx / (3 * area), cy / (3 * area)];
+};
+
+// A view of a map: world coordinates (metres, y up) to SVG coordinates (y down), with a margin.
+HS.MapView = function (container, map, options) {
+  options = options || {};
+  this.map = map;
+  this.options = options;
+  var all = [];
+  map.regions.concat(map.obstacles || [], options.hidden || []).forEach(function (r) {
+    all = all.concat(r.points);
+  });
+  var xs = all.map(function (p) { return p[0]; }), ys = all.map(function (p) { return p[1]; });
+  this.minX = Math.min.apply(null, xs); this.maxX = Math.max.apply(null, xs);
+  this.minY = Math.min.apply(null, ys); this.maxY = Math.max.apply(null, ys);
+  var width = this.maxX - this.minX || 1, height = this.maxY - this.minY || 1;
+  this.scale = 60;
+  var margin = 0.5;
+  this.root = HS.svg("svg", {
+    viewBox: [(-margin) * this.scale, (-margin) * this.scale, (width + 2 * margin) * this.scale,
+      (height + 2 * margin) * this.scale].join(" "),
+    class: "map", role: "img", "aria-label": "map"
+  });
+  container.appendChild(this.root);
+  var defs = HS.svg("defs", {}, this.root);
+  var hatch = HS.svg("pattern", { id: "hatch" + HS.MapView.count, width: 8, height: 8, patternUnits: "userSpaceOnUse",
+    patternTransform: "rotate(45)" }, defs);
+  HS.svg("line", { x1: 0, y1: 0, x2: 0, y2: 8, class: "hatch" }, hatch);
+  this.hatchId = "hatch" + HS.MapView.count++;
+  this.layers = {};
+  ["hidden", "regions", "doors", "obstacles", "labels", "path", "marks", "robot", "edit"].forEach(function (name) {
+    this.layers[name] = HS.svg("g", { class: "layer-" + name }, this.root);
+  }, this);
+  this.regionNodes = {};
+  this.draw();
+};
+HS.MapView.count = 0;
+
+HS.MapView.prototype.x = function (x) { return (x - this.minX) * this.scale; };
+HS.MapView.prototype.y = function (y) { return (this.maxY - y) * this.scale; };
+HS.MapView.prototype.world = function (sx, sy) { return [sx / this.scale + this.minX, this.maxY - sy / this.scale]; };
+HS.MapView.prototype.pointsAttr = function (points) {
+  var self = this;
+  return points.map(function (p) { return self.x(p[0]).toFixed(1) + "," + self.y(p[1]).toFixed(1); }).join(" ");
+};
+
+HS.MapView.prototype.clear = function () {
+  Object.keys(this.layers).forEach(function (name) {
+    var layer = this.layers[name];
+    while (layer.firstChild) layer.removeChild(layer.firstChild);
+  }, this);
+};
+
+HS.MapView.prototype.groupColour = function (name) {
+  var groups = this.options.groups || [];
+  for (var i = 0; i < groups.length; i++) {
+    if (groups[i][1].indexOf(name) >= 0) return HS.GROUP_COLOURS[i % HS.GROUP_COLOURS.length];
+  }
+  return null;
+};
+
+HS.MapView.prototype.draw = function () {
+  var self = this, map = this.map;
+  this.clear();
+  this.regionNodes = {};
+  (this.options.hidden || []).forEach(function (region) {
+    var node = HS.svg("polygon", { points: self.pointsAttr(region.points), class: "hidden-region" }, self.layers.hidden);
+    node.dataset.region = region.name;
+    var c = HS.centroid(region.points);
+    var label = HS.svg("text", { x: self.x(c[0]), y: self.y(c[1]), class: "label hidden-label" }, self.layers.labels);
+    label.textContent = region.name + " (hidden)";
+  });
+  map.regions.forEach(function (region) {
+    var node = HS.svg("polygon", { points: self.pointsAttr(region.points), class: "region" }, self.layers.regions);
+    var colour = self.groupColour(region.name);
+    if (colour) node.style.fill = colour;
+    node.dataset.region = region.name;
+    var title = HS.svg("title", {}, node);
+    title.textContent = region.name;
+    self.regionNodes[region.name] = node;
+    var c = HS.centroid(region.points);
+    var label = HS.svg("text", { x: self.x(c[0]), y: self.y(c[1]), class: "label" }, self.layers.labels);
+    label.textContent = region.name;
+  });
+  (map.doors || []).forEach(function (door) {
+    var a = door.points[0], b = door.points[1];
+    // a door: the middle of the shared edge, at most 1 m wide
+    var length = Math.hypot(b[0] - a[0], b[1] - a[1]), half = Math.min(0.5, length / 2 - 0.05);
+    if (half <= 0) return;
+    var mx = (a[0] + b[0]) / 2, my = (a[1] + b[1]) / 2, ux = (b[0] - a[0]) / length, uy = (b[1] - a[1]) / length;
+    var line = HS.svg("line", { x1: self.x(mx - ux * half), y1: self.y(my - uy * half), x2: self.x(mx + ux * half),
+      y2: self.y(my + uy * half), class: "door" }, self.layers.doors);
+    var title = HS.svg("title", {}, line);
+    title.textContent = "door: " + door.between.join(" - ");
+  });
+  (map.obstacles || []).forEach(function (obstacle) {
+    var node = HS.svg("polygon", { points: self.pointsAttr(obstacle.points), class: "obstacle" }, self.layers.obstacles);
+    node.style.fill = "url(#" + self.hatchId + ")";
+    var title = HS.svg("title", {}, node);
+    title.textContent = obstacle.name;
+  });
+};
+
+HS.MapView.prototype.highlight = function (names, className) {
+  className = className || "picked";
+  Object.keys(this.regionNodes).forEach(function (name) {
+    this.regionNodes[name].classList.toggle(className, names.indexOf(name) >= 0);
+  }, this);
+};
+
+HS.MapView.prototype.onRegionClick = function (handler) {
+  var self = this;
+  this.layers.regions.addEventListener("click", function (event) {
+    var name = event.target && event.target.dataset ? event.target.dataset.region : null;
+    if (name) handler(name, event);
+  });
+  Object.keys(self.regionNodes).forEach(function (name) { self.regionNodes[name].classList.add("clickable"); });
+};
+
+// The colour of time t in [0, 1]: blue, through green, to red (the run picture's colour bar).
+HS.timeColour = function (f) {
+  var hue = 240 - 240 * Math.max(0, Math.min(1, f));
+  return "hsl(" + hue.toFixed(0) + ",80%,45%)";
+};

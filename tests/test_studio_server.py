@@ -1,0 +1,380 @@
+"""Hindsight Studio's HTTP API, called directly (Starlette's test client over httpx), with bad input.
+
+Every endpoint gets: a missing and a wrong token, paths outside the folder (.., absolute, a symbolic
+link out), wrong kinds, oversized and malformed bodies; solves run in real worker processes (a
+realizable and an unrealizable mission, too many at once, a cancel, a timeout); a scenario runs.
+"""
+
+from __future__ import annotations
+
+import shutil
+import time
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+with warnings.catch_warnings():  # Starlette 1.x suggests httpx2; httpx is what the project installs
+    warnings.simplefilter("ignore", DeprecationWarning)
+    from starlette.testclient import TestClient
+
+from compiler.diagnostics import CompileError, render
+from compiler.pipeline import compile_file
+from studio.files import MAX_FILE_BYTES, Folder
+from studio.jobs import Jobs
+from studio.server import COOKIE, MAX_BODY, create_app
+
+SPECS = Path(__file__).resolve().parent.parent / "specs"
+TOKEN = "test-token-0123456789"
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("studio") / "work"
+    shutil.copytree(SPECS, root, ignore=shutil.ignore_patterns("errors", "table-5.1"))
+    (root / "secret.txt").write_text("outside the kinds", encoding="utf-8")
+    outside = root.parent / "outside.spec"
+    outside.write_text("map: x\n---\nVisit x\n", encoding="utf-8")
+    (root / "escape.spec").symlink_to(outside)
+    (root / "big.spec").write_text("#" * (MAX_FILE_BYTES + 1), encoding="utf-8")
+    (root / "latin1.spec").write_bytes(b"caf\xe9\n---\n")
+    return root
+
+
+@pytest.fixture(scope="module")
+def jobs() -> Iterator[Jobs]:
+    pool = Jobs(max_running=2, timeout=60)
+    yield pool
+    pool.shutdown()
+
+
+@pytest.fixture(scope="module")
+def client(folder: Path, jobs: Jobs) -> TestClient:
+    app = create_app(Folder.at(folder), TOKEN, jobs)
+    return TestClient(app, headers={"x-studio-token": TOKEN})
+
+
+def anonymous(client: TestClient) -> TestClient:
+    return TestClient(client.app)
+
+
+def wait(client: TestClient, job: dict[str, Any], limit: float = 60) -> dict[str, Any]:
+    deadline = time.monotonic() + limit
+    while True:
+        view = client.get(f"/api/jobs/{job['id']}").json()
+        if view["status"] != "running" or time.monotonic() > deadline:
+            return view
+        time.sleep(0.05)
+
+
+# ---------------------------------------------------------------- the token
+
+
+ENDPOINTS = [
+    ("GET", "/", None),
+    ("GET", "/static/app.js", None),
+    ("GET", "/api/files", None),
+    ("GET", "/api/file?path=firefighting.spec", None),
+    ("PUT", "/api/file", {"path": "firefighting.spec", "text": ""}),
+    ("POST", "/api/check", {"path": "firefighting.spec", "text": ""}),
+    ("POST", "/api/synthesize", {"path": "firefighting.spec", "text": ""}),
+    ("POST", "/api/simulate", {"path": "firefighting.scenario.yaml"}),
+    ("GET", "/api/jobs/0", None),
+    ("DELETE", "/api/jobs/0", None),
+    ("POST", "/api/play", {"job": "0", "sensors": {}}),
+]
+
+
+@pytest.mark.parametrize(("method", "url", "body"), ENDPOINTS)
+def test_every_endpoint_needs_the_token(client: TestClient, method: str, url: str, body: Any) -> None:
+    bare = anonymous(client)
+    assert bare.request(method, url, json=body).status_code == 403
+    wrong = TestClient(client.app, headers={"x-studio-token": TOKEN + "x"})
+    assert wrong.request(method, url, json=body).status_code == 403
+    bad_cookie = TestClient(client.app, cookies={COOKIE: "nope"})
+    assert bad_cookie.request(method, url, json=body).status_code == 403
+
+
+def test_the_url_token_becomes_a_cookie(client: TestClient, folder: Path) -> None:
+    browser = anonymous(client)
+    first = browser.get(f"/?token={TOKEN}", follow_redirects=False)
+    assert first.status_code == 303 and first.headers["location"] == "/"
+    cookie = first.headers["set-cookie"]
+    assert "httponly" in cookie.lower() and "samesite=strict" in cookie.lower()
+    page = browser.get("/")
+    assert page.status_code == 200 and "Hindsight Studio" in page.text
+    assert "script-src 'self'" in page.headers["content-security-policy"]
+    assert browser.get("/api/files").status_code == 200
+    assert anonymous(client).get("/?token=wrong").status_code == 403
+
+
+def test_other_hosts_are_refused(client: TestClient) -> None:
+    """A page on another site that resolves its name to 127.0.0.1 (DNS rebinding) gets nothing."""
+    response = client.get("/api/files", headers={"host": "evil.example:8765"})
+    assert response.status_code == 403
+
+
+# ---------------------------------------------------------------- files
+
+
+def test_listing_holds_the_folder_kinds(client: TestClient) -> None:
+    files = client.get("/api/files").json()["files"]
+    assert "firefighting.spec" in files["spec"]
+    assert "maps/firefighting.map.yaml" in files["map"]
+    assert "search_and_rescue.scenario.yaml" in files["scenario"]
+    assert not any("secret" in path for paths in files.values() for path in paths)
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "../outside.spec",
+        "maps/../../outside.spec",
+        "/etc/passwd.spec",
+        "escape.spec",  # a symbolic link out of the folder
+        "secret.txt",  # not a kind the Studio opens
+        "",
+        "a\\..\\b.spec",
+        "nul\x00.spec",
+        "big.spec",
+        "latin1.spec",
+        "missing.spec",
+    ],
+)
+def test_bad_paths_are_refused_when_read(client: TestClient, path: str) -> None:
+    response = client.get("/api/file", params={"path": path})
+    assert response.status_code == 400, response.text
+    assert "error" in response.json()
+    assert "outside the kinds" not in response.text and "Visit x" not in response.text
+
+
+@pytest.mark.parametrize(
+    "path", ["../outside.spec", "escape.spec", "/tmp/x.spec", "secret.txt", "nowhere/x.spec"]
+)
+def test_bad_paths_are_refused_when_written(client: TestClient, folder: Path, path: str) -> None:
+    before = (folder.parent / "outside.spec").read_text(encoding="utf-8")
+    response = client.put("/api/file", json={"path": path, "text": "hacked"})
+    assert response.status_code == 400
+    assert (folder.parent / "outside.spec").read_text(encoding="utf-8") == before
+    assert not Path("/tmp/x.spec").exists() or Path("/tmp/x.spec").read_text() != "hacked"
+
+
+def test_saving_writes_the_file(client: TestClient, folder: Path) -> None:
+    text = (folder / "firefighting.spec").read_text(encoding="utf-8") + "\n# saved by the Studio\n"
+    response = client.put("/api/file", json={"path": "firefighting.spec", "text": text})
+    assert response.status_code == 200
+    assert (folder / "firefighting.spec").read_text(encoding="utf-8") == text
+    assert client.get("/api/file", params={"path": "firefighting.spec"}).json()["text"] == text
+
+
+def test_bodies_are_capped_and_checked(client: TestClient) -> None:
+    huge = "x" * (MAX_BODY + 10)
+    assert client.put("/api/file", json={"path": "firefighting.spec", "text": huge}).status_code == 413
+    assert client.post("/api/check", json={"path": "firefighting.spec", "text": huge}).status_code == 413
+    no_length = client.post(
+        "/api/check",
+        content=iter([b'{"path": "', b"x" * (MAX_BODY + 10), b'"}']),
+        headers={"content-type": "application/json"},
+    )
+    assert no_length.status_code == 413
+    assert (
+        client.post(
+            "/api/check", content=b"{not json", headers={"content-type": "application/json"}
+        ).status_code
+        == 400
+    )
+    assert (
+        client.post("/api/check", content=b"[1, 2]", headers={"content-type": "application/json"}).status_code
+        == 400
+    )
+    assert (
+        client.post("/api/check", content=b'{"path": 1}', headers={"content-type": "text/plain"}).status_code
+        == 415
+    )
+    assert client.post("/api/check", json={"path": 3, "text": "x"}).status_code == 400
+    assert client.post("/api/check", json={"path": "firefighting.spec", "text": None}).status_code == 400
+    big_text = "#" * (MAX_FILE_BYTES + 1)
+    assert client.put("/api/file", json={"path": "firefighting.spec", "text": big_text}).status_code == 400
+
+
+def test_static_files_stay_in_the_static_folder(client: TestClient) -> None:
+    assert client.get("/static/app.js").status_code == 200
+    for name in ["..%2Fserver.py", "../server.py", "server.py", "nothere.js", "%2e%2e%2fjobs.py"]:
+        assert client.get(f"/static/{name}").status_code == 404
+
+
+# ---------------------------------------------------------------- live checks
+
+
+def test_check_gives_the_command_line_diagnostics(client: TestClient, folder: Path) -> None:
+    text = (folder / "firefighting.spec").read_text(encoding="utf-8").replace("Visit deck", "Visit dek")
+    (folder / "typo.spec").write_text(text, encoding="utf-8")
+    result = client.post("/api/check", json={"path": "typo.spec", "text": text}).json()
+    assert not result["ok"]
+    [diagnostic] = result["diagnostics"]
+    assert diagnostic["code"] == "unknown-name" and diagnostic["hint"] == "did you mean 'deck'?"
+    assert text[diagnostic["start"] : diagnostic["end"]] == "dek"
+    with pytest.raises(CompileError) as caught:
+        compile_file(folder / "typo.spec")
+    assert [render(d).replace(str(folder / "typo.spec"), "typo.spec") for d in caught.value.diagnostics] == [
+        diagnostic["rendered"]
+    ]
+    assert "deck" in result["names"]["regions"] and "fire" in result["names"]["sensors"]
+    assert result["map"]["regions"][0]["name"] == "porch"
+
+
+def test_check_of_a_good_mission_explains_it(client: TestClient, folder: Path) -> None:
+    text = (folder / "search_and_rescue.spec").read_text(encoding="utf-8")
+    result = client.post("/api/check", json={"path": "search_and_rescue.spec", "text": text}).json()
+    assert result["ok"] and result["diagnostics"] == []
+    sentence = next(s for s in result["explain"]["sentences"] if s["parts"])
+    place = next(p for p in result["sentences"] if p["index"] == sentence["index"])
+    assert text[place["start"] : place["end"]].startswith(sentence["text"].split()[0])
+    assert len({p["index"] for p in result["sentences"]}) == len(result["sentences"])
+    assert result["groups"] and result["map"]["doors"]
+
+
+def test_a_map_outside_the_folder_is_not_read(client: TestClient, folder: Path) -> None:
+    (folder.parent / "outside.map.yaml").write_text(
+        "regions:\n  - name: a\n    points: [[0,0],[1,0],[1,1]]\n"
+    )
+    text = "map: ../outside.map.yaml\nsensors: []\nactions: []\n---\nVisit a\n"
+    result = client.post("/api/check", json={"path": "sneaky.spec", "text": text}).json()
+    assert not result["ok"]
+    assert result["diagnostics"][0]["code"] == "map-not-found"
+    assert "outside" in result["diagnostics"][0]["message"]
+
+
+def test_check_of_a_map_uses_the_map_reader(client: TestClient) -> None:
+    text = (
+        "regions:\n  - name: a\n    points: [[0, 0], [2, 0], [2, 2], [0, 2]]\n"
+        "  - name: b\n    points: [[1, 1], [3, 1], [3, 3], [1, 3]]\n"
+    )
+    result = client.post("/api/check", json={"path": "maps/new.map.yaml", "text": text}).json()
+    assert not result["ok"] and result["diagnostics"][0]["code"] == "overlapping-regions"
+    assert client.post("/api/check", json={"path": "x.scenario.yaml", "text": ""}).status_code == 400
+    assert client.post("/api/check", json={"path": "../x.map.yaml", "text": ""}).status_code == 400
+
+
+# ---------------------------------------------------------------- synthesis jobs
+
+
+def test_synthesize_a_realizable_mission(client: TestClient, folder: Path) -> None:
+    text = (folder / "search_and_rescue.spec").read_text(encoding="utf-8")
+    job = client.post("/api/synthesize", json={"path": "search_and_rescue.spec", "text": text}).json()
+    view = wait(client, job)
+    assert view["status"] == "done", view
+    result = view["result"]
+    assert result["kind"] == "realizable" and result["verified"]
+    assert result["automaton"]["format"] == "hindsight-automaton"
+    assert sum(len(row["states"]) for row in result["by_goal"]) == len(result["automaton"]["states"])
+    if shutil.which("dot"):
+        assert result["pictures"]["regions"].lstrip().startswith("<?xml")
+    # play on it: start, then a sensor step; an unknown sensor and state are refused
+    start = client.post("/api/play", json={"job": view["id"], "sensors": {}, "region": "r0"}).json()
+    assert start["moved"] and start["region"] == "r0"
+    answer = client.post(
+        "/api/play", json={"job": view["id"], "state": start["state"], "sensors": {"person": True}}
+    )
+    assert answer.status_code == 200 and "moved" in answer.json()
+    bad = [
+        {"job": view["id"], "state": 10**6, "sensors": {}},
+        {"job": view["id"], "state": 0, "sensors": {"nosuch": True}},
+        {"job": view["id"], "state": 0, "sensors": {"person": "yes"}},
+        {"job": view["id"], "state": "0", "sensors": {}},
+        {"job": view["id"], "sensors": {}, "region": "nowhere"},
+    ]
+    for body in bad:
+        assert client.post("/api/play", json=body).status_code == 400, body
+    assert client.post("/api/play", json={"job": "nosuchjob", "sensors": {}}).status_code == 404
+
+
+def test_synthesize_an_unrealizable_mission_gives_its_core(client: TestClient, folder: Path) -> None:
+    text = (folder / "firefighting_unrealizable.spec").read_text(encoding="utf-8")
+    job = client.post("/api/synthesize", json={"path": "firefighting_unrealizable.spec", "text": text}).json()
+    view = wait(client, job)
+    assert view["status"] == "done", view
+    result = view["result"]
+    assert result["kind"] == "unrealizable"
+    lines = [unit["line"] for unit in result["diagnosis"]["core"]["sentences"]]
+    assert lines == [23, 33, 36]
+    assert result["diagnosis"]["playout"]["steps"]
+    assert client.post("/api/play", json={"job": view["id"], "sensors": {}}).status_code == 404
+
+
+def test_synthesize_refuses_bad_input(client: TestClient) -> None:
+    for body in [{"path": "../x.spec", "text": ""}, {"path": "x.map.yaml", "text": ""}, {"path": "x.spec"}]:
+        assert client.post("/api/synthesize", json=body).status_code == 400
+    error = wait(client, client.post("/api/synthesize", json={"path": "x.spec", "text": "Visit\n"}).json())
+    assert error["status"] == "done" and error["result"]["kind"] == "error"
+    assert client.get("/api/jobs/nosuch").status_code == 404
+
+
+def test_too_many_solves_at_once_are_refused_and_one_can_be_cancelled(folder: Path) -> None:
+    pool = Jobs(max_running=1, timeout=60)
+    client = TestClient(create_app(Folder.at(folder), TOKEN, pool), headers={"x-studio-token": TOKEN})
+    text = (folder / "firefighting.spec").read_text(encoding="utf-8")
+    try:
+        first = client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text})
+        assert first.status_code == 200
+        second = client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text})
+        assert second.status_code == 429
+        cancelled = client.delete(f"/api/jobs/{first.json()['id']}").json()
+        assert cancelled["status"] == "cancelled"
+        assert not pool.get(first.json()["id"]).process.is_alive()  # type: ignore[union-attr]
+        third = client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text})
+        assert third.status_code == 200
+    finally:
+        pool.shutdown()
+
+
+def test_a_solve_past_the_timeout_is_stopped(folder: Path) -> None:
+    pool = Jobs(timeout=0.01)
+    client = TestClient(create_app(Folder.at(folder), TOKEN, pool), headers={"x-studio-token": TOKEN})
+    text = (folder / "firefighting.spec").read_text(encoding="utf-8")
+    try:
+        view = wait(
+            client, client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text}).json()
+        )
+        # the solver's own limit stops it with a message; the watcher's kill is the backstop
+        if view["status"] == "done":
+            assert view["result"]["kind"] == "limit" and "timeout" in view["result"]["message"]
+        else:
+            assert view["status"] == "timeout" and "time limit" in view["error"]
+    finally:
+        pool.shutdown()
+
+
+# ---------------------------------------------------------------- simulation
+
+
+def test_simulate_search_and_rescue_gives_a_replay(client: TestClient) -> None:
+    view = wait(client, client.post("/api/simulate", json={"path": "search_and_rescue.scenario.yaml"}).json())
+    assert view["status"] == "done", view
+    replay = view["result"]["replay"]
+    kinds = [event["kind"] for event in replay["trace"]["events"]]
+    assert kinds.count("discovery") == 2 and kinds.count("resynthesis") == 2
+    assert [h["name"] for h in replay["hidden"]] == ["danger1", "safe1"]
+    person = next(row for row in replay["timeline"] if row["name"] == "person")
+    assert person["intervals"] == [[30.0, 38.0]]
+
+
+def test_simulate_refuses_a_spec_outside_the_folder(client: TestClient, folder: Path) -> None:
+    text = "spec: ../outside.spec\nstart: a\nduration: 5\n"
+    view = wait(client, client.post("/api/simulate", json={"path": "x.scenario.yaml", "text": text}).json())
+    assert view["status"] == "failed" and "outside" in view["error"]
+    for body in [{"path": "../x.scenario.yaml"}, {"path": "x.spec"}, {"path": "x.scenario.yaml", "text": 5}]:
+        assert client.post("/api/simulate", json=body).status_code == 400
+
+
+def test_simulate_reports_scenario_errors(client: TestClient) -> None:
+    text = "spec: firefighting.spec\nstart: porhc\nduraton: 5\n"
+    view = wait(
+        client, client.post("/api/simulate", json={"path": "made.scenario.yaml", "text": text}).json()
+    )
+    assert view["status"] == "done" and view["result"]["kind"] == "error"
+    codes = {d["code"] for d in view["result"]["diagnostics"]}
+    assert "scenario-schema" in codes
+    assert all(not d["rendered"].startswith("/") for d in view["result"]["diagnostics"])
