@@ -9,17 +9,21 @@ The pipeline runs unchanged on it, so diagnostics point at the lines the user wr
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from compiler.diagnostics import Diagnostics
+from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.ltlmop.importer import Imported, import_project
 from compiler.ltlmop.spec_file import is_ltlmop_spec
-from compiler.source import Source
+from compiler.source import Source, Span
+
+if TYPE_CHECKING:
+    from compiler.pipeline import Compilation
 
 ReadFile = Callable[[Path], str]
 
-__all__ = ["Translation", "imported_files", "is_ltlmop_spec", "translate_project"]
+__all__ = ["Translation", "compile_project", "imported_files", "is_ltlmop_spec", "translate_project"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -59,3 +63,62 @@ def imported_files(imported: Imported, stem: str) -> dict[str, str]:
         imported.map_name: imported.map_text,
         f"{stem}.import.txt": imported.report,
     }
+
+
+def _read_file(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
+def compile_project(
+    source: Source, read: ReadFile | None = None, *, stop_after: str | None = None, scale: float | None = None
+) -> Compilation:
+    """Translate and compile an LTLMoP project; raise CompileError with every diagnostic on an error."""
+    from compiler.pipeline import compile_source
+
+    diagnostics = Diagnostics()
+    translation = translate_project(source, read or _read_file, diagnostics, scale=scale)
+    if translation is None:
+        raise CompileError(diagnostics.items)
+    try:
+        compilation = compile_source(translation.source, translation.read, stop_after=stop_after)
+    except CompileError as error:
+        raise CompileError((*diagnostics.items, *relocate(error.diagnostics, translation))) from None
+    found = relocate(compilation.diagnostics, translation)
+    return replace(compilation, diagnostics=(*diagnostics.items, *found))
+
+
+def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> tuple[Diagnostic, ...]:
+    """Point diagnostics of the translated text back into the project file where it says the same.
+
+    A name of the one-line header goes to its line under Sensors/Actions/Customs; a sentence that the
+    import left unchanged to its own line and column; a rewritten sentence keeps the rewritten text
+    (on the project's line number) and says so in its hint.
+    """
+    project = translation.imported.project
+    original, aligned = project.source, translation.source
+    declared = {p.name: p.span for p in (*project.sensors, *project.actions, *project.customs)}
+    moved: list[Diagnostic] = []
+    for item in diagnostics:
+        if item.source is not aligned or item.span is None:
+            moved.append(item)
+            continue
+        line, _ = aligned.line_col(item.span.start)
+        shift = original_offset(original, line) - original_offset(aligned, line)
+        name = aligned.text[item.span.start : item.span.end]
+        if line == 1 and name in declared:
+            moved.append(replace(item, source=original, span=declared[name]))
+        elif line > 2 and aligned.line_text(line) == original.line_text(line):
+            moved.append(
+                replace(item, source=original, span=Span(item.span.start + shift, item.span.end + shift))
+            )
+        elif line > 2:
+            note = "the sentence as Hindsight reads it; `hindsight import-ltlmop` reports each rewrite"
+            moved.append(replace(item, hint=f"{item.hint}; {note}" if item.hint else note))
+        else:
+            moved.append(item)
+    return tuple(moved)
+
+
+def original_offset(source: Source, line: int) -> int:
+    """Return the offset where a 1-based line starts."""
+    return len("".join(source.text.splitlines(keepends=True)[: line - 1]))

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import networkx  # type: ignore[import-untyped]
+import networkx
 import shapely
 from shapely import LineString, Point, Polygon
 

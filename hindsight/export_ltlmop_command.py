@@ -1,0 +1,45 @@
+"""`hindsight export-ltlmop MISSION.spec -o DIR`: our mission as an LTLMoP project (.spec + .regions).
+
+In: a mission (compiled first: its errors are reported as `compile` reports them). Out: DIR/<name>.spec
+and DIR/<name>.regions, written all at once, that LTLMoP's SpecEditor opens; notes on stderr for
+sentences LTLMoP's structured English does not have. The logic is compiler/ltlmop/exporter.py.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from hindsight.common import OK, USAGE, Failure, compile_or_fail, read_spec, staging
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the `export-ltlmop` subcommand and its options."""
+    parser = subparsers.add_parser("export-ltlmop", help="write a mission as an LTLMoP project")
+    parser.add_argument("spec", metavar="MISSION.spec", help="the mission")
+    parser.add_argument(
+        "-o", "--output", metavar="DIR", help="output directory (default: build/<name>-ltlmop)"
+    )
+    parser.add_argument("--scale", type=float, metavar="M", help="metres per pixel (default 0.01)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Export a mission; write the project's two files atomically into DIR."""
+    from compiler.ltlmop.exporter import export_mission
+    from compiler.ltlmop.units import DEFAULT_SCALE
+
+    scale = DEFAULT_SCALE if args.scale is None else args.scale
+    if not scale > 0:
+        raise Failure("hindsight export-ltlmop: error: --scale must be a positive number of metres", USAGE)
+    compilation = compile_or_fail(read_spec(args.spec))
+    stem = Path(args.spec).stem
+    output = Path(args.output) if args.output is not None else Path("build") / f"{stem}-ltlmop"
+    exported = export_mission(compilation, stem, scale)
+    for note in exported.notes:
+        sys.stderr.write(f"hindsight: note: {note}\n")
+    with staging(output) as stage:
+        (stage / f"{stem}.spec").write_text(exported.spec, encoding="utf-8")
+        (stage / f"{stem}.regions").write_text(exported.regions, encoding="utf-8")
+    sys.stdout.write(f"{args.spec} -> {output}/{stem}.spec, {stem}.regions\n")
+    return OK

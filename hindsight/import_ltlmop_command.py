@@ -1,0 +1,63 @@
+"""`hindsight import-ltlmop PROJECT.spec -o DIR`: an LTLMoP project as our mission, map and import report.
+
+In: an LTLMoP .spec (its RegionFile and config beside it) and an optional `--scale` (metres per pixel).
+Out: DIR/<name>.spec, DIR/<name>.map.yaml and DIR/<name>.import.txt, written all at once; a summary on
+stdout, warnings on stderr. The logic is compiler/ltlmop (importer, decomposition, report).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from hindsight.common import OK, USAGE, Failure, read_spec, report, staging
+
+
+def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the `import-ltlmop` subcommand and its options."""
+    parser = subparsers.add_parser("import-ltlmop", help="turn an LTLMoP project into our mission and map")
+    parser.add_argument("project", metavar="PROJECT.spec", help="the LTLMoP project file")
+    parser.add_argument("-o", "--output", metavar="DIR", help="output directory (default: build/<name>)")
+    parser.add_argument(
+        "--scale",
+        type=float,
+        metavar="M",
+        help="metres per pixel (default 0.01, or the config's calibration)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Import a project; write the mission, the map and the report atomically into DIR."""
+    from compiler.diagnostics import Diagnostics, render_all
+    from compiler.ltlmop.importer import import_project
+    from compiler.ltlmop.project import imported_files, is_ltlmop_spec, map_file_name
+
+    if args.scale is not None and not args.scale > 0:
+        raise Failure("hindsight import-ltlmop: error: --scale must be a positive number of metres", USAGE)
+    source = read_spec(args.project)
+    if not is_ltlmop_spec(source.text):
+        raise Failure(
+            f"hindsight: error: '{args.project}' is not an LTLMoP project (it has no SETTINGS title line)"
+        )
+    diagnostics = Diagnostics()
+    imported = import_project(
+        source,
+        lambda path: Path(path).read_text(encoding="utf-8"),
+        diagnostics,
+        map_name=map_file_name(args.project),
+        scale=args.scale,
+    )
+    if imported is None:
+        raise Failure(render_all(diagnostics.items).rstrip("\n"))
+    report(diagnostics.items, sys.stderr)
+    stem = Path(args.project).stem
+    output = Path(args.output) if args.output is not None else Path("build") / stem
+    files = imported_files(imported, stem)
+    with staging(output) as stage:
+        for name, text in files.items():
+            (stage / name).write_text(text, encoding="utf-8")
+    summary = imported.report.rstrip("\n").rsplit("\n", 1)[-1]
+    pieces = len(imported.decomposition.pieces)
+    sys.stdout.write(f"{args.project}: {summary}; {pieces} map regions -> {output}/{', '.join(files)}\n")
+    return OK
