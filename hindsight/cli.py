@@ -46,6 +46,8 @@ COMMANDS = (
     Command("verify", "hindsight.verify_command", "check a synthesized automaton against its spec"),
     Command("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
     Command("studio", "studio.command", "write, check, solve, simulate and play missions in the browser"),
+    Command("import-ltlmop", "hindsight.import_ltlmop_command", "an LTLMoP project as our mission and map"),
+    Command("export-ltlmop", "hindsight.export_ltlmop_command", "write a mission as an LTLMoP project"),
 )
 PLUGINS = COMMANDS  # the name tests/golden_update.py looks the solver up by
 
