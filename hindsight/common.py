@@ -55,10 +55,13 @@ def read_spec(path: str) -> Source:
 
 def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
     """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
+    from compiler.ltlmop.project import compile_project, is_ltlmop_spec
     from compiler.pipeline import compile_source
 
+    # An LTLMoP project (issue 10) is compiled as it is: translated by compiler/ltlmop, then the pipeline.
+    compile_ = compile_project if is_ltlmop_spec(source.text) else compile_source
     try:
-        compilation = compile_source(source, stop_after=stop_after)
+        compilation = compile_(source, stop_after=stop_after)
     except CompileError as error:
         raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
     report(compilation.diagnostics, sys.stderr)
