@@ -3,7 +3,7 @@
 LTLMoP's control loop (executeStrategy.py) at a fixed timestep: read the sensors (scripted events,
 new-region sensors of hidden regions coming into view), pick the successor with `executor.step`,
 drive towards its region until arrived, then make it the current state. When the successor asks to
-re-synthesize while a discovery is pending, the `resynthesize` hook gets a `Snapshot` and may return
+re-synthesize while a discovery is pending, the `resynthesize` hook gets a `Request` and may return
 a new spec and automaton; the run goes on from the new automaton's initial state that matches the
 current readings. Deterministic: the world is pymunk at a fixed timestep, the noise comes from the
 scenario's seed, and nothing reads a clock.
@@ -21,6 +21,7 @@ from typing import Literal, assert_never
 
 from backends.automaton import Automaton, State
 from compiler import gr1, maps
+from compiler.resynthesis import Discovery, Snapshot
 from runtime import motion
 from runtime.executor import NoMove, initial_state, step
 from runtime.scenario import At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
@@ -76,31 +77,21 @@ class Trace:
 
 
 @dataclass(frozen=True, slots=True)
-class Discovery:
-    """A region found beyond the known map, and the sensor that reported it."""
+class Request:
+    """The run's request to re-synthesize (thesis Algorithm 2, lines 1-3 and 6), handed to the hook.
 
-    region: maps.Region
-    sensor: str
-
-
-@dataclass(frozen=True, slots=True)
-class Snapshot:
-    """Where the run stands when it asks to re-synthesize (thesis Algorithm 2, lines 1-3 and 6).
-
-    The new-region sensor and the re-synthesize outputs are already reset to false.
+    In the snapshot the new-region sensor and the re-synthesize outputs are already reset to false;
+    the discovery's `source` is the scenario, where the hidden region is written.
     """
 
-    region: str
-    outputs: Mapping[str, bool]  # every robot proposition but the region bits
-    sensors: Mapping[str, bool]
-    goal: int
+    snapshot: Snapshot
     discovery: Discovery
     spec: gr1.Spec  # the spec being run
     known: maps.Map  # the map known so far (without the discovered region)
     time: float
 
 
-Resynthesize = Callable[[Snapshot], tuple[gr1.Spec, Automaton] | None]
+Resynthesize = Callable[[Request], tuple[gr1.Spec, Automaton] | None]
 
 # ---------------------------------------------------------------- the loop
 
@@ -283,7 +274,7 @@ def _decide(
     if target.id != current.id:
         _log_state(loop, t, pose)
     if loop.pending and _asks_resynthesis(loop.spec, loop.automaton, target):
-        return _resynthesize(loop, t, pose, resynthesize)
+        return _resynthesize(loop, scenario, t, pose, resynthesize)
     return _onwards(loop, scenario, pose, readings)
 
 
@@ -321,7 +312,7 @@ def _begin(
 
 
 def _resynthesize(
-    loop: _Run, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
+    loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
 ) -> tuple[float, float] | str:
     """Hand the pending discovery to the hook; go on with the new automaton it returns."""
     assert loop.state is not None
@@ -341,12 +332,9 @@ def _resynthesize(
         },
         sensors={**loop.readings, hidden.sensor: False},
         goal=loop.state.goal,
-        discovery=Discovery(hidden.region, hidden.sensor),
-        spec=loop.spec,
-        known=loop.world.known,
-        time=t,
     )
-    result = resynthesize(snapshot)
+    discovery = Discovery(hidden.region, hidden.sensor, scenario.source)
+    result = resynthesize(Request(snapshot, discovery, loop.spec, loop.world.known, t))
     if result is None:
         _log(loop, t, "resynthesis-failed", pose, detail)
         return "resynthesis failed"

@@ -19,10 +19,11 @@ from backends.gr1_text import read_gr1
 from backends.solver import Realizable, solve
 from backends.verifier.verify import verify
 from compiler import maps
+from compiler.resynthesis import Discovery, Snapshot
 from compiler.source import Span
 from hindsight.cli import main
 from runtime.resynthesizer import Resynthesizer
-from runtime.run import Discovery, Snapshot, run
+from runtime.run import Request, run
 from runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -202,17 +203,9 @@ def test_the_hook_refuses_a_region_that_cannot_join_the_map() -> None:
     hook = Resynthesizer(scenario.compilation, scenario.source)
     far = maps.Region("safe1", ((20.0, 20.0), (22.0, 20.0), (22.0, 22.0), (20.0, 22.0)), Span(0, 0))
     outputs = {name: False for name in result.automaton.outputs if not name.startswith("bit")}
-    snapshot = Snapshot(
-        region="r2",
-        outputs=outputs,
-        sensors={name: False for name in spec.inputs},
-        goal=0,
-        discovery=Discovery(far, "safe_new_region"),
-        spec=spec,
-        known=scenario.world,
-        time=3.0,
-    )
-    assert hook(snapshot) is None
+    snapshot = Snapshot(region="r2", outputs=outputs, sensors={name: False for name in spec.inputs}, goal=0)
+    discovery = Discovery(far, "safe_new_region", scenario.source)
+    assert hook(Request(snapshot, discovery, spec, scenario.world, 3.0)) is None
     (step,) = hook.steps
     assert step.automaton is None and step.failure is not None and "[isolated-region]" in step.failure
     assert hook.compilation is scenario.compilation  # the mission is unchanged

@@ -20,7 +20,7 @@ from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source, Span
 from runtime import motion
 from runtime.picture import draw_run
-from runtime.run import Snapshot, Trace, run, trace_to_json
+from runtime.run import Request, Trace, run, trace_to_json
 from runtime.scenario import Scenario, load_scenario
 from runtime.world import World, wall_segments
 
@@ -349,18 +349,18 @@ def _example1(tmp_path: Path) -> Scenario:
     return load_scenario(path)
 
 
-def _recompile(tmp_path: Path) -> Callable[[Snapshot], tuple[gr1.Spec, Automaton] | None]:
+def _recompile(tmp_path: Path) -> Callable[[Request], tuple[gr1.Spec, Automaton] | None]:
     """A re-synthesis hook: the spec and map with the region added, starting where the robot is."""
 
-    def hook(snapshot: Snapshot) -> tuple[gr1.Spec, Automaton] | None:
-        region = snapshot.discovery.region
+    def hook(request: Request) -> tuple[gr1.Spec, Automaton] | None:
+        region = request.discovery.region
         points = [list(p) for p in region.points]
         map_text = (
             EXAMPLE1_MAP.read_text(encoding="utf-8") + f"  - name: {region.name}\n    points: {points}\n"
         )
         (tmp_path / "grown.map.yaml").write_text(map_text, encoding="utf-8")
         spec_text = SEARCH.format(map="grown.map.yaml", dangerous=f"r2, r3, {region.name}")
-        spec_text += f"Robot starts in {snapshot.region}\n"
+        spec_text += f"Robot starts in {request.snapshot.region}\n"
         compilation = compile_source(Source(str(tmp_path / "grown.spec"), spec_text))
         result = solve(compilation.spec)
         return (
@@ -388,16 +388,17 @@ def test_a_discovered_region_is_revealed_and_visited_after_resynthesis(tmp_path:
     scenario = _example1(tmp_path)
     result = solve(scenario.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
-    seen: list[Snapshot] = []
+    seen: list[Request] = []
     hook = _recompile(tmp_path)
 
-    def recording(snapshot: Snapshot) -> tuple[gr1.Spec, Automaton] | None:
-        seen.append(snapshot)
-        return hook(snapshot)
+    def recording(request: Request) -> tuple[gr1.Spec, Automaton] | None:
+        seen.append(request)
+        return hook(request)
 
     trace = run(scenario, result.automaton, scenario.spec, resynthesize=recording)
     assert len(seen) == 1 and seen[0].discovery.sensor == "dangerous_new_region"
-    assert seen[0].sensors["dangerous_new_region"] is False and seen[0].region == "r2"
+    assert seen[0].discovery.source is scenario.source  # the hidden region is written in the scenario
+    assert seen[0].snapshot.sensors["dangerous_new_region"] is False and seen[0].snapshot.region == "r2"
     kinds = [e.kind for e in trace.events]
     assert kinds.count("resynthesis") == 1 and trace.end == "duration"
     after = kinds.index("resynthesis")
