@@ -85,6 +85,12 @@ class Jobs:
         threading.Thread(target=self._watch, args=(job, receive), daemon=True).start()
         return job
 
+    def warm(self) -> None:
+        """Start the fork server now, in the background (it imports the solver): the first solve is quick."""
+        from multiprocessing import forkserver
+
+        threading.Thread(target=forkserver.ensure_running, daemon=True).start()
+
     def get(self, job_id: str) -> Job | None:
         """Return a job by id, or None."""
         with self._lock:

@@ -241,6 +241,7 @@ def create_app(folder: Folder, token: str, jobs: Jobs | None = None) -> Starlett
 
     @contextlib.asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        jobs.warm()
         yield
         jobs.shutdown()
 

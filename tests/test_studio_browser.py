@@ -1,0 +1,292 @@
+"""Hindsight Studio in a real browser: Playwright drives Debian's Chromium against a real uvicorn server.
+
+The flows of issue 13: open the Studio; type a typo and see it underlined with its hint; complete a
+name; fix it and synthesize; see the verdict and the automaton; click a region to find its sentences;
+run search and rescue and scrub the replay to a discovery; set a sensor in play mode and see the
+robot's answer; open an unrealizable mission and see its core highlighted; drag a map vertex and see
+the map reader's verdict. Each test takes screenshots as it goes (build/studio-screenshots/<test>/);
+they are kept when the test fails, or always with HINDSIGHT_STUDIO_SCREENSHOTS=DIR. Without Chromium
+(or Playwright) every test here is skipped, saying so.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import re
+import shutil
+import socket
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or "/usr/bin/chromium"
+ROOT = Path(__file__).resolve().parent.parent
+SHOTS = ROOT / "build" / "studio-screenshots"
+TOKEN = "browser-test-token-42"
+
+try:
+    from playwright.sync_api import Browser, Page, expect, sync_playwright
+except ImportError:  # pragma: no cover - the test extra installs it
+    sync_playwright = None
+
+pytestmark = pytest.mark.skipif(
+    sync_playwright is None or not Path(CHROMIUM).exists(),
+    reason="Studio browser tests need Playwright and Chromium (apt-get install chromium; .ci/run does)",
+)
+
+PATROL = """\
+map: maps/example1.map.yaml
+sensors: [person]
+actions: [radio]
+---
+Robot starts in r0
+Do radio if and only if you are sensing person
+Visit r1
+"""
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("studio-browser") / "missions"
+    shutil.copytree(ROOT / "specs", root, ignore=shutil.ignore_patterns("errors", "table-5.1"))
+    (root / "patrol.spec").write_text(PATROL, encoding="utf-8")
+    shutil.copy(root / "maps" / "example1.map.yaml", root / "maps" / "edit.map.yaml")
+    (root / "edit.spec").write_text(PATROL.replace("example1", "edit"), encoding="utf-8")
+    return root
+
+
+@pytest.fixture(scope="module")
+def server(folder: Path) -> Iterator[str]:
+    import uvicorn
+
+    from studio.files import Folder
+    from studio.jobs import Jobs
+    from studio.server import create_app
+
+    jobs = Jobs(max_running=2, timeout=60)
+    app = create_app(Folder.at(folder), TOKEN, jobs)
+    listener = socket.socket()
+    listener.bind(("127.0.0.1", 0))
+    port = listener.getsockname()[1]
+    instance = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="on"))
+    thread = threading.Thread(target=instance.run, kwargs={"sockets": [listener]}, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 10
+    while not instance.started and time.monotonic() < deadline:
+        time.sleep(0.02)
+    yield f"http://127.0.0.1:{port}"
+    instance.should_exit = True
+    thread.join(timeout=5)
+    jobs.shutdown()
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Browser]:
+    assert sync_playwright is not None
+    with sync_playwright() as playwright:
+        launched = playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        yield launched
+        launched.close()
+
+
+@pytest.fixture
+def page(browser: Browser, server: str) -> Iterator[Page]:
+    context = browser.new_context(viewport={"width": 1360, "height": 860})
+    opened = context.new_page()
+    errors: list[str] = []
+    opened.on("pageerror", lambda error: errors.append(str(error)))
+    opened.base_url = server  # type: ignore[attr-defined]
+    yield opened
+    context.close()
+    assert not errors, f"the page raised: {errors}"
+
+
+@contextlib.contextmanager
+def screenshots(page: Page, name: str) -> Iterator[Callable[[str], None]]:
+    """Yield shot(step): a screenshot per step; kept on failure (or with HINDSIGHT_STUDIO_SCREENSHOTS)."""
+    import os
+
+    keep = os.environ.get("HINDSIGHT_STUDIO_SCREENSHOTS")
+    directory = Path(keep) if keep else SHOTS / name
+    directory.mkdir(parents=True, exist_ok=True)
+    taken: list[Path] = []
+
+    def shot(step: str) -> None:
+        path = directory / (f"{name}-{step}.png" if keep else f"{len(taken):02d}-{step}.png")
+        page.screenshot(path=str(path))
+        taken.append(path)
+
+    try:
+        yield shot
+    except BaseException:
+        shot("failure")
+        raise
+    if not keep:
+        for path in taken:
+            path.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            directory.rmdir()
+
+
+def open_studio(page: Page, mission: str) -> None:
+    base = page.base_url  # type: ignore[attr-defined]
+    page.goto(f"{base}/?token={TOKEN}#open={mission}")
+    expect(page.locator("#status")).to_contain_text(f"opened {mission}")
+    expect(page.locator("#problems")).not_to_be_empty()
+
+
+def place_caret(page: Page, offset: int) -> None:
+    page.locator("textarea.source").evaluate(
+        f"(area) => {{ area.focus(); area.setSelectionRange({offset}, {offset}); }}"
+    )
+
+
+def hover_first(page: Page, selector: str) -> None:
+    box: Any = page.locator(selector).first.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+
+
+def synthesize(page: Page, verdict: str) -> None:
+    page.locator(".tab[data-tab=synth]").click()
+    page.locator("#synthesize").click()
+    expect(page.locator(f"#verdict.{verdict}")).to_be_visible(timeout=45_000)
+
+
+# ---------------------------------------------------------------- the flows
+
+
+def test_a_page_without_the_token_is_refused(page: Page) -> None:
+    response = page.goto(page.base_url + "/")  # type: ignore[attr-defined]
+    assert response is not None and response.status == 403
+    assert "token" in page.content()
+
+
+def test_typo_underlined_with_hint_then_fixed_completed_and_synthesized(page: Page, folder: Path) -> None:
+    with screenshots(page, "editor") as shot:
+        open_studio(page, "patrol.spec")
+        expect(page.locator("#problems")).to_contain_text("no problems")
+        shot("opened")
+        area = page.locator("textarea.source")
+        place_caret(page, len(PATROL))
+        page.keyboard.type("Visit r33\n")
+        underline = page.locator(".highlight .err")
+        expect(underline).to_have_text("r33")
+        hover_first(page, ".highlight .err")
+        tip = page.locator(".tip.shown")
+        expect(tip).to_contain_text("unknown name 'r33'")
+        expect(tip).to_contain_text("hint: did you mean 'r3'?")
+        expect(page.locator("#problems .problem")).to_contain_text("patrol.spec:8:7")
+        shot("typo-underlined")
+        # fix it with completion: delete the typo, type a prefix, take the offered name
+        for _ in range(3):  # the newline and "33": "Visit r" is left
+            page.keyboard.press("Backspace")
+        expect(page.locator(".completion.shown")).to_contain_text("r3")
+        page.locator(".completion li", has_text="r3").first.click()
+        expect(area).to_have_value(PATROL + "Visit r3")
+        expect(page.locator("#problems")).to_contain_text("no problems")
+        expect(page.locator(".highlight .err")).to_have_count(0)
+        shot("fixed")
+        # the explanation of the sentence under the caret
+        place_caret(page, PATROL.index("Visit r1") + 2)
+        area.press("ArrowRight")
+        expect(page.locator("#explain")).to_contain_text("sys liveness")
+        synthesize(page, "realizable")
+        expect(page.locator("#verdict")).to_contain_text("solved in")
+        expect(page.locator("#synth-result img[alt=automaton]")).to_be_visible()
+        expect(page.locator("#synth-result")).to_contain_text("goal 1: Visit r3")
+        shot("synthesized")
+        page.locator("#save").click()
+        expect(page.locator("#status")).to_contain_text("saved patrol.spec")
+        assert (folder / "patrol.spec").read_text(encoding="utf-8") == PATROL + "Visit r3"
+
+
+def test_a_region_clicked_in_the_map_marks_its_sentences(page: Page) -> None:
+    with screenshots(page, "map") as shot:
+        open_studio(page, "search_and_rescue.spec")
+        page.locator(".tab[data-tab=map]").click()
+        page.locator("#map .region[data-region=r3]").click()
+        expect(page.locator("#mentions li").first).to_contain_text("line")
+        marked = page.locator(".gutter-line.mention, .line.mention")
+        assert marked.count() >= 2
+        expect(page.locator("#map .door").first).to_be_attached()
+        shot("region-clicked")
+
+
+def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
+    with screenshots(page, "replay") as shot:
+        open_studio(page, "search_and_rescue.spec")
+        page.locator(".tab[data-tab=simulate]").click()
+        page.locator("#scenario").select_option("search_and_rescue.scenario.yaml")
+        page.locator("#run").click()
+        expect(page.locator(".replay .time-slider")).to_be_visible(timeout=45_000)
+        shot("loaded")
+        discovery = page.locator(".event.ev-discovery").first
+        expect(discovery).to_contain_text("discovered danger1")
+        discovery.click()
+        expect(page.locator(".now-event.ev-discovery")).to_contain_text("discovered danger1")
+        seconds = float(page.locator(".time-slider").input_value())
+        assert 0 < seconds < 10
+        # past the re-synthesis the hidden room is revealed on the map
+        page.locator(".time-slider").fill("5")
+        expect(page.locator(".hidden-region.revealed[data-region=danger1]")).to_be_attached()
+        expect(page.locator(".hidden-region.revealed[data-region=safe1]")).to_have_count(0)
+        expect(page.locator(".now-state")).to_contain_text("automaton state")
+        expect(page.locator(".timeline .tl-bar.tl-sensors").first).to_be_attached()
+        shot("scrubbed")
+
+
+def test_play_mode_the_robot_answers_a_sensor(page: Page) -> None:
+    with screenshots(page, "play") as shot:
+        open_studio(page, "patrol.spec")
+        synthesize(page, "realizable")
+        page.locator(".tab[data-tab=play]").click()
+        page.locator("#play-start").select_option("r0")
+        page.locator("#play-begin").click()
+        expect(page.locator("#play-answer")).to_contain_text("The robot goes to r0")
+        page.locator(".sensor-box[data-sensor=person]").check()
+        page.locator("#play-step").click()
+        answer = page.locator("#play-answer")
+        expect(answer).to_contain_text("true: radio")
+        expect(page.locator(".play-log tbody tr")).to_have_count(2)
+        expect(page.locator("#play .region.robot-here")).to_have_count(1)
+        shot("answered")
+
+
+def test_an_unrealizable_mission_has_its_core_highlighted(page: Page) -> None:
+    with screenshots(page, "unrealizable") as shot:
+        open_studio(page, "firefighting_unrealizable.spec")
+        synthesize(page, "unrealizable")
+        core = page.locator(".gutter-line.core")
+        expect(core).to_have_count(3)
+        assert [int(n) for n in core.all_inner_texts()] == [23, 33, 36]
+        expect(page.locator("#synth-result")).to_contain_text("why: The environment can keep the robot")
+        expect(page.locator("table.playout tbody tr").first).to_be_visible()
+        shot("core")
+
+
+def test_the_map_editor_checks_a_dragged_vertex(page: Page, folder: Path) -> None:
+    with screenshots(page, "mapedit") as shot:
+        open_studio(page, "edit.spec")
+        page.locator(".tab[data-tab=map]").click()
+        page.locator("#map-edit").click()
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        page.locator("#map .region[data-region=r1]").click(position={"x": 20, "y": 20})
+        vertex = page.locator("#map .vertex").first
+        box: Any = vertex.bounding_box()
+        # drag r1's first corner deep into r0: the regions now overlap
+        page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+        page.mouse.down()
+        page.mouse.move(box["x"] - 120, box["y"] - 60, steps=5)
+        page.mouse.up()
+        expect(page.locator("#map-problems")).to_contain_text(
+            re.compile("overlapping-regions|self-intersecting")
+        )
+        shot("dragged")
+        page.locator("#map-save").click()
+        expect(page.locator("#map-note")).to_contain_text("saved maps/edit.map.yaml")
+        saved = (folder / "maps" / "edit.map.yaml").read_text(encoding="utf-8")
+        assert "edited in Hindsight Studio" in saved
