@@ -10,7 +10,7 @@ import re
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
-from typing import Any
+from typing import Any, Literal
 
 import lark
 import yaml
@@ -270,20 +270,21 @@ def _blank_comments(text: str) -> str:
     return re.sub(r"#[^\n]*", lambda m: " " * len(m.group()), text)
 
 
+# Keywords are `_`-terminals (left out of the tree); they are listed and sorted by their name without it.
 _TERMINAL_WORDS = {
-    "THEN": "'then'",
+    "_THEN": "'then'",
     "NAME": "a name",
     "LPAR": "'('",
     "RPAR": "')'",
-    "WITH": "'with'",
-    "IN": "'in'",
-    "AND": "'and'",
-    "OR": "'or'",
-    "AND_STAY": "'and stay there'",
-    "AND_RESET_ON": "'and reset on'",
-    "UNLESS": "'unless'",
-    "IFF_SENTENCE": "'if and only if'",
-    "IS_ARE": "'is'",
+    "_WITH": "'with'",
+    "_IN": "'in'",
+    "_AND": "'and'",
+    "_OR": "'or'",
+    "_AND_STAY": "'and stay there'",
+    "_AND_RESET_ON": "'and reset on'",
+    "_UNLESS": "'unless'",
+    "_IFF_SENTENCE": "'if and only if'",
+    "_IS_ARE": "'is'",
     "$END": "the end of the sentence",
 }
 
@@ -309,12 +310,13 @@ def _report_syntax_error(
         message = f"unexpected '{text[position : position + length]}'"
     misspelt = _misspelt_start(text)
     if misspelt is not None:
-        word, hint = misspelt
+        first, hint = misspelt
         start = len(text) - len(text.lstrip())
-        span = Span(base + start, base + start + len(word))
-        diagnostics.error("syntax-error", f"a sentence cannot start with '{word}'", source, span, hint)
+        span = Span(base + start, base + start + len(first))
+        diagnostics.error("syntax-error", f"a sentence cannot start with '{first}'", source, span, hint)
         return
-    expected = sorted(getattr(error, "expected", None) or getattr(error, "allowed", None) or ())
+    offered = getattr(error, "expected", None) or getattr(error, "allowed", None) or ()
+    expected = sorted(offered, key=lambda name: name.lstrip("_"))
     words = [_TERMINAL_WORDS[name] for name in expected if name in _TERMINAL_WORDS]
     if words and len(words) <= 4:
         message += f"; expected {' or '.join(words)}"
@@ -359,6 +361,9 @@ def _hint(text: str, position: int) -> str | None:
 # ---------------------------------------------------------------- tree -> syntax
 
 
+_parts = v_args(inline=True, meta=True)  # a rule's parts as arguments, after the span of the whole
+
+
 def _phrase_parts(text: str) -> tuple[s.PhraseKind, s.Tense, bool]:
     words = text.lower().split()
     negated = "not" in words
@@ -374,7 +379,12 @@ def _phrase_parts(text: str) -> tuple[s.PhraseKind, s.Tense, bool]:
 
 
 class _Build(Transformer[Token, Any]):
-    """Turn lark's tree into syntax nodes, with spans shifted to file offsets."""
+    """Turn lark's tree into syntax nodes, with spans shifted to file offsets.
+
+    Keywords are `_`-terminals, which lark leaves out of the tree, so each method receives exactly the
+    parts its rule names, as arguments (`v_args(inline=True)`): a grammar edit that adds or drops a
+    part fails loudly here instead of shifting positions. `meta` spans the whole phrase, keywords too.
+    """
 
     def __init__(self, base: int) -> None:
         super().__init__()
@@ -390,200 +400,193 @@ class _Build(Transformer[Token, Any]):
     def _name(self, token: Token) -> s.Name:
         return s.Name(str(token), self._tok(token))
 
-    def start(self, children: list[Any]) -> Any:
-        return children[0]
+    @_parts
+    def start(self, meta: Any, sentence: s.Body) -> s.Body:
+        return sentence
 
     # sentences
-    @v_args(meta=True)
-    def plain(self, meta: Any, children: list[Any]) -> s.Requirement:
-        return s.Requirement(children[0], self._span(meta))
+    @_parts
+    def plain(self, meta: Any, requirement: s.Req) -> s.Requirement:
+        return s.Requirement(requirement, self._span(meta))
 
-    @v_args(meta=True)
-    def if_then(self, meta: Any, children: list[Any]) -> s.IfThen:
-        parts = [c for c in children if not isinstance(c, Token)]
-        return s.IfThen(parts[0], parts[1], self._span(meta))
+    @_parts
+    def if_then(self, meta: Any, condition: s.Expr, requirement: s.Req) -> s.IfThen:
+        return s.IfThen(condition, requirement, self._span(meta))
 
-    @v_args(meta=True)
-    def unless(self, meta: Any, children: list[Any]) -> s.Unless:
-        return s.Unless(children[0], children[2], self._span(meta))
+    @_parts
+    def unless(self, meta: Any, requirement: s.Req, condition: s.Expr) -> s.Unless:
+        return s.Unless(requirement, condition, self._span(meta))
 
-    @v_args(meta=True)
-    def if_and_only_if(self, meta: Any, children: list[Any]) -> s.IfAndOnlyIf:
-        return s.IfAndOnlyIf(children[0], children[2], self._span(meta))
+    @_parts
+    def if_and_only_if(self, meta: Any, requirement: s.Req, condition: s.Expr) -> s.IfAndOnlyIf:
+        return s.IfAndOnlyIf(requirement, condition, self._span(meta))
 
-    @v_args(meta=True)
-    def set_reset(self, meta: Any, children: list[Any]) -> s.SetReset:
-        return s.SetReset(self._name(children[0]), children[2], children[4], self._span(meta))
+    @_parts
+    def set_reset(self, meta: Any, name: Token, on: s.Expr, reset: s.Expr) -> s.SetReset:
+        return s.SetReset(self._name(name), on, reset, self._span(meta))
 
-    @v_args(meta=True)
-    def toggle(self, meta: Any, children: list[Any]) -> s.Toggle:
-        return s.Toggle(self._name(children[0]), children[2], self._span(meta))
+    @_parts
+    def toggle(self, meta: Any, name: Token, when: s.Expr) -> s.Toggle:
+        return s.Toggle(self._name(name), when, self._span(meta))
 
-    @v_args(meta=True)
-    def group_def(self, meta: Any, children: list[Any]) -> s.GroupDef:
-        return s.GroupDef(self._name(children[1]), children[3], self._span(meta))
+    @_parts
+    def group_def(self, meta: Any, name: Token, members: tuple[s.Name, ...]) -> s.GroupDef:
+        return s.GroupDef(self._name(name), members, self._span(meta))
 
-    def members(self, children: list[Token]) -> tuple[s.Name, ...]:
-        names = tuple(self._name(c) for c in children if c.type == "NAME")
+    @_parts
+    def members(self, meta: Any, *names: Token) -> tuple[s.Name, ...]:
+        built = tuple(self._name(name) for name in names)
         # `Group G is empty` (LTLMoP): a group that re-synthesis will fill
-        return () if [n.name.lower() for n in names] == ["empty"] else names
+        return () if [n.name.lower() for n in built] == ["empty"] else built
 
-    @v_args(meta=True)
-    def env_init(self, meta: Any, children: list[Any]) -> s.EnvInit:
-        return s.EnvInit(children[2], self._span(meta))
+    @_parts
+    def env_init(self, meta: Any, condition: s.Expr) -> s.EnvInit:
+        return s.EnvInit(condition, self._span(meta))
 
-    @v_args(meta=True)
-    def robot_init_in(self, meta: Any, children: list[Any]) -> s.RobotInit:
-        actions = children[4] if len(children) > 3 else None
-        return s.RobotInit(children[2], actions, self._span(meta))
+    @_parts
+    def robot_init_in(self, meta: Any, where: s.Expr, actions: s.Expr | None = None) -> s.RobotInit:
+        return s.RobotInit(where, actions, self._span(meta))
 
-    @v_args(meta=True)
-    def robot_init_with(self, meta: Any, children: list[Any]) -> s.RobotInit:
-        return s.RobotInit(None, children[2], self._span(meta))
+    @_parts
+    def robot_init_with(self, meta: Any, actions: s.Expr) -> s.RobotInit:
+        return s.RobotInit(None, actions, self._span(meta))
 
     # requirements
-    @v_args(meta=True)
-    def always(self, meta: Any, children: list[Any]) -> s.Safety:
-        return s.Safety(children[-1], "auto", self._span(meta))
+    @_parts
+    def always(self, meta: Any, expr: s.Expr) -> s.Safety:
+        return s.Safety(expr, "auto", self._span(meta))
 
     always_do = always
     do = always
-
     sense = always
 
-    @v_args(meta=True)
-    def do_all(self, meta: Any, children: list[Any]) -> s.Safety:
-        exprs = [c for c in children if not isinstance(c, Token)]
-        result = exprs[0]
-        for expr in exprs[1:]:
+    @_parts
+    def do_all(self, meta: Any, first: s.Expr, *rest: s.Expr) -> s.Safety:
+        result = first
+        for expr in rest:
             result = s.And(result, expr, self._span(meta))
         return s.Safety(result, "auto", self._span(meta))
 
-    @v_args(meta=True)
-    def do_not_sense(self, meta: Any, children: list[Any]) -> s.Safety:
-        return s.Safety(s.Not(children[-1], children[-1].span), "auto", self._span(meta))
+    @_parts
+    def do_not_sense(self, meta: Any, expr: s.Expr) -> s.Safety:
+        return s.Safety(s.Not(expr, expr.span), "auto", self._span(meta))
 
-    @v_args(meta=True)
-    def visit(self, meta: Any, children: list[Any]) -> s.Liveness:
-        keyword: s.Keyword = "infinitely" if children[0].type == "INFINITELY_OFTEN" else "visit"
-        return s.Liveness(children[-1], "auto", keyword, self._span(meta))
+    @_parts
+    def visit(self, meta: Any, expr: s.Expr) -> s.Liveness:
+        return s.Liveness(expr, "auto", "visit", self._span(meta))
 
-    @v_args(meta=True)
-    def repeatedly(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "auto", "repeatedly", self._span(meta))
+    @_parts
+    def repeatedly(self, meta: Any, expr: s.Expr) -> s.Liveness:
+        return s.Liveness(expr, "auto", "repeatedly", self._span(meta))
 
-    @v_args(meta=True)
-    def infinitely_often(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "auto", "infinitely", self._span(meta))
+    @_parts
+    def infinitely_often(self, meta: Any, expr: s.Expr) -> s.Liveness:
+        return s.Liveness(expr, "auto", "infinitely", self._span(meta))
 
-    @v_args(meta=True)
-    def infinitely_often_sense(self, meta: Any, children: list[Any]) -> s.Liveness:
-        return s.Liveness(children[-1], "auto", "infinitely", self._span(meta))
+    infinitely_often_sense = infinitely_often
 
-    # implicit memory (Table 5.1): conditions and requirements in source order
-    def _memory(self, form: s.MemoryForm, meta: Any, children: list[Any]) -> s.Memory:
-        parts = [c for c in children if not isinstance(c, Token)]
-        is_req = [isinstance(c, s.Safety | s.Liveness | s.StayThere | s.GoToAndStay) for c in parts]
-        req = parts[is_req.index(True)]
-        before = parts[: is_req.index(True)]
-        after = parts[is_req.index(True) + 1 :]
-        cond = before[0] if before else None
-        until = after[0] if after else None
-        return s.Memory(form, cond, req, until, self._span(meta))
+    # implicit memory (Table 5.1): each form's condition, requirement and until, as the grammar gives them
+    def _when(form: s.MemoryForm) -> Any:  # type: ignore[misc]
+        def build(self: _Build, meta: Any, condition: s.Expr, requirement: s.Req) -> s.Memory:
+            return s.Memory(form, condition, requirement, None, self._span(meta))
 
-    @v_args(meta=True)
-    def memory(self, meta: Any, children: list[Any]) -> Any:
-        return children[0]
+        return _parts(build)
 
-    def _form(form: s.MemoryForm) -> Any:  # type: ignore[misc]
-        def build(self: _Build, meta: Any, children: list[Any]) -> s.Memory:
-            return self._memory(form, meta, children)
+    def _alone(form: s.MemoryForm) -> Any:  # type: ignore[misc]
+        def build(self: _Build, meta: Any, requirement: s.Req) -> s.Memory:
+            return s.Memory(form, None, requirement, None, self._span(meta))
 
-        return v_args(meta=True)(build)
+        return _parts(build)
 
-    once_from_now_on = _form("once_from_now_on")
-    after_repeatedly = _form("after_repeatedly")
-    at_least_once = _form("at_least_once")
-    while_ = _form("while")
-    until = _form("until")
-    only_once_from_now_on = _form("only_once_from_now_on")
-    only_after_repeatedly = _form("only_after_repeatedly")
-    eventually_only_once = _form("eventually_only_once")
-    if_eventually_only_once = _form("if_eventually_only_once")
-    if_only_once = _form("if_only_once")
-    after_each_time = _form("after_each_time")
-    after_first_time = _form("after_first_time")
+    def _until(form: s.MemoryForm) -> Any:  # type: ignore[misc]
+        def build(self: _Build, meta: Any, condition: s.Expr, requirement: s.Req, until: s.Expr) -> s.Memory:
+            return s.Memory(form, condition, requirement, until, self._span(meta))
 
-    @v_args(meta=True)
-    def go_to_and_stay(self, meta: Any, children: list[Any]) -> s.GoToAndStay:
-        return s.GoToAndStay(children[1], self._span(meta))
+        return _parts(build)
 
-    def scope(self, children: list[Any]) -> Any:
-        return children[0]
+    once_from_now_on = _when("once_from_now_on")
+    after_repeatedly = _when("after_repeatedly")
+    at_least_once = _alone("at_least_once")
+    while_ = _when("while")
+    until = _until("until")
+    only_once_from_now_on = _when("only_once_from_now_on")
+    only_after_repeatedly = _when("only_after_repeatedly")
+    eventually_only_once = _alone("eventually_only_once")
+    if_eventually_only_once = _when("if_eventually_only_once")
+    if_only_once = _when("if_only_once")
+    after_each_time = _when("after_each_time")
+    after_first_time = _when("after_first_time")
 
-    @v_args(meta=True)
-    def stay(self, meta: Any, children: list[Any]) -> s.StayThere:
+    @_parts
+    def go_to_and_stay(self, meta: Any, expr: s.Expr) -> s.GoToAndStay:
+        return s.GoToAndStay(expr, self._span(meta))
+
+    @_parts
+    def stay(self, meta: Any) -> s.StayThere:
         return s.StayThere(self._span(meta))
 
     # expressions
-    def name(self, children: list[Token]) -> s.Name:
-        return self._name(children[0])
+    @_parts
+    def name(self, meta: Any, name: Token) -> s.Name:
+        return self._name(name)
 
-    def true(self, children: list[Token]) -> s.Bool:
-        return s.Bool(True, self._tok(children[0]))
+    @_parts
+    def true(self, meta: Any, word: Token) -> s.Bool:
+        return s.Bool(True, self._tok(word))
 
-    def false(self, children: list[Token]) -> s.Bool:
-        return s.Bool(False, self._tok(children[0]))
+    @_parts
+    def false(self, meta: Any, word: Token) -> s.Bool:
+        return s.Bool(False, self._tok(word))
 
-    @v_args(meta=True)
-    def not_(self, meta: Any, children: list[Any]) -> s.Not:
-        return s.Not(children[1], self._span(meta))
+    @_parts
+    def not_(self, meta: Any, operand: s.Expr) -> s.Not:
+        return s.Not(operand, self._span(meta))
 
-    @v_args(meta=True)
-    def phrase(self, meta: Any, children: list[Any]) -> s.Phrase:
-        kind, tense, negated = _phrase_parts(str(children[0]))
-        return s.Phrase(kind, tense, negated, children[1], self._span(meta))
+    @_parts
+    def phrase(self, meta: Any, words: Token, scope: s.Expr) -> s.Phrase:
+        kind, tense, negated = _phrase_parts(str(words))
+        return s.Phrase(kind, tense, negated, scope, self._span(meta))
 
-    @v_args(meta=True)
-    def perfect(self, meta: Any, children: list[Any]) -> s.Perfect:
-        words = str(children[0]).lower().split()
-        kind: s.PhraseKind = "sensor" if "sensed" in words else "action" if "activated" in words else "region"
-        return s.Perfect(kind, "not" in words, children[1], self._span(meta))
+    @_parts
+    def perfect(self, meta: Any, words: Token, scope: s.Expr) -> s.Perfect:
+        said = str(words).lower().split()
+        kind: s.PhraseKind = "sensor" if "sensed" in said else "action" if "activated" in said else "region"
+        return s.Perfect(kind, "not" in said, scope, self._span(meta))
 
-    def resynthesize(self, children: list[Token]) -> s.Name:
-        return s.Name(RESYNTHESIZE, self._tok(children[0]))
+    @_parts
+    def resynthesize(self, meta: Any, word: Token) -> s.Name:
+        return s.Name(RESYNTHESIZE, self._tok(word))
 
-    @v_args(meta=True)
-    def add_to(self, meta: Any, children: list[Token]) -> s.AddTo:
-        return s.AddTo(self._name(children[1]), self._span(meta))
+    @_parts
+    def add_to(self, meta: Any, group: Token) -> s.AddTo:
+        return s.AddTo(self._name(group), self._span(meta))
 
-    @v_args(meta=True)
-    def edge(self, meta: Any, children: list[Any]) -> s.Edge:
-        edge = "end" if str(children[0]).lower().startswith("end") else "start"
-        return s.Edge(edge, self._name(children[1]), self._span(meta))
+    @_parts
+    def edge(self, meta: Any, words: Token, name: Token) -> s.Edge:
+        edge: Literal["start", "end"] = "end" if str(words).lower().startswith("end") else "start"
+        return s.Edge(edge, self._name(name), self._span(meta))
 
-    @v_args(meta=True)
-    def quantified(self, meta: Any, children: list[Any]) -> s.Quantified:
-        quantifier = str(children[0]).lower()
+    @_parts
+    def quantified(self, meta: Any, word: Token, group: Token) -> s.Quantified:
+        quantifier = str(word).lower()
         assert quantifier in ("any", "all", "each")
-        return s.Quantified(quantifier, self._name(children[1]), self._span(meta))  # type: ignore[arg-type]
+        return s.Quantified(quantifier, self._name(group), self._span(meta))  # type: ignore[arg-type]
 
-    @v_args(meta=True)
-    def or_(self, meta: Any, children: list[Any]) -> s.Or:
-        return s.Or(children[0], children[2], self._span(meta))
+    @_parts
+    def or_(self, meta: Any, left: s.Expr, right: s.Expr) -> s.Or:
+        return s.Or(left, right, self._span(meta))
 
-    @v_args(meta=True)
-    def and_(self, meta: Any, children: list[Any]) -> s.And:
-        return s.And(children[0], children[2], self._span(meta))
+    @_parts
+    def and_(self, meta: Any, left: s.Expr, right: s.Expr) -> s.And:
+        return s.And(left, right, self._span(meta))
 
-    @v_args(meta=True)
-    def implies(self, meta: Any, children: list[Any]) -> s.Implies:
-        return s.Implies(children[0], children[2], self._span(meta))
+    @_parts
+    def implies(self, meta: Any, left: s.Expr, right: s.Expr) -> s.Implies:
+        return s.Implies(left, right, self._span(meta))
 
-    @v_args(meta=True)
-    def iff(self, meta: Any, children: list[Any]) -> s.Expr:
-        operands = children[::2]
-        result: s.Expr = operands[0]
-        for operand in operands[1:]:
+    @_parts
+    def iff(self, meta: Any, first: s.Expr, *rest: s.Expr) -> s.Expr:
+        result = first
+        for operand in rest:
             result = s.Iff(result, operand, self._span(meta))
         return result

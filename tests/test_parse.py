@@ -492,3 +492,55 @@ def test_a_doubled_connective_is_underlined() -> None:
 def test_do_repeated_inside_a_requirement() -> None:
     _, diagnostics = body("If you are sensing fire then do radio and do pick_up")
     assert diagnostics == ()
+
+
+# ---------------------------------------------------------------- named children (the tree the builder gets)
+
+# The only tokens that stay in lark's tree: the ones whose text the builder reads. Every other keyword is
+# a `_`-terminal that lark leaves out, so a builder method receives exactly the parts its rule names.
+KEPT_TOKENS = {"NAME", "PHRASE", "PERFECT", "EDGE", "QUANTIFIER", "TRUE", "FALSE", "RESYNTHESIZE"}
+
+
+def _spec_sentences() -> list[str]:
+    sentences = ["Environment starts with true"]
+    for path in sorted((Path(__file__).resolve().parent.parent / "specs").rglob("*.spec")):
+        text = path.read_text(encoding="utf-8")
+        if "\n---" in text and not text.startswith("="):  # LTLMoP projects are read by compiler/ltlmop
+            sentences.extend(_parts_of(text))
+    return sentences
+
+
+def _parts_of(text: str) -> list[str]:
+    from compiler.parse import _blank_comments
+
+    start = text.index("\n---") + 4
+    blanked = _blank_comments(text)
+    return [blanked[chunk.start : chunk.end].rstrip(".") for chunk in split_sentences(text, start)]
+
+
+def test_the_tree_keeps_only_the_tokens_the_builder_reads() -> None:
+    from lark import Token, Tree
+
+    from compiler.parse import _parser
+
+    kept: set[str] = set()
+    for sentence in _spec_sentences():
+        try:
+            tree = _parser().parse(sentence)
+        except Exception:  # a spec of specs/errors with a syntax error on purpose
+            continue
+        for node in tree.iter_subtrees():
+            for child in node.children:
+                assert not isinstance(child, Token) or child.type in KEPT_TOKENS, (sentence, node.data, child)
+                if isinstance(child, Token):
+                    kept.add(child.type)
+        assert isinstance(tree, Tree)
+    assert kept == KEPT_TOKENS  # the specs use every kind, so the check above saw each
+
+
+def test_every_rule_of_the_grammar_has_a_builder() -> None:
+    from compiler.parse import _Build, _parser
+
+    built = {str(rule.alias or rule.origin.name) for rule in _parser().rules if not rule.options.expand1}
+    missing = sorted(name for name in built if not name.startswith("_") and not hasattr(_Build, name))
+    assert missing == []
