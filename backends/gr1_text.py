@@ -221,7 +221,8 @@ class _Parser:
             case "false":
                 return gr1.FALSE
             case "stay":
-                return gr1.Stay()
+                # reserved: the macro of the lowered language, expanded before a gr1.Spec exists
+                raise self.fail(token, "'stay there' is expanded before GR(1) text: expected a formula")
             case "name":
                 if self.declared is not None and token.text not in self.declared:
                     hint = did_you_mean(token.text, sorted(self.declared))

@@ -94,44 +94,19 @@ def prefix(formula: gr1.Formula) -> str:
 
 def _shared_nodes(formula: gr1.Formula) -> list[tuple[gr1.Formula, bool]]:
     """Return the compound nodes reached more than once (by identity), children before parents."""
-    seen: Counter[tuple[int, bool]] = Counter()
-    order: list[tuple[gr1.Formula, bool]] = []
-    stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
-    while stack:
-        node, primed, expanded = stack.pop()
-        key = (id(node), primed)
-        if expanded:
-            order.append((node, primed))
-            continue
-        seen[key] += 1
-        if seen[key] > 1:
-            continue
-        stack.append((node, primed, True))
-        for child, child_primed in reversed(_children(node, primed)):
-            stack.append((child, child_primed, False))
+    order = list(gr1.post_order(formula))
+    references: Counter[tuple[int, bool]] = Counter(
+        (id(child), child_primed) for _, _, operands in order for child, child_primed in operands
+    )
     return [
         (node, primed)
-        for node, primed in order
-        if seen[(id(node), primed)] > 1 and _children(node, primed) and node is not formula
+        for node, primed, operands in order
+        if references[(id(node), primed)] > 1 and operands and not _is_primed_variable(node)
     ]
 
 
-def _children(node: gr1.Formula, primed: bool) -> list[tuple[gr1.Formula, bool]]:
-    match node:
-        case gr1.Const() | gr1.Var() | gr1.Stay():
-            return []
-        case gr1.Next(gr1.Var()):
-            return []
-        case gr1.Next(arg):
-            return [(arg, True)]
-        case gr1.Not(arg):
-            return [(arg, primed)]
-        case gr1.And(args) | gr1.Or(args):
-            return [(arg, primed) for arg in args]
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return [(left, primed), (right, primed)]
-        case _:
-            assert_never(node)
+def _is_primed_variable(node: gr1.Formula) -> bool:
+    return isinstance(node, gr1.Next) and isinstance(node.arg, gr1.Var)
 
 
 def _tokens(node: gr1.Formula, primed: bool, slots: dict[tuple[int, bool], int]) -> Iterator[str]:
@@ -174,8 +149,6 @@ def _tokens(node: gr1.Formula, primed: bool, slots: dict[tuple[int, bool], int])
             yield from (SPELLING["not"], SPELLING["xor"])
             yield from _tokens(left, primed, slots)
             yield from _tokens(right, primed, slots)
-        case gr1.Stay():
-            raise ValueError("STAY must be expanded by encode_regions before emitting slugsin")
         case _:
             assert_never(node)
 
@@ -249,9 +222,14 @@ def read_slugsin(text: str, path: str) -> gr1.Spec:
     return gr1.Spec(
         variables=tuple(gr1.Variable(name, "sensor") for name in inputs)
         + tuple(gr1.Variable(name, "action") for name in outputs),
+        env_init=parts["env_init"],
+        env_safety=parts["env_safety"],
+        env_liveness=parts["env_liveness"],
+        sys_init=parts["sys_init"],
+        sys_safety=parts["sys_safety"],
+        sys_liveness=parts["sys_liveness"],
         initial="standard",
         name=Path(path).name.removesuffix(".slugsin"),
-        **parts,
     )
 
 

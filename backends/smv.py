@@ -131,8 +131,6 @@ def _infix(node: gr1.Formula, inputs: frozenset[str]) -> tuple[str, int]:
             level = _LEVEL["iff"]
             text = f"{_wrap(left, inputs, level + 1)} {SPELLING['iff']} {_wrap(right, inputs, level + 1)}"
             return text, level
-        case gr1.Stay():
-            raise ValueError("STAY must be expanded by encode_regions before emitting LTL")
         case _:
             assert_never(node)
 

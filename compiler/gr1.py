@@ -2,26 +2,37 @@
 
     formula  = Const(value) | Var(name) | Next(formula) | Not(formula)
              | And(formula*) | Or(formula*) | Implies(formula, formula) | Iff(formula, formula)
-             | Stay()                      -- "stay there"; only before encode_regions
     conjunct = Conjunct(formula, provenance)
     spec     = Spec(variables, env_init, env_safety, env_liveness,
                     sys_init, sys_safety, sys_liveness, semantics, regions, sentences, ...)
 
-What changed from the IR: sentences, conditions and memory phrases are gone; only formulas remain.
-Each conjunct keeps its provenance (the sentence and span it came from, and why it exists). Before
-`encode_regions`, each region is a one-hot output variable of kind "region"; after it, `regions`
-says how regions are encoded and region variables are gone (binary) or kept with a mutex (one-hot).
+What changed from the lowered language (compiler/lowered.py, the output of lower_to_gr1): `Stay` is gone
+and regions are encoded; `regions` says how (binary bits, or one-hot variables with a mutex). Each
+conjunct keeps its provenance (the sentence and span it came from, and why it exists).
+
+The operators are generic in the type of their operands, so that a language extending this one (the
+lowered language adds the leaf `Stay`) reuses them and this module's traversal kit: `children`,
+`map_children` (rebuild one node from rewritten operands, in the manner of `ast.NodeTransformer`),
+`primed_children` and `post_order` (each shared sub-formula once, by identity, with its primed-ness).
+A pass writes only the cases it changes and hands the rest to the kit.
+
+This module is past 400 lines because the formula language, its kit, its printer and the spec that
+holds it are one vocabulary that every backend reads; splitting them would split one import into four.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Container, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Literal, assert_never
+from typing import Generic, Literal, TypeAlias, TypeVar, assert_never, cast
 
 from compiler.source import Span
 
 # ---------------------------------------------------------------- formulas
+
+Operand = TypeVar("Operand", covariant=True)  # what an operator's arguments are: a formula of some language
+F = TypeVar("F")  # a formula of this language or of one extending it
+G = TypeVar("G")
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,51 +46,57 @@ class Var:
 
 
 @dataclass(frozen=True, slots=True)
-class Next:
-    arg: Formula
+class Next(Generic[Operand]):
+    arg: Operand
 
 
 @dataclass(frozen=True, slots=True)
-class Not:
-    arg: Formula
+class Not(Generic[Operand]):
+    arg: Operand
 
 
 @dataclass(frozen=True, slots=True)
-class And:
-    args: tuple[Formula, ...]
+class And(Generic[Operand]):
+    args: tuple[Operand, ...]
 
 
 @dataclass(frozen=True, slots=True)
-class Or:
-    args: tuple[Formula, ...]
+class Or(Generic[Operand]):
+    args: tuple[Operand, ...]
 
 
 @dataclass(frozen=True, slots=True)
-class Implies:
-    left: Formula
-    right: Formula
+class Implies(Generic[Operand]):
+    left: Operand
+    right: Operand
 
 
 @dataclass(frozen=True, slots=True)
-class Iff:
-    left: Formula
-    right: Formula
+class Iff(Generic[Operand]):
+    left: Operand
+    right: Operand
 
 
-@dataclass(frozen=True, slots=True)
-class Stay:
-    """The robot keeps its region for one step: a macro that encode_regions expands."""
-
-
-Formula = Const | Var | Next | Not | And | Or | Implies | Iff | Stay
+Atom: TypeAlias = Const | Var
+Operator: TypeAlias = Next[F] | Not[F] | And[F] | Or[F] | Implies[F] | Iff[F]
+Formula: TypeAlias = (
+    Const
+    | Var
+    | Next["Formula"]
+    | Not["Formula"]
+    | And["Formula"]
+    | Or["Formula"]
+    | Implies["Formula"]
+    | Iff["Formula"]
+)
 
 TRUE = Const(True)
 FALSE = Const(False)
 
 
-def conj(args: Iterable[Formula]) -> Formula:
+def conj(args: Iterable[F]) -> F | And[F] | Const:
     """Return the conjunction of formulas, flattening nested Ands; TRUE when empty."""
-    flat: list[Formula] = []
+    flat: list[F] = []
     for arg in args:
         if isinstance(arg, And):
             flat.extend(arg.args)
@@ -90,9 +107,9 @@ def conj(args: Iterable[Formula]) -> Formula:
     return flat[0] if len(flat) == 1 else And(tuple(flat))
 
 
-def disj(args: Iterable[Formula]) -> Formula:
+def disj(args: Iterable[F]) -> F | Or[F] | Const:
     """Return the disjunction of formulas, flattening nested Ors; FALSE when empty."""
-    flat: list[Formula] = []
+    flat: list[F] = []
     for arg in args:
         if isinstance(arg, Or):
             flat.extend(arg.args)
@@ -103,15 +120,109 @@ def disj(args: Iterable[Formula]) -> Formula:
     return flat[0] if len(flat) == 1 else Or(tuple(flat))
 
 
-def neg(arg: Formula) -> Formula:
+def neg(arg: F) -> F | Not[F] | Const:
     """Return the negation of a formula, folding constants and double negation."""
     match arg:
         case Const(value):
             return Const(not value)
         case Not(inner):
-            return inner
+            return cast(F, inner)
         case _:
             return Not(arg)
+
+
+# ---------------------------------------------------------------- the traversal kit
+
+
+def children(node: Atom | Operator[F]) -> tuple[F, ...]:
+    """Return a node's direct operands, left to right (none for a leaf)."""
+    match node:
+        case Next(arg) | Not(arg):
+            return (arg,)
+        case And(args) | Or(args):
+            return args
+        case Implies(left, right) | Iff(left, right):
+            return (left, right)
+        case Const() | Var():
+            return ()
+        case _:
+            assert_never(node)
+
+
+def map_children(node: Atom | Operator[F], rewrite: Callable[[F], G]) -> Atom | Operator[G]:
+    """Return the node rebuilt from its rewritten operands (a new node, even when nothing changed)."""
+    match node:
+        case Next(arg):
+            return Next(rewrite(arg))
+        case Not(arg):
+            return Not(rewrite(arg))
+        case And(args):
+            return And(tuple(rewrite(arg) for arg in args))
+        case Or(args):
+            return Or(tuple(rewrite(arg) for arg in args))
+        case Implies(left, right):
+            return Implies(rewrite(left), rewrite(right))
+        case Iff(left, right):
+            return Iff(rewrite(left), rewrite(right))
+        case Const() | Var():
+            return node
+        case _:
+            assert_never(node)
+
+
+Occurrence: TypeAlias = tuple[Formula, bool]  # a node, and whether it is read at the next step
+
+
+def primed_children(node: Formula, primed: bool) -> tuple[Occurrence, ...]:
+    """Return a node's operands with their primed-ness: the operand of Next is read at the next step."""
+    if isinstance(node, Next):
+        return ((node.arg, True),)
+    return tuple((child, primed) for child in children(node))
+
+
+Visit: TypeAlias = tuple[Formula, bool, tuple[Occurrence, ...]]  # node, primed, its operands
+
+
+def post_order(formula: Formula, done: Container[tuple[int, bool]] = ()) -> Iterator[Visit]:
+    """Yield each (node, primed, operands) under a formula once, operands first, left to right.
+
+    Nodes are told apart by identity and primed-ness, so a sub-formula shared in a DAG is visited once,
+    however often it is reached; keys `(id(node), primed)` in `done` are skipped with everything
+    below them. The walk keeps its own stack: formulas read from files nest deeper than recursion can.
+    """
+    seen: set[tuple[int, bool]] = set()
+    stack: list[tuple[Formula, bool, tuple[Occurrence, ...] | None]] = [(formula, False, None)]
+    while stack:
+        node, primed, operands = stack.pop()
+        if operands is not None:
+            yield node, primed, operands
+            continue
+        key = (id(node), primed)
+        if key in seen or key in done:
+            continue
+        seen.add(key)
+        operands = primed_children(node, primed)
+        stack.append((node, primed, operands))
+        stack.extend((child, child_primed, None) for child, child_primed in reversed(operands))
+
+
+def atoms(formula: Formula) -> Iterator[tuple[str, bool]]:
+    """Yield (variable name, primed) for each variable occurrence, left to right."""
+
+    def walk(node: Formula, primed: bool) -> Iterator[tuple[str, bool]]:
+        if isinstance(node, Var):
+            yield node.name, primed
+            return
+        for child, child_primed in primed_children(node, primed):
+            yield from walk(child, child_primed)
+
+    return walk(formula, False)
+
+
+def next_depth(formula: Formula) -> int:
+    """Return the deepest nesting of Next in a formula."""
+    depth = max((next_depth(child) for child in children(formula)), default=0)
+    return depth + 1 if isinstance(formula, Next) else depth
 
 
 def prime(formula: Formula) -> Formula:
@@ -127,110 +238,23 @@ def map_vars(formula: Formula, rewrite: Callable[[Var], Formula]) -> Formula:
     """
 
     def walk(node: Formula, primed: bool) -> Formula:
-        match node:
-            case Const() | Stay():
-                return node
-            case Var():
-                result = rewrite(node)
-                return prime_atoms(result) if primed else result
-            case Next(arg):
-                return walk(arg, True)
-            case Not(arg):
-                return Not(walk(arg, primed))
-            case And(args):
-                return And(tuple(walk(arg, primed) for arg in args))
-            case Or(args):
-                return Or(tuple(walk(arg, primed) for arg in args))
-            case Implies(left, right):
-                return Implies(walk(left, primed), walk(right, primed))
-            case Iff(left, right):
-                return Iff(walk(left, primed), walk(right, primed))
-            case _:
-                assert_never(node)
+        if isinstance(node, Var):
+            result = rewrite(node)
+            return prime_atoms(result) if primed else result
+        if isinstance(node, Next):
+            return walk(node.arg, True)
+        return map_children(node, lambda child: walk(child, primed))
 
     return walk(formula, False)
 
 
 def prime_atoms(formula: Formula) -> Formula:
     """Return the formula with Next applied to each variable not already primed."""
-
-    def walk(node: Formula) -> Formula:
-        match node:
-            case Const() | Next() | Stay():
-                return node
-            case Var():
-                return Next(node)
-            case Not(arg):
-                return Not(walk(arg))
-            case And(args):
-                return And(tuple(walk(arg) for arg in args))
-            case Or(args):
-                return Or(tuple(walk(arg) for arg in args))
-            case Implies(left, right):
-                return Implies(walk(left), walk(right))
-            case Iff(left, right):
-                return Iff(walk(left), walk(right))
-            case _:
-                assert_never(node)
-
-    return walk(formula)
-
-
-def atoms(formula: Formula) -> Iterator[tuple[str, bool]]:
-    """Yield (variable name, primed) for each variable occurrence, left to right."""
-
-    def walk(node: Formula, primed: bool) -> Iterator[tuple[str, bool]]:
-        match node:
-            case Const() | Stay():
-                return
-            case Var(name):
-                yield name, primed
-            case Next(arg):
-                yield from walk(arg, True)
-            case Not(arg):
-                yield from walk(arg, primed)
-            case And(args) | Or(args):
-                for arg in args:
-                    yield from walk(arg, primed)
-            case Implies(left, right) | Iff(left, right):
-                yield from walk(left, primed)
-                yield from walk(right, primed)
-            case _:
-                assert_never(node)
-
-    return walk(formula, False)
-
-
-def children(node: Formula) -> tuple[Formula, ...]:
-    """Return a formula's direct sub-formulas, left to right."""
-    match node:
-        case Const() | Var() | Stay():
-            return ()
-        case Next(arg) | Not(arg):
-            return (arg,)
-        case And(args) | Or(args):
-            return args
-        case Implies(left, right) | Iff(left, right):
-            return (left, right)
-        case _:
-            assert_never(node)
-
-
-def next_depth(formula: Formula) -> int:
-    """Return the deepest nesting of Next in a formula."""
-    match formula:
-        case Const() | Var() | Stay():
-            return 0
-        case Next(arg):
-            return 1 + next_depth(arg)
-        case Not(arg):
-            return next_depth(arg)
-        case And(args) | Or(args):
-            return max((next_depth(arg) for arg in args), default=0)
-        case Implies(left, right) | Iff(left, right):
-            return max(next_depth(left), next_depth(right))
-        case _:
-            assert_never(formula)
+    if isinstance(formula, Var):
+        return Next(formula)
+    if isinstance(formula, Next):
+        return formula
+    return map_children(formula, prime_atoms)
 
 
 def evaluate(formula: Formula, now: Mapping[str, bool], after: Mapping[str, bool]) -> bool:
@@ -252,8 +276,6 @@ def evaluate(formula: Formula, now: Mapping[str, bool], after: Mapping[str, bool
             return not evaluate(left, now, after) or evaluate(right, now, after)
         case Iff(left, right):
             return evaluate(left, now, after) == evaluate(right, now, after)
-        case Stay():
-            raise ValueError("STAY must be expanded by encode_regions before evaluation")
         case _:
             assert_never(formula)
 
@@ -261,49 +283,52 @@ def evaluate(formula: Formula, now: Mapping[str, bool], after: Mapping[str, bool
 # ---------------------------------------------------------------- printing
 
 # Infix spellings, loosest binding first: <->, ->, |, &, !, atoms. `x'` is the next value of x.
-_PRECEDENCE = {"iff": 1, "implies": 2, "or": 3, "and": 4, "not": 5, "atom": 6}
+PRECEDENCE = {"iff": 1, "implies": 2, "or": 3, "and": 4, "not": 5, "atom": 6}
+Shown: TypeAlias = tuple[str, int]  # a formula's text and the precedence of its outermost operator
 
 
 def show(formula: Formula) -> str:
     """Print a formula in Hindsight's infix syntax, with the fewest parentheses that re-parse."""
-    text, _ = _show(formula)
-    return text
+    return _show(formula)[0]
 
 
-def _show(node: Formula) -> tuple[str, int]:
+def _show(node: Formula) -> Shown:
+    return show_node(node, _show)
+
+
+def show_node(node: Atom | Operator[F], show_operand: Callable[[F], Shown]) -> Shown:
+    """Print one node, its operands with `show_operand` (a language extending this one prints its leaves)."""
+
+    def wrap(arg: F, minimum: int) -> str:
+        text, level = show_operand(arg)
+        return text if level >= minimum else f"({text})"
+
     match node:
         case Const(value):
-            return ("true" if value else "false"), _PRECEDENCE["atom"]
-        case Stay():
-            return "STAY", _PRECEDENCE["atom"]
+            return ("true" if value else "false"), PRECEDENCE["atom"]
         case Var(name):
-            return name, _PRECEDENCE["atom"]
-        case Next(Var(name)):
-            return f"{name}'", _PRECEDENCE["atom"]
+            return name, PRECEDENCE["atom"]
         case Next(arg):
-            return f"next({show(arg)})", _PRECEDENCE["atom"]
+            if isinstance(arg, Var):
+                return f"{arg.name}'", PRECEDENCE["atom"]
+            return f"next({show_operand(arg)[0]})", PRECEDENCE["atom"]
         case Not(arg):
-            return f"!{_wrap(arg, _PRECEDENCE['not'])}", _PRECEDENCE["not"]
+            return f"!{wrap(arg, PRECEDENCE['not'])}", PRECEDENCE["not"]
         case And(args):
-            level = _PRECEDENCE["and"]
-            return " & ".join(_wrap(arg, level + 1) for arg in args), level
+            level = PRECEDENCE["and"]
+            return " & ".join(wrap(arg, level + 1) for arg in args), level
         case Or(args):
-            level = _PRECEDENCE["or"]
-            return " | ".join(_wrap(arg, level + 1) for arg in args), level
+            level = PRECEDENCE["or"]
+            return " | ".join(wrap(arg, level + 1) for arg in args), level
         case Implies(left, right):
             # right-associative: a -> b -> c is a -> (b -> c)
-            level = _PRECEDENCE["implies"]
-            return f"{_wrap(left, level + 1)} -> {_wrap(right, level)}", level
+            level = PRECEDENCE["implies"]
+            return f"{wrap(left, level + 1)} -> {wrap(right, level)}", level
         case Iff(left, right):
-            level = _PRECEDENCE["iff"]
-            return f"{_wrap(left, level + 1)} <-> {_wrap(right, level + 1)}", level
+            level = PRECEDENCE["iff"]
+            return f"{wrap(left, level + 1)} <-> {wrap(right, level + 1)}", level
         case _:
             assert_never(node)
-
-
-def _wrap(node: Formula, minimum: int) -> str:
-    text, level = _show(node)
-    return text if level >= minimum else f"({text})"
 
 
 # ---------------------------------------------------------------- specs
@@ -445,7 +470,20 @@ def describe(provenance: Provenance) -> str:
 
 def dump(spec: Spec) -> str:
     """Print a spec for --dump-after and golden files: variables, then each part with provenance."""
-    lines = [f"initial: {spec.initial}"]
+    shown = {part: [(show(c.formula), c.provenance) for c in spec.part(part)] for part in PARTS}
+    return dump_text(spec.initial, spec.variables, spec.regions, spec.groups, spec.resynthesis, shown)
+
+
+def dump_text(
+    initial: Initial,
+    variables: tuple[Variable, ...],
+    regions: RegionEncoding | None,
+    groups: tuple[tuple[str, tuple[str, ...]], ...],
+    resynthesis: tuple[Resynthesis, ...],
+    parts: Mapping[Part, list[tuple[str, Provenance]]],
+) -> str:
+    """Print a spec's pieces, each part's conjuncts already shown (the lowered language shares this)."""
+    lines = [f"initial: {initial}"]
     for kind in (
         "sensor",
         "env_memory",
@@ -456,23 +494,20 @@ def dump(spec: Spec) -> str:
         "region",
         "region_bit",
     ):
-        names = [v.name for v in spec.variables if v.kind == kind]
+        names = [v.name for v in variables if v.kind == kind]
         if names:
             lines.append(f"{kind}: {' '.join(names)}")
-    if spec.regions is not None:
-        encoding = spec.regions
-        lines.append(f"regions ({encoding.kind}):")
-        for region, code, neighbours in zip(
-            encoding.regions, encoding.codes, encoding.adjacency, strict=True
-        ):
+    if regions is not None:
+        lines.append(f"regions ({regions.kind}):")
+        for region, code, neighbours in zip(regions.regions, regions.codes, regions.adjacency, strict=True):
             bits = "".join("1" if bit else "0" for bit in code)
             lines.append(f"  {region} = {bits} -> {', '.join(neighbours) or '(none)'}")
-    for name, members in spec.groups:
+    for name, members in groups:
         lines.append(f"group {name}: {', '.join(members)}")
-    for rule in spec.resynthesis:
+    for rule in resynthesis:
         lines.append(f"resynthesize on {rule.sensor}" + (f" adding to {rule.group}" if rule.group else ""))
     for part in PARTS:
         lines.append(f"[{part}]")
-        for conjunct in spec.part(part):
-            lines.append(f"  {show(conjunct.formula)}    # {describe(conjunct.provenance)}")
+        for text, provenance in parts[part]:
+            lines.append(f"  {text}    # {describe(provenance)}")
     return "\n".join(lines) + "\n"

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from compiler import gr1, ir, map_reader, maps
+from compiler import gr1, ir, lowered, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.parse import parse
@@ -31,12 +31,13 @@ from compiler.source import Source
 
 @dataclass(frozen=True, slots=True)
 class Unit:
-    """What the passes work on: the spec's source, its syntax, its map and, once lowered, its GR(1)."""
+    """What the passes work on: the spec's source, its syntax, its map, its lowered GR(1), its GR(1)."""
 
     source: Source
     syntax: s.Spec | None = None
     world: maps.Map | None = None
     ir: ir.Spec | None = None
+    lowered: lowered.Spec | None = None
     gr1: gr1.Spec | None = None
 
     @property
@@ -70,14 +71,12 @@ def _desugar_memory(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Uni
 
 def _lower_to_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
     assert unit.ir is not None
-    return replace(unit, gr1=lower_to_gr1(unit.ir, unit.regions, diagnostics))
+    return replace(unit, lowered=lower_to_gr1(unit.ir, unit.regions, diagnostics))
 
 
 def _encode_regions(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.gr1 is not None and unit.syntax is not None
-    if unit.world is None:
-        return unit
-    return replace(unit, gr1=encode_regions(unit.gr1, unit.world, unit.syntax.header.encoding))
+    assert unit.lowered is not None and unit.syntax is not None
+    return replace(unit, gr1=encode_regions(unit.lowered, unit.world, unit.syntax.header.encoding))
 
 
 def _validate_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
@@ -106,11 +105,19 @@ class Compilation:
     dumps: tuple[tuple[str, str], ...]
     diagnostics: tuple[Diagnostic, ...]
 
+    @property
+    def lowered(self) -> lowered.Spec:
+        """Return the spec as lower_to_gr1 left it (for a compilation stopped after that pass)."""
+        assert self.unit.lowered is not None, "the compilation stopped before lower_to_gr1"
+        return self.unit.lowered
+
 
 def dump_unit(unit: Unit) -> str:
     """Print the program as it stands: GR(1) once lowered, else the syntax tree."""
     if unit.gr1 is not None:
         return gr1.dump(unit.gr1)
+    if unit.lowered is not None:
+        return lowered.dump(unit.lowered)
     if unit.ir is not None:
         return ir.dump(unit.ir)
     assert unit.syntax is not None

@@ -411,8 +411,6 @@ def test_prefix_writes_shared_nodes_once_in_a_buffer() -> None:
 def test_emitting_a_formula_slugsin_cannot_express_fails_loudly() -> None:
     with pytest.raises(ValueError, match="one level of next"):
         prefix(Next(Next(X)))
-    with pytest.raises(ValueError, match="STAY"):
-        prefix(gr1.Stay())
     with pytest.raises(ValueError, match="cannot be written"):
         emit_slugsin(gr1.Spec(variables=(gr1.Variable("a b", "action"),)))
 

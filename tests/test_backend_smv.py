@@ -114,8 +114,3 @@ def test_names_that_are_not_smv_identifiers_are_refused() -> None:
         emit_smv(spec)
     with pytest.raises(ValueError, match="not an SMV identifier"):
         emit_ltl(spec)
-
-
-def test_stay_must_be_expanded_first() -> None:
-    with pytest.raises(ValueError, match="STAY"):
-        infix(gr1.Stay(), frozenset())

@@ -10,23 +10,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler import gr1
+from compiler import gr1, lowered
 from compiler.diagnostics import Diagnostics
-from compiler.gr1 import (
-    And,
-    Conjunct,
-    Formula,
-    Iff,
-    Implies,
-    Next,
-    Not,
-    Or,
-    Provenance,
-    Spec,
-    Stay,
-    Var,
-    Variable,
-)
+from compiler.gr1 import And, Formula, Iff, Implies, Next, Not, Or, Provenance, Var, Variable
+from compiler.lowered import Conjunct, Spec, Stay
 from compiler.map_reader import load_map
 from compiler.maps import Map, Region, build_map
 from compiler.passes.encode_regions import binary_code, bit_count, encode_regions
@@ -50,7 +37,7 @@ def example_map(name: str) -> Map:
     return world
 
 
-def user(formula: Formula, sentence: int = 0) -> Conjunct:
+def user(formula: lowered.Formula, sentence: int = 0) -> Conjunct:
     return Conjunct(formula, Provenance("sentence", sentence, Span(sentence, sentence + 1)))
 
 
@@ -85,7 +72,7 @@ def bits(*values: int, primed: bool = False) -> Formula:
     return literals[0] if len(literals) == 1 else And(tuple(literals))
 
 
-def formulas(part: tuple[Conjunct, ...]) -> list[Formula]:
+def formulas(part: tuple[gr1.Conjunct, ...]) -> list[Formula]:
     return [c.formula for c in part]
 
 
@@ -298,7 +285,7 @@ def test_the_input_spec_is_not_changed_and_the_output_is_deterministic() -> None
     assert repr(spec) == before
     assert repr(first) == repr(second)
     assert [gr1.show(c.formula) for c in first.sys_safety] == [gr1.show(c.formula) for c in second.sys_safety]
-    assert spec.regions is None and first.regions is not None
+    assert first.regions is not None
 
 
 def test_the_encoding_records_regions_and_adjacency() -> None:
@@ -399,11 +386,11 @@ def test_valid_encoding_and_exactly_one_accept_exactly_the_region_codes() -> Non
     assert one == [one_hot_values(world, r) for r in reversed(world.names)]
 
 
-def formula_over_regions(depth: int) -> st.SearchStrategy[Formula]:
+def formula_over_regions(depth: int) -> st.SearchStrategy[lowered.Formula]:
     atoms = st.sampled_from(["r0", "r1", "r2", "person", "radio"]).map(Var)
     leaves = st.one_of(atoms, atoms.map(Next), st.just(Stay()))
 
-    def extend(inner: st.SearchStrategy[Formula]) -> st.SearchStrategy[Formula]:
+    def extend(inner: st.SearchStrategy[lowered.Formula]) -> st.SearchStrategy[lowered.Formula]:
         return st.one_of(
             inner.map(Not),
             st.lists(inner, min_size=2, max_size=3).map(lambda xs: And(tuple(xs))),
@@ -417,7 +404,7 @@ def formula_over_regions(depth: int) -> st.SearchStrategy[Formula]:
 
 @settings(max_examples=60, deadline=None)
 @given(formula_over_regions(8))
-def test_random_formulas_mean_the_same_in_both_encodings(formula: Formula) -> None:
+def test_random_formulas_mean_the_same_in_both_encodings(formula: lowered.Formula) -> None:
     world = strip(3)
     spec = spec_for(world, sys_safety=(user(formula),), env_safety=(user(formula),))
     hot = encode_regions(spec, world, "one-hot")

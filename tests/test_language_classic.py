@@ -18,6 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler import gr1
+from compiler import lowered as lowered_gr1
 from compiler.diagnostics import CompileError, Diagnostic
 from compiler.pipeline import Compilation, compile_source
 from compiler.source import Source
@@ -56,13 +57,13 @@ def compile_body(
     )
 
 
-def parts_of(spec: gr1.Spec) -> dict[gr1.Part, list[str]]:
-    return {part: [gr1.show(c.formula) for c in spec.part(part)] for part in gr1.PARTS}
+def parts_of(spec: gr1.Spec | lowered_gr1.Spec) -> dict[gr1.Part, list[str]]:
+    return {part: [lowered_gr1.show(c.formula) for c in spec.part(part)] for part in gr1.PARTS}
 
 
 def lowered(body: str, **options: object) -> dict[gr1.Part, list[str]]:
     """Return each part of the lowered spec as gr1.show text."""
-    return parts_of(compile_body(body, **options).spec)  # type: ignore[arg-type]
+    return parts_of(compile_body(body, **options).lowered)  # type: ignore[arg-type]
 
 
 def only(body: str) -> tuple[gr1.Part, str]:
@@ -127,7 +128,7 @@ def test_initial_conditions(sentence: str, part: str, formula: str) -> None:
 
 
 def test_starts_with_false_covers_every_sensor_and_no_region() -> None:
-    spec = compile_body("Environment starts with false\nRobot starts with false").spec
+    spec = compile_body("Environment starts with false\nRobot starts with false").lowered
     (env,) = spec.env_init
     (sys,) = spec.sys_init
     assert sorted(name for name, _ in gr1.atoms(env.formula)) == ["fire", "person"]
@@ -136,7 +137,7 @@ def test_starts_with_false_covers_every_sensor_and_no_region() -> None:
 
 def test_environment_starts_with_false_without_sensors_is_true() -> None:
     header = "map: house.map.yaml\nactions: [radio]\ndialect: classic\n---\n"
-    spec = compile_body("Environment starts with false\nDo radio", header=header).spec
+    spec = compile_body("Environment starts with false\nDo radio", header=header).lowered
     assert [c.formula for c in spec.env_init] == [gr1.TRUE]
 
 
@@ -184,7 +185,7 @@ def test_liveness_never_reads_the_next_step(sentence: str, part: str, formula: s
 
 
 def test_safety_next_sits_on_each_atom() -> None:
-    (conjunct,) = compile_body("Always not (porch and radio)").spec.sys_safety
+    (conjunct,) = compile_body("Always not (porch and radio)").lowered.sys_safety
     porch, radio = gr1.Next(gr1.Var("porch")), gr1.Next(gr1.Var("radio"))
     assert conjunct.formula == gr1.Not(gr1.And((porch, radio)))
 
@@ -282,7 +283,7 @@ def test_conditionals(sentence: str, part: str, formula: str) -> None:
 
 
 def test_if_then_builds_the_implication_with_next_on_atoms() -> None:
-    (conjunct,) = compile_body("If you are sensing fire then do not living").spec.sys_safety
+    (conjunct,) = compile_body("If you are sensing fire then do not living").lowered.sys_safety
     fire, living = gr1.Next(gr1.Var("fire")), gr1.Next(gr1.Var("living"))
     assert conjunct.formula == gr1.Implies(fire, gr1.Not(living))
 
@@ -650,7 +651,7 @@ def test_phrases_inside_set_and_reset_follow_the_condition_tense() -> None:
 
 
 def test_reset_on_false_latches() -> None:
-    conjuncts = compile_body("carrying is set on pick_up and reset on false").spec.sys_safety
+    conjuncts = compile_body("carrying is set on pick_up and reset on false").lowered.sys_safety
     x, on = gr1.Var("carrying"), gr1.Var("pick_up")
     assert [c.formula for c in conjuncts] == [
         gr1.Implies(on, gr1.Next(x)),
@@ -758,7 +759,7 @@ def test_comments_periods_and_continuation_lines(body: str) -> None:
 
 
 def test_a_continued_sentence_is_one_sentence() -> None:
-    spec = compile_body("If you are sensing fire\n    then do not living\nVisit porch").spec
+    spec = compile_body("If you are sensing fire\n    then do not living\nVisit porch").lowered
     assert [s.text for s in spec.sentences] == ["If you are sensing fire then do not living", "Visit porch"]
     assert [gr1.show(c.formula) for c in spec.sys_safety] == ["fire' -> !living'"]
 
@@ -845,7 +846,7 @@ def test_names_that_begin_with_keywords(sentence: str, part: str, formula: str) 
         lambda _path: "regions:\n" + PREFIX_MAP,
         stop_after="lower_to_gr1",
     )
-    found = [(p, text) for p, texts in parts_of(compilation.spec).items() for text in texts]
+    found = [(p, text) for p, texts in parts_of(compilation.lowered).items() for text in texts]
     assert found == [(part, formula)]
 
 
@@ -856,7 +857,7 @@ def test_set_and_toggle_targets_that_begin_with_keywords() -> None:
         lambda _path: "regions:\n" + PREFIX_MAP,
         stop_after="lower_to_gr1",
     )
-    assert parts_of(compilation.spec)["sys_safety"] == [
+    assert parts_of(compilation.lowered)["sys_safety"] == [
         "doors' & !tonight' -> android'",
         "tonight' -> !android'",
         "android & !tonight' -> android'",
@@ -986,17 +987,17 @@ ALL_SENTENCES = (
 
 
 def test_initial_and_liveness_parts_never_read_next() -> None:
-    spec = compile_body("\n".join(ALL_SENTENCES)).spec
+    spec = compile_body("\n".join(ALL_SENTENCES)).lowered
     for part in ("env_init", "sys_init", "env_liveness", "sys_liveness"):
         for conjunct in spec.part(part):
-            assert gr1.next_depth(conjunct.formula) == 0, (part, gr1.show(conjunct.formula))
+            assert lowered_gr1.next_depth(conjunct.formula) == 0, (part, lowered_gr1.show(conjunct.formula))
     for part in ("env_safety", "sys_safety"):
         for conjunct in spec.part(part):
-            assert gr1.next_depth(conjunct.formula) <= 1, (part, gr1.show(conjunct.formula))
+            assert lowered_gr1.next_depth(conjunct.formula) <= 1, (part, lowered_gr1.show(conjunct.formula))
 
 
 def test_env_safety_primes_only_sensors() -> None:
-    spec = compile_body("\n".join(ALL_SENTENCES)).spec
+    spec = compile_body("\n".join(ALL_SENTENCES)).lowered
     primed = {
         name for conjunct in spec.env_safety for name, is_primed in gr1.atoms(conjunct.formula) if is_primed
     }
@@ -1018,7 +1019,7 @@ def test_each_conjunct_points_back_to_its_sentence() -> None:
     text = compilation.unit.source.text
     seen = []
     for part in gr1.PARTS:
-        for conjunct in compilation.spec.part(part):
+        for conjunct in compilation.lowered.part(part):
             provenance = conjunct.provenance
             assert provenance.origin == "sentence" and provenance.span is not None
             seen.append((provenance.sentence, text[provenance.span.start : provenance.span.end]))
@@ -1033,7 +1034,7 @@ def test_the_spec_keeps_its_sentences_lines_and_initial_semantics() -> None:
     header = HEADER.format(encoding="binary").replace(
         "dialect: classic", "dialect: classic\ninitial: standard"
     )
-    spec = compile_body("Visit porch\n# a comment\nIf fire\n  then do radio", header=header).spec
+    spec = compile_body("Visit porch\n# a comment\nIf fire\n  then do radio", header=header).lowered
     assert spec.sentences == (
         gr1.Sentence(0, 9, "Visit porch"),
         gr1.Sentence(1, 11, "If fire then do radio"),
@@ -1324,7 +1325,7 @@ def assignments(seed: int) -> list[tuple[dict[str, bool], dict[str, bool]]]:
 def test_a_safety_means_its_boolean_expression_at_the_next_step(data: st.DataObject) -> None:
     tree = data.draw(trees(leaves(ALL_NAMES)))
     text = data.draw(rendered(tree))
-    (conjunct,) = compile_body(f"Always radio and ({text})").spec.sys_safety
+    (conjunct,) = compile_body(f"Always radio and ({text})").lowered.sys_safety
     for now, after in assignments(len(text)):
         expected = after["radio"] and value(tree, now, after, all_next=True)
         assert gr1.evaluate(conjunct.formula, now, after) == expected, text
@@ -1335,8 +1336,8 @@ def test_a_safety_means_its_boolean_expression_at_the_next_step(data: st.DataObj
 def test_each_phrase_sets_the_step_its_name_is_read_at(data: st.DataObject) -> None:
     tree = data.draw(trees(phrase_leaf()))
     text = data.draw(rendered(tree))
-    safety = compile_body(f"If {text} then do pick_up").spec.sys_safety
-    liveness = compile_body(f"If {text} then visit kitchen").spec.sys_liveness
+    safety = compile_body(f"If {text} then do pick_up").lowered.sys_safety
+    liveness = compile_body(f"If {text} then visit kitchen").lowered.sys_liveness
     for now, after in assignments(len(text)):
         cond = value(tree, now, after, all_next=False)
         assert gr1.evaluate(safety[0].formula, now, after) == (not cond or after["pick_up"]), text

@@ -24,7 +24,7 @@ def lowered(name: str) -> gr1.Spec:
     from compiler.pipeline import compile_source
     from compiler.source import Source
 
-    return compile_source(Source(str(path), path.read_text()), stop_after="lower_to_gr1").spec
+    return compile_source(Source(str(path), path.read_text()), stop_after="lower_to_gr1").lowered
 
 
 def meaning(formula: gr1.Formula) -> tuple[tuple[tuple[str, bool], ...], tuple[bool, ...]]:

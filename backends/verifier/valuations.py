@@ -33,9 +33,10 @@ def _kleene(
     walk: Callable[[gr1.Formula, bool], bool | None],
     values: Mapping[str, bool],
 ) -> bool | None:
+    value: bool | None
     match node:
-        case gr1.Const(value):
-            return value
+        case gr1.Const(constant):
+            return constant
         case gr1.Var(name):
             return values.get(name)
         case gr1.Next(arg):
@@ -71,8 +72,6 @@ def _kleene(
             first = walk(left, primed)
             second = walk(right, primed)
             return None if first is None or second is None else first == second
-        case gr1.Stay():
-            raise ValueError("STAY must be expanded by encode_regions before verification")
         case _:
             assert_never(node)
 
@@ -144,41 +143,15 @@ def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Evaluator
     lines: list[str] = []
     slots: dict[tuple[int, bool], str] = {}
     keep: list[gr1.Formula] = []  # ids stay unique while the nodes are alive
-    stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
-    while stack:
-        node, primed, expanded = stack.pop()
-        key = (id(node), primed)
-        if key in slots:
-            continue
-        children = _children(node, primed)
-        if not expanded and children:
-            stack.append((node, primed, True))
-            stack.extend((child, child_primed, False) for child, child_primed in children)
-            continue
+    for node, primed, operands in gr1.post_order(formula):
         keep.append(node)
-        values = [slots[id(child), child_primed] for child, child_primed in children]
-        slot = slots[key] = f"v{len(slots)}"
+        values = [slots[id(child), child_primed] for child, child_primed in operands]
+        slot = slots[id(node), primed] = f"v{len(slots)}"
         lines.append(f"    {slot} = {_operation(node, primed, values, position)}")
     source = "def evaluate(now, after):\n" + "\n".join(lines) + f"\n    return {slots[id(formula), False]}\n"
     namespace: dict[str, Evaluator] = {}
     exec(compile(source, "<compiled formula>", "exec"), namespace)
     return namespace["evaluate"]
-
-
-def _children(node: gr1.Formula, primed: bool) -> list[tuple[gr1.Formula, bool]]:
-    match node:
-        case gr1.Const() | gr1.Var() | gr1.Stay():
-            return []
-        case gr1.Next(arg):
-            return [(arg, True)]
-        case gr1.Not(arg):
-            return [(arg, primed)]
-        case gr1.And(args) | gr1.Or(args):
-            return [(arg, primed) for arg in args]
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return [(left, primed), (right, primed)]
-        case _:
-            assert_never(node)
 
 
 def _operation(node: gr1.Formula, primed: bool, values: list[str], position: Mapping[str, int]) -> str:
@@ -199,7 +172,5 @@ def _operation(node: gr1.Formula, primed: bool, values: list[str], position: Map
             return f"not {values[0]} or {values[1]}"
         case gr1.Iff():
             return f"{values[0]} == {values[1]}"
-        case gr1.Stay():
-            raise ValueError("STAY must be expanded by encode_regions before verification")
         case _:
             assert_never(node)

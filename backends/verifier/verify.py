@@ -410,19 +410,11 @@ SHOW_LIMIT = 200  # formulas larger than this (as trees) are named, not printed
 
 def describe(formula: gr1.Formula) -> str:
     """Print a formula, or only its size when printing would be long (shared nodes make DAGs)."""
-    sizes: dict[int, int] = {}
-    stack: list[tuple[gr1.Formula, bool]] = [(formula, False)]
-    while stack:
-        node, expanded = stack.pop()
-        children = gr1.children(node)
-        if id(node) in sizes:
-            continue
-        if not expanded and children:
-            stack.append((node, True))
-            stack.extend((child, False) for child in children)
-            continue
-        sizes[id(node)] = min(SHOW_LIMIT + 1, 1 + sum(sizes[id(child)] for child in children))
-    if sizes[id(formula)] > SHOW_LIMIT:
+    sizes: dict[tuple[int, bool], int] = {}
+    for node, primed, operands in gr1.post_order(formula):
+        size = 1 + sum(sizes[id(child), child_primed] for child, child_primed in operands)
+        sizes[id(node), primed] = min(SHOW_LIMIT + 1, size)
+    if sizes[id(formula), False] > SHOW_LIMIT:
         return f"(a formula of more than {SHOW_LIMIT} nodes)"
     return gr1.show(formula)
 

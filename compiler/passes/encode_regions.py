@@ -1,28 +1,31 @@
-"""encode_regions: a GR(1) spec with one output per map region and `Stay()` in, a Boolean one out.
+"""encode_regions: a lowered spec (one output per map region, `Stay()`) in, a `gr1.Spec` out.
 
-Binary (LTLMoP's default): regions become the codes of outputs bit0..bit{K-1}, bit0 the most
-significant, and every region variable becomes its cube. One-hot: region variables stay, with
-"exactly one region" now and next. Both expand "stay there", add one topology safety per region
-(stay or move to a neighbour) and record the encoding in `Spec.regions`.
+In: `lowered.Spec` and the map (none when the spec names no map). Out: `gr1.Spec`. Binary (LTLMoP's
+default): regions become the codes of outputs bit0..bit{K-1}, bit0 the most significant, and every
+region variable becomes its cube. One-hot: region variables stay, with "exactly one region" now and
+next. Both expand "stay there", add one topology safety per region (stay or move to a neighbour) and
+record the encoding in `Spec.regions`. Without a map the formulas pass as they are (lower_to_gr1
+reports a "stay there" there).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
-from dataclasses import replace
+from collections.abc import Callable, Iterable
 from itertools import combinations
 from typing import Literal, assert_never
 
-from compiler import gr1
+from compiler import gr1, lowered
 from compiler.gr1 import Conjunct, Formula, Provenance, RegionEncoding, Variable
 from compiler.maps import Map
 
 EncodingKind = Literal["binary", "one-hot"]
 
 
-def encode_regions(spec: gr1.Spec, world: Map, kind: EncodingKind = "binary") -> gr1.Spec:
+def encode_regions(spec: lowered.Spec, world: Map | None, kind: EncodingKind = "binary") -> gr1.Spec:
     """Replace regions by their encoding, expand Stay(), and add topology and encoding constraints."""
+    if world is None:
+        return _final_spec(spec, _without_stay, (), (), None)
     regions = world.names
     _check_region_variables(spec, regions)
     encoding = region_encoding(world, kind)
@@ -30,25 +33,46 @@ def encode_regions(spec: gr1.Spec, world: Map, kind: EncodingKind = "binary") ->
     cubes = region_cubes(encoding)
     stay = stay_formula(encoding)
 
-    def rewrite(formula: Formula) -> Formula:
-        expanded = expand_stay(formula, stay)
-        return gr1.map_vars(expanded, lambda var: cubes.get(var.name, var))
-
-    def rewrite_part(part: tuple[Conjunct, ...]) -> tuple[Conjunct, ...]:
-        return tuple(Conjunct(rewrite(c.formula), c.provenance) for c in part)
+    def rewrite(formula: lowered.Formula) -> Formula:
+        return gr1.map_vars(expand_stay(formula, stay), lambda var: cubes.get(var.name, var))
 
     init, safety = encoding_conjuncts(encoding)
-    return replace(
-        spec,
-        variables=_encoded_variables(spec.variables, encoding),
+    return _final_spec(spec, rewrite, init, topology_conjuncts(encoding, cubes) + safety, encoding)
+
+
+def _final_spec(
+    spec: lowered.Spec,
+    rewrite: Callable[[lowered.Formula], Formula],
+    sys_init: tuple[Conjunct, ...],
+    sys_safety: tuple[Conjunct, ...],
+    encoding: RegionEncoding | None,
+) -> gr1.Spec:
+    """Return the gr1.Spec with every conjunct rewritten and the encoding's conjuncts appended."""
+
+    def rewrite_part(part: tuple[lowered.Conjunct, ...]) -> tuple[Conjunct, ...]:
+        return tuple(Conjunct(rewrite(c.formula), c.provenance) for c in part)
+
+    return gr1.Spec(
+        variables=spec.variables if encoding is None else _encoded_variables(spec.variables, encoding),
         env_init=rewrite_part(spec.env_init),
         env_safety=rewrite_part(spec.env_safety),
         env_liveness=rewrite_part(spec.env_liveness),
-        sys_init=rewrite_part(spec.sys_init) + init,
-        sys_safety=rewrite_part(spec.sys_safety) + topology_conjuncts(encoding, cubes) + safety,
+        sys_init=rewrite_part(spec.sys_init) + sys_init,
+        sys_safety=rewrite_part(spec.sys_safety) + sys_safety,
         sys_liveness=rewrite_part(spec.sys_liveness),
+        initial=spec.initial,
         regions=encoding,
+        sentences=spec.sentences,
+        resynthesis=spec.resynthesis,
+        groups=spec.groups,
     )
+
+
+def _without_stay(formula: lowered.Formula) -> Formula:
+    """Return a formula of a spec without a map as it is (the same object: sharing is kept)."""
+    if not lowered.is_encoded(formula):
+        raise ValueError(f"'stay there' needs a map: {lowered.show(formula)}")
+    return formula
 
 
 # ---------------------------------------------------------------- the encoding
@@ -107,27 +131,11 @@ def stay_formula(encoding: RegionEncoding) -> Formula:
     return gr1.conj(gr1.Iff(gr1.Next(gr1.Var(bit)), gr1.Var(bit)) for bit in encoding.bits)
 
 
-def expand_stay(formula: Formula, stay: Formula) -> Formula:
-    """Return the formula with each Stay() replaced by `stay`."""
-    match formula:
-        case gr1.Stay():
-            return stay
-        case gr1.Const() | gr1.Var():
-            return formula
-        case gr1.Next(arg):
-            return gr1.Next(expand_stay(arg, stay))
-        case gr1.Not(arg):
-            return gr1.Not(expand_stay(arg, stay))
-        case gr1.And(args):
-            return gr1.And(tuple(expand_stay(arg, stay) for arg in args))
-        case gr1.Or(args):
-            return gr1.Or(tuple(expand_stay(arg, stay) for arg in args))
-        case gr1.Implies(left, right):
-            return gr1.Implies(expand_stay(left, stay), expand_stay(right, stay))
-        case gr1.Iff(left, right):
-            return gr1.Iff(expand_stay(left, stay), expand_stay(right, stay))
-        case _:
-            assert_never(formula)
+def expand_stay(formula: lowered.Formula, stay: Formula) -> Formula:
+    """Return the formula with each Stay() replaced by `stay` (every other node rebuilt)."""
+    if isinstance(formula, lowered.Stay):
+        return stay
+    return gr1.map_children(formula, lambda arg: expand_stay(arg, stay))
 
 
 # ---------------------------------------------------------------- constraints
@@ -196,14 +204,14 @@ def _encoded_variables(variables: tuple[Variable, ...], encoding: RegionEncoding
             assert_never(encoding.kind)
 
 
-def _check_region_variables(spec: gr1.Spec, regions: tuple[str, ...]) -> None:
+def _check_region_variables(spec: lowered.Spec, regions: tuple[str, ...]) -> None:
     """Check the pass's input: one region output per map region, in map order."""
     declared = tuple(v.name for v in spec.variables if v.kind == "region")
     if declared != regions:
         raise ValueError(f"the spec's region variables {declared} are not the map's regions {regions}")
 
 
-def _check_bit_names(spec: gr1.Spec, encoding: RegionEncoding) -> None:
+def _check_bit_names(spec: lowered.Spec, encoding: RegionEncoding) -> None:
     """Check that no other variable already has a bit's name (check_names reserves them)."""
     if encoding.kind != "binary":
         return

@@ -1,7 +1,7 @@
 """lower_to_gr1: sentences to the six GR(1) parts, with LTLMoP's tense rule for next.
 
-In: `ir.Spec` (groups expanded, memory desugared) and the map's region names. Out: `gr1.Spec` where each
-region is still a one-hot output of kind "region" and "stay there" is the `Stay` macro; both are
+In: `ir.Spec` (groups expanded, memory desugared) and the map's region names. Out: `lowered.Spec`, where
+each region is still a one-hot output of kind "region" and "stay there" is the `Stay` macro; both are
 removed by encode_regions. The tense rule: inside a safety, the requirement and present-tense
 phrases ("you are in", "you are sensing") read the next step, past tense ("you were in", "you
 sensed") the current one, and a bare name takes the tense of the phrase before it; liveness and
@@ -13,10 +13,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Protocol, assert_never
 
-from compiler import gr1, ir
+from compiler import gr1, ir, lowered
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
-from compiler.parse import RESYNTHESIZE
+from compiler.names import RESYNTHESIZE
 from compiler.passes.check_names import Kind, NameTable
 from compiler.source import Source, Span
 
@@ -57,20 +57,20 @@ class _Context:
 
 @dataclass(slots=True)
 class _Parts:
-    env_init: list[gr1.Conjunct] = field(default_factory=list)
-    env_safety: list[gr1.Conjunct] = field(default_factory=list)
-    env_liveness: list[gr1.Conjunct] = field(default_factory=list)
-    sys_init: list[gr1.Conjunct] = field(default_factory=list)
-    sys_safety: list[gr1.Conjunct] = field(default_factory=list)
-    sys_liveness: list[gr1.Conjunct] = field(default_factory=list)
+    env_init: list[lowered.Conjunct] = field(default_factory=list)
+    env_safety: list[lowered.Conjunct] = field(default_factory=list)
+    env_liveness: list[lowered.Conjunct] = field(default_factory=list)
+    sys_init: list[lowered.Conjunct] = field(default_factory=list)
+    sys_safety: list[lowered.Conjunct] = field(default_factory=list)
+    sys_liveness: list[lowered.Conjunct] = field(default_factory=list)
 
-    def add(self, side: Side, mode: Mode, formula: gr1.Formula, provenance: gr1.Provenance) -> None:
+    def add(self, side: Side, mode: Mode, formula: lowered.Formula, provenance: gr1.Provenance) -> None:
         part = {"init": "init", "safety": "safety", "liveness": "liveness"}[mode]
-        target: list[gr1.Conjunct] = getattr(self, f"{side}_{part}")
-        target.append(gr1.Conjunct(formula, provenance))
+        target: list[lowered.Conjunct] = getattr(self, f"{side}_{part}")
+        target.append(lowered.Conjunct(formula, provenance))
 
 
-def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> gr1.Spec:
+def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnostics) -> lowered.Spec:
     """Translate every sentence and memory rule into GR(1) conjuncts, each with its provenance."""
     header = spec.header
     kinds: dict[str, Kind] = {name: "region" for name in regions}
@@ -113,7 +113,7 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
             sentences.append(
                 gr1.Sentence(sentence.index, source.line_col(sentence.span.start)[0], sentence.text)
             )
-    return gr1.Spec(
+    result = lowered.Spec(
         variables=variables,
         env_init=tuple(parts.env_init),
         env_safety=tuple(parts.env_safety),
@@ -126,6 +126,23 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         resynthesis=tuple(dict.fromkeys(resynthesis)),
         groups=tuple(groups),
     )
+    if not regions and not diagnostics.has_errors:
+        _report_stay_without_map(result, source, diagnostics)
+    return result
+
+
+def _report_stay_without_map(spec: lowered.Spec, source: Source, diagnostics: Diagnostics) -> None:
+    """Without a map no region encoding expands "stay there": report each such conjunct."""
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            if lowered.has_stay(conjunct.formula):
+                diagnostics.error(
+                    "invalid-gr1",
+                    f"{part}: 'stay there' was not expanded in '{lowered.show(conjunct.formula)}'",
+                    source,
+                    conjunct.provenance.span,
+                    "this is a bug in Hindsight; please report it with the spec",
+                )
 
 
 def uses_resynthesize(spec: ir.Spec) -> bool:
@@ -162,7 +179,7 @@ def _lower_memory(
 
 
 def _resynthesis_rules(
-    body: s.ClassicBody, table: NameTable, spec: ir.Spec, diagnostics: Diagnostics
+    body: ir.Body, table: NameTable, spec: ir.Spec, diagnostics: Diagnostics
 ) -> list[gr1.Resynthesis]:
     """`If you are sensing S then do re-synthesize (and add it to G)`: S adds its new region to G."""
     if not isinstance(body, s.IfThen | s.IfAndOnlyIf | s.Requirement):
@@ -189,13 +206,13 @@ def _resynthesis_rules(
     return [gr1.Resynthesis(sensors[0], group)]
 
 
-def _negated_resynthesize(body: s.IfThen | s.IfAndOnlyIf | s.Requirement) -> bool:
+def _negated_resynthesize(body: s.IfThen[ir.Expr] | s.IfAndOnlyIf[ir.Expr] | s.Requirement[ir.Expr]) -> bool:
     req = body.req
     return isinstance(req, s.Safety) and isinstance(req.expr, s.Not)
 
 
 def _lower_sentence(
-    body: s.ClassicBody,
+    body: ir.Body,
     provenance: gr1.Provenance,
     table: NameTable,
     spec: ir.Spec,
@@ -212,7 +229,7 @@ def _lower_sentence(
             formula = _all_of(expr, spec.header.sensors) or _expr(expr, context("init", "env"), False)
             parts.add("env", "init", formula, provenance)
         case s.RobotInit(region, actions):
-            formulas: list[gr1.Formula] = []
+            formulas: list[lowered.Formula] = []
             if region is not None:
                 formulas.append(_expr(region, context("init", "sys"), False))
             if actions is not None:
@@ -261,7 +278,7 @@ def _lower_sentence(
 Connective = Literal["if", "unless", "iff"]
 
 
-def _connect(connective: Connective, cond: gr1.Formula | None, req: gr1.Formula) -> gr1.Formula:
+def _connect(connective: Connective, cond: lowered.Formula | None, req: lowered.Formula) -> lowered.Formula:
     if cond is None:
         return req
     match connective:
@@ -276,8 +293,8 @@ def _connect(connective: Connective, cond: gr1.Formula | None, req: gr1.Formula)
 
 
 def _lower_conditional(
-    cond: s.Expr | None,
-    req: s.Req,
+    cond: ir.Expr | None,
+    req: ir.Req,
     connective: Connective,
     provenance: gr1.Provenance,
     parts: _Parts,
@@ -301,7 +318,7 @@ def _lower_conditional(
         case s.StayThere():
             ctx = context("safety", "sys")
             condition = None if cond is None else _expr(cond, ctx.fresh(False), False)
-            parts.add("sys", "safety", _connect(connective, condition, gr1.Stay()), provenance)
+            parts.add("sys", "safety", _connect(connective, condition, lowered.Stay()), provenance)
         case s.GoToAndStay(expr):
             if connective == "iff":
                 ctx = context("safety", "sys")
@@ -329,7 +346,7 @@ def _lower_conditional(
             live_ctx = context("liveness", "sys")
             condition = None if cond is None else _expr(cond, live_ctx.fresh(False), False)
             target = _expr(expr, live_ctx.fresh(False), False)
-            stay = gr1.Implies(target, gr1.Stay())
+            stay = gr1.Implies(target, lowered.Stay())
             parts.add("sys", "safety", _connect(connective, condition, stay), provenance)
             parts.add("sys", "liveness", _connect(connective, condition, target), provenance)
         case _:
@@ -340,7 +357,7 @@ class _ContextFactory(Protocol):
     def __call__(self, mode: Mode, side: Side, *, sensors_next: bool = False) -> _Context: ...
 
 
-def _side(expr: s.Expr, word: s.Side, ctx: _Context) -> Side:
+def _side(expr: ir.Expr, word: s.Side, ctx: _Context) -> Side:
     """Return who a requirement binds: fixed by its keyword, else by its first proposition."""
     if word != "auto":
         return word
@@ -353,7 +370,7 @@ def _side(expr: s.Expr, word: s.Side, ctx: _Context) -> Side:
     return "sys"
 
 
-def _check_env_requirement(expr: s.Expr, ctx: _Context) -> None:
+def _check_env_requirement(expr: ir.Expr, ctx: _Context) -> None:
     """An environment requirement constrains sensors only; a robot name there is an error."""
     for name in s.names(expr):
         if ctx.table.kind(name.name) in ROBOT_KINDS:
@@ -367,7 +384,7 @@ def _check_env_requirement(expr: s.Expr, ctx: _Context) -> None:
             )
 
 
-def _all_of(expr: s.Expr, names: tuple[s.Declared, ...]) -> gr1.Formula | None:
+def _all_of(expr: ir.Expr, names: tuple[s.Declared, ...]) -> lowered.Formula | None:
     """`starts with true` / `false`: every listed proposition true or false; None for other forms."""
     if not isinstance(expr, s.Bool):
         return None
@@ -375,7 +392,7 @@ def _all_of(expr: s.Expr, names: tuple[s.Declared, ...]) -> gr1.Formula | None:
     return gr1.conj(atom if expr.value else gr1.Not(atom) for atom in atoms)
 
 
-def _expr(expr: s.Expr, ctx: _Context, default_next: bool) -> gr1.Formula:
+def _expr(expr: ir.Expr, ctx: _Context, default_next: bool) -> lowered.Formula:
     """Translate an expression; `ctx.tense` carries the tense of the last phrase seen (mutated)."""
     match expr:
         case s.Name(name):
@@ -419,14 +436,6 @@ def _expr(expr: s.Expr, ctx: _Context, default_next: bool) -> gr1.Formula:
             return gr1.And((x, gr1.Not(gr1.Next(x))))
         case s.AddTo():
             return gr1.TRUE  # not a proposition: it tells the runtime where a new region goes
-        case s.Quantified() | s.Perfect():
-            ctx.diagnostics.error(
-                "internal-error",
-                "quantifiers and perfect tense should have been removed",
-                ctx.source,
-                expr.span,
-            )
-            return gr1.FALSE
         case s.Not(arg):
             return gr1.Not(_expr(arg, ctx, default_next))
         case s.And(left, right):
@@ -441,7 +450,7 @@ def _expr(expr: s.Expr, ctx: _Context, default_next: bool) -> gr1.Formula:
             assert_never(expr)
 
 
-def _atom(name: str, next_step: bool, span: Span, ctx: _Context) -> gr1.Formula:
+def _atom(name: str, next_step: bool, span: Span, ctx: _Context) -> lowered.Formula:
     var = gr1.Var(name)
     if not next_step or ctx.mode != "safety":
         return var

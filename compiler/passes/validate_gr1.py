@@ -2,7 +2,7 @@
 
 In: an encoded `gr1.Spec`. Out: the same spec. Each violation is a bug of an earlier pass (user errors
 are reported before lowering), reported as `invalid-gr1` at the sentence the conjunct came from.
-Rules: every variable is declared; no `Stay` is left; init has no next; safety has at most one level
+Rules (`Stay` is gone by type): every variable is declared; init has no next; safety has at most one level
 of next and an environment safety primes inputs only; liveness reads the current step only.
 """
 
@@ -18,8 +18,6 @@ def fragment_problems(spec: gr1.Spec, part: gr1.Part, conjunct: gr1.Conjunct) ->
     declared = {v.name: v for v in spec.variables}
     problems: list[str] = []
     formula = conjunct.formula
-    if _has_stay(formula):
-        problems.append("'stay there' was not expanded")
     for name, primed in gr1.atoms(formula):
         variable = declared.get(name)
         if variable is None:
@@ -49,18 +47,3 @@ def validate_gr1(spec: gr1.Spec, source: Source, diagnostics: Diagnostics) -> gr
                     "this is a bug in Hindsight; please report it with the spec",
                 )
     return spec
-
-
-def _has_stay(formula: gr1.Formula) -> bool:
-    match formula:
-        case gr1.Stay():
-            return True
-        case gr1.Const() | gr1.Var():
-            return False
-        case gr1.Next(arg) | gr1.Not(arg):
-            return _has_stay(arg)
-        case gr1.And(args) | gr1.Or(args):
-            return any(_has_stay(arg) for arg in args)
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return _has_stay(left) or _has_stay(right)
-    return False
