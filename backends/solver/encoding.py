@@ -235,7 +235,7 @@ def _translate_recursive(
             u = _translate_recursive(bdd, left, is_primed, memo).equiv(
                 _translate_recursive(bdd, right, is_primed, memo)
             )
-        case gr1.Const() | gr1.Stay():
+        case gr1.Const():
             u = _combine(bdd, node, is_primed, [])
         case _:
             assert_never(node)
@@ -258,37 +258,9 @@ def _cube(args: tuple[gr1.Formula, ...], is_primed: bool) -> dict[str, bool] | N
 
 
 def _translate_iterative(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
-    stack: list[tuple[gr1.Formula, bool, bool]] = [(formula, False, False)]
-    while stack:
-        node, is_primed, expanded = stack.pop()
-        key = (id(node), is_primed)
-        if key in memo:
-            continue
-        children = _children(node, is_primed)
-        if not expanded and children:
-            stack.append((node, is_primed, True))
-            stack.extend((child, child_primed, False) for child, child_primed in children)
-            continue
-        memo[key] = _combine(bdd, node, is_primed, [memo[(id(c), p)] for c, p in children])
+    for node, is_primed, operands in gr1.post_order(formula, memo):
+        memo[id(node), is_primed] = _combine(bdd, node, is_primed, [memo[id(c), p] for c, p in operands])
     return memo[(id(formula), False)]
-
-
-def _children(node: gr1.Formula, is_primed: bool) -> list[tuple[gr1.Formula, bool]]:
-    match node:
-        case gr1.Const() | gr1.Var():
-            return []
-        case gr1.Next(arg):
-            return [(arg, True)]
-        case gr1.Not(arg):
-            return [(arg, is_primed)]
-        case gr1.And(args) | gr1.Or(args):
-            return [(arg, is_primed) for arg in args]
-        case gr1.Implies(left, right) | gr1.Iff(left, right):
-            return [(left, is_primed), (right, is_primed)]
-        case gr1.Stay():
-            raise AssertionError("STAY must be expanded by encode_regions before solving")
-        case _:
-            assert_never(node)
 
 
 def _combine(bdd: BDD, node: gr1.Formula, is_primed: bool, values: list[Function]) -> Function:
@@ -315,7 +287,5 @@ def _combine(bdd: BDD, node: gr1.Formula, is_primed: bool, values: list[Function
             return ~values[0] | values[1]
         case gr1.Iff():
             return values[0].equiv(values[1])
-        case gr1.Stay():
-            raise AssertionError("STAY must be expanded by encode_regions before solving")
         case _:
             assert_never(node)
