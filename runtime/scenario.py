@@ -20,9 +20,10 @@ from shapely import Polygon
 
 from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, did_you_mean
+from compiler.ltlmop.project import compile_project, is_ltlmop_spec
 from compiler.pipeline import Compilation, compile_file
 from compiler.source import Source, Span
-from compiler.yaml_nodes import (
+from compiler.yaml_reader import (
     error_offset,
     has_misspelt_key,
     node_span,
@@ -215,7 +216,8 @@ def _compile(reader: _Reader, node: yaml.Node | None) -> Compilation | None:
         )
         return None
     try:
-        compilation = compile_file(path)
+        text = path.read_text(encoding="utf-8")  # an LTLMoP project runs as it is (issue 10)
+        compilation = compile_project(Source(str(path), text)) if is_ltlmop_spec(text) else compile_file(path)
     except CompileError as error:
         reader.diagnostics.extend(error.diagnostics)
         reader.errors += 1
