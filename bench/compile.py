@@ -21,7 +21,7 @@ if str(ROOT) not in sys.path:
 
 from backends import TARGETS  # noqa: E402 - after making the repository importable
 from compiler.diagnostics import CompileError, Diagnostics, render_all  # noqa: E402
-from compiler.pipeline import PASSES, Unit, compile_source  # noqa: E402
+from compiler.pipeline import PASSES, Stage, Validated, compile_source  # noqa: E402
 from compiler.source import Source  # noqa: E402
 
 ROWS, COLUMNS = 5, 10
@@ -87,17 +87,17 @@ def spec_text(sentences: int) -> str:
 def timed_stages(source: Source) -> Iterator[tuple[str, float]]:
     """Run each pass, then each text backend, yielding (stage, seconds)."""
     diagnostics = Diagnostics()
-    unit = Unit(source)
-    for name, step in PASSES:
+    stage: Stage = source
+    for name, step, _ in PASSES:
         start = time.process_time()
-        unit = step(unit, diagnostics, _read)
+        stage = step(stage, diagnostics, _read)
         yield name, time.process_time() - start
         if diagnostics.has_errors:
             raise CompileError(diagnostics.items)
-    assert unit.gr1 is not None
+    assert isinstance(stage, Validated)
     for target, (emit, _) in TARGETS.items():
         start = time.process_time()
-        emit(unit.gr1)
+        emit(stage.spec)
         yield f"emit {target}", time.process_time() - start
 
 

@@ -1,12 +1,15 @@
-"""The pipeline: the ordered list of passes from a spec file to an encoded GR(1) spec.
+"""The pipeline: the ordered chain of passes from a spec file to a validated GR(1) spec.
 
-    parse -> check_names -> expand_groups -> desugar_memory -> lower_to_gr1 -> encode_regions
-          -> validate_gr1
+    Source --parse--> Parsed --check_names--> Checked --expand_groups--> Expanded
+           --desugar_memory--> Desugared --lower_to_gr1 (+ collect_resynthesis)--> Lowered
+           --encode_regions--> Encoded --validate_gr1--> Validated
 
-expand_groups and desugar_memory are the thesis's passes (groups and quantifiers, implicit memory). The
-pipeline stops before the next pass when a pass reported an error, and keeps each pass's output as
-a span-free dump for `--dump-after` and the golden files. Reading the map file is the only I/O (and,
-when it is missing, listing its folder for a close name).
+Each stage is a typed value: the compilation `Unit` (the spec's source and the map its header names,
+read by parse: the only I/O, with the folder listing for a close name when the map is missing) and
+the program in that stage's language (`syntax`, `expanded`, `ir`, `lowered`, `gr1`). `CHAIN` states the
+chain, and mypy checks that each pass takes what the one before it gives. The pipeline stops before
+the next pass when a pass reported an error, and keeps each pass's output as a span-free dump for
+`--dump-after` and the golden files.
 """
 
 from __future__ import annotations
@@ -15,12 +18,14 @@ import difflib
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any, Generic, NamedTuple, TypeAlias, TypeVar
 
-from compiler import gr1, ir, lowered, map_reader, maps
+from compiler import expanded, gr1, ir, lowered, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.parse import parse
 from compiler.passes.check_names import check_names
+from compiler.passes.collect_resynthesis import collect_resynthesis
 from compiler.passes.desugar_memory import desugar_memory
 from compiler.passes.encode_regions import encode_regions
 from compiler.passes.expand_groups import expand_groups
@@ -28,130 +33,225 @@ from compiler.passes.lower_to_gr1 import lower_to_gr1
 from compiler.passes.validate_gr1 import validate_gr1
 from compiler.source import Source
 
+# ---------------------------------------------------------------- the stages
+
 
 @dataclass(frozen=True, slots=True)
 class Unit:
-    """What the passes work on: the spec's source, its syntax, its map, its lowered GR(1), its GR(1)."""
+    """The compilation unit: the spec's source and the map its header names (None: it names none)."""
 
     source: Source
-    syntax: s.Spec | None = None
-    world: maps.Map | None = None
-    ir: ir.Spec | None = None
-    lowered: lowered.Spec | None = None
-    gr1: gr1.Spec | None = None
+    world: maps.Map | None
 
     @property
     def regions(self) -> tuple[str, ...]:
         return self.world.names if self.world is not None else ()
 
 
-ReadFile = Callable[[Path], str]
-Step = Callable[[Unit, Diagnostics, ReadFile], Unit]
-
-
-def _parse(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    spec = parse(unit.source, diagnostics)
-    return replace(unit, syntax=spec, world=_load_map(spec, diagnostics, read))
-
-
-def _check_names(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.syntax is not None
-    return replace(unit, syntax=check_names(unit.syntax, unit.regions, diagnostics))
-
-
-def _expand_groups(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.syntax is not None
-    return replace(unit, syntax=expand_groups(unit.syntax, diagnostics))
-
-
-def _desugar_memory(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.syntax is not None
-    return replace(unit, ir=desugar_memory(unit.syntax, diagnostics))
-
-
-def _lower_to_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.ir is not None
-    return replace(unit, lowered=lower_to_gr1(unit.ir, unit.regions, diagnostics))
-
-
-def _encode_regions(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.lowered is not None and unit.syntax is not None
-    return replace(unit, gr1=encode_regions(unit.lowered, unit.world, unit.syntax.header.encoding))
-
-
-def _validate_gr1(unit: Unit, diagnostics: Diagnostics, read: ReadFile) -> Unit:
-    assert unit.gr1 is not None
-    return replace(unit, gr1=validate_gr1(unit.gr1, unit.source, diagnostics))
-
-
-PASSES: tuple[tuple[str, Step], ...] = (
-    ("parse", _parse),
-    ("check_names", _check_names),
-    ("expand_groups", _expand_groups),
-    ("desugar_memory", _desugar_memory),
-    ("lower_to_gr1", _lower_to_gr1),
-    ("encode_regions", _encode_regions),
-    ("validate_gr1", _validate_gr1),
-)
-PASS_NAMES = tuple(name for name, _ in PASSES)
+@dataclass(frozen=True, slots=True)
+class Parsed:
+    unit: Unit
+    syntax: s.Spec
 
 
 @dataclass(frozen=True, slots=True)
-class Compilation:
-    """A successful compilation: the GR(1) spec, the pass dumps and the warnings."""
+class Checked:
+    """The surface program once every name is known and fits its phrase."""
 
     unit: Unit
+    syntax: s.Spec
+
+
+@dataclass(frozen=True, slots=True)
+class Expanded:
+    unit: Unit
+    spec: expanded.Spec
+
+
+@dataclass(frozen=True, slots=True)
+class Desugared:
+    unit: Unit
+    spec: ir.Spec
+
+
+@dataclass(frozen=True, slots=True)
+class Lowered:
+    unit: Unit
+    spec: lowered.Spec
+    encoding: s.Encoding  # the header's region encoding, for encode_regions
+
+
+@dataclass(frozen=True, slots=True)
+class Encoded:
+    unit: Unit
     spec: gr1.Spec
-    dumps: tuple[tuple[str, str], ...]
-    diagnostics: tuple[Diagnostic, ...]
-
-    @property
-    def lowered(self) -> lowered.Spec:
-        """Return the spec as lower_to_gr1 left it (for a compilation stopped after that pass)."""
-        assert self.unit.lowered is not None, "the compilation stopped before lower_to_gr1"
-        return self.unit.lowered
 
 
-def dump_unit(unit: Unit) -> str:
-    """Print the program as it stands: GR(1) once lowered, else the syntax tree."""
-    if unit.gr1 is not None:
-        return gr1.dump(unit.gr1)
-    if unit.lowered is not None:
-        return lowered.dump(unit.lowered)
-    if unit.ir is not None:
-        return ir.dump(unit.ir)
-    assert unit.syntax is not None
-    return s.dump(unit.syntax) + "\n"
+@dataclass(frozen=True, slots=True)
+class Validated:
+    unit: Unit
+    spec: gr1.Spec
 
 
-Rewrite = Callable[[str, Unit], Unit]  # (the next pass's name, the unit it is about to get) -> that unit
+Stage: TypeAlias = Source | Parsed | Checked | Expanded | Desugared | Lowered | Encoded | Validated
+ReadFile = Callable[[Path], str]
+
+# ---------------------------------------------------------------- the passes on stages
+
+
+def _parse(source: Source, diagnostics: Diagnostics, read: ReadFile) -> Parsed:
+    spec = parse(source, diagnostics)
+    return Parsed(Unit(source, _load_map(spec, diagnostics, read)), spec)
+
+
+def _check_names(stage: Parsed, diagnostics: Diagnostics, read: ReadFile) -> Checked:
+    return Checked(stage.unit, check_names(stage.syntax, stage.unit.regions, diagnostics))
+
+
+def _expand_groups(stage: Checked, diagnostics: Diagnostics, read: ReadFile) -> Expanded:
+    return Expanded(stage.unit, expand_groups(stage.syntax, diagnostics))
+
+
+def _desugar_memory(stage: Expanded, diagnostics: Diagnostics, read: ReadFile) -> Desugared:
+    return Desugared(stage.unit, desugar_memory(stage.spec, diagnostics))
+
+
+def _lower_to_gr1(stage: Desugared, diagnostics: Diagnostics, read: ReadFile) -> Lowered:
+    spec = lower_to_gr1(stage.spec, stage.unit.regions, diagnostics)
+    rules = collect_resynthesis(stage.spec, diagnostics)
+    return Lowered(stage.unit, replace(spec, resynthesis=rules), stage.spec.header.encoding)
+
+
+def _encode_regions(stage: Lowered, diagnostics: Diagnostics, read: ReadFile) -> Encoded:
+    return Encoded(stage.unit, encode_regions(stage.spec, stage.unit.world, stage.encoding))
+
+
+def _validate_gr1(stage: Encoded, diagnostics: Diagnostics, read: ReadFile) -> Validated:
+    return Validated(stage.unit, validate_gr1(stage.spec, stage.unit.source, diagnostics))
+
+
+# ---------------------------------------------------------------- the chain
+
+In = TypeVar("In", bound=Stage)
+Out = TypeVar("Out")
+Step = Callable[[Any, Diagnostics, ReadFile], Stage]
+
+
+class Pass(NamedTuple):
+    """A named pass: `step` takes the stage the pass before it gives (`accepts`) to the next one."""
+
+    name: str
+    step: Step
+    accepts: type
+
+
+class Chain(Generic[Out]):
+    """The passes so far and the type of the stage they end in; `then` adds one that takes that stage."""
+
+    def __init__(self, passes: tuple[Pass, ...], ends_in: type[Out]) -> None:
+        self.passes = passes
+        self.ends_in = ends_in
+
+    def then(self, name: str, step: Callable[[Out, Diagnostics, ReadFile], In], gives: type[In]) -> Chain[In]:
+        return Chain((*self.passes, Pass(name, step, self.ends_in)), gives)
+
+
+CHAIN = (
+    Chain((), Source)
+    .then("parse", _parse, Parsed)
+    .then("check_names", _check_names, Checked)
+    .then("expand_groups", _expand_groups, Expanded)
+    .then("desugar_memory", _desugar_memory, Desugared)
+    .then("lower_to_gr1", _lower_to_gr1, Lowered)
+    .then("encode_regions", _encode_regions, Encoded)
+    .then("validate_gr1", _validate_gr1, Validated)
+)
+PASSES: tuple[Pass, ...] = CHAIN.passes
+PASS_NAMES = tuple(p.name for p in PASSES)
+
+
+def dump_stage(stage: Stage) -> str:
+    """Print the program as a stage holds it, span-free: the syntax tree, the IR, or the GR(1) spec."""
+    match stage:
+        case Source():
+            return stage.text
+        case Parsed(_, spec) | Checked(_, spec):
+            return s.dump(spec) + "\n"
+        case Expanded(_, spec):
+            return s.dump(spec) + "\n"
+        case Desugared(_, spec):
+            return ir.dump(spec)
+        case Lowered(_, spec):
+            return lowered.dump(spec)
+        case Encoded(_, spec) | Validated(_, spec):
+            return gr1.dump(spec)
+    raise AssertionError(f"unexpected stage {stage!r}")
 
 
 def run_passes(
-    unit: Unit,
+    stage: Stage,
     diagnostics: Diagnostics,
     read: ReadFile,
     *,
     start: str = PASS_NAMES[0],
     stop_after: str | None = None,
-    before: Rewrite | None = None,
-) -> tuple[Unit, tuple[tuple[str, str], ...]]:
-    """Run the passes from `start` (to `stop_after`), dumping after each; raise CompileError on an error.
+) -> tuple[tuple[Stage, ...], tuple[tuple[str, str], ...]]:
+    """Run the passes from `start` (to `stop_after`) on the stage `start` takes, dumping after each.
 
-    `before` may rewrite the unit just before a pass (re-synthesis puts its new initial state and goal
-    order in before `validate_gr1`, so the result is validated like any other).
+    Return every stage reached and the dumps; raise CompileError when a pass reported an error.
     """
+    stages: list[Stage] = []
     dumps: list[tuple[str, str]] = []
-    for name, step in PASSES[PASS_NAMES.index(start) :]:
-        if before is not None:
-            unit = before(name, unit)
-        unit = step(unit, diagnostics, read)
+    for name, step, accepts in PASSES[PASS_NAMES.index(start) :]:
+        if not isinstance(stage, accepts):
+            raise TypeError(f"{name} takes a {accepts.__name__} stage, not a {type(stage).__name__}")
+        stage = step(stage, diagnostics, read)
         if diagnostics.has_errors:
             raise CompileError(diagnostics.items)
-        dumps.append((name, dump_unit(unit)))
+        stages.append(stage)
+        dumps.append((name, dump_stage(stage)))
         if name == stop_after:
             break
-    return unit, tuple(dumps)
+    return tuple(stages), tuple(dumps)
+
+
+# ---------------------------------------------------------------- compiling
+
+
+StageT = TypeVar("StageT", Parsed, Checked, Expanded, Desugared, Lowered, Encoded, Validated)
+
+
+@dataclass(frozen=True, slots=True)
+class Compilation:
+    """A successful compilation: its unit, the GR(1) spec, each stage reached, the dumps, the warnings."""
+
+    unit: Unit
+    spec: gr1.Spec
+    stages: tuple[Stage, ...]
+    dumps: tuple[tuple[str, str], ...]
+    diagnostics: tuple[Diagnostic, ...]
+
+    def stage(self, kind: type[StageT]) -> StageT:
+        """Return the stage of that kind (ValueError if the compilation stopped before it)."""
+        for stage in self.stages:
+            if isinstance(stage, kind):
+                return stage
+        raise ValueError(f"the compilation stopped before its {kind.__name__} stage")
+
+    @property
+    def lowered(self) -> lowered.Spec:
+        """Return the spec as lower_to_gr1 left it (also for a compilation stopped after that pass)."""
+        return self.stage(Lowered).spec
+
+
+def compilation_of(
+    stages: tuple[Stage, ...], dumps: tuple[tuple[str, str], ...], diagnostics: Diagnostics, name: str
+) -> Compilation:
+    """Return the compilation a run of the passes reached, its GR(1) spec named `name`."""
+    last = stages[-1]
+    assert not isinstance(last, Source), "a run of the passes starts after its first stage"
+    spec = replace(last.spec, name=name) if isinstance(last, Encoded | Validated) else gr1.Spec(())
+    return Compilation(last.unit, spec, stages, dumps, diagnostics.items)
 
 
 def compile_source(
@@ -160,10 +260,8 @@ def compile_source(
     """Run the passes on a spec; raise CompileError with every diagnostic if one reports an error."""
     diagnostics = Diagnostics()
     reader = read if read is not None else _read_file
-    unit, dumps = run_passes(Unit(source), diagnostics, reader, stop_after=stop_after)
-    name = unit.syntax.source.path if unit.syntax else source.path
-    spec = replace(unit.gr1, name=Path(name).stem) if unit.gr1 is not None else gr1.Spec(())
-    return Compilation(unit, spec, dumps, diagnostics.items)
+    stages, dumps = run_passes(source, diagnostics, reader, stop_after=stop_after)
+    return compilation_of(stages, dumps, diagnostics, Path(source.path).stem)
 
 
 def compile_file(path: str | Path) -> Compilation:

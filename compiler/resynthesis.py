@@ -3,11 +3,15 @@ the mission the robot resumes with out.
 
 In: a `Compilation`, the `Discovery` (the new region's polygon and the new-region sensor that found it)
 and the `Snapshot` of the executing automaton (region, outputs, sensors, goal number). Out: a normal
-`Compilation` of the same spec text over the grown map, with the region added to the group the sensor's
+`Compilation` of the same mission over the grown map, with the region added to the group the sensor's
 rule names (so `all G`, `any G`, `each G` range over it), the snapshot as the only initial state (the
 sensor and `resynthesize` reset to false) and the goals in Algorithm 3's order for the header's
 `exploration`. A bad discovery is a diagnostic (`CompileError`); a snapshot that does not fit the
 compilation is a bug of the caller (`ValueError`).
+
+Three steps around the pipeline's own passes, nothing re-parsed: `grow_mission` (the compilation's
+checked program and map, grown: a `Parsed` stage again, since the new region is a new name) runs
+through the passes to `encode_regions`; `restart` rewrites that encoded spec; `validate_gr1` checks it.
 """
 
 from __future__ import annotations
@@ -19,9 +23,18 @@ from typing import assert_never
 from compiler import gr1, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostics
-from compiler.parse import RESYNTHESIZE, parse
+from compiler.names import RESYNTHESIZE
 from compiler.passes.encode_regions import region_cubes
-from compiler.pipeline import Compilation, Unit, dump_unit, run_passes
+from compiler.pipeline import (
+    Checked,
+    Compilation,
+    Encoded,
+    Parsed,
+    Unit,
+    compilation_of,
+    dump_stage,
+    run_passes,
+)
 from compiler.source import Source, Span
 
 SNAPSHOT_KINDS = frozenset({"action", "custom", "memory", "resynthesize"})  # outputs a snapshot records
@@ -71,35 +84,28 @@ def resynthesize_spec(compilation: Compilation, discovery: Discovery, snapshot: 
     """Return the mission with the region added to the map and to its group, the current state as the
     initial condition, and the goals reordered by the header's exploration setting (Algorithm 3)."""
     old = compilation.spec
-    unit = compilation.unit
-    if unit.world is None:
+    world = compilation.unit.world
+    if world is None:
         raise ValueError("only a spec with a map can discover regions")
     rule = _rule(old, discovery.sensor)
-    check_snapshot(old, unit.world, snapshot)
+    check_snapshot(old, world, snapshot)
     diagnostics = Diagnostics()
-    world = _grow_map(unit.world, old, discovery, diagnostics)
-    if world is None:
+    grown = grow_mission(compilation.stage(Checked), old, rule, discovery, diagnostics)
+    if grown is None:
         raise CompileError(diagnostics.items)
-    groups = dict(old.groups)
-    if rule.group is not None:
-        groups[rule.group] = (*groups[rule.group], discovery.region.name)
-    syntax = grow_groups(parse(unit.source, diagnostics), groups)
-    exploration = syntax.header.exploration
-    grown = Unit(unit.source, syntax=syntax, world=world)
-
-    def restarted(name: str, before: Unit) -> Unit:
-        if name != "validate_gr1":
-            return before
-        assert before.gr1 is not None
-        return replace(before, gr1=restart(before.gr1, old, discovery.sensor, snapshot, exploration))
-
-    grown, dumps = run_passes(grown, diagnostics, _no_files, start="check_names", before=restarted)
-    assert grown.gr1 is not None
-    return Compilation(
-        grown,
-        replace(grown.gr1, name=old.name),
-        (("parse", dump_unit(Unit(unit.source, syntax))), *dumps),
-        diagnostics.items,
+    stages, dumps = run_passes(
+        grown, diagnostics, _no_files, start="check_names", stop_after="encode_regions"
+    )
+    encoded = stages[-1]
+    assert isinstance(encoded, Encoded)
+    exploration = grown.syntax.header.exploration
+    restarted = Encoded(encoded.unit, restart(encoded.spec, old, discovery.sensor, snapshot, exploration))
+    validated, validated_dumps = run_passes(restarted, diagnostics, _no_files, start="validate_gr1")
+    return compilation_of(
+        (grown, *stages, *validated),
+        (("parse", dump_stage(grown)), *dumps, *validated_dumps),
+        diagnostics,
+        old.name,
     )
 
 
@@ -140,12 +146,31 @@ def check_snapshot(spec: gr1.Spec, world: maps.Map, snapshot: Snapshot) -> None:
 # ---------------------------------------------------------------- the map and the groups (Section 4.2.2)
 
 
+def grow_mission(
+    checked: Checked, spec: gr1.Spec, rule: gr1.Resynthesis, discovery: Discovery, diagnostics: Diagnostics
+) -> Parsed | None:
+    """Return the checked program over the map with the discovered region, in the rule's group too.
+
+    The result is a `Parsed` stage: the region is a new name, so check_names runs again. None after
+    reporting why the region cannot join the map.
+    """
+    world = checked.unit.world
+    assert world is not None, "only a spec with a map can discover regions"
+    grown = _grow_map(world, spec, discovery, diagnostics)
+    if grown is None:
+        return None
+    groups = dict(spec.groups)
+    if rule.group is not None:
+        groups[rule.group] = (*groups[rule.group], discovery.region.name)
+    return Parsed(Unit(checked.unit.source, grown), grow_groups(checked.syntax, groups))
+
+
 def _grow_map(
     world: maps.Map, spec: gr1.Spec, discovery: Discovery, diagnostics: Diagnostics
 ) -> maps.Map | None:
     """Return the map with the discovered region, or None after reporting why it cannot join."""
     source, region = _described(discovery)
-    taken = {v.name: v.kind for v in spec.variables if v.kind not in ("region", "region_bit")}
+    taken: dict[str, str] = {v.name: v.kind for v in spec.variables if v.kind not in ("region", "region_bit")}
     taken.update({name: "group" for name, _ in spec.groups})
     if region.name in taken:
         diagnostics.error(
@@ -185,7 +210,7 @@ def _described(discovery: Discovery) -> tuple[Source, maps.Region]:
 
 
 def grow_groups(spec: s.Spec, groups: Mapping[str, tuple[str, ...]]) -> s.Spec:
-    """Return the parsed spec with each `Group G is ...` listing `groups[G]` (a grown group's text too)."""
+    """Return the spec with each `Group G is ...` listing `groups[G]` (a grown group's text too)."""
 
     def grow(sentence: s.Sentence) -> s.Sentence:
         body = sentence.body

@@ -25,7 +25,6 @@ class (`Not`, `Safety`, `Sentence`) means the surface language. The traversal ki
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Generic, Literal, TypeAlias, Union
 
@@ -411,83 +410,3 @@ def _inline(node: object) -> str:
             return f"{type(node).__name__}({', '.join(args)})"
         case _:
             return repr(node)
-
-
-# ---------------------------------------------------------------- walking
-
-
-def names(expr: Expr) -> list[Name]:
-    """Return the proposition names of an expression, left to right (groups of quantifiers excluded)."""
-    match expr:
-        case Name():
-            return [expr]
-        case Bool() | Quantified() | AddTo():
-            return []
-        case Edge(_, name):
-            return [name]
-        case Phrase(_, _, _, arg) | Perfect(_, _, arg) | Not(arg):
-            return names(arg)
-        case And(left, right) | Or(left, right) | Implies(left, right) | Iff(left, right):
-            return names(left) + names(right)
-    raise AssertionError(f"unexpected expression {expr!r}")
-
-
-def added_groups(expr: Expr) -> list[AddTo]:
-    """Return the `add to G` phrases of an expression, left to right."""
-    match expr:
-        case AddTo():
-            return [expr]
-        case Name() | Bool() | Quantified() | Edge():
-            return []
-        case Phrase(_, _, _, arg) | Perfect(_, _, arg) | Not(arg):
-            return added_groups(arg)
-        case And(left, right) | Or(left, right) | Implies(left, right) | Iff(left, right):
-            return added_groups(left) + added_groups(right)
-    raise AssertionError(f"unexpected expression {expr!r}")
-
-
-def req_expr(req: Req) -> Expr | None:
-    """Return the expression a requirement is about (None for `stay there`)."""
-    match req:
-        case Safety(expr) | Liveness(expr) | GoToAndStay(expr):
-            return expr
-        case StayThere():
-            return None
-    raise AssertionError(f"unexpected requirement {req!r}")
-
-
-def map_req(req: Req, rewrite: Callable[[Expr], Expr]) -> Req:
-    """Rebuild a requirement with its expression rewritten (`stay there` has none)."""
-    match req:
-        case Safety(expr) | Liveness(expr) | GoToAndStay(expr):
-            return dataclasses.replace(req, expr=rewrite(expr))
-        case StayThere():
-            return req
-    raise AssertionError(f"unexpected requirement {req!r}")
-
-
-def body_exprs(body: Body) -> list[Expr]:
-    """Return every expression of a sentence, in source order (set/reset and toggle targets included)."""
-    found: list[Expr | None]
-    match body:
-        case EnvInit(expr):
-            found = [expr]
-        case RobotInit(region, actions):
-            found = [region, actions]
-        case Requirement(req):
-            found = [req_expr(req)]
-        case IfThen(cond, req):
-            found = [cond, req_expr(req)]
-        case Unless(req, cond) | IfAndOnlyIf(req, cond):
-            found = [req_expr(req), cond]
-        case SetReset(target, set_, reset):
-            found = [target, set_, reset]
-        case Toggle(target, trigger):
-            found = [target, trigger]
-        case Memory(_, cond, req, until):
-            found = [cond, req_expr(req), until]
-        case GroupDef(name, members):
-            found = [name, *members]
-        case _:
-            raise AssertionError(f"unexpected sentence {body!r}")
-    return [expr for expr in found if expr is not None]

@@ -12,11 +12,24 @@ from pathlib import Path
 from typing import Any, assert_never
 
 from compiler import gr1
+from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
 from compiler.passes.check_names import check_names
 from compiler.passes.encode_regions import expand_stay
 from compiler.passes.validate_gr1 import fragment_problems
-from compiler.pipeline import PASSES, Compilation, Unit, dump_unit
+from compiler.pipeline import (
+    PASSES,
+    Checked,
+    Compilation,
+    Desugared,
+    Encoded,
+    Expanded,
+    Lowered,
+    Parsed,
+    Stage,
+    Validated,
+    dump_stage,
+)
 from compiler.source import Source
 
 
@@ -33,29 +46,40 @@ def check_passes(source: Source, compilation: Compilation) -> list[str]:
     problems: list[str] = []
     dumps = dict(compilation.dumps)
     diagnostics = Diagnostics()
-    unit = Unit(source)
-    for name, step in PASSES:
-        unit = step(unit, diagnostics, _read)
+    stage: Stage = source
+    for name, step, _ in PASSES:
+        stage = step(stage, diagnostics, _read)
         if diagnostics.has_errors:
             return [f"after {name}: the second run reported errors the first did not"]
-        problems += [f"after {name}: {problem}" for problem in validate_unit(unit)]
-        if dump_unit(unit) != dumps.get(name):
+        problems += [f"after {name}: {problem}" for problem in validate_unit(stage)]
+        if dump_stage(stage) != dumps.get(name):
             problems.append(f"after {name}: the dump differs between two runs")
     return problems
 
 
-def validate_unit(unit: Unit) -> list[str]:
+def validate_unit(stage: Stage) -> list[str]:
     """Return what is wrong with one pass's output in its own language."""
-    if unit.gr1 is None:
-        assert unit.syntax is not None
-        again = Diagnostics()
-        check_names(unit.syntax, unit.regions, again)
-        return [
-            f"name check fails: {item.code}: {item.message}"
-            for item in again.items
-            if item.severity == "error"
-        ]
-    spec = unit.gr1
+    match stage:
+        case Parsed(unit, syntax) | Checked(unit, syntax):
+            return _name_problems(syntax, unit.regions)
+        case Expanded(unit, spec):
+            return _name_problems(spec, unit.regions)
+        case Desugared() | Lowered():
+            return []  # no validator of their own yet (the IR's names are the expanded program's)
+        case Encoded(_, spec) | Validated(_, spec):
+            return _fragment_problems(spec)
+    return []
+
+
+def _name_problems(syntax: s.Spec, regions: tuple[str, ...]) -> list[str]:
+    again = Diagnostics()
+    check_names(syntax, regions, again)
+    return [
+        f"name check fails: {item.code}: {item.message}" for item in again.items if item.severity == "error"
+    ]
+
+
+def _fragment_problems(spec: gr1.Spec) -> list[str]:
     problems = []
     for part in gr1.PARTS:
         for conjunct in spec.part(part):

@@ -19,7 +19,7 @@ from compiler.diagnostics import CompileError, Diagnostics, render_all
 from compiler.gr1 import Formula, Implies, Next, Not, Or, Var
 from compiler.passes.encode_regions import region_cubes
 from compiler.passes.validate_gr1 import validate_gr1
-from compiler.pipeline import PASS_NAMES, Compilation, compile_file, compile_source
+from compiler.pipeline import PASS_NAMES, Compilation, Validated, compile_file, compile_source
 from compiler.resynthesis import (
     SNAPSHOT_KINDS,
     Discovery,
@@ -247,7 +247,7 @@ def test_the_result_validates_and_is_realizable_and_verified() -> None:
     validate_gr1(result.spec, result.unit.source, diagnostics)
     assert not diagnostics.items
     assert [name for name, _ in result.dumps] == list(PASS_NAMES)
-    assert result.dumps[-1][1] == gr1.dump(result.unit.gr1)  # type: ignore[arg-type]
+    assert result.dumps[-1][1] == gr1.dump(result.stage(Validated).spec)
     assert result.spec.name == "example1_search_and_rescue"
     realizable(result.spec)
 

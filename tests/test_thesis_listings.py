@@ -70,7 +70,7 @@ def test_listing3_and_listing4_differ_only_in_the_dock_memory() -> None:
 
 
 def test_example1_gives_the_thesis_formulas() -> None:
-    spec = compile_file(ROOT / "specs" / "thesis" / "example1_search_and_rescue.spec").unit.gr1
+    spec = compile_file(ROOT / "specs" / "thesis" / "example1_search_and_rescue.spec").spec
     assert spec is not None
     lowered_spec = lowered("example1_search_and_rescue")
     goals = [gr1.show(c.formula) for c in lowered_spec.sys_liveness]

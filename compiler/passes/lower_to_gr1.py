@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal, Protocol, assert_never
 
-from compiler import gr1, ir, lowered
+from compiler import gr1, ir, lowered, walk
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
 from compiler.names import RESYNTHESIZE
@@ -82,7 +82,6 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
     table = NameTable(kinds)
     parts = _Parts()
     groups: list[tuple[str, tuple[str, ...]]] = []
-    resynthesis: list[gr1.Resynthesis] = []
     resynthesize = uses_resynthesize(spec)
     for sentence in spec.sentences:
         origin: gr1.Origin = "quantifier" if sentence.instance else "sentence"
@@ -91,7 +90,6 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         if isinstance(body, s.GroupDef):
             groups.append((body.name.name, tuple(m.name for m in body.members)))
             continue
-        resynthesis.extend(_resynthesis_rules(body, table, spec, diagnostics))
         _lower_sentence(body, provenance, table, spec, parts, diagnostics)
     for memory in spec.memories:
         _lower_memory(memory, table, spec, parts, diagnostics)
@@ -123,7 +121,6 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         sys_liveness=tuple(parts.sys_liveness),
         initial=header.initial,
         sentences=tuple(sentences),
-        resynthesis=tuple(dict.fromkeys(resynthesis)),
         groups=tuple(groups),
     )
     if not regions and not diagnostics.has_errors:
@@ -150,8 +147,8 @@ def uses_resynthesize(spec: ir.Spec) -> bool:
     return any(
         n.name == RESYNTHESIZE
         for sentence in spec.sentences
-        for e in s.body_exprs(sentence.body)
-        for n in s.names(e)
+        for e in walk.body_exprs(sentence.body)
+        for n in walk.names(e)
     )
 
 
@@ -176,39 +173,6 @@ def _lower_memory(
     provenance = gr1.Provenance("memory", memory.sentence, memory.span, note)
     parts.add(side, "init", gr1.Iff(m, initial), provenance)
     parts.add(side, "safety", gr1.Iff(gr1.Next(m), update), provenance)
-
-
-def _resynthesis_rules(
-    body: ir.Body, table: NameTable, spec: ir.Spec, diagnostics: Diagnostics
-) -> list[gr1.Resynthesis]:
-    """`If you are sensing S then do re-synthesize (and add it to G)`: S adds its new region to G."""
-    if not isinstance(body, s.IfThen | s.IfAndOnlyIf | s.Requirement):
-        return []
-    target = s.req_expr(body.req)
-    if target is None or _negated_resynthesize(body):
-        return []
-    groups = s.added_groups(target)
-    if not any(n.name == RESYNTHESIZE for n in s.names(target)):
-        return []
-    cond = body.cond if isinstance(body, s.IfThen | s.IfAndOnlyIf) else None
-    sensors = [n.name for n in s.names(cond) if table.kind(n.name) == "sensor"] if cond else []
-    if not sensors:
-        if groups:
-            diagnostics.error(
-                "add-to-needs-sensor",
-                "'add to' needs a condition naming the sensor that finds the new region",
-                spec.source,
-                groups[0].span,
-                "write 'If you are sensing <new-region sensor> then do re-synthesize and add it to <group>'",
-            )
-        return []
-    group = groups[0].group.name if groups else None
-    return [gr1.Resynthesis(sensors[0], group)]
-
-
-def _negated_resynthesize(body: s.IfThen[ir.Expr] | s.IfAndOnlyIf[ir.Expr] | s.Requirement[ir.Expr]) -> bool:
-    req = body.req
-    return isinstance(req, s.Safety) and isinstance(req.expr, s.Not)
 
 
 def _lower_sentence(
@@ -330,7 +294,9 @@ def _lower_conditional(
                     "write 'If <condition> then go to <region> and stay there'",
                 )
                 return
-            sensors = [n for n in s.names(expr) if context("liveness", "sys").table.kind(n.name) == "sensor"]
+            sensors = [
+                n for n in walk.names(expr) if context("liveness", "sys").table.kind(n.name) == "sensor"
+            ]
             if sensors:
                 ctx = context("liveness", "sys")
                 ctx.diagnostics.error(
@@ -361,7 +327,7 @@ def _side(expr: ir.Expr, word: s.Side, ctx: _Context) -> Side:
     """Return who a requirement binds: fixed by its keyword, else by its first proposition."""
     if word != "auto":
         return word
-    for name in s.names(expr):
+    for name in walk.names(expr):
         kind = ctx.table.kind(name.name)
         if kind == "sensor":
             return "env"
@@ -372,7 +338,7 @@ def _side(expr: ir.Expr, word: s.Side, ctx: _Context) -> Side:
 
 def _check_env_requirement(expr: ir.Expr, ctx: _Context) -> None:
     """An environment requirement constrains sensors only; a robot name there is an error."""
-    for name in s.names(expr):
+    for name in walk.names(expr):
         if ctx.table.kind(name.name) in ROBOT_KINDS:
             ctx.diagnostics.error(
                 "mixed-safety",
