@@ -72,7 +72,7 @@ def test_self_touching_wall_and_spike_are_repaired_and_said() -> None:
     repaired = [d for d in diagnostics.items if d.code == codes.REPAIRED_POLYGON]
     assert len(repaired) == 2
     wall = next(d for d in repaired if "'wall'" in d.message)
-    assert "make_valid turned it into 2 polygons" in wall.message and "(2, 2)" in wall.message
+    assert "make_valid made 2 polygons" in wall.message and "(2, 2)" in wall.message
     assert "east" in result.report and "make_valid" in result.report
     world = loaded(result)
     assert len(world.obstacles) == 2  # the figure eight is two triangles touching at a point

@@ -1,7 +1,8 @@
 """The diagnostic codes of the LTLMoP readers and importer, one table (code -> when it is reported).
 
-Kept apart from the mission compiler's codes: each code here is shown by a fixture under
-`specs/ltlmop/errors/` (an LTLMoP project, not a mission), checked by `tests/test_ltlmop_golden.py`.
+Kept apart from the mission compiler's codes: each is shown by a fixture under `specs/ltlmop/errors/`
+named after it (an LTLMoP project, not a mission; the two warnings of the decomposition by
+`specs/ltlmop/walls` and `specs/ltlmop/gaps`), whose output `tests/test_ltlmop_golden.py` checks.
 """
 
 from __future__ import annotations
@@ -17,7 +18,6 @@ SPEC_SYNTAX = "ltlmop-spec-syntax"
 UNSUPPORTED_PARSER = "ltlmop-unsupported-parser"
 UNKNOWN_SETTING = "ltlmop-unknown-setting"
 REGION_FILE_MISSING = "ltlmop-region-file-missing"
-LTL_SYNTAX = "ltlmop-ltl-syntax"
 
 CODES: dict[str, str] = {
     REGIONS_SYNTAX: "a .regions file that is not in either layout (bad JSON, a bad number, a short line)",
@@ -31,5 +31,4 @@ CODES: dict[str, str] = {
     UNSUPPORTED_PARSER: "a project compiled with LTLMoP's slurp or nltk parser",
     UNKNOWN_SETTING: "(warning) a setting or compile option Hindsight does not know",
     REGION_FILE_MISSING: "the RegionFile of a project cannot be read",
-    LTL_SYNTAX: "a raw LTL spec (parser: ltl) line that cannot be translated",
 }

@@ -116,11 +116,11 @@ def _shape(
         notes.append(f"region '{region.name}': encloses no area ({reason}), left out")
         return None
     parts = len(repaired.geoms) if isinstance(repaired, MultiPolygon) else 1
-    change = (
-        f"region '{region.name}' is not a simple polygon ({_reason(reason)}); make_valid turned it into "
-        f"{parts} polygon{'s' if parts != 1 else ''} of {_area(repaired.area)} m² in all "
-        f"(the points enclosed {_area(before)} m² by the shoelace formula)"
-    )
+    result = f"{parts} polygon{'s' if parts != 1 else ''} of {_area(repaired.area)} m² in all"
+    result += f" (the points enclosed {_area(before)} m² by the shoelace formula)"
+    if parts == 1 and abs(repaired.area - abs(before)) < MIN_AREA:
+        result = f"one polygon of the same area ({_area(repaired.area)} m²): a spike of no width was dropped"
+    change = f"region '{region.name}' is not a simple polygon ({_reason(reason)}); make_valid made {result}"
     diagnostics.warning(
         codes.REPAIRED_POLYGON,
         change,

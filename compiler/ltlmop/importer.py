@@ -42,6 +42,7 @@ class Imported:
     map_text: str
     report: str
     decomposition: Decomposition
+    regions: RegionsFile
 
 
 def import_project(
@@ -98,7 +99,7 @@ def import_project(
     origin = f"{Path(regions.source.path).name} ({regions.layout} layout), {units}"
     map_text = map_yaml(decomposition, origin)
     report = write_report(project, regions, transform, decomposition, rewrites, renames)
-    return Imported(project, mission, aligned, map_name, map_text, report, decomposition)
+    return Imported(project, mission, aligned, map_name, map_text, report, decomposition, regions)
 
 
 # ---------------------------------------------------------------- files

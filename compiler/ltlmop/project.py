@@ -97,8 +97,12 @@ def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> t
     project = translation.imported.project
     original, aligned = project.source, translation.source
     declared = {p.name: p.span for p in (*project.sensors, *project.actions, *project.customs)}
+    virtual_map = str(Path(original.path).parent / translation.imported.map_name)
     moved: list[Diagnostic] = []
     for item in diagnostics:
+        if item.source is not None and item.source.path == virtual_map:
+            moved.append(_map_diagnostic(item, translation))
+            continue
         if item.source is not aligned or item.span is None:
             moved.append(item)
             continue
@@ -117,6 +121,25 @@ def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> t
         else:
             moved.append(item)
     return tuple(moved)
+
+
+def _map_diagnostic(item: Diagnostic, translation: Translation) -> Diagnostic:
+    """Point a warning about a piece of the decomposed map (which is in no file) at its region."""
+    imported = translation.imported
+    if item.source is None or item.span is None:
+        return item
+    name = item.source.text[item.span.start : item.span.end]
+    piece = next((p for p in imported.decomposition.pieces if p.name == name), None)
+    spans = {r.name: r.span for r in imported.regions.regions}
+    region = next((spans[c] for c in piece.covers if c in spans), None) if piece is not None else None
+    if region is None:
+        first = imported.regions.regions[0].span if imported.regions.regions else Span(0, 1)
+        region = first
+    message = f"{item.message} (a piece of the map Hindsight made from this file)"
+    hint = "set 'convexify: True' under CompileOptions to cut the pieces into convex parts"
+    if item.code != "nonconvex-region":
+        hint = item.hint or ""
+    return replace(item, source=imported.regions.source, span=region, message=message, hint=hint)
 
 
 def original_offset(source: Source, line: int) -> int:

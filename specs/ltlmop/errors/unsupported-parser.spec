@@ -1,0 +1,34 @@
+# This is a specification definition file for the LTLMoP toolkit.
+# Format details are described at the beginning of each section below.
+# ltlmop-unsupported-parser: SLURP's free English is not read.
+
+======== SETTINGS ========
+
+Actions: # List of action propositions and their state (enabled = 1, disabled = 0)
+
+CompileOptions:
+convexify: True
+parser: slurp
+symbolic: False
+use_region_bit_encoding: True
+synthesizer: jtlv
+fastslow: False
+decompose: True
+
+CurrentConfigName:
+basicsim
+
+Customs: # List of custom propositions
+
+RegionFile: # Relative path of region description file
+unsupported-parser.regions
+
+Sensors: # List of sensor propositions and their state (enabled = 1, disabled = 0)
+
+
+======== SPECIFICATION ========
+
+RegionMapping: # Mapping between region names and their decomposed counterparts
+
+Spec: # Specification in structured English
+Go to shelf and patrol the dock

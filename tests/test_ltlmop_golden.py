@@ -1,0 +1,139 @@
+"""Goldens of the LTLMoP import: for each project under specs/ltlmop/, what import-ltlmop writes and what
+compile --synth and run say; for each error project its stderr; the export of the bundled firefighting.
+
+In: specs/ltlmop/**. Out: golden/ltlmop/<project>/ (the mission, map and report import-ltlmop writes,
+the emitted .gr1, compile.txt with exit code, stdout and stderr), golden/ltlmop/errors/<name>.txt,
+golden/ltlmop/export/firefighting/ and golden/ltlmop/run/firefighting.txt. A missing golden is written
+and its test fails; `python -m tests.test_ltlmop_golden` rewrites them all (until tests/golden_update.py
+takes these over). Every diagnostic code of compiler/ltlmop/codes.py must be shown by one of them.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from compiler.ltlmop.codes import CODES
+from tests.golden_update import run_cli
+
+REPO = Path(__file__).resolve().parent.parent
+SPECS = REPO / "specs" / "ltlmop"
+GOLDEN = REPO / "golden" / "ltlmop"
+PROJECTS = sorted(p.parent.name for p in SPECS.glob("*/*.spec") if p.parent.name != "errors")
+ERRORS = sorted(p.stem for p in (SPECS / "errors").glob("*.spec"))
+
+
+def project_files(name: str) -> dict[str, str]:
+    """Return the goldens of one project: import-ltlmop's files, the .gr1 and compile.txt."""
+    spec = f"specs/ltlmop/{name}/{name}.spec"
+    with tempfile.TemporaryDirectory() as directory:
+        imported = Path(directory) / "import"
+        code, stdout, stderr = run_cli("import-ltlmop", spec, "-o", str(imported))
+        assert code == 0, stderr
+        files = {p.name: p.read_text(encoding="utf-8") for p in sorted(imported.iterdir())}
+        compiled = Path(directory) / "compile"
+        code, stdout, stderr = run_cli("compile", spec, "-o", str(compiled), "--emit", "gr1", "--synth")
+        files[f"{name}.gr1"] = (compiled / f"{name}.gr1").read_text(encoding="utf-8")
+    files["compile.txt"] = f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
+    return files
+
+
+def error_text(name: str) -> str:
+    with tempfile.TemporaryDirectory() as directory:
+        code, _, stderr = run_cli(
+            "compile", f"specs/ltlmop/errors/{name}.spec", "-o", str(Path(directory) / "o")
+        )
+    return f"exit: {code}\n{stderr}"
+
+
+def export_files() -> dict[str, str]:
+    with tempfile.TemporaryDirectory() as directory:
+        output = Path(directory) / "out"
+        code, _, stderr = run_cli("export-ltlmop", "specs/firefighting.spec", "-o", str(output))
+        assert code == 0, stderr
+        return {p.name: p.read_text(encoding="utf-8") for p in sorted(output.iterdir())}
+
+
+def run_text() -> str:
+    with tempfile.TemporaryDirectory() as directory:
+        output = Path(directory) / "out"
+        code, stdout, stderr = run_cli(
+            "run", "specs/ltlmop/firefighting/firefighting.run.yaml", "-o", str(output), "--no-picture"
+        )
+    return f"exit: {code}\nstdout:\n{stdout.replace(str(output), 'OUT')}stderr:\n{stderr}"
+
+
+def expected() -> dict[Path, str]:
+    """Return every golden file under golden/ltlmop/ by path."""
+    goldens: dict[Path, str] = {}
+    for name in PROJECTS:
+        for file, text in project_files(name).items():
+            goldens[GOLDEN / name / file] = text
+    for name in ERRORS:
+        goldens[GOLDEN / "errors" / f"{name}.txt"] = error_text(name)
+    for file, text in export_files().items():
+        goldens[GOLDEN / "export" / "firefighting" / file] = text
+    goldens[GOLDEN / "run" / "firefighting.txt"] = run_text()
+    return goldens
+
+
+def _compare(path: Path, text: str) -> None:
+    if not path.exists():
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+        pytest.fail(f"new golden {path.relative_to(REPO)} written: review and commit it")
+    assert path.read_text(encoding="utf-8") == text, f"{path.relative_to(REPO)} differs"
+
+
+@pytest.mark.parametrize("name", PROJECTS)
+def test_project_matches_its_goldens(name: str) -> None:
+    files = project_files(name)
+    for file, text in files.items():
+        _compare(GOLDEN / name / file, text)
+    stale = sorted(p.name for p in (GOLDEN / name).iterdir() if p.name not in files)
+    assert not stale, f"golden/ltlmop/{name} has files no run writes: {stale}"
+
+
+@pytest.mark.parametrize("name", ERRORS)
+def test_error_project_matches_its_golden_stderr(name: str) -> None:
+    text = error_text(name)
+    assert text.startswith(("exit: 0\n", "exit: 1\n")) and f"[ltlmop-{name}]" in text
+    _compare(GOLDEN / "errors" / f"{name}.txt", text)
+
+
+def test_export_of_the_bundled_firefighting_matches_its_goldens() -> None:
+    for file, text in export_files().items():
+        _compare(GOLDEN / "export" / "firefighting" / file, text)
+
+
+def test_a_run_of_the_ltlmop_project_matches_its_golden() -> None:
+    _compare(GOLDEN / "run" / "firefighting.txt", run_text())
+
+
+def test_every_ltlmop_code_is_shown_by_a_fixture() -> None:
+    shown = {f"ltlmop-{name}" for name in ERRORS}
+    texts = [p.read_text(encoding="utf-8") for p in GOLDEN.glob("*/compile.txt")]
+    shown |= {code for code in CODES if any(f"[{code}]" in text for text in texts)}
+    assert shown >= set(CODES), sorted(set(CODES) - shown)
+
+
+def main() -> int:
+    """Rewrite every golden under golden/ltlmop/ and print what changed."""
+    goldens = expected()
+    for path, text in sorted(goldens.items()):
+        old = path.read_text(encoding="utf-8") if path.exists() else None
+        if old != text:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(text, encoding="utf-8")
+            print(f"{'new' if old is None else 'changed'}: {path.relative_to(REPO)}")
+    for path in sorted(p for p in GOLDEN.rglob("*") if p.is_file() and p not in goldens):
+        path.unlink()
+        print(f"deleted: {path.relative_to(REPO)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
