@@ -8,7 +8,6 @@ domain (`maps.py`) computes adjacency. `add_checked_region` appends a region dis
 
 from __future__ import annotations
 
-import functools
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -32,7 +31,7 @@ from compiler.maps import (
     overlap_area,
 )
 from compiler.source import Source, Span
-from compiler.yaml_nodes import error_offset, has_misspelt_key, node_span, read_keys, read_point
+from compiler.yaml_reader import YamlReader, error_offset, has_misspelt_key, is_empty, node_span, read_point
 
 _ROOT_KEYS = ("regions", "obstacles")
 _REGION_KEYS = ("name", "points")
@@ -47,7 +46,7 @@ def add_checked_region(world: Map, region: Region, source: Source, diagnostics: 
     reported there: a name that is not an identifier, is reserved or is taken, a polygon that is not
     simple, an overlap with a known region. Returns None when one of them was an error.
     """
-    report = _Reporter(source, diagnostics)
+    report = YamlReader(source, diagnostics, "map-schema")
     problem = name_problem(region.name)
     if problem is not None:
         report.error(
@@ -100,7 +99,7 @@ class _Entry:
 
 def load_map(source: Source, diagnostics: Diagnostics) -> Map | None:
     """Read a map file; report every problem to `diagnostics`; return None when one was an error."""
-    report = _Reporter(source, diagnostics)
+    report = YamlReader(source, diagnostics, "map-schema")
     root = _compose(source, report)
     if root is None:
         return None
@@ -122,50 +121,24 @@ def _region(entry: _Entry) -> Region:
     return Region(entry.name, entry.points, entry.name_span)
 
 
-class _Reporter:
-    """Diagnostics for one map file, with the file filled in."""
-
-    def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
-        self.source = source
-        self.diagnostics = diagnostics
-        self.errors = 0  # errors of this file (the log may hold others)
-
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
-
-    def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.diagnostics.warning(code, message, self.source, span, hint)
-
-    def line(self, span: Span) -> int:
-        return self.source.line_col(span.start)[0]
-
-
-# libyaml when PyYAML was built with it (ten times faster on big maps); its marks count characters too.
-_FAST_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
-def _compose(source: Source, report: _Reporter) -> yaml.Node | None:
+def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
     """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
     try:
-        root = yaml.compose(source.text, Loader=_FAST_LOADER)
-    except yaml.YAMLError:
-        try:  # the pure-Python reader words its errors the same on every machine
-            root = yaml.compose(source.text, Loader=yaml.SafeLoader)
-        except yaml.YAMLError as error:
-            report.error(
-                "map-syntax",
-                f"the map is not valid YAML: {_yaml_problem(error, report)}",
-                Span(error_offset(error), error_offset(error) + 1),
-                "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
-            )
-            return None
+        root = report.compose(fast=True)
+    except yaml.YAMLError as error:
+        report.error(
+            "map-syntax",
+            f"the map is not valid YAML: {_yaml_problem(error, report)}",
+            Span(error_offset(error), error_offset(error) + 1),
+            "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
+        )
+        return None
     if root is None:
         report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
     return root
 
 
-def _yaml_problem(error: yaml.YAMLError, report: _Reporter) -> str:
+def _yaml_problem(error: yaml.YAMLError, report: YamlReader) -> str:
     """Return the YAML problem in words, with the construct it was reading and where that started."""
     if not isinstance(error, yaml.MarkedYAMLError):
         character = getattr(error, "character", None)
@@ -178,7 +151,7 @@ def _yaml_problem(error: yaml.YAMLError, report: _Reporter) -> str:
     return problem
 
 
-def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
+def _read_root(root: yaml.Node, report: YamlReader) -> list[_Entry]:
     """Read the top-level mapping: the regions list and the optional obstacles list."""
     if not isinstance(root, yaml.MappingNode):
         report.error(
@@ -188,7 +161,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
             "start the file with 'regions:'",
         )
         return []
-    keys = _read_keys(root, _ROOT_KEYS, "the map", report)
+    keys = report.keys(root, _ROOT_KEYS, "the map")
     entries: list[_Entry] = []
     if "regions" not in keys:
         if not has_misspelt_key(root, "regions"):
@@ -200,7 +173,7 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
             )
     else:
         regions = _read_list(keys["regions"], "region", report)
-        if _is_empty(keys["regions"]):
+        if is_empty(keys["regions"], yaml.SequenceNode):
             report.error(
                 "empty-map",
                 "the map has no regions",
@@ -213,23 +186,9 @@ def _read_root(root: yaml.Node, report: _Reporter) -> list[_Entry]:
     return entries
 
 
-def _is_empty(node: yaml.Node) -> bool:
-    """Return whether a node is an empty list or has no value at all."""
-    if isinstance(node, yaml.ScalarNode):
-        return bool(node.tag == "tag:yaml.org,2002:null")
-    return isinstance(node, yaml.SequenceNode) and not node.value
-
-
-def _read_keys(
-    node: yaml.MappingNode, allowed: tuple[str, ...], where: str, report: _Reporter
-) -> dict[str, yaml.Node]:
-    """Return the values of a mapping by key; report unknown and repeated keys as map-schema."""
-    return read_keys(node, allowed, where, functools.partial(report.error, "map-schema"))
-
-
-def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> list[_Entry]:
+def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: YamlReader) -> list[_Entry]:
     """Read a list of regions or obstacles; an empty value is an empty list."""
-    if _is_empty(node):
+    if is_empty(node, yaml.SequenceNode):
         return []
     if not isinstance(node, yaml.SequenceNode):
         report.error(
@@ -243,7 +202,7 @@ def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Re
     return [entry for entry in entries if entry is not None]
 
 
-def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _Reporter) -> _Entry | None:
+def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: YamlReader) -> _Entry | None:
     """Read one '- name: ..., points: ...' item, or report why it cannot be read."""
     if not isinstance(node, yaml.MappingNode):
         report.error(
@@ -254,7 +213,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
         )
         return None
     where = f"a {kind}"
-    keys = _read_keys(node, _REGION_KEYS, where, report)
+    keys = report.keys(node, _REGION_KEYS, where)
     name_node, points_node = keys.get("name"), keys.get("points")
     name = None
     if name_node is None:
@@ -285,7 +244,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: _R
     return _Entry(kind, name, node_span(name_node), points, node_span(points_node))
 
 
-def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point, ...] | None:
+def _read_points(node: yaml.Node, shown: str, report: YamlReader) -> tuple[Point, ...] | None:
     """Read '[[x, y], ...]'; report each malformed point."""
     if not isinstance(node, yaml.SequenceNode):
         report.error(
@@ -313,7 +272,7 @@ def _read_points(node: yaml.Node, shown: str, report: _Reporter) -> tuple[Point,
 # ---------------------------------------------------------------- checks
 
 
-def _check_names(entries: Iterable[_Entry], report: _Reporter) -> None:
+def _check_names(entries: Iterable[_Entry], report: YamlReader) -> None:
     """Report names that are not identifiers or are reserved, and names given twice."""
     first: dict[str, _Entry] = {}
     for entry in entries:
@@ -338,7 +297,7 @@ def _check_names(entries: Iterable[_Entry], report: _Reporter) -> None:
             first[entry.name] = entry
 
 
-def _check_geometry(entry: _Entry, report: _Reporter) -> Polygon | None:
+def _check_geometry(entry: _Entry, report: YamlReader) -> Polygon | None:
     """Return the entry's polygon when it is a simple polygon, else report why and return None."""
     if entry.points is None:
         return None
@@ -410,7 +369,7 @@ def _is_nonconvex(polygon: Polygon) -> bool:
     return bool(polygon.convex_hull.area - polygon.area > MIN_OVERLAP_AREA)
 
 
-def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter) -> None:
+def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: YamlReader) -> None:
     """Report each pair of regions whose interiors share positive area."""
     polygons = [polygon for _, polygon in checked]
     pairs = candidate_pairs(polygons)
@@ -440,7 +399,7 @@ def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: _Reporter
             )
 
 
-def _warn_isolated(world: Map, report: _Reporter) -> None:
+def _warn_isolated(world: Map, report: YamlReader) -> None:
     """Warn about regions the robot can never leave or reach (a one-region map is exempt)."""
     if len(world.regions) < 2:
         return

@@ -1,7 +1,8 @@
 """Parse a spec file: the YAML header, the `---` line, then one sentence per line, into `syntax.Spec`.
 
-Only this module imports lark. Each sentence is parsed on its own, so a syntax error in one sentence
-is reported and parsing goes on with the next: three typos give three errors in one run.
+Only this module imports lark; the header is read by `compiler.header`. Each sentence is parsed on its
+own, so a syntax error in one sentence is reported and parsing goes on with the next: three typos give
+three errors in one run.
 """
 
 from __future__ import annotations
@@ -13,21 +14,14 @@ from importlib import resources
 from typing import Any, Literal
 
 import lark
-import yaml
 from lark import Token, Transformer, v_args
 
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
-from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED, RESYNTHESIZE
+from compiler.header import read_header
+from compiler.names import RESYNTHESIZE
 from compiler.source import Source, Span
 
-HEADER_KEYS = ("map", "sensors", "actions", "customs", "dialect", "initial", "encoding", "exploration")
-CHOICES = {
-    "dialect": ("memory", "classic"),
-    "initial": ("robotics", "standard"),
-    "encoding": ("binary", "one-hot"),
-    "exploration": ("depth-first", "breadth-first"),
-}
 SENTENCE_WORDS = (
     "Always",
     "Do",
@@ -69,152 +63,9 @@ def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:
             "put 'map: <file>', 'sensors: [...]' and 'actions: [...]' above a line '---'",
         )
         return s.Spec(source, s.Header(None, (), (), ()), ())
-    header = _parse_header(source, separator.start(), diagnostics)
+    header = read_header(source, separator.start(), diagnostics)
     sentences = tuple(_parse_sentences(source, separator.end(), diagnostics))
     return s.Spec(source, header, sentences)
-
-
-# ---------------------------------------------------------------- header
-
-
-def _unclosed_bracket(error: yaml.YAMLError) -> int | None:
-    """Return where a flow list or mapping opened when YAML's complaint is that it never closed."""
-    context, where, found = (
-        getattr(error, name, None) for name in ("context", "context_mark", "problem_mark")
-    )
-    if not isinstance(context, str) or where is None or found is None:
-        return None
-    if not context.startswith(("while parsing a flow sequence", "while parsing a flow mapping")):
-        return None
-    return int(where.index) if where.line < found.line else None
-
-
-def _parse_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
-    text = source.text[:end]
-    try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as error:
-        mark = getattr(error, "problem_mark", None)
-        offset = mark.index if mark is not None else 0
-        problem = getattr(error, "problem", None) or str(error)
-        opened = _unclosed_bracket(error)
-        if opened is not None:  # YAML notices a missing ']' or '}' only on a later line: point at the opening
-            bracket = source.text[opened]
-            closing = "]" if bracket == "[" else "}"
-            diagnostics.error(
-                "header-syntax",
-                f"the header is not valid YAML: this '{bracket}' is never closed",
-                source,
-                Span(opened, opened + 1),
-                f"close it with '{closing}' on the same line, e.g. 'sensors: [person, fire]'",
-            )
-            return s.Header(None, (), (), ())
-        diagnostics.error(
-            "header-syntax", f"the header is not valid YAML: {problem}", source, Span(offset, offset + 1)
-        )
-        return s.Header(None, (), (), ())
-    if node is None:
-        return s.Header(None, (), (), ())
-    if not isinstance(node, yaml.MappingNode):
-        diagnostics.error("header-schema", "the header must be 'key: value' lines", source, _node_span(node))
-        return s.Header(None, (), (), ())
-    values: dict[str, Any] = {}
-    for key_node, value_node in node.value:
-        key = key_node.value
-        if key not in HEADER_KEYS:
-            diagnostics.error(
-                "unknown-setting",
-                f"unknown header setting '{key}'",
-                source,
-                _node_span(key_node),
-                did_you_mean(str(key), HEADER_KEYS) or f"the settings are {', '.join(HEADER_KEYS)}",
-            )
-            continue
-        if key in values:
-            diagnostics.error("duplicate-setting", f"'{key}' is set twice", source, _node_span(key_node))
-            continue
-        values[key] = _header_value(source, key, value_node, diagnostics)
-    map_path = values.get("map")
-    return s.Header(
-        map=map_path if isinstance(map_path, s.Declared) else None,
-        sensors=values.get("sensors", ()),
-        actions=values.get("actions", ()),
-        customs=values.get("customs", ()),
-        dialect=values.get("dialect", "memory"),
-        initial=values.get("initial", "robotics"),
-        encoding=values.get("encoding", "binary"),
-        exploration=values.get("exploration", "depth-first"),
-    )
-
-
-def _header_value(source: Source, key: str, node: yaml.Node, diagnostics: Diagnostics) -> Any:
-    span = _node_span(node)
-    if key == "map":
-        if not isinstance(node, yaml.ScalarNode) or not node.value:
-            diagnostics.error("header-schema", "'map' must be a file name", source, span)
-            return None
-        return s.Declared(node.value, span)
-    if key in CHOICES:
-        choices = CHOICES[key]
-        if not isinstance(node, yaml.ScalarNode) or node.value not in choices:
-            value = node.value if isinstance(node, yaml.ScalarNode) else "?"
-            diagnostics.error(
-                "bad-setting",
-                f"'{key}' must be one of {', '.join(choices)}",
-                source,
-                span,
-                did_you_mean(str(value), choices),
-            )
-            return choices[0]
-        return node.value
-    # sensors, actions, customs: a list of names (or one name, or empty)
-    items: list[yaml.Node]
-    if isinstance(node, yaml.SequenceNode):
-        items = list(node.value)
-    elif isinstance(node, yaml.ScalarNode) and node.value in ("", "null", "~"):
-        items = []
-    elif isinstance(node, yaml.ScalarNode):
-        items = [node]
-    else:
-        diagnostics.error("header-schema", f"'{key}' must be a list of names", source, span)
-        return ()
-    names: list[s.Declared] = []
-    for item in items:
-        item_span = _node_span(item)
-        if not isinstance(item, yaml.ScalarNode):
-            diagnostics.error("header-schema", f"'{key}' must be a list of names", source, item_span)
-            continue
-        name = str(item.value)
-        if not NAME_PATTERN.match(name):
-            diagnostics.error(
-                "bad-name",
-                f"'{name}' is not a valid name",
-                source,
-                item_span,
-                "names are letters, digits and '_', starting with a letter or '_'",
-            )
-        elif BIT_PATTERN.match(name):
-            diagnostics.error(
-                "reserved-name",
-                f"'{name}' is the name of a region bit",
-                source,
-                item_span,
-                "binary region encoding names its variables bit0, bit1, ...; choose another name",
-            )
-        elif name.lower() in RESERVED:
-            diagnostics.error(
-                "reserved-name",
-                f"'{name}' is a word of the language and cannot name a proposition",
-                source,
-                item_span,
-            )
-        else:
-            names.append(s.Declared(name, item_span))
-    return tuple(names)
-
-
-def _node_span(node: yaml.Node) -> Span:
-    return Span(node.start_mark.index, max(node.end_mark.index, node.start_mark.index + 1))
 
 
 # ---------------------------------------------------------------- sentences

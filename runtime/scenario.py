@@ -23,7 +23,7 @@ from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, did_you_
 from compiler.ltlmop.project import compile_project, is_ltlmop_spec
 from compiler.pipeline import Compilation, compile_file
 from compiler.source import Source, Span
-from compiler.yaml_nodes import (
+from compiler.yaml_reader import (
     error_offset,
     has_misspelt_key,
     node_span,

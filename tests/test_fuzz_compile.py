@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from backends import TARGETS
 from compiler.diagnostics import CompileError, render_all
-from compiler.parse import RESERVED
+from compiler.names import RESERVED
 from compiler.pipeline import compile_source
 from compiler.source import Source
 from tests.golden_update import REPO, spec_paths

@@ -15,7 +15,8 @@ import pytest
 
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
-from compiler.parse import RESERVED, parse, split_sentences
+from compiler.names import RESERVED
+from compiler.parse import parse, split_sentences
 from compiler.pipeline import compile_source
 from compiler.source import Source
 

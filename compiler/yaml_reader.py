@@ -1,8 +1,9 @@
-"""Values read from PyYAML node trees, with the source span of each node: shared by the YAML readers.
+"""The YAML reader with diagnostics that the header, map and scenario readers share.
 
-The map reader (`maps.py`) and the runtime's scenario reader compose YAML into nodes (not Python
-values) so that every diagnostic can point at the node it is about; these helpers read numbers, points,
-booleans and text from nodes the same way in both, and find where a YAML error happened.
+In: a YAML text as a `Source`, and the `Diagnostics` log. Out: the composed node tree (PyYAML nodes,
+not Python values, so every diagnostic can point at the node it is about), values read from nodes
+(numbers, points, booleans, text, mapping keys) and each problem recorded as a located diagnostic.
+`YamlReader` holds the file and counts its errors; each reader words its own messages and codes.
 """
 
 from __future__ import annotations
@@ -13,18 +14,75 @@ from collections.abc import Callable
 import yaml
 from yaml.constructor import SafeConstructor
 
-from compiler.diagnostics import did_you_mean
-from compiler.source import Span
+from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.source import Source, Span
 
 Point = tuple[float, float]
 Report = Callable[[str, Span, str | None], None]  # (message, span, hint): an error of the reader's code
 
 _CONSTRUCTOR = SafeConstructor()
+# libyaml when PyYAML was built with it (ten times faster on big maps); its marks count characters too.
+_FAST_LOADER: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class YamlReader:
+    """One YAML file being read: its diagnostics go to the log with the file filled in, errors counted."""
+
+    def __init__(
+        self, source: Source, diagnostics: Diagnostics, schema_code: str, end: int | None = None
+    ) -> None:
+        self.source = source
+        self.diagnostics = diagnostics
+        self.schema_code = schema_code  # the code of "this value has the wrong shape"
+        self.end = end  # the YAML is the source's text up to here (a spec's header), else all of it
+        self.errors = 0  # errors of this file (the log may hold others)
+
+    def compose(self, *, fast: bool = False) -> yaml.Node | None:
+        """Return the text's node tree (None for an empty text); raise yaml.YAMLError when it is not YAML.
+
+        `fast` tries libyaml first; its errors are worded differently, so a failure is read again by
+        the pure-Python reader, which words them the same on every machine.
+        """
+        if fast:
+            try:
+                return yaml.compose(self.source.text[: self.end], Loader=_FAST_LOADER)
+            except yaml.YAMLError:
+                pass
+        return yaml.compose(self.source.text[: self.end], Loader=yaml.SafeLoader)
+
+    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.errors += 1
+        self.diagnostics.error(code, message, self.source, span, hint)
+
+    def warning(self, code: str, message: str, span: Span | None, hint: str | None = None) -> None:
+        self.diagnostics.warning(code, message, self.source, span, hint)
+
+    def schema(self, message: str, span: Span, hint: str | None = None) -> None:
+        """Report a value of the wrong shape."""
+        self.error(self.schema_code, message, span, hint)
+
+    def line(self, span: Span) -> int:
+        return self.source.line_col(span.start)[0]
+
+    def keys(self, node: yaml.MappingNode, allowed: tuple[str, ...], where: str) -> dict[str, yaml.Node]:
+        """Return a mapping's values by key; report unknown and repeated keys as schema errors."""
+        return read_keys(node, allowed, where, self.schema)
+
+    def misspelt(self, node: yaml.MappingNode, key: str) -> bool:
+        """Tell whether the mapping has an unknown key close to `key` (already reported with a hint)."""
+        return has_misspelt_key(node, key)
 
 
 def node_span(node: yaml.Node) -> Span:
     """Return the node's place in the text (at least one character, for the carets)."""
     return Span(node.start_mark.index, max(node.start_mark.index + 1, node.end_mark.index))
+
+
+def is_empty(node: yaml.Node, collection: type[yaml.CollectionNode] = yaml.CollectionNode) -> bool:
+    """Return whether a node is null (no value at all) or a `collection` node without items."""
+    if isinstance(node, yaml.ScalarNode):
+        return bool(node.tag == "tag:yaml.org,2002:null")
+    return isinstance(node, collection) and not node.value
 
 
 def scalar(node: yaml.Node) -> str | None:
