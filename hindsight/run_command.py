@@ -38,6 +38,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument("scenario", metavar="SCENARIO", help="the run to simulate, a .scenario.yaml file")
     parser.add_argument("-o", "--output", metavar="DIR", help="write the files into DIR")
     parser.add_argument("--no-picture", action="store_true", help="do not draw the run")
+    parser.add_argument("--html", action="store_true", help="also write NAME.html, a self-contained replay")
     parser.add_argument(
         "--automaton",
         metavar="FILE",
@@ -70,7 +71,9 @@ def run(args: argparse.Namespace) -> int:
     if isinstance(automaton, int):
         return automaton
     with staging(output) as stage:
-        status = simulate(scenario, automaton, stage, name, picture=not args.no_picture, stdout=sys.stdout)
+        status = simulate(
+            scenario, automaton, stage, name, picture=not args.no_picture, stdout=sys.stdout, html=args.html
+        )
     print(f"wrote {output}/", file=sys.stdout)
     return status
 
@@ -104,7 +107,14 @@ def _synthesized(scenario: Scenario, name: str) -> Automaton | int:
 
 
 def simulate(
-    scenario: Scenario, automaton: Automaton, directory: Path, name: str, *, picture: bool, stdout: TextIO
+    scenario: Scenario,
+    automaton: Automaton,
+    directory: Path,
+    name: str,
+    *,
+    picture: bool,
+    stdout: TextIO,
+    html: bool = False,
 ) -> int:
     """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code."""
     from backends.automaton_json import emit_automaton_json
@@ -130,6 +140,12 @@ def simulate(
         )
     if picture:
         draw_run(scenario.world, scenario.hidden, trace, directory / f"{name}.png")
+    if html:  # the Studio's replay as one file (studio/export.py)
+        from studio.export import replay_html
+
+        (directory / f"{name}.html").write_text(
+            replay_html(scenario, trace, hook.steps, name), encoding="utf-8"
+        )
     _summarize(name, compilation, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
 
