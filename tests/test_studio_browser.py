@@ -290,3 +290,24 @@ def test_the_map_editor_checks_a_dragged_vertex(page: Page, folder: Path) -> Non
         expect(page.locator("#map-note")).to_contain_text("saved maps/edit.map.yaml")
         saved = (folder / "maps" / "edit.map.yaml").read_text(encoding="utf-8")
         assert "edited in Hindsight Studio" in saved
+
+
+def test_the_static_html_replay_plays_offline(page: Page, tmp_path: Path) -> None:
+    from hindsight.cli import main
+
+    scenario = ROOT / "specs" / "search_and_rescue.scenario.yaml"
+    assert main(["run", str(scenario), "-o", str(tmp_path), "--no-picture", "--html"]) == 0
+    with screenshots(page, "export") as shot:
+        page.route(
+            "**/*",
+            lambda route: route.abort() if not route.request.url.startswith("file:") else route.continue_(),
+        )
+        page.goto((tmp_path / "search_and_rescue.html").as_uri())
+        expect(page.locator(".replay .time-slider")).to_be_visible()
+        page.locator(".event.ev-resynthesis").first.click()
+        expect(page.locator(".hidden-region.revealed[data-region=danger1]")).to_be_attached()
+        expect(page.locator(".timeline .tl-bar").first).to_be_attached()
+        page.locator(".replay button.play").click()
+        page.wait_for_timeout(300)
+        assert float(page.locator(".time-slider").input_value()) > 1.7
+        shot("replay")

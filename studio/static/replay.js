@@ -127,7 +127,7 @@ HS.Replay.prototype.seek = function (t) {
     }
   });
   this.items.forEach(function (pair) { pair[1].classList.toggle("past", pair[0].t <= self.t + 1e-9); });
-  this.items.forEach(function (pair) { pair[1].classList.toggle("current", pair[0] === last); });
+  this.items.forEach(function (pair) { pair[1].classList.toggle("current", !!last && pair[0].t === last.t); });
   var now = this.now;
   while (now.firstChild) now.removeChild(now.firstChild);
   if (state) {
@@ -137,7 +137,11 @@ HS.Replay.prototype.seek = function (t) {
     if (goal) HS.el("div", { class: "now-goal" }, now, "pursuing: " + goal);
     HS.el("div", { class: "now-outputs" }, now, "true: " + (state.detail.outputs.length ? state.detail.outputs.join(", ") : "-"));
   }
-  if (last) HS.el("div", { class: "now-event ev-" + last.kind }, now, "last event: " + HS.describeEvent(last));
+  if (last) {  // every event of that tick: a discovery and its re-synthesis happen together
+    this.data.trace.events.forEach(function (e) {
+      if (e.kind !== "state" && e.t === last.t) HS.el("div", { class: "now-event ev-" + e.kind }, now, e.t.toFixed(1) + " s: " + HS.describeEvent(e));
+    });
+  }
   if (this.cursor) {
     var x = this.timeX(this.t);
     this.cursor.setAttribute("x1", x); this.cursor.setAttribute("x2", x);
@@ -161,17 +165,17 @@ HS.Replay.prototype.toggle = function () {
   window.requestAnimationFrame(frame);
 };
 
-HS.Replay.prototype.timeX = function (t) { return 110 + (t / (this.duration || 1)) * 600; };
+HS.Replay.prototype.timeX = function (t) { return 160 + (t / (this.duration || 1)) * 590; };
 
 HS.Replay.prototype.drawTimeline = function (box) {
   var rows = this.data.timeline || [], self = this, height = 16;
-  var svg = HS.svg("svg", { viewBox: "0 0 720 " + (rows.length * height + 24), class: "timeline-svg",
+  var svg = HS.svg("svg", { viewBox: "0 0 760 " + (rows.length * height + 24), class: "timeline-svg",
     role: "img", "aria-label": "timeline" }, box);
   rows.forEach(function (row, k) {
     var y = k * height;
-    var label = HS.svg("text", { x: 104, y: y + 12, class: "tl-label tl-" + row.group }, svg);
+    var label = HS.svg("text", { x: 154, y: y + 12, class: "tl-label tl-" + row.group }, svg);
     label.textContent = row.name;
-    HS.svg("line", { x1: 110, x2: 710, y1: y + height - 1, y2: y + height - 1, class: "tl-rule" }, svg);
+    HS.svg("line", { x1: 160, x2: 750, y1: y + height - 1, y2: y + height - 1, class: "tl-rule" }, svg);
     row.intervals.forEach(function (span) {
       var x0 = self.timeX(span[0]), x1 = self.timeX(span[1]);
       var bar = HS.svg("rect", { x: x0, y: y + 3, width: Math.max(1.5, x1 - x0), height: height - 6,
@@ -186,10 +190,10 @@ HS.Replay.prototype.drawTimeline = function (box) {
     var tick = HS.svg("text", { x: this.timeX(t), y: axis, class: "tl-tick" }, svg);
     tick.textContent = t.toFixed(0) + " s";
   }
-  this.cursor = HS.svg("line", { x1: 110, x2: 110, y1: 0, y2: rows.length * height, class: "tl-cursor" }, svg);
+  this.cursor = HS.svg("line", { x1: 160, x2: 160, y1: 0, y2: rows.length * height, class: "tl-cursor" }, svg);
   svg.addEventListener("click", function (event) {
     var box = svg.getBoundingClientRect();
-    var x = (event.clientX - box.left) / box.width * 720;
-    if (x >= 110) self.seek((x - 110) / 600 * self.duration);
+    var x = (event.clientX - box.left) / box.width * 760;
+    if (x >= 160) self.seek((x - 160) / 590 * self.duration);
   });
 };
