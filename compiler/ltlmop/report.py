@@ -97,7 +97,12 @@ def write_report(
             value = setting.value.replace("\n", ", ")
             out.append(f"  {setting.key}: {value} -> {meaning}")
     for setting in project.unknown:
-        out.append(f"{setting.key}: {setting.value} -> NO COUNTERPART: a section Hindsight does not know")
+        if setting.key == "currentExperimentName":
+            out.append(
+                f"{setting.key}: {setting.value} -> the EXPERIMENT CONFIG whose Calibration sets the scale"
+            )
+        else:
+            out.append(f"{setting.key}: {setting.value} -> NO COUNTERPART: a section Hindsight does not know")
     if renames:
         out.append("Renamed (keywords or names our language refuses):")
         out.extend(f"  {old} -> {new}" for old, new in sorted(renames.items()))

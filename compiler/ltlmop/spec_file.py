@@ -19,6 +19,7 @@ from compiler.source import Source, Span
 _SETTINGS_LINE = re.compile(r"^=+[ \t]*SETTINGS[ \t]*=+[ \t]*$", re.MULTILINE)
 SETTING_HEADERS = ("Actions", "Sensors", "Customs", "RegionFile", "CurrentConfigName", "CompileOptions")
 SPEC_HEADERS = ("RegionMapping", "Spec")
+OLD_HEADERS = ("currentExperimentName",)  # before 2012: which EXPERIMENT CONFIG is in use
 EXPERIMENT_HEADERS = ("Calibration", "InitialRegion", "InitialTruths", "Lab", "RobotFile", "Name")
 COMPILE_OPTIONS = (
     "convexify",
@@ -107,6 +108,9 @@ def read_project(source: Source, diagnostics: Diagnostics) -> Project | None:
             continue
         if section.name in SETTING_HEADERS or section.name in SPEC_HEADERS:
             by_name.setdefault(section.name, section)
+        elif section.name in OLD_HEADERS:
+            value = " ".join(line.text.strip() for line in section.lines)
+            unknown.append(Setting(section.name, value, section.span))
         else:
             value = " ".join(line.text.strip() for line in section.lines)
             unknown.append(Setting(section.name, value, section.span))
