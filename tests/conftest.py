@@ -4,6 +4,9 @@
 - Every automaton the solver produces while the tests run is checked by the independent verifier
   (`backends.verifier`): `backends.solver.solve` is wrapped here, before any test module imports it, so
   a test cannot forget. A strategy the verifier rejects fails the test that asked for it.
+- Every unrealizable verdict is checked too: the environment's counter-strategy is extracted
+  (`backends.solver.counterstrategy`) and checked by `backends.verifier.counter`, unless it has more than
+  `COUNTER_STATES` states. A rejected counter-strategy fails the test that asked for the verdict.
 """
 
 from __future__ import annotations
@@ -14,8 +17,12 @@ from typing import Any
 import pytest
 
 import backends.solver
+from backends.solver.counterstrategy import extract_counter_strategy
+from backends.verifier.counter import verify_counter
 from backends.verifier.verify import verify
 from compiler import gr1
+
+COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 9: at most 10^5 states)
 
 
 def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
@@ -25,10 +32,19 @@ def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
         assert verdict.ok, (
             f"the solver's strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
         )
+    if isinstance(result, backends.solver.Unrealizable):
+        extract = _solve_and_verify.__counter_strategy__  # type: ignore[attr-defined]
+        counter = extract(spec, max_states=COUNTER_STATES)
+        if counter is not None:
+            verdict = verify_counter(counter, spec)
+            assert verdict.ok, (
+                f"the counter-strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
+            )
     return result
 
 
 _solve_and_verify.__wrapped_solve__ = backends.solver.solve  # type: ignore[attr-defined]
+_solve_and_verify.__counter_strategy__ = extract_counter_strategy  # type: ignore[attr-defined]
 backends.solver.solve = _solve_and_verify  # type: ignore[assignment]
 
 
