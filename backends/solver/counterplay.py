@@ -21,7 +21,7 @@ from backends.solver.diagnosis_game import (
     epre,
     least_layers,
     lost_starts,
-    safety_winning,
+    safety_iterates,
 )
 from backends.solver.encoding import BDD, Encoding, Function, primed
 from backends.solver.strategy import prefer, prefer_zero
@@ -322,7 +322,8 @@ def play_deadlock(
     board = _Board(spec, bdds, game, rules, preferred)
     encoding = board.encoding
     bdd = encoding.bdd
-    attractor = least_layers(lambda a: epre(game, game.prime(a)), bdd.false)
+    # mu A. epre(A') from FALSE: the complements of the safety iterates (diagnosis_game.safety_iterates)
+    attractor = tuple(~w for w in safety_iterates(bdds, game))
     now = board.start(attractor[-1])
     if now is None:
         return play_no_start(spec, bdds, encoding)
@@ -428,7 +429,7 @@ def play_goal(
     now = board.start(losing)
     if now is None:
         return play_no_start(spec, bdds, encoding)
-    safe = safety_winning(encoding)
+    safe = safety_iterates(bdds, encoding)[-1]
     goal_bdd = game.sys_liveness[goal]
     closer = least_layers(lambda b: coop(encoding, goal_bdd) | coop(encoding, encoding.prime(b)), bdd.false)
     words = goal_words(spec, "sys_liveness", numbers[goal])

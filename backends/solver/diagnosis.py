@@ -9,8 +9,9 @@ environment-side problems that make any spec trivially realizable (LTLMoP's "tri
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Literal, assert_never
+from typing import Literal, assert_never, cast
 
 from backends.solver.counterplay import Playout, goal_words, play_deadlock, play_goal, play_no_start
 from backends.solver.diagnosis_core import Core, UnitKey, core_selection, find_core
@@ -22,7 +23,7 @@ from backends.solver.diagnosis_game import (
     greatest,
     least_layers,
     lost_starts,
-    safety_winning,
+    safety_iterates,
     translate_conjuncts,
 )
 from backends.solver.encoding import Encoding, Function
@@ -97,7 +98,7 @@ def diagnose(
     try:
         bdds = translate_conjuncts(spec)
         encoding = bdds.encoding(bdds.everything())
-        category = classify(spec, encoding)
+        category = classify(spec, encoding, bdds)
     except Exception as error:  # the diagnosis of a user's spec must never take the command down
         category = Category("unknown", "The failure could not be classified.")
         problems.append(f"classification failed: {type(error).__name__}: {error}")
@@ -138,7 +139,7 @@ def lead_with_matching_core(spec: gr1.Spec, bdds: ConjunctBdds, core: Core, cate
     """
     cores = (core.units, *core.alternatives)
     for k, units in enumerate(cores):
-        kind, _ = classify_kind(bdds.encoding(core_selection(spec, units)), spec.initial)
+        kind, _ = classify_kind(bdds.encoding(core_selection(spec, units)), spec.initial, bdds)
         if kind == category.kind:
             if k == 0:
                 return core
@@ -159,7 +160,7 @@ def make_playout(
     if core is not None and category.kind != "sys-init-unsatisfiable":
         keep = core_selection(spec, core.units)
         game = bdds.encoding(keep)
-        kind, goal = classify_kind(game, spec.initial)
+        kind, goal = classify_kind(game, spec.initial, bdds)
         preferred = frozenset(unit.key for unit in core.units)
         playout = _play(spec, bdds, keep, game, encoding, kind, goal, preferred)
         if playout is not None:
@@ -201,14 +202,31 @@ def _play(
 # ---------------------------------------------------------------- categories
 
 
-def classify(spec: gr1.Spec, encoding: Encoding) -> Category:
+def classify(spec: gr1.Spec, encoding: Encoding, bdds: ConjunctBdds | None = None) -> Category:
     """Return the first of LTLMoP's checks, in its order, that loses the game from some start."""
-    kind, goal = classify_kind(encoding, spec.initial)
+    kind, goal = classify_kind(encoding, spec.initial, bdds)
     return Category(kind, category_message(spec, kind, goal), goal)
 
 
-def classify_kind(encoding: Encoding, semantics: gr1.Initial) -> tuple[CategoryKind, int | None]:
-    """Return the category of a game and, for goal kinds, the first goal j whose addition loses it."""
+def classify_kind(
+    encoding: Encoding, semantics: gr1.Initial, bdds: ConjunctBdds | None = None
+) -> tuple[CategoryKind, int | None]:
+    """Return the category of a game and, for goal kinds, the first goal j whose addition loses it.
+
+    With the encoding's `ConjunctBdds`, the answer and the safety iterates are memoised there.
+    """
+    if bdds is None:
+        return _classify_kind(encoding, semantics, None)
+    cached = bdds.categories.get(id(encoding))
+    if cached is None or cached[0] is not encoding:
+        cached = bdds.categories[id(encoding)] = (encoding, _classify_kind(encoding, semantics, bdds))
+    kind, goal = cached[1]
+    return cast(CategoryKind, kind), goal
+
+
+def _classify_kind(
+    encoding: Encoding, semantics: gr1.Initial, bdds: ConjunctBdds | None
+) -> tuple[CategoryKind, int | None]:
     bdd = encoding.bdd
 
     def lost(winning: Function) -> bool:
@@ -219,24 +237,59 @@ def classify_kind(encoding: Encoding, semantics: gr1.Initial) -> tuple[CategoryK
     moves = env_can_move(encoding)
     if coop(encoding, bdd.true) == bdd.false and lost(~moves):
         return "sys-safety-unsatisfiable", None
-    if lost(greatest(lambda v: ~moves | coop(encoding, encoding.prime(v)), bdd.true)):
+    # each check below asks whether a fixpoint loses a start; the iterates shrink (grow) towards it
+    # and losing is monotone, so the first iterate that loses (wins) answers for the fixpoint
+    if _lost_below(lambda v: ~moves | coop(encoding, encoding.prime(v)), bdd.true, lost):
         return "sys-safety-dead-end", None
     if lost(cpre(encoding, bdd.true)):
         return "init-inconsistent-with-safety", None
-    if lost(safety_winning(encoding)):
+    if bdds is not None:
+        unsafe = lost(safety_iterates(bdds, encoding, until=lost)[-1])
+    else:
+        unsafe = _lost_below(lambda w: cpre(encoding, encoding.prime(w)), bdd.true, lost)
+    if unsafe:
         return "safety-violation", None
     for j, goal in enumerate(encoding.sys_liveness):
         if not goals_lost(replace(encoding, sys_liveness=encoding.sys_liveness[: j + 1]), semantics):
             continue
         if coop(encoding, goal) == bdd.false:
             return "goal-unsatisfiable", j
-        reach = least_layers(
-            lambda b, g=goal: coop(encoding, g) | coop(encoding, encoding.prime(b)), bdd.false
-        )
-        if lost(reach[-1]):
+
+        def towards(b: Function, goal: Function = goal) -> Function:
+            return coop(encoding, goal) | coop(encoding, encoding.prime(b))
+
+        if _lost_above(towards, bdd.false, lost):
             return "goal-unreachable", j
         return "goal-unrealizable", j
     return "realizable", None
+
+
+def _lost_below(
+    step: Callable[[Function], Function], top: Function, lost: Callable[[Function], bool]
+) -> bool:
+    """Return lost(nu V. step(V)), iterating down from `top` and stopping at the first iterate that loses."""
+    v = top
+    while True:
+        if lost(v):
+            return True
+        v_new = step(v)
+        if v_new == v:
+            return False
+        v = v_new
+
+
+def _lost_above(
+    step: Callable[[Function], Function], bottom: Function, lost: Callable[[Function], bool]
+) -> bool:
+    """Return lost(mu U. step(U) | U), iterating up from `bottom` and stopping at the first that wins."""
+    u = bottom
+    while True:
+        if not lost(u):
+            return False
+        u_new = step(u) | u
+        if u_new == u:
+            return True
+        u = u_new
 
 
 def category_message(spec: gr1.Spec, kind: CategoryKind, goal: int | None) -> str:
@@ -380,9 +433,11 @@ def prevent_assumption(encoding: Encoding, assumption: Function) -> Function:
     y = bdd.false
     while True:
         below = encoding.prime(y)
-        y_new = greatest(
-            lambda x, below=below: cpre(encoding, (~assumption & encoding.prime(x)) | below), bdd.true
-        )
+
+        def step(x: Function, below: Function = below) -> Function:
+            return cpre(encoding, (~assumption & encoding.prime(x)) | below)
+
+        y_new = greatest(step, bdd.true)
         if y_new == y:
             return y
         y = y_new

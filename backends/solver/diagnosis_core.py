@@ -165,20 +165,36 @@ def find_core(
     started = time.perf_counter()
     calls = 0
     seen: dict[frozenset[int], bool] = {}
+    won: list[frozenset[int]] = []  # maximal sub-specs known to be realizable
+    lost: list[frozenset[int]] = []  # minimal sub-specs known to be unrealizable
 
     def loses(chosen: frozenset[int]) -> bool:
+        """Decide a sub-spec; each new one counts as a check, whether solved or implied by earlier ones.
+
+        Removing a robot sentence only helps the robot, so a sub-spec of a realizable one is realizable
+        and one that contains an unrealizable one is unrealizable: those need no solving.
+        """
         nonlocal calls
         if chosen in seen:
             return seen[chosen]
         if calls >= max_calls or time.perf_counter() - started > max_seconds:
             raise Budget
         calls += 1
-        keep = {part: set(always[part]) for part in gr1.PARTS}
-        for u in chosen:
-            for part, k in units[u].conjuncts:
-                keep[part].add(k)
-        encoding = bdds.encoding({part: frozenset(keep[part]) for part in gr1.PARTS})
-        result = goals_lost(encoding, spec.initial)
+        if any(chosen <= other for other in won):
+            result = False
+        elif any(other <= chosen for other in lost):
+            result = True
+        else:
+            keep = {part: set(always[part]) for part in gr1.PARTS}
+            for u in chosen:
+                for part, k in units[u].conjuncts:
+                    keep[part].add(k)
+            encoding = bdds.encoding({part: frozenset(keep[part]) for part in gr1.PARTS}, memo=False)
+            result = goals_lost(encoding, spec.initial)
+            if result:
+                lost[:] = [other for other in lost if not chosen <= other] + [chosen]
+            else:
+                won[:] = [other for other in won if not other <= chosen] + [chosen]
         seen[chosen] = result
         return result
 

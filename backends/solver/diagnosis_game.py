@@ -4,12 +4,14 @@ In: a `gr1.Spec`. Out: `ConjunctBdds` (one manager, one BDD per conjunct of each
 builds the solver's `Encoding` for a chosen subset of conjuncts, so that the core search and the category
 checks solve many related games without translating a formula twice; plus the predecessors they use:
 cpre (the system forces), epre (the environment forces), coop (the two together can), and `lost_starts`.
+Encodings and safety iterates are memoised per selection: the category, the core ranking and the run
+ask about the same few games.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from backends.solver import capi, engine
 from backends.solver.encoding import (
@@ -27,6 +29,12 @@ from compiler import gr1
 
 # Which conjuncts of each part a sub-game keeps: part name -> indices into that part.
 Selection = Mapping[gr1.Part, frozenset[int]]
+SelectionKey = tuple[tuple[gr1.Part, frozenset[int]], ...]
+
+
+def selection_key(keep: Selection) -> SelectionKey:
+    """Return a hashable form of a selection (parts in order, absent parts as empty)."""
+    return tuple((part, frozenset(keep.get(part, frozenset()))) for part in gr1.PARTS)
 
 
 @dataclass(frozen=True, slots=True)
@@ -37,13 +45,27 @@ class ConjunctBdds:
     bdd: BDD
     parts: Mapping[gr1.Part, tuple[Function, ...]]
     primer: Callable[[Function], Function]  # every variable <-> its primed copy
+    encodings: dict[tuple[SelectionKey, int | None], Encoding] = field(default_factory=dict)
+    safety: dict[int, tuple[Encoding, list[Function]]] = field(default_factory=dict)  # by id(encoding)
+    categories: dict[int, tuple[Encoding, tuple[str, int | None]]] = field(default_factory=dict)
 
     def everything(self) -> dict[gr1.Part, frozenset[int]]:
         """Return the selection that keeps every conjunct."""
         return {part: frozenset(range(len(self.parts[part]))) for part in gr1.PARTS}
 
-    def encoding(self, keep: Selection, *, goals: int | None = None) -> Encoding:
-        """Return the encoding of the kept conjuncts; with `goals`, only the first that many system goals."""
+    def encoding(self, keep: Selection, *, goals: int | None = None, memo: bool = True) -> Encoding:
+        """Return the encoding of the kept conjuncts; with `goals`, only the first that many system goals.
+
+        With `memo`, the same selection gives the same encoding (and its memoised iterates) again.
+        """
+        if not memo:
+            return self._encoding(keep, goals)
+        key = (selection_key(keep), goals)
+        if key not in self.encodings:
+            self.encodings[key] = self._encoding(keep, goals)
+        return self.encodings[key]
+
+    def _encoding(self, keep: Selection, goals: int | None) -> Encoding:
         bdd = self.bdd
 
         def chosen(part: gr1.Part) -> list[Function]:
@@ -140,6 +162,33 @@ def least_layers(step: Callable[[Function], Function], bottom: Function) -> tupl
 def safety_winning(encoding: Encoding) -> Function:
     """Return the states from which the system can follow its safety forever: nu W. cpre(W')."""
     return greatest(lambda w: cpre(encoding, encoding.prime(w)), encoding.bdd.true)
+
+
+def safety_iterates(
+    bdds: ConjunctBdds, encoding: Encoding, *, until: Callable[[Function], bool] | None = None
+) -> tuple[Function, ...]:
+    """Return W_1, W_2, ... of nu W. cpre(W') from W_0 = TRUE, the last two equal (memoised per encoding).
+
+    With `until`, stop at the first iterate where it holds (a later call goes on from there). The last
+    is `safety_winning`. The complements are the layers of the environment's attractor to a deadlock,
+    mu A. epre(A') from FALSE: A_k = !W_k, as epre(T) = !cpre(!T) and W_(k+1) <= W_k.
+    """
+    cached = bdds.safety.get(id(encoding))
+    if cached is None or cached[0] is not encoding:
+        cached = bdds.safety[id(encoding)] = (encoding, [])
+    layers = cached[1]
+    complete = layers[-1] == (layers[-2] if len(layers) > 1 else encoding.bdd.true) if layers else False
+    if complete:
+        return tuple(layers)
+    w = layers[-1] if layers else encoding.bdd.true
+    if until is not None and layers and until(w):
+        return tuple(layers)
+    while True:
+        w_new = cpre(encoding, encoding.prime(w))
+        layers.append(w_new)
+        if w_new == w or (until is not None and until(w_new)):
+            return tuple(layers)
+        w = w_new
 
 
 def lost_starts(encoding: Encoding, winning: Function, semantics: gr1.Initial) -> Function:
