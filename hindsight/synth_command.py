@@ -59,6 +59,12 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         " --only-realizability)",
     )
     parser.add_argument(
+        "--counter-strategy",
+        metavar="FILE",
+        help="on an unrealizable spec, write the environment's winning strategy to FILE (Hindsight's JSON"
+        " for FILE.json, else slugs' --counterStrategy text; docs/automaton.md)",
+    )
+    parser.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
         default=None,
@@ -156,6 +162,7 @@ def _synthesize_args(
             explain=explain,
             limits=limits_of(args),
             progress=status,
+            counter_strategy=Path(args.counter_strategy) if args.counter_strategy else None,
         )
     finally:
         if status is not None:
@@ -189,8 +196,11 @@ def synthesize(
     explain: bool = True,
     limits: Limits | None = None,
     progress: ProgressCallback | None = None,
+    counter_strategy: Path | None = None,
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code.
+
+    With `counter_strategy`, an unrealizable spec's counter-strategy is written there.
 
     Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
     written, exit code `LIMIT`.
@@ -219,6 +229,10 @@ def synthesize(
         progress.close()
     if isinstance(result, Unrealized):
         print("unrealizable", file=out)
+        if counter_strategy is not None:
+            from backends.solver.counterstrategy import write_counter_strategy
+
+            write_counter_strategy(spec, counter_strategy)
         if result.explanation is None:
             return UNREALIZABLE
         print(f"hindsight synth: {result.reason}", file=sys.stderr)
