@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from pathlib import Path
 
 import pytest
 
@@ -21,15 +22,18 @@ from backends.counter_strategy import (
     emit_counter_slugs,
     read_counter_json,
 )
+from backends.slugsin import read_slugsin
 from backends.solver import Realizable, solve
 from backends.solver.counterstrategy import NotUnrealizable, extract_counter_strategy
 from backends.verifier.counter import verify_counter
 from compiler import gr1
 from compiler.gr1 import Conjunct, Next, Not, Provenance, Var, Variable
+from hindsight import cli
 from tests import bruteforce
 from tests.games import seeded_specs
 
 WHY = Provenance("sentence")
+ROOT = Path(__file__).resolve().parents[1]
 GAMES = 100
 
 
@@ -191,3 +195,38 @@ def test_a_malformed_file_is_refused() -> None:
     for bad in ("[]", "{", wrong_version, unknown_successor):
         with pytest.raises(CounterFormatError):
             read_counter_json(bad)
+
+
+# ---------------------------------------------------------------- hindsight synth --counter-strategy
+
+
+def test_synth_writes_a_counter_strategy_that_verifies(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    slugsin = ROOT / "bench" / "slugs" / "unrealizable1.slugsin"
+    spec = dataclasses.replace(
+        read_slugsin(slugsin.read_text(encoding="utf-8"), str(slugsin)), initial="standard"
+    )
+    for name in ("counter.json", "counter.aut"):
+        target = tmp_path / name
+        code = cli.main(["synth", str(slugsin), "--only-realizability", "--counter-strategy", str(target)])
+        assert code == 1 and capsys.readouterr().out == "unrealizable\n"
+        text = target.read_text(encoding="utf-8")
+        if name.endswith(".json"):
+            counter = read_counter_json(text)
+            assert verify_counter(counter, spec).ok
+        else:
+            assert text.startswith("State 0 with rank (0,0) -> <a:0, b:0, x:0, y:0>\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "counter.aut",
+        "counter.json",
+    ]  # nothing half-written
+
+
+def test_synth_writes_no_counter_strategy_for_a_realizable_spec(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    target = tmp_path / "counter.json"
+    slugsin = ROOT / "bench" / "slugs" / "firefighting.slugsin"
+    assert cli.main(["synth", str(slugsin), "--only-realizability", "--counter-strategy", str(target)]) == 0
+    assert capsys.readouterr().out == "realizable\n" and not target.exists()
