@@ -37,6 +37,7 @@ class Job:
     error: str | None = None
     finished: float | None = None
     process: Any = field(default=None, repr=False)
+    args: tuple[Any, ...] = field(default=(), repr=False)  # what the task was given (a mission's text)
 
     def view(self) -> dict[str, Any]:
         """Return what the page sees of the job."""
@@ -72,7 +73,7 @@ class Jobs:
         with self._lock:
             if sum(job.status == "running" for job in self._jobs.values()) >= self.max_running:
                 return None
-            job = Job(secrets.token_hex(8), task, time.monotonic())
+            job = Job(secrets.token_hex(8), task, time.monotonic(), args=args)
             self._jobs[job.id] = job
             self._forget_old()
         receive, send = _CONTEXT.Pipe(duplex=False)

@@ -25,9 +25,10 @@ from starlette.responses import JSONResponse, PlainTextResponse, RedirectRespons
 from starlette.routing import Route
 from starlette.types import ASGIApp, Receive, Scope, Send
 
-from studio.analysis import check_map, check_mission
+from studio.analysis import check_map, check_mission, compile_text
 from studio.files import KINDS, FileRefused, Folder
 from studio.jobs import Jobs
+from studio.mopsy import MopsyRefused, position, why_not
 from studio.play import PlayRefused, play_start, play_step
 
 COOKIE = "hindsight_studio"
@@ -101,7 +102,7 @@ def api(handler: Handler) -> Callable[[Request], Awaitable[Response]]:
             value = await handler(request)
         except Refused as refused:
             return JSONResponse({"error": str(refused)}, refused.status)
-        except (FileRefused, PlayRefused) as refused:
+        except (FileRefused, PlayRefused, MopsyRefused) as refused:
             return JSONResponse({"error": str(refused)}, 400)
         if isinstance(value, Response):
             return value
@@ -226,6 +227,33 @@ def create_app(folder: Folder, token: str, jobs: Jobs | None = None) -> Starlett
             raise Refused(400, "'state' must be a state number")
         return play_step(automaton, state, sensors)
 
+    compiled: dict[str, Any] = {}  # job id -> the mission's spec, for counter-play (a few kept)
+
+    async def counterplay(request: Request) -> Any:
+        data = await body_json(request)
+        found = jobs.get(text_field(data, "job"))
+        if found is None or found.result is None or not found.result.get("counter"):
+            raise Refused(404, "no counter-strategy with that id: synthesize an unrealizable mission first")
+        if found.id not in compiled:
+            _, path, text = found.args
+            compilation, _ = await run_in_threadpool(compile_text, folder, path, text)
+            if compilation is None:
+                raise Refused(409, "the mission no longer compiles")
+            while len(compiled) >= 4:
+                compiled.pop(next(iter(compiled)))
+            compiled[found.id] = compilation.spec
+        counter, spec = found.result["counter"], compiled[found.id]
+        state = data.get("state")
+        if state is None:
+            if not counter["initial"]:
+                raise Refused(409, "the counter-strategy has no initial state")
+            state = counter["initial"][0]
+        if not isinstance(state, int) or isinstance(state, bool):
+            raise Refused(400, "'state' must be a state number")
+        if data.get("why") is not None:
+            return why_not(counter, spec, state, text_field(data, "why"))
+        return position(counter, spec, state)
+
     routes = [
         Route("/", index),
         Route("/static/{name}", static),
@@ -237,6 +265,7 @@ def create_app(folder: Folder, token: str, jobs: Jobs | None = None) -> Starlett
         Route("/api/simulate", api(simulate), methods=["POST"]),
         Route("/api/jobs/{job}", api(job), methods=["GET", "DELETE"]),
         Route("/api/play", api(play), methods=["POST"]),
+        Route("/api/counterplay", api(counterplay), methods=["POST"]),
     ]
 
     @contextlib.asynccontextmanager

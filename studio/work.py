@@ -30,6 +30,7 @@ Budget = dict[str, Any]  # "timeout" (seconds) and "max_memory" (MB) for the sol
 # draws the full automaton only when small, and gives `dot` a time limit.
 RENDER_LIMIT = 150
 DOT_SECONDS = 20.0
+COUNTER_STATES = 20_000  # a counter-strategy larger than this is not offered for play
 
 
 def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) -> dict[str, Any]:
@@ -59,6 +60,7 @@ def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) 
             "reason": getattr(result, "reason", "unrealizable"),
             "diagnosis": json.loads(explanation.json) if explanation is not None else None,
             "text": explanation.text if explanation is not None else "",
+            "counter": _counter_strategy(spec, report),
         }
     automaton = result.automaton
     report(0.8, "drawing")
@@ -119,6 +121,16 @@ def _progress_adapter(report: Report) -> Callable[[Any], None]:
         report(fraction, describe() if callable(describe) else f"solving ({phase})")
 
     return progress
+
+
+def _counter_strategy(spec: Any, report: Report) -> dict[str, Any] | None:
+    """Return the environment's winning strategy (Hindsight's JSON as data) for play, or None if too big."""
+    from backends.counter_strategy import emit_counter_json
+    from backends.solver.counterstrategy import extract_counter_strategy
+
+    report(0.85, "extracting the environment's counter-strategy")
+    strategy = extract_counter_strategy(spec, max_states=COUNTER_STATES)
+    return json.loads(emit_counter_json(strategy)) if strategy is not None else None
 
 
 def _automaton_json(automaton: Any, spec: Any) -> str:
@@ -209,9 +221,9 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     """Run a scenario (the file at `path`, or `text` as if it were that file); the replay's data."""
     from backends.solver import Realizable
     from backends.verifier.verify import verify
+    from runtime.prepare import prepare_scenario
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import run
-    from runtime.scenario import read_scenario
     from studio.replay import replay_data
 
     folder = Folder.at(root)
@@ -221,7 +233,7 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     report(0.05, "checking the scenario")
     confine_scenario(folder, where, text)
     diagnostics = Diagnostics()
-    scenario = read_scenario(Source(str(where), text), diagnostics)
+    scenario = prepare_scenario(Source(str(where), text), diagnostics)
     if scenario is None or diagnostics.has_errors:
         items = relative_diagnostics(diagnostics.items, folder)
         return {"kind": "error", "diagnostics": [diagnostic_data(d, path) for d in items]}

@@ -266,6 +266,16 @@ def test_an_unrealizable_mission_has_its_core_highlighted(page: Page) -> None:
         expect(page.locator("#synth-result")).to_contain_text("why: The environment can keep the robot")
         expect(page.locator("table.playout tbody tr").first).to_be_visible()
         shot("core")
+        # play the robot against the environment's counter-strategy (mopsy)
+        page.locator(".tab[data-tab=play]").click()
+        expect(page.locator("#mopsy-blocking")).to_contain_text("keeps goal 1 out of reach: Visit deck")
+        page.locator("#play .region[data-region=deck]").click()
+        expect(page.locator("#mopsy-why")).to_contain_text("may not go to deck")
+        expect(page.locator("#mopsy-why")).to_contain_text("from porch: stay or move to living")
+        page.locator(".mopsy-move", has_text="living").first.click()
+        expect(page.locator("#mopsy-deadlock")).to_contain_text("The environment wins")
+        expect(page.locator("#mopsy-why li").first).to_contain_text("line")
+        shot("mopsy")
 
 
 def test_the_map_editor_checks_a_dragged_vertex(page: Page, folder: Path) -> None:

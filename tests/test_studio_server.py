@@ -84,6 +84,7 @@ ENDPOINTS = [
     ("GET", "/api/jobs/0", None),
     ("DELETE", "/api/jobs/0", None),
     ("POST", "/api/play", {"job": "0", "sensors": {}}),
+    ("POST", "/api/counterplay", {"job": "0"}),
 ]
 
 
@@ -302,6 +303,22 @@ def test_synthesize_an_unrealizable_mission_gives_its_core(client: TestClient, f
     assert lines == [23, 33, 36]
     assert result["diagnosis"]["playout"]["steps"]
     assert client.post("/api/play", json={"job": view["id"], "sensors": {}}).status_code == 404
+    # play the robot against the counter-strategy: the blocked goal, the moves, why a move is refused
+    start = client.post("/api/counterplay", json={"job": view["id"]}).json()
+    assert start["blocking"]["text"] == "Visit deck" and start["region"] == "porch" and start["moves"]
+    why = client.post(
+        "/api/counterplay", json={"job": view["id"], "state": start["state"], "why": "deck"}
+    ).json()
+    assert not why["allowed"] and why["because"][0]["origin"] == "topology"
+    nxt = client.post("/api/counterplay", json={"job": view["id"], "state": start["moves"][0]["state"]})
+    assert nxt.status_code == 200
+    for body in [
+        {"job": view["id"], "state": 10**6},
+        {"job": view["id"], "state": 0, "why": "nowhere"},
+        {"job": view["id"], "state": "0"},
+    ]:
+        assert client.post("/api/counterplay", json=body).status_code == 400, body
+    assert client.post("/api/counterplay", json={"job": "nosuch"}).status_code == 404
 
 
 def test_synthesize_refuses_bad_input(client: TestClient) -> None:

@@ -107,3 +107,90 @@ var HS = window.HS || (window.HS = {});
     });
   }
 })();
+
+// ------------------------------------------------------------------ against the counter-strategy (mopsy)
+
+(function () {
+  var $ = function (id) { return document.getElementById(id); };
+  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  function post(body) {
+    return fetch("/api/counterplay", { method: "POST", credentials: "same-origin", headers: { "Content-Type": "application/json" },
+      body: JSON.stringify(body) }).then(function (response) {
+      return response.json().then(function (data) {
+        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
+        return data;
+      });
+    });
+  }
+
+  var mopsy = { job: null, view: null, box: null, step: 0 };
+  HS.mopsy = mopsy;
+
+  HS.setupCounterPlay = function (box, synth) {
+    mopsy.job = synth.job;
+    mopsy.box = box;
+    mopsy.step = 0;
+    if (!synth.result.counter) {
+      HS.el("p", { class: "muted" }, box, "The environment's counter-strategy is too large to play here; see the play-out under Synthesize.");
+      return;
+    }
+    HS.el("p", {}, box, "The mission is unrealizable. You play the robot; the environment plays its winning counter-strategy. " +
+      "Pick the robot's moves: the Studio says which goal the environment keeps out of reach, and why a move is not allowed.");
+    var grid = HS.el("div", { class: "play-grid" }, box);
+    mopsy.panel = HS.el("div", { class: "play-controls", id: "mopsy" }, grid);
+    var mapBox = HS.el("div", { class: "play-map" }, grid);
+    var map = HS.currentMap();
+    mopsy.view = map ? new HS.MapView(mapBox, map, {}) : null;
+    if (mopsy.view) mopsy.view.onRegionClick(function (name) { whyNot(name); });
+    HS.el("h4", {}, box, "moves");
+    var table = HS.el("table", { class: "play-log" }, box);
+    var head = HS.el("tr", {}, HS.el("thead", {}, table));
+    ["step", "sensors", "region", "actions", "the environment keeps out of reach"].forEach(function (h) { HS.el("th", {}, head, h); });
+    mopsy.log = HS.el("tbody", {}, table);
+    go(null);
+  };
+
+  function go(state) {
+    post({ job: mopsy.job, state: state }).then(show).catch(function (error) { clear(mopsy.panel); HS.el("p", { class: "answer refused" }, mopsy.panel, error.message); });
+  }
+
+  function show(position) {
+    var panel = clear(mopsy.panel);
+    mopsy.position = position;
+    HS.el("div", { class: "answer" }, panel, "The robot is in " + position.region + (position.actions.length ? ", doing " + position.actions.join(", ") : "") +
+      "; sensors: " + (position.sensors.join(", ") || "-"));
+    HS.el("div", { class: "answer refused", id: "mopsy-blocking" }, panel, "The environment keeps goal " + (position.blocking.goal + 1) + " out of reach: " +
+      position.blocking.text + (position.meeting.text ? " (while meeting its assumption: " + position.meeting.text + ")" : ""));
+    var row = HS.el("tr", {}, mopsy.log);
+    [mopsy.step++, position.sensors.join(", ") || "-", position.region || "?", position.actions.join(", ") || "-", position.blocking.text].forEach(function (v) { HS.el("td", {}, row, v); });
+    if (mopsy.view) mopsy.view.highlight(position.region ? [position.region] : [], "robot-here");
+    if (position.deadlock) {
+      HS.el("div", { class: "answer refused", id: "mopsy-deadlock" }, panel, "The environment sets " + (position.next_sensors.join(", ") || "no sensor") +
+        ": now no move follows every rule. The environment wins.");
+      mopsy.why = HS.el("div", { class: "mopsy-why", id: "mopsy-why" }, panel);
+      if (position.region) whyNot(position.region);
+      return;
+    }
+    HS.el("div", {}, panel, "The environment sets: " + (position.next_sensors.join(", ") || "no sensor") + ". Your move:");
+    var list = HS.el("div", { class: "mopsy-moves" }, panel);
+    position.moves.forEach(function (move) {
+      var button = HS.el("button", { type: "button", class: "mopsy-move" }, list, move.region + (move.actions.length ? " (" + move.actions.join(", ") + ")" : ""));
+      button.addEventListener("click", function () { go(move.state); });
+    });
+    mopsy.why = HS.el("div", { class: "mopsy-why", id: "mopsy-why" }, panel, "Click a region on the map to ask why the robot may not go there.");
+  }
+
+  function whyNot(region) {
+    if (!mopsy.position) return;
+    post({ job: mopsy.job, state: mopsy.position.state, why: region }).then(function (answer) {
+      var box = clear(mopsy.why);
+      if (answer.allowed) { HS.el("div", {}, box, "Moving to " + region + " is allowed: pick it among the moves."); return; }
+      HS.el("div", { class: "answer refused" }, box, "The robot may not go to " + region + " now:");
+      var list = HS.el("ul", {}, box);
+      answer.because.forEach(function (rule) {
+        HS.el("li", {}, list, (rule.line ? "line " + rule.line + ": " : "") + rule.text + (rule.origin !== "sentence" && rule.note ? " [" + rule.origin + ": " + rule.note + "]" : ""));
+        if (rule.line) HS.editor.markLines("mention", [rule.line]);
+      });
+    }).catch(function (error) { mopsy.why.textContent = error.message; });
+  }
+})();
