@@ -42,7 +42,8 @@ def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> st
     for state in automaton.states:
         for target in state.successors:
             graph.edge(str(state.id), str(target), label=_true_inputs(automaton, automaton.states[target]))
-    return graph.source
+    source: str = graph.source  # graphviz is untyped
+    return source
 
 
 def emit_region_dot(automaton: Automaton, spec: gr1.Spec) -> str | None:
@@ -76,7 +77,8 @@ def emit_region_dot(automaton: Automaton, spec: gr1.Spec) -> str | None:
         graph.node(region, label, **extra)
     for (here, there), count in sorted(moves.items()):
         graph.edge(here, there, label=str(count))
-    return graph.source
+    source: str = graph.source  # graphviz is untyped
+    return source
 
 
 def _true_inputs(automaton: Automaton, state: State) -> str:

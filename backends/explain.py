@@ -45,7 +45,7 @@ def describe_provenance(provenance: gr1.Provenance, sentences: Mapping[int, gr1.
     """Return a one-line description: origin, sentence number and line, note, sentence text."""
     sentence = None if provenance.sentence is None else sentences.get(provenance.sentence)
     # A plain sentence conjunct is named by its sentence alone; every other one says its origin first.
-    head = [] if provenance.origin == "sentence" and sentence is not None else [provenance.origin]
+    head: list[str] = [] if provenance.origin == "sentence" and sentence is not None else [provenance.origin]
     if sentence is not None:
         head.append(sentence_label(sentence))
     elif provenance.sentence is not None:

@@ -206,6 +206,15 @@ def post_order(formula: Formula, done: Container[tuple[int, bool]] = ()) -> Iter
         stack.extend((child, child_primed, None) for child, child_primed in reversed(operands))
 
 
+def tree_size(formula: Formula, cap: int | None = None) -> int:
+    """Return the number of nodes of a formula printed as a tree (at most `cap` + 1), in time of its DAG."""
+    sizes: dict[tuple[int, bool], int] = {}
+    for node, primed, operands in post_order(formula):
+        size = 1 + sum(sizes[id(child), child_primed] for child, child_primed in operands)
+        sizes[id(node), primed] = size if cap is None else min(size, cap + 1)
+    return sizes[id(formula), False]
+
+
 def atoms(formula: Formula) -> Iterator[tuple[str, bool]]:
     """Yield (variable name, primed) for each variable occurrence, left to right."""
 
@@ -298,37 +307,41 @@ def _show(node: Formula) -> Shown:
 
 def show_node(node: Atom | Operator[F], show_operand: Callable[[F], Shown]) -> Shown:
     """Print one node, its operands with `show_operand` (a language extending this one prints its leaves)."""
-
-    def wrap(arg: F, minimum: int) -> str:
-        text, level = show_operand(arg)
-        return text if level >= minimum else f"({text})"
-
     match node:
         case Const(value):
-            return ("true" if value else "false"), PRECEDENCE["atom"]
+            return ("true" if value else "false"), _ATOM
         case Var(name):
-            return name, PRECEDENCE["atom"]
+            return name, _ATOM
         case Next(arg):
             if isinstance(arg, Var):
-                return f"{arg.name}'", PRECEDENCE["atom"]
-            return f"next({show_operand(arg)[0]})", PRECEDENCE["atom"]
+                return f"{arg.name}'", _ATOM
+            return f"next({show_operand(arg)[0]})", _ATOM
         case Not(arg):
-            return f"!{wrap(arg, PRECEDENCE['not'])}", PRECEDENCE["not"]
+            return f"!{_wrap(show_operand(arg), _NOT)}", _NOT
         case And(args):
-            level = PRECEDENCE["and"]
-            return " & ".join(wrap(arg, level + 1) for arg in args), level
+            return " & ".join([_wrap(show_operand(arg), _AND + 1) for arg in args]), _AND
         case Or(args):
-            level = PRECEDENCE["or"]
-            return " | ".join(wrap(arg, level + 1) for arg in args), level
+            return " | ".join([_wrap(show_operand(arg), _OR + 1) for arg in args]), _OR
         case Implies(left, right):
             # right-associative: a -> b -> c is a -> (b -> c)
-            level = PRECEDENCE["implies"]
-            return f"{wrap(left, level + 1)} -> {wrap(right, level)}", level
+            return (
+                f"{_wrap(show_operand(left), _IMPLIES + 1)} -> {_wrap(show_operand(right), _IMPLIES)}",
+                _IMPLIES,
+            )
         case Iff(left, right):
-            level = PRECEDENCE["iff"]
-            return f"{wrap(left, level + 1)} <-> {wrap(right, level + 1)}", level
+            return f"{_wrap(show_operand(left), _IFF + 1)} <-> {_wrap(show_operand(right), _IFF + 1)}", _IFF
         case _:
             assert_never(node)
+
+
+_IFF, _IMPLIES, _OR, _AND, _NOT, _ATOM = (
+    PRECEDENCE[k] for k in ("iff", "implies", "or", "and", "not", "atom")
+)
+
+
+def _wrap(shown: Shown, minimum: int) -> str:
+    text, level = shown
+    return text if level >= minimum else f"({text})"
 
 
 # ---------------------------------------------------------------- specs

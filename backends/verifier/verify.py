@@ -410,11 +410,7 @@ SHOW_LIMIT = 200  # formulas larger than this (as trees) are named, not printed
 
 def describe(formula: gr1.Formula) -> str:
     """Print a formula, or only its size when printing would be long (shared nodes make DAGs)."""
-    sizes: dict[tuple[int, bool], int] = {}
-    for node, primed, operands in gr1.post_order(formula):
-        size = 1 + sum(sizes[id(child), child_primed] for child, child_primed in operands)
-        sizes[id(node), primed] = min(SHOW_LIMIT + 1, size)
-    if sizes[id(formula), False] > SHOW_LIMIT:
+    if gr1.tree_size(formula, SHOW_LIMIT) > SHOW_LIMIT:
         return f"(a formula of more than {SHOW_LIMIT} nodes)"
     return gr1.show(formula)
 
