@@ -180,7 +180,7 @@ def pictures(automaton: Any, spec: Any) -> dict[str, Any]:
     from backends.automaton_dot import can_render, emit_automaton_dot, emit_region_dot
 
     if not can_render():
-        return {"note": "Graphviz's dot is not installed: no pictures (the lists below still hold)"}
+        return {"note": "Graphviz's dot is not installed: no region-level picture and no automaton picture"}
     out: dict[str, Any] = {}
     notes = []
     regions = emit_region_dot(automaton, spec)

@@ -197,6 +197,7 @@ def test_typo_underlined_with_hint_then_fixed_completed_and_synthesized(page: Pa
         synthesize(page, "realizable")
         expect(page.locator("#verdict")).to_contain_text("solved in")
         expect(page.locator("#synth-result img[alt=automaton]")).to_be_visible()
+        expect(page.locator("#synth-result .strategy-map line.move")).to_have_count(4)
         expect(page.locator("#synth-result")).to_contain_text("goal 1: Visit r3")
         shot("synthesized")
         page.locator("#save").click()

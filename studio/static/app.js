@@ -261,6 +261,7 @@ var HS = window.HS || (window.HS = {});
   function picture(svgText, box, label) {
     var url = URL.createObjectURL(new Blob([svgText], { type: "image/svg+xml" }));
     var image = HS.el("img", { class: "picture", alt: label, src: url }, box);
+    image.addEventListener("click", function () { image.classList.toggle("zoomed"); });
     return image;
   }
 
@@ -268,9 +269,16 @@ var HS = window.HS || (window.HS = {});
     HS.el("p", { class: "muted" }, box, result.automaton.states.length + " states, checked by the independent verifier.");
     result.warnings.forEach(function (w) { HS.el("p", { class: "problem warning" }, box, "warning: " + w); });
     var pictures = result.pictures || {};
+    var map = HS.currentMap();
+    if (map && result.automaton.regions) {
+      HS.el("h4", {}, box, "the strategy on the map");
+      var host = HS.el("div", { class: "map-host strategy-map" }, box);
+      var view = new HS.MapView(host, map, { groups: groupsOf() });
+      HS.drawStrategy(view, result.automaton);
+    }
     if (pictures.regions) { HS.el("h4", {}, box, "moves between regions"); picture(pictures.regions, box, "region-level strategy"); }
-    if (pictures.automaton) { HS.el("h4", {}, box, "automaton"); picture(pictures.automaton, box, "automaton"); }
-    if (pictures.note) HS.el("p", { class: "muted" }, box, pictures.note);
+    if (pictures.automaton) { HS.el("h4", {}, box, "automaton (click to zoom)"); picture(pictures.automaton, box, "automaton"); }
+    if (pictures.note) HS.el("p", { class: "muted picture-note" }, box, pictures.note);
     HS.el("h4", {}, box, "states by goal");
     result.by_goal.forEach(function (row) {
       var details = HS.el("details", { class: "goal-states" }, box);

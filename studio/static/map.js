@@ -158,3 +158,44 @@ HS.timeColour = function (f) {
   var hue = 240 - 240 * Math.max(0, Math.min(1, f));
   return "hsl(" + hue.toFixed(0) + ",80%,45%)";
 };
+
+// The strategy drawn on the map: an arrow per move between regions, labelled with how many automaton
+// transitions make it; the start regions ringed. Needs no Graphviz, so every machine gets a picture.
+HS.drawStrategy = function (view, automaton) {
+  var moves = {}, starts = {}, centres = {};
+  view.map.regions.forEach(function (r) { centres[r.name] = HS.centroid(r.points); });
+  automaton.states.forEach(function (state) {
+    state.successors.forEach(function (target) {
+      var there = automaton.states[target].region;
+      if (state.region && there && there !== state.region) {
+        var key = state.region + "\u0000" + there;
+        moves[key] = (moves[key] || 0) + 1;
+      }
+    });
+  });
+  automaton.initial.forEach(function (id) { if (automaton.states[id].region) starts[automaton.states[id].region] = true; });
+  var defs = view.root.querySelector("defs");
+  var marker = HS.svg("marker", { id: "arrow" + view.hatchId, viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 7, markerHeight: 7,
+    orient: "auto-start-reverse" }, defs);
+  HS.svg("path", { d: "M 0 0 L 10 5 L 0 10 z", class: "move-head" }, marker);
+  Object.keys(moves).sort().forEach(function (key) {
+    var pair = key.split("\u0000"), a = centres[pair[0]], b = centres[pair[1]];
+    if (!a || !b) return;
+    var ax = view.x(a[0]), ay = view.y(a[1]), bx = view.x(b[0]), by = view.y(b[1]);
+    var dx = bx - ax, dy = by - ay, length = Math.hypot(dx, dy) || 1, nx = -dy / length * 7, ny = dx / length * 7;
+    var shrink = Math.min(28, length / 3);
+    var x1 = ax + dx / length * shrink + nx, y1 = ay + dy / length * shrink + ny;
+    var x2 = bx - dx / length * shrink + nx, y2 = by - dy / length * shrink + ny;
+    var line = HS.svg("line", { x1: x1, y1: y1, x2: x2, y2: y2, class: "move" }, view.layers.path);
+    line.setAttribute("marker-end", "url(#arrow" + view.hatchId + ")");
+    var title = HS.svg("title", {}, line);
+    title.textContent = pair[0] + " -> " + pair[1] + ": " + moves[key] + " transitions";
+    var label = HS.svg("text", { x: (x1 + x2) / 2 + nx * 1.6, y: (y1 + y2) / 2 + ny * 1.6, class: "move-count" }, view.layers.labels);
+    label.textContent = String(moves[key]);
+  });
+  Object.keys(starts).forEach(function (name) {
+    var c = centres[name];
+    if (c) HS.svg("circle", { cx: view.x(c[0]), cy: view.y(c[1]) + 16, r: 6, class: "start-mark" }, view.layers.marks);
+  });
+  return Object.keys(moves).length;
+};
