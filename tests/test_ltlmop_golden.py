@@ -1,11 +1,11 @@
 """Goldens of the LTLMoP import: for each project under specs/ltlmop/, what import-ltlmop writes and what
-compile --synth and run say; for each error project its stderr; the export of the bundled firefighting.
+compile, synth and run say; for each error project its stderr; the export of the bundled firefighting.
 
 In: specs/ltlmop/**. Out: golden/ltlmop/<project>/ (the mission, map and report import-ltlmop writes,
-the emitted .gr1, compile.txt with exit code, stdout and stderr), golden/ltlmop/errors/<name>.txt,
-golden/ltlmop/export/firefighting/ and golden/ltlmop/run/firefighting.txt. A missing golden is written
-and its test fails; `python -m tests.test_ltlmop_golden` rewrites them all (until tests/golden_update.py
-takes these over). Every diagnostic code of compiler/ltlmop/codes.py must be shown by one of them.
+the emitted .gr1, compile.txt with compile's exit code, stdout and stderr, and synth's verdict),
+golden/ltlmop/errors/<name>.txt, golden/ltlmop/export/firefighting/ and golden/ltlmop/run/firefighting.txt.
+A missing golden is written and its test fails; `python -m tests.test_ltlmop_golden` rewrites them all
+(until tests/golden_update.py takes these over). Every code of compiler/ltlmop/codes.py is shown by one.
 """
 
 from __future__ import annotations
@@ -35,9 +35,14 @@ def project_files(name: str) -> dict[str, str]:
         assert code == 0, stderr
         files = {p.name: p.read_text(encoding="utf-8") for p in sorted(imported.iterdir())}
         compiled = Path(directory) / "compile"
-        code, stdout, stderr = run_cli("compile", spec, "-o", str(compiled), "--emit", "gr1", "--synth")
+        code, stdout, stderr = run_cli("compile", spec, "-o", str(compiled), "--emit", "gr1")
         files[f"{name}.gr1"] = (compiled / f"{name}.gr1").read_text(encoding="utf-8")
-    files["compile.txt"] = f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
+        solved = Path(directory) / "synth"
+        synth_code, synth_stdout, _ = run_cli("synth", spec, "-o", str(solved), "--only-realizability")
+    files["compile.txt"] = (
+        f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
+        f"synth --only-realizability exit: {synth_code}\nstdout:\n{synth_stdout}"
+    )
     return files
 
 

@@ -19,12 +19,14 @@ from compiler.source import Source
 
 REPO = Path(__file__).resolve().parent.parent
 FIXTURES = REPO / "specs" / "ltlmop"
-LTLMOP_SLUGSIN = REPO.parent / "shared" / "bench" / "slugs" / "firefighting.slugsin"
+SLUGS = REPO.parent / "shared" / "bench" / "slugs"
 
-# The verdict LTLMoP gives: firefighting's is its own (slugs, ../shared/bench/slugs); the others are the
-# fixtures' design (LTLMoP's test set names a spec that must fail 'unreal').
+# The verdict LTLMoP gives: firefighting's and two_customer_waiter's are its own (the slugsin files in
+# ../shared/bench/slugs, realizable with --sysInitRoboticsSemantics); the others are the fixtures' design
+# (LTLMoP's test set names a spec that must fail 'unreal').
 VERDICTS = {
     "firefighting/firefighting.spec": "realizable",
+    "two_customer_waiter/two_customer_waiter.spec": "realizable",
     "gaps/gaps.spec": "realizable",
     "walls/walls.spec": "realizable",
     "topology/topology.spec": "realizable",
@@ -113,17 +115,17 @@ class _Bdd:
         return result
 
 
-@pytest.mark.skipif(not LTLMOP_SLUGSIN.exists(), reason="../shared/bench/slugs is not beside the repository")
-def test_firefighting_compiles_to_the_formulas_ltlmop_wrote_for_slugs() -> None:
-    ours = compiled("firefighting/firefighting.spec").spec
-    theirs = read_slugsin(read_file(LTLMOP_SLUGSIN), str(LTLMOP_SLUGSIN))
+@pytest.mark.skipif(not SLUGS.exists(), reason="../shared/bench/slugs is not beside the repository")
+@pytest.mark.parametrize("name", ["firefighting", "two_customer_waiter"])
+def test_the_project_compiles_to_the_formulas_ltlmop_wrote_for_slugs(name: str) -> None:
+    ours = compiled(f"{name}/{name}.spec").spec
+    theirs = read_slugsin(read_file(SLUGS / f"{name}.slugsin"), f"{name}.slugsin")
     assert set(ours.inputs) == set(theirs.inputs) and set(ours.outputs) == set(theirs.outputs)
     bdd = _Bdd(ours.inputs + ours.outputs)
     # LTLMoP's converter writes the system init into [ENV_INIT] (robotics semantics): compare the inits
     # together, then each other part as a whole.
     our_init = bdd.conjunction(ours.part("env_init")) & bdd.conjunction(ours.part("sys_init"))
     their_init = bdd.conjunction(theirs.part("env_init")) & bdd.conjunction(theirs.part("sys_init"))
-    assert our_init == their_init
     # Our encoding also says "the next region code is valid" as a safety; LTLMoP's slugsin leaves it
     # to the topology, which keeps a robot in valid codes: the safeties agree wherever the code is valid.
     assert ours.regions is not None
@@ -133,7 +135,8 @@ def test_firefighting_compiles_to_the_formulas_ltlmop_wrote_for_slugs() -> None:
         for bit, value in zip(ours.regions.bits, code, strict=True):
             cube &= bdd.bdd.var(bit) if value else ~bdd.bdd.var(bit)
         valid |= cube
-    for part in ("env_safety", "sys_safety"):
+    assert our_init == their_init
+    for part in ("env_safety", "sys_safety", "env_liveness"):
         assert bdd.conjunction(ours.part(part)) & valid == bdd.conjunction(theirs.part(part)) & valid, part
     # slugs primes system goals (read at the next state); ours are read now: the same goals, in order.
     our_goals = [bdd.build(c.formula, True) for c in ours.part("sys_liveness")]
@@ -214,3 +217,39 @@ def test_rewrites(line: str, expected: str) -> None:
     rewrite = rewrite_line(line, context(fire="sensor", radio="action", beep="action", start_="sensor"))
     assert rewrite.text == expected
     assert bool(rewrite.notes) == (line.partition("#")[0].strip() != expected)
+
+
+DETERMINISM = """
+import hashlib, sys
+from pathlib import Path
+from compiler.diagnostics import Diagnostics
+from compiler.ltlmop.importer import import_project
+from compiler.source import Source
+for path in sorted(Path("specs/ltlmop").glob("*/*.spec")):
+    if path.parent.name == "errors":
+        continue
+    found = import_project(Source(str(path), path.read_text()), lambda p: Path(p).read_text(), Diagnostics(),
+                           map_name="x.map.yaml")
+    text = found.mission + found.map_text + found.report
+    print(path.parent.name, hashlib.sha256(text.encode()).hexdigest())
+"""
+
+
+def test_imports_are_byte_stable_across_hash_seeds() -> None:
+    import os
+    import subprocess
+    import sys
+
+    outputs = []
+    for seed in ("0", "12345"):
+        environment = {**os.environ, "PYTHONHASHSEED": seed}
+        run = subprocess.run(
+            [sys.executable, "-c", DETERMINISM],
+            cwd=REPO,
+            env=environment,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        outputs.append(run.stdout)
+    assert outputs[0] == outputs[1] and outputs[0].count("\n") == len(VERDICTS)

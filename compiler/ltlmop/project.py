@@ -101,7 +101,8 @@ def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> t
     moved: list[Diagnostic] = []
     for item in diagnostics:
         if item.source is not None and item.source.path == virtual_map:
-            moved.append(_map_diagnostic(item, translation))
+            if not (translation.imported.regions.topology_only and item.code == "nonconvex-region"):
+                moved.append(_map_diagnostic(item, translation))  # synthetic geometry: its shape is ours
             continue
         if item.source is not aligned or item.span is None:
             moved.append(item)

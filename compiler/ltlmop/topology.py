@@ -25,15 +25,20 @@ Coordinate = tuple[float, float]
 
 def synthetic_plan(names: Sequence[str], pairs: Sequence[tuple[str, str]]) -> dict[str, Polygon] | None:
     """Return a polygon per region realizing exactly the adjacency `pairs`, or None if not planar."""
+    # networkx works on integer nodes: with names its sets would follow the string hash seed, and the
+    # drawing (so the written map) would change from run to run.
+    number = {name: i for i, name in enumerate(names)}
     graph = networkx.Graph()
-    graph.add_nodes_from(names)
-    graph.add_edges_from(sorted({tuple(sorted(pair)) for pair in pairs if pair[0] != pair[1]}))
+    graph.add_nodes_from(range(len(names)))
+    graph.add_edges_from(sorted({tuple(sorted((number[a], number[b]))) for a, b in pairs if a != b}))
     planar, embedding = networkx.check_planarity(graph)
     if not planar:
         return None
-    raw = networkx.combinatorial_embedding_to_pos(embedding) if len(names) > 1 else {names[0]: (0, 0)}
-    where: dict[str, Coordinate] = {name: (UNIT * raw[name][0], UNIT * raw[name][1]) for name in names}
-    edges = [(a, b) for a, b in graph.edges()]
+    raw = networkx.combinatorial_embedding_to_pos(embedding) if len(names) > 1 else {0: (0, 0)}
+    where: dict[str, Coordinate] = {
+        name: (UNIT * raw[number[name]][0], UNIT * raw[number[name]][1]) for name in names
+    }
+    edges = [(names[a], names[b]) for a, b in sorted(graph.edges())]
     halves: dict[str, list[LineString]] = {name: [] for name in names}
     for a, b in edges:
         middle = _midpoint(where[a], where[b])
