@@ -1,0 +1,75 @@
+"""The command line on LTLMoP projects: import-ltlmop, export-ltlmop, and compile taking a project as is."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from tests.golden_update import run_cli
+
+REPO = Path(__file__).resolve().parent.parent
+PROJECT = "specs/ltlmop/customs/customs.spec"
+
+
+def test_import_writes_the_mission_its_map_and_the_report(tmp_path: Path) -> None:
+    code, stdout, stderr = run_cli("import-ltlmop", PROJECT, "-o", str(tmp_path / "out"))
+    assert code == 0 and stderr == ""
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [
+        "customs.import.txt",
+        "customs.map.yaml",
+        "customs.spec",
+    ]
+    assert "9 sentences, 0 rewritten, 9 unchanged" in stdout
+    code, _, stderr = run_cli(
+        "compile", str(tmp_path / "out" / "customs.spec"), "-o", str(tmp_path / "mission")
+    )
+    assert code == 0, stderr
+
+
+def test_compiling_the_project_and_its_imported_mission_gives_the_same_slugsin(tmp_path: Path) -> None:
+    run_cli("import-ltlmop", PROJECT, "-o", str(tmp_path / "imported"))
+    run_cli(
+        "compile", str(tmp_path / "imported" / "customs.spec"), "-o", str(tmp_path / "a"), "--emit", "slugsin"
+    )
+    code, _, _ = run_cli("compile", PROJECT, "-o", str(tmp_path / "b"), "--emit", "slugsin")
+    assert code == 0
+
+    def formulas(path: Path) -> list[str]:  # comments name each sentence's line, which differs
+        return [line for line in path.read_text().splitlines() if not line.startswith("#")]
+
+    assert formulas(tmp_path / "a" / "customs.slugsin") == formulas(tmp_path / "b" / "customs.slugsin")
+
+
+def test_an_error_writes_nothing_and_exits_1(tmp_path: Path) -> None:
+    output = tmp_path / "out"
+    code, _, stderr = run_cli("import-ltlmop", "specs/ltlmop/errors/regions-syntax.spec", "-o", str(output))
+    assert code == 1 and not output.exists()
+    assert stderr.startswith("specs/ltlmop/errors/regions-syntax.regions:49:5: error:")
+
+
+def test_a_mission_is_not_a_project(tmp_path: Path) -> None:
+    code, _, stderr = run_cli("import-ltlmop", "specs/firefighting.spec", "-o", str(tmp_path / "out"))
+    assert code == 1 and "is not an LTLMoP project" in stderr
+
+
+def test_scale_sets_metres_per_pixel(tmp_path: Path) -> None:
+    code, _, _ = run_cli("import-ltlmop", PROJECT, "-o", str(tmp_path / "out"), "--scale", "0.02")
+    assert code == 0
+    assert "points: [[0, 0], [2, 0], [2, 2], [0, 2]]" in (tmp_path / "out" / "customs.map.yaml").read_text()
+    code, _, stderr = run_cli("import-ltlmop", PROJECT, "-o", str(tmp_path / "bad"), "--scale", "0")
+    assert code == 2 and "--scale" in stderr
+
+
+def test_export_writes_a_project_that_compiles_as_it_is(tmp_path: Path) -> None:
+    code, stdout, stderr = run_cli(
+        "export-ltlmop", "specs/thesis/listing2_classroom.spec", "-o", str(tmp_path / "x")
+    )
+    assert code == 0, stderr
+    code, stdout, stderr = run_cli(
+        "synth", str(tmp_path / "x" / "listing2_classroom.spec"), "-o", str(tmp_path / "s")
+    )
+    assert code in (0, 1) and stdout.split()[-1] in ("realizable", "unrealizable"), stderr
+
+
+def test_export_of_a_broken_mission_writes_nothing(tmp_path: Path) -> None:
+    code, _, stderr = run_cli("export-ltlmop", "specs/errors/unknown-name.spec", "-o", str(tmp_path / "x"))
+    assert code == 1 and not (tmp_path / "x").exists() and "[unknown-name]" in stderr
