@@ -395,3 +395,46 @@ def test_simulate_reports_scenario_errors(client: TestClient) -> None:
     codes = {d["code"] for d in view["result"]["diagnostics"]}
     assert "scenario-schema" in codes
     assert all(not d["rendered"].startswith("/") for d in view["result"]["diagnostics"])
+
+
+# ---------------------------------------------------------------- the command
+
+
+def test_hindsight_studio_serves_the_folder_on_localhost(folder: Path) -> None:
+    """The real command: it prints a 127.0.0.1 URL with a token, serves with it, solves, refuses without."""
+    import re
+    import subprocess
+    import sys
+
+    import httpx
+
+    command = [sys.executable, "-m", "hindsight", "studio", str(folder), "--no-browser", "--port", "0"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert process.stdout is not None
+        url = None
+        for line in process.stdout:
+            found = re.search(r"(http://127\.0\.0\.1:\d+)/\?token=(\S+)", line)
+            if found:
+                url, token = found.groups()
+                break
+        assert url is not None, "no URL printed"
+        assert httpx.get(f"{url}/api/files", timeout=10).status_code == 403
+        with httpx.Client(base_url=url, headers={"x-studio-token": token}, timeout=30) as studio:
+            assert "firefighting.spec" in studio.get("/api/files").json()["files"]["spec"]
+            text = (folder / "search_and_rescue.spec").read_text(encoding="utf-8")
+            job = studio.post("/api/synthesize", json={"path": "search_and_rescue.spec", "text": text}).json()
+            deadline = time.monotonic() + 60
+            while (view := studio.get(f"/api/jobs/{job['id']}").json())["status"] == "running":
+                assert time.monotonic() < deadline
+                time.sleep(0.1)
+            assert view["status"] == "done" and view["result"]["kind"] == "realizable", view
+    finally:
+        process.terminate()
+        process.wait(timeout=10)
+
+
+def test_hindsight_studio_refuses_a_missing_folder(tmp_path: Path) -> None:
+    from hindsight.cli import main
+
+    assert main(["studio", str(tmp_path / "nowhere"), "--no-browser"]) == 2
