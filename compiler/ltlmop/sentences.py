@@ -209,7 +209,10 @@ def _names(text: str, context: Context, notes: list[str]) -> str:
             renamed = context.renames.get(member, member)
             pieces = context.region_pieces.get(renamed)
             if pieces is not None and pieces != (renamed,):
-                notes.append(f"group member {member} is the pieces {', '.join(pieces) or '(none)'}")
+                notes.append(
+                    f"group member {member} is the pieces {', '.join(pieces) or '(none)'}: 'any' means the "
+                    "same, but 'all' and 'each' range over the pieces, one copy per piece"
+                )
                 written.extend(pieces)
             else:
                 written.append(renamed)
