@@ -240,6 +240,29 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
         shot("scrubbed")
 
 
+def test_a_scenario_made_from_the_map_runs(page: Page) -> None:
+    with screenshots(page, "made") as shot:
+        open_studio(page, "search_and_rescue.spec")
+        page.locator(".tab[data-tab=simulate]").click()
+        page.locator("#make summary").click()
+        page.locator("#make-start").select_option("r0")
+        page.locator("#make-duration").fill("15")
+        page.locator("#make-add").click()
+        page.locator("#make-events .ev-sensor").select_option("person")
+        page.locator("#make-events .ev-at").fill("4")
+        page.locator("#make-add-hidden").click()
+        page.locator("#make-hidden .hid-name").fill("annex")
+        page.locator("#make-hidden .hid-sensor").select_option("dangerous_new_region")
+        page.locator("#make-hidden .hid-points").fill("[[6, 3], [8, 3], [8, 5], [6, 5]]")
+        page.locator("#make-hidden .hid-seen").fill("r2")
+        shot("made")
+        page.locator("#make-run").click()
+        expect(page.locator(".replay .time-slider")).to_be_visible(timeout=45_000)
+        expect(page.locator(".event.ev-discovery").first).to_contain_text("discovered annex")
+        expect(page.locator(".event.ev-sensor", has_text="person = true (at 4 s)")).to_have_count(1)
+        shot("ran")
+
+
 def test_play_mode_the_robot_answers_a_sensor(page: Page) -> None:
     with screenshots(page, "play") as shot:
         open_studio(page, "patrol.spec")

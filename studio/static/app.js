@@ -79,6 +79,10 @@ var HS = window.HS || (window.HS = {});
       $("verdict").className = "verdict";
       status("opened " + data.path);
       if (data.kind === "scenario") $("scenario").value = data.path;
+      if (data.kind === "spec" && app.files) {  // the scenario of the same name, if there is one
+        var stem = data.path.replace(/\.spec$/, "");
+        if (app.files.scenario.indexOf(stem + ".scenario.yaml") >= 0) $("scenario").value = stem + ".scenario.yaml";
+      }
       return check();
     }).catch(function (error) { status(error.message, true); });
   }
@@ -330,6 +334,7 @@ var HS = window.HS || (window.HS = {});
     if (path) simulate({ path: path });
   });
   $("make-add").addEventListener("click", function () { addEventRow(); });
+  $("make-add-hidden").addEventListener("click", function () { addHiddenRow(); });
   $("make-run").addEventListener("click", function () {
     var made = madeScenario();
     if (made) simulate(made);
@@ -357,6 +362,18 @@ var HS = window.HS || (window.HS = {});
     remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
   }
 
+  function addHiddenRow() {
+    var sensors = (app.check && app.check.names && app.check.names.sensors) || [];
+    var row = HS.el("tr", {}, $("make-hidden"));
+    HS.el("input", { class: "hid-name", type: "text", value: "room1", size: 8 }, HS.el("td", {}, row));
+    var sensor = HS.el("select", { class: "hid-sensor" }, HS.el("td", {}, row));
+    sensors.forEach(function (s) { HS.el("option", { value: s }, sensor, s); });
+    HS.el("input", { class: "hid-points", type: "text", size: 26, placeholder: "[[6, 3], [8, 3], [8, 5], [6, 5]]" }, HS.el("td", {}, row));
+    HS.el("input", { class: "hid-seen", type: "text", size: 8, placeholder: "r2" }, HS.el("td", {}, row));
+    var remove = HS.el("button", { type: "button" }, HS.el("td", {}, row), "remove");
+    remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
+  }
+
   function madeScenario() {
     if (!app.path || app.kind !== "spec") { status("open a mission to make a scenario for it", true); return null; }
     var name = app.path.split("/").pop();
@@ -369,6 +386,17 @@ var HS = window.HS || (window.HS = {});
         var forValue = Number(row.querySelector(".ev-for").value);
         lines.push("  - {sensor: " + JSON.stringify(row.querySelector(".ev-sensor").value) + ", value: " + row.querySelector(".ev-value").value +
           ", at: " + Number(row.querySelector(".ev-at").value) + (forValue > 0 ? ", for: " + forValue : "") + "}");
+      });
+    }
+    var hidden = document.querySelectorAll("#make-hidden tr");
+    if (hidden.length) {
+      lines.push("hidden:");
+      Array.prototype.forEach.call(hidden, function (row) {
+        var seen = row.querySelector(".hid-seen").value.split(",").map(function (w) { return w.trim(); }).filter(function (w) { return w; });
+        // the points go in as the user typed them: the scenario reader checks them (YAML flow syntax)
+        lines.push("  - {name: " + JSON.stringify(row.querySelector(".hid-name").value) + ", sensor: " +
+          JSON.stringify(row.querySelector(".hid-sensor").value) + ", points: " + (row.querySelector(".hid-points").value.replace(/[\n{}]/g, " ") || "[]") +
+          (seen.length ? ", seen_from: " + JSON.stringify(seen) : "") + "}");
       });
     }
     var folder = app.path.indexOf("/") >= 0 ? app.path.slice(0, app.path.lastIndexOf("/") + 1) : "";
