@@ -253,3 +253,29 @@ def test_imports_are_byte_stable_across_hash_seeds() -> None:
         )
         outputs.append(run.stdout)
     assert outputs[0] == outputs[1] and outputs[0].count("\n") == len(VERDICTS)
+
+
+CONFIG = """[General Config]
+Name: basicsim
+
+[Robot1 Config]
+CalibrationMatrix: # 3x3 matrix for converting coordinates, stored as lab->map
+array([[  50.,   0.,  100.],
+       [   0., -50.,  300.],
+       [   0.,   0.,    1.]])
+InitHandler: basicSim.BasicSimInitHandler(init_region="dock")
+"""
+
+
+def test_a_configs_calibration_matrix_sets_the_scale(tmp_path: Path) -> None:
+    for name in ("customs.spec", "customs.regions"):
+        (tmp_path / name).write_text(read_file(FIXTURES / "customs" / name), encoding="utf-8")
+    (tmp_path / "configs").mkdir()
+    (tmp_path / "configs" / "basicsim.config").write_text(CONFIG, encoding="utf-8")
+    diagnostics = Diagnostics()
+    spec = tmp_path / "customs.spec"
+    translation = translate_project(Source(str(spec), read_file(spec)), read_file, diagnostics)
+    assert translation is not None
+    # lab -> map is x_px = 50 x + 100, y_px = 300 - 50 y; inverted, the dock (0..100 px) is x -2..0, y 4..6.
+    assert "points: [[-2, 4], [0, 4], [0, 6], [-2, 6]]" in translation.imported.map_text
+    assert "CalibrationMatrix" in translation.imported.report

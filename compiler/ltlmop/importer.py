@@ -150,7 +150,7 @@ def _transform(
             text = read(path)
         except (OSError, UnicodeDecodeError):
             text = ""
-        found = re.search(r"CalibrationMatrix:[^\n]*\n([^\n]*)", text)
+        found = re.search(r"CalibrationMatrix:[^\n]*\n((?:[ \t]*\S[^\n]*\n?)+)", text)  # to a blank line
         numbers = _numbers(found[1]) if found is not None else ()
         if len(numbers) >= 6:
             transform = from_lab_to_map(numbers)
