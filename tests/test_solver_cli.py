@@ -9,6 +9,7 @@ import pytest
 
 from backends.automaton_dot import can_render
 from hindsight.cli import main
+from hindsight.synth_command import LIMIT
 
 ROOT = Path(__file__).resolve().parent.parent
 SLUGS = ROOT / "bench" / "slugs"
@@ -138,3 +139,81 @@ def test_synth_on_another_suffix_is_a_usage_error(tmp_path: Path, capsys: pytest
     other.write_text("x")
     assert main(["synth", str(other)]) == 2
     assert "expected a .slugsin file or a .spec mission" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- verdict alone, explanation, limits
+
+
+def test_only_realizability_prints_the_verdict_alone(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(SLUGS / "unrealizable1.slugsin"), "--only-realizability"]) == 1
+    captured = capsys.readouterr()
+    assert (captured.out, captured.err) == ("unrealizable\n", "")
+    assert main(["synth", str(MISSIONS / "firefighting_unrealizable.spec"), "--only-realizability"]) == 1
+    assert capsys.readouterr().out == "unrealizable\n"
+
+
+def test_explain_asks_for_the_explanation(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["synth", str(SLUGS / "unrealizable1.slugsin"), "--explain"]) == 1
+    captured = capsys.readouterr()
+    assert captured.out == "unrealizable\n" and "hindsight synth:" in captured.err
+    assert main(["synth", str(MISSIONS / "firefighting_unrealizable.spec"), "--no-explain"]) == 1
+    assert capsys.readouterr().err == ""
+
+
+def exponential_slugsin(n: int) -> str:
+    """A safety rule whose BDD has 2^n nodes in our variable order (x_i' = y_i' for every i, one line)."""
+    xs, ys = [f"x{i}" for i in range(n)], [f"y{i}" for i in range(n)]
+    formula = "1"
+    for x, y in zip(xs, ys, strict=True):
+        formula = f"& ! ^ {x}' {y}' {formula}"
+    return "[INPUT]\n" + "\n".join(xs) + "\n[OUTPUT]\n" + "\n".join(ys) + f"\n[SYS_TRANS]\n{formula}\n"
+
+
+def test_a_timeout_stops_the_solve_with_one_line_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = tmp_path / "big.slugsin"
+    spec.write_text(exponential_slugsin(24))  # minutes of work without a limit
+    out = tmp_path / "out"
+    assert main(["synth", str(spec), "-o", str(out), "--timeout", "0.5"]) == LIMIT
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    (line,) = captured.err.splitlines()
+    assert line.startswith("hindsight synth: stopped at the timeout of 0.5 s: ")
+    assert "live BDD nodes" in line
+    assert not out.exists()
+
+
+def test_a_memory_limit_stops_the_solve_inside_cudd(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from backends.solver.limits import MB, resident_bytes
+
+    spec = tmp_path / "big.slugsin"
+    spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB
+    bound = resident_bytes() // MB + 24
+    assert main(["synth", str(spec), "--only-realizability", "--max-memory", str(bound)]) == LIMIT
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith(f"hindsight synth: stopped at the memory limit of {bound} MB: ")
+    assert "while encoding the spec" in line
+
+
+def test_limits_that_are_not_reached_change_nothing(
+    copy_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    plain, limited = tmp_path / "plain", tmp_path / "limited"
+    assert main(["synth", str(copy_file), "-o", str(plain)]) == 0
+    assert (
+        main(["synth", str(copy_file), "-o", str(limited), "--timeout", "600", "--max-memory", "4000"]) == 0
+    )
+    assert (plain / "copy.json").read_text() == (limited / "copy.json").read_text()
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "soon"])
+def test_limits_must_be_positive_numbers(
+    value: str, copy_file: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main(["synth", str(copy_file), "--timeout", value])
+    assert exit_.value.code == 2
+    assert "expected a positive number" in capsys.readouterr().err

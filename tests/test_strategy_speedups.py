@@ -280,29 +280,41 @@ def test_the_tie_break_per_input_equals_prefer_then_prefer_zero() -> None:
     assert checked > 300
 
 
-@pytest.mark.parametrize("group_inputs", [1, 1000])
-def test_random_games_give_the_reference_automata(group_inputs: int) -> None:
+@pytest.mark.parametrize(("group_inputs", "symbolic_inputs"), [(1, 1000), (1000, 1000), (1000, 1)])
+def test_random_games_give_the_reference_automata(group_inputs: int, symbolic_inputs: int) -> None:
     compared = 0
     for spec in realizable_games(900, 120, Shape(max_inputs=4, max_outputs=3)):
         encoding, fixpoint = solved(spec)
         regions = encoding.outputs[:1] if compared % 2 else ()
         goals = tuple(str(j) for j in range(len(encoding.sys_liveness)))
         automaton = fast.extract_strategy(
-            encoding, fixpoint, spec.initial, goals, regions, group_inputs=group_inputs
+            encoding,
+            fixpoint,
+            spec.initial,
+            goals,
+            regions,
+            group_inputs=group_inputs,
+            symbolic_inputs=symbolic_inputs,
         )
         assert automaton == reference_extraction(encoding, fixpoint, spec.initial, regions)
         compared += 1
     assert compared > 40
 
 
-@pytest.mark.parametrize("group_inputs", [1, fast.GROUP_INPUTS])
-def test_a_grid_gives_the_reference_automaton(group_inputs: int) -> None:
+@pytest.mark.parametrize(("group_inputs", "symbolic_inputs"), [(1, 1000), (fast.GROUP_INPUTS, 1000), (1, 1)])
+def test_a_grid_gives_the_reference_automaton(group_inputs: int, symbolic_inputs: int) -> None:
     spec = grid_spec(4, 4, "standard")
     encoding, fixpoint = solved(spec)
     goals = tuple(str(j) for j in range(len(encoding.sys_liveness)))
     regions = encoding.outputs[:2]  # the robot's row bits, as if they named a region
     automaton = fast.extract_strategy(
-        encoding, fixpoint, "standard", goals, regions, group_inputs=group_inputs
+        encoding,
+        fixpoint,
+        "standard",
+        goals,
+        regions,
+        group_inputs=group_inputs,
+        symbolic_inputs=symbolic_inputs,
     )
     assert automaton == reference_extraction(encoding, fixpoint, "standard", regions)
     assert len(automaton.states) > 100

@@ -3,7 +3,10 @@
 In: a `compiler.gr1.Spec` (inputs are the sensors, outputs everything else; turn order Mealy, environment
 first; initial semantics from `spec.initial`). Out: the verdict with statistics and, unless only
 realizability was asked, the explicit strategy automaton. Modules: `encoding` (spec -> BDDs), `fixpoint`
-(Z, Y, X, cpre), `strategy` (iterates -> automaton).
+(Z, Y, X, cpre), `strategy` (iterates -> automaton), `limits` (timeout, memory bound, progress).
+With `limits`, a solve that passes one raises `LimitExceeded` (which limit, and how far it got)
+instead of deciding; `progress` is called with a `Progress` snapshot at every cpre call and every
+256 strategy states.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from typing import assert_never
 from backends.automaton import Automaton
 from backends.solver.encoding import Function, encode_spec
 from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from backends.solver.strategy import extract_strategy
+from backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch
 from compiler import gr1
 
 
@@ -52,10 +55,34 @@ def solve(
     reorder: bool = True,
     recycle: bool = True,
     early_exit: bool | None = None,
+    limits: Limits | None = None,
+    progress: ProgressCallback | None = None,
 ) -> Result:
-    """Decide realizability of a spec and, with `strategy`, extract an explicit strategy."""
+    """Decide realizability of a spec and, with `strategy`, extract an explicit strategy.
+
+    Raises `LimitExceeded` (and only that) when `limits` stop the solve; `progress` sees each step.
+    """
+    watch = Watch(limits, progress)
+    limit: LimitExceeded
+    try:
+        return _solve(spec, watch, strategy=strategy, reorder=reorder, recycle=recycle, early_exit=early_exit)
+    except (ValueError, RuntimeError, MemoryError, LimitExceeded) as error:
+        stopped = watch.stopped(error)  # CUDD gave up an operation at a limit: dd raised on its NULL
+        if stopped is None:
+            raise
+        limit = stopped
+    finally:
+        watch.detach()
+    # raised out here, without the frames that hold the solve's BDDs: they are freed now, before the
+    # manager (dd asserts that no node is referenced when a manager goes away)
+    raise limit.with_traceback(None) from None
+
+
+def _solve(
+    spec: gr1.Spec, watch: Watch, *, strategy: bool, reorder: bool, recycle: bool, early_exit: bool | None
+) -> Result:
     started = time.perf_counter()
-    encoding = encode_spec(spec, reorder=reorder)
+    encoding = encode_spec(spec, reorder=reorder, watch=watch)
     encoded = time.perf_counter()
     if early_exit is None:
         early_exit = not strategy
@@ -64,14 +91,18 @@ def solve(
     def lost(z: Function) -> bool:
         return not initially_winning(encoding, z, semantics)
 
-    outcome = solve_game(encoding, lost=lost if early_exit else None, recycle=recycle)
+    outcome = solve_game(encoding, lost=lost if early_exit else None, recycle=recycle, watch=watch)
     solved = time.perf_counter()
     winning = isinstance(outcome, Fixpoint) and initially_winning(encoding, outcome.z, semantics)
     automaton = None
     if winning and strategy:
+        from backends.solver.strategy import extract_strategy  # only when a strategy is asked (start-up)
+
         assert isinstance(outcome, Fixpoint)
         region_bits = spec.regions.bits if spec.regions is not None else ()
-        automaton = extract_strategy(encoding, outcome, semantics, describe_goals(spec), region_bits)
+        automaton = extract_strategy(
+            encoding, outcome, semantics, describe_goals(spec), region_bits, watch=watch
+        )
     finished = time.perf_counter()
     statistics = SolveStatistics(
         variables=len(spec.variables),
@@ -131,4 +162,15 @@ def _tree_size(formula: gr1.Formula) -> int:
     return sizes[id(formula)]
 
 
-__all__ = ["Realizable", "Result", "SolveStatistics", "Unrealizable", "describe_goals", "solve"]
+__all__ = [
+    "LimitExceeded",
+    "Limits",
+    "Progress",
+    "ProgressCallback",
+    "Realizable",
+    "Result",
+    "SolveStatistics",
+    "Unrealizable",
+    "describe_goals",
+    "solve",
+]

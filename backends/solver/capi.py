@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import ctypes
 import functools
+import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -44,7 +45,16 @@ _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
     "Cudd_bddIthVar": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_int]),
     "Cudd_SetVarMap": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]),
     "Cudd_bddVarMap": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_void_p]),
+    "Cudd_RegisterTerminationCallback": (None, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]),
+    "Cudd_UnregisterTerminationCallback": (None, [ctypes.c_void_p]),
+    "Cudd_ReadErrorCode": (ctypes.c_int, [ctypes.c_void_p]),
+    "Cudd_ClearErrorCode": (None, [ctypes.c_void_p]),
 }
+# Cudd_ErrorType in cudd.h
+_MEMORY_ERRORS = (1, 2, 3)  # CUDD_MEMORY_OUT, CUDD_TOO_MANY_NODES, CUDD_MAX_MEM_EXCEEDED
+_TIME_ERRORS = (4, 5)  # CUDD_TIMEOUT_EXPIRED, CUDD_TERMINATION (our callback said stop)
+_TERMINATION = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
+_callbacks: dict[int, Any] = {}  # manager pointer -> its termination callback (ctypes must keep it alive)
 
 
 @functools.cache
@@ -92,6 +102,51 @@ def enable_reordering(bdd: Any) -> None:
     first_reordering = max(FIRST_REORDERING, GROWTH * len(bdd))
     if lib.Cudd_ReadNextReordering(manager) < first_reordering:
         lib.Cudd_SetNextReordering(manager, first_reordering)
+
+
+def set_max_memory(bdd: Any, limit: int) -> None:
+    """Bound CUDD's memory (bytes): past it, an operation gives up (dd raises) instead of growing."""
+    if type(bdd).__module__ == "dd.cudd":
+        bdd.configure(max_memory=limit)
+
+
+def set_deadline(bdd: Any, deadline: float | None) -> None:
+    """Make CUDD give up any operation (or reordering) still running at `deadline` (time.monotonic()).
+
+    CUDD polls a termination callback while it allocates nodes and while it sifts; ours compares the
+    clock with the deadline. None removes it. Without the checked layout, nothing is installed (the
+    solver then checks the clock between operations only).
+    """
+    manager = _manager(bdd)
+    if manager is None:
+        return
+    lib = _cudd()
+    if deadline is None:
+        lib.Cudd_UnregisterTerminationCallback(manager)
+        _callbacks.pop(manager, None)
+        return
+    clock = time.monotonic
+
+    def expired(_: Any) -> int:
+        return 1 if clock() > deadline else 0
+
+    callback = _callbacks[manager] = _TERMINATION(expired)
+    lib.Cudd_RegisterTerminationCallback(manager, ctypes.cast(callback, ctypes.c_void_p), None)
+
+
+def error_cause(bdd: Any) -> str | None:
+    """Return why CUDD's last operation gave up: "memory", "timeout", or None (no error, or another)."""
+    manager = _manager(bdd)
+    if manager is None:
+        return None
+    lib = _cudd()
+    code = lib.Cudd_ReadErrorCode(manager)
+    lib.Cudd_ClearErrorCode(manager)
+    if code in _MEMORY_ERRORS:
+        return "memory"
+    if code in _TIME_ERRORS:
+        return "timeout"
+    return None
 
 
 def tuned(bdd: Any) -> bool:

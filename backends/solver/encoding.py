@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import assert_never
 
 from backends.solver import capi, engine
+from backends.solver.limits import Watch
 from compiler import gr1
 
 BDD = engine.BDD
@@ -70,7 +71,12 @@ def primed(name: str) -> str:
 
 
 def encode_spec(
-    spec: gr1.Spec, *, reorder: bool = True, cluster_nodes: int = CLUSTER_NODES, group_primes: bool = False
+    spec: gr1.Spec,
+    *,
+    reorder: bool = True,
+    cluster_nodes: int = CLUSTER_NODES,
+    group_primes: bool = False,
+    watch: Watch | None = None,
 ) -> Encoding:
     """Build the BDD encoding of a spec in a fresh manager.
 
@@ -80,6 +86,8 @@ def encode_spec(
     """
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
+    if watch is not None:
+        watch.attach(bdd)
     for variable in spec.variables:
         bdd.declare(variable.name, primed(variable.name))
         if group_primes:
@@ -91,6 +99,8 @@ def encode_spec(
         result = []
         for conjunct in part:
             u = translate(bdd, conjunct.formula, memo)
+            if watch is not None:
+                watch.encoding()
             if reorder and u.dag_size > REORDER_DURING_ENCODING:
                 capi.enable_reordering(bdd)
             result.append(u)

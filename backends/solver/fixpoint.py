@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import assert_never
 
 from backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
+from backends.solver.limits import Watch
 from compiler import gr1
 
 
@@ -53,10 +54,26 @@ class Lost:
 
 
 class _Counter:
-    __slots__ = ("calls",)
+    """The cpre calls so far, and where the fixpoint is (for the limits and the progress report)."""
 
-    def __init__(self) -> None:
+    __slots__ = ("calls", "goal", "goals", "watch", "z_iteration")
+
+    def __init__(self, watch: Watch | None, goals: int) -> None:
         self.calls = 0
+        self.watch = watch
+        self.z_iteration = self.goal = 0
+        self.goals = goals
+
+    def note(self) -> None:
+        """Let the watch see where the fixpoint is (a new Z iteration or goal)."""
+        if self.watch is not None:
+            self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
+
+    def tick(self) -> None:
+        """Count one cpre call (and let the watch check the limits)."""
+        self.calls += 1
+        if self.watch is not None:
+            self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
 
 
 def cpre(encoding: Encoding, target: Function) -> Function:
@@ -88,18 +105,25 @@ def solve_game(
     *,
     lost: Callable[[Function], bool] | None = None,
     recycle: bool = True,
+    watch: Watch | None = None,
 ) -> Fixpoint | Lost:
-    """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning."""
+    """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning.
+
+    `watch` (limits.py) is told of every cpre call and raises `LimitExceeded` once a limit is passed.
+    """
     bdd = encoding.bdd
-    counter = _Counter()
+    counter = _Counter(watch, len(encoding.sys_liveness))
     z = bdd.true
     previous: list[GoalIterates | None] = [None] * len(encoding.sys_liveness)
     z_iterations = 0
     while True:
         z_iterations += 1
+        counter.z_iteration = z_iterations
         z_old = z
         goals: list[GoalIterates] = []
         for j, goal in enumerate(encoding.sys_liveness):
+            counter.goal = j
+            counter.note()
             iterates = reach_goal(encoding, goal, z, previous[j] if recycle else None, counter)
             goals.append(iterates)
             z &= iterates.y[-1]
@@ -160,9 +184,15 @@ def avoid_assumption(
     distributes over |, each step needs only exists y'. sys_safety & !A_i & X'. The result contains Y
     (Y' is inside `reach`), so an iterate inside Y is the result.
     """
+    if not_assumption == encoding.bdd.false:
+        # A_i is TRUE (no environment goal): nothing to stay in, so X is cpre(reach) in one step (the
+        # loop below would compute the same step a second time to see it stable)
+        counter.tick()
+        x = forced(encoding, reach_moves)
+        return y if x != start and x <= y else x
     x = start
     while True:
-        counter.calls += 1
+        counter.tick()
         stay_moves = system_moves(encoding, not_assumption & encoding.prime(x))
         x_new = forced(encoding, reach_moves | stay_moves)
         if x_new == x:

@@ -25,11 +25,13 @@ from backends.automaton import Automaton, State
 from backends.solver import engine
 from backends.solver.encoding import BDD, Encoding, Function, primed
 from backends.solver.fixpoint import Fixpoint, GoalIterates
+from backends.solver.limits import Watch
 from compiler import gr1
 
 Valuation = tuple[bool, ...]
 
 GROUP_INPUTS = 8  # from this many admissible next inputs on, inputs with the same successor are grouped
+SYMBOLIC_INPUTS = 64  # from this many on, the tie-break runs on all inputs at once (_successors_symbolic)
 
 
 def extract_strategy(
@@ -40,12 +42,15 @@ def extract_strategy(
     region_bits: tuple[str, ...] = (),
     *,
     group_inputs: int = GROUP_INPUTS,
+    symbolic_inputs: int = SYMBOLIC_INPUTS,
+    watch: Watch | None = None,
 ) -> Automaton:
     """Return the strategy automaton from every initial state the semantics requires.
 
-    `group_inputs` only chooses how the same moves are computed (tests set it to exercise both ways).
+    `group_inputs` only chooses how the same moves are computed (tests set it to exercise both ways);
+    `watch` is told how many states were found (limits and progress, limits.py).
     """
-    moves = _Moves(encoding, fixpoint, region_bits, group_inputs)
+    moves = _Moves(encoding, fixpoint, region_bits, group_inputs, symbolic_inputs)
     index: dict[tuple[Valuation, int], int] = {}
     found: list[tuple[Valuation, int]] = []
     successors: list[tuple[int, ...]] = []
@@ -69,6 +74,8 @@ def extract_strategy(
                 queue.append(k)
             ids.append(k)
         successors.append(tuple(ids))
+        if watch is not None:
+            watch.strategy(len(found))
     states = tuple(
         State(id=k, values=values, goal=goal, successors=successors[k])
         for k, (values, goal) in enumerate(found)
@@ -182,6 +189,7 @@ class _Moves:
         fixpoint: Fixpoint,
         region_bits: tuple[str, ...],
         group_inputs: int = GROUP_INPUTS,
+        symbolic_inputs: int = SYMBOLIC_INPUTS,
     ) -> None:
         bdd = encoding.bdd
         variables = encoding.variables
@@ -219,6 +227,7 @@ class _Moves:
         self.output_cubes: dict[Valuation, Function] = {}
         self.false = bdd.false
         self.group_inputs = group_inputs
+        self.symbolic_inputs = symbolic_inputs
 
     def successors(self, values: Valuation, goal: int) -> list[tuple[Valuation, int]]:
         """Return (next valuation, next goal) for each admissible next input, in lexicographic order."""
@@ -232,6 +241,8 @@ class _Moves:
         choice = self._by_priority(allowed, reach, values, here, goal)
         following = self._following(values, goal) if reach != bdd.false else []
         inputs_allowed = self._inputs(admissible)
+        if len(inputs_allowed) >= self.symbolic_inputs:
+            return self._successors_symbolic(inputs_allowed, choice, values, reach, following, goal)
         grouped = len(inputs_allowed) >= self.group_inputs
         tie_break = _TieBreak(self, choice, values, find_fixed=grouped)
         # in the order of the inputs, which is lexicographic: each input has exactly one successor
@@ -254,6 +265,51 @@ class _Moves:
             if successor is None:
                 successor = found[key] = self._successor(cube, tie_break, reach, following, goal)
             result.append((inputs + successor[0], successor[1]))
+        return result
+
+    def _successors_symbolic(
+        self,
+        inputs_allowed: tuple[tuple[Valuation, Function], ...],
+        choice: Function,
+        values: Valuation,
+        reach: Function,
+        following: list[Function],
+        goal: int,
+    ) -> list[tuple[Valuation, int]]:
+        """The same successors as the per-input tie-break, for all next inputs at once (many inputs).
+
+        The preferences (keep the outputs, keep the region, 0 per output bit) are applied to the
+        whole choice as functions of x', which leaves one move per input; its moves are then read off
+        the BDD (one enumeration), and so are the inputs whose move reaches the goal (and which
+        following goals hold on it). Hundreds of inputs a state cost about as much as a few here,
+        where the per-input walk costs one conjunction per output bit and input.
+        """
+        bdd, outputs = self.bdd, self.next_outputs
+        steady = choice & self.same_cube(values)
+        u = steady | (choice & ~bdd.exist(outputs, steady)) if steady != self.false else choice
+        if self.region_bits:
+            u = prefer(bdd, u, self.same_region_cube(values), outputs)
+        u = prefer_zero(bdd, u, outputs)
+        n = len(self.next_inputs)
+        chosen = {
+            valuation[:n]: valuation[n:] for valuation in _valuations(bdd, u, self.next_inputs + outputs)
+        }
+        next_goal: dict[Valuation, int] = {}
+        reached = u & reach
+        if reached != self.false and following:
+            wraps = len(self.sys_liveness)
+            for step, holds in enumerate(following, 1):
+                missed = reached & ~holds
+                for inputs in _valuations(bdd, self._inputs_of(missed), self.next_inputs):
+                    next_goal[inputs] = (goal + step) % wraps
+                reached &= holds
+                if reached == self.false:
+                    break
+        result = []
+        for inputs, _ in inputs_allowed:
+            # every admissible input has a move (choice lies inside admissible by construction)
+            assert inputs in chosen, "a state outside the winning region"
+            result.append((inputs + chosen[inputs], next_goal.get(inputs, goal)))
         return result
 
     def _successor(
