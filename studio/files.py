@@ -15,6 +15,7 @@ from pathlib import Path
 
 MAX_FILE_BYTES = 1_000_000  # a mission, map or scenario is a few kilobytes
 MAX_LISTED = 2_000  # files listed per kind, so a huge folder cannot stall the page
+MAX_WALKED = 5_000  # directories looked into when listing
 KINDS = {"spec": ".spec", "map": ".map.yaml", "scenario": ".scenario.yaml"}
 _SKIPPED_DIRS = frozenset({".git", ".venv", "node_modules", "__pycache__", "build", "golden"})
 
@@ -103,7 +104,9 @@ class Folder:
     def listing(self) -> dict[str, list[str]]:
         """Return the folder's missions, maps and scenarios (relative paths, sorted)."""
         found: dict[str, list[str]] = {kind: [] for kind in KINDS}
-        for directory, subdirectories, names in os.walk(self.root):
+        for walked, (directory, subdirectories, names) in enumerate(os.walk(self.root)):
+            if walked >= MAX_WALKED:
+                break
             subdirectories[:] = sorted(d for d in subdirectories if d not in _SKIPPED_DIRS and d[0] != ".")
             base = Path(directory)
             for name in sorted(names):

@@ -41,7 +41,7 @@ _TYPES = {
     "html": "text/html",
     "png": "image/png",
 }
-_HOSTS = frozenset({"127.0.0.1", "localhost", "testserver"})
+_HOSTS = frozenset({"127.0.0.1", "localhost"})
 CSP = (
     "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' blob: data:; "
     "connect-src 'self'; font-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"

@@ -28,6 +28,7 @@ from studio.server import COOKIE, MAX_BODY, create_app
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"
+LOCAL = "http://127.0.0.1"  # the Studio answers to localhost names only
 
 
 @pytest.fixture(scope="module")
@@ -53,11 +54,11 @@ def jobs() -> Iterator[Jobs]:
 @pytest.fixture(scope="module")
 def client(folder: Path, jobs: Jobs) -> TestClient:
     app = create_app(Folder.at(folder), TOKEN, jobs)
-    return TestClient(app, headers={"x-studio-token": TOKEN})
+    return TestClient(app, base_url=LOCAL, headers={"x-studio-token": TOKEN})
 
 
 def anonymous(client: TestClient) -> TestClient:
-    return TestClient(client.app)
+    return TestClient(client.app, base_url=LOCAL)
 
 
 def wait(client: TestClient, job: dict[str, Any], limit: float = 60) -> dict[str, Any]:
@@ -92,9 +93,9 @@ ENDPOINTS = [
 def test_every_endpoint_needs_the_token(client: TestClient, method: str, url: str, body: Any) -> None:
     bare = anonymous(client)
     assert bare.request(method, url, json=body).status_code == 403
-    wrong = TestClient(client.app, headers={"x-studio-token": TOKEN + "x"})
+    wrong = TestClient(client.app, base_url=LOCAL, headers={"x-studio-token": TOKEN + "x"})
     assert wrong.request(method, url, json=body).status_code == 403
-    bad_cookie = TestClient(client.app, cookies={COOKIE: "nope"})
+    bad_cookie = TestClient(client.app, base_url=LOCAL, cookies={COOKIE: "nope"})
     assert bad_cookie.request(method, url, json=body).status_code == 403
 
 
@@ -115,6 +116,8 @@ def test_other_hosts_are_refused(client: TestClient) -> None:
     """A page on another site that resolves its name to 127.0.0.1 (DNS rebinding) gets nothing."""
     response = client.get("/api/files", headers={"host": "evil.example:8765"})
     assert response.status_code == 403
+    assert client.get("/api/files", headers={"host": "testserver"}).status_code == 403
+    assert client.get("/api/files", headers={"host": "localhost:8765"}).status_code == 200
 
 
 # ---------------------------------------------------------------- files
@@ -331,7 +334,9 @@ def test_synthesize_refuses_bad_input(client: TestClient) -> None:
 
 def test_too_many_solves_at_once_are_refused_and_one_can_be_cancelled(folder: Path) -> None:
     pool = Jobs(max_running=1, timeout=60)
-    client = TestClient(create_app(Folder.at(folder), TOKEN, pool), headers={"x-studio-token": TOKEN})
+    client = TestClient(
+        create_app(Folder.at(folder), TOKEN, pool), base_url=LOCAL, headers={"x-studio-token": TOKEN}
+    )
     text = (folder / "firefighting.spec").read_text(encoding="utf-8")
     try:
         first = client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text})
@@ -349,7 +354,9 @@ def test_too_many_solves_at_once_are_refused_and_one_can_be_cancelled(folder: Pa
 
 def test_a_solve_past_the_timeout_is_stopped(folder: Path) -> None:
     pool = Jobs(timeout=0.01)
-    client = TestClient(create_app(Folder.at(folder), TOKEN, pool), headers={"x-studio-token": TOKEN})
+    client = TestClient(
+        create_app(Folder.at(folder), TOKEN, pool), base_url=LOCAL, headers={"x-studio-token": TOKEN}
+    )
     text = (folder / "firefighting.spec").read_text(encoding="utf-8")
     try:
         view = wait(
