@@ -345,3 +345,27 @@ def test_the_static_html_replay_plays_offline(page: Page, tmp_path: Path) -> Non
         page.wait_for_timeout(300)
         assert float(page.locator(".time-slider").input_value()) > 1.7
         shot("replay")
+
+
+def test_without_graphviz_the_page_draws_the_automaton_itself(page: Page) -> None:
+    """A machine without dot: the job's result has no Graphviz pictures (as work.pictures returns there)."""
+    import json
+
+    def without_pictures(route: Any) -> None:
+        response = route.fetch()
+        view = response.json()
+        if view.get("status") == "done" and view["result"].get("kind") == "realizable":
+            view["result"]["pictures"] = {"note": "Graphviz's dot is not installed"}
+        route.fulfill(response=response, body=json.dumps(view))
+
+    with screenshots(page, "nodot") as shot:
+        page.route("**/api/jobs/*", without_pictures)
+        open_studio(page, "patrol.spec")
+        synthesize(page, "realizable")
+        expect(page.locator("#synth-result img")).to_have_count(0)
+        expect(page.locator("#synth-result .picture-note")).to_contain_text("not installed")
+        expect(page.locator("#synth-result .strategy-map line.move").first).to_be_attached()
+        boxes = page.locator("#synth-result .automaton-svg rect.state-box")
+        expect(boxes.first).to_be_attached()
+        assert boxes.count() == len(page.evaluate("HS.app.synth.result.automaton.states"))
+        shot("drawn")

@@ -282,6 +282,10 @@ var HS = window.HS || (window.HS = {});
     }
     if (pictures.regions) { HS.el("h4", {}, box, "moves between regions"); picture(pictures.regions, box, "region-level strategy"); }
     if (pictures.automaton) { HS.el("h4", {}, box, "automaton (click to zoom)"); picture(pictures.automaton, box, "automaton"); }
+    else if (result.automaton.states.reduce(function (n, s) { return n + s.successors.length; }, 0) <= 150) {
+      HS.el("h4", {}, box, "automaton (drawn without Graphviz)");
+      HS.drawAutomaton(HS.el("div", { class: "automaton-host" }, box), result.automaton);
+    }
     if (pictures.note) HS.el("p", { class: "muted picture-note" }, box, pictures.note);
     HS.el("h4", {}, box, "states by goal");
     result.by_goal.forEach(function (row) {

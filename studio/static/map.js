@@ -199,3 +199,58 @@ HS.drawStrategy = function (view, automaton) {
   });
   return Object.keys(moves).length;
 };
+
+// The automaton drawn by the page itself, for when Graphviz cannot: states in columns by their distance
+// from the initial states, each a box with its number, region, true actions and goal; an arrow per
+// transition. Plain SVG, readable up to a hundred or so transitions.
+HS.drawAutomaton = function (container, automaton) {
+  var depth = {}, columns = [], queue = automaton.initial.slice();
+  queue.forEach(function (id) { depth[id] = 0; });
+  for (var head = 0; head < queue.length; head++) {
+    var id = queue[head];
+    automaton.states[id].successors.forEach(function (next) {
+      if (!(next in depth)) { depth[next] = depth[id] + 1; queue.push(next); }
+    });
+  }
+  automaton.states.forEach(function (s) { if (!(s.id in depth)) { depth[s.id] = 0; queue.push(s.id); } });
+  queue.forEach(function (id) { (columns[depth[id]] = columns[depth[id]] || []).push(id); });
+  var bits = automaton.regions ? automaton.regions.bits : [], names = automaton.inputs.concat(automaton.outputs);
+  var width = 118, height = 46, gapX = 56, gapY = 18, place = {};
+  var tallest = Math.max.apply(null, columns.map(function (c) { return c.length; }));
+  var svg = HS.svg("svg", { viewBox: "0 0 " + (columns.length * (width + gapX) + 10) + " " + (tallest * (height + gapY) + 30),
+    class: "automaton-svg", role: "img", "aria-label": "automaton" }, container);
+  var defs = HS.svg("defs", {}, svg);
+  var marker = HS.svg("marker", { id: "state-arrow", viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 6, markerHeight: 6, orient: "auto" }, defs);
+  HS.svg("path", { d: "M 0 0 L 10 5 L 0 10 z", class: "edge-head" }, marker);
+  columns.forEach(function (column, c) {
+    column.forEach(function (id, r) { place[id] = [5 + c * (width + gapX), 22 + r * (height + gapY)]; });
+  });
+  var edges = HS.svg("g", {}, svg), nodes = HS.svg("g", {}, svg);
+  automaton.states.forEach(function (state) {
+    var a = place[state.id];
+    state.successors.forEach(function (next) {
+      var b = place[next];
+      if (next === state.id) {
+        HS.svg("path", { d: "M " + (a[0] + width - 20) + " " + a[1] + " c 10 -16 26 -6 16 6", class: "edge" }, edges).setAttribute("marker-end", "url(#state-arrow)");
+        return;
+      }
+      var forward = b[0] > a[0];
+      var line = HS.svg("line", { x1: a[0] + (forward ? width : width / 2), y1: a[1] + height / 2 + (forward ? 0 : height / 2),
+        x2: b[0] + (forward ? 0 : width / 2), y2: b[1] + (forward ? height / 2 : height), class: "edge" }, edges);
+      line.setAttribute("marker-end", "url(#state-arrow)");
+    });
+    var values = {};
+    names.forEach(function (name, k) { values[name] = state.values[k]; });
+    var actions = automaton.outputs.filter(function (n) { return values[n] && bits.indexOf(n) < 0; });
+    var sensors = automaton.inputs.filter(function (n) { return values[n]; });
+    var box = HS.svg("rect", { x: a[0], y: a[1], width: width, height: height, rx: 6,
+      class: "state-box" + (automaton.initial.indexOf(state.id) >= 0 ? " initial" : "") }, nodes);
+    var title = HS.svg("title", {}, box);
+    title.textContent = "state " + state.id + ": sensors " + (sensors.join(", ") || "-") + "; successors " + state.successors.join(", ");
+    [state.id + (state.region ? "  " + state.region : "") + "  goal " + state.goal, actions.join(", ") || "-", sensors.length ? "sensing " + sensors.join(", ") : ""].forEach(function (text, k) {
+      var label = HS.svg("text", { x: a[0] + 6, y: a[1] + 14 + k * 13, class: "state-text" + (k === 0 ? " state-head" : "") }, nodes);
+      label.textContent = text.length > 22 ? text.slice(0, 21) + "\u2026" : text;
+    });
+  });
+  return svg;
+};
