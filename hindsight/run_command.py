@@ -55,14 +55,14 @@ def run(args: argparse.Namespace) -> int:
     """Run `hindsight run` on parsed arguments; return the exit code."""
     from compiler.diagnostics import CompileError
     from hindsight.common import report, staging
-    from runtime.scenario import load_scenario
+    from runtime.prepare import open_scenario
 
     path = Path(args.scenario)
     name = path.name.removesuffix(".yaml").removesuffix(".scenario")
     output = Path(args.output) if args.output else Path("build") / name
 
     try:
-        scenario = load_scenario(path)
+        scenario = open_scenario(path)
     except CompileError as error:
         report(error.diagnostics, sys.stderr)
         return STOPPED

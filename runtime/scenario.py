@@ -1,40 +1,41 @@
-"""Scenario files: a `*.scenario.yaml` in, a checked `Scenario` (with its compiled spec) out.
+"""Scenario files: a `*.scenario.yaml` in, its data as written (`ScenarioFile`) out; and the run's types.
 
 A scenario says which spec to run, where the robot starts, for how long, at which timestep and
 speed, how the sensors behave (initial values and scripted events) and which regions lie beyond the
-known map (hidden until the new-region sensor reports them). `load_scenario` composes the YAML into
-nodes, compiles the spec and checks every name against it; every problem is a diagnostic pointing
-at the offending key or value (docs/runtime.md describes the format).
+known map (hidden until the new-region sensor reports them). `load_scenario` and `read_scenario`
+compose the YAML into nodes and read every value, reporting each problem of form as a diagnostic
+that points at the offending key or value (docs/runtime.md describes the format). They compile
+nothing: `runtime.prepare` compiles the spec the scenario names and checks the names against it,
+which gives the `Scenario` a run takes.
 """
 
 from __future__ import annotations
 
-import functools
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import shapely
 import yaml
-from shapely import Polygon
 
 from compiler import gr1, maps
-from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, did_you_mean
-from compiler.ltlmop.project import compile_project, is_ltlmop_spec
-from compiler.pipeline import Compilation, compile_file
+from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.source import Source, Span
 from compiler.yaml_reader import (
+    YamlReader,
     error_offset,
-    has_misspelt_key,
+    is_empty,
     node_span,
     read_boolean,
-    read_keys,
     read_number,
     read_point,
     scalar,
 )
 
-# ---------------------------------------------------------------- the scenario
+if TYPE_CHECKING:
+    from compiler.pipeline import Compilation
+
+# ---------------------------------------------------------------- the run's scenario
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,7 +84,7 @@ class HiddenRegion:
 
 @dataclass(frozen=True, slots=True)
 class Scenario:
-    """A checked scenario, with the compiled spec it runs."""
+    """A scenario checked against the compiled spec it runs (made by `runtime.prepare`)."""
 
     source: Source
     compilation: Compilation
@@ -110,6 +111,57 @@ class Scenario:
         return world
 
 
+# ---------------------------------------------------------------- the file's data, as written
+
+
+@dataclass(frozen=True, slots=True)
+class Named:
+    """A name or path as written in the scenario, and where."""
+
+    text: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class ScriptedEvent:
+    """An event as written; `place` is where an on_entering/on_leaving region is named."""
+
+    sensor: Named
+    value: bool
+    trigger: Trigger
+    place: Span | None
+    hold: float | None
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class HiddenEntry:
+    """A hidden region as written: its polygon, its sensor and, if given, the regions it is seen from."""
+
+    region: maps.Region
+    sensor: Named
+    seen_from: tuple[Named, ...] | None
+    points_span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class ScenarioFile:
+    """A scenario file's values, each read and of the right form; names are not checked yet."""
+
+    source: Source
+    spec: Named  # the path of the spec to run, relative to the scenario file
+    start: Named | None  # None when missing or unreadable (already reported)
+    numbers: dict[str, float] | None  # duration, dt, seed, speed, noise, sample; None after an error
+    sensors: tuple[tuple[Named, bool], ...]  # initial values, in file order
+    events: tuple[ScriptedEvent, ...]
+    hidden: tuple[HiddenEntry, ...]
+
+    @property
+    def spec_path(self) -> Path:
+        """Return the spec's path: as written, relative to the scenario file's folder."""
+        return Path(self.source.path).parent / self.spec.text
+
+
 MAX_STRIDE = 0.25  # metres per timestep; the motion controller's margins are a few tenths of a metre
 DEFAULTS = {"dt": 0.1, "seed": 0, "speed": 1.0, "noise": 0.0, "sample": 0.5}
 _KEYS = ("spec", "start", "duration", "dt", "seed", "speed", "noise", "sample", "sensors", "events", "hidden")
@@ -121,74 +173,75 @@ _HIDDEN_KEYS = ("name", "points", "sensor", "seen_from")
 # ---------------------------------------------------------------- loading
 
 
-def load_scenario(path: str | Path) -> Scenario:
-    """Read a scenario and compile its spec; raise CompileError with every diagnostic on an error."""
-    path = Path(path)
+def load_scenario(path: str | Path) -> ScenarioFile:
+    """Read a scenario file's data; raise CompileError with every diagnostic on an error."""
     diagnostics = Diagnostics()
+    source = read_scenario_text(path, diagnostics)
+    data = read_scenario(source, diagnostics) if source is not None else None
+    if data is None or diagnostics.has_errors:
+        raise CompileError(diagnostics.items)
+    return data
+
+
+def read_scenario_text(path: str | Path, diagnostics: Diagnostics) -> Source | None:
+    """Return a scenario file's text, or None after reporting why it cannot be read."""
     try:
-        text = path.read_text(encoding="utf-8")
+        return Source(str(path), Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as error:
         reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
         diagnostics.error(
-            "scenario-not-found", f"cannot read scenario '{path}': {reason or error}", None, None
+            "scenario-not-found", f"cannot read scenario '{Path(path)}': {reason or error}", None, None
         )
-        raise CompileError(diagnostics.items) from None
-    scenario = read_scenario(Source(str(path), text), diagnostics)
-    if scenario is None or diagnostics.has_errors:
-        raise CompileError(diagnostics.items)
-    return scenario
+        return None
 
 
-def read_scenario(source: Source, diagnostics: Diagnostics) -> Scenario | None:
-    """Check a scenario text and compile its spec; report every problem; None when one was an error."""
-    reader = _Reader(source, diagnostics)
-    root = reader.compose()
+def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | None:
+    """Read a scenario text's values and report every problem of form.
+
+    Returns what could be read (a part that is wrong is left out, after its diagnostic), so that
+    the spec can still be compiled and the rest checked; None when no spec is named.
+    """
+    reader = _Reader(source, diagnostics, "scenario-schema")
+    root = _compose(reader)
     if root is None:
         return None
     keys = reader.keys(root, _KEYS, "the scenario")
     for key in _REQUIRED:
         if key not in keys and not reader.misspelt(root, key):
-            reader.error(
-                "scenario-schema", f"the scenario has no '{key}'", node_span(root), _REQUIRED_HINTS[key]
-            )
-    compilation = _compile(reader, keys.get("spec"))
-    numbers = _read_numbers(reader, keys)
-    if compilation is None:
-        return None
-    world = compilation.unit.world
-    if world is None:
-        reader.error(
-            "scenario-schema",
-            "the scenario's spec has no map, so there is nowhere to drive",
-            node_span(keys["spec"]),
-            "give the spec a 'map:' in its header",
+            reader.schema(f"the scenario has no '{key}'", node_span(root), _REQUIRED_HINTS[key])
+    spec = None
+    if "spec" in keys:
+        spec = reader.named(
+            keys["spec"], "the spec", "write the path of a .spec file, relative to the scenario"
         )
+    numbers = _read_numbers(reader, keys)
+    if spec is None:
         return None
-    spec = compilation.spec
-    sensors = tuple(v.name for v in spec.variables if v.kind == "sensor")
-    hidden = _read_hidden(reader, keys.get("hidden"), world, sensors)
-    driven = {h.sensor: h.region.name for h in hidden}
-    start = _read_start(reader, keys.get("start"), world)
-    initial = _read_initial(reader, keys.get("sensors"), sensors, driven)
-    regions = (*world.names, *(h.region.name for h in hidden))
-    events = _read_events(reader, keys.get("events"), sensors, driven, regions)
-    _warn_unused_discoveries(reader, hidden, spec)
-    if reader.errors or start is None or numbers is None:
-        return None
-    return Scenario(
+    start = None
+    if "start" in keys:
+        start = reader.named(keys["start"], "'start'", "write the name of the region the robot starts in")
+    return ScenarioFile(
         source=source,
-        compilation=compilation,
+        spec=spec,
         start=start,
-        duration=numbers["duration"],
-        dt=numbers["dt"],
-        seed=int(numbers["seed"]),
-        speed=numbers["speed"],
-        noise=numbers["noise"],
-        sample=numbers["sample"],
-        sensors=tuple((name, initial.get(name, False)) for name in sensors),
-        events=events,
-        hidden=hidden,
-        diagnostics=tuple(d for d in diagnostics.items if d.severity == "warning"),
+        numbers=numbers,
+        sensors=_read_initial(reader, keys.get("sensors")),
+        events=tuple(
+            event
+            for item in reader.items(
+                keys.get("events"),
+                "events",
+                "write each event as '- {sensor: NAME, value: true, at: SECONDS}'",
+            )
+            if (event := _read_event(reader, item)) is not None
+        ),
+        hidden=tuple(
+            entry
+            for item in reader.items(
+                keys.get("hidden"), "hidden", "write each region as '- name: NAME' with 'points' and 'sensor'"
+            )
+            if (entry := _read_hidden_entry(reader, item)) is not None
+        ),
     )
 
 
@@ -199,31 +252,28 @@ _REQUIRED_HINTS = {
 }
 
 
-def _compile(reader: _Reader, node: yaml.Node | None) -> Compilation | None:
-    """Compile the scenario's spec; its diagnostics join the scenario's."""
-    if node is None:
-        return None
-    name = reader.text(node, "the spec", "write the path of a .spec file, relative to the scenario")
-    if name is None:
-        return None
-    path = Path(reader.source.path).parent / name
-    if not path.is_file():
+def _compose(reader: _Reader) -> yaml.MappingNode | None:
+    """Compose the scenario; report scenario-syntax, or scenario-schema unless it is a mapping."""
+    try:
+        root = reader.compose()
+    except yaml.MarkedYAMLError as error:
+        offset = error_offset(error)
+        problem = error.problem or error.context or "unreadable YAML"
         reader.error(
-            "spec-not-found",
-            f"cannot read spec '{name}'",
-            node_span(node),
-            f"the spec path is relative to the scenario file (looked for {path})",
+            "scenario-syntax", f"the scenario is not valid YAML: {problem}", Span(offset, offset + 1)
         )
         return None
-    try:
-        text = path.read_text(encoding="utf-8")  # an LTLMoP project runs as it is (issue 10)
-        compilation = compile_project(Source(str(path), text)) if is_ltlmop_spec(text) else compile_file(path)
-    except CompileError as error:
-        reader.diagnostics.extend(error.diagnostics)
-        reader.errors += 1
+    except yaml.YAMLError as error:
+        reader.error("scenario-syntax", f"the scenario is not valid YAML: {error}", Span(0, 1))
         return None
-    reader.diagnostics.extend(compilation.diagnostics)
-    return compilation
+    if not isinstance(root, yaml.MappingNode):
+        reader.schema(
+            "a scenario is a mapping with 'spec', 'start' and 'duration'",
+            node_span(root) if root is not None else Span(0, 1),
+            "start the file with 'spec: PATH'",
+        )
+        return None
+    return root
 
 
 def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, float] | None:
@@ -245,114 +295,55 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
             continue
         value = read_number(node)
         if value is None or not fits(value):
-            reader.error("scenario-schema", f"'{key}' must be {wanted}", node_span(node))
+            reader.schema(f"'{key}' must be {wanted}", node_span(node))
             good = False
         else:
             values[key] = value
     if good and values["dt"] > values["duration"]:
-        reader.error("scenario-schema", "'dt' is longer than 'duration'", node_span(keys["dt"]))
+        reader.schema("'dt' is longer than 'duration'", node_span(keys["dt"]))
         good = False
     stride = values["speed"] * values["dt"]
     if good and stride > MAX_STRIDE:
         where = keys.get("speed") or keys.get("dt")
-        reader.diagnostics.warning(
+        reader.warning(
             "coarse-step",
             f"the robot moves {stride:g} m in one timestep",
-            reader.source,
             node_span(where) if where is not None else None,
             f"keep speed × dt under {MAX_STRIDE:g} m, or the robot may jump past where it should stop",
         )
     return values if good else None
 
 
-def _read_start(reader: _Reader, node: yaml.Node | None, world: maps.Map) -> str | None:
-    if node is None:
-        return None
-    name = reader.text(node, "'start'", "write the name of the region the robot starts in")
-    if name is not None and name not in world.names:
-        reader.unknown(node, "region", name, world.names)
-        return None
-    return name
-
-
-def _read_initial(
-    reader: _Reader, node: yaml.Node | None, sensors: Sequence[str], driven: dict[str, str]
-) -> dict[str, bool]:
+def _read_initial(reader: _Reader, node: yaml.Node | None) -> tuple[tuple[Named, bool], ...]:
     """Read 'sensors:', a mapping from sensor names to their initial values."""
-    if node is None or _is_empty(node):
-        return {}
+    if node is None or is_empty(node):
+        return ()
     if not isinstance(node, yaml.MappingNode):
-        reader.error(
-            "scenario-schema",
+        reader.schema(
             "'sensors' must map sensor names to their initial values",
             node_span(node),
             "write for example 'sensors: {fire: false, person: true}'",
         )
-        return {}
-    values: dict[str, bool] = {}
+        return ()
+    values: dict[str, tuple[Named, bool]] = {}
     for key_node, value_node in node.value:
         name = scalar(key_node)
-        if name is None or not _sensor_fits(reader, key_node, name, sensors, driven):
+        if name is None:
             continue
         value = read_boolean(value_node)
         if value is None:
-            reader.error(
-                "scenario-schema",
-                f"the initial value of '{name}' must be true or false",
-                node_span(value_node),
-            )
+            reader.schema(f"the initial value of '{name}' must be true or false", node_span(value_node))
         elif name in values:
-            reader.error("scenario-schema", f"sensor '{name}' is given twice", node_span(key_node))
+            reader.schema(f"sensor '{name}' is given twice", node_span(key_node))
         else:
-            values[name] = value
-    return values
+            values[name] = (Named(name, node_span(key_node)), value)
+    return tuple(values.values())
 
 
-def _sensor_fits(
-    reader: _Reader, node: yaml.Node, name: str, sensors: Sequence[str], driven: dict[str, str]
-) -> bool:
-    """Report a name that is no sensor of the spec, or a sensor a hidden region drives."""
-    if name in driven:
-        reader.error(
-            "scenario-schema",
-            f"sensor '{name}' reports hidden region '{driven[name]}' and cannot be scripted",
-            node_span(node),
-            "a new-region sensor is true from when its region is seen until the robot re-synthesizes",
-        )
-        return False
-    if name not in sensors:
-        reader.unknown(node, "sensor", name, sensors)
-        return False
-    return True
-
-
-def _read_events(
-    reader: _Reader,
-    node: yaml.Node | None,
-    sensors: Sequence[str],
-    driven: dict[str, str],
-    regions: Sequence[str],
-) -> tuple[SensorEvent, ...]:
-    """Read 'events:', a list of scripted sensor changes."""
-    items = reader.items(node, "events", "write each event as '- {sensor: NAME, value: true, at: SECONDS}'")
-    events: list[SensorEvent] = []
-    for item in items:
-        event = _read_event(reader, item, sensors, driven, regions)
-        if event is not None:
-            events.append(event)
-    return tuple(events)
-
-
-def _read_event(
-    reader: _Reader,
-    node: yaml.Node,
-    sensors: Sequence[str],
-    driven: dict[str, str],
-    regions: Sequence[str],
-) -> SensorEvent | None:
+def _read_event(reader: _Reader, node: yaml.Node) -> ScriptedEvent | None:
+    """Read one scripted sensor change, or report why it cannot be read."""
     if not isinstance(node, yaml.MappingNode):
-        reader.error(
-            "scenario-schema",
+        reader.schema(
             "an event must be a mapping",
             node_span(node),
             "write for example '- {sensor: fire, value: true, at: 12.5}'",
@@ -363,45 +354,35 @@ def _read_event(
     sensor = None
     if "sensor" not in keys:
         if not reader.misspelt(node, "sensor"):
-            reader.error("scenario-schema", "the event has no 'sensor'", node_span(node))
+            reader.schema("the event has no 'sensor'", node_span(node))
         good = False
     else:
-        sensor = reader.text(keys["sensor"], "the event's sensor", "write the name of a sensor of the spec")
-        good = sensor is not None and _sensor_fits(reader, keys["sensor"], sensor, sensors, driven)
+        sensor = reader.named(keys["sensor"], "the event's sensor", "write the name of a sensor of the spec")
     value = None
     if "value" not in keys:
         if not reader.misspelt(node, "value"):
-            reader.error(
-                "scenario-schema",
-                "the event has no 'value'",
-                node_span(node),
-                "add 'value: true' or 'value: false'",
-            )
+            reader.schema("the event has no 'value'", node_span(node), "add 'value: true' or 'value: false'")
         good = False
     elif (value := read_boolean(keys["value"])) is None:
-        reader.error("scenario-schema", "the event's 'value' must be true or false", node_span(keys["value"]))
+        reader.schema("the event's 'value' must be true or false", node_span(keys["value"]))
         good = False
-    trigger = _read_trigger(reader, node, keys, regions)
+    trigger = _read_trigger(reader, node, keys)
     hold = None
     if "for" in keys:
         hold = read_number(keys["for"])
         if hold is None or hold <= 0:
-            reader.error(
-                "scenario-schema", "'for' must be a positive number of seconds", node_span(keys["for"])
-            )
+            reader.schema("'for' must be a positive number of seconds", node_span(keys["for"]))
             good = False
     if not good or trigger is None or sensor is None or value is None:
         return None
-    return SensorEvent(sensor, value, trigger, hold, node_span(node))
+    place = next((node_span(keys[key]) for key in ("on_entering", "on_leaving") if key in keys), None)
+    return ScriptedEvent(sensor, value, trigger, place, hold, node_span(node))
 
 
-def _read_trigger(
-    reader: _Reader, node: yaml.MappingNode, keys: dict[str, yaml.Node], regions: Sequence[str]
-) -> Trigger | None:
+def _read_trigger(reader: _Reader, node: yaml.MappingNode, keys: dict[str, yaml.Node]) -> Trigger | None:
     given = [key for key in _TRIGGERS if key in keys]
     if len(given) != 1:
-        reader.error(
-            "scenario-schema",
+        reader.schema(
             "an event needs exactly one of 'at', 'on_entering', 'on_leaving'"
             + (f" (it has {', '.join(repr(k) for k in given)})" if given else ""),
             node_span(keys[given[1]]) if len(given) > 1 else node_span(node),
@@ -412,72 +393,19 @@ def _read_trigger(
     if key == "at":
         time = read_number(keys[key])
         if time is None or time < 0:
-            reader.error(
-                "scenario-schema", "'at' must be a time in seconds, zero or more", node_span(keys[key])
-            )
+            reader.schema("'at' must be a time in seconds, zero or more", node_span(keys[key]))
             return None
         return At(time)
-    name = reader.text(keys[key], f"'{key}'", "write the name of a region")
+    name = reader.named(keys[key], f"'{key}'", "write the name of a region")
     if name is None:
         return None
-    if name not in regions:
-        reader.unknown(keys[key], "region", name, regions)
-        return None
-    return Entering(name) if key == "on_entering" else Leaving(name)
+    return Entering(name.text) if key == "on_entering" else Leaving(name.text)
 
 
-# ---------------------------------------------------------------- hidden regions
-
-
-@dataclass(frozen=True, slots=True)
-class _HiddenEntry:
-    region: maps.Region
-    sensor: str
-    seen_from: tuple[str, ...] | None
-    points_span: Span
-    seen_span: Span | None
-
-
-def _read_hidden(
-    reader: _Reader, node: yaml.Node | None, world: maps.Map, sensors: Sequence[str]
-) -> tuple[HiddenRegion, ...]:
-    """Read 'hidden:', the regions beyond the map, and check their names, geometry and neighbours."""
-    items = reader.items(node, "hidden", "write each region as '- name: NAME' with 'points' and 'sensor'")
-    entries = [entry for item in items if (entry := _read_hidden_entry(reader, item, world, sensors))]
-    entries = _check_hidden_names(reader, entries, world)
-    entries = [entry for entry in entries if _check_hidden_shape(reader, entry, world, entries)]
-    if len(entries) != len(items):
-        return ()
-    everything = (*world.regions, *(e.region for e in entries))
-    adjacency = maps.compute_adjacency(everything)
-    hidden: list[HiddenRegion] = []
-    for index, entry in enumerate(entries, start=len(world.regions)):
-        known_neighbours = tuple(name for name in adjacency[index] if name in world.names)
-        seen_from = entry.seen_from if entry.seen_from is not None else known_neighbours
-        if not adjacency[index]:
-            reader.error(
-                "hidden-unreachable",
-                f"hidden region '{entry.region.name}' shares no edge with the map or another hidden region",
-                entry.points_span,
-                "a discovered region must open onto the known map: share an edge with a region",
-            )
-        elif not seen_from:
-            reader.error(
-                "hidden-unreachable",
-                f"hidden region '{entry.region.name}' touches no known region, so it is never seen",
-                entry.points_span,
-                "add 'seen_from: [REGION, ...]', the known regions it is seen from",
-            )
-        hidden.append(HiddenRegion(entry.region, entry.sensor, seen_from))
-    return tuple(hidden)
-
-
-def _read_hidden_entry(
-    reader: _Reader, node: yaml.Node, world: maps.Map, sensors: Sequence[str]
-) -> _HiddenEntry | None:
+def _read_hidden_entry(reader: _Reader, node: yaml.Node) -> HiddenEntry | None:
+    """Read one hidden region, or report why it cannot be read."""
     if not isinstance(node, yaml.MappingNode):
-        reader.error(
-            "scenario-schema",
+        reader.schema(
             "a hidden region must be a mapping with 'name', 'points' and 'sensor'",
             node_span(node),
             "write '- name: NAME', 'points: [[x, y], ...]' and 'sensor: SENSOR' on separate lines",
@@ -486,28 +414,19 @@ def _read_hidden_entry(
     keys = reader.keys(node, _HIDDEN_KEYS, "a hidden region")
     for key in ("name", "points", "sensor"):
         if key not in keys and not reader.misspelt(node, key):
-            reader.error(
-                "scenario-schema", f"the hidden region has no '{key}'", node_span(node), _HIDDEN_HINTS[key]
-            )
-    name = reader.text(keys["name"], "a hidden region's name", "a single word") if "name" in keys else None
+            reader.schema(f"the hidden region has no '{key}'", node_span(node), _HIDDEN_HINTS[key])
+    name = reader.named(keys["name"], "a hidden region's name", "a single word") if "name" in keys else None
     points = _read_points(reader, keys["points"], name) if "points" in keys else None
     sensor = None
     if "sensor" in keys:
-        sensor = reader.text(keys["sensor"], "the hidden region's sensor", "write the new-region sensor")
-        if sensor is not None and sensor not in sensors:
-            reader.unknown(keys["sensor"], "sensor", sensor, sensors)
-            sensor = None
+        sensor = reader.named(keys["sensor"], "the hidden region's sensor", "write the new-region sensor")
     seen_from = None
     if "seen_from" in keys:
-        seen_from = _read_names(reader, keys["seen_from"], world.names)
+        seen_from = _read_names(reader, keys["seen_from"])
     if name is None or points is None or sensor is None or ("seen_from" in keys and seen_from is None):
         return None
-    return _HiddenEntry(
-        maps.Region(name, points, node_span(keys["name"])),
-        sensor,
-        seen_from,
-        node_span(keys["points"]),
-        node_span(keys["seen_from"]) if "seen_from" in keys else None,
+    return HiddenEntry(
+        maps.Region(name.text, points, name.span), sensor, seen_from, node_span(keys["points"])
     )
 
 
@@ -518,13 +437,12 @@ _HIDDEN_HINTS = {
 }
 
 
-def _read_points(reader: _Reader, node: yaml.Node, name: str | None) -> tuple[maps.Point, ...] | None:
-    shown = f"hidden region '{name}'" if name else "a hidden region"
+def _read_points(reader: _Reader, node: yaml.Node, name: Named | None) -> tuple[maps.Point, ...] | None:
+    shown = f"hidden region '{name.text}'" if name else "a hidden region"
     pairs = node.value if isinstance(node, yaml.SequenceNode) else None
     points = [read_point(item) for item in pairs] if pairs is not None else [None]
     if pairs is None or any(point is None for point in points):
-        reader.error(
-            "scenario-schema",
+        reader.schema(
             f"the points of {shown} must be a list of [x, y] pairs of numbers",
             node_span(node),
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
@@ -533,174 +451,37 @@ def _read_points(reader: _Reader, node: yaml.Node, name: str | None) -> tuple[ma
     return tuple(point for point in points if point is not None)
 
 
-def _read_names(reader: _Reader, node: yaml.Node, names: Sequence[str]) -> tuple[str, ...] | None:
+def _read_names(reader: _Reader, node: yaml.Node) -> tuple[Named, ...] | None:
     if not isinstance(node, yaml.SequenceNode) or not node.value:
-        reader.error(
-            "scenario-schema",
-            "'seen_from' must be a list of region names",
-            node_span(node),
-            "write [REGION, ...]",
-        )
+        reader.schema("'seen_from' must be a list of region names", node_span(node), "write [REGION, ...]")
         return None
-    found: list[str] = []
-    for item in node.value:
-        name = reader.text(item, "a region in 'seen_from'", "write the name of a known region")
-        if name is not None and name not in names:
-            reader.unknown(item, "region", name, names)
-        elif name is not None:
-            found.append(name)
-    return tuple(found) if len(found) == len(node.value) else None
-
-
-def _check_hidden_names(reader: _Reader, entries: list[_HiddenEntry], world: maps.Map) -> list[_HiddenEntry]:
-    """Keep the entries whose names are words, new to the map and not repeated."""
-    kept: list[_HiddenEntry] = []
-    seen: set[str] = set(world.names) | {o.name for o in world.obstacles}
-    for entry in entries:
-        name = entry.region.name
-        problem = maps.name_problem(name)
-        if problem is not None:
-            reader.error(
-                "bad-region-name",
-                f"hidden region name '{name}' {problem}",
-                entry.region.span,
-                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-            )
-        elif name in seen:
-            reader.error(
-                "duplicate-region",
-                f"hidden region '{name}' has the name of a region already there",
-                entry.region.span,
-                "a discovered region needs a name of its own",
-            )
-        else:
-            kept.append(entry)
-        seen.add(name)
-    return kept
-
-
-def _check_hidden_shape(
-    reader: _Reader, entry: _HiddenEntry, world: maps.Map, entries: Sequence[_HiddenEntry]
-) -> bool:
-    """Report a hidden region that is not a simple polygon or overlaps a region or obstacle."""
-    name = entry.region.name
-    polygon = Polygon(entry.region.points)
-    if len(set(entry.region.points)) < 3 or not polygon.is_valid or polygon.area <= 0:
-        code = "too-few-points" if len(set(entry.region.points)) < 3 else "self-intersecting-region"
-        reader.error(
-            code,
-            f"hidden region '{name}' is not a simple polygon ({shapely.is_valid_reason(polygon)})",
-            entry.points_span,
-            "list at least 3 corners in order around the boundary, without crossings",
-        )
-        return False
-    others = [*world.regions, *world.obstacles, *(e.region for e in entries if e is not entry)]
-    for other in others:
-        area = float(shapely.intersection(polygon, other.polygon, grid_size=maps.GRID_SIZE).area)
-        if area > maps.MIN_OVERLAP_AREA:
-            reader.error(
-                "overlapping-regions",
-                f"hidden region '{name}' overlaps '{other.name}' ({round(area, 3)} m²)",
-                entry.points_span,
-                "a hidden region lies beyond the map: it may share edges with regions but not area",
-            )
-            return False
-    return True
-
-
-def _warn_unused_discoveries(reader: _Reader, hidden: Sequence[HiddenRegion], spec: gr1.Spec) -> None:
-    rules = {rule.sensor for rule in spec.resynthesis}
-    for region in hidden:
-        if region.sensor not in rules:
-            reader.diagnostics.warning(
-                "no-resynthesis",
-                f"no sentence of the spec re-synthesizes on '{region.sensor}', "
-                f"so hidden region '{region.region.name}' is never added",
-                reader.source,
-                region.region.span,
-                f"add 'If you are sensing {region.sensor} then do re-synthesize' to the spec",
-            )
+    found = [
+        reader.named(item, "a region in 'seen_from'", "write the name of a known region")
+        for item in node.value
+    ]
+    names = tuple(name for name in found if name is not None)
+    return names if len(names) == len(found) else None
 
 
 # ---------------------------------------------------------------- YAML nodes
 
 
-class _Reader:
-    """Reads the scenario's YAML nodes and reports problems at their spans."""
-
-    def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
-        self.source = source
-        self.diagnostics = diagnostics
-        self.errors = 0
-
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
-
-    def compose(self) -> yaml.MappingNode | None:
-        try:
-            root = yaml.compose(self.source.text, Loader=yaml.SafeLoader)
-        except yaml.MarkedYAMLError as error:
-            offset = error_offset(error)
-            problem = error.problem or error.context or "unreadable YAML"
-            self.error(
-                "scenario-syntax", f"the scenario is not valid YAML: {problem}", Span(offset, offset + 1)
-            )
-            return None
-        except yaml.YAMLError as error:
-            self.error("scenario-syntax", f"the scenario is not valid YAML: {error}", Span(0, 1))
-            return None
-        if not isinstance(root, yaml.MappingNode):
-            self.error(
-                "scenario-schema",
-                "a scenario is a mapping with 'spec', 'start' and 'duration'",
-                node_span(root) if root is not None else Span(0, 1),
-                "start the file with 'spec: PATH'",
-            )
-            return None
-        return root
-
-    def keys(self, node: yaml.MappingNode, allowed: tuple[str, ...], where: str) -> dict[str, yaml.Node]:
-        """Return a mapping's values by key; report unknown and repeated keys as scenario-schema."""
-        return read_keys(node, allowed, where, functools.partial(self.error, "scenario-schema"))
-
-    def misspelt(self, node: yaml.MappingNode, key: str) -> bool:
-        """Tell whether the mapping has an unknown key close to `key` (already reported with a hint)."""
-        return has_misspelt_key(node, key)
+class _Reader(YamlReader):
+    """The scenario's YAML reader: lists and plain text values, with the scenario's wording."""
 
     def items(self, node: yaml.Node | None, key: str, hint: str) -> list[yaml.Node]:
         """Return the items of a list value; an absent or empty value is an empty list."""
-        if node is None or _is_empty(node):
+        if node is None or is_empty(node):
             return []
         if not isinstance(node, yaml.SequenceNode):
-            self.error("scenario-schema", f"'{key}' must be a list", node_span(node), hint)
+            self.schema(f"'{key}' must be a list", node_span(node), hint)
             return []
         return list(node.value)
 
-    def text(self, node: yaml.Node, what: str, hint: str) -> str | None:
-        """Return a plain text value, or report that it must be one."""
+    def named(self, node: yaml.Node, what: str, hint: str) -> Named | None:
+        """Return a plain text value and its span, or report that it must be one."""
         value = scalar(node)
         if value is None or not value:
-            self.error(
-                "scenario-schema",
-                f"{what} must be a name or a path, not a list or mapping",
-                node_span(node),
-                hint,
-            )
+            self.schema(f"{what} must be a name or a path, not a list or mapping", node_span(node), hint)
             return None
-        return value
-
-    def unknown(self, node: yaml.Node, kind: str, name: str, known: Sequence[str]) -> None:
-        listed = ", ".join(known) if known else "none"
-        self.error(
-            "unknown-name",
-            f"unknown {kind} '{name}'",
-            node_span(node),
-            did_you_mean(name, known) or f"the {kind}s of the spec are: {listed}",
-        )
-
-
-def _is_empty(node: yaml.Node) -> bool:
-    if isinstance(node, yaml.ScalarNode):
-        return bool(node.tag == "tag:yaml.org,2002:null")
-    return isinstance(node, yaml.SequenceNode | yaml.MappingNode) and not node.value
+        return Named(value, node_span(node))

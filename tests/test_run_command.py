@@ -22,9 +22,9 @@ from compiler import maps
 from compiler.resynthesis import Discovery, Snapshot
 from compiler.source import Span
 from hindsight.cli import main
+from runtime.prepare import open_scenario
 from runtime.resynthesizer import Resynthesizer
 from runtime.run import Request, run
-from runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 RESCUE = ROOT / "specs" / "search_and_rescue.scenario.yaml"
@@ -108,7 +108,7 @@ def test_the_trace_records_both_discoveries_in_order(rescue_run: tuple[int, str,
 
 
 def test_each_state_entered_after_a_resynthesis_belongs_to_the_new_automaton() -> None:
-    scenario = load_scenario(RESCUE)
+    scenario = open_scenario(RESCUE)
     result = solve(scenario.compilation.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     hook = Resynthesizer(scenario.compilation, scenario.source)
@@ -196,7 +196,7 @@ def test_a_region_beyond_a_hidden_one_is_seen_once_that_one_is_known(
 
 def test_the_hook_refuses_a_region_that_cannot_join_the_map() -> None:
     """Called directly with a region bordering nothing known, the hook says why and returns None."""
-    scenario = load_scenario(RESCUE)
+    scenario = open_scenario(RESCUE)
     spec = scenario.compilation.spec
     result = solve(spec)
     assert isinstance(result, Realizable) and result.automaton is not None

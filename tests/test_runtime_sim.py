@@ -20,8 +20,9 @@ from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source, Span
 from runtime import motion
 from runtime.picture import draw_run
+from runtime.prepare import open_scenario
 from runtime.run import Request, Trace, run, trace_to_json
-from runtime.scenario import Scenario, load_scenario
+from runtime.scenario import Scenario
 from runtime.world import World, wall_segments
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -145,7 +146,7 @@ def _scenario_errors(tmp_path: Path, text: str) -> str:
     path = tmp_path / "bad.scenario.yaml"
     path.write_text(text, encoding="utf-8")
     with pytest.raises(CompileError) as raised:
-        load_scenario(path)
+        open_scenario(path)
     return render_all(raised.value.diagnostics).replace(str(tmp_path) + "/", "")
 
 
@@ -207,7 +208,7 @@ def test_scenario_errors_are_diagnostics(tmp_path: Path, body: str, expected: st
     if not expected:  # the well-formed variant loads
         path = tmp_path / "good.scenario.yaml"
         path.write_text(f"spec: {FIREFIGHTING}\n{body}", encoding="utf-8")
-        scenario = load_scenario(path)
+        scenario = open_scenario(path)
         assert scenario.start == "porch" and scenario.dt == 0.1 and dict(scenario.sensors)["fire"] is False
         return
     assert expected in _scenario_errors(tmp_path, f"spec: {FIREFIGHTING}\n{body}")
@@ -234,7 +235,7 @@ def test_a_scripted_new_region_sensor_is_refused(tmp_path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def firefighting_run() -> tuple[Scenario, Automaton, Trace]:
-    scenario = load_scenario(ROOT / "specs" / "firefighting.scenario.yaml")
+    scenario = open_scenario(ROOT / "specs" / "firefighting.scenario.yaml")
     result = solve(scenario.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     return scenario, result.automaton, run(scenario, result.automaton, scenario.spec)
@@ -305,7 +306,7 @@ def test_a_broken_assumption_is_logged_once_and_the_run_goes_on(tmp_path: Path) 
         "  - {sensor: hazardous_item, value: true, at: 3, for: 2}\n",
         encoding="utf-8",
     )
-    scenario = load_scenario(path)
+    scenario = open_scenario(path)
     result = solve(scenario.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     trace = run(scenario, result.automaton, scenario.spec)
@@ -346,7 +347,7 @@ def _example1(tmp_path: Path) -> Scenario:
         f"hidden:\n  - {{name: danger1, points: {DANGER1}, sensor: dangerous_new_region}}\n",
         encoding="utf-8",
     )
-    return load_scenario(path)
+    return open_scenario(path)
 
 
 def _recompile(tmp_path: Path) -> Callable[[Request], tuple[gr1.Spec, Automaton] | None]:
@@ -413,7 +414,7 @@ def test_a_discovered_region_is_revealed_and_visited_after_resynthesis(tmp_path:
 def test_a_coarse_timestep_is_a_warning(tmp_path: Path) -> None:
     path = tmp_path / "fast.scenario.yaml"
     path.write_text(f"spec: {FIREFIGHTING}\nstart: porch\nduration: 10\nspeed: 5\n", encoding="utf-8")
-    warnings = [d for d in load_scenario(path).diagnostics if d.code == "coarse-step"]
+    warnings = [d for d in open_scenario(path).diagnostics if d.code == "coarse-step"]
     assert len(warnings) == 1 and warnings[0].message == "the robot moves 0.5 m in one timestep"
 
 
@@ -427,7 +428,7 @@ def test_scripted_events_hold_and_the_latest_event_of_a_sensor_decides(tmp_path:
         "  - {sensor: person, value: true, on_leaving: porch, for: 1.5}\n",
         encoding="utf-8",
     )
-    scenario = load_scenario(path)
+    scenario = open_scenario(path)
     result = solve(scenario.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     trace = run(scenario, result.automaton, scenario.spec)
@@ -446,7 +447,7 @@ def test_scripted_events_hold_and_the_latest_event_of_a_sensor_decides(tmp_path:
 def test_a_start_the_automaton_does_not_allow_ends_the_run_at_once(tmp_path: Path) -> None:
     path = tmp_path / "deck.scenario.yaml"  # the spec says "Robot starts in porch"
     path.write_text(f"spec: {FIREFIGHTING}\nstart: deck\nduration: 5\n", encoding="utf-8")
-    scenario = load_scenario(path)
+    scenario = open_scenario(path)
     result = solve(scenario.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     trace = run(scenario, result.automaton, scenario.spec)

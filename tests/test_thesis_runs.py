@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from backends.solver import Realizable, solve
+from runtime.prepare import open_scenario
 from runtime.run import Event, Trace, run
-from runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 RESTAURANT = ROOT / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
@@ -21,7 +21,7 @@ RESTAURANT = ROOT / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
 
 @pytest.fixture(scope="module")
 def trace() -> Trace:
-    scenario = load_scenario(RESTAURANT)
+    scenario = open_scenario(RESTAURANT)
     result = solve(scenario.compilation.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     return run(scenario, result.automaton, scenario.compilation.spec)

@@ -1,0 +1,315 @@
+"""A run's inputs put together: a scenario file in, the checked `Scenario` with its compiled spec out.
+
+`runtime.scenario` reads the file's data and compiles nothing; here the spec it names is compiled
+(a mission, or an LTLMoP project as it is) and every name of the scenario is checked against it:
+the start region, the scripted sensors and regions, and the hidden regions (their sensors, the
+regions they are seen from, and that they fit beside the known map without overlapping it). Each
+problem is a diagnostic pointing into the scenario; the spec's own diagnostics come along.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import shapely
+from shapely import Polygon
+
+from compiler import gr1, maps
+from compiler.diagnostics import CompileError, Diagnostics, did_you_mean
+from compiler.ltlmop.project import compile_project, is_ltlmop_spec
+from compiler.pipeline import Compilation, compile_file
+from compiler.source import Source, Span
+from runtime.scenario import (
+    Entering,
+    HiddenEntry,
+    HiddenRegion,
+    Leaving,
+    Named,
+    Scenario,
+    ScenarioFile,
+    ScriptedEvent,
+    SensorEvent,
+    read_scenario,
+    read_scenario_text,
+)
+
+
+def open_scenario(path: str | Path) -> Scenario:
+    """Read a scenario file, compile its spec and check it; raise CompileError with every diagnostic."""
+    diagnostics = Diagnostics()
+    source = read_scenario_text(path, diagnostics)
+    scenario = prepare_scenario(source, diagnostics) if source is not None else None
+    if scenario is None:
+        raise CompileError(diagnostics.items)
+    return scenario
+
+
+def prepare_scenario(source: Source, diagnostics: Diagnostics) -> Scenario | None:
+    """Read a scenario text, compile its spec and check it; report every problem; None on an error.
+
+    A scenario with problems of form still has its spec compiled and its names checked, as far as it
+    could be read, so that one run shows them all.
+    """
+    local = Diagnostics()  # the log given may hold other files' errors
+    data = read_scenario(source, local)
+    scenario = check_scenario(data, local) if data is not None else None
+    diagnostics.extend(local.items)
+    return None if local.has_errors else scenario
+
+
+def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | None:
+    """Compile the scenario's spec and check the scenario's names against it; None on an error."""
+    compilation = _compile(data, diagnostics)
+    if compilation is None:
+        return None
+    check = _Check(data.source, diagnostics)
+    world = compilation.unit.world
+    if world is None:
+        check.error(
+            "scenario-schema",
+            "the scenario's spec has no map, so there is nowhere to drive",
+            data.spec.span,
+            "give the spec a 'map:' in its header",
+        )
+        return None
+    spec = compilation.spec
+    sensors = tuple(v.name for v in spec.variables if v.kind == "sensor")
+    hidden = _check_hidden(check, data.hidden, world, sensors)
+    driven = {h.sensor: h.region.name for h in hidden}
+    start = _check_start(check, data.start, world)
+    initial = {name.text: value for name, value in data.sensors if _sensor_fits(check, name, sensors, driven)}
+    regions = (*world.names, *(h.region.name for h in hidden))
+    events = tuple(
+        SensorEvent(event.sensor.text, event.value, event.trigger, event.hold, event.span)
+        for event in data.events
+        if _event_fits(check, event, sensors, driven, regions)
+    )
+    _warn_unused_discoveries(check, hidden, spec)
+    numbers = data.numbers
+    if check.errors or start is None or numbers is None:
+        return None
+    return Scenario(
+        source=data.source,
+        compilation=compilation,
+        start=start,
+        duration=numbers["duration"],
+        dt=numbers["dt"],
+        seed=int(numbers["seed"]),
+        speed=numbers["speed"],
+        noise=numbers["noise"],
+        sample=numbers["sample"],
+        sensors=tuple((name, initial.get(name, False)) for name in sensors),
+        events=events,
+        hidden=hidden,
+        diagnostics=tuple(d for d in diagnostics.items if d.severity == "warning"),
+    )
+
+
+def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None:
+    """Compile the scenario's spec; its diagnostics join the scenario's."""
+    path = data.spec_path
+    if not path.is_file():
+        diagnostics.error(
+            "spec-not-found",
+            f"cannot read spec '{data.spec.text}'",
+            data.source,
+            data.spec.span,
+            f"the spec path is relative to the scenario file (looked for {path})",
+        )
+        return None
+    try:
+        text = path.read_text(encoding="utf-8")  # an LTLMoP project runs as it is (issue 10)
+        compilation = compile_project(Source(str(path), text)) if is_ltlmop_spec(text) else compile_file(path)
+    except CompileError as error:
+        diagnostics.extend(error.diagnostics)
+        return None
+    diagnostics.extend(compilation.diagnostics)
+    return compilation
+
+
+# ---------------------------------------------------------------- names
+
+
+@dataclass
+class _Check:
+    """Diagnostics about the scenario file, with the file filled in, errors counted."""
+
+    source: Source
+    diagnostics: Diagnostics
+    errors: int = 0
+
+    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+        self.errors += 1
+        self.diagnostics.error(code, message, self.source, span, hint)
+
+    def unknown(self, name: Named, kind: str, known: Sequence[str]) -> None:
+        listed = ", ".join(known) if known else "none"
+        self.error(
+            "unknown-name",
+            f"unknown {kind} '{name.text}'",
+            name.span,
+            did_you_mean(name.text, known) or f"the {kind}s of the spec are: {listed}",
+        )
+
+
+def _check_start(check: _Check, start: Named | None, world: maps.Map) -> str | None:
+    if start is None:
+        return None
+    if start.text not in world.names:
+        check.unknown(start, "region", world.names)
+        return None
+    return start.text
+
+
+def _sensor_fits(check: _Check, name: Named, sensors: Sequence[str], driven: dict[str, str]) -> bool:
+    """Report a name that is no sensor of the spec, or a sensor a hidden region drives."""
+    if name.text in driven:
+        check.error(
+            "scenario-schema",
+            f"sensor '{name.text}' reports hidden region '{driven[name.text]}' and cannot be scripted",
+            name.span,
+            "a new-region sensor is true from when its region is seen until the robot re-synthesizes",
+        )
+        return False
+    if name.text not in sensors:
+        check.unknown(name, "sensor", sensors)
+        return False
+    return True
+
+
+def _event_fits(
+    check: _Check,
+    event: ScriptedEvent,
+    sensors: Sequence[str],
+    driven: dict[str, str],
+    regions: Sequence[str],
+) -> bool:
+    """Report an event's sensor that cannot be scripted and a region that is neither known nor hidden."""
+    good = _sensor_fits(check, event.sensor, sensors, driven)
+    trigger, place = event.trigger, event.place
+    if isinstance(trigger, Entering | Leaving) and place is not None and trigger.region not in regions:
+        check.unknown(Named(trigger.region, place), "region", regions)
+        good = False
+    return good
+
+
+# ---------------------------------------------------------------- hidden regions
+
+
+def _check_hidden(
+    check: _Check, entries: Sequence[HiddenEntry], world: maps.Map, sensors: Sequence[str]
+) -> tuple[HiddenRegion, ...]:
+    """Check the hidden regions' sensors, names, geometry and neighbours against the map."""
+    kept = [entry for entry in entries if _names_fit(check, entry, world, sensors)]
+    kept = _check_hidden_names(check, kept, world)
+    kept = [entry for entry in kept if _check_hidden_shape(check, entry, world, kept)]
+    if len(kept) != len(entries):
+        return ()
+    everything = (*world.regions, *(e.region for e in kept))
+    adjacency = maps.compute_adjacency(everything)
+    hidden: list[HiddenRegion] = []
+    for index, entry in enumerate(kept, start=len(world.regions)):
+        known_neighbours = tuple(name for name in adjacency[index] if name in world.names)
+        seen_from = (
+            tuple(name.text for name in entry.seen_from) if entry.seen_from is not None else known_neighbours
+        )
+        if not adjacency[index]:
+            check.error(
+                "hidden-unreachable",
+                f"hidden region '{entry.region.name}' shares no edge with the map or another hidden region",
+                entry.points_span,
+                "a discovered region must open onto the known map: share an edge with a region",
+            )
+        elif not seen_from:
+            check.error(
+                "hidden-unreachable",
+                f"hidden region '{entry.region.name}' touches no known region, so it is never seen",
+                entry.points_span,
+                "add 'seen_from: [REGION, ...]', the known regions it is seen from",
+            )
+        hidden.append(HiddenRegion(entry.region, entry.sensor.text, seen_from))
+    return tuple(hidden)
+
+
+def _names_fit(check: _Check, entry: HiddenEntry, world: maps.Map, sensors: Sequence[str]) -> bool:
+    """Report a hidden region's sensor that is no sensor of the spec and seen_from names not on the map."""
+    good = entry.sensor.text in sensors
+    if not good:
+        check.unknown(entry.sensor, "sensor", sensors)
+    for name in entry.seen_from or ():
+        if name.text not in world.names:
+            check.unknown(name, "region", world.names)
+            good = False
+    return good
+
+
+def _check_hidden_names(check: _Check, entries: list[HiddenEntry], world: maps.Map) -> list[HiddenEntry]:
+    """Keep the entries whose names are words, new to the map and not repeated."""
+    kept: list[HiddenEntry] = []
+    seen: set[str] = set(world.names) | {o.name for o in world.obstacles}
+    for entry in entries:
+        name = entry.region.name
+        problem = maps.name_problem(name)
+        if problem is not None:
+            check.error(
+                "bad-region-name",
+                f"hidden region name '{name}' {problem}",
+                entry.region.span,
+                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
+            )
+        elif name in seen:
+            check.error(
+                "duplicate-region",
+                f"hidden region '{name}' has the name of a region already there",
+                entry.region.span,
+                "a discovered region needs a name of its own",
+            )
+        else:
+            kept.append(entry)
+        seen.add(name)
+    return kept
+
+
+def _check_hidden_shape(
+    check: _Check, entry: HiddenEntry, world: maps.Map, entries: Sequence[HiddenEntry]
+) -> bool:
+    """Report a hidden region that is not a simple polygon or overlaps a region or obstacle."""
+    name = entry.region.name
+    polygon = Polygon(entry.region.points)
+    if len(set(entry.region.points)) < 3 or not polygon.is_valid or polygon.area <= 0:
+        code = "too-few-points" if len(set(entry.region.points)) < 3 else "self-intersecting-region"
+        check.error(
+            code,
+            f"hidden region '{name}' is not a simple polygon ({shapely.is_valid_reason(polygon)})",
+            entry.points_span,
+            "list at least 3 corners in order around the boundary, without crossings",
+        )
+        return False
+    others = [*world.regions, *world.obstacles, *(e.region for e in entries if e is not entry)]
+    for other in others:
+        area = maps.overlap_area(polygon, other.polygon)
+        if area > maps.MIN_OVERLAP_AREA:
+            check.error(
+                "overlapping-regions",
+                f"hidden region '{name}' overlaps '{other.name}' ({round(area, 3)} m²)",
+                entry.points_span,
+                "a hidden region lies beyond the map: it may share edges with regions but not area",
+            )
+            return False
+    return True
+
+
+def _warn_unused_discoveries(check: _Check, hidden: Sequence[HiddenRegion], spec: gr1.Spec) -> None:
+    rules = {rule.sensor for rule in spec.resynthesis}
+    for region in hidden:
+        if region.sensor not in rules:
+            check.diagnostics.warning(
+                "no-resynthesis",
+                f"no sentence of the spec re-synthesizes on '{region.sensor}', "
+                f"so hidden region '{region.region.name}' is never added",
+                check.source,
+                region.region.span,
+                f"add 'If you are sensing {region.sensor} then do re-synthesize' to the spec",
+            )
