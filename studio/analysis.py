@@ -185,18 +185,19 @@ def map_data(world: maps.Map | None) -> dict[str, Any] | None:
         return None
     from runtime.motion import exit_face
 
-    doors = []
+    doors: list[dict[str, Any]] = []
     for i, region in enumerate(world.regions):
         for neighbour in world.adjacency[i]:
             if region.name < neighbour:
                 face = exit_face(world, region.name, neighbour)
                 if face is not None:
-                    doors.append({"between": [region.name, neighbour], "points": [face.start, face.end]})
+                    ends = [list(face.start), list(face.end)]
+                    doors.append({"between": [region.name, neighbour], "points": ends})
     return {
         "path": posixpath.normpath(world.source.path),
         "regions": [{"name": r.name, "points": [list(p) for p in r.points]} for r in world.regions],
         "obstacles": [{"name": o.name, "points": [list(p) for p in o.points]} for o in world.obstacles],
-        "doors": [{"between": d["between"], "points": [list(p) for p in d["points"]]} for d in doors],
+        "doors": doors,
     }
 
 

@@ -27,7 +27,7 @@ from starlette.types import ASGIApp, Receive, Scope, Send
 
 from studio.analysis import check_map, check_mission, compile_text
 from studio.files import KINDS, FileRefused, Folder
-from studio.jobs import Jobs
+from studio.jobs import Job, Jobs
 from studio.mopsy import MopsyRefused, position, why_not
 from studio.play import PlayRefused, play_start, play_step
 
@@ -280,7 +280,7 @@ def create_app(folder: Folder, token: str, jobs: Jobs | None = None) -> Starlett
     return app
 
 
-def _started(job: Any) -> dict[str, Any]:
+def _started(job: Job | None) -> dict[str, Any]:
     if job is None:
         raise Refused(429, "too many solves are running: wait for one to finish, or cancel it")
     return job.view()
