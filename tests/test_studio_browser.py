@@ -328,9 +328,9 @@ def test_the_map_editor_checks_a_dragged_vertex(page: Page, folder: Path) -> Non
 
 def test_the_static_html_replay_plays_offline(page: Page, tmp_path: Path) -> None:
     from hindsight.cli import main
+    from tests.test_studio_export import short_scenario
 
-    scenario = ROOT / "specs" / "search_and_rescue.scenario.yaml"
-    assert main(["run", str(scenario), "-o", str(tmp_path), "--no-picture", "--html"]) == 0
+    assert main(["run", str(short_scenario(tmp_path)), "-o", str(tmp_path), "--no-picture", "--html"]) == 0
     with screenshots(page, "export") as shot:
         page.route(
             "**/*",
