@@ -6,7 +6,8 @@ known map (hidden until the new-region sensor reports them). `load_scenario` and
 compose the YAML into nodes and read every value, reporting each problem of form as a diagnostic
 that points at the offending key or value (docs/runtime.md describes the format). They compile
 nothing: `runtime.prepare` compiles the spec the scenario names and checks the names against it,
-which gives the `Scenario` a run takes.
+which gives the `Scenario` a run takes. (Past 400 lines: the reader of every part of the format, kept
+in one place beside the types it fills, so that a new key is one edit here and one in prepare.py.)
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ from hypothesis import strategies as st
 
 from compiler.diagnostics import Diagnostic, Diagnostics, render
 from compiler.map_reader import load_map
-from compiler.maps import Map, Region, build_map
+from compiler.maps import Map, Region, add_region, build_map, code, decode
+from compiler.passes.encode_regions import EncodingKind, region_encoding
 from compiler.source import Source, Span
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -180,6 +181,24 @@ def test_build_map_computes_adjacency_for_new_regions() -> None:
     right = tuple((x + 1, y) for x, y in square)
     world = build_map(Source("m", ""), [Region("a", square, Span(0, 0)), Region("b", right, Span(0, 0))])
     assert world.adjacency == (("b",), ("a",))
+
+
+def test_add_region_appends_after_the_file_regions_and_recomputes_adjacency() -> None:
+    square = ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0))
+    world = build_map(Source("m", ""), [Region("a", square, Span(0, 0))])
+    grown = add_region(world, Region("b", tuple((x, y + 1) for x, y in square), Span(0, 0)))
+    assert grown.names == ("a", "b") and grown.adjacency == (("b",), ("a",)) and world.names == ("a",)
+
+
+@pytest.mark.parametrize("kind", ["binary", "one-hot"])
+def test_code_and_decode_are_inverse_over_the_region_encoding(kind: EncodingKind) -> None:
+    world, _ = load(regions(*(rect(f"r{i}", i, 0, i + 1, 1) for i in range(5))))
+    assert world is not None
+    encoding = region_encoding(world, kind)
+    for name in world.names:
+        bits = code(encoding, name)
+        assert set(bits) == set(encoding.bits) and decode(encoding, bits) == name
+    assert decode(encoding, {bit: True for bit in encoding.bits}) is None  # 111 and all-on name no region
 
 
 def test_numbers_may_be_ints_floats_or_exponents_and_a_closing_point_is_allowed() -> None:

@@ -22,7 +22,7 @@ from runtime import motion
 from runtime.picture import draw_run
 from runtime.prepare import open_scenario
 from runtime.run import Request, Trace, run, trace_to_json
-from runtime.scenario import Scenario
+from runtime.scenario import Entering, Scenario, load_scenario
 from runtime.world import World, wall_segments
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -217,6 +217,29 @@ def test_scenario_errors_are_diagnostics(tmp_path: Path, body: str, expected: st
 def test_a_missing_spec_is_reported_at_its_path(tmp_path: Path) -> None:
     text = _scenario_errors(tmp_path, "spec: nowhere.spec\nstart: porch\nduration: 10\n")
     assert text.startswith("bad.scenario.yaml:1:7: error: cannot read spec 'nowhere.spec' [spec-not-found]")
+
+
+def test_loading_a_scenario_reads_its_data_and_compiles_nothing(tmp_path: Path) -> None:
+    """The file's values come back as written; the spec is neither read nor compiled until prepared."""
+    path = tmp_path / "data.scenario.yaml"
+    path.write_text(
+        "spec: nowhere.spec\nstart: kitchn\nduration: 10\nsensors: {smoke: true}\n"
+        "events:\n  - {sensor: fire, value: true, on_entering: yard}\n",
+        encoding="utf-8",
+    )
+    data = load_scenario(path)
+    assert (data.spec.text, data.spec_path, data.start and data.start.text) == (
+        "nowhere.spec",
+        tmp_path / "nowhere.spec",
+        "kitchn",
+    )
+    assert [(name.text, value) for name, value in data.sensors] == [("smoke", True)]
+    (event,) = data.events
+    assert (event.sensor.text, event.trigger) == ("fire", Entering("yard"))
+    assert data.numbers is not None and data.numbers["duration"] == 10
+    with pytest.raises(CompileError) as raised:
+        open_scenario(path)
+    assert [d.code for d in raised.value.diagnostics] == ["spec-not-found"]
 
 
 def test_a_scripted_new_region_sensor_is_refused(tmp_path: Path) -> None:
