@@ -7,7 +7,14 @@ import pytest
 from backends.solver import Realizable, solve
 from backends.solver.counterplay import counter_fixpoint
 from backends.solver.diagnosis import diagnose
-from backends.solver.diagnosis_game import translate_conjuncts
+from backends.solver.diagnosis_game import (
+    epre,
+    least_layers,
+    safety_iterates,
+    safety_winning,
+    translate_conjuncts,
+    winning_region,
+)
 from backends.solver.fixpoint import Fixpoint, solve_game
 from compiler.gr1 import Spec
 from tests.games import seeded_specs
@@ -57,3 +64,32 @@ def test_the_environment_wins_exactly_where_the_system_loses() -> None:
         outcome = solve_game(encoding)
         assert isinstance(outcome, Fixpoint)
         assert counter_fixpoint(encoding)[-1].w == ~outcome.z, seed
+
+
+def test_a_bound_from_a_smaller_sub_spec_leaves_the_winning_region_as_it_is() -> None:
+    """The core search bounds a sub-spec's fixpoint by the Z of a realizable sub-spec it contains."""
+    bounded = 0
+    for seed, spec in seeded_specs(9_500, 60):
+        bdds = translate_conjuncts(spec)
+        every = bdds.everything()
+        system = [(part, k) for part in ("sys_safety", "sys_liveness") for k in sorted(every[part])]
+        smaller = {part: frozenset(k for p, k in system[::2] if p == part) for part in every}
+        smaller = {**every, "sys_safety": smaller["sys_safety"], "sys_liveness": smaller["sys_liveness"]}
+        region = winning_region(bdds.encoding(smaller, memo=False), spec.initial)
+        if region is None:
+            continue
+        plain = solve_game(bdds.encoding(every, memo=False))
+        within = solve_game(bdds.encoding(every, memo=False, within=region))
+        assert isinstance(plain, Fixpoint) and isinstance(within, Fixpoint), seed
+        assert plain.z == within.z, seed
+        bounded += region != bdds.bdd.true
+    assert bounded >= 5
+
+
+def test_the_deadlock_attractor_is_the_complement_of_the_safety_iterates() -> None:
+    for seed, spec in seeded_specs(9_700, 40):
+        bdds = translate_conjuncts(spec)
+        game = bdds.encoding(bdds.everything())
+        attractor = least_layers(lambda a, game=game: epre(game, game.prime(a)), game.bdd.false)
+        assert attractor == tuple(~w for w in safety_iterates(bdds, game)), seed
+        assert safety_iterates(bdds, game)[-1] == safety_winning(game), seed

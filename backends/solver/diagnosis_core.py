@@ -13,7 +13,8 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from backends.solver.diagnosis_game import ConjunctBdds, goals_lost
+from backends.solver.diagnosis_game import ConjunctBdds, winning_region
+from backends.solver.encoding import Function
 from compiler import gr1
 
 FIXED_ORIGINS = frozenset({"topology", "encoding"})
@@ -167,12 +168,15 @@ def find_core(
     seen: dict[frozenset[int], bool] = {}
     won: list[frozenset[int]] = []  # maximal sub-specs known to be realizable
     lost: list[frozenset[int]] = []  # minimal sub-specs known to be unrealizable
+    regions: dict[frozenset[int], Function] = {}  # the winning region Z of each realizable one solved
 
     def loses(chosen: frozenset[int]) -> bool:
         """Decide a sub-spec; each new one counts as a check, whether solved or implied by earlier ones.
 
         Removing a robot sentence only helps the robot, so a sub-spec of a realizable one is realizable
-        and one that contains an unrealizable one is unrealizable: those need no solving.
+        and one that contains an unrealizable one is unrealizable: those need no solving. For the same
+        reason the winning region of a realizable sub-spec contains that of every sub-spec containing it,
+        so their intersection bounds the fixpoint from above (`ConjunctBdds.encoding(within=)`).
         """
         nonlocal calls
         if chosen in seen:
@@ -189,12 +193,18 @@ def find_core(
             for u in chosen:
                 for part, k in units[u].conjuncts:
                     keep[part].add(k)
-            encoding = bdds.encoding({part: frozenset(keep[part]) for part in gr1.PARTS}, memo=False)
-            result = goals_lost(encoding, spec.initial)
-            if result:
+            bound = None
+            for other, z in regions.items():
+                if other <= chosen:
+                    bound = z if bound is None else bound & z
+            selection = {part: frozenset(keep[part]) for part in gr1.PARTS}
+            region = winning_region(bdds.encoding(selection, memo=False, within=bound), spec.initial)
+            result = region is None
+            if region is None:
                 lost[:] = [other for other in lost if not chosen <= other] + [chosen]
             else:
                 won[:] = [other for other in won if not other <= chosen] + [chosen]
+                regions[chosen] = region
         seen[chosen] = result
         return result
 

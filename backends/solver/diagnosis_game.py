@@ -53,19 +53,24 @@ class ConjunctBdds:
         """Return the selection that keeps every conjunct."""
         return {part: frozenset(range(len(self.parts[part]))) for part in gr1.PARTS}
 
-    def encoding(self, keep: Selection, *, goals: int | None = None, memo: bool = True) -> Encoding:
+    def encoding(
+        self, keep: Selection, *, goals: int | None = None, memo: bool = True, within: Function | None = None
+    ) -> Encoding:
         """Return the encoding of the kept conjuncts; with `goals`, only the first that many system goals.
 
-        With `memo`, the same selection gives the same encoding (and its memoised iterates) again.
+        With `memo`, the same selection gives the same encoding (and its memoised iterates) again. With
+        `within`, the robot's safety also keeps the next state inside it: when `within` holds the game's
+        winning region Z, that changes nothing of Z (a winning strategy never leaves Z) and the fixpoint
+        starts from below `within` instead of from TRUE.
         """
-        if not memo:
-            return self._encoding(keep, goals)
+        if not memo or within is not None:
+            return self._encoding(keep, goals, within)
         key = (selection_key(keep), goals)
         if key not in self.encodings:
             self.encodings[key] = self._encoding(keep, goals)
         return self.encodings[key]
 
-    def _encoding(self, keep: Selection, goals: int | None) -> Encoding:
+    def _encoding(self, keep: Selection, goals: int | None, within: Function | None = None) -> Encoding:
         bdd = self.bdd
 
         def chosen(part: gr1.Part) -> list[Function]:
@@ -79,6 +84,8 @@ class ConjunctBdds:
 
         def relation(part: gr1.Part, names: tuple[str, ...]) -> Relation:
             parts = chosen(part)
+            if part == "sys_safety" and within is not None:
+                parts.append(self.primer(within))
             if any(u == bdd.false for u in parts):
                 parts = [bdd.false]
             return partition(bdd, [u for u in parts if u != bdd.true], names, CLUSTER_NODES)
@@ -200,10 +207,18 @@ def lost_starts(encoding: Encoding, winning: Function, semantics: gr1.Initial) -
 
 def goals_lost(encoding: Encoding, semantics: gr1.Initial) -> bool:
     """Return whether the GR(1) game of an encoding is lost from some start (early exit as the solver)."""
+    return winning_region(encoding, semantics) is None
+
+
+def winning_region(encoding: Encoding, semantics: gr1.Initial) -> Function | None:
+    """Return the robot's winning region Z of a game it wins from every start, or None if it loses one."""
     bdd = encoding.bdd
 
     def lost(z: Function) -> bool:
         return lost_starts(encoding, z, semantics) != bdd.false
 
     outcome = solve_game(encoding, lost=lost)
-    return isinstance(outcome, Lost) or lost(outcome.z)
+    if isinstance(outcome, Lost) or lost(outcome.z):
+        return None
+    z: Function = outcome.z
+    return z
