@@ -409,7 +409,8 @@ var HS = window.HS || (window.HS = {});
 
   function simulate(body) {
     var note = $("sim-status");
-    note.textContent = "running...";
+    var unsaved = app.kind === "spec" && editor.value() !== app.saved;
+    note.textContent = "running..." + (unsaved ? " (the run uses the saved mission: your unsaved changes are not in it)" : "");
     clear($("replay"));
     $("run").disabled = true;
     call("POST", "/api/simulate", body).then(function (job) {
@@ -424,7 +425,8 @@ var HS = window.HS || (window.HS = {});
         return;
       }
       if (result.kind !== "run") { note.textContent = result.message; return; }
-      note.textContent = result.replay.name + ": " + result.replay.duration + " simulated s, ended by " + result.replay.end;
+      note.textContent = result.replay.name + ": " + result.replay.duration + " simulated s, ended by " + result.replay.end +
+        (unsaved ? " (from the saved mission, not your unsaved changes)" : "");
       result.replay.groups = groupsOf();
       HS.replay = new HS.Replay($("replay"), result.replay);
     }).catch(function (error) { note.textContent = error.message; }).then(function () { $("run").disabled = false; });
