@@ -58,7 +58,7 @@ _callbacks: dict[int, Any] = {}  # manager pointer -> its termination callback (
 
 
 @functools.cache
-def _cudd() -> Any | None:
+def _cudd() -> Any:  # the ctypes library, or None
     """Return CUDD's C functions from dd's extension (imported already by `encoding`), or None."""
     import dd
 

@@ -13,11 +13,11 @@ from dataclasses import dataclass
 from typing import assert_never
 
 from backends.solver import capi, engine
+from backends.solver.engine import BDD as BDD
+from backends.solver.engine import Function as Function
 from backends.solver.limits import Watch
 from compiler import gr1
 
-BDD = engine.BDD
-Function = engine.Function
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = engine.and_exists
 
 CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes

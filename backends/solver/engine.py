@@ -13,7 +13,7 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Collection, Iterable, Sequence
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias
 
 
 def _import_cudd() -> Any | None:
@@ -48,14 +48,20 @@ def _choose() -> tuple[Literal["cudd", "autoref"], Any]:
 
 
 NAME, _MODULE = _choose()
-BDD: Any = _MODULE.BDD
-Function: Any = _MODULE.Function
+if TYPE_CHECKING:
+    # dd ships no type information for its Cython classes: BDDs and their managers are typed through
+    # these aliases, so that code which handles them says what it handles
+    BDD: TypeAlias = Any
+    Function: TypeAlias = Any
+else:
+    BDD = _MODULE.BDD
+    Function = _MODULE.Function
 
 SMALL_SPEC = 100  # variables
 SMALL_MEMORY = 2**28  # bytes
 
 
-def new_manager(variables: int) -> Any:
+def new_manager(variables: int) -> BDD:
     """Return a fresh manager for a spec with this many variables (primed copies not counted)."""
     if NAME == "cudd" and variables <= SMALL_SPEC:
         # CUDD sizes its first tables from the memory it may use: the default (all of the machine)
@@ -64,7 +70,7 @@ def new_manager(variables: int) -> Any:
     return BDD()
 
 
-def and_exists(u: Any, v: Any, names: Sequence[str]) -> Any:
+def and_exists(u: Function, v: Function, names: Sequence[str]) -> Function:
     """Return exists names. u & v (CUDD's Cudd_bddAndAbstract, without building u & v, where it exists)."""
     if NAME == "cudd":
         return _MODULE.and_exists(u, v, names)
@@ -72,8 +78,11 @@ def and_exists(u: Any, v: Any, names: Sequence[str]) -> Any:
     return conjunction.bdd.exist(names, conjunction) if names else conjunction
 
 
-def pick_iter(bdd: Any, u: Any, care_vars: Collection[str]) -> Iterable[dict[str, bool]]:
+def pick_iter(bdd: BDD, u: Function, care_vars: Collection[str]) -> Iterable[dict[str, bool]]:
     """Yield u's satisfying assignments over `care_vars` (CUDD's cube generator where it exists)."""
+    assignments: Iterable[dict[str, bool]]
     if NAME == "cudd":
-        return bdd._pick_iter(u, care_vars=care_vars)  # dd.cudd's faster generator
-    return bdd.pick_iter(u, care_vars=set(care_vars))
+        assignments = bdd._pick_iter(u, care_vars=care_vars)  # dd.cudd's faster generator
+    else:
+        assignments = bdd.pick_iter(u, care_vars=set(care_vars))
+    return assignments

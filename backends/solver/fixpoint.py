@@ -207,9 +207,9 @@ def initially_winning(encoding: Encoding, z: Function, semantics: gr1.Initial) -
     bdd = encoding.bdd
     match semantics:
         case "robotics":
-            return (encoding.env_init & encoding.sys_init & ~z) == bdd.false
+            return bool((encoding.env_init & encoding.sys_init & ~z) == bdd.false)
         case "standard":
             some_output = bdd.exist(encoding.outputs, ~encoding.env_init | (encoding.sys_init & z))
-            return bdd.forall(encoding.inputs, some_output) == bdd.true
+            return bool(bdd.forall(encoding.inputs, some_output) == bdd.true)
         case _:
             assert_never(semantics)

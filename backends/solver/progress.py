@@ -31,7 +31,7 @@ class StatusLine:
         if self.bar is None:
             if progress.elapsed < self.delay:
                 return
-            from tqdm import tqdm
+            from tqdm import tqdm  # type: ignore[import-untyped]
 
             self.bar = tqdm(
                 file=self.stream,

@@ -177,7 +177,7 @@ def _projection(positions: Sequence[int]) -> Callable[[Valuation], tuple[bool, .
     if len(positions) == 1:
         (position,) = positions
         return lambda values: (values[position],)
-    return itemgetter(*positions)  # type: ignore[return-value]
+    return itemgetter(*positions)
 
 
 class _Moves:
@@ -386,8 +386,8 @@ class _Moves:
             is_state_set = self.state_sets[u] = self.bdd.support(u) <= set(self.encoding.variables)
         # dd's `<=` builds `u | ~here`; a conjunction with a cube only follows the cube's path
         if is_state_set:
-            return (here & u) != self.false
-        return self.bdd.let(dict(zip(self.encoding.variables, values, strict=True)), u) == self.bdd.true
+            return bool((here & u) != self.false)
+        return bool(self.bdd.let(dict(zip(self.encoding.variables, values, strict=True)), u) == self.bdd.true)
 
     def _by_priority(
         self,
