@@ -1,5 +1,6 @@
 // Hindsight Studio: the page. Files, live checks, explanations, the map, synthesis, simulation, play.
-// Talks to the server's JSON API only; every text from a file or a result is put in as text.
+// Talks to the server's JSON API only; every text from a file or a result is put in as text. Past 400 lines
+// because it is the page's wiring in one place (tabs, files, checks, synthesis, simulation), each small.
 "use strict";
 
 var HS = window.HS || (window.HS = {});
