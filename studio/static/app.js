@@ -174,6 +174,15 @@ var HS = window.HS || (window.HS = {});
     if (!map) { HS.el("p", { class: "muted" }, host, "no map"); return; }
     mapView = new HS.MapView(host, map, { groups: groupsOf() });
     mapView.onRegionClick(function (name) { mentions(name); });
+    var groups = groupsOf();
+    if (groups.length) {
+      var legend = HS.el("div", { class: "legend" }, host);
+      groups.forEach(function (group, k) {
+        var swatch = HS.el("span", { class: "swatch" }, legend);
+        swatch.style.background = HS.GROUP_COLOURS[k % HS.GROUP_COLOURS.length];
+        legend.appendChild(document.createTextNode(group[0] + ": " + group[1].join(", ") + "   "));
+      });
+    }
   }
   HS.currentMap = function () { return app.check && app.check.map; };
 
