@@ -25,7 +25,7 @@ from backends.solver.diagnosis_game import (
 )
 from backends.solver.encoding import BDD, Encoding, Function, primed
 from backends.solver.strategy import prefer, prefer_zero
-from compiler import gr1
+from compiler import gr1, maps
 
 MAX_STEPS = 20  # a play-out longer than this is cut: a user reads it as a table
 GOAL_TEXT_LIMIT = 80  # a goal without a sentence is named by its formula up to this length
@@ -178,11 +178,7 @@ class _Board:
     def step(self, index: int, values: Mapping[str, bool], note: str, *, stuck: bool = False) -> Step:
         """Return a step of the run in words: true sensors, the region, true actions."""
         spec = self.spec
-        region = None
-        if spec.regions is not None:
-            code = tuple(values[bit] for bit in spec.regions.bits)
-            if code in spec.regions.codes:
-                region = spec.regions.regions[spec.regions.codes.index(code)]
+        region = maps.decode(spec.regions, values) if spec.regions is not None else None
         bits = set(self.region_bits)
         return Step(
             index=index,
