@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
 import secrets
+import signal
 import threading
 import time
 from dataclasses import dataclass, field
@@ -151,6 +153,10 @@ class Jobs:
             if status == "done":
                 job.progress, job.stage = 1.0, "done"
         process = job.process
+        if process is not None and process.pid is not None:
+            # the worker leads its own process group, so a `dot` it started dies with it
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(process.pid, signal.SIGKILL)
         if process is not None and process.is_alive():
             process.kill()
         if process is not None:
@@ -166,6 +172,8 @@ def _child(send: Connection, task: str, args: tuple[Any, ...], timeout: float, m
     """Run one task in the worker process; send its progress, then its result or its failure."""
     import resource
 
+    with contextlib.suppress(OSError):
+        os.setpgid(0, 0)  # a group of its own: cancelling kills the worker and whatever it started
     space = (max_memory + 1024) << 20  # headroom over the solver's own bound for Python and dot
     with contextlib.suppress(ValueError, OSError):  # a lower hard limit is already in place
         resource.setrlimit(resource.RLIMIT_AS, (space, space))
