@@ -345,7 +345,10 @@ var HS = window.HS || (window.HS = {});
 
   $("run").addEventListener("click", function () {
     var path = $("scenario").value;
-    if (path) simulate({ path: path });
+    if (!path) return;
+    // the scenario open in the editor runs as it stands there, saved or not
+    if (app.kind === "scenario" && app.path === path) simulate({ path: path, text: editor.value() });
+    else simulate({ path: path });
   });
   $("make-add").addEventListener("click", function () { addEventRow(); });
   $("make-add-hidden").addEventListener("click", function () { addHiddenRow(); });
