@@ -2,6 +2,8 @@
 
 A diagnostic has a severity, a stable kebab-case code, a message, a location and a hint. Passes add
 diagnostics to a `Diagnostics` log; the pipeline stops before the next pass when the log has an error.
+Codes come from the registry in compiler/errorcodes.py (an `ErrorCode`, or its name): a code missing
+there is a bug in Hindsight, raised as ValueError when the diagnostic is made.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
 
+from compiler.errorcodes import ErrorCode, lookup
 from compiler.source import Source, Span
 
 Severity = Literal["error", "warning"]
@@ -24,6 +27,9 @@ class Diagnostic:
     source: Source | None
     span: Span | None
     hint: str | None = None
+
+    def __post_init__(self) -> None:
+        lookup(self.code)  # only registered codes reach a user
 
     def sort_key(self) -> tuple[str, int, int, str]:
         path = self.source.path if self.source else ""
@@ -40,25 +46,25 @@ class Diagnostics:
 
     def error(
         self,
-        code: str,
+        code: ErrorCode | str,
         message: str,
         source: Source | None,
         span: Span | None,
         hint: str | None = None,
     ) -> None:
         """Record an error."""
-        self._items.append(Diagnostic("error", code, message, source, span, hint))
+        self._items.append(Diagnostic("error", lookup(code).code, message, source, span, hint))
 
     def warning(
         self,
-        code: str,
+        code: ErrorCode | str,
         message: str,
         source: Source | None,
         span: Span | None,
         hint: str | None = None,
     ) -> None:
         """Record a warning."""
-        self._items.append(Diagnostic("warning", code, message, source, span, hint))
+        self._items.append(Diagnostic("warning", lookup(code).code, message, source, span, hint))
 
     def extend(self, items: Iterable[Diagnostic]) -> None:
         """Record diagnostics made elsewhere."""

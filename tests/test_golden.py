@@ -6,11 +6,11 @@ produces any more fails the run. `make golden` rewrites them all after a deliber
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import pytest
 
+from compiler.errorcodes import MISSION_CATEGORIES, REGISTRY
 from tests import golden_update as golden
 
 SPECS = golden.spec_paths()
@@ -75,21 +75,28 @@ def test_error_goldens_show_an_exit_code_then_the_diagnostics() -> None:
             assert rest.startswith("specs/"), f"{path.name}: paths in messages are relative to the repo"
 
 
-# Codes that only a bug of Hindsight produces, and warnings whose demonstration needs a map file that
-# specs/errors/maps/ does not have yet (a non-convex region, an isolated region).
-NO_ERROR_SPEC = frozenset({"internal-error", "invalid-gr1", "nonconvex-region", "isolated-region"})
+# Map warnings whose demonstration needs a map file that specs/errors/maps/ does not have yet (a
+# non-convex region, an isolated region): tests/test_errorcodes.py shows them on maps of its own.
+NO_ERROR_SPEC = frozenset({"nonconvex-region", "isolated-region"})
 
 
-def diagnostic_codes() -> set[str]:
-    """Return every diagnostic code written in compiler/: the first argument of an error or warning."""
-    pattern = re.compile(r"\.(?:error|warning)\(\s*\"([a-z][a-z0-9-]*)\"")
-    files = (golden.REPO / "compiler").rglob("*.py")
-    return {code for path in files for code in pattern.findall(path.read_text(encoding="utf-8"))}
+def mission_codes() -> set[str]:
+    """Return the registered codes a mission (spec, header, map) can get: each needs an error spec."""
+    return {entry.code for entry in REGISTRY.values() if entry.category in MISSION_CATEGORIES}
 
 
 def test_every_diagnostic_code_has_an_error_spec() -> None:
-    codes = diagnostic_codes()
-    assert {"unknown-name", "syntax-error", "map-syntax"} <= codes, "the code scan finds the known codes"
+    codes = mission_codes()
+    assert {"unknown-name", "syntax-error", "map-syntax"} <= codes, "the registry has the known codes"
     specs = {Path(spec).stem for spec in SPECS if golden.is_error_spec(spec)}
     missing = sorted(codes - NO_ERROR_SPEC - specs)
     assert not missing, f"write specs/errors/<code>.spec for: {missing}"
+
+
+def test_every_error_spec_is_named_after_a_code_it_shows() -> None:
+    for spec in (s for s in SPECS if golden.is_error_spec(s)):
+        code = Path(spec).stem
+        assert code in mission_codes(), f"{spec}: '{code}' is not a mission code of compiler/errorcodes.py"
+        path = golden.golden_path(spec)
+        if path.exists():
+            assert f"[{code}]" in path.read_text(encoding="utf-8"), f"{path.name} does not show [{code}]"
