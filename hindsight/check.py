@@ -1,96 +1,27 @@
 """Self-checks behind `hindsight compile --check`: the outputs of every pass and every reader agree.
 
 In: a spec's source and its successful `Compilation`. Out: a list of problems, each a sentence about a
-bug in Hindsight (never in the spec). Checked: each pass's output validates in its language (names for
-the syntax tree, the GR(1) fragment once lowered), a second run gives the same dumps, the GR(1) text
-reads back to the same spec, and the slugsin file reads back to equivalent formulas (compared on BDDs).
+bug in Hindsight (never in the spec). The passes run again through `compiler.recheck` (each output
+validated in its language, each dump the same as the first run's); here the backends' round trips: the
+GR(1) text reads back to the same spec, and the slugsin file reads back to equivalent formulas
+(compared on BDDs).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Any, assert_never
 
 from compiler import gr1
-from compiler import syntax as s
-from compiler.diagnostics import Diagnostics
-from compiler.passes.check_names import check_names
-from compiler.passes.encode_regions import expand_stay
-from compiler.passes.validate_gr1 import fragment_problems
-from compiler.pipeline import (
-    PASSES,
-    Checked,
-    Compilation,
-    Desugared,
-    Encoded,
-    Expanded,
-    Lowered,
-    Parsed,
-    Stage,
-    Validated,
-    dump_stage,
-)
+from compiler.pipeline import Compilation
+from compiler.recheck import recheck_passes
 from compiler.source import Source
 
 
 def check_compilation(source: Source, compilation: Compilation) -> list[str]:
     """Return every disagreement between passes, dumps and readers (empty when all agree)."""
-    problems = check_passes(source, compilation)
+    problems = recheck_passes(source, compilation)
     problems += check_gr1_text(compilation.spec)
     problems += check_slugsin(compilation.spec)
-    return problems
-
-
-def check_passes(source: Source, compilation: Compilation) -> list[str]:
-    """Re-run the passes one by one, validating each output and comparing it with the first run's dump."""
-    problems: list[str] = []
-    dumps = dict(compilation.dumps)
-    diagnostics = Diagnostics()
-    stage: Stage = source
-    for name, step, _ in PASSES:
-        stage = step(stage, diagnostics, _read)
-        if diagnostics.has_errors:
-            return [f"after {name}: the second run reported errors the first did not"]
-        problems += [f"after {name}: {problem}" for problem in validate_unit(stage)]
-        if dump_stage(stage) != dumps.get(name):
-            problems.append(f"after {name}: the dump differs between two runs")
-    return problems
-
-
-def validate_unit(stage: Stage) -> list[str]:
-    """Return what is wrong with one pass's output in its own language."""
-    match stage:
-        case Parsed(unit, syntax) | Checked(unit, syntax):
-            return _name_problems(syntax, unit.regions)
-        case Expanded(unit, spec):
-            return _name_problems(spec, unit.regions)
-        case Desugared() | Lowered():
-            return []  # no validator of their own yet (the IR's names are the expanded program's)
-        case Encoded(_, spec) | Validated(_, spec):
-            return _fragment_problems(spec)
-    return []
-
-
-def _name_problems(syntax: s.Spec, regions: tuple[str, ...]) -> list[str]:
-    again = Diagnostics()
-    check_names(syntax, regions, again)
-    return [
-        f"name check fails: {item.code}: {item.message}" for item in again.items if item.severity == "error"
-    ]
-
-
-def _fragment_problems(spec: gr1.Spec) -> list[str]:
-    problems = []
-    for part in gr1.PARTS:
-        for conjunct in spec.part(part):
-            # Before encode_regions "stay there" is still a macro; the fragment rules apply to the rest.
-            formula = (
-                conjunct.formula if spec.regions is not None else expand_stay(conjunct.formula, gr1.TRUE)
-            )
-            problems += [
-                f"{part}: {problem} in '{gr1.show(conjunct.formula)}'"
-                for problem in fragment_problems(spec, part, gr1.Conjunct(formula, conjunct.provenance))
-            ]
     return problems
 
 
@@ -180,11 +111,5 @@ class _Equivalence:
                 return ~self._build(left, primed) | self._build(right, primed)
             case gr1.Iff(left, right):
                 return self._build(left, primed).equiv(self._build(right, primed))
-            case gr1.Stay():
-                raise ValueError("'stay there' left in an encoded spec")
             case _:
                 assert_never(formula)
-
-
-def _read(path: Path) -> str:
-    return path.read_text(encoding="utf-8")

@@ -13,9 +13,10 @@ import pytest
 from backends import TARGETS
 from compiler import gr1
 from compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
+from compiler.recheck import validate_stage
 from compiler.source import Source, Span
 from hindsight import cli
-from hindsight.check import _Equivalence, check_compilation, validate_unit
+from hindsight.check import _Equivalence, check_compilation
 from tests.golden_update import REPO, in_repo, solver_installed
 
 SPEC = "specs/firefighting.spec"
@@ -182,7 +183,7 @@ def test_check_finds_a_next_in_an_initial_condition() -> None:
         (gr1.Variable("x", "action"),),
         sys_init=(gr1.Conjunct(gr1.Next(x), gr1.Provenance("sentence", 0, Span(0, 1))),),
     )
-    problems = validate_unit(Validated(Unit(Source("t.spec", ""), None), bad))
+    problems = validate_stage(Validated(Unit(Source("t.spec", ""), None), bad))
     assert problems == ["sys_init: an initial condition reads the next step in 'x''"]
 
 
