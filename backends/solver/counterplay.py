@@ -213,7 +213,7 @@ class _Board:
     def holds(self, u: Function, now: Mapping[str, bool], nxt: Mapping[str, bool]) -> bool:
         """Return whether a predicate over (current, next) holds on a concrete transition."""
         values = {**now, **{primed(name): value for name, value in nxt.items()}}
-        return self.bdd.let(values, u) == self.bdd.true
+        return bool(self.bdd.let(values, u) == self.bdd.true)
 
 
 def _cofactor_all(bdd: BDD, parts: Sequence[Function], values: Mapping[str, bool]) -> Function:

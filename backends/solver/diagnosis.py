@@ -230,7 +230,7 @@ def _classify_kind(
     bdd = encoding.bdd
 
     def lost(winning: Function) -> bool:
-        return lost_starts(encoding, winning, semantics) != bdd.false
+        return bool(lost_starts(encoding, winning, semantics) != bdd.false)
 
     if semantics == "standard" and lost(bdd.true):
         return "sys-init-unsatisfiable", None

@@ -215,7 +215,7 @@ def winning_region(encoding: Encoding, semantics: gr1.Initial) -> Function | Non
     bdd = encoding.bdd
 
     def lost(z: Function) -> bool:
-        return lost_starts(encoding, z, semantics) != bdd.false
+        return bool(lost_starts(encoding, z, semantics) != bdd.false)
 
     outcome = solve_game(encoding, lost=lost)
     if isinstance(outcome, Lost) or lost(outcome.z):
