@@ -56,8 +56,10 @@ def check_slugsin(spec: gr1.Spec) -> list[str]:
         problems.append(f"slugsin round trip changes the outputs: {spec.outputs} -> {again.outputs}")
     equivalent = _Equivalence(spec.inputs + spec.outputs)
     for part in gr1.PARTS:
-        ours = [c.formula for c in spec.part(part)] or _empty_part(part)
+        ours = [c.formula for c in spec.part(part)]
         theirs = [c.formula for c in again.part(part)]
+        if not ours and theirs in ([], [gr1.TRUE]):
+            continue  # an empty part is written as no line or as the single conjunct `1`
         if len(ours) != len(theirs):
             problems.append(f"slugsin round trip: {part} has {len(theirs)} conjuncts, not {len(ours)}")
             continue
@@ -67,11 +69,6 @@ def check_slugsin(spec: gr1.Spec) -> list[str]:
                     f"slugsin round trip: {part}[{index}] '{gr1.show(mine)}' came back as '{gr1.show(read)}'"
                 )
     return problems
-
-
-def _empty_part(part: gr1.Part) -> list[gr1.Formula]:
-    # slugs reads a missing liveness section as the single goal `1`.
-    return [gr1.TRUE] if part.endswith("_liveness") else []
 
 
 class _Equivalence:

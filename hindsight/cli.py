@@ -192,6 +192,10 @@ def _run(words: list[str]) -> int:
         return 130
     except BrokenPipeError:  # a pipe closed under stderr, or a library's own write to stdout
         return PIPE_CLOSED
+    except OSError as error:  # the file system refused (a path through a file, a full disk): not a bug
+        where = f" '{error.filename}'" if error.filename else ""
+        print(f"hindsight: error: cannot read or write{where}: {error.strerror or error}", file=sys.stderr)
+        return SPEC_ERROR
     except Exception as error:
         print(
             f"hindsight: internal error: {type(error).__name__}: {error}\nhindsight: {REPORT}",

@@ -242,3 +242,14 @@ def test_synth_writes_the_automaton_and_its_picture(
 def test_synth_subcommand_is_wired_in(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, stdout, _ = run(capsys, "synth", "bench/slugs/unrealizable1.slugsin", "-o", str(tmp_path))
     assert (code, stdout) == (cli.SPEC_ERROR, "unrealizable\n")
+
+
+def test_check_passes_a_mission_with_empty_parts(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    # no map, no initial condition, no assumption: the slugsin writes those parts as the conjunct `1`
+    spec = tmp_path / "bare.spec"
+    spec.write_text(
+        "sensors: [s]\nactions: [a]\n---\nIf you are sensing s then do a\nInfinitely often do a\n",
+        encoding="utf-8",
+    )
+    code, _, err = run(capsys, "compile", str(spec), "-o", str(tmp_path / "out"), "--check")
+    assert (code, err) == (0, "")

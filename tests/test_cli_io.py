@@ -204,3 +204,17 @@ def test_every_subcommand_is_in_docs_cli_md() -> None:
     text = (REPO / "docs" / "cli.md").read_text(encoding="utf-8")
     missing = [entry.name for entry in cli.COMMANDS if f"\nhindsight {entry.name} " not in text]
     assert not missing, f"docs/cli.md's command list lacks: {missing}"
+
+
+@pytest.mark.skipif(not solver_installed(), reason="needs the solver")
+def test_synth_into_a_path_that_is_a_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # found by tests/test_cli_fuzz.py: synth makes its -o directory itself, and met the file
+    taken = tmp_path / "taken"
+    taken.write_text("a file", encoding="utf-8")
+    mission = tmp_path / "m.spec"
+    mission.write_text("sensors: [s]\nactions: [a]\n---\nInfinitely often do a\n", encoding="utf-8")
+    code = cli.main(["synth", str(mission), "-o", str(taken)])
+    _, err = capsys.readouterr()
+    assert code == cli.SPEC_ERROR, err
+    assert err.endswith(f"hindsight: error: cannot read or write '{taken}': File exists\n"), err
+    assert taken.read_text(encoding="utf-8") == "a file"

@@ -1,0 +1,164 @@
+"""The command line under random flag combinations and odd files or output paths (issue 12's campaign).
+
+hypothesis picks a subcommand, a subset of its options with values, input files (a small mission, a
+broken one, binary bytes, an empty file, a directory, a missing path, the mission's own slugsin and
+automaton, garbage JSON) and output paths (new, existing, a file, under /proc, under /dev/null). Every
+run must end with an exit code of the documented set and no internal error or traceback. A quick
+slice runs in `make test`; `make fuzz` runs many more and prints how many it tried.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from hindsight import cli
+
+FUZZ = bool(os.environ.get("HINDSIGHT_FUZZ"))
+DOCUMENTED_EXITS = {0, 1, 2, 141}
+
+MISSION = (
+    "sensors: [s]\nactions: [a]\ninitial: robotics\n---\n"
+    "If you are sensing s then do a\nInfinitely often do a\n"
+)
+BROKEN = "sensors: [s]\nactions: [a]\n---\nIf you are sensing s then a\nVisit nowhere\n"
+UNREALIZABLE = "sensors: [s]\nactions: [a]\n---\nAlways do a\nAlways not a\n"
+
+
+def _workspace(root: Path) -> dict[str, str]:
+    """Write the inputs once; return name -> path."""
+    files = {
+        "mission.spec": MISSION,
+        "broken.spec": BROKEN,
+        "unrealizable.spec": UNREALIZABLE,
+        "empty.spec": "",
+        "garbage.json": '{"states": [1, 2',
+        "empty.slugsin": "",
+        "broken.slugsin": "[INPUT]\ns\n[SYS_TRANS]\n& a\n",
+    }
+    for name, text in files.items():
+        (root / name).write_text(text, encoding="utf-8")
+    (root / "binary.spec").write_bytes(b"\xff\xfe\x00---\n\x81")
+    (root / "binary.slugsin").write_bytes(b"[INPUT]\n\xff\n")
+    (root / "folder.spec").mkdir()
+    (root / "a-file").write_text("not a directory", encoding="utf-8")
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert cli.main(["compile", str(root / "mission.spec"), "-o", str(root / "built"), "--synth"]) == 0
+    paths = {name: str(root / name) for name in [*files, "binary.spec", "binary.slugsin", "folder.spec"]}
+    paths["mission.slugsin"] = str(root / "built" / "mission.slugsin")
+    paths["mission.json"] = str(root / "built" / "mission.json")
+    paths["mission.aut"] = str(root / "built" / "mission.aut")
+    paths["missing.spec"] = str(root / "missing.spec")
+    return paths
+
+
+def _outputs(root: Path) -> list[str]:
+    return [
+        str(root / "out"),
+        str(root / "built"),
+        str(root / "a-file"),
+        str(root / "a-file" / "below"),
+        "/proc/hindsight-fuzz/out",
+        "/dev/null/out",
+        str(root / "deep" / "er" / "out"),
+    ]
+
+
+@st.composite
+def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) -> list[str]:
+    """Draw one command line."""
+    specs = [p for n, p in paths.items() if n.endswith(".spec")]
+    anything = sorted(paths.values())
+    command = draw(st.sampled_from(["compile", "explain", "synth", "verify", "bogus"]))
+    argv = [command]
+    flags: list[list[str]] = []
+    match command:
+        case "compile":
+            argv.append(draw(st.sampled_from(specs)))
+            flags = [
+                ["-o", draw(st.sampled_from(outputs))],
+                ["--emit", draw(st.sampled_from(["gr1", "slugsin,smv", "nope", ",", "explain-json"]))],
+                ["--dump-after", draw(st.sampled_from(["parse", "encode_regions", "no_pass"]))],
+                ["--check"],
+                ["--synth"],
+            ]
+        case "explain":
+            argv.append(draw(st.sampled_from(specs)))
+            flags = [["--json"]]
+        case "synth":
+            argv.append(draw(st.sampled_from(anything)))
+            flags = [
+                ["-o", draw(st.sampled_from(outputs))],
+                ["--only-realizability"],
+                ["--sys-init-robotics"],
+                ["--json-slugs"],
+                ["--no-reorder"],
+            ]
+        case "verify":
+            argv += [draw(st.sampled_from(anything)), draw(st.sampled_from(anything))]
+            flags = [
+                ["--slugs-json"],
+                ["--semantics", draw(st.sampled_from(["robotics", "standard", "other"]))],
+                ["--max-problems", draw(st.sampled_from(["0", "3", "-1", "x"]))],
+            ]
+        case _:
+            flags = [["--help"], ["-x"]]
+    chosen = draw(st.lists(st.sampled_from(range(len(flags))), unique=True, max_size=len(flags)))
+    for index in chosen:
+        argv += flags[index]
+    return argv
+
+
+def _run(argv: list[str]) -> tuple[int, str]:
+    err = io.StringIO()
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(err):
+        try:
+            code = cli.main(argv)
+        except SystemExit as exit_:  # argparse: a usage error or --help
+            code = exit_.code if isinstance(exit_.code, int) else 2
+    return code, err.getvalue()
+
+
+def _campaign(tmp_path: Path, examples: int) -> int:
+    paths = _workspace(tmp_path)
+    outputs = _outputs(tmp_path)
+    tried = 0
+
+    @settings(
+        max_examples=examples,
+        deadline=None,
+        database=None,
+        suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+    )
+    @given(command_lines(paths, outputs))
+    def check(argv: list[str]) -> None:
+        nonlocal tried
+        tried += 1
+        code, stderr = _run(argv)
+        assert code in DOCUMENTED_EXITS, f"{argv}: exit {code}\n{stderr}"
+        assert "internal error" not in stderr and "Traceback" not in stderr, f"{argv}:\n{stderr}"
+
+    cwd = Path.cwd()
+    os.chdir(tmp_path)  # a relative default output (build/...) lands in the sandbox
+    try:
+        check()
+    finally:
+        os.chdir(cwd)
+    return tried
+
+
+def test_random_command_lines_end_with_a_documented_exit(tmp_path: Path) -> None:
+    assert _campaign(tmp_path, 30) >= 30
+
+
+@pytest.mark.fuzz
+@pytest.mark.skipif(not FUZZ, reason="long fuzzing run: make fuzz")
+def test_many_random_command_lines(tmp_path: Path) -> None:
+    tried = _campaign(tmp_path, 2000)
+    print(f"\ncommand-line fuzz: {tried} command lines tried, 0 internal errors")
