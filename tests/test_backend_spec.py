@@ -162,7 +162,10 @@ def test_backends_package_does_not_load_the_bdd_library() -> None:
     assert result.stdout.strip() == "False"
 
 
-BUNDLED = sorted(p for p in (ROOT / "specs").rglob("*.spec") if "errors" not in p.parts)
+# LTLMoP projects (specs/ltlmop/) are not missions: tests/test_ltlmop_*.py compile them through the importer
+BUNDLED = sorted(
+    p for p in (ROOT / "specs").rglob("*.spec") if "errors" not in p.parts and "ltlmop" not in p.parts
+)
 
 
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: str(p.relative_to(ROOT / "specs")))

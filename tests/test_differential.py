@@ -440,7 +440,10 @@ def test_robotics_semantics_is_stricter_than_standard() -> None:
 # ---------------------------------------------------------------- the missions in specs/
 
 SPECS = Path(__file__).parent.parent / "specs"
-MISSIONS = sorted(path for path in SPECS.rglob("*.spec") if "errors" not in path.relative_to(SPECS).parts)
+# specs/ltlmop/ holds LTLMoP projects, not missions: tests/test_ltlmop_*.py solve them through the importer
+MISSIONS = sorted(
+    path for path in SPECS.rglob("*.spec") if not {"errors", "ltlmop"} & set(path.relative_to(SPECS).parts)
+)
 BRUTE_FORCE_LIMIT = 8  # variables; beyond this the explicit game takes too long for make test
 
 
