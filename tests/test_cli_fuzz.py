@@ -2,9 +2,10 @@
 
 hypothesis picks a subcommand, a subset of its options with values, input files (a small mission, a
 broken one, binary bytes, an empty file, a directory, a missing path, the mission's own slugsin and
-automaton, garbage JSON) and output paths (new, existing, a file, under /proc, under /dev/null). Every
-run must end with an exit code of the documented set and no internal error or traceback. A quick
-slice runs in `make test`; `make fuzz` runs many more and prints how many it tried.
+automaton, garbage JSON, scenarios that stop before simulating) and output paths (new, existing, a
+file, under /proc, under /dev/null). Every run must end with an exit code of the documented set and
+no internal error or traceback. A quick slice runs in `make test`; `make fuzz` runs many more and
+prints how many it tried.
 """
 
 from __future__ import annotations
@@ -41,6 +42,12 @@ def _workspace(root: Path) -> dict[str, str]:
         "garbage.json": '{"states": [1, 2',
         "empty.slugsin": "",
         "broken.slugsin": "[INPUT]\ns\n[SYS_TRANS]\n& a\n",
+        # scenarios that stop before a simulation starts (a real run takes seconds)
+        "empty.scenario.yaml": "",
+        "garbage.scenario.yaml": "spec: [mission.spec\n",
+        "nospec.scenario.yaml": "spec: missing.spec\nstart: a\nduration: 1\n",
+        "typo.scenario.yaml": "spec: mission.spec\nstart: a\nduraton: 1\n",
+        "broken.scenario.yaml": "spec: broken.spec\nstart: a\nduration: 1\n",
     }
     for name, text in files.items():
         (root / name).write_text(text, encoding="utf-8")
@@ -75,7 +82,8 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
     """Draw one command line."""
     specs = [p for n, p in paths.items() if n.endswith(".spec")]
     anything = sorted(paths.values())
-    command = draw(st.sampled_from(["compile", "explain", "synth", "verify", "bogus"]))
+    scenarios = [p for n, p in paths.items() if n.endswith(".scenario.yaml")] + [paths["binary.spec"]]
+    command = draw(st.sampled_from(["compile", "explain", "synth", "verify", "run", "bogus"]))
     argv = [command]
     flags: list[list[str]] = []
     match command:
@@ -106,6 +114,14 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
                 ["--slugs-json"],
                 ["--semantics", draw(st.sampled_from(["robotics", "standard", "other"]))],
                 ["--max-problems", draw(st.sampled_from(["0", "3", "-1", "x"]))],
+            ]
+        case "run":
+            argv.append(draw(st.sampled_from(scenarios)))
+            flags = [
+                ["-o", draw(st.sampled_from(outputs))],
+                ["--no-picture"],
+                ["--automaton", draw(st.sampled_from(anything))],
+                ["--slugs-json"],
             ]
         case _:
             flags = [["--help"], ["-x"]]
