@@ -14,6 +14,7 @@ import re
 import shutil
 import sys
 import tempfile
+import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -27,6 +28,7 @@ if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the comman
 
 OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
 PIPE_CLOSED = 128 + 13  # what a shell reports for a program ended by SIGPIPE
+LARGE_SPEC_LINES = 2000  # from this size on, a terminal is told that the compiler is at work
 REPORT = "please report it, with the spec and this message, to the Hindsight maintainers"
 
 
@@ -60,10 +62,16 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
 
     # An LTLMoP project (issue 10) is compiled as it is: translated by compiler/ltlmop, then the pipeline.
     compile_ = compile_project if is_ltlmop_spec(source.text) else compile_source
+    started = time.perf_counter()
+    large = sys.stderr.isatty() and source.text.count("\n") >= LARGE_SPEC_LINES
+    if large:  # some seconds of silence otherwise (20,000 sentences take about 14 s)
+        print(f"hindsight: compiling {source.path} ({source.text.count(chr(10)):,} lines)", file=sys.stderr)
     try:
         compilation = compile_(source, stop_after=stop_after)
     except CompileError as error:
         raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
+    if large:
+        print(f"hindsight: compiled in {time.perf_counter() - started:.1f} s", file=sys.stderr)
     report(compilation.diagnostics, sys.stderr)
     return compilation
 

@@ -7,6 +7,7 @@ at exit is part of what is tested.
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import subprocess
@@ -16,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from hindsight import cli
-from hindsight.common import PIPE_CLOSED, remove_stale_stages
+from hindsight.common import LARGE_SPEC_LINES, PIPE_CLOSED, remove_stale_stages
 from tests.golden_update import REPO, in_repo, solver_installed
 
 SPEC = "specs/firefighting.spec"
@@ -218,3 +219,25 @@ def test_synth_into_a_path_that_is_a_file(tmp_path: Path, capsys: pytest.Capture
     assert code == cli.SPEC_ERROR, err
     assert err.endswith(f"hindsight: error: cannot read or write '{taken}': File exists\n"), err
     assert taken.read_text(encoding="utf-8") == "a file"
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+@pytest.mark.parametrize("terminal", [True, False])
+def test_a_large_spec_says_it_is_compiling_on_a_terminal(
+    terminal: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    spec = tmp_path / "long.spec"
+    notes = "".join(f"# note {n}\n" for n in range(LARGE_SPEC_LINES))
+    spec.write_text(f"actions: [a]\n---\n{notes}Infinitely often do a\n", encoding="utf-8")
+    stderr = _Terminal() if terminal else io.StringIO()
+    monkeypatch.setattr(sys, "stderr", stderr)
+    assert cli.main(["compile", str(spec), "--emit", "gr1", "-o", str(tmp_path / "out")]) == cli.OK
+    said = stderr.getvalue()
+    if terminal:
+        assert said.startswith(f"hindsight: compiling {spec} (2,003 lines)\nhindsight: compiled in "), said
+    else:
+        assert said == ""
