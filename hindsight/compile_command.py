@@ -44,6 +44,10 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     parser.add_argument("--check", action="store_true", help="also check every pass and re-read the outputs")
     parser.add_argument("--synth", action="store_true", help="also synthesize the controller and draw it")
+    if importlib.util.find_spec("hindsight.synth_command") is not None:
+        from hindsight.synth_command import add_limit_options
+
+        add_limit_options(parser)  # --timeout, --max-memory for --synth
 
 
 def _target_list(text: str) -> tuple[str, ...]:
@@ -97,7 +101,11 @@ def run(args: argparse.Namespace) -> int:
             emit, suffix = table[target]
             (stage / f"{stem}{suffix}").write_text(emit(compilation.spec), encoding="utf-8")
         if args.synth:
-            from hindsight.synth_command import synthesize_to
+            from hindsight.synth_command import LIMIT, limits_of, synthesize_to
 
-            status = synthesize_to(compilation.spec, stage, compilation.unit.source.path)
+            status = synthesize_to(
+                compilation.spec, stage, compilation.unit.source.path, limits=limits_of(args)
+            )
+            if status == LIMIT:  # the solve was stopped: no output at all rather than some of it
+                raise Failure("hindsight compile: nothing written", LIMIT)
     return status
