@@ -22,6 +22,7 @@ from compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
     from backends.automaton import Automaton
+    from backends.solver.limits import Limits
     from compiler.pipeline import Compilation
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import Trace
@@ -49,12 +50,16 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         action="store_true",
         help="the --automaton FILE is slugs' --explicitStrategy --jsonOutput",
     )
+    from hindsight.synth_command import add_limit_options
+
+    add_limit_options(parser)  # for the first synthesis and every re-synthesis
 
 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight run` on parsed arguments; return the exit code."""
     from compiler.diagnostics import CompileError
     from hindsight.common import report, staging
+    from hindsight.synth_command import limits_of
     from runtime.prepare import open_scenario
 
     path = Path(args.scenario)
@@ -67,12 +72,19 @@ def run(args: argparse.Namespace) -> int:
         report(error.diagnostics, sys.stderr)
         return STOPPED
     report(scenario.diagnostics, sys.stderr)
-    automaton = _given(args, scenario) if args.automaton is not None else _synthesized(scenario, name)
+    automaton = _given(args, scenario) if args.automaton is not None else _synthesized(scenario, name, args)
     if isinstance(automaton, int):
         return automaton
     with staging(output) as stage:
         status = simulate(
-            scenario, automaton, stage, name, picture=not args.no_picture, stdout=sys.stdout, html=args.html
+            scenario,
+            automaton,
+            stage,
+            name,
+            picture=not args.no_picture,
+            stdout=sys.stdout,
+            html=args.html,
+            limits=limits_of(args),
         )
     print(f"wrote {output}/", file=sys.stdout)
     return status
@@ -93,11 +105,21 @@ def _given(args: argparse.Namespace, scenario: Scenario) -> Automaton | int:
     return automaton if _realizes(automaton, scenario) else STOPPED
 
 
-def _synthesized(scenario: Scenario, name: str) -> Automaton | int:
+def _synthesized(scenario: Scenario, name: str, args: argparse.Namespace) -> Automaton | int:
     """Solve the mission and verify its automaton; an exit code (and the explanation) when unrealizable."""
+    from backends.solver import LimitExceeded
     from backends.synthesis import Unrealized, synthesize_verified
+    from hindsight.synth_command import LIMIT, limits_of
 
-    result = synthesize_verified(scenario.compilation.spec, source_path=scenario.compilation.unit.source.path)
+    try:
+        result = synthesize_verified(
+            scenario.compilation.spec,
+            source_path=scenario.compilation.unit.source.path,
+            limits=limits_of(args),
+        )
+    except LimitExceeded as stopped:
+        print(f"hindsight run: {stopped}", file=sys.stderr)
+        return LIMIT
     if isinstance(result, Unrealized):
         print(f"{name}: the mission is unrealizable, nothing to run", file=sys.stdout)
         sys.stderr.write(result.explanation.text if result.explanation else "")
@@ -115,8 +137,11 @@ def simulate(
     picture: bool,
     stdout: TextIO,
     html: bool = False,
+    limits: Limits | None = None,
 ) -> int:
-    """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code."""
+    """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code.
+
+    `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
     from backends.automaton_json import emit_automaton_json
     from backends.gr1_text import emit_gr1
     from runtime.picture import draw_run
@@ -126,7 +151,7 @@ def simulate(
 
     compilation = scenario.compilation
     spec = compilation.spec
-    hook = Resynthesizer(compilation, scenario.source)
+    hook = Resynthesizer(compilation, scenario.source, limits=limits)
     trace = run_scenario(scenario, automaton, spec, resynthesize=hook)
     (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
     (directory / f"{name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
