@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from backends.automaton import Automaton
+from backends.solver.limits import LimitExceeded, Limits
 from backends.synthesis import Unrealized, synthesize_verified
 from compiler import gr1, resynthesis
 from compiler.diagnostics import CompileError, render_all
@@ -36,8 +37,11 @@ class Step:
 class Resynthesizer:
     """The hook `runtime.run.run` calls; holds the mission as last rewritten (one per run)."""
 
-    def __init__(self, compilation: Compilation, scenario_source: Source | None = None) -> None:
+    def __init__(
+        self, compilation: Compilation, scenario_source: Source | None = None, *, limits: Limits | None = None
+    ) -> None:
         self.compilation = compilation
+        self.limits = limits  # bound each re-synthesis; one stopped by a limit is refused
         self.scenario_source = scenario_source  # where hidden regions are written: errors point there
         self.steps: list[Step] = []
 
@@ -47,7 +51,10 @@ class Resynthesizer:
             rewritten = resynthesis.resynthesize_spec(self.compilation, found, request.snapshot)
         except CompileError as error:
             return self._refused(request, None, render_all(error.diagnostics))
-        result = synthesize_verified(rewritten.spec, explain=False)
+        try:
+            result = synthesize_verified(rewritten.spec, explain=False, limits=self.limits)
+        except LimitExceeded as stopped:
+            return self._refused(request, rewritten, str(stopped))
         if isinstance(result, Unrealized):
             return self._refused(request, rewritten, f"unrealizable: {result.reason}")
         assert result.automaton is not None, "a strategy was asked for"
