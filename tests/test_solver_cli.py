@@ -217,3 +217,19 @@ def test_limits_must_be_positive_numbers(
         main(["synth", str(copy_file), "--timeout", value])
     assert exit_.value.code == 2
     assert "expected a positive number" in capsys.readouterr().err
+
+
+def test_compile_synth_and_run_take_the_limits_too(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "compiled"
+    mission = MISSIONS / "search_and_rescue.spec"
+    assert main(["compile", str(mission), "-o", str(out), "--synth", "--timeout", "0.000001"]) == LIMIT
+    assert "stopped at the timeout of 1e-06 s" in capsys.readouterr().err
+    assert not out.exists()  # not even the compiled files: nothing is half-written
+    ran = tmp_path / "ran"
+    scenario = MISSIONS / "search_and_rescue.scenario.yaml"
+    assert main(["run", str(scenario), "-o", str(ran), "--timeout", "0.000001"]) == LIMIT
+    (line,) = [line for line in capsys.readouterr().err.splitlines() if "stopped" in line]
+    assert line.startswith("hindsight run: stopped at the timeout of 1e-06 s: ")
+    assert not ran.exists()
