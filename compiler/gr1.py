@@ -137,14 +137,14 @@ def neg(arg: F) -> F | Not[F] | Const:
 def children(node: Atom | Operator[F]) -> tuple[F, ...]:
     """Return a node's direct operands, left to right (none for a leaf)."""
     match node:
+        case Const() | Var():
+            return ()
         case Next(arg) | Not(arg):
             return (arg,)
         case And(args) | Or(args):
             return args
         case Implies(left, right) | Iff(left, right):
             return (left, right)
-        case Const() | Var():
-            return ()
         case _:
             assert_never(node)
 
@@ -152,20 +152,20 @@ def children(node: Atom | Operator[F]) -> tuple[F, ...]:
 def map_children(node: Atom | Operator[F], rewrite: Callable[[F], G]) -> Atom | Operator[G]:
     """Return the node rebuilt from its rewritten operands (a new node, even when nothing changed)."""
     match node:
-        case Next(arg):
-            return Next(rewrite(arg))
+        case Const() | Var():
+            return node
         case Not(arg):
             return Not(rewrite(arg))
         case And(args):
-            return And(tuple(rewrite(arg) for arg in args))
+            return And(tuple([rewrite(arg) for arg in args]))
         case Or(args):
-            return Or(tuple(rewrite(arg) for arg in args))
+            return Or(tuple([rewrite(arg) for arg in args]))
         case Implies(left, right):
             return Implies(rewrite(left), rewrite(right))
         case Iff(left, right):
             return Iff(rewrite(left), rewrite(right))
-        case Const() | Var():
-            return node
+        case Next(arg):
+            return Next(rewrite(arg))
         case _:
             assert_never(node)
 
@@ -177,7 +177,7 @@ def primed_children(node: Formula, primed: bool) -> tuple[Occurrence, ...]:
     """Return a node's operands with their primed-ness: the operand of Next is read at the next step."""
     if isinstance(node, Next):
         return ((node.arg, True),)
-    return tuple((child, primed) for child in children(node))
+    return tuple([(child, primed) for child in children(node)])
 
 
 Visit: TypeAlias = tuple[Formula, bool, tuple[Occurrence, ...]]  # node, primed, its operands
@@ -201,9 +201,13 @@ def post_order(formula: Formula, done: Container[tuple[int, bool]] = ()) -> Iter
         if key in seen or key in done:
             continue
         seen.add(key)
-        operands = primed_children(node, primed)
+        # primed_children, inlined: this loop is the slugsin writer's and the encoder's hot path
+        if isinstance(node, Next):
+            operands = ((node.arg, True),)
+        else:
+            operands = tuple([(child, primed) for child in children(node)])
         stack.append((node, primed, operands))
-        stack.extend((child, child_primed, None) for child, child_primed in reversed(operands))
+        stack.extend([(child, child_primed, None) for child, child_primed in reversed(operands)])
 
 
 def tree_size(formula: Formula, cap: int | None = None) -> int:
@@ -246,15 +250,21 @@ def map_vars(formula: Formula, rewrite: Callable[[Var], Formula]) -> Formula:
     rewrite that returns a compound formula (a region cube) stays in the one-level-of-next fragment.
     """
 
-    def walk(node: Formula, primed: bool) -> Formula:
+    def now(node: Formula) -> Formula:
         if isinstance(node, Var):
-            result = rewrite(node)
-            return prime_atoms(result) if primed else result
+            return rewrite(node)
         if isinstance(node, Next):
-            return walk(node.arg, True)
-        return map_children(node, lambda child: walk(child, primed))
+            return after(node.arg)
+        return map_children(node, now)
 
-    return walk(formula, False)
+    def after(node: Formula) -> Formula:
+        if isinstance(node, Var):
+            return prime_atoms(rewrite(node))
+        if isinstance(node, Next):  # the fragment has one next step: a nested Next reads it too
+            return after(node.arg)
+        return map_children(node, after)
+
+    return now(formula)
 
 
 def prime_atoms(formula: Formula) -> Formula:

@@ -133,9 +133,11 @@ def stay_formula(encoding: RegionEncoding) -> Formula:
 
 def expand_stay(formula: lowered.Formula, stay: Formula) -> Formula:
     """Return the formula with each Stay() replaced by `stay` (every other node rebuilt)."""
-    if isinstance(formula, lowered.Stay):
-        return stay
-    return gr1.map_children(formula, lambda arg: expand_stay(arg, stay))
+
+    def expand(node: lowered.Formula) -> Formula:
+        return stay if isinstance(node, lowered.Stay) else gr1.map_children(node, expand)
+
+    return expand(formula)
 
 
 # ---------------------------------------------------------------- constraints
