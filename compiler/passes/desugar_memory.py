@@ -11,6 +11,7 @@ docs/language.md.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal, assert_never
 
@@ -228,41 +229,46 @@ def _next(m: s.Name) -> ir.Expr:
     return s.Phrase("action", "present", False, m, m.span)
 
 
+def _map_perfect(expr: x.Expr, rewrite: Callable[[s.Perfect[x.Expr]], ir.Expr]) -> ir.Expr:
+    """Rebuild an expression with each outermost perfect-tense phrase replaced by `rewrite` of it."""
+    match expr:
+        case s.Perfect():
+            return rewrite(expr)
+        case _:
+            return walk.map_children(expr, lambda child: _map_perfect(child, rewrite))
+
+
 def _event(expr: x.Expr) -> ir.Expr:
     """Return the event a memory sentence's condition names: perfect-tense phrases lose their tense."""
-    match expr:
-        case s.Perfect(_, negated, arg):
-            inner = _event(arg)
-            return s.Not(inner, expr.span) if negated else inner
-        case _:
-            return walk.map_children(expr, _event)
+
+    def tenseless(perfect: s.Perfect[x.Expr]) -> ir.Expr:
+        inner = _event(perfect.arg)
+        return s.Not(inner, perfect.span) if perfect.negated else inner
+
+    return _map_perfect(expr, tenseless)
 
 
 def _replace_perfect(expr: x.Expr, sentence: x.Sentence, memories: _Memories) -> ir.Expr:
     """Outside a memory sentence's condition, `you have sensed X` is a Type-1 memory of X."""
-    match expr:
-        case s.Perfect(_, negated, arg):
-            event = _event(arg)
-            m = memories.make(_base(event), event, None, "sys", "1 perfect tense", sentence)
-            return s.Phrase("action", "present", negated, m, expr.span)
-        case _:
-            return walk.map_children(expr, lambda child: _replace_perfect(child, sentence, memories))
+
+    def remembered(perfect: s.Perfect[x.Expr]) -> ir.Expr:
+        event = _event(perfect.arg)
+        m = memories.make(_base(event), event, None, "sys", "1 perfect tense", sentence)
+        return s.Phrase("action", "present", perfect.negated, m, perfect.span)
+
+    return _map_perfect(expr, remembered)
 
 
 def _without_perfect(expr: x.Expr, spec: x.Spec, diagnostics: Diagnostics) -> ir.Expr:
     """Where the language gives perfect tense no meaning yet (an initial condition, a memory sentence's
     requirement, a `while` condition), report it: an error of Hindsight, not of the spec."""
-    match expr:
-        case s.Perfect():
-            diagnostics.error(
-                "internal-error",
-                "quantifiers and perfect tense should have been removed",
-                spec.source,
-                expr.span,
-            )
-            return s.Bool(False, expr.span)
-        case _:
-            return walk.map_children(expr, lambda child: _without_perfect(child, spec, diagnostics))
+
+    def unsupported(perfect: s.Perfect[x.Expr]) -> ir.Expr:
+        message = "quantifiers and perfect tense should have been removed"
+        diagnostics.error("internal-error", message, spec.source, perfect.span)
+        return s.Bool(False, perfect.span)
+
+    return _map_perfect(expr, unsupported)
 
 
 def _base(expr: x.Expr) -> str:
