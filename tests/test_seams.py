@@ -33,9 +33,7 @@ def test_no_module_below_the_entry_point_imports_cli() -> None:
     offenders = [
         path.name
         for path in sorted((REPO / "hindsight").glob("*.py"))
-        if path.name not in ("cli.py", "__main__.py")
-        and {"hindsight.cli", "hindsight"} & imported(path)
-        and "hindsight.cli" in imported(path)
+        if path.name not in ("cli.py", "__main__.py") and "hindsight.cli" in imported(path)
     ]
     assert not offenders, f"these import hindsight/cli.py back: {offenders}"
 
