@@ -189,3 +189,22 @@ def test_a_discovery_that_cannot_join_is_reported_before_any_pass() -> None:
         resynthesize_spec(compilation, far, thesis_snapshot(compilation))
     assert [d.code for d in error.value.diagnostics] == ["isolated-region"]
     assert isinstance(thesis_snapshot(compilation), Snapshot)
+
+
+def test_copies_range_over_the_condition_quantifiers_first() -> None:
+    text = (
+        "map: maps/example1.map.yaml\nsensors: [s1, s2]\n---\nGroup S is s1, s2\nGroup G is r0, r1\n"
+        "Visit each G unless you are sensing each S\n"
+    )
+    path = ROOT / "specs" / "t.spec"
+    read = lambda p: p.read_text(encoding="utf-8")  # noqa: E731
+    compilation = compile_source(Source(str(path), text), read, stop_after="expand_groups")
+    copies = [
+        sentence.instance for sentence in compilation.stage(Expanded).spec.sentences if sentence.instance
+    ]
+    assert copies == [
+        "each S = s1, each G = r0",
+        "each S = s1, each G = r1",
+        "each S = s2, each G = r0",
+        "each S = s2, each G = r1",
+    ]

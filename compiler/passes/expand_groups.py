@@ -36,8 +36,7 @@ def expand_groups(spec: s.Spec, diagnostics: Diagnostics) -> x.Spec:
 def _expand_sentence(
     sentence: s.Sentence, groups: dict[str, tuple[str, ...]], spec: s.Spec, diagnostics: Diagnostics
 ) -> list[x.Sentence]:
-    found: list[tuple[s.Quantified, bool]] = []
-    _map_body(sentence.body, lambda q, in_req: _record(found, q, in_req))
+    found = _quantifiers(sentence.body)
     for quantified, _ in found:
         if not groups.get(quantified.group.name):
             diagnostics.error(
@@ -81,9 +80,20 @@ def _expand_sentence(
     return copies
 
 
-def _record(found: list[tuple[s.Quantified, bool]], quantified: s.Quantified, in_req: bool) -> x.Expr:
-    found.append((quantified, in_req))
-    return s.Name(quantified.group.name, quantified.span)  # a stand-in: the rebuilt body is dropped
+def _quantifiers(body: s.Body) -> list[tuple[s.Quantified, bool]]:
+    """Return the quantifiers of a sentence, each with whether it is in the requirement, in the order
+    the body is rewritten (conditions first, each expression left to right)."""
+    found: list[tuple[s.Quantified, bool]] = []
+
+    def recorder(in_req: bool) -> Callable[[s.Expr], s.Expr]:
+        def record(expr: s.Expr) -> s.Expr:
+            found.extend((node, in_req) for node in walk.preorder(expr) if isinstance(node, s.Quantified))
+            return expr
+
+        return record
+
+    walk.map_body(body, recorder(False), recorder(True))
+    return found
 
 
 def _map_body(body: s.Body, rewrite: Rewrite) -> x.Body:
