@@ -5,7 +5,7 @@
   grid benchmark the early reorderings (made while one cpre's intermediate products are alive) pick
   orders that make the rest of the fixpoint 2-3x slower, and plain sifting beat group sifting on every
   bench file (docs/solver.md, "Speed"). We ask for `CUDD_REORDER_SIFT`, first once the live nodes pass
-  20,000 or twice those alive when reordering is turned on (the spec's own BDDs), whichever is larger.
+  10,000 or twice those alive when reordering is turned on (the spec's own BDDs), whichever is larger.
 - **Priming** (`primer`): a predicate over current variables read at the next step is a renaming x -> x'.
   dd's `_swap` (Cudd_bddSwapVariables) rebuilds it on every call; `Cudd_SetVarMap` registers the
   renaming once per manager and `Cudd_bddVarMap` then goes through CUDD's computed table, so the
@@ -27,7 +27,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-FIRST_REORDERING = 20_000  # live nodes before the first reordering at least (CUDD's default: 4,004)
+FIRST_REORDERING = 10_000  # live nodes before the first reordering at least (CUDD's default: 4,004)
 GROWTH = 2  # ... and at least this many times the nodes alive when reordering is turned on
 CUDD_REORDER_SIFT = 4  # Cudd_ReorderingType in cudd.h
 _CHECKED_DD_VERSIONS = ("0.6.0",)
