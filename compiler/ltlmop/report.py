@@ -134,5 +134,39 @@ def write_report(
             out.append(f"   -> {rewrite.text}")
         out.extend(f"      * {note}" for note in rewrite.notes)
     total = sum(1 for _, rewrite in rewrites if rewrite.text)
+    out += ["", "Verdict", "-------"]
+    out.extend(f"- {reason}" for reason in _verdict_notes(project, decomposition, rewrites))
     out += ["", f"{total} sentences, {changed} rewritten, {total - changed} unchanged"]
     return "\n".join(out) + "\n"
+
+
+def _verdict_notes(
+    project: Project, decomposition: Decomposition, rewrites: Sequence[tuple[Line, Rewrite]]
+) -> list[str]:
+    """Say where Hindsight's verdict may differ from LTLMoP's for this project, and why."""
+    notes = [
+        "robotics initial semantics and LTLMoP's bit encoding (bit0 most significant), so the same verdict "
+        "as LTLMoP with JTLV or slugs unless a point below applies"
+    ]
+    if project.flag("fastslow"):
+        notes.append(
+            "fastslow is on: LTLMoP synthesizes with the fast/slow split, Hindsight without it; where "
+            "Hindsight says unrealizable LTLMoP may say realizable"
+        )
+    periods = [line for line, rewrite in rewrites if rewrite.text.rstrip().endswith(".")]
+    if periods:
+        number = project.source.line_col(periods[0].start)[0]
+        notes.append(
+            f"{len(periods)} sentence(s) end with a period (first on line {number}): LTLMoP's parser makes "
+            "it part of the last name and rejects the sentence; Hindsight reads it"
+        )
+    if any("cut at x" in note for note in decomposition.notes):
+        notes.append(
+            "pieces with holes were cut (map regions have none), so a region may have more pieces than "
+            "in LTLMoP: moving through it can take more steps, and 'stay there' keeps the robot in its piece"
+        )
+    if any("lenient kinds" in note for _, rewrite in rewrites for note in rewrite.notes):
+        notes.append(
+            "phrases of the wrong kind are read as LTLMoP read them (same tense): no change of verdict"
+        )
+    return notes
