@@ -150,8 +150,10 @@ def main() -> None:
                 "ok" if verdict in ("realizable", "unrealizable") and cpu < 600 else "MISS"
             ) + f" ({goal})"
             slugs_text = f"> {slugs_seconds:g}"
+        elif verdict not in ("realizable", "unrealizable"):
+            ratio, goal, slugs_text = "-", "MISS (not decided)", f"{slugs_seconds:g}"
         else:
-            if verdict in ("realizable", "unrealizable") and verdict != row.verdict:
+            if verdict != row.verdict:
                 verdict += " (DISAGREES)"
             ratio, goal, slugs_text = (
                 f"{cpu / slugs_seconds:.2f}",
