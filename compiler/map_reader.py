@@ -47,14 +47,7 @@ def add_checked_region(world: Map, region: Region, source: Source, diagnostics: 
     simple, an overlap with a known region. Returns None when one of them was an error.
     """
     report = YamlReader(source, diagnostics, "map-schema")
-    problem = name_problem(region.name)
-    if problem is not None:
-        report.error(
-            "bad-region-name",
-            f"region name '{region.name}' {problem}",
-            region.span,
-            "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-        )
+    check_region_name(report, "region", region.name, region.span)
     known = {known.name: known for known in (*world.regions, *world.obstacles)}
     if region.name in known:
         line = world.source.line_col(known[region.name].span.start)[0]
@@ -276,14 +269,7 @@ def _check_names(entries: Iterable[_Entry], report: YamlReader) -> None:
     """Report names that are not identifiers or are reserved, and names given twice."""
     first: dict[str, _Entry] = {}
     for entry in entries:
-        problem = name_problem(entry.name)
-        if problem is not None:
-            report.error(
-                "bad-region-name",
-                f"{entry.kind} name '{entry.name}' {problem}",
-                entry.name_span,
-                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-            )
+        check_region_name(report, entry.kind, entry.name, entry.name_span)
         if entry.name in first:
             earlier = first[entry.name]
             report.error(
@@ -295,6 +281,19 @@ def _check_names(entries: Iterable[_Entry], report: YamlReader) -> None:
             )
         else:
             first[entry.name] = entry
+
+
+def check_region_name(report: YamlReader, kind: str, name: str, span: Span) -> bool:
+    """Report a name that cannot name a region (`kind`: region, obstacle, hidden region); True when it can."""
+    problem = name_problem(name)
+    if problem is not None:
+        report.error(
+            "bad-region-name",
+            f"{kind} name '{name}' {problem}",
+            span,
+            "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
+        )
+    return problem is None
 
 
 def _check_geometry(entry: _Entry, report: YamlReader) -> Polygon | None:

@@ -2,7 +2,7 @@
 
 Only this module imports lark; the header is read by `compiler.header`. Each sentence is parsed on its
 own, so a syntax error in one sentence is reported and parsing goes on with the next: three typos give
-three errors in one run.
+three errors in one run. (Past 400 lines: the tree builder has one small method per grammar rule.)
 """
 
 from __future__ import annotations

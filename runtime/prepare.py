@@ -10,7 +10,6 @@ problem is a diagnostic pointing into the scenario; the spec's own diagnostics c
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import shapely
@@ -19,8 +18,10 @@ from shapely import Polygon
 from compiler import gr1, maps
 from compiler.diagnostics import CompileError, Diagnostics, did_you_mean
 from compiler.ltlmop.project import compile_project, is_ltlmop_spec
+from compiler.map_reader import check_region_name
 from compiler.pipeline import Compilation, compile_file
-from compiler.source import Source, Span
+from compiler.source import Source
+from compiler.yaml_reader import YamlReader
 from runtime.scenario import (
     Entering,
     HiddenEntry,
@@ -64,7 +65,7 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
     compilation = _compile(data, diagnostics)
     if compilation is None:
         return None
-    check = _Check(data.source, diagnostics)
+    check = _Check(data.source, diagnostics, "scenario-schema")
     world = compilation.unit.world
     if world is None:
         check.error(
@@ -132,17 +133,8 @@ def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None
 # ---------------------------------------------------------------- names
 
 
-@dataclass
-class _Check:
-    """Diagnostics about the scenario file, with the file filled in, errors counted."""
-
-    source: Source
-    diagnostics: Diagnostics
-    errors: int = 0
-
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
-        self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
+class _Check(YamlReader):
+    """Diagnostics about the scenario file's names, with the file filled in, errors counted."""
 
     def unknown(self, name: Named, kind: str, known: Sequence[str]) -> None:
         listed = ", ".join(known) if known else "none"
@@ -251,23 +243,16 @@ def _check_hidden_names(check: _Check, entries: list[HiddenEntry], world: maps.M
     seen: set[str] = set(world.names) | {o.name for o in world.obstacles}
     for entry in entries:
         name = entry.region.name
-        problem = maps.name_problem(name)
-        if problem is not None:
-            check.error(
-                "bad-region-name",
-                f"hidden region name '{name}' {problem}",
-                entry.region.span,
-                "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
-            )
-        elif name in seen:
-            check.error(
-                "duplicate-region",
-                f"hidden region '{name}' has the name of a region already there",
-                entry.region.span,
-                "a discovered region needs a name of its own",
-            )
-        else:
-            kept.append(entry)
+        if check_region_name(check, "hidden region", name, entry.region.span):
+            if name in seen:
+                check.error(
+                    "duplicate-region",
+                    f"hidden region '{name}' has the name of a region already there",
+                    entry.region.span,
+                    "a discovered region needs a name of its own",
+                )
+            else:
+                kept.append(entry)
         seen.add(name)
     return kept
 
