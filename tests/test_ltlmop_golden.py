@@ -86,6 +86,9 @@ def expected() -> dict[Path, str]:
 
 
 def _compare(path: Path, text: str) -> None:
+    assert "internal error" not in text, (
+        f"{path.relative_to(REPO)}: a run crashed, no golden written:\n{text}"
+    )
     if not path.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text, encoding="utf-8")
@@ -128,6 +131,10 @@ def test_every_ltlmop_code_is_shown_by_a_fixture() -> None:
 def main() -> int:
     """Rewrite every golden under golden/ltlmop/ and print what changed."""
     goldens = expected()
+    crashed = [str(path.relative_to(REPO)) for path, text in goldens.items() if "internal error" in text]
+    if crashed:
+        print(f"a run crashed, nothing rewritten: {crashed}")
+        return 1
     for path, text in sorted(goldens.items()):
         old = path.read_text(encoding="utf-8") if path.exists() else None
         if old != text:
