@@ -8,6 +8,10 @@ sampling the realizability run, when `perf` is installed. Prints a table; see do
 
     .venv/bin/python bench/solver.py [--sizes 4,8,12,16,20,24,28] [--goals 4] [--timeout 300] [--no-omega]
                                      [--no-slugs] [--no-strategy] [--no-reorder]
+    .venv/bin/python bench/solver.py --against-slugs [bench/against_slugs.py's options]
+
+`--against-slugs` compares whole processes with slugs instead, on every file of ../shared/bench/slugs/
+(slugs itself when it is on PATH, alternating; else the times its README records): bench/against_slugs.py.
 """
 
 from __future__ import annotations
@@ -210,6 +214,13 @@ def seconds(result: dict[str, Any], timeout: float) -> str:
 
 
 def main() -> None:
+    if sys.argv[1:2] == ["--against-slugs"]:
+        sys.path.insert(0, str(ROOT))
+        from bench import against_slugs
+
+        sys.argv[1:2] = []
+        against_slugs.main()
+        return
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
