@@ -75,6 +75,9 @@ class _Builder:
         self.next_inputs = encoding.primed_inputs
         self.next_outputs = encoding.primed_outputs
         self.width = len(encoding.inputs)
+        self.w_layers = tuple(layer.w for layer in layers)
+        self.w_ranks: dict[Values, int] = {}  # a valuation's lowest layer W_k, asked again and again
+        self.first_goals: dict[Values, int] = {}  # ... and the first goal j whose V_kj holds it
 
     # ------------------------------------------------------------ the unfolding
 
@@ -147,7 +150,7 @@ class _Builder:
             move = _pick(bdd, prefer_zero(bdd, deadlocking, self.next_inputs), self.next_inputs)
             outputs = key.values[self.width :]
             return [_Key(move + outputs, key.goal, key.assumption, True)]
-        k = self._rank([layer.w for layer in self.layers], now)
+        k = self._w_rank(key.values, now)
         layer = self.layers[k]
         kept, u_layers = layer.goals[key.goal]  # V_kj: where the environment keeps the robot from goal j
         stay = (~encoding.sys_liveness[key.goal] | encoding.prime(layer.below)) & encoding.prime(kept)
@@ -175,13 +178,21 @@ class _Builder:
     def _normalized(self, values: Values, memory: tuple[int, int] | None, assumption: int) -> _Key:
         """Return a state's key; entering a lower layer W_k (or starting) picks its first goal and i = 0."""
         now = _named(self.variables, values)
-        k = self._rank([layer.w for layer in self.layers], now)
+        k = self._w_rank(values, now)
         if memory is not None and memory[0] == k:
             return _Key(values, memory[1], assumption, False)
-        goal = next(
-            j for j, (kept, _) in enumerate(self.layers[k].goals) if self.bdd.let(now, kept) == self.bdd.true
-        )
-        return _Key(values, goal, 0, False)
+        if values not in self.first_goals:
+            self.first_goals[values] = next(
+                j
+                for j, (kept, _) in enumerate(self.layers[k].goals)
+                if self.bdd.let(now, kept) == self.bdd.true
+            )
+        return _Key(values, self.first_goals[values], 0, False)
+
+    def _w_rank(self, values: Values, now: Mapping[str, bool]) -> int:
+        if values not in self.w_ranks:
+            self.w_ranks[values] = self._rank(self.w_layers, now)
+        return self.w_ranks[values]
 
     def _rank(self, layers: Sequence[Function], now: Mapping[str, bool]) -> int:
         """Return the first of growing layers that holds the state."""
