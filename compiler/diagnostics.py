@@ -107,21 +107,43 @@ def render(diagnostic: Diagnostic) -> str:
         line, col = source.line_col(span.start)
         lines.append(f"{source.path}:{line}:{col}: {head}")
         end_line, end_col = source.line_col(max(span.start, span.end - 1))
-        for number in range(line, end_line + 1):
-            text = source.line_text(number).replace("\t", " ")
-            first = col if number == line else _first_non_blank(text)
-            last = end_col if number == end_line else len(text)
-            width = max(1, last - first + 1)
-            lines.append(f"  {number:>4} | {text}")
-            lines.append(f"       | {' ' * (first - 1)}{'^' * width}")
+        # only the first line of a span is shown: a file that is not what it should be (a map that is
+        # /etc/passwd) is never printed beyond its first offending line
+        raw = source.line_text(line)
+        last = end_col if end_line == line else len(raw)
+        shown, first, width = _shown_line(raw, col, max(col, last))
+        lines.append(f"  {line:>4} | {shown}")
+        lines.append(f"       | {' ' * (first - 1)}{'^' * width}")
     if diagnostic.hint:
         lines.append(f"  hint: {diagnostic.hint}")
     return "\n".join(lines)
 
 
-def _first_non_blank(text: str) -> int:
-    stripped = text.lstrip()
-    return len(text) - len(stripped) + 1 if stripped else 1
+SHOWN_LINE_MAX = 120  # characters of a source line shown under a diagnostic; longer ones are cut
+
+
+def _shown_line(text: str, first: int, last: int) -> tuple[str, int, int]:
+    """The line as shown (control and invisible characters escaped, cut at SHOWN_LINE_MAX with an
+    ellipsis) and the 1-based column and width of the carets under columns `first`..`last`."""
+    pieces = [_shown_char(char) for char in text]
+    start = sum(len(piece) for piece in pieces[: first - 1]) + 1
+    beyond = max(0, last - max(len(text), first - 1))  # columns past the line's end (its newline)
+    width = max(1, sum(len(piece) for piece in pieces[first - 1 : last]) + beyond)
+    shown = "".join(pieces)
+    if len(shown) > SHOWN_LINE_MAX:
+        shown = shown[:SHOWN_LINE_MAX] + "..."
+        start = min(start, SHOWN_LINE_MAX + 1)
+        width = max(1, min(width, SHOWN_LINE_MAX + 4 - start))
+    return shown, start, width
+
+
+def _shown_char(char: str) -> str:
+    if char == "\t":
+        return " "
+    if char.isprintable() or char == " ":
+        return char
+    point = ord(char)
+    return f"\\x{point:02x}" if point < 0x100 else f"\\u{point:04x}" if point < 0x10000 else f"\\U{point:08x}"
 
 
 def render_all(diagnostics: Iterable[Diagnostic]) -> str:
