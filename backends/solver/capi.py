@@ -49,6 +49,16 @@ _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
     "Cudd_UnregisterTerminationCallback": (None, [ctypes.c_void_p]),
     "Cudd_ReadErrorCode": (ctypes.c_int, [ctypes.c_void_p]),
     "Cudd_ClearErrorCode": (None, [ctypes.c_void_p]),
+    "Cudd_FirstCube": (
+        ctypes.c_void_p,
+        [ctypes.c_void_p, ctypes.c_void_p, ctypes.POINTER(ctypes.POINTER(ctypes.c_int)), ctypes.c_void_p],
+    ),
+    "Cudd_NextCube": (
+        ctypes.c_int,
+        [ctypes.c_void_p, ctypes.POINTER(ctypes.POINTER(ctypes.c_int)), ctypes.c_void_p],
+    ),
+    "Cudd_IsGenEmpty": (ctypes.c_int, [ctypes.c_void_p]),
+    "Cudd_GenFree": (ctypes.c_int, [ctypes.c_void_p]),
 }
 # Cudd_ErrorType in cudd.h
 _MEMORY_ERRORS = (1, 2, 3)  # CUDD_MEMORY_OUT, CUDD_TOO_MANY_NODES, CUDD_MAX_MEM_EXCEEDED
@@ -147,6 +157,33 @@ def error_cause(bdd: Any) -> str | None:
     if code in _TIME_ERRORS:
         return "timeout"
     return None
+
+
+def cubes(bdd: Any, u: Any) -> list[list[int]] | None:
+    """Return u's cubes (CUDD's generator) as lists indexed by variable index: 0, 1, or 2 (either).
+
+    None where the checked layout is not there (the caller then enumerates through dd). Much faster
+    than dd's generator when u has many cubes: no dictionary per cube. No BDD operation may run while
+    the generator is open, and none does.
+    """
+    manager = _manager(bdd)
+    if manager is None:
+        return None
+    lib = _cudd()
+    size = lib.Cudd_ReadSize(manager)
+    cube = ctypes.POINTER(ctypes.c_int)()
+    value = ctypes.c_double()
+    generator = lib.Cudd_FirstCube(manager, int(u) - _NODE_OFFSET, ctypes.byref(cube), ctypes.byref(value))
+    if not generator:
+        raise MemoryError("CUDD could not start its cube generator")
+    found: list[list[int]] = []
+    try:
+        while not lib.Cudd_IsGenEmpty(generator):
+            found.append(cube[:size])
+            lib.Cudd_NextCube(generator, ctypes.byref(cube), ctypes.byref(value))
+    finally:
+        lib.Cudd_GenFree(generator)
+    return found
 
 
 def tuned(bdd: Any) -> bool:

@@ -83,6 +83,7 @@ class Watch:
         self.deadline = None if self.limits.timeout is None else self.started + self.limits.timeout
         self.snapshot = Progress("encoding", 0.0)
         self.bdd: Any = None
+        self.process_bound: int | None = None  # bytes the whole process may hold (set by `attach`)
         self.states_seen = -STATE_CHECK  # the first state found is reported
 
     # ------------------------------------------------------------ the manager
@@ -93,6 +94,7 @@ class Watch:
         budget = self._cudd_budget()
         if budget is not None:
             capi.set_max_memory(bdd, budget)
+            self.process_bound = budget + resident_bytes()
         if self.deadline is not None:
             capi.set_deadline(bdd, self.deadline)
 
@@ -131,8 +133,10 @@ class Watch:
             live_nodes=self._live_nodes(),
         )
         self._check()
-        if self.limits.max_memory is not None and resident_bytes() > self.limits.max_memory * MB:
-            raise LimitExceeded("memory", self.limits.max_memory, self.snapshot)
+        # the explicit strategy is Python objects, outside CUDD's bound: the same bound on the process
+        if self.process_bound is not None and resident_bytes() > self.process_bound:
+            bound = self.limits.max_memory or round(self.process_bound / MB)
+            raise LimitExceeded("memory", bound, self.snapshot)
 
     def encoding(self) -> None:
         """Note progress while encoding (one conjunct)."""

@@ -16,19 +16,22 @@ Cofactors by the current valuation are memoized on the values of the variables e
 
 from __future__ import annotations
 
+import gc
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from itertools import product
 from operator import itemgetter
+from typing import TypeVar
 
 from backends.automaton import Automaton, State
-from backends.solver import engine
+from backends.solver import capi, engine
 from backends.solver.encoding import BDD, Encoding, Function, primed
 from backends.solver.fixpoint import Fixpoint, GoalIterates
 from backends.solver.limits import Watch
 from compiler import gr1
 
 Valuation = tuple[bool, ...]
+T = TypeVar("T")
 
 GROUP_INPUTS = 8  # from this many admissible next inputs on, inputs with the same successor are grouped
 SYMBOLIC_INPUTS = 64  # from this many on, the tie-break runs on all inputs at once (_successors_symbolic)
@@ -50,6 +53,29 @@ def extract_strategy(
     `group_inputs` only chooses how the same moves are computed (tests set it to exercise both ways);
     `watch` is told how many states were found (limits and progress, limits.py).
     """
+    # millions of small tuples and no reference cycles: Python's cyclic collector would traverse them
+    # again and again (a fifth of cinderella 14x6's extraction), so it pauses here
+    collecting = gc.isenabled()
+    gc.disable()
+    try:
+        return _extract(
+            encoding, fixpoint, semantics, goals, region_bits, group_inputs, symbolic_inputs, watch
+        )
+    finally:
+        if collecting:
+            gc.enable()
+
+
+def _extract(
+    encoding: Encoding,
+    fixpoint: Fixpoint,
+    semantics: gr1.Initial,
+    goals: tuple[str, ...],
+    region_bits: tuple[str, ...],
+    group_inputs: int,
+    symbolic_inputs: int,
+    watch: Watch | None,
+) -> Automaton:
     moves = _Moves(encoding, fixpoint, region_bits, group_inputs, symbolic_inputs)
     index: dict[tuple[Valuation, int], int] = {}
     found: list[tuple[Valuation, int]] = []
@@ -170,8 +196,8 @@ class _Cofactor:
         return result
 
 
-def _projection(positions: Sequence[int]) -> Callable[[Valuation], tuple[bool, ...]]:
-    """Return the function picking `positions` out of a valuation, as a tuple."""
+def _projection(positions: Sequence[int]) -> Callable[[Sequence[T]], tuple[T, ...]]:
+    """Return the function picking `positions` out of a valuation (or a CUDD cube), as a tuple."""
     if len(positions) == 0:
         return lambda values: ()
     if len(positions) == 1:
@@ -290,10 +316,7 @@ class _Moves:
         if self.region_bits:
             u = prefer(bdd, u, self.same_region_cube(values), outputs)
         u = prefer_zero(bdd, u, outputs)
-        n = len(self.next_inputs)
-        chosen = {
-            valuation[:n]: valuation[n:] for valuation in _valuations(bdd, u, self.next_inputs + outputs)
-        }
+        chosen = self._chosen(u)
         next_goal: dict[Valuation, int] = {}
         reached = u & reach
         if reached != self.false and following:
@@ -311,6 +334,36 @@ class _Moves:
             assert inputs in chosen, "a state outside the winning region"
             result.append((inputs + chosen[inputs], next_goal.get(inputs, goal)))
         return result
+
+    def _chosen(self, u: Function) -> dict[Valuation, Valuation]:
+        """Return the outputs of u's one move per next input (u is a function from x' to y')."""
+        bdd, names = self.bdd, self.next_inputs + self.next_outputs
+        found = capi.cubes(bdd, u)
+        n = len(self.next_inputs)
+        if found is None:  # no direct access to CUDD: dd's enumeration, the same valuations
+            return {valuation[:n]: valuation[n:] for valuation in _valuations(bdd, u, names)}
+        index = bdd._index_of_var
+        input_bits = _projection([index[name] for name in self.next_inputs])
+        output_bits = _projection([index[name] for name in self.next_outputs])
+        chosen: dict[Valuation, Valuation] = {}
+        seen: dict[tuple[int, ...], Valuation] = {}  # the outputs recur: convert each once
+        for cube in found:
+            raw = output_bits(cube)
+            outputs = seen.get(raw)
+            if outputs is None:
+                assert 2 not in raw, "one move per input"
+                outputs = seen[raw] = tuple(map(bool, raw))
+            inputs = input_bits(cube)
+            if 2 not in inputs:
+                chosen[tuple(map(bool, inputs))] = outputs
+                continue
+            values = list(map(bool, inputs))
+            free = [position for position, bit in enumerate(inputs) if bit == 2]
+            for bits in product((False, True), repeat=len(free)):
+                for position, bit in zip(free, bits, strict=True):
+                    values[position] = bit
+                chosen[tuple(values)] = outputs
+        return chosen
 
     def _successor(
         self, cube: Function, tie_break: _TieBreak, reach: Function, following: list[Function], goal: int
