@@ -15,6 +15,9 @@ from __future__ import annotations
 
 import os
 import stat
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO, Literal
@@ -48,8 +51,22 @@ class ReadLimits:
     root: Path | None = None
 
 
+_GIVEN_ROOT: ContextVar[str | Path | None] = ContextVar("given_root", default=None)
+
+
+@contextmanager
+def root_given(root: str | Path | None) -> Iterator[None]:
+    """Within the block, `root` (a command's `--root DIR`; None: none given) overrides HINDSIGHT_ROOT."""
+    token = _GIVEN_ROOT.set(root)
+    try:
+        yield
+    finally:
+        _GIVEN_ROOT.reset(token)
+
+
 def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
-    """The limits in force: `root` if given, else HINDSIGHT_ROOT; the cap from HINDSIGHT_MAX_FILE_MB.
+    """The limits in force: `root` if given, else a `root_given` one, else HINDSIGHT_ROOT; the cap from
+    HINDSIGHT_MAX_FILE_MB.
 
     A malformed HINDSIGHT_MAX_FILE_MB raises ValueError with a sentence for the user.
     """
@@ -63,6 +80,8 @@ def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
         if not megabytes > 0:
             raise ValueError(f"{MAX_FILE_ENV} must be a positive number of megabytes, not {cap!r}")
         max_bytes = int(megabytes * 1024 * 1024)
+    if root is None:
+        root = _GIVEN_ROOT.get()
     chosen = root if root is not None else (os.environ.get(ROOT_ENV) or None)
     return ReadLimits(max_bytes, Path(chosen).resolve() if chosen is not None else None)
 
