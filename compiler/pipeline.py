@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Generic, NamedTuple, TypeAlias, TypeVar
 
-from compiler import expanded, gr1, ir, lowered, map_reader, maps
+from compiler import expanded, files, gr1, ir, lowered, map_reader, maps
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.parse import parse
@@ -265,13 +265,16 @@ def compile_source(
 
 
 def compile_file(path: str | Path) -> Compilation:
-    """Read and compile a spec file (the map path in its header is relative to the spec)."""
+    """Read and compile a spec file (the map path in its header is relative to the spec).
+
+    The spec is read within the size cap (compiler/files.py); a FileProblem (an OSError) is raised."""
     path = Path(path)
-    return compile_source(Source(str(path), path.read_text(encoding="utf-8")))
+    return compile_source(Source(str(path), files.read_text(path, files.limits_from_environment())))
 
 
 def _read_file(path: Path) -> str:
-    return path.read_text(encoding="utf-8")
+    """Read a file the spec refers to: within the size cap, and inside the root when one is set."""
+    return files.read_text(path, files.limits_from_environment(), confined=True)
 
 
 def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Map | None:
@@ -281,6 +284,10 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
     path = Path(spec.source.path).parent / declared.name
     try:
         text = read(path)
+    except files.FileProblem as problem:
+        message = f"cannot read map '{declared.name}': {problem.message}"
+        diagnostics.error(problem.code, message, spec.source, declared.span, _problem_hint(problem))
+        return None
     except OSError as error:
         diagnostics.error(
             "map-not-found",
@@ -291,6 +298,14 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
         )
         return None
     return map_reader.load_map(Source(str(path), text), diagnostics)
+
+
+def _problem_hint(problem: files.FileProblem) -> str:
+    if problem.code == "path-outside-root":
+        return "the files a spec refers to must lie inside the folder given by --root or HINDSIGHT_ROOT"
+    if problem.code == "file-too-large":
+        return f"a map is a small YAML file; {files.MAX_FILE_ENV} raises the cap"
+    return "a map is a YAML file (.map.yaml); see docs/maps.md"
 
 
 def _map_hint(path: Path, written: str) -> str:
