@@ -8,6 +8,7 @@ hindsight/cli.py, and imports none of them.
 
 from __future__ import annotations
 
+import argparse
 import errno
 import os
 import re
@@ -24,6 +25,7 @@ from compiler.diagnostics import CompileError, Diagnostic, render_all
 from compiler.source import Source
 
 if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile
+    from compiler import files
     from compiler.pipeline import Compilation
 
 OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
@@ -41,13 +43,36 @@ class Failure(Exception):
 
 
 def read_text(path: Path, what: str) -> str:
-    """Read a UTF-8 text file, or fail with `cannot read WHAT 'PATH': why` (exit 1)."""
+    """Read a UTF-8 text file within the size cap, or fail with `cannot read WHAT 'PATH': why` (exit 1)."""
+    from compiler import files
+
     try:
-        return path.read_text(encoding="utf-8")
+        return files.read_text(path, limits_of_environment())
+    except files.FileProblem as problem:
+        raise Failure(f"hindsight: error: {what} {problem.message} [{problem.code}]") from None
     except OSError as error:
         raise Failure(f"hindsight: error: cannot read {what} '{path}': {error.strerror or error}") from None
     except UnicodeDecodeError as error:
         raise Failure(f"hindsight: error: {what} '{path}' is not UTF-8 text: {error.reason}") from None
+
+
+def limits_of_environment() -> files.ReadLimits:
+    """The reading limits in force (compiler/files.py), or fail on a malformed HINDSIGHT_MAX_FILE_MB."""
+    from compiler import files
+
+    try:
+        return files.limits_from_environment()
+    except ValueError as error:
+        raise Failure(f"hindsight: error: {error}", USAGE) from None
+
+
+def add_root_option(parser: argparse.ArgumentParser) -> None:
+    """`--root DIR`: the files a spec or scenario refers to must lie inside DIR (HINDSIGHT_ROOT too)."""
+    parser.add_argument(
+        "--root",
+        metavar="DIR",
+        help="read the files a spec or scenario refers to only from inside DIR (default: $HINDSIGHT_ROOT)",
+    )
 
 
 def read_spec(path: str) -> Source:
