@@ -24,6 +24,7 @@ from types import ModuleType
 from typing import TextIO
 
 import hindsight
+from compiler.files import root_given
 from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
 
 __all__ = ["COMMANDS", "INTERNAL", "OK", "SPEC_ERROR", "USAGE", "Command", "build_parser", "main"]
@@ -182,7 +183,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _run(words: list[str]) -> int:
     try:
         args = build_parser(_command_word(words)).parse_args(words)
-        status: int | None = args.run(args)
+        with root_given(getattr(args, "root", None)):  # --root DIR (compiler/files.py)
+            status: int | None = args.run(args)
         return OK if status is None else int(status)
     except Failure as failure:
         print(failure, file=sys.stderr)
