@@ -14,7 +14,16 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from hindsight.common import INTERNAL, OK, REPORT, Failure, compile_or_fail, read_spec, staging
+from hindsight.common import (
+    INTERNAL,
+    OK,
+    REPORT,
+    Failure,
+    add_root_option,
+    compile_or_fail,
+    read_spec,
+    staging,
+)
 
 
 def targets() -> dict[str, tuple[Callable[..., str], str]]:
@@ -27,6 +36,7 @@ def targets() -> dict[str, tuple[Callable[..., str], str]]:
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `compile` subcommand and its options."""
     parser = subparsers.add_parser("compile", help="compile a spec and write every emitted file")
+    add_root_option(parser)
     parser.add_argument("spec", metavar="SPEC", help="the mission, a .spec file")
     parser.add_argument("-o", "--output", metavar="DIR", help="output directory (default: build/<spec name>)")
     parser.add_argument(
