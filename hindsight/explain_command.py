@@ -9,12 +9,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from hindsight.common import OK, compile_or_fail, read_spec
+from hindsight.common import OK, add_root_option, compile_or_fail, read_spec
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `explain` subcommand and its options."""
     parser = subparsers.add_parser("explain", help="print each sentence beside the GR(1) it became")
+    add_root_option(parser)
     parser.add_argument("spec", metavar="SPEC", help="the mission, a .spec file")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
 
