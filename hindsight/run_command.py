@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
+from hindsight.common import add_root_option
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
     from backends.automaton import Automaton
@@ -36,6 +37,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser = subparsers.add_parser(
         "run", help="simulate a mission on its scenario, re-synthesizing on the way"
     )
+    add_root_option(parser)
     parser.add_argument("scenario", metavar="SCENARIO", help="the run to simulate, a .scenario.yaml file")
     parser.add_argument("-o", "--output", metavar="DIR", help="write the files into DIR")
     parser.add_argument("--no-picture", action="store_true", help="do not draw the run")
