@@ -15,6 +15,7 @@ from pathlib import Path
 
 from backends.automaton import Automaton
 from compiler import gr1
+from hindsight.common import add_root_option
 
 OK, PROBLEMS, USAGE = 0, 1, 2
 
@@ -26,6 +27,7 @@ class UsageError(Exception):
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `verify` subcommand and its options."""
     parser = subparsers.add_parser("verify", help="check a synthesized automaton against its spec")
+    add_root_option(parser)
     parser.add_argument(
         "automaton", metavar="AUTOMATON", help="the automaton: Hindsight's .json, slugs' JSON, or .aut text"
     )
