@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
+from hindsight.common import add_root_option
 
 if TYPE_CHECKING:
     from backends.solver.limits import Limits, ProgressCallback
@@ -34,6 +35,7 @@ RENDER_LIMIT = 450
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `synth` subcommand and its options."""
     parser = subparsers.add_parser("synth", help="synthesize a controller (automaton .json .dot .aut)")
+    add_root_option(parser)
     parser.add_argument(
         "file", metavar="FILE", help="a GR(1) spec in slugs' format (.slugsin) or a mission (.spec)"
     )
