@@ -15,11 +15,11 @@ from pathlib import Path
 import shapely
 from shapely import Polygon
 
-from compiler import gr1, maps
+from compiler import files, gr1, maps
 from compiler.diagnostics import CompileError, Diagnostics, did_you_mean
 from compiler.ltlmop.project import compile_project, is_ltlmop_spec
 from compiler.map_reader import check_region_name
-from compiler.pipeline import Compilation, compile_file
+from compiler.pipeline import Compilation, compile_source
 from compiler.source import Source
 from compiler.yaml_reader import YamlReader
 from runtime.scenario import (
@@ -120,9 +120,19 @@ def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None
             f"the spec path is relative to the scenario file (looked for {path})",
         )
         return None
-    try:
-        text = path.read_text(encoding="utf-8")  # an LTLMoP project runs as it is (issue 10)
-        compilation = compile_project(Source(str(path), text)) if is_ltlmop_spec(text) else compile_file(path)
+    try:  # the spec a scenario names: within the size cap, inside --root / HINDSIGHT_ROOT if one is set
+        text = files.read_text(path, files.limits_from_environment(), confined=True)
+    except files.FileProblem as problem:
+        diagnostics.error(
+            problem.code,
+            f"cannot read spec '{data.spec.text}': {problem.message}",
+            data.source,
+            data.spec.span,
+        )
+        return None
+    try:  # an LTLMoP project runs as it is (issue 10)
+        source = Source(str(path), text)
+        compilation = compile_project(source) if is_ltlmop_spec(text) else compile_source(source)
     except CompileError as error:
         diagnostics.extend(error.diagnostics)
         return None

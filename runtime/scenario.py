@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import yaml
 
-from compiler import gr1, maps
+from compiler import files, gr1, maps
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.source import Source, Span
 from compiler.yaml_reader import (
@@ -187,7 +187,10 @@ def load_scenario(path: str | Path) -> ScenarioFile:
 def read_scenario_text(path: str | Path, diagnostics: Diagnostics) -> Source | None:
     """Return a scenario file's text, or None after reporting why it cannot be read."""
     try:
-        return Source(str(path), Path(path).read_text(encoding="utf-8"))
+        return Source(str(path), files.read_text(path, files.limits_from_environment()))
+    except files.FileProblem as problem:
+        diagnostics.error(problem.code, f"cannot read scenario: {problem.message}", None, None)
+        return None
     except (OSError, UnicodeDecodeError) as error:
         reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
         diagnostics.error(
