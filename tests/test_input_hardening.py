@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
 from compiler.diagnostics import Diagnostic, render
 from compiler.source import Source, Span
 
@@ -32,3 +38,65 @@ def test_control_bytes_are_shown_escaped_with_carets_under_them() -> None:
     assert "\0" not in shown
     assert "     1 | PATH=/bin\\x00HOME=/root\\x00\n" in shown
     assert shown.splitlines()[2] == "       | " + " " * len("PATH=/bin\\x00") + "^^^^"
+
+
+# ---------------------------------------------------------------- defects 1-2: what a spec may read
+
+MAPS = Path(__file__).resolve().parent.parent / "specs" / "maps"
+
+
+def _hindsight(*words: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    environment = {key: value for key, value in os.environ.items() if key != "HINDSIGHT_ROOT"}
+    environment.update(env or {})
+    return subprocess.run(
+        [sys.executable, "-m", "hindsight", *words],
+        capture_output=True,
+        text=True,
+        env=environment,
+        timeout=120,
+    )
+
+
+def _spec(folder: Path, map_line: str) -> Path:
+    spec = folder / "m.spec"
+    spec.write_text(f"map: {map_line}\nactions: [beep]\n---\nAlways beep.\n", encoding="utf-8")
+    return spec
+
+
+def test_a_map_that_is_a_device_is_refused_at_the_map_value(tmp_path: Path) -> None:
+    result = _hindsight("explain", str(_spec(tmp_path, "/dev/zero")))
+    assert result.returncode == 1, result.stderr
+    assert "[file-not-regular]" in result.stderr and "m.spec:1:6:" in result.stderr
+
+
+def test_a_map_that_is_not_a_map_prints_one_line_at_most(tmp_path: Path) -> None:
+    secret = tmp_path / "passwd"
+    secret.write_text("root:x:0:0:root:/root:/bin/bash\nsecret:x:1:1::/:/bin/sh\n" * 50, encoding="utf-8")
+    result = _hindsight("explain", str(_spec(tmp_path, str(secret))))
+    assert result.returncode == 1 and "Traceback" not in result.stderr
+    assert "secret:x" not in result.stderr
+
+
+def test_a_map_outside_the_root_is_refused(tmp_path: Path) -> None:
+    inside = tmp_path / "inside"
+    inside.mkdir()
+    (tmp_path / "maps").mkdir()
+    shutil.copy(MAPS / "firefighting.map.yaml", tmp_path / "maps" / "house.map.yaml")
+    spec = _spec(inside, "../maps/house.map.yaml")
+    assert _hindsight("explain", str(spec)).returncode == 0  # no root: the ../maps/ reference works
+    for words, env in (
+        (("--root", str(inside)), None),
+        ((), {"HINDSIGHT_ROOT": str(inside)}),
+    ):
+        result = _hindsight("explain", *words, str(spec), env=env)
+        assert result.returncode == 1 and "[path-outside-root]" in result.stderr, result.stderr
+    (inside / "link.map.yaml").symlink_to(tmp_path / "maps" / "house.map.yaml")
+    result = _hindsight("explain", "--root", str(inside), str(_spec(inside, "link.map.yaml")))
+    assert "[path-outside-root]" in result.stderr
+    assert _hindsight("explain", "--root", str(tmp_path), str(spec)).returncode == 0
+
+
+def test_a_spec_that_is_a_device_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "z.spec").symlink_to("/dev/zero")
+    result = _hindsight("compile", str(tmp_path / "z.spec"), "-o", str(tmp_path / "out"))
+    assert result.returncode == 1 and "[file-not-regular]" in result.stderr, result.stderr
