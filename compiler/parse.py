@@ -108,12 +108,37 @@ def _parse_sentences(source: Source, body_start: int, diagnostics: Diagnostics) 
         words = " ".join(text.split())
         try:
             tree = _parser().parse(text)
-            body = _Build(chunk.start).transform(tree)
         except lark.exceptions.UnexpectedInput as error:
             _report_syntax_error(source, chunk.start, text, error, diagnostics)
             continue
+        depth = _depth(tree)
+        if depth > MAX_NESTING:
+            diagnostics.error(
+                "too-deep",
+                f"this sentence nests {depth} levels deep; Hindsight reads at most {MAX_NESTING}",
+                source,
+                Span(chunk.start, end),
+                "each 'not', parenthesis and each term of an 'and'/'or' chain is one level: "
+                "split the sentence, or name a part with a Group or a custom proposition",
+            )
+            continue
+        body = _Build(chunk.start).transform(tree)
         sentences.append(s.Sentence(len(sentences), words, body, Span(chunk.start, end)))
     return sentences
+
+
+MAX_NESTING = 200  # levels of a sentence's parse tree (docs/language.md); the passes recurse over it
+
+
+def _depth(tree: lark.Tree[Token]) -> int:
+    """The depth of a parse tree, measured without recursion (a sentence may be nested very deep)."""
+    deepest = 0
+    stack: list[tuple[lark.Tree[Token], int]] = [(tree, 1)]
+    while stack:
+        node, level = stack.pop()
+        deepest = max(deepest, level)
+        stack.extend((child, level + 1) for child in node.children if isinstance(child, lark.Tree))
+    return deepest
 
 
 def _blank_comments(text: str) -> str:
