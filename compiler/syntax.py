@@ -394,19 +394,39 @@ def dump(node: object, indent: int = 0) -> str:
 
 
 def _inline(node: object) -> str:
-    match node:
-        case Name(name):
-            return name
-        case Bool(value):
-            return "true" if value else "false"
-        case bool() | None:
-            return repr(node)
-        case str():
-            return node
-        case tuple():
-            return "[" + ", ".join(_inline(item) for item in node) + "]"
-        case _ if dataclasses.is_dataclass(node) and not isinstance(node, type):
-            args = (_inline(getattr(node, f.name)) for f in dataclasses.fields(node) if f.name != "span")
-            return f"{type(node).__name__}({', '.join(args)})"
-        case _:
-            return repr(node)
+    """One line for a node; iterative (an explicit stack), so a 100,000-term chain dumps too."""
+    out: list[str] = []
+    stack: list[object] = [node]  # what is still to write, last first; a str is written as it is
+    while stack:
+        item = stack.pop()
+        match item:
+            case Name(name):
+                out.append(name)
+            case Bool(value):
+                out.append("true" if value else "false")
+            case bool() | None:
+                out.append(repr(item))
+            case str():
+                out.append(item)
+            case tuple():
+                stack.append("]")
+                stack.extend(_separated(list(item))[::-1])
+                stack.append("[")
+            case _ if dataclasses.is_dataclass(item) and not isinstance(item, type):
+                fields = [getattr(item, f.name) for f in dataclasses.fields(item) if f.name != "span"]
+                stack.append(")")
+                stack.extend(_separated(fields)[::-1])
+                stack.append(f"{type(item).__name__}(")
+            case _:
+                out.append(repr(item))
+    return "".join(out)
+
+
+def _separated(items: list[object]) -> list[object]:
+    """The items with ", " between them (a str on the stack is written as it is)."""
+    joined: list[object] = []
+    for index, item in enumerate(items):
+        if index:
+            joined.append(", ")
+        joined.append(item)
+    return joined
