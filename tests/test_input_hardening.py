@@ -8,6 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from compiler.diagnostics import Diagnostic, render
 from compiler.source import Source, Span
 
@@ -100,3 +102,37 @@ def test_a_spec_that_is_a_device_is_refused(tmp_path: Path) -> None:
     (tmp_path / "z.spec").symlink_to("/dev/zero")
     result = _hindsight("compile", str(tmp_path / "z.spec"), "-o", str(tmp_path / "out"))
     assert result.returncode == 1 and "[file-not-regular]" in result.stderr, result.stderr
+
+
+# ---------------------------------------------------------------- defect 4: deep and long input
+
+
+@pytest.mark.parametrize(
+    "sentence",
+    ["Always " + " or ".join(["siren"] * 400), "Always " + "not " * 1200 + "siren"],
+)
+def test_a_sentence_nested_too_deep_is_a_located_error(tmp_path: Path, sentence: str) -> None:
+    spec = tmp_path / "deep.spec"
+    spec.write_text(f"actions: [siren]\n---\n{sentence}.\n", encoding="utf-8")
+    result = _hindsight("explain", str(spec))
+    assert result.returncode == 1, result.stderr
+    assert "deep.spec:3:1: error: this sentence nests" in result.stderr and "[too-deep]" in result.stderr
+
+
+def test_a_chain_within_the_limit_goes_through_every_backend(tmp_path: Path) -> None:
+    spec = tmp_path / "long.spec"
+    chain = " or ".join(["siren"] * 190)
+    spec.write_text(
+        f"actions: [siren]\n---\nAlways {chain}.\nAlways {'not ' * 190}siren.\n", encoding="utf-8"
+    )
+    result = _hindsight("compile", str(spec), "-o", str(tmp_path / "out"), "--synth", "--check")
+    assert result.returncode == 0, result.stderr
+
+
+def test_the_dump_of_a_deep_tree_does_not_recurse() -> None:
+    from compiler import syntax
+
+    node: object = syntax.Name("siren")
+    for _ in range(5000):
+        node = syntax.Not(node)
+    assert syntax.dump(node).count("Not(") == 5000
