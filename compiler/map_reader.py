@@ -117,6 +117,15 @@ def _region(entry: _Entry) -> Region:
 def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
     """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
     try:
+        deep = _too_deep(source.text)
+        if deep is not None:  # YAML's composer recurses: measure the nesting first, without recursion
+            report.error(
+                "too-deep",
+                f"the map nests more than {MAX_MAP_NESTING} levels deep",
+                Span(deep, deep + 1),
+                "a map is 'regions:' with '- name: NAME' and 'points: [[x, y], ...]' items (4 levels)",
+            )
+            return None
         root = report.compose(fast=True)
     except yaml.YAMLError as error:
         report.error(
@@ -129,6 +138,28 @@ def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
     if root is None:
         report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
     return root
+
+
+MAX_MAP_NESTING = 50  # YAML collections inside one another; a map needs 4
+
+
+def _too_deep(text: str) -> int | None:
+    """The offset where the YAML's collections nest past MAX_MAP_NESTING, or None (scanned, not composed)."""
+    opening: tuple[type[yaml.Token], ...] = (yaml.FlowSequenceStartToken, yaml.FlowMappingStartToken)
+    opening += (yaml.BlockSequenceStartToken, yaml.BlockMappingStartToken)
+    closing = (yaml.FlowSequenceEndToken, yaml.FlowMappingEndToken, yaml.BlockEndToken)
+    depth = 0
+    try:
+        for token in yaml.scan(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
+            if isinstance(token, opening):
+                depth += 1
+                if depth > MAX_MAP_NESTING:
+                    return int(token.start_mark.index)
+            elif isinstance(token, closing):
+                depth -= 1
+    except yaml.YAMLError as error:  # libyaml's own cap (1,000 levels) may stop the scan first
+        return error_offset(error) if "nesting depth" in str(error) else None  # else: composing reports it
+    return None
 
 
 def _yaml_problem(error: yaml.YAMLError, report: YamlReader) -> str:
