@@ -8,6 +8,7 @@ the `Automaton` back. The format is documented in docs/automaton.md.
 from __future__ import annotations
 
 import json
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -167,7 +168,31 @@ def read_slugs_json(text: str, inputs: Sequence[str], initial: Sequence[int] | N
     return Automaton(tuple(inputs), outputs, goals, tuple(initial), states, "standard")
 
 
+MAX_JSON_NESTING = 50  # arrays and objects inside one another
+
+
+def _nesting(text: str) -> int:
+    """The deepest nesting of brackets outside strings (an upper bound of the JSON's nesting)."""
+    if text.count("[") + text.count("{") <= MAX_JSON_NESTING:
+        return 0
+    depth = deepest = 0
+    for match in _BRACKET_OR_STRING.finditer(text):
+        token = match.group()
+        if token in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif token in "]}":
+            depth -= 1
+    return deepest
+
+
+_BRACKET_OR_STRING = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+
+
 def _load(text: str) -> dict[str, Any]:
+    depth = _nesting(text)
+    if depth > MAX_JSON_NESTING:  # json.loads recurses: measure the nesting first, without recursion
+        raise AutomatonFormatError(f"nested more than {MAX_JSON_NESTING} levels deep (an automaton needs 3)")
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
