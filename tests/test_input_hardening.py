@@ -136,3 +136,27 @@ def test_the_dump_of_a_deep_tree_does_not_recurse() -> None:
     for _ in range(5000):
         node = syntax.Not(node)
     assert syntax.dump(node).count("Not(") == 5000
+
+
+@pytest.mark.parametrize(
+    "points",
+    ["[" * 100_000 + "]" * 100_000, "[" * 300 + "]" * 300],
+)
+def test_a_map_nested_too_deep_is_a_located_error(tmp_path: Path, points: str) -> None:
+    (tmp_path / "deep.map.yaml").write_text(f"regions: {points}\n", encoding="utf-8")
+    result = _hindsight("explain", str(_spec(tmp_path, "deep.map.yaml")))
+    assert result.returncode == 1, result.stderr
+    assert "deep.map.yaml:1:" in result.stderr and "[too-deep]" in result.stderr
+
+
+def test_a_json_automaton_nested_too_deep_is_refused(tmp_path: Path) -> None:
+    (tmp_path / "deep.json").write_text("[" * 100_000 + "]" * 100_000, encoding="utf-8")
+    spec = _spec(tmp_path, "x")
+    spec.write_text("actions: [beep]\n---\nAlways beep.\n", encoding="utf-8")
+    result = _hindsight("verify", str(tmp_path / "deep.json"), str(spec))
+    assert result.returncode == 2 and "nested more than 50 levels deep" in result.stderr, result.stderr
+    from backends.automaton_json import read_automaton_json
+
+    text = '{"a": "[[[[' + "[" * 80 + '", "format": 1}'  # brackets inside a string do not count
+    with pytest.raises(Exception, match="not a hindsight"):
+        read_automaton_json(text)
