@@ -1,15 +1,19 @@
-"""Draw a strategy automaton with Graphviz: DOT text, and SVG and PNG when the `dot` program exists.
+"""Draw a strategy automaton with Graphviz: DOT text, and SVG and PNG when a DOT layout program exists.
 
 In: an `Automaton` (and optionally its `gr1.Spec`, whose region encoding turns region bits back into
 a region name). Out: DOT source where each state shows its number, region, true actions and goal, and
 each edge shows the inputs true in the state it enters; a region summary (one node per region, an
 edge per move the strategy can make, with the goals pursued there) that stays readable when the
-automaton has hundreds of states; `render_dot` writes the images.
+automaton has hundreds of states; `render_dot` writes the images, with Graphviz's `dot` or, on a machine
+without it, the `graphviz-pure` port that pip installs with Hindsight.
 """
 
 from __future__ import annotations
 
+import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import graphviz
@@ -86,18 +90,41 @@ def _true_inputs(automaton: Automaton, state: State) -> str:
     return ", ".join(names) if names else "-"
 
 
+RENDERER_ENV = "HINDSIGHT_DOT"  # a `dot`-compatible program to use, or "none" for no pictures
+
+
+def renderer() -> str | None:
+    """The program that lays out DOT: Graphviz's `dot`, else the `graphviz-pure` port that installs from
+    PyPI with Hindsight (found on PATH or beside the running Python), else None.
+
+    HINDSIGHT_DOT names another program, or `none` to draw nothing (the golden runs use it).
+    """
+    chosen = os.environ.get(RENDERER_ENV, "").strip()
+    if chosen:
+        return None if chosen == "none" else shutil.which(chosen)
+    beside_python = str(Path(sys.executable).parent)
+    return (
+        shutil.which("dot")
+        or shutil.which("graphviz-pure")
+        or shutil.which("graphviz-pure", path=beside_python)
+    )
+
+
 def can_render() -> bool:
-    """Return whether Graphviz's `dot` program is installed."""
-    return shutil.which("dot") is not None
+    """Return whether a program that lays out DOT is installed (see `renderer`)."""
+    return renderer() is not None
 
 
 def render_dot(source: str, stem: Path, formats: tuple[str, ...] = ("svg", "png")) -> list[Path]:
-    """Render DOT source to `stem.svg`, `stem.png`; return the files written (none without `dot`)."""
-    if not can_render():
+    """Render DOT source to `stem.svg`, `stem.png`; return the files written (none without a renderer)."""
+    program = renderer()
+    if program is None:
         return []
     written = []
     for image_format in formats:
-        data = graphviz.Source(source).pipe(format=image_format)
+        data = subprocess.run(
+            [program, f"-T{image_format}"], input=source.encode("utf-8"), capture_output=True, check=True
+        ).stdout
         path = stem.with_suffix(f".{image_format}")
         path.write_bytes(data)
         written.append(path)

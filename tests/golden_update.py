@@ -22,6 +22,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
+from backends.automaton_dot import RENDERER_ENV
 from compiler.pipeline import PASS_NAMES, compile_file
 from hindsight import cli
 
@@ -108,13 +109,19 @@ def path_without_graphviz(path: str) -> str:
 
 @contextlib.contextmanager
 def no_pictures() -> Iterator[None]:
-    """Hide Graphviz's `dot` for a while: pictures are no goldens, and laying them out takes seconds."""
+    """Draw no pictures for a while: pictures are no goldens, and laying them out takes seconds."""
     before = os.environ.get("PATH", "")
+    renderer = os.environ.get(RENDERER_ENV)
     os.environ["PATH"] = path_without_graphviz(before)
+    os.environ[RENDERER_ENV] = "none"
     try:
         yield
     finally:
         os.environ["PATH"] = before
+        if renderer is None:
+            del os.environ[RENDERER_ENV]
+        else:
+            os.environ[RENDERER_ENV] = renderer
 
 
 def solver_installed() -> bool:

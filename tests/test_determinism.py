@@ -47,7 +47,7 @@ def test_outputs_do_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
         root = tmp_path / seed
         # Pictures are not compared, and drawing them takes seconds: hide Graphviz.
         path = golden.path_without_graphviz(os.environ.get("PATH", ""))
-        environment = {**os.environ, "PYTHONHASHSEED": seed, "PATH": path}
+        environment = {**os.environ, "PYTHONHASHSEED": seed, "PATH": path, "HINDSIGHT_DOT": "none"}
         subprocess.run(
             [sys.executable, "-c", SCRIPT, str(root), *SYNTH, *SPECS],
             cwd=golden.REPO,
