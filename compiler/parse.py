@@ -8,6 +8,7 @@ three errors in one run. (Past 400 lines: the tree builder has one small method 
 from __future__ import annotations
 
 import re
+import unicodedata
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -183,7 +184,7 @@ def _report_syntax_error(
         message = "the sentence ends too early"
         span = Span(base + max(0, position - 1), base + position)
     else:
-        message = f"unexpected '{text[position : position + length]}'"
+        message = f"unexpected {_shown_word(text[position : position + length])}"
     misspelt = _misspelt_start(text)
     if misspelt is not None:
         first, hint = misspelt
@@ -197,6 +198,14 @@ def _report_syntax_error(
     if words and len(words) <= 4:
         message += f"; expected {' or '.join(words)}"
     diagnostics.error("syntax-error", message, source, span, _hint(text, position))
+
+
+def _shown_word(word: str) -> str:
+    """A word of an error message in quotes; an invisible or control character by its code point."""
+    if len(word) == 1 and (not word.isprintable() or unicodedata.category(word) in ("Cf", "Zs", "Zl", "Zp")):
+        name = unicodedata.name(word, "a control character")
+        return f"invisible character U+{ord(word):04X} ({name})"
+    return f"'{word}'"
 
 
 START_WORDS = frozenset(
