@@ -160,3 +160,15 @@ def test_a_json_automaton_nested_too_deep_is_refused(tmp_path: Path) -> None:
     text = '{"a": "[[[[' + "[" * 80 + '", "format": 1}'  # brackets inside a string do not count
     with pytest.raises(Exception, match="not a hindsight"):
         read_automaton_json(text)
+
+
+# ---------------------------------------------------------------- defect 11: messages
+
+
+def test_an_invisible_character_is_named_by_its_code_point(tmp_path: Path) -> None:
+    spec = tmp_path / "zw.spec"
+    spec.write_text("actions: [a]\n---\nAlways \u200ba.\n", encoding="utf-8")
+    result = _hindsight("explain", str(spec))
+    assert result.returncode == 1
+    assert "unexpected invisible character U+200B (ZERO WIDTH SPACE)" in result.stderr, result.stderr
+    assert "\u200b" not in result.stderr and "Always \\u200ba." in result.stderr
