@@ -20,7 +20,7 @@ from lark import Token, Transformer, v_args
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
 from compiler.header import read_header
-from compiler.names import RESYNTHESIZE
+from compiler.names import RESERVED, RESYNTHESIZE
 from compiler.source import Source, Span
 
 SENTENCE_WORDS = (
@@ -197,6 +197,12 @@ def _report_syntax_error(
     words = [_TERMINAL_WORDS[name] for name in expected if name in _TERMINAL_WORDS]
     if words and len(words) <= 4:
         message += f"; expected {' or '.join(words)}"
+    found = word.group() if word else ""
+    if "a name" in words and found.lower() in RESERVED:  # `Group All is ...`: a word of the language
+        free = f"{found}_places" if text.lstrip().lower().startswith("group") else f"{found}_1"
+        message = f"'{found}' is a reserved word of the language and cannot be a name"
+        diagnostics.error("syntax-error", message, source, span, f"choose another name, e.g. '{free}'")
+        return
     diagnostics.error("syntax-error", message, source, span, _hint(text, position))
 
 
