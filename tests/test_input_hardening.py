@@ -172,3 +172,12 @@ def test_an_invisible_character_is_named_by_its_code_point(tmp_path: Path) -> No
     assert result.returncode == 1
     assert "unexpected invisible character U+200B (ZERO WIDTH SPACE)" in result.stderr, result.stderr
     assert "\u200b" not in result.stderr and "Always \\u200ba." in result.stderr
+
+
+def test_a_reserved_word_as_a_group_name_says_so(tmp_path: Path) -> None:
+    spec = tmp_path / "all.spec"
+    spec.write_text("actions: [a]\n---\nGroup All is a\nAlways a.\n", encoding="utf-8")
+    result = _hindsight("explain", str(spec))
+    assert result.returncode == 1
+    assert "all.spec:3:7: error: 'All' is a reserved word of the language" in result.stderr, result.stderr
+    assert "e.g. 'All_places'" in result.stderr
