@@ -15,6 +15,7 @@ import errno
 import importlib
 import importlib.util
 import io
+import logging
 import os
 import signal
 import sys
@@ -165,10 +166,24 @@ def _interrupt(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 
 
+LIBRARY_LOGGERS = ("dd", "omega", "lark", "matplotlib", "PIL")  # their log lines are not Hindsight's
+
+
+def quiet_libraries() -> None:
+    """Keep libraries' log records off stderr: dd logs 'Call to `BDD.let` with no effect' on some
+    unrealizable specs, and Python prints an unhandled WARNING record (logging.lastResort)."""
+    for name in LIBRARY_LOGGERS:
+        logger = logging.getLogger(name)
+        if not any(isinstance(handler, logging.NullHandler) for handler in logger.handlers):
+            logger.addHandler(logging.NullHandler())
+        logger.propagate = False
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
     words = list(sys.argv[1:] if argv is None else argv)
     real = argv is None  # a real command line, not a test
+    quiet_libraries()
     if real:  # let `kill` clean up like Ctrl-C
         signal.signal(signal.SIGTERM, _interrupt)
     saved = sys.stdout
