@@ -181,3 +181,17 @@ def test_a_reserved_word_as_a_group_name_says_so(tmp_path: Path) -> None:
     assert result.returncode == 1
     assert "all.spec:3:7: error: 'All' is a reserved word of the language" in result.stderr, result.stderr
     assert "e.g. 'All_places'" in result.stderr
+
+
+def test_a_library_log_line_does_not_reach_the_user() -> None:
+    spec = Path(__file__).resolve().parent.parent / "specs" / "firefighting.spec"
+    script = (
+        "import contextlib, io, logging, sys\n"
+        "from hindsight import cli\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    code = cli.main(['explain', {str(spec)!r}])\n"
+        "logging.getLogger('dd.cudd').warning('Call to `BDD.let` with no effect: `defs` is empty.')\n"
+        "sys.exit(code)\n"
+    )
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0 and "BDD.let" not in result.stderr, result.stderr
