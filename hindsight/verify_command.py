@@ -133,8 +133,12 @@ def _satisfies_init(automaton: Automaton, values: tuple[bool, ...], spec: gr1.Sp
 
 
 def _read(path: Path) -> str:
+    from compiler import files  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+
     try:
-        return path.read_text(encoding="utf-8")
+        return files.read_text(path, files.limits_from_environment())
+    except ValueError as error:  # a malformed HINDSIGHT_MAX_FILE_MB
+        raise UsageError(str(error)) from None
     except OSError as error:
         raise UsageError(f"cannot read {path}: {error.strerror or error}") from None
     except UnicodeDecodeError as error:
