@@ -123,8 +123,13 @@ def run(args: argparse.Namespace) -> int:
     if path.suffix != ".slugsin":
         print(f"hindsight synth: error: {path}: expected a .slugsin file or a .spec mission", file=sys.stderr)
         return USAGE
+    from compiler import files  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+
     try:
-        text = path.read_text(encoding="utf-8")
+        text = files.read_text(path, files.limits_from_environment())
+    except ValueError as error:  # a malformed HINDSIGHT_MAX_FILE_MB
+        print(f"hindsight synth: error: {error}", file=sys.stderr)
+        return USAGE
     except OSError as error:
         print(f"hindsight synth: error: cannot read {path}: {error.strerror or error}", file=sys.stderr)
         return USAGE
