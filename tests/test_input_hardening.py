@@ -195,3 +195,17 @@ def test_a_library_log_line_does_not_reach_the_user() -> None:
     )
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0 and "BDD.let" not in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize("suffix", [".slugsin", ".json", ".aut"])
+def test_a_slugsin_or_automaton_linked_to_a_device_is_refused(tmp_path: Path, suffix: str) -> None:
+    (tmp_path / f"z{suffix}").symlink_to("/dev/zero")
+    spec = _spec(tmp_path, "x")
+    spec.write_text("actions: [beep]\n---\nAlways beep.\n", encoding="utf-8")
+    words = (
+        ["synth", str(tmp_path / "z.slugsin")]
+        if suffix == ".slugsin"
+        else ["verify", str(tmp_path / f"z{suffix}"), str(spec)]
+    )
+    result = _hindsight(*words)
+    assert result.returncode == 2 and "is a device, not a regular file" in result.stderr, result.stderr
