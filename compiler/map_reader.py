@@ -140,6 +140,7 @@ def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
     return root
 
 
+MAX_COORDINATE = 1e6  # metres; past it shapely's adjacency tests lose their precision (docs/maps.md)
 MAX_MAP_NESTING = 50  # YAML collections inside one another; a map needs 4
 
 
@@ -287,6 +288,13 @@ def _read_points(node: yaml.Node, shown: str, report: YamlReader) -> tuple[Point
                 f"a point of {shown} is not a pair of finite numbers",
                 node_span(item),
                 "write each point as [x, y] in metres, for example [2.5, 0]",
+            )
+        elif max(abs(point[0]), abs(point[1])) > MAX_COORDINATE:  # geometry loses its precision there
+            report.error(
+                "map-schema",
+                f"a point of {shown} lies outside the map's range (|x|, |y| <= {MAX_COORDINATE:,.0f} m)",
+                node_span(item),
+                "coordinates are metres from the map's origin (docs/maps.md)",
             )
         else:
             points.append(point)
