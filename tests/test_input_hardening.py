@@ -209,3 +209,14 @@ def test_a_slugsin_or_automaton_linked_to_a_device_is_refused(tmp_path: Path, su
     )
     result = _hindsight(*words)
     assert result.returncode == 2 and "is a device, not a regular file" in result.stderr, result.stderr
+
+
+# ---------------------------------------------------------------- defect 9: coordinates
+
+
+def test_a_point_far_outside_the_range_is_a_located_error(tmp_path: Path) -> None:
+    far = "[[0, 0], [1e300, 0], [1e300, 1e300], [0, 1e300]]"
+    (tmp_path / "big.map.yaml").write_text(f"regions:\n  - name: a\n    points: {far}\n", encoding="utf-8")
+    result = _hindsight("explain", str(_spec(tmp_path, "big.map.yaml")))
+    assert result.returncode == 1 and "RuntimeWarning" not in result.stderr, result.stderr
+    assert "big.map.yaml:3:22: error: a point of region 'a' lies outside the map's range" in result.stderr
