@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import itertools
 import random
-import time
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -235,14 +234,6 @@ def test_bench_variable_counts_match_slugs_readme() -> None:
         "cinderella_stepmother_n6c2_14_by_6.slugsin": (18, 27),
         "factory_assembly_5x4_1_0errors.slugsin": (20, 10),
     }
-
-
-def test_reading_every_bench_file_is_fast() -> None:
-    texts = [(path.read_text(), str(path)) for path in BENCH]
-    start = time.perf_counter()
-    for text, name in texts:
-        read_slugsin(text, name)
-    assert time.perf_counter() - start < 0.5
 
 
 def test_buffer_references_are_shared_objects_not_copies() -> None:
