@@ -5,7 +5,6 @@ from __future__ import annotations
 import itertools
 import math
 import re
-import time
 from collections import deque
 from pathlib import Path
 
@@ -133,17 +132,14 @@ def test_adjacency_lists_are_sorted_by_name_and_symmetric() -> None:
             assert region in world.neighbours(other)
 
 
-def test_a_thousand_regions_load_fast_and_grid_corners_do_not_count() -> None:
-    side = 32
+def test_a_thousand_regions_load_and_grid_corners_do_not_count() -> None:
+    side = 32  # how fast: bench/compile.py (speed is measured in benchmarks, not asserted here)
     text = regions(*(rect(f"c{i}_{j}", i, j, i + 1, j + 1) for i in range(side) for j in range(side)))
-    started = time.perf_counter()
     world, items = load(text)
-    elapsed = time.perf_counter() - started
     assert world is not None and errors(items) == []
     assert len(world.regions) == side * side
     assert world.neighbours("c5_5") == ("c4_5", "c5_4", "c5_6", "c6_5")
     assert world.neighbours("c0_0") == ("c0_1", "c1_0")
-    assert elapsed < 5.0, f"{side * side} regions took {elapsed:.2f} s"
 
 
 # ---------------------------------------------------------------- the Map type
