@@ -136,11 +136,22 @@ def run(args: argparse.Namespace) -> int:
     except UnicodeDecodeError as error:
         print(f"hindsight synth: error: cannot read {path}: not UTF-8 text ({error.reason})", file=sys.stderr)
         return USAGE
+    if not text.strip():  # an empty file is no spec (it would be realizable by every controller)
+        print(
+            f"hindsight synth: error: {path} is empty: a .slugsin lists [INPUT], [OUTPUT] and formulas",
+            file=sys.stderr,
+        )
+        return UNREALIZABLE
     try:
         spec = read_slugsin(text, str(path))
     except SlugsinError as error:
         print(f"{error}", file=sys.stderr)
         return UNREALIZABLE
+    parts = spec.env_init + spec.env_safety + spec.sys_init + spec.sys_safety  # the reader adds `true` goals
+    if all(part.formula == gr1.Const(True) for part in parts + spec.env_liveness + spec.sys_liveness):
+        print(
+            f"hindsight synth: warning: {path} has no formulas: any controller realizes it", file=sys.stderr
+        )
     spec = dataclasses.replace(
         spec, name=spec.name or path.stem, initial="robotics" if args.sys_init_robotics else "standard"
     )
