@@ -220,3 +220,15 @@ def test_a_point_far_outside_the_range_is_a_located_error(tmp_path: Path) -> Non
     result = _hindsight("explain", str(_spec(tmp_path, "big.map.yaml")))
     assert result.returncode == 1 and "RuntimeWarning" not in result.stderr, result.stderr
     assert "big.map.yaml:3:22: error: a point of region 'a' lies outside the map's range" in result.stderr
+
+
+# ---------------------------------------------------------------- defect 7: empty input
+
+
+def test_an_empty_slugsin_is_an_error_and_one_without_formulas_a_warning(tmp_path: Path) -> None:
+    (tmp_path / "e.slugsin").write_text(" \n\n", encoding="utf-8")
+    result = _hindsight("synth", str(tmp_path / "e.slugsin"), "-o", str(tmp_path / "e"))
+    assert result.returncode == 1 and "is empty" in result.stderr, result.stderr
+    (tmp_path / "n.slugsin").write_text("[INPUT]\na\n[OUTPUT]\nb\n", encoding="utf-8")
+    result = _hindsight("synth", str(tmp_path / "n.slugsin"), "-o", str(tmp_path / "n"))
+    assert result.returncode == 0 and "warning: " in result.stderr and "has no formulas" in result.stderr
