@@ -13,12 +13,12 @@ docs/verification.md says why each check is sound.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import product
 
 from backends.counter_strategy import CounterStrategy
-from backends.verifier.scc import strongly_connected_components
+from backends.verifier.scc import shortest_path, strongly_connected_components
 from backends.verifier.valuations import Evaluator, compile_formula, models
 from backends.verifier.verify import Problem, Verdict, check_spec
 from compiler import gr1
@@ -348,31 +348,12 @@ def _cycle(start: int, graph: Mapping[int, Sequence[int]], inside: set[int]) -> 
     """Return a closed walk from `start` inside a component (first node repeated at the end)."""
     for first in graph[start]:
         if first in inside:
-            return [start, *_bfs([first], start, graph, inside)]
+            return [start, *shortest_path([first], start, graph, inside)]
     raise AssertionError("a component without an inner edge")
 
 
-def _bfs(
-    sources: Iterable[int], goal: int, graph: Mapping[int, Sequence[int]], inside: set[int] | None
-) -> list[int]:
-    parent: dict[int, int | None] = {source: None for source in sources}
-    queue = deque(parent)
-    while queue:
-        node = queue.popleft()
-        if node == goal:
-            path = [node]
-            while (previous := parent[path[-1]]) is not None:
-                path.append(previous)
-            return path[::-1]
-        for child in graph.get(node, ()):
-            if child not in parent and (inside is None or child in inside):
-                parent[child] = node
-                queue.append(child)
-    raise AssertionError(f"no path to {goal}")
-
-
 def _path(initial: Sequence[int], goal: int, graph: Mapping[int, Sequence[int]]) -> str:
-    return _arrows(_bfs(dict.fromkeys(initial), goal, graph, None))
+    return _arrows(shortest_path(dict.fromkeys(initial), goal, graph))
 
 
 def _arrows(path: Sequence[int]) -> str:

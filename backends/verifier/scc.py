@@ -1,12 +1,14 @@
-"""Strongly connected components of an explicit graph, by an iterative Tarjan (no recursion limit).
+"""The verifier's explicit graphs: strongly connected components and shortest paths, without recursion.
 
-In: nodes and a successor function. Out: the components, each a tuple of nodes, in the order Tarjan
-closes them (a component comes before every component that reaches it).
+In: nodes and a successor function (or a successor map). Out: the components, each a tuple of nodes,
+in the order Tarjan closes them (a component comes before every component that reaches it); a shortest
+path between two nodes, for the verifiers' counterexamples.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+from collections import deque
+from collections.abc import Callable, Iterable, Mapping, Sequence
 
 
 def strongly_connected_components(
@@ -58,3 +60,23 @@ def _open(
     index[node] = low[node] = len(index)
     stack.append(node)
     on_stack.add(node)
+
+
+def shortest_path(
+    sources: Iterable[int], goal: int, graph: Mapping[int, Sequence[int]], inside: set[int] | None = None
+) -> list[int]:
+    """Return a shortest path from one of `sources` to `goal` (breadth-first), staying `inside` if given."""
+    parent: dict[int, int | None] = {source: None for source in sources}
+    queue = deque(parent)
+    while queue:
+        node = queue.popleft()
+        if node == goal:
+            path = [node]
+            while (previous := parent[path[-1]]) is not None:
+                path.append(previous)
+            return path[::-1]
+        for child in graph.get(node, ()):
+            if child not in parent and (inside is None or child in inside):
+                parent[child] = node
+                queue.append(child)
+    raise AssertionError(f"no path to {goal}: the graph is not what the caller promised")

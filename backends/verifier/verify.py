@@ -9,13 +9,13 @@ symbolic solver. docs/verification.md says what each check proves.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from itertools import product
 from typing import assert_never
 
 from backends.automaton import Automaton
-from backends.verifier.scc import strongly_connected_components
+from backends.verifier.scc import shortest_path, strongly_connected_components
 from backends.verifier.valuations import Evaluator, compile_formula, models, partial_evaluate, project
 from compiler import gr1
 
@@ -356,7 +356,7 @@ def check_goal_cycles(
                 witnesses.append(witness)
             else:
                 cycle = _cycle_through(witnesses, remaining, members)
-                prefix = _path(automaton.initial, cycle[0], edges, None)
+                prefix = shortest_path(automaton.initial, cycle[0], edges)
                 problems.append(
                     Problem(
                         "goal-cycle",
@@ -376,30 +376,10 @@ def _cycle_through(
     start = through[0][0]
     walk = [start]
     for source, target in through:
-        walk.extend(_path([walk[-1]], source, graph, inside)[1:])
+        walk.extend(shortest_path([walk[-1]], source, graph, inside)[1:])
         walk.append(target)
-    walk.extend(_path([walk[-1]], start, graph, inside)[1:])
+    walk.extend(shortest_path([walk[-1]], start, graph, inside)[1:])
     return walk
-
-
-def _path(
-    sources: Iterable[int], goal: int, graph: Mapping[int, Sequence[int]], inside: set[int] | None
-) -> list[int]:
-    """Return a shortest path from one of `sources` to `goal` (breadth-first), staying `inside` if given."""
-    parent: dict[int, int | None] = {source: None for source in sources}
-    queue = deque(parent)
-    while queue:
-        node = queue.popleft()
-        if node == goal:
-            path = [node]
-            while (previous := parent[path[-1]]) is not None:
-                path.append(previous)
-            return path[::-1]
-        for child in graph.get(node, ()):
-            if child not in parent and (inside is None or child in inside):
-                parent[child] = node
-                queue.append(child)
-    raise AssertionError(f"no path to {goal}: the graph is not what the caller promised")
 
 
 # ---------------------------------------------------------------- helpers
