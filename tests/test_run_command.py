@@ -236,9 +236,10 @@ def test_the_classroom_assistant_finds_an_office_then_a_classroom(tmp_path: Path
 
 
 def test_an_automaton_from_slugs_runs_after_it_is_verified(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """slugs' JSON layout (written here by `synth --json-slugs`, as slugs would) drives the same run."""
+    monkeypatch.setenv("HINDSIGHT_DOT", "none")  # laying out its 424-transition picture takes minutes
     built = tmp_path / "built"
     assert (
         main(

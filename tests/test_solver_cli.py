@@ -104,8 +104,9 @@ MISSIONS = ROOT / "specs"
 
 
 def test_synth_on_a_mission_compiles_then_writes_the_automaton(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    monkeypatch.setenv("HINDSIGHT_DOT", "none")  # laying out its 424-transition picture takes minutes
     out = tmp_path / "out"
     assert main(["synth", str(MISSIONS / "search_and_rescue.spec"), "-o", str(out)]) == 0
     assert capsys.readouterr().out == "realizable\n"
