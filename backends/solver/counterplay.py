@@ -131,16 +131,16 @@ class _Board:
 
     def env_moves(self, now: Mapping[str, bool]) -> Function:
         """Return the legal next inputs (over x')."""
-        return _cofactor_all(self.bdd, self.encoding.env_safety.parts, now)
+        return cofactor_all(self.bdd, self.encoding.env_safety.parts, now)
 
     def robot_moves(self, now: Mapping[str, bool], inputs: Mapping[str, bool]) -> Function:
         """Return the legal next outputs (over y') after the environment chose `inputs` (primed names)."""
-        return _cofactor_all(self.bdd, self.encoding.sys_safety.parts, {**now, **inputs})
+        return cofactor_all(self.bdd, self.encoding.sys_safety.parts, {**now, **inputs})
 
     def forcing(self, now: Mapping[str, bool], target: Function) -> Function:
         """Return the legal inputs after which every legal robot move lands in `target` (over x', y')."""
         bdd = self.bdd
-        allowed = _cofactor_all(bdd, self.game.sys_safety.parts, now)
+        allowed = cofactor_all(bdd, self.game.sys_safety.parts, now)
         escape = bdd.exist(self.next_outputs, allowed & ~bdd.let(now, target))
         return self.env_moves(now) & ~escape
 
@@ -172,7 +172,7 @@ class _Board:
             base &= bdd.let(given, u)
         if base == bdd.false:
             return ()
-        rules = [(unit, _cofactor_all(bdd, parts, given)) for unit, parts in self.units]
+        rules = [(unit, cofactor_all(bdd, parts, given)) for unit, parts in self.units]
         return minimal_blame(bdd, base, rules, self.preferred)
 
     def step(self, index: int, values: Mapping[str, bool], note: str, *, stuck: bool = False) -> Step:
@@ -216,7 +216,8 @@ class _Board:
         return bool(self.bdd.let(values, u) == self.bdd.true)
 
 
-def _cofactor_all(bdd: BDD, parts: Sequence[Function], values: Mapping[str, bool]) -> Function:
+def cofactor_all(bdd: BDD, parts: Sequence[Function], values: Mapping[str, bool]) -> Function:
+    """The conjunction of `parts` with `values` substituted, stopping at the first false."""
     result = bdd.true
     for part in parts:
         result &= bdd.let(dict(values), part)
@@ -268,7 +269,7 @@ def _init_blame(spec: gr1.Spec, bdds: ConjunctBdds, inputs: Mapping[str, bool]) 
     rules = [
         (
             unit,
-            _cofactor_all(
+            cofactor_all(
                 bdd, [bdds.parts["sys_init"][k] for p, k in unit.conjuncts if p == "sys_init"], inputs
             ),
         )
@@ -515,7 +516,7 @@ def _spoiling(
     A goal is lost by a loop the robot cannot leave towards the goal; a deadlock only if no such input.
     """
     bdd = board.bdd
-    allowed = _cofactor_all(bdd, board.encoding.sys_safety.parts, now)
+    allowed = cofactor_all(bdd, board.encoding.sys_safety.parts, now)
     moving = forcing & bdd.exist(board.next_outputs, allowed)
     if moving != bdd.false:
         forcing = moving

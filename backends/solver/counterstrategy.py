@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from backends.counter_strategy import CounterState, CounterStrategy, emit_counter_json, emit_counter_slugs
-from backends.solver.counterplay import CounterLayer, counter_fixpoint
+from backends.solver.counterplay import CounterLayer, cofactor_all, counter_fixpoint
 from backends.solver.diagnosis_core import short_formula
 from backends.solver.encoding import BDD, Encoding, Function, encode_spec
 from backends.solver.strategy import prefer_zero
@@ -143,8 +143,8 @@ class _Builder:
             return []
         bdd, encoding = self.bdd, self.encoding
         now = _named(self.variables, key.values)
-        allowed = _cofactor(bdd, encoding.sys_safety.parts, now)  # over x', y'
-        env = _cofactor(bdd, encoding.env_safety.parts, now)  # over x'
+        allowed = cofactor_all(bdd, encoding.sys_safety.parts, now)  # over x', y'
+        env = cofactor_all(bdd, encoding.env_safety.parts, now)  # over x'
         deadlocking = env & ~bdd.exist(self.next_outputs, allowed)
         if deadlocking != bdd.false:
             move = _pick(bdd, prefer_zero(bdd, deadlocking, self.next_inputs), self.next_inputs)
@@ -207,15 +207,6 @@ class _Builder:
 
 def _named(names: Sequence[str], values: Values) -> dict[str, bool]:
     return dict(zip(names, values, strict=True))
-
-
-def _cofactor(bdd: BDD, parts: Sequence[Function], values: Mapping[str, bool]) -> Function:
-    result = bdd.true
-    for part in parts:
-        result &= bdd.let(dict(values), part)
-        if result == bdd.false:
-            break
-    return result
 
 
 def _pick(bdd: BDD, u: Function, names: Sequence[str]) -> Values:
