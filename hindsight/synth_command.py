@@ -27,9 +27,10 @@ if TYPE_CHECKING:
     from backends.solver.limits import Limits, ProgressCallback
 
 REALIZABLE, UNREALIZABLE, USAGE, LIMIT = 0, 1, 2, 4
-# Graphviz's layout time grows steeply with edges: 364 edges take 2.6 s, 872 edges over 2 minutes
-# (measured on the thesis specs). Above this many transitions only the .dot file is written.
-RENDER_LIMIT = 450
+# Graphviz's layout time grows steeply with edges and with the automaton's shape: 364 edges took 2.6 s
+# on a thesis spec, but search_and_rescue's 424 took 2-3 minutes and 872 edges take longer still.
+# Above this many transitions only the .dot file is written (and the command says how to draw it).
+RENDER_LIMIT = 150
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
