@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import stat
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -25,6 +26,7 @@ from typing import BinaryIO, Literal
 DEFAULT_MAX_MB = 16
 MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"
 ROOT_ENV = "HINDSIGHT_ROOT"
+MAX_CAP_MB = 1024 * 1024  # a cap of a terabyte or more is a typo
 
 Problem = Literal["file-not-regular", "file-too-large", "file-not-text", "path-outside-root"]
 
@@ -54,9 +56,23 @@ class ReadLimits:
 _GIVEN_ROOT: ContextVar[str | Path | None] = ContextVar("given_root", default=None)
 
 
+class LimitsError(ValueError):
+    """A malformed HINDSIGHT_MAX_FILE_MB: a usage error, said in one sentence."""
+
+
 @contextmanager
 def root_given(root: str | Path | None) -> Iterator[None]:
-    """Within the block, `root` (a command's `--root DIR`; None: none given) overrides HINDSIGHT_ROOT."""
+    """Within the block, `root` (a command's `--root DIR`; None: none given) overrides HINDSIGHT_ROOT.
+
+    The size cap is checked on entry, so a malformed HINDSIGHT_MAX_FILE_MB stops a command before it
+    reads anything: `hindsight: error: ...` on stderr and SystemExit(2), as argparse does for a usage
+    error, wherever the command would later have read a file.
+    """
+    try:
+        limits_from_environment(root)
+    except LimitsError as error:
+        print(f"hindsight: error: {error}", file=sys.stderr)
+        raise SystemExit(2) from None
     token = _GIVEN_ROOT.set(root)
     try:
         yield
@@ -68,7 +84,7 @@ def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
     """The limits in force: `root` if given, else a `root_given` one, else HINDSIGHT_ROOT; the cap from
     HINDSIGHT_MAX_FILE_MB.
 
-    A malformed HINDSIGHT_MAX_FILE_MB raises ValueError with a sentence for the user.
+    A malformed HINDSIGHT_MAX_FILE_MB raises LimitsError (a ValueError) with a sentence for the user.
     """
     cap = os.environ.get(MAX_FILE_ENV, "").strip()
     max_bytes = ReadLimits().max_bytes
@@ -76,9 +92,11 @@ def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
         try:
             megabytes = float(cap)
         except ValueError:
-            raise ValueError(f"{MAX_FILE_ENV} must be a number of megabytes, not {cap!r}") from None
-        if not megabytes > 0:
-            raise ValueError(f"{MAX_FILE_ENV} must be a positive number of megabytes, not {cap!r}")
+            raise LimitsError(f"{MAX_FILE_ENV} must be a number of megabytes, not {cap!r}") from None
+        if not 0 < megabytes < MAX_CAP_MB:  # also refuses nan and inf
+            raise LimitsError(
+                f"{MAX_FILE_ENV} must be a number of megabytes above 0 and below {MAX_CAP_MB}, not {cap!r}"
+            )
         max_bytes = int(megabytes * 1024 * 1024)
     if root is None:
         root = _GIVEN_ROOT.get()
@@ -137,6 +155,12 @@ def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: 
     if nul >= 0:
         raise FileProblem("file-not-text", path, f"'{path}' is not text (a NUL byte at offset {nul})")
     return text
+
+
+def read_referenced(path: Path) -> str:
+    """Read a file a spec or project refers to (a map, a region file): the limits in force, and inside
+    the root when one is set. This is the reader the pipeline, `compile --check` and LTLMoP use."""
+    return read_text(path, limits_from_environment(), confined=True)
 
 
 def _read_at_most(handle: BinaryIO, count: int) -> bytes:

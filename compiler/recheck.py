@@ -8,9 +8,7 @@ once regions are encoded), or a dump that differs from the first run's (the pass
 
 from __future__ import annotations
 
-from pathlib import Path
-
-from compiler import gr1
+from compiler import files, gr1
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
 from compiler.passes.check_names import check_names
@@ -34,7 +32,7 @@ from compiler.source import Source
 
 def recheck_passes(source: Source, compilation: Compilation, read: ReadFile | None = None) -> list[str]:
     """Re-run the passes one by one, validating each output and comparing it with the first run's dump."""
-    reader = read if read is not None else _read_text
+    reader = read if read is not None else files.read_referenced
     problems: list[str] = []
     dumps = dict(compilation.dumps)
     diagnostics = Diagnostics()
@@ -78,7 +76,3 @@ def _fragment_problems(spec: gr1.Spec) -> list[str]:
         for conjunct in spec.part(part)
         for problem in fragment_problems(spec, part, conjunct)
     ]
-
-
-def _read_text(path: Path) -> str:
-    return path.read_text(encoding="utf-8")

@@ -13,6 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from compiler import files
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.ltlmop.importer import Imported, import_project
 from compiler.ltlmop.spec_file import is_ltlmop_spec
@@ -66,7 +67,8 @@ def imported_files(imported: Imported, stem: str) -> dict[str, str]:
 
 
 def _read_file(path: Path) -> str:
-    return path.read_text(encoding="utf-8")
+    """Read a file the project names (its .regions, a config): the limits of compiler/files.py."""
+    return files.read_referenced(path)
 
 
 def compile_project(
