@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import yaml
 
@@ -37,6 +37,8 @@ if TYPE_CHECKING:
     from compiler.pipeline import Compilation
 
 # ---------------------------------------------------------------- the run's scenario
+
+Actions = Literal["on-arrival", "immediate"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,15 +74,32 @@ class SensorEvent:
     trigger: Trigger
     hold: float | None = None  # after this many seconds the sensor takes the opposite value
     span: Span | None = field(default=None, compare=False)
+    once: bool = False  # an on_entering/on_leaving event fires the first time only
+    after: float = 0.0  # an on_entering/on_leaving event is armed from this time on
+
+
+@dataclass(frozen=True, slots=True)
+class SizeClass:
+    """A class of the new-region sensor: a region of at most `up_to` m² (None: larger than the rest)
+    raises `sensor` (thesis Section 4.3.2: larger than the threshold is a classroom, else an office)."""
+
+    sensor: str
+    up_to: float | None
 
 
 @dataclass(frozen=True, slots=True)
 class HiddenRegion:
-    """A region beyond the known map; its sensor reports it when the robot is in a `seen_from` region."""
+    """A region beyond the known map; its sensor reports it when the robot is in a `seen_from` region.
+
+    `sensor` is the one written in the scenario, or the one its size class names (then `area` is the
+    area the new-region sensor measured); behind a door (`opens_at`) it is walled off until then.
+    """
 
     region: maps.Region
     sensor: str
     seen_from: tuple[str, ...]
+    opens_at: float | None = None  # seconds: the door to it opens then (None: open from the start)
+    area: float | None = None  # m², when the region was classified by size
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,6 +119,8 @@ class Scenario:
     events: tuple[SensorEvent, ...]
     hidden: tuple[HiddenRegion, ...]
     diagnostics: tuple[Diagnostic, ...] = ()  # warnings
+    actions: Actions = "on-arrival"  # when a successor's actions take effect (LTLMoP's fast-slow)
+    size_classes: tuple[SizeClass, ...] = ()  # how the new-region sensor classifies by size
 
     @property
     def spec(self) -> gr1.Spec:
@@ -133,16 +154,20 @@ class ScriptedEvent:
     place: Span | None
     hold: float | None
     span: Span
+    once: bool = False
+    after: float = 0.0
 
 
 @dataclass(frozen=True, slots=True)
 class HiddenEntry:
-    """A hidden region as written: its polygon, its sensor and, if given, the regions it is seen from."""
+    """A hidden region as written: its polygon, its sensor (None: classified by size) and, if given,
+    the regions it is seen from and when its door opens."""
 
     region: maps.Region
-    sensor: Named
+    sensor: Named | None
     seen_from: tuple[Named, ...] | None
     points_span: Span
+    opens_at: float | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -156,6 +181,9 @@ class ScenarioFile:
     sensors: tuple[tuple[Named, bool], ...]  # initial values, in file order
     events: tuple[ScriptedEvent, ...]
     hidden: tuple[HiddenEntry, ...]
+    actions: Actions | None = None  # None: as the spec's header says (fastslow: immediate)
+    size_classes: tuple[tuple[Named, float | None], ...] = ()  # (sensor, up_to m²), in file order
+    size_classes_span: Span | None = None
 
     @property
     def spec_path(self) -> Path:
@@ -164,12 +192,29 @@ class ScenarioFile:
 
 
 MAX_STRIDE = 0.25  # metres per timestep; the motion controller's margins are a few tenths of a metre
+MAX_DURATION = 86_400.0  # simulated seconds: one day
+MAX_TICKS = 1_000_000  # duration / dt: a run of at most a million timesteps (minutes of wall time)
 DEFAULTS = {"dt": 0.1, "seed": 0, "speed": 1.0, "noise": 0.0, "sample": 0.5}
-_KEYS = ("spec", "start", "duration", "dt", "seed", "speed", "noise", "sample", "sensors", "events", "hidden")
+_KEYS = (
+    "spec",
+    "start",
+    "duration",
+    "dt",
+    "seed",
+    "speed",
+    "noise",
+    "sample",
+    "actions",
+    "sensors",
+    "events",
+    "hidden",
+    "size_classes",
+)
 _REQUIRED = ("spec", "start", "duration")
-_EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "for")
+_EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "for", "once", "after")
 _TRIGGERS = ("at", "on_entering", "on_leaving")
-_HIDDEN_KEYS = ("name", "points", "sensor", "seen_from")
+_HIDDEN_KEYS = ("name", "points", "sensor", "seen_from", "opens_at")
+_ACTIONS: tuple[Actions, ...] = ("on-arrival", "immediate")
 
 # ---------------------------------------------------------------- loading
 
@@ -221,6 +266,7 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
     numbers = _read_numbers(reader, keys)
     if spec is None:
         return None
+    classes_node = keys.get("size_classes")
     start = None
     if "start" in keys:
         start = reader.named(keys["start"], "'start'", "write the name of the region the robot starts in")
@@ -246,7 +292,63 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
             )
             if (entry := _read_hidden_entry(reader, item)) is not None
         ),
+        actions=_read_actions(reader, keys.get("actions")),
+        size_classes=_read_size_classes(reader, classes_node),
+        size_classes_span=node_span(classes_node) if classes_node is not None else None,
     )
+
+
+def _read_actions(reader: _Reader, node: yaml.Node | None) -> Actions | None:
+    """Read 'actions:', when a successor's actions take effect: on arrival or when it is chosen."""
+    if node is None:
+        return None
+    value = scalar(node)
+    for choice in _ACTIONS:
+        if value == choice:
+            return choice
+    reader.schema(
+        "'actions' must be 'on-arrival' or 'immediate'",
+        node_span(node),
+        "'immediate': actions take effect when the successor is chosen, motion completes later",
+    )
+    return None
+
+
+def _read_size_classes(reader: _Reader, node: yaml.Node | None) -> tuple[tuple[Named, float | None], ...]:
+    """Read 'size_classes:', the new-region sensor's classes by area: '- {sensor: S, up_to: M2}'."""
+    hint = "write '- {sensor: SMALL, up_to: SQUARE_METRES}' per class, the largest as '- {sensor: LARGE}'"
+    classes: list[tuple[Named, float | None]] = []
+    bounds: list[float] = []
+    for item in reader.items(node, "size_classes", hint):
+        if not isinstance(item, yaml.MappingNode):
+            reader.schema("a size class must be a mapping with 'sensor' and 'up_to'", node_span(item), hint)
+            continue
+        keys = reader.keys(item, ("sensor", "up_to"), "a size class")
+        if "sensor" not in keys:
+            if not reader.misspelt(item, "sensor"):
+                reader.schema("the size class has no 'sensor'", node_span(item), hint)
+            continue
+        sensor = reader.named(keys["sensor"], "a size class's sensor", "write a sensor of the spec")
+        up_to = None
+        if "up_to" in keys:
+            up_to = read_number(keys["up_to"])
+            if up_to is None or up_to <= 0:
+                reader.schema("'up_to' must be a positive area in m²", node_span(keys["up_to"]))
+                continue
+            if classes and (not bounds or classes[-1][1] is None or up_to <= bounds[-1]):
+                reader.schema(
+                    "the size classes must go from small to large, each 'up_to' above the one before,"
+                    " the one without 'up_to' last",
+                    node_span(keys["up_to"]),
+                )
+                continue
+            bounds.append(up_to)
+        elif classes and classes[-1][1] is None:
+            reader.schema("only the last size class goes without 'up_to'", node_span(item), hint)
+            continue
+        if sensor is not None:
+            classes.append((sensor, up_to))
+    return tuple(classes)
 
 
 _REQUIRED_HINTS = {
@@ -284,7 +386,10 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
     """Read duration, dt, seed, speed, noise and sample, with their defaults and ranges."""
     values: dict[str, float] = dict(DEFAULTS)
     checks: dict[str, tuple[Callable[[float], bool], str]] = {
-        "duration": (lambda v: v > 0, "a positive number of seconds"),
+        "duration": (
+            lambda v: 0 < v <= MAX_DURATION,
+            f"a positive number of seconds, at most {MAX_DURATION:g}",
+        ),
         "dt": (lambda v: 0 < v <= 1, "a positive number of seconds, at most 1"),
         "seed": (lambda v: v == int(v), "a whole number"),
         "speed": (lambda v: v > 0, "a positive number of metres per second"),
@@ -305,6 +410,14 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
             values[key] = value
     if good and values["dt"] > values["duration"]:
         reader.schema("'dt' is longer than 'duration'", node_span(keys["dt"]))
+        good = False
+    if good and values["duration"] / values["dt"] > MAX_TICKS:
+        reader.schema(
+            f"'duration' / 'dt' is {values['duration'] / values['dt']:.3g} timesteps,"
+            f" more than {MAX_TICKS:,}",
+            node_span(keys["duration"]),
+            "shorten the duration or lengthen dt",
+        )
         good = False
     stride = values["speed"] * values["dt"]
     if good and stride > MAX_STRIDE:
@@ -377,10 +490,28 @@ def _read_event(reader: _Reader, node: yaml.Node) -> ScriptedEvent | None:
         if hold is None or hold <= 0:
             reader.schema("'for' must be a positive number of seconds", node_span(keys["for"]))
             good = False
+    once, after = False, 0.0
+    for key in ("once", "after"):
+        if key in keys and isinstance(trigger, At):
+            reader.schema(f"'{key}' is for 'on_entering' and 'on_leaving' events", node_span(keys[key]))
+            good = False
+    if "once" in keys:
+        flag = read_boolean(keys["once"])
+        if flag is None:
+            reader.schema("'once' must be true or false", node_span(keys["once"]))
+            good = False
+        once = bool(flag)
+    if "after" in keys:
+        found = read_number(keys["after"])
+        if found is None or found < 0:
+            reader.schema("'after' must be a time in seconds, zero or more", node_span(keys["after"]))
+            good = False
+        else:
+            after = found
     if not good or trigger is None or sensor is None or value is None:
         return None
     place = next((node_span(keys[key]) for key in ("on_entering", "on_leaving") if key in keys), None)
-    return ScriptedEvent(sensor, value, trigger, place, hold, node_span(node))
+    return ScriptedEvent(sensor, value, trigger, place, hold, node_span(node), once, after)
 
 
 def _read_trigger(reader: _Reader, node: yaml.MappingNode, keys: dict[str, yaml.Node]) -> Trigger | None:
@@ -416,7 +547,7 @@ def _read_hidden_entry(reader: _Reader, node: yaml.Node) -> HiddenEntry | None:
         )
         return None
     keys = reader.keys(node, _HIDDEN_KEYS, "a hidden region")
-    for key in ("name", "points", "sensor"):
+    for key in ("name", "points"):  # no 'sensor': the scenario's size_classes classify it
         if key not in keys and not reader.misspelt(node, key):
             reader.schema(f"the hidden region has no '{key}'", node_span(node), _HIDDEN_HINTS[key])
     name = reader.named(keys["name"], "a hidden region's name", "a single word") if "name" in keys else None
@@ -427,10 +558,21 @@ def _read_hidden_entry(reader: _Reader, node: yaml.Node) -> HiddenEntry | None:
     seen_from = None
     if "seen_from" in keys:
         seen_from = _read_names(reader, keys["seen_from"])
-    if name is None or points is None or sensor is None or ("seen_from" in keys and seen_from is None):
+    opens_at = None
+    if "opens_at" in keys:
+        opens_at = read_number(keys["opens_at"])
+        if opens_at is None or opens_at < 0:
+            reader.schema("'opens_at' must be a time in seconds, zero or more", node_span(keys["opens_at"]))
+            return None
+    if (
+        name is None
+        or points is None
+        or ("sensor" in keys and sensor is None)
+        or ("seen_from" in keys and seen_from is None)
+    ):
         return None
     return HiddenEntry(
-        maps.Region(name.text, points, name.span), sensor, seen_from, node_span(keys["points"])
+        maps.Region(name.text, points, name.span), sensor, seen_from, node_span(keys["points"]), opens_at
     )
 
 
