@@ -24,6 +24,7 @@ Category = Literal[
     "map",  # the map file and its regions
     "file",  # a file that cannot be read as text (any reader)
     "limit",  # input beyond what Hindsight reads (nesting depth)
+    "slugsin",  # a .slugsin file given to synth or verify (backends/slugsin.py)
     "scenario",  # a scenario of `hindsight run` (runtime/scenario.py)
     "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py)
     "internal",  # a bug in Hindsight, never the user's input
@@ -60,6 +61,7 @@ MISSING_SEPARATOR = _code("missing-separator", "no YAML header and '---' before 
 SYNTAX_ERROR = _code("syntax-error", "a sentence the grammar does not accept (expected words listed)", "spec")
 BAD_NAME = _code("bad-name", "a declared name that is not a word of letters, digits and '_'", "spec")
 RESERVED_NAME = _code("reserved-name", "a declared name that is a word of the language", "spec")
+EMPTY_MISSION = _code("empty-mission", "(warning) a mission with a header but no sentences", "spec")
 TOO_DEEP = _code("too-deep", "a sentence or file nested (or chained) deeper than Hindsight reads", "limit")
 
 # ---------------------------------------------------------------- the header
@@ -123,6 +125,20 @@ FILE_NOT_REGULAR = _code("file-not-regular", "a named file that is a device, a F
 FILE_TOO_LARGE = _code("file-too-large", "a file above the size cap (HINDSIGHT_MAX_FILE_MB)", "file")
 FILE_NOT_TEXT = _code("file-not-text", "a file that is not UTF-8 text", "file")
 PATH_OUTSIDE_ROOT = _code("path-outside-root", "a referred file outside --root / HINDSIGHT_ROOT", "file")
+
+# ---------------------------------------------------------------- slugsin files (synth, verify)
+
+SLUGSIN_SYNTAX = _code(
+    "slugsin-syntax", "a .slugsin line slugs does not read (a section, a declaration, a formula)", "slugsin"
+)
+SLUGSIN_NAME = _code(
+    "slugsin-name", "a .slugsin variable name that slugs or Hindsight's writers cannot take", "slugsin"
+)
+SLUGSIN_VARIABLE = _code(
+    "slugsin-variable",
+    "a .slugsin formula with an undeclared variable, or one its section may not read",
+    "slugsin",
+)
 
 # ---------------------------------------------------------------- scenarios (hindsight run)
 

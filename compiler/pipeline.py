@@ -15,6 +15,7 @@ the next pass when a pass reported an error, and keeps each pass's output as a s
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -31,7 +32,7 @@ from compiler.passes.encode_regions import encode_regions
 from compiler.passes.expand_groups import expand_groups
 from compiler.passes.lower_to_gr1 import lower_to_gr1
 from compiler.passes.validate_gr1 import validate_gr1
-from compiler.source import Source
+from compiler.source import Source, Span
 
 # ---------------------------------------------------------------- the stages
 
@@ -101,7 +102,22 @@ ReadFile = Callable[[Path], str]
 
 def _parse(source: Source, diagnostics: Diagnostics, read: ReadFile) -> Parsed:
     spec = parse(source, diagnostics)
+    if not spec.sentences and not diagnostics.has_errors:
+        _warn_empty_mission(source, diagnostics)
     return Parsed(Unit(source, _load_map(spec, diagnostics, read)), spec)
+
+
+def _warn_empty_mission(source: Source, diagnostics: Diagnostics) -> None:
+    """A header and no sentences: it compiles, but asks nothing of the robot (an empty file is an error)."""
+    separator = re.search(r"^---[ \t]*$", source.text, flags=re.MULTILINE)
+    start = separator.start() if separator is not None else 0
+    diagnostics.warning(
+        "empty-mission",
+        "the mission has no sentences: it asks nothing of the robot, so any controller realizes it",
+        source,
+        Span(start, start + 3),
+        "write the mission's sentences below the '---' line, for example 'Visit kitchen'",
+    )
 
 
 def _check_names(stage: Parsed, diagnostics: Diagnostics, read: ReadFile) -> Checked:

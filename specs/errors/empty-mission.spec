@@ -1,0 +1,3 @@
+# A header and no sentences: the mission compiles, with a warning, and any controller realizes it.
+map: ../maps/firefighting.map.yaml
+---
