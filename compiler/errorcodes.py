@@ -93,6 +93,11 @@ MEMORY_NEEDS_LIVENESS = _code(
 MEMORY_NEEDS_PROPOSITION = _code(
     "memory-needs-proposition", "a memory sentence remembering what is not a proposition", "memory"
 )
+PERFECT_TENSE_MISPLACED = _code(
+    "perfect-tense-misplaced",
+    "perfect tense where it has no meaning (an initial condition, a memory sentence's requirement, 'while')",
+    "memory",
+)
 
 # ---------------------------------------------------------------- the GR(1) fragment
 
