@@ -18,6 +18,8 @@ SPEC_SYNTAX = "ltlmop-spec-syntax"
 UNSUPPORTED_PARSER = "ltlmop-unsupported-parser"
 UNKNOWN_SETTING = "ltlmop-unknown-setting"
 REGION_FILE_MISSING = "ltlmop-region-file-missing"
+LTL_SYNTAX = "ltlmop-ltl-syntax"
+LTL_NOT_GR1 = "ltlmop-ltl-not-gr1"
 
 CODES: dict[str, str] = {
     REGIONS_SYNTAX: "a .regions file that is not in either layout (bad JSON, a bad number, a short line)",
@@ -28,7 +30,9 @@ CODES: dict[str, str] = {
     EMPTY_REGION: "(warning) a region with no area left (empty polygon, or covered by obstacles)",
     NOT_PLANAR: "a topology-only map whose Transitions cannot be drawn as a floor plan",
     SPEC_SYNTAX: "an LTLMoP .spec whose sections or settings cannot be read",
-    UNSUPPORTED_PARSER: "a project compiled with LTLMoP's slurp or nltk parser",
+    UNSUPPORTED_PARSER: "a project written for LTLMoP's slurp (free English) or nltk parser",
     UNKNOWN_SETTING: "(warning) a setting or compile option Hindsight does not know",
     REGION_FILE_MISSING: "the RegionFile of a project cannot be read",
+    LTL_SYNTAX: "a raw LTL spec (parser: ltl) with a formula that cannot be read, or no line of dashes",
+    LTL_NOT_GR1: "a raw LTL formula not in GR(1) (<> alone, U, W, nested temporal operators, misplaced next)",
 }
