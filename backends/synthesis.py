@@ -10,11 +10,13 @@ that fails verification is a bug in Hindsight, raised as `VerificationError`.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from backends.automaton import Automaton
 from backends.solver import Realizable, SolveStatistics, solve
 from compiler import gr1
+
+if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-up
+    from backends.automaton import Automaton
 
 
 @dataclass(frozen=True, slots=True)

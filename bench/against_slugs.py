@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import shutil
 import statistics
@@ -27,6 +28,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 SHARED = ROOT.parent / "shared" / "bench" / "slugs"
 HINDSIGHT = [sys.executable, "-m", "hindsight", "synth"]
+# Python's bytecode cache is used, as on any installed copy: a shell that sets PYTHONDONTWRITEBYTECODE
+# (ours does) makes every run compile Hindsight's sources again, 0.1 s of a 0.3 s start-up.
+CHILD_ENVIRONMENT = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,7 +65,9 @@ def recorded_times(readme: Path) -> list[Recorded]:
 def run_once(command: list[str], timeout: float) -> Run:
     """Run a command; return its verdict (from stdout, or slugs' RESULT line), CPU and wall seconds."""
     started = time.perf_counter()
-    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    process = subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT, env=CHILD_ENVIRONMENT
+    )
     try:
         out, err = process.communicate(timeout=timeout + 30)
     except subprocess.TimeoutExpired:

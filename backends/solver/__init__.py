@@ -13,13 +13,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import assert_never
+from typing import TYPE_CHECKING, assert_never
 
-from backends.automaton import Automaton
 from backends.solver.encoding import Function, encode_spec
 from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
 from backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch
 from compiler import gr1
+
+if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-up
+    from backends.automaton import Automaton
 
 
 @dataclass(frozen=True, slots=True)

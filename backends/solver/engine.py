@@ -59,14 +59,16 @@ else:
 
 SMALL_SPEC = 100  # variables
 SMALL_MEMORY = 2**28  # bytes
+SMALL_CACHE = 2**14  # computed-table slots to start with (CUDD grows the table when it pays)
 
 
 def new_manager(variables: int) -> BDD:
     """Return a fresh manager for a spec with this many variables (primed copies not counted)."""
     if NAME == "cudd" and variables <= SMALL_SPEC:
-        # CUDD sizes its first tables from the memory it may use: the default (all of the machine)
-        # costs 12 ms per manager, 256 MiB costs 2.5 ms and made no difference on slugs' bench files.
-        return BDD(memory_estimate=SMALL_MEMORY)
+        # CUDD sizes its first tables from the memory it may use, and its computed table starts at
+        # 262,144 slots: the first manager of a process took 12.7 ms, 3.7 ms with 16,384 slots (the
+        # table still grows to what the memory bound allows when its hit rate says so).
+        return BDD(memory_estimate=SMALL_MEMORY, initial_cache_size=SMALL_CACHE)
     return BDD()
 
 
