@@ -3,9 +3,11 @@
 In: `expanded.Spec` (no quantifiers). Out: `ir.Spec` (no `Memory`, no `Perfect`), where each memory
 sentence is replaced by plain sentences over memory propositions and each memory by a rule
 `m' <-> ((set' | m) & !reset')`. "you have sensed / activated / visited X" outside a memory
-sentence's own condition becomes a Type-1 memory of X. In the memory dialect a bare unconditional
-"visit X" is Type 2 (at least once). The decisions where the table is ambiguous are written down in
-docs/language.md.
+sentence's own condition becomes a Type-1 memory of X; "you have visited all G" (a conjunction
+once groups are expanded) is each member visited, at any times, and so are perfect-tense clauses joined
+by "and" in a memory sentence's condition: one memory per clause, combined. In the memory dialect a
+bare unconditional "visit X" is Type 2 (at least once). The decisions where the table is ambiguous are
+written down in docs/memory.md.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from compiler import expanded as x
 from compiler import ir, walk
 from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
+from compiler.source import Span
 
 Side = Literal["env", "sys"]
 
@@ -73,7 +76,7 @@ def _desugar(
         return _replace_perfect(expr, sentence, memories)
 
     def plain(expr: x.Expr) -> ir.Expr:
-        return _without_perfect(expr, spec, diagnostics)
+        return _without_perfect(expr, "an initial condition", spec, diagnostics)
 
     match body:
         case s.Memory():
@@ -93,13 +96,13 @@ def _desugar_memory_sentence(
     body: s.Memory[x.Expr], sentence: x.Sentence, memories: _Memories, spec: x.Spec, diagnostics: Diagnostics
 ) -> list[ir.Body]:
     form, req, span = body.form, body.req, body.span
-    cond = None if body.cond is None else _event(body.cond)
+    event = None if body.cond is None else _event(body.cond)
     until = None if body.until is None else _event(body.until)
     safety = isinstance(req, s.Safety | s.StayThere)
     target = walk.req_expr(req)
 
     def plain(expr: x.Expr) -> ir.Expr:
-        return _without_perfect(expr, spec, diagnostics)
+        return _without_perfect(expr, "the requirement of a memory sentence", spec, diagnostics)
 
     def need(kind: Literal["safety", "liveness"], hint: str) -> bool:
         example = "do ..." if kind == "safety" else "visit ..."
@@ -123,10 +126,20 @@ def _desugar_memory_sentence(
             "write what the robot must do or visit ('do <action>', 'visit <region>')",
         )
         return []
-    side = _side(req, cond, until, memories.sensors)
+    side = _side(req, event, until, memories.sensors)
 
     def memory(base: str, set_: ir.Expr, reset: ir.Expr | None, row: str) -> s.Name:
         return memories.make(base, set_, reset, side, row, sentence)
+
+    if _has_perfect(target):
+        _report_perfect(target, "the requirement of a memory sentence", spec, diagnostics)
+        return []
+    # The row's memory is set on the condition; a condition of several clauses, some in the perfect
+    # tense, is set on one memory per perfect clause (with the row's reset) and the other clauses.
+    resets = {"until": until, "after_each_time": plain(target)}
+    cond, cond_base = event, "event" if event is None else _base(event)
+    if body.cond is not None and form in _ROWS:
+        cond = _combined(body.cond, resets.get(form), f"{_ROWS[form]}, one clause", memory) or event
 
     def react(m: s.Name) -> ir.Body:
         """Require R while the memory holds: m' -> R in a safety, []<>(m -> R) in a liveness."""
@@ -145,12 +158,12 @@ def _desugar_memory_sentence(
         case "once_from_now_on" | "only_once_from_now_on":
             if cond is None or not need("safety", "for a goal write 'After ... then visit ... repeatedly'"):
                 return []
-            m = memory(_base(cond), cond, None, "1 once ... from now on")
+            m = memory(cond_base, cond, None, "1 once ... from now on")
             return [react(m)] + ([never_before(m)] if form == "only_once_from_now_on" else [])
         case "after_repeatedly" | "only_after_repeatedly":
             if cond is None or not need("liveness", "for a safety write 'Once ... then do ... from now on'"):
                 return []
-            m = memory(_base(cond), cond, None, "1 after ... repeatedly")
+            m = memory(cond_base, cond, None, "1 after ... repeatedly")
             return [react(m)] + ([never_before(m)] if form == "only_after_repeatedly" else [])
         case "at_least_once" | "eventually_only_once":
             hint = (
@@ -166,6 +179,10 @@ def _desugar_memory_sentence(
         case "while" | "if_eventually_only_once" | "if_only_once":
             if cond is None or target is None:
                 return []
+            where = "a 'while' condition" if form == "while" else "the condition of an 'only once' sentence"
+            if _has_perfect(body.cond):
+                _report_perfect(body.cond, where, spec, diagnostics)
+                return []
             if form == "if_eventually_only_once" and not need(
                 "liveness", "write 'If ... then do ... only once'"
             ):
@@ -175,26 +192,26 @@ def _desugar_memory_sentence(
             ):
                 return []
             both = s.And(plain(target), cond, span)
-            m = memory(f"{_base(cond)}_{_base(target)}", both, None, "3 while ... then")
+            m = memory(f"{cond_base}_{_base(target)}", both, None, "3 while ... then")
             requirement = s.Safety(m, "sys", span) if safety else s.Liveness(m, "sys", "repeatedly", span)
             done = s.IfThen(plain(body.cond) if body.cond is not None else cond, requirement, span)
             return [done] + ([never_again(m, False)] if form != "while" else [])
         case "until":
             if cond is None or until is None or target is None:
                 return []
-            m = memory(f"{_base(cond)}_{_base(until)}", cond, until, "4 after ... until")
+            m = memory(f"{cond_base}_{_base(until)}", cond, until, "4 after ... until")
             return [react(m)]
         case "after_each_time":
             if cond is None or target is None:
                 return []
-            m = memory(f"{_base(cond)}_{_base(target)}", cond, plain(target), "*4 after each time")
+            m = memory(f"{cond_base}_{_base(target)}", cond, plain(target), "*4 after each time")
             return [react(m)]
         case "after_first_time":
             if cond is None or target is None:
                 return []
-            first = memory(_base(cond), cond, None, "*5 after the first time")
+            first = memory(cond_base, cond, None, "*5 after the first time")
             met = memory(
-                f"{_base(cond)}_{_base(target)}",
+                f"{cond_base}_{_base(target)}",
                 s.And(plain(target), first, span),
                 None,
                 "*5 after the first time",
@@ -203,6 +220,88 @@ def _desugar_memory_sentence(
             return [s.IfThen(_next(first) if safety else first, requirement, span)]
         case _:
             assert_never(form)
+
+
+# The Table 5.1 row of each memory sentence with a condition, as its memories are labelled.
+_ROWS: dict[s.MemoryForm, str] = {
+    "once_from_now_on": "1 once ... from now on",
+    "only_once_from_now_on": "1 once ... from now on",
+    "after_repeatedly": "1 after ... repeatedly",
+    "only_after_repeatedly": "1 after ... repeatedly",
+    "until": "4 after ... until",
+    "after_each_time": "*4 after each time",
+    "after_first_time": "*5 after the first time",
+}
+
+
+def _combined(
+    cond: x.Expr,
+    reset: ir.Expr | None,
+    form: str,
+    memory: Callable[[str, ir.Expr, ir.Expr | None, str], s.Name],
+) -> ir.Expr | None:
+    """Return what sets the memory of a condition whose clauses joined by "and" include a perfect-tense
+    one: each such clause's own memory (the clauses have happened, at any times) and the other clauses;
+    None for a condition of one clause or without the perfect tense (its event sets the memory)."""
+    clauses = _conjuncts(_distribute_perfect(cond))
+    if len(clauses) < 2 or not any(_remembered(clause) for clause in clauses):
+        return None
+    parts: list[ir.Expr] = []
+    for clause in clauses:
+        if isinstance(clause, s.Perfect) and _remembered(clause):
+            event = _event(clause.arg)
+            parts.append(memory(_base(event), event, reset, form))
+        else:
+            parts.append(_event(clause))
+    return walk.balanced(s.And, parts, cond.span)
+
+
+def _remembered(clause: x.Expr) -> bool:
+    return isinstance(clause, s.Perfect) and not clause.negated
+
+
+def _conjuncts(expr: x.Expr) -> list[x.Expr]:
+    """Return the operands of a chain of "and"s, left to right (the expression itself if it is none)."""
+    found: list[x.Expr] = []
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, s.And):
+            stack.extend((node.right, node.left))
+        else:
+            found.append(node)
+    return found
+
+
+def _distribute_perfect(expr: x.Expr) -> x.Expr:
+    """`you have visited a and b` (so `you have visited all G`) is `you have visited a and you have
+    visited b`: each member has happened, at some time, not all in one step (regions never can)."""
+    match expr:
+        case s.Perfect(kind, negated, arg) if _splits(arg):
+            split = _split_perfect(kind, arg, expr.span)
+            return s.Not(split, expr.span) if negated else split
+        case _:
+            return walk.map_children(expr, _distribute_perfect)
+
+
+def _splits(arg: x.Expr) -> bool:
+    match arg:
+        case s.And():
+            return True
+        case s.Or(left, right):
+            return _splits(left) or _splits(right)
+        case _:
+            return False
+
+
+def _split_perfect(kind: s.PhraseKind, arg: x.Expr, span: Span) -> x.Expr:
+    match arg:
+        case s.And(left, right):
+            return s.And(_split_perfect(kind, left, span), _split_perfect(kind, right, span), arg.span)
+        case s.Or(left, right) if _splits(arg):
+            return s.Or(_split_perfect(kind, left, span), _split_perfect(kind, right, span), arg.span)
+        case _:
+            return s.Perfect(kind, False, _distribute_perfect(arg), span)
 
 
 def _side(req: x.Req, cond: ir.Expr | None, until: ir.Expr | None, sensors: frozenset[str]) -> Side:
@@ -256,19 +355,45 @@ def _replace_perfect(expr: x.Expr, sentence: x.Sentence, memories: _Memories) ->
         m = memories.make(_base(event), event, None, "sys", "1 perfect tense", sentence)
         return s.Phrase("action", "present", perfect.negated, m, perfect.span)
 
-    return _map_perfect(expr, remembered)
+    return _map_perfect(_distribute_perfect(expr), remembered)
 
 
-def _without_perfect(expr: x.Expr, spec: x.Spec, diagnostics: Diagnostics) -> ir.Expr:
-    """Where the language gives perfect tense no meaning yet (an initial condition, a memory sentence's
-    requirement, a `while` condition), report it: an error of Hindsight, not of the spec."""
+_PERFECT_HINTS = {
+    "an initial condition": "nothing has happened before the first state: say what holds in it "
+    "('Environment starts with truck', 'Robot starts in entrance')",
+    "the requirement of a memory sentence": "the sentence remembers for you: write what the robot must "
+    "do or visit ('do wear_tux', 'visit kitchen')",
+    "a 'while' condition": "'while' reads the condition as it is now: write 'While you are sensing ...', "
+    "or 'After you have sensed ... then visit ... repeatedly' for what has happened",
+    "the condition of an 'only once' sentence": "write the condition as it is now ('If you are sensing "
+    "...'), or remember the event with 'Once you have sensed ... then ... from now on'",
+}
 
-    def unsupported(perfect: s.Perfect[x.Expr]) -> ir.Expr:
-        message = "quantifiers and perfect tense should have been removed"
-        diagnostics.error("internal-error", message, spec.source, perfect.span)
+
+def _has_perfect(expr: x.Expr | None) -> bool:
+    return expr is not None and any(isinstance(node, s.Perfect) for node in walk.preorder(expr))
+
+
+def _without_perfect(expr: x.Expr, where: str, spec: x.Spec, diagnostics: Diagnostics) -> ir.Expr:
+    """Where perfect tense has no meaning (an initial condition, a memory sentence's requirement, a
+    `while` condition), report each perfect-tense phrase, with a rewording."""
+
+    def misplaced(perfect: s.Perfect[x.Expr]) -> ir.Expr:
+        diagnostics.error(
+            "perfect-tense-misplaced",
+            f"perfect tense ('you have ...') has no meaning in {where}",
+            spec.source,
+            perfect.span,
+            _PERFECT_HINTS[where],
+        )
         return s.Bool(False, perfect.span)
 
-    return _map_perfect(expr, unsupported)
+    return _map_perfect(expr, misplaced)
+
+
+def _report_perfect(expr: x.Expr | None, where: str, spec: x.Spec, diagnostics: Diagnostics) -> None:
+    if expr is not None:
+        _without_perfect(expr, where, spec, diagnostics)
 
 
 def _base(expr: x.Expr) -> str:
