@@ -151,3 +151,21 @@ def test_perfect_tense_where_it_means_nothing_is_a_located_error(sentence: str, 
     assert diagnostic.span is not None
     text = (HEADER + sentence)[diagnostic.span.start : diagnostic.span.end]
     assert text.startswith("you have")
+
+
+def test_eventually_sense_only_once_is_an_assumption_over_an_environment_memory() -> None:
+    spec = lowered("Eventually sense truck only once\nRepeatedly visit kitchen\n")
+    assert [(v.name, v.kind) for v in spec.variables if v.name.startswith("m_")] == [
+        ("m_truck", "env_memory")
+    ]
+    assert [gr1.show(c.formula) for c in spec.env_liveness] == ["m_truck"]
+    assert "m_truck -> !truck'" in [gr1.show(c.formula) for c in spec.env_safety]
+    assert not any(c.provenance.origin == "memory" for c in spec.sys_safety + spec.sys_init)
+    trace = memory_trace(spec, [at("entrance"), at("entrance", truck=True), at("kitchen")])
+    assert [state["m_truck"] for state in trace] == [False, True, True]
+
+
+def test_eventually_do_only_once_still_needs_a_goal_for_the_robot() -> None:
+    with pytest.raises(CompileError) as raised:
+        lowered("Eventually do wear_tux only once\n")
+    assert [d.code for d in raised.value.diagnostics if d.severity == "error"] == ["memory-needs-liveness"]

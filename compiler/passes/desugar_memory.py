@@ -145,9 +145,9 @@ def _desugar_memory_sentence(
         """Require R while the memory holds: m' -> R in a safety, []<>(m -> R) in a liveness."""
         return s.IfThen(_next(m) if safety else m, walk.map_req(req, plain), span)
 
-    def never_again(m: s.Name, next_step: bool) -> ir.Body:
+    def never_again(m: s.Name, next_step: bool, who: Side = "sys") -> ir.Body:
         assert target is not None
-        never = s.Safety(s.Not(plain(target), span), "sys", span)
+        never = s.Safety(s.Not(plain(target), span), who, span)
         return s.IfThen(_next(m) if next_step else _now(m), never, span)
 
     def never_before(m: s.Name) -> ir.Body:
@@ -171,11 +171,14 @@ def _desugar_memory_sentence(
                 if form == "eventually_only_once"
                 else "write 'Visit <region> at least once'"
             )
-            if not need("liveness", hint):
+            # "Eventually sense X only once", "Sense X at least once": an assumption that X happens
+            # (once), over an environment memory (Chapter 5: the grammar serves both sides).
+            sensed = side == "env" and isinstance(req, s.Safety)
+            if not sensed and not need("liveness", hint):
                 return []
             m = memory(_base(target), plain(target), None, "2 at least once")
-            goal = s.Requirement(s.Liveness(m, "sys", "repeatedly", span), span)
-            return [goal] + ([never_again(m, False)] if form == "eventually_only_once" else [])
+            goal = s.Requirement(s.Liveness(m, side, "repeatedly", span), span)
+            return [goal] + ([never_again(m, False, side)] if form == "eventually_only_once" else [])
         case "while" | "if_eventually_only_once" | "if_only_once":
             if cond is None or target is None:
                 return []
