@@ -1,10 +1,13 @@
-"""The motion controller: where a holonomic robot steers to go from one region to an adjacent one.
+"""The motion controller: where a holonomic robot steers to go from one region into an adjacent one.
 
-In: a `Map`, the robot's position, the region it is in and the region to reach. Out: a velocity
-(vx, vy), and whether the robot has arrived. As LTLMoP's vector controller, the robot leaves through
-the longest boundary segment the two regions share (the exit face): it lines up in front of the face,
-crosses it through its middle and heads a little into the target. Obstacles of the map are passed by
-their corners. Pure functions (geometry is cached by coordinates); no clock, no simulator.
+In: a `Map`, the robot's position, the region it is in, the region to reach and where in that region
+it counts as arrived (`Arrival`). Out: a velocity (vx, vy), and whether the robot has arrived. The
+robot takes the shortest way through the two regions (`runtime.planner`: a visibility graph of the
+free space, CLEARANCE from the walls and the map's obstacles), so non-convex regions are crossed
+without leaving them. It goes to the target's arrival point (`POINT`, the default of scenarios), to a
+depth inside it (`Inside`), or only just across the boundary (`CROSSING`, LTLMoP's "arrived", the
+default of these functions). Pure functions (geometry is cached by coordinates); no clock, no
+simulator.
 """
 
 from __future__ import annotations
@@ -15,16 +18,49 @@ from functools import lru_cache
 
 import shapely
 from shapely import LineString, Point, Polygon
+from shapely.ops import nearest_points
 
 from compiler import maps
+from runtime import planner
 
 Vector = tuple[float, float]
 
-APPROACH = 0.5  # metres in front of the exit face where the robot lines up before crossing
-ENTRY = 0.6  # metres past the face, inside the target, where the robot heads once lined up
-ARRIVAL_MARGIN = 0.05  # the robot has arrived when it is this far inside the target's boundary
-CLEARANCE = 0.3  # metres kept from the ends of the exit face and from obstacles (robot radius + margin)
-SLOWDOWN = 0.1  # metres before the aim point where the speed starts to drop
+ENTRY = 0.6  # metres past the exit face where a robot arriving on crossing heads
+ARRIVAL_MARGIN = 0.05  # arrival on crossing: the robot is this far inside the target's boundary
+ARRIVAL_RADIUS = 0.1  # arrival at the point: the robot's centre is this close to it
+CLEARANCE = 0.3  # metres kept from walls and obstacles (robot radius + margin)
+CLEARANCES = (CLEARANCE, 0.2, 0.12)  # tried in turn where a narrow door cuts the free space off
+SLACK = 2 / 3  # a robot up to this fraction of the clearance from a wall still plans from where it is
+SLOWDOWN = 0.1  # metres before the goal where the speed starts to drop
+
+
+@dataclass(frozen=True, slots=True)
+class AtPoint:
+    """Arrived at the region's arrival point (`arrival_point`), within ARRIVAL_RADIUS of it."""
+
+
+@dataclass(frozen=True, slots=True)
+class Inside:
+    """Arrived once the robot's centre is `depth` metres inside the region's boundary (less in a
+    region too thin for it); the robot heads for a point past the middle of the door."""
+
+    depth: float
+
+
+Arrival = AtPoint | Inside
+POINT = AtPoint()
+CROSSING = Inside(ARRIVAL_MARGIN)  # LTLMoP: a visit counts the moment the robot is across the door
+
+
+def describe_arrival(arrival: Arrival) -> str:
+    """Return how an arrival setting is written in a scenario (`point`, `crossing`, `{depth: D}`)."""
+    match arrival:
+        case AtPoint():
+            return "point"
+        case Inside(depth) if depth == ARRIVAL_MARGIN:
+            return "crossing"
+        case Inside(depth):
+            return f"{{depth: {depth:g}}}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,23 +88,48 @@ def start_point(region: maps.Region) -> Vector:
     return (float(point.x), float(point.y))
 
 
-def arrived(world: maps.Map, pose: Vector, target: str) -> bool:
-    """Tell whether the robot is inside the target region, at least ARRIVAL_MARGIN from its boundary."""
-    return bool(shapely.contains_xy(_inner(_points(world, target)), pose[0], pose[1]))
+def arrival_point(world: maps.Map, target: str) -> Vector:
+    """Return where a robot sent to a region goes with `POINT`: its start point (the centroid, or a
+    point inside), or the nearest point to it CLEARANCE clear of the walls and the obstacles."""
+    return _arrival_point(_points(world, target), _obstacles(world))
 
 
-def velocity(world: maps.Map, pose: Vector, current: str, target: str, speed: float) -> Vector:
+def arrived(world: maps.Map, pose: Vector, target: str, arrival: Arrival = CROSSING) -> bool:
+    """Tell whether the robot has arrived in the target region, in the sense of `arrival`."""
+    match arrival:
+        case AtPoint():
+            return math.dist(pose, arrival_point(world, target)) <= ARRIVAL_RADIUS
+        case Inside(depth):
+            return bool(shapely.contains_xy(_inner(_points(world, target), depth), pose[0], pose[1]))
+
+
+def velocity(
+    world: maps.Map, pose: Vector, current: str, target: str, speed: float, arrival: Arrival = CROSSING
+) -> Vector:
     """Return the velocity that takes the robot from `current` towards the adjacent region `target`."""
     if current == target:
         return (0.0, 0.0)
-    aim = _aim(world, pose, current, target)
-    aim = _around_obstacles(world, pose, aim, current, target)
+    aim, goal = _next(world, pose, current, target, arrival)
     dx, dy = aim[0] - pose[0], aim[1] - pose[1]
     distance = math.hypot(dx, dy)
     if distance < 1e-9:
         return (0.0, 0.0)
-    scale = speed * min(1.0, distance / SLOWDOWN) / distance
+    slow = min(1.0, distance / SLOWDOWN) if aim == goal else 1.0  # full speed round the corners
+    scale = speed * slow / distance
     return (dx * scale, dy * scale)
+
+
+def route(
+    world: maps.Map, pose: Vector, current: str, target: str, arrival: Arrival = CROSSING
+) -> tuple[Vector, ...]:
+    """Return the way the controller plans from pose into `target`: pose, the corners, the goal."""
+    points = [pose]
+    for _ in range(64):
+        aim, goal = _next(world, points[-1], current, target, arrival)
+        points.append(aim)
+        if aim == goal:
+            break
+    return tuple(points)
 
 
 def exit_face(world: maps.Map, current: str, target: str) -> Face | None:
@@ -79,53 +140,24 @@ def exit_face(world: maps.Map, current: str, target: str) -> Face | None:
 # ---------------------------------------------------------------- steering
 
 
-def _aim(world: maps.Map, pose: Vector, current: str, target: str) -> Vector:
-    """Return the point to head for: in front of the face, or past it once the way through is clear."""
-    face = exit_face(world, current, target)
-    if face is None:  # not adjacent (the automaton never asks for it): head for the target itself
-        return start_point(world.regions[world.index(target)])
-    before, after = _waypoints(_points(world, current), _points(world, target))
-    side = _dot(_minus(pose, face.midpoint), face.normal)
-    if side >= 0 or _crosses_inside(face, pose, after):
-        return after
-    return before
-
-
-def _crosses_inside(face: Face, pose: Vector, aim: Vector) -> bool:
-    """Tell whether the straight line from pose to aim crosses the face away from its ends."""
-    side_pose = _dot(_minus(pose, face.start), face.normal)
-    side_aim = _dot(_minus(aim, face.start), face.normal)
-    if side_pose >= 0 or side_aim <= 0:
-        return False
-    fraction = side_pose / (side_pose - side_aim)
-    crossing = (pose[0] + (aim[0] - pose[0]) * fraction, pose[1] + (aim[1] - pose[1]) * fraction)
-    along = _dot(_minus(crossing, face.start), _unit(_minus(face.end, face.start)))
-    margin = min(CLEARANCE, face.length / 2)
-    if not margin <= along <= face.length - margin:
-        return False
-    # the ends of the face are wall corners: a slanting line must pass them at CLEARANCE too
-    nearest = min(_distance_to_segment(face.start, pose, aim), _distance_to_segment(face.end, pose, aim))
-    return nearest >= margin
-
-
-def _around_obstacles(world: maps.Map, pose: Vector, aim: Vector, current: str, target: str) -> Vector:
-    """Return aim if the way there is free, else the obstacle corner on the shortest way round."""
-    if not world.obstacles:
-        return aim
-    blocking, corners = _obstacle_geometry(tuple(o.points for o in world.obstacles))
-    if not shapely.intersects(LineString((pose, aim)), blocking):
-        return aim
-    room = _room(_points(world, current), _points(world, target))
-    best: tuple[float, Vector] | None = None
-    for corner in corners:
-        if corner == pose or not shapely.contains_xy(room, corner[0], corner[1]):
+def _next(
+    world: maps.Map, pose: Vector, current: str, target: str, arrival: Arrival
+) -> tuple[Vector, Vector]:
+    """Return the point to head for now and the goal, at the largest clearance that reaches it."""
+    here, there, obstacles = _points(world, current), _points(world, target), _obstacles(world)
+    fallback: Vector | None = None
+    for clearance in CLEARANCES:
+        space = _space(here, there, obstacles, clearance)
+        goal = _goal(here, there, obstacles, arrival, clearance)
+        if space is None or goal is None:
             continue
-        if shapely.intersects(LineString((pose, corner)), blocking):
-            continue
-        length = math.dist(pose, corner) + math.dist(corner, aim)
-        if best is None or length < best[0]:
-            best = (length, corner)
-    return aim if best is None else best[1]
+        fallback = fallback or goal
+        aim = planner.next_point(space, pose, goal)
+        if aim is not None:
+            return aim, goal
+    # cut off at every clearance (a door narrower than the robot): head straight for the target
+    goal = fallback or _arrival_point(there, obstacles)
+    return goal, goal
 
 
 # ---------------------------------------------------------------- geometry, cached by coordinates
@@ -135,11 +167,99 @@ def _points(world: maps.Map, name: str) -> tuple[maps.Point, ...]:
     return world.regions[world.index(name)].points
 
 
+def _obstacles(world: maps.Map) -> tuple[tuple[maps.Point, ...], ...]:
+    return tuple(obstacle.points for obstacle in world.obstacles)
+
+
 @lru_cache(maxsize=1024)
-def _inner(points: tuple[maps.Point, ...]) -> shapely.Geometry:
-    inner = Polygon(points).buffer(-ARRIVAL_MARGIN, join_style="mitre")
+def _inner(points: tuple[maps.Point, ...], depth: float = ARRIVAL_MARGIN) -> shapely.Geometry:
+    """Return the part of a region at least `depth` inside its boundary (halved while it is empty)."""
+    polygon = Polygon(points)
+    inner = polygon.buffer(-depth, join_style="mitre")
+    while inner.is_empty and depth > ARRIVAL_MARGIN / 8:
+        depth /= 2
+        inner = polygon.buffer(-depth, join_style="mitre")
     shapely.prepare(inner)
     return inner
+
+
+@lru_cache(maxsize=256)
+def _grown(obstacles: tuple[tuple[maps.Point, ...], ...], clearance: float) -> shapely.Geometry:
+    """Return the obstacles grown by the clearance (empty without obstacles)."""
+    return shapely.union_all([Polygon(points).buffer(clearance, join_style="mitre") for points in obstacles])
+
+
+@lru_cache(maxsize=1024)
+def _space(
+    current: tuple[maps.Point, ...],
+    target: tuple[maps.Point, ...],
+    obstacles: tuple[tuple[maps.Point, ...], ...],
+    clearance: float,
+) -> planner.Space | None:
+    """Return the free space of a move between two regions: their union, clearance from walls and
+    obstacles; None when nothing is left."""
+    union = shapely.union(Polygon(current), Polygon(target), grid_size=maps.GRID_SIZE)
+    area = union.buffer(-clearance, join_style="mitre")
+    slack = union.buffer(-clearance * SLACK, join_style="mitre")
+    if obstacles:
+        area = area.difference(_grown(obstacles, clearance))
+        slack = slack.difference(_grown(obstacles, clearance * SLACK))
+    if area.is_empty:
+        return None
+    return planner.build_space(area, slack)
+
+
+@lru_cache(maxsize=1024)
+def _arrival_point(target: tuple[maps.Point, ...], obstacles: tuple[tuple[maps.Point, ...], ...]) -> Vector:
+    polygon = Polygon(target)
+    centroid = polygon.centroid
+    wanted = centroid if polygon.contains(centroid) else polygon.representative_point()
+    for clearance in CLEARANCES:
+        free = polygon.buffer(-clearance, join_style="mitre")
+        if obstacles:
+            free = free.difference(_grown(obstacles, clearance))
+        if free.is_empty:
+            continue
+        if free.contains(wanted):
+            return (float(wanted.x), float(wanted.y))
+        near, _ = nearest_points(free, wanted)
+        return (float(near.x), float(near.y))
+    return (float(wanted.x), float(wanted.y))
+
+
+@lru_cache(maxsize=1024)
+def _goal(
+    current: tuple[maps.Point, ...],
+    target: tuple[maps.Point, ...],
+    obstacles: tuple[tuple[maps.Point, ...], ...],
+    arrival: Arrival,
+    clearance: float,
+) -> Vector | None:
+    """Return the point the robot heads for in the target, inside the free space; None if none is."""
+    space = _space(current, target, obstacles, clearance)
+    if space is None:
+        return None
+    match arrival:
+        case AtPoint():
+            point = _arrival_point(target, obstacles)
+            return point if planner.contains(space, point) else None
+        case Inside(depth):
+            face = _face(current, target)
+            if face is None:  # not adjacent (the automaton never asks for it): the arrival point
+                point = _arrival_point(target, obstacles)
+                return point if planner.contains(space, point) else None
+            reach = depth + ENTRY - ARRIVAL_MARGIN
+            wanted = Point(
+                face.midpoint[0] + face.normal[0] * reach, face.midpoint[1] + face.normal[1] * reach
+            )
+            # a little deeper than the arrival depth, so that reaching the goal is arriving
+            goals = space.area.intersection(_inner(target, depth).buffer(-0.02, join_style="mitre"))
+            if goals.is_empty:
+                return None
+            if goals.contains(wanted):
+                return (float(wanted.x), float(wanted.y))
+            near, _ = nearest_points(goals, wanted)
+            return (float(near.x), float(near.y))
 
 
 @lru_cache(maxsize=1024)
@@ -159,49 +279,6 @@ def _face(current: tuple[maps.Point, ...], target: tuple[maps.Point, ...]) -> Fa
     if not there.contains(Point(probe)):
         normal = (-normal[0], -normal[1])
     return Face(start, end, normal)
-
-
-@lru_cache(maxsize=1024)
-def _waypoints(current: tuple[maps.Point, ...], target: tuple[maps.Point, ...]) -> tuple[Vector, Vector]:
-    """Return the point in front of the face (in current) and the point past it (inside target)."""
-    face = _face(current, target)
-    assert face is not None, "waypoints are asked for adjacent regions only"
-    before = _inside(Polygon(current).buffer(-CLEARANCE), face.midpoint, face.normal, -APPROACH)
-    after = _inside(_inner(target), face.midpoint, face.normal, ENTRY)
-    return before, after
-
-
-def _inside(area: shapely.Geometry, origin: Vector, normal: Vector, distance: float) -> Vector:
-    """Return origin + distance * normal, halving the distance until the point lies in the area."""
-    for _ in range(8):
-        point = (origin[0] + normal[0] * distance, origin[1] + normal[1] * distance)
-        if shapely.contains_xy(area, point[0], point[1]):
-            return point
-        distance /= 2
-    return (origin[0] + normal[0] * distance, origin[1] + normal[1] * distance)
-
-
-@lru_cache(maxsize=64)
-def _obstacle_geometry(
-    obstacles: tuple[tuple[maps.Point, ...], ...],
-) -> tuple[shapely.Geometry, tuple[Vector, ...]]:
-    """Return the obstacles grown by a little less than CLEARANCE (to test lines) and the corners to pass."""
-    polygons = [Polygon(points) for points in obstacles]
-    blocking = shapely.union_all([p.buffer(CLEARANCE * 0.9, join_style="mitre") for p in polygons])
-    shapely.prepare(blocking)
-    corners: list[Vector] = []
-    for polygon in polygons:
-        grown = polygon.convex_hull.buffer(CLEARANCE * 1.2, join_style="mitre")
-        corners.extend((float(x), float(y)) for x, y in grown.exterior.coords[:-1])
-    return blocking, tuple(corners)
-
-
-@lru_cache(maxsize=1024)
-def _room(current: tuple[maps.Point, ...], target: tuple[maps.Point, ...]) -> shapely.Geometry:
-    """Return where the robot's centre may go between two regions: their union, CLEARANCE from walls."""
-    room = shapely.union(Polygon(current), Polygon(target), grid_size=maps.GRID_SIZE).buffer(-CLEARANCE)
-    shapely.prepare(room)
-    return room
 
 
 def _lines(geometry: shapely.Geometry) -> list[LineString]:
