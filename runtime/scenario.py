@@ -32,6 +32,7 @@ from compiler.yaml_reader import (
     read_point,
     scalar,
 )
+from runtime import motion
 
 if TYPE_CHECKING:
     from compiler.pipeline import Compilation
@@ -121,6 +122,7 @@ class Scenario:
     diagnostics: tuple[Diagnostic, ...] = ()  # warnings
     actions: Actions = "on-arrival"  # when a successor's actions take effect (LTLMoP's fast-slow)
     size_classes: tuple[SizeClass, ...] = ()  # how the new-region sensor classifies by size
+    arrival: motion.Arrival = motion.POINT  # where a robot sent to a region counts as arrived
 
     @property
     def spec(self) -> gr1.Spec:
@@ -184,6 +186,7 @@ class ScenarioFile:
     actions: Actions | None = None  # None: as the spec's header says (fastslow: immediate)
     size_classes: tuple[tuple[Named, float | None], ...] = ()  # (sensor, up_to m²), in file order
     size_classes_span: Span | None = None
+    arrival: motion.Arrival = motion.POINT  # 'arrival:' (point, crossing or {depth: METRES})
 
     @property
     def spec_path(self) -> Path:
@@ -209,6 +212,7 @@ _KEYS = (
     "events",
     "hidden",
     "size_classes",
+    "arrival",
 )
 _REQUIRED = ("spec", "start", "duration")
 _EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "for", "once", "after")
@@ -295,6 +299,7 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
         actions=_read_actions(reader, keys.get("actions")),
         size_classes=_read_size_classes(reader, classes_node),
         size_classes_span=node_span(classes_node) if classes_node is not None else None,
+        arrival=_read_arrival(reader, keys.get("arrival")),
     )
 
 
@@ -312,6 +317,30 @@ def _read_actions(reader: _Reader, node: yaml.Node | None) -> Actions | None:
         "'immediate': actions take effect when the successor is chosen, motion completes later",
     )
     return None
+
+
+def _read_arrival(reader: _Reader, node: yaml.Node | None) -> motion.Arrival:
+    """Read 'arrival:', where a robot sent to a region counts as arrived (docs/runtime.md)."""
+    hint = (
+        "write 'point' (the region's arrival point), 'crossing' (just across the door, as LTLMoP)"
+        " or '{depth: METRES}' (that far inside the region)"
+    )
+    if node is None:
+        return motion.POINT
+    if isinstance(node, yaml.MappingNode):
+        keys = reader.keys(node, ("depth",), "'arrival'")
+        depth = read_number(keys["depth"]) if "depth" in keys else None
+        if depth is not None and depth > 0:
+            return motion.Inside(depth)
+        reader.schema("'arrival: {depth: ...}' must be a positive number of metres", node_span(node), hint)
+        return motion.POINT
+    value = scalar(node)
+    if value == "point":
+        return motion.POINT
+    if value == "crossing":
+        return motion.CROSSING
+    reader.schema("'arrival' must be 'point', 'crossing' or '{depth: METRES}'", node_span(node), hint)
+    return motion.POINT
 
 
 def _read_size_classes(reader: _Reader, node: yaml.Node | None) -> tuple[tuple[Named, float | None], ...]:
