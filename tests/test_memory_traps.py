@@ -22,7 +22,7 @@ from compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADER = """map: maps/restaurant.map.yaml
-sensors: [truck, customer, order]
+sensors: [truck, customer, order, found]
 actions: [wear_tux, greet]
 dialect: memory
 ---
@@ -169,3 +169,14 @@ def test_eventually_do_only_once_still_needs_a_goal_for_the_robot() -> None:
     with pytest.raises(CompileError) as raised:
         lowered("Eventually do wear_tux only once\n")
     assert [d.code for d in raised.value.diagnostics if d.severity == "error"] == ["memory-needs-liveness"]
+
+
+def test_a_bare_new_region_sensor_is_read_when_the_robot_re_synthesizes() -> None:
+    spec = lowered(
+        "If found then do re-synthesize and add it to dining_rooms\n"
+        "If you were sensing order then do re-synthesize\n"
+        "If customer then do greet\n"
+    )
+    shown = [gr1.show(c.formula) for c in spec.sys_safety]
+    assert shown == ["found' -> resynthesize'", "order -> resynthesize'", "customer -> greet'"]
+    assert [(r.sensor, r.group) for r in spec.resynthesis] == [("found", "dining_rooms"), ("order", None)]

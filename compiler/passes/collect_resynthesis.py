@@ -3,7 +3,9 @@
 In: `ir.Spec`. Out: the rules, `gr1.Resynthesis(sensor, group)`, each once, in sentence order; nothing
 is rewritten. `If you are sensing S then do re-synthesize (and add it to G)` makes S a new-region
 sensor: when S fires the runtime re-synthesizes, and the region S found joins G. An `add to` whose
-condition names no sensor is an error (which sensor finds the region?).
+condition names no sensor is an error (which sensor finds the region?). `resynthesizes` tells
+lower_to_gr1 which requirements are such rules: their condition reads the next step even when the
+sensor is a bare name (formula 4.1, `S' -> resynthesize'`).
 """
 
 from __future__ import annotations
@@ -26,6 +28,14 @@ def collect_resynthesis(spec: ir.Spec, diagnostics: Diagnostics) -> tuple[gr1.Re
     return tuple(dict.fromkeys(rules))
 
 
+def resynthesizes(req: ir.Req) -> bool:
+    """Tell whether a requirement is `do re-synthesize ...` (`do not re-synthesize` is no rule)."""
+    target = walk.req_expr(req)
+    if target is None or (isinstance(req, s.Safety) and isinstance(req.expr, s.Not)):
+        return False
+    return any(name.name == RESYNTHESIZE for name in walk.names(target))
+
+
 def _rule(
     body: ir.Body, sensors: set[str], spec: ir.Spec, diagnostics: Diagnostics
 ) -> gr1.Resynthesis | None:
@@ -37,9 +47,7 @@ def _rule(
         case _:
             return None
     target = walk.req_expr(req)
-    if target is None or (isinstance(req, s.Safety) and isinstance(req.expr, s.Not)):
-        return None  # `do not re-synthesize` is no rule
-    if not any(name.name == RESYNTHESIZE for name in walk.names(target)):
+    if target is None or not resynthesizes(req):
         return None
     groups = walk.added_groups(target)
     found: list[str] = (

@@ -18,6 +18,7 @@ from compiler import syntax as s
 from compiler.diagnostics import Diagnostics
 from compiler.names import RESYNTHESIZE
 from compiler.passes.check_names import Kind, NameTable
+from compiler.passes.collect_resynthesis import resynthesizes
 from compiler.source import Source, Span
 
 Mode = Literal["safety", "liveness", "init"]
@@ -268,7 +269,10 @@ def _lower_conditional(
         case s.Safety(expr, side_word):
             side = _side(expr, side_word, context("safety", "sys"))
             ctx = context("safety", side)
-            condition = None if cond is None else _expr(cond, ctx.fresh(False), False)
+            # A re-synthesis rule reads its sensor when the action is taken (formula 4.1, S' ->
+            # resynthesize'), also a bare `If S then do re-synthesize`; `you were sensing S` reads now.
+            sensor_next = resynthesizes(req)
+            condition = None if cond is None else _expr(cond, ctx.fresh(sensor_next), sensor_next)
             requirement = _expr(expr, ctx.fresh(True), True)
             if side == "env":
                 _check_env_requirement(expr, ctx)
