@@ -220,16 +220,14 @@ def tree_size(formula: Formula, cap: int | None = None) -> int:
 
 
 def atoms(formula: Formula) -> Iterator[tuple[str, bool]]:
-    """Yield (variable name, primed) for each variable occurrence, left to right."""
-
-    def walk(node: Formula, primed: bool) -> Iterator[tuple[str, bool]]:
+    """Yield (variable name, primed) for each variable occurrence, left to right (without recursion)."""
+    stack: list[Occurrence] = [(formula, False)]
+    while stack:
+        node, primed = stack.pop()
         if isinstance(node, Var):
             yield node.name, primed
-            return
-        for child, child_primed in primed_children(node, primed):
-            yield from walk(child, child_primed)
-
-    return walk(formula, False)
+        else:
+            stack.extend(reversed(primed_children(node, primed)))
 
 
 def next_depth(formula: Formula) -> int:
