@@ -8,6 +8,7 @@ whose formulas are a DAG: a `? i` reference is the very object it names, never a
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -15,8 +16,11 @@ from pathlib import Path
 from typing import assert_never
 
 from backends.explain import GENERATOR, describe_provenance
+from backends.gr1_text import KEYWORDS, NAME
 from compiler import gr1
-from compiler.diagnostics import did_you_mean
+from compiler.diagnostics import Diagnostic, did_you_mean, offset_of, render
+from compiler.errorcodes import SLUGSIN_NAME, SLUGSIN_SYNTAX, SLUGSIN_VARIABLE, ErrorCode
+from compiler.source import Source, Span
 
 # ---------------------------------------------------------------- spellings
 
@@ -74,8 +78,48 @@ def emit_slugsin(spec: gr1.Spec) -> str:
 
 
 def _check_name(name: str) -> None:
-    if not name or name.split() != [name] or name in _OPERATORS or name in ("0", "1") or name.endswith("'"):
+    if name_problem(name) is not None:
         raise ValueError(f"variable name {name!r} cannot be written in slugsin")
+
+
+# A variable name: what slugs reads as one token and every writer of Hindsight (.aut, JSON, DOT, GR(1)
+# text) can write back and read again: GR(1) text's NAME (letters, digits, '_', '@' for the bits of
+# structuredslugs' integers, '.'), and not one of its words. `a:0...3` is structuredslugs' integer.
+_NAME = re.compile(NAME)
+_STRUCTURED_INTEGER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*:-?[0-9]+\.\.\.?-?[0-9]+")
+_NAME_HINT = "a name is a letter or '_' followed by letters, digits, '_', '@' or '.'"
+
+
+def name_problem(name: str) -> tuple[int, int, str, str] | None:
+    """Return (index and width of what is wrong, message, hint) for a name slugsin may not declare."""
+    if _STRUCTURED_INTEGER.fullmatch(name):
+        return (
+            0,
+            len(name),
+            f"'{name}' is structuredslugs' integer syntax (name:min...max); Hindsight reads plain slugsin",
+            "translate the file with structuredslugs' compileStructuredSpecToSlugsPlainSpec.py first: its"
+            " integers become bits such as name@0.0.3",
+        )
+    if name in _OPERATORS or name in ("0", "1"):
+        return 0, len(name), f"'{name}' is a slugsin operator or constant", _NAME_HINT
+    if name in KEYWORDS:
+        return 0, len(name), f"'{name}' is a word of Hindsight's GR(1) text", "rename the variable"
+    matched = _NAME.match(name)
+    good = matched.end() if matched is not None else 0
+    if good == len(name):
+        return None
+    char = name[good]
+    shown = repr(char)
+    if char == "'":
+        return (
+            good,
+            1,
+            f"a declared name cannot contain a prime ({shown}): x' is x at the next step",
+            _NAME_HINT,
+        )
+    if good == 0:
+        return good, 1, f"a variable name cannot start with {shown}", _NAME_HINT
+    return good, 1, f"a variable name cannot contain {shown}", _NAME_HINT
 
 
 def prefix(formula: gr1.Formula) -> str:
@@ -157,9 +201,24 @@ def _tokens(node: gr1.Formula, primed: bool, slots: dict[tuple[int, bool], int])
 
 
 class SlugsinError(Exception):
-    """A slugsin file that slugs would reject; the message starts with path:line:col."""
+    """A slugsin file that slugs (or Hindsight's writers) would reject; the message starts with path:line:col.
 
-    def __init__(self, path: str, line: int, column: int, token: str | None, message: str) -> None:
+    `diagnostic()` is the same error as a `Diagnostic`, rendered like a spec's: the line, a caret, the
+    code and a hint (`read_slugsin` attaches the file's text, which the rendering shows).
+    """
+
+    def __init__(
+        self,
+        path: str,
+        line: int,
+        column: int,
+        token: str | None,
+        message: str,
+        *,
+        code: ErrorCode = SLUGSIN_SYNTAX,
+        hint: str | None = None,
+        width: int | None = None,
+    ) -> None:
         where = f"{path}:{line}:{column}"
         at = f" (at {token!r})" if token is not None else ""
         super().__init__(f"{where}: {message}{at}")
@@ -167,6 +226,34 @@ class SlugsinError(Exception):
         self.line = line
         self.column = column
         self.token = token
+        self.message = message
+        self.code = code
+        self.hint = hint
+        self.width = width if width is not None else max(1, len(token or ""))
+        self.source: Source | None = None
+
+    def __str__(self) -> str:
+        """The rendering of a spec's error (compiler/diagnostics.py) once the file's text is attached."""
+        if self.source is None:
+            return super().__str__()
+        return render(self.diagnostic())
+
+    def diagnostic(self) -> Diagnostic:
+        """Return the error as a diagnostic located in the file (when its text is known)."""
+        source = self.source
+        if source is None:
+            return Diagnostic(
+                "error",
+                self.code.code,
+                f"{self.path}:{self.line}:{self.column}: {self.message}",
+                None,
+                None,
+                self.hint,
+            )
+        start = offset_of(source, self.line, self.column)
+        return Diagnostic(
+            "error", self.code.code, self.message, source, Span(start, start + self.width), self.hint
+        )
 
 
 @dataclass(frozen=True, slots=True)
@@ -186,8 +273,35 @@ class _Scope:
     hint: str = ""  # added when an unprimed variable breaks the rule
 
 
+_DECLARED = re.compile(r"#\s*initial:\s*(robotics|standard)\b")
+
+
+def declared_semantics(text: str) -> gr1.Initial | None:
+    """Return the initial semantics a slugsin file's header states (`# initial: robotics`, as
+    `emit_slugsin` writes), or None when the comments before its first section state none."""
+    for raw in text.split("\n"):
+        stripped = raw.strip()
+        if stripped.startswith("["):
+            break
+        found = _DECLARED.match(stripped)
+        if found is not None:
+            return "robotics" if found[1] == "robotics" else "standard"
+    return None
+
+
 def read_slugsin(text: str, path: str) -> gr1.Spec:
-    """Return the spec a slugsin file describes: inputs are sensors, outputs actions, initial standard."""
+    """Return the spec a slugsin file describes: inputs are sensors, outputs actions, initial standard.
+
+    A file slugs would not read raises SlugsinError, whose `diagnostic()` shows the offending line.
+    """
+    try:
+        return _read(text, path)
+    except SlugsinError as error:
+        error.source = Source(path, text)
+        raise
+
+
+def _read(text: str, path: str) -> gr1.Spec:
     sections = _split_sections(text, path)
     inputs = _declarations(sections.get("INPUT", []), path, "input")
     outputs = _declarations(sections.get("OUTPUT", []), path, "output")
@@ -237,6 +351,11 @@ def _provenance(note: str) -> gr1.Provenance:
     return gr1.Provenance("slugsin", note=note)
 
 
+_SECTIONS_HINT = "a .slugsin has the sections " + ", ".join(
+    f"[{name}]" for name in ("INPUT", "OUTPUT", *_PART_OF)
+)
+
+
 def _split_sections(text: str, path: str) -> dict[str, list[_Line]]:
     sections: dict[str, list[_Line]] = {}
     current: list[_Line] | None = None
@@ -249,12 +368,21 @@ def _split_sections(text: str, path: str) -> dict[str, list[_Line]]:
             name = stripped[1:-1] if stripped.endswith("]") else None
             if name not in known:
                 column = raw.index("[") + 1
-                raise SlugsinError(path, number, column, stripped, "unknown section header")
+                raise SlugsinError(
+                    path, number, column, stripped, "unknown section header", hint=_SECTIONS_HINT
+                )
             current = sections.setdefault(name, [])  # a repeated section adds lines
             continue
         if current is None:
             column = len(raw) - len(raw.lstrip()) + 1
-            raise SlugsinError(path, number, column, stripped.split()[0], "line before the first section")
+            raise SlugsinError(
+                path,
+                number,
+                column,
+                stripped.split()[0],
+                "line before the first section",
+                hint=_SECTIONS_HINT,
+            )
         current.append(_Line(number, raw, tuple(stripped.split())))
     return sections
 
@@ -267,8 +395,20 @@ def _declarations(lines: list[_Line], path: str, what: str) -> list[str]:
         if len(line.tokens) > 1:
             token = line.tokens[1]
             raise SlugsinError(path, line.number, _column(line, 1), token, f"one {what} name per line")
-        if name in _OPERATORS or name in ("0", "1") or name.endswith("'"):
-            raise SlugsinError(path, line.number, _column(line, 0), name, f"not a valid {what} name")
+        problem = name_problem(name)
+        if problem is not None:
+            index, width, message, hint = problem
+            column = _column(line, 0) + index
+            raise SlugsinError(
+                path,
+                line.number,
+                column,
+                name,
+                f"not a valid {what} name: {message}",
+                code=SLUGSIN_NAME,
+                hint=hint,
+                width=width,
+            )
         if name in seen:
             raise SlugsinError(path, line.number, _column(line, 0), name, "variable declared twice")
         seen.add(name)
@@ -285,6 +425,9 @@ def _column(line: _Line, token_index: int) -> int:
             return position + 1
         position += len(token)
     return len(line.text.rstrip()) + 1
+
+
+_PREFIX_HINT = "one formula per line, in prefix notation: '& a b', '| ! a b'', '$ 2 | a b & ? 0 c'"
 
 
 class _Frame:
@@ -309,9 +452,19 @@ class _FormulaReader:
         self.after = {name + "'": gr1.Next(atom) for name, atom in self.now.items()}
         self.allowed: dict[tuple[frozenset[str], frozenset[str]], dict[str, gr1.Formula]] = {}
 
-    def fail(self, line: _Line, index: int, message: str) -> SlugsinError:
+    def fail(
+        self,
+        line: _Line,
+        index: int,
+        message: str,
+        *,
+        code: ErrorCode = SLUGSIN_SYNTAX,
+        hint: str | None = None,
+    ) -> SlugsinError:
         token = line.tokens[index] if index < len(line.tokens) else None
-        return SlugsinError(self.path, line.number, _column(line, index), token, message)
+        return SlugsinError(
+            self.path, line.number, _column(line, index), token, message, code=code, hint=hint
+        )
 
     def read(self, line: _Line, scope: _Scope) -> gr1.Formula:
         """Return the formula on one line, checking the section's variable rule."""
@@ -323,7 +476,9 @@ class _FormulaReader:
         position = 0
         while True:
             if position >= count:
-                raise self.fail(line, position, "formula ends early: an operand is missing")
+                raise self.fail(
+                    line, position, "formula ends early: an operand is missing", hint=_PREFIX_HINT
+                )
             token = tokens[position]
             position += 1
             value: gr1.Formula
@@ -371,7 +526,7 @@ class _FormulaReader:
                     buffers.pop()
             else:
                 if position < count:
-                    raise self.fail(line, position, "stray token after a complete formula")
+                    raise self.fail(line, position, "stray token after a complete formula", hint=_PREFIX_HINT)
                 return value
 
     def _number(self, line: _Line, index: int, what: str) -> int:
@@ -394,10 +549,20 @@ class _FormulaReader:
         name = token[:-1] if primed else token
         if name not in self.variables:
             hint = did_you_mean(name, sorted(self.variables))
-            return self.fail(line, index, "unknown variable" + (f"; {hint}" if hint else ""))
+            return self.fail(
+                line,
+                index,
+                "unknown variable" + (f"; {hint}" if hint else ""),
+                code=SLUGSIN_VARIABLE,
+                hint="every variable is declared under [INPUT] or [OUTPUT]",
+            )
         if primed:
-            return self.fail(line, index, f"primed variable not allowed here: {scope.rule}")
-        return self.fail(line, index, f"variable not allowed here: {scope.rule}{scope.hint}")
+            return self.fail(
+                line, index, f"primed variable not allowed here: {scope.rule}", code=SLUGSIN_VARIABLE
+            )
+        return self.fail(
+            line, index, f"variable not allowed here: {scope.rule}{scope.hint}", code=SLUGSIN_VARIABLE
+        )
 
     @staticmethod
     def _build(frame: _Frame) -> gr1.Formula:

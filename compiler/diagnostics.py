@@ -94,6 +94,13 @@ def did_you_mean(word: str, candidates: Iterable[str]) -> str | None:
     return f"did you mean '{matches[0]}'?" if matches else None
 
 
+def offset_of(source: Source, line: int, column: int) -> int:
+    """Return the offset of a 1-based line and column (for readers that count lines, as slugsin's does)."""
+    lines = source.text.split("\n")
+    line = max(1, min(line, len(lines)))
+    return sum(len(text) + 1 for text in lines[: line - 1]) + max(0, column - 1)
+
+
 def render(diagnostic: Diagnostic) -> str:
     """Render a diagnostic as `path:line:col: severity: message [code]`, the line, carets, hint."""
     source, span = diagnostic.source, diagnostic.span

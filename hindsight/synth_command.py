@@ -1,6 +1,7 @@
 """`hindsight synth FILE.slugsin | SPEC.spec`: solve a GR(1) spec and write its controller.
 
-In: a slugsin file (standard initial semantics unless `--sys-init-robotics`), a mission (compiled by
+In: a slugsin file (the initial semantics `--semantics` names, else the `# initial:` its header states, as
+`compile` writes it, and one line on stderr says which; else slugs' standard), a mission (compiled by
 the pipeline; its header's `initial` decides) or, through `synthesize`, a compiled `gr1.Spec`. Out: the
 verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the automaton as .json
 (ours; with `--json-slugs` also slugs' layout), .aut, .dot and, when Graphviz's `dot` exists, .svg and
@@ -47,7 +48,14 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--sys-init-robotics",
         action="store_true",
-        help="robotics initial semantics: every state allowed by both inits must be winning",
+        help="robotics initial semantics: every state allowed by both inits must be winning"
+        " (the same as --semantics robotics)",
+    )
+    parser.add_argument(
+        "--semantics",
+        choices=("robotics", "standard"),
+        help="initial-state semantics of a .slugsin (default: what its '# initial:' header line says,"
+        " else standard)",
     )
     parser.add_argument("--json-slugs", action="store_true", help="also write slugs' JSON strategy layout")
     parser.add_argument(
@@ -153,10 +161,36 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"hindsight synth: warning: {path} has no formulas: any controller realizes it", file=sys.stderr
         )
-    spec = dataclasses.replace(
-        spec, name=spec.name or path.stem, initial="robotics" if args.sys_init_robotics else "standard"
-    )
+    semantics = _slugsin_semantics(args, text, path)
+    if semantics is None:
+        return USAGE
+    spec = dataclasses.replace(spec, name=spec.name or path.stem, initial=semantics)
     return _synthesize_args(args, spec, explain_default=False)
+
+
+def _slugsin_semantics(args: argparse.Namespace, text: str, path: Path) -> gr1.Initial | None:
+    """The flag's semantics, else the header's (said on stderr), else slugs' standard (None: a conflict)."""
+    from backends.slugsin import declared_semantics
+
+    flag: gr1.Initial | None = args.semantics
+    if args.sys_init_robotics:
+        if flag == "standard":
+            print(
+                "hindsight synth: error: --sys-init-robotics contradicts --semantics standard",
+                file=sys.stderr,
+            )
+            return None
+        flag = "robotics"
+    declared = declared_semantics(text)
+    if flag is not None:
+        semantics: gr1.Initial = flag
+        why = "as asked" + (f"; the header says {declared}" if declared not in (None, flag) else "")
+    elif declared is not None:
+        semantics, why = declared, "as its header says"
+    else:
+        return "standard"  # slugs' own default, for a file that states none: nothing to say
+    print(f"hindsight synth: {path}: {semantics} initial semantics ({why})", file=sys.stderr)
+    return semantics
 
 
 def _synthesize_args(
@@ -192,9 +226,10 @@ def _synthesize_mission(args: argparse.Namespace, path: Path) -> int:
     """Compile a mission (diagnostics as `compile` gives them) and solve it with its own initial semantics."""
     from hindsight.common import compile_or_fail, read_spec
 
-    if args.sys_init_robotics:
+    if args.sys_init_robotics or args.semantics is not None:
+        flag = "--sys-init-robotics" if args.sys_init_robotics else "--semantics"
         print(
-            "hindsight synth: error: --sys-init-robotics is for .slugsin files; a mission's header says"
+            f"hindsight synth: error: {flag} is for .slugsin files; a mission's header says"
             " 'initial: robotics' or 'initial: standard'",
             file=sys.stderr,
         )

@@ -329,7 +329,10 @@ def test_sections_repeat_comments_blank_lines_and_missing_liveness() -> None:
         ("[INPUT]\nx y\n", "t.slugsin:2:3: one input name per line (at 'y')"),
         ("[INPUT]\nx\n[OUTPUT]\n  x\n", "t.slugsin:4:3: variable declared as input and output (at 'x')"),
         ("[INPUT]\nx\nx\n", "t.slugsin:3:1: variable declared twice (at 'x')"),
-        ("[OUTPUT]\n&\n", "t.slugsin:2:1: not a valid output name (at '&')"),
+        (
+            "[OUTPUT]\n&\n",
+            "t.slugsin:2:1: not a valid output name: '&' is a slugsin operator or constant (at '&')",
+        ),
         ("[INPUT]\nx\n[ENV_INIT]\n& x\n", "t.slugsin:4:4: formula ends early: an operand is missing"),
         ("[INPUT]\nx\n[ENV_INIT]\nx x\n", "t.slugsin:4:3: stray token after a complete formula (at 'x')"),
         (
@@ -369,7 +372,7 @@ def test_sections_repeat_comments_blank_lines_and_missing_liveness() -> None:
 def test_read_slugsin_errors_name_position_and_token(text: str, message: str) -> None:
     with pytest.raises(SlugsinError) as error:
         read_slugsin(text, "t.slugsin")
-    assert str(error.value) == message
+    assert error.value.args[0] == message
 
 
 # ---------------------------------------------------------------- emitting formulas
