@@ -1,27 +1,56 @@
 """Self-checks behind `hindsight compile --check`: the outputs of every pass and every reader agree.
 
-In: a spec's source and its successful `Compilation`. Out: a list of problems, each a sentence about a
-bug in Hindsight (never in the spec). The passes run again through `compiler.recheck` (each output
-validated in its language, each dump the same as the first run's); here the backends' round trips: the
-GR(1) text reads back to the same spec, and the slugsin file reads back to equivalent formulas
-(compared on BDDs).
+In: a spec's (or an LTLMoP project's) source and its successful `Compilation`. Out: a list of
+problems, each a sentence about a bug in Hindsight (never in the spec). The passes run again through
+`compiler.recheck` (each output validated in its language, each dump the same as the first run's; an
+LTLMoP project is translated twice first); here the backends' round trips: the GR(1) text reads back
+to the same spec, and the slugsin file reads back to equivalent formulas (compared on BDDs).
 """
 
 from __future__ import annotations
 
 from typing import Any, assert_never
 
-from compiler import gr1
+from compiler import files, gr1
+from compiler.diagnostics import Diagnostics
+from compiler.ltlmop.project import compile_project, is_ltlmop_spec, translate_project
 from compiler.pipeline import Compilation
-from compiler.recheck import recheck_passes
+from compiler.recheck import recheck_passes, validate_stage
 from compiler.source import Source
 
 
 def check_compilation(source: Source, compilation: Compilation) -> list[str]:
     """Return every disagreement between passes, dumps and readers (empty when all agree)."""
-    problems = recheck_passes(source, compilation)
+    if is_ltlmop_spec(source.text):
+        problems = check_project(source, compilation)
+    else:
+        problems = recheck_passes(source, compilation)
     problems += check_gr1_text(compilation.spec)
     problems += check_slugsin(compilation.spec)
+    return problems
+
+
+def check_project(source: Source, compilation: Compilation) -> list[str]:
+    """Check an LTLMoP project's compilation: the same translation twice, then the passes on it again.
+
+    Structured English: the passes re-run on the translated mission (as for a mission). Raw LTL: every
+    stage validated in its language, and a second compilation of the project gives the same dumps."""
+    translations = [translate_project(source, files.read_referenced, Diagnostics()) for _ in range(2)]
+    first, second = translations
+    if first is None or second is None:
+        return ["the LTLMoP project no longer translates on a second run"]
+    problems = []
+    if (first.source.text, first.imported.map_text, first.imported.report) != (
+        second.source.text,
+        second.imported.map_text,
+        second.imported.report,
+    ):
+        problems.append("the LTLMoP translation differs between two runs")
+    if first.imported.formulas is None:
+        return problems + recheck_passes(first.source, compilation, first.read)
+    problems += [problem for stage in compilation.stages for problem in validate_stage(stage)]
+    if compile_project(source).dumps != compilation.dumps:
+        problems.append("a second compilation of the raw LTL project gives different dumps")
     return problems
 
 

@@ -88,13 +88,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stdout.write(dict(compilation.dumps)[args.dump_after])
         return OK
     if args.check:
-        from compiler.ltlmop.project import is_ltlmop_spec
         from hindsight.check import check_compilation
-
-        if is_ltlmop_spec(source.text):  # --check re-reads a mission's own text; an LTLMoP project is none
-            raise Failure(
-                f"hindsight: error: --check takes a mission: check what 'import-ltlmop {args.spec}' writes"
-            )
 
         problems = check_compilation(source, compilation)
         if problems:

@@ -2,7 +2,9 @@
 
 In: an LTLMoP .spec (its RegionFile and config beside it) and an optional `--scale` (metres per pixel).
 Out: DIR/<name>.spec, DIR/<name>.map.yaml and DIR/<name>.import.txt, written all at once; a summary on
-stdout, warnings on stderr. The logic is compiler/ltlmop (importer, decomposition, report).
+stdout, warnings on stderr. A raw LTL project (`parser: ltl`) has no sentences: DIR/<name>.gr1, the GR(1)
+its formulas compile to, takes the mission's place. The logic is compiler/ltlmop (importer,
+decomposition, report).
 """
 
 from __future__ import annotations
@@ -54,6 +56,11 @@ def run(args: argparse.Namespace) -> int:
     stem = Path(args.project).stem
     output = Path(args.output) if args.output is not None else Path("build") / stem
     files = imported_files(imported, stem)
+    if imported.formulas is not None:  # raw LTL: no sentences to write, so the GR(1) it compiles to
+        from backends.gr1_text import emit_gr1
+        from hindsight.common import compile_or_fail
+
+        files[f"{stem}.gr1"] = emit_gr1(compile_or_fail(source).spec)
     with staging(output) as stage:
         for name, text in files.items():
             (stage / name).write_text(text, encoding="utf-8")

@@ -12,9 +12,9 @@ from backends.slugsin import read_slugsin
 from compiler import gr1
 from compiler.diagnostics import CompileError, Diagnostics, render_all
 from compiler.ltlmop import codes
-from compiler.ltlmop.project import Translation, translate_project
+from compiler.ltlmop.project import Translation, compile_project, translate_project
 from compiler.ltlmop.sentences import Context, rewrite_line
-from compiler.pipeline import Compilation, compile_source
+from compiler.pipeline import Compilation
 from compiler.source import Source
 
 REPO = Path(__file__).resolve().parent.parent
@@ -35,6 +35,8 @@ VERDICTS = {
     "groups/groups.spec": "realizable",
     "customs/customs.spec": "realizable",
     "conflict_unreal/conflict_unreal.spec": "unrealizable",
+    "raw_ltl/raw_ltl.spec": "realizable",
+    "raw_ltl_unreal/raw_ltl_unreal.spec": "unrealizable",
 }
 
 
@@ -50,9 +52,12 @@ def translate(name: str, text: str | None = None) -> tuple[Translation | None, D
 
 
 def compiled(name: str, text: str | None = None) -> Compilation:
-    translation, diagnostics = translate(name, text)
-    assert translation is not None, render_all(diagnostics.items)
-    return compile_source(translation.source, translation.read)
+    path = FIXTURES / name
+    source = Source(f"specs/ltlmop/{name}", text if text is not None else read_file(path))
+    try:
+        return compile_project(source, lambda p: read_file(REPO / p))
+    except CompileError as error:
+        raise AssertionError(render_all(error.diagnostics)) from None
 
 
 def verdict(spec: gr1.Spec) -> str:
@@ -147,10 +152,10 @@ def test_the_project_compiles_to_the_formulas_ltlmop_wrote_for_slugs(name: str) 
 
 def test_a_syntax_error_is_reported_on_the_line_of_the_ltlmop_file() -> None:
     text = read_file(FIXTURES / "customs/customs.spec").replace("Visit dock", "Visit dock dock")
-    with pytest.raises(CompileError) as raised:
+    with pytest.raises(AssertionError) as raised:
         compiled("customs/customs.spec", text)
     line = text.splitlines().index("Visit dock dock") + 1
-    assert render_all(raised.value.diagnostics).startswith(
+    assert str(raised.value).startswith(
         f"specs/ltlmop/customs/customs.spec:{line}:12: error:"
     )
 

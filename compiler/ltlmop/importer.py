@@ -15,22 +15,24 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from compiler import gr1, lowered
 from compiler.diagnostics import Diagnostics
 from compiler.ltlmop import codes
 from compiler.ltlmop.decompose import Decomposition, Shape, decompose, to_shapes
 from compiler.ltlmop.locatives import build_locatives
+from compiler.ltlmop.ltl_spec import Names, translate_ltl
 from compiler.ltlmop.mapping import adjacency_notes, map_yaml, topology_only_shapes
 from compiler.ltlmop.regions_file import RegionsFile, read_regions
-from compiler.ltlmop.report import write_report
+from compiler.ltlmop.report import write_ltl_report, write_report
 from compiler.ltlmop.sections import Line
 from compiler.ltlmop.sentences import Context, Locative, Rewrite, find_locatives, rewrite_line
-from compiler.ltlmop.spec_file import Project, read_project
+from compiler.ltlmop.spec_file import Project, Proposition, read_project
 from compiler.ltlmop.units import DEFAULT_SCALE, PixelTransform, from_lab_to_map, from_old_calibration, scaled
 from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
 
 ReadFile = Callable[[Path], str]
-SUPPORTED_PARSERS = ("structured",)
+SUPPORTED_PARSERS = ("structured", "ltl")
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,6 +45,7 @@ class Imported:
     report: str
     decomposition: Decomposition
     regions: RegionsFile
+    formulas: lowered.Spec | None = None  # a raw LTL project (parser: ltl): its GR(1), no sentences
 
 
 def import_project(
@@ -62,7 +65,7 @@ def import_project(
         span = next((s.span for s in project.options if s.key == "parser"), Span(0, 1))
         diagnostics.error(
             codes.UNSUPPORTED_PARSER,
-            f"LTLMoP's '{parser}' parser is not supported: Hindsight reads structured English",
+            f"LTLMoP's '{parser}' parser is not supported: Hindsight reads structured English and raw LTL",
             source,
             span,
             {
@@ -70,8 +73,7 @@ def import_project(
                 "rewrite the spec in structured English",
                 "nltk": "the NLTK grammar (a 2013 branch) is close to structured English: "
                 "set 'parser: structured' and fix the sentences it reports",
-                "ltl": "raw LTL specs are not translated yet; write the formulas as structured English",
-            }.get(parser, "set 'parser: structured'"),
+            }.get(parser, "set 'parser: structured' (or 'ltl' for raw LTL formulas)"),
         )
         return None
     regions = _read_regions_file(project, read, diagnostics)
@@ -80,11 +82,13 @@ def import_project(
     notes: list[str] = []
     transform = _transform(project, regions, read, scale, notes)
     renames = _renames(project, regions)
-    locatives = _collect_locatives(project)
+    locatives = _collect_locatives(project) if parser == "structured" else []
     decomposition = _decompose(project, regions, transform, locatives, renames, diagnostics, notes)
     if decomposition is None:
         return None
     context = _context(project, regions, decomposition, renames)
+    if parser == "ltl":
+        return _import_ltl(project, regions, transform, decomposition, context, map_name, diagnostics)
     rewrites = [(line, rewrite_line(line.text, context)) for line in project.spec]
     customs = [c.name for c in project.customs] + [
         f"_{verb}_{group}" for group in sorted(context.edited_groups) for verb in ("add_to", "remove_from")
@@ -100,6 +104,39 @@ def import_project(
     map_text = map_yaml(decomposition, origin)
     report = write_report(project, regions, transform, decomposition, rewrites, renames)
     return Imported(project, mission, aligned, map_name, map_text, report, decomposition, regions)
+
+
+def _import_ltl(
+    project: Project,
+    regions: RegionsFile,
+    transform: PixelTransform,
+    decomposition: Decomposition,
+    context: Context,
+    map_name: str,
+    diagnostics: Diagnostics,
+) -> Imported | None:
+    """Import a raw LTL project: its formulas become GR(1) directly (there are no sentences to rewrite)."""
+    enabled = {context.renames.get(p.name, p.name) for p in (*project.sensors, *project.actions) if p.enabled}
+    enabled |= {context.renames.get(p.name, p.name) for p in project.customs}
+    names = Names(context.kinds, frozenset(enabled), context.renames, context.region_pieces)
+
+    def declared(props: Sequence[Proposition], kind: gr1.VariableKind) -> tuple[gr1.Variable, ...]:
+        return tuple(gr1.Variable(context.renames.get(p.name, p.name), kind) for p in props if p.enabled)
+
+    variables = (
+        declared(project.sensors, "sensor")
+        + declared(project.actions, "action")
+        + declared(project.customs, "custom")
+        + tuple(gr1.Variable(piece.name, "region") for piece in decomposition.pieces)
+    )
+    translated = translate_ltl(project.source, project.spec, names, variables, diagnostics)
+    if translated is None:
+        return None
+    spec, formulas = translated
+    units = "topology only: synthetic geometry in metres" if regions.topology_only else transform.description
+    map_text = map_yaml(decomposition, f"{Path(regions.source.path).name} ({regions.layout} layout), {units}")
+    report = write_ltl_report(project, regions, transform, decomposition, formulas, context.renames)
+    return Imported(project, "", "", map_name, map_text, report, decomposition, regions, spec)
 
 
 # ---------------------------------------------------------------- files

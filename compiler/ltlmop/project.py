@@ -15,12 +15,16 @@ from typing import TYPE_CHECKING
 
 from compiler import files
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from compiler.lowered import Spec as LoweredSpec
+from compiler.lowered import dump
 from compiler.ltlmop.importer import Imported, import_project
 from compiler.ltlmop.spec_file import is_ltlmop_spec
+from compiler.map_reader import load_map
 from compiler.source import Source, Span
+from compiler.syntax import Encoding
 
 if TYPE_CHECKING:
-    from compiler.pipeline import Compilation
+    from compiler.pipeline import Compilation, Stage
 
 ReadFile = Callable[[Path], str]
 
@@ -58,7 +62,11 @@ def translate_project(
 
 
 def imported_files(imported: Imported, stem: str) -> dict[str, str]:
-    """Return the files `hindsight import-ltlmop` writes: the mission, its map and the report."""
+    """Return the files `hindsight import-ltlmop` writes: the mission, its map and the report.
+
+    A raw LTL project has no sentences, so no mission: its map and report (the command adds its GR(1))."""
+    if imported.formulas is not None:
+        return {imported.map_name: imported.map_text, f"{stem}.import.txt": imported.report}
     return {
         f"{stem}.spec": imported.mission,
         imported.map_name: imported.map_text,
@@ -81,12 +89,47 @@ def compile_project(
     translation = translate_project(source, read or _read_file, diagnostics, scale=scale)
     if translation is None:
         raise CompileError(diagnostics.items)
+    if translation.imported.formulas is not None:
+        return _compile_formulas(translation, translation.imported.formulas, diagnostics, stop_after)
     try:
         compilation = compile_source(translation.source, translation.read, stop_after=stop_after)
     except CompileError as error:
         raise CompileError((*diagnostics.items, *relocate(error.diagnostics, translation))) from None
     found = relocate(compilation.diagnostics, translation)
     return replace(compilation, diagnostics=(*diagnostics.items, *found))
+
+
+RAW_LTL_DUMP = "# a raw LTL project (parser: ltl) has no sentences: its formulas start at lower_to_gr1\n"
+
+
+def _compile_formulas(
+    translation: Translation, spec: LoweredSpec, diagnostics: Diagnostics, stop_after: str | None
+) -> Compilation:
+    """Compile a raw LTL project: its lowered GR(1) through the passes from encode_regions on."""
+    from compiler.pipeline import PASS_NAMES, Lowered, Unit, compilation_of, run_passes
+
+    imported = translation.imported
+    source = imported.project.source
+    virtual = Path(source.path).parent / imported.map_name
+    found = Diagnostics()
+    world = load_map(Source(str(virtual), imported.map_text), found)
+    pieces = tuple(piece.name for piece in imported.decomposition.pieces)
+    assert world is None or world.names == pieces, f"the map's regions {world.names} are not {pieces}"
+    encoding: Encoding = "binary" if imported.project.flag("use_region_bit_encoding") else "one-hot"
+    stage = Lowered(Unit(source, world), spec, encoding)
+    first = PASS_NAMES.index("lower_to_gr1")
+    dumps = (*((name, RAW_LTL_DUMP) for name in PASS_NAMES[:first]), ("lower_to_gr1", dump(spec)))
+    later: tuple[tuple[Stage, ...], tuple[tuple[str, str], ...]] = ((), ())
+    if stop_after is None or PASS_NAMES.index(stop_after) > first:
+        try:
+            later = run_passes(stage, found, translation.read, start="encode_regions", stop_after=stop_after)
+        except CompileError as error:
+            raise CompileError((*diagnostics.items, *relocate(error.diagnostics, translation))) from None
+    elif stop_after is not None:
+        dumps = dumps[: PASS_NAMES.index(stop_after) + 1]
+    compilation = compilation_of((stage, *later[0]), (*dumps, *later[1]), found, Path(source.path).stem)
+    moved = relocate(compilation.diagnostics, translation)
+    return replace(compilation, diagnostics=(*diagnostics.items, *moved))
 
 
 def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> tuple[Diagnostic, ...]:

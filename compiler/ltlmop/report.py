@@ -8,10 +8,12 @@ the sentence it became, with one line per change.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from compiler import lowered
 from compiler.ltlmop.decompose import Decomposition
+from compiler.ltlmop.ltl_spec import Formula
 from compiler.ltlmop.regions_file import RegionsFile
 from compiler.ltlmop.sections import Line
 from compiler.ltlmop.sentences import Rewrite
@@ -55,9 +57,38 @@ def write_report(
     transform: PixelTransform,
     decomposition: Decomposition,
     rewrites: Sequence[tuple[Line, Rewrite]],
-    renames: dict[str, str],
+    renames: Mapping[str, str],
 ) -> str:
     """Return the import report."""
+    out = _settings_and_map(project, regions, transform, decomposition, renames)
+    out += ["", "Sentences", "---------"]
+    changed = 0
+    for line, rewrite in rewrites:
+        if not rewrite.text:
+            continue
+        number = project.source.line_col(line.start)[0]
+        out.append(f"{number:>4}: {line.text.strip()}")
+        if rewrite.text == line.text.partition("#")[0].strip():
+            out.append("   =  (unchanged)")
+        else:
+            changed += 1
+            out.append(f"   -> {rewrite.text}")
+        out.extend(f"      * {note}" for note in rewrite.notes)
+    total = sum(1 for _, rewrite in rewrites if rewrite.text)
+    out += ["", "Verdict", "-------"]
+    out.extend(f"- {reason}" for reason in _verdict_notes(project, decomposition, rewrites))
+    out += ["", f"{total} sentences, {changed} rewritten, {total - changed} unchanged"]
+    return "\n".join(out) + "\n"
+
+
+def _settings_and_map(
+    project: Project,
+    regions: RegionsFile,
+    transform: PixelTransform,
+    decomposition: Decomposition,
+    renames: Mapping[str, str],
+) -> list[str]:
+    """Return the report's first two parts: each setting and its counterpart, then the map."""
     out: list[str] = [f"Import of the LTLMoP project {Path(project.source.path).name}", ""]
     out += ["Settings", "--------"]
     for label, props in (("Sensors", project.sensors), ("Actions", project.actions)):
@@ -120,23 +151,35 @@ def write_report(
     if decomposition.notes:
         out.append("changes:")
         out.extend(f"  - {note}" for note in decomposition.notes)
-    out += ["", "Sentences", "---------"]
-    changed = 0
-    for line, rewrite in rewrites:
-        if not rewrite.text:
-            continue
-        number = project.source.line_col(line.start)[0]
-        out.append(f"{number:>4}: {line.text.strip()}")
-        if rewrite.text == line.text.partition("#")[0].strip():
-            out.append("   =  (unchanged)")
-        else:
-            changed += 1
-            out.append(f"   -> {rewrite.text}")
-        out.extend(f"      * {note}" for note in rewrite.notes)
-    total = sum(1 for _, rewrite in rewrites if rewrite.text)
+    return out
+
+
+def write_ltl_report(
+    project: Project,
+    regions: RegionsFile,
+    transform: PixelTransform,
+    decomposition: Decomposition,
+    formulas: Sequence[Formula],
+    renames: Mapping[str, str],
+) -> str:
+    """Return the import report of a raw LTL project: each formula line beside the GR(1) it became."""
+    out = _settings_and_map(project, regions, transform, decomposition, renames)
+    out += ["", "Formulas", "--------"]
+    lines: dict[int, list[Formula]] = {}
+    for formula in formulas:
+        lines.setdefault(formula.line.start, []).append(formula)
+    for found in lines.values():
+        line = found[0].line
+        out.append(f"{project.source.line_col(line.start)[0]:>4}: {line.text.strip()}")
+        out.extend(f"   -> {f.part}: {lowered.show(f.formula)}" for f in found)
     out += ["", "Verdict", "-------"]
-    out.extend(f"- {reason}" for reason in _verdict_notes(project, decomposition, rewrites))
-    out += ["", f"{total} sentences, {changed} rewritten, {total - changed} unchanged"]
+    out.append(
+        "- robotics initial semantics and LTLMoP's bit encoding (bit0 most significant); each line is "
+        "sorted as JTLV sorts an LTLSPEC conjunct ([]<> goal, [] safety, else initial), so the same "
+        "verdict as LTLMoP with JTLV or slugs"
+    )
+    out.extend(f"- {note}" for note in _verdict_notes(project, decomposition, ())[1:])
+    out += ["", f"{len(lines)} formula lines, {len(formulas)} GR(1) conjuncts"]
     return "\n".join(out) + "\n"
 
 
