@@ -79,3 +79,60 @@ def test_example1_gives_the_thesis_formulas() -> None:
         ("safe_new_region", "Safe"),
         ("dangerous_new_region", "Dangerous"),
     ]
+
+
+def run_states(scenario_name: str) -> list[tuple[float, str, tuple[str, ...]]]:
+    """Run a thesis scenario; each state entered: time, region, outputs under Listing 4's names."""
+    from backends.solver import Realizable, solve
+    from runtime.prepare import open_scenario
+    from runtime.run import run
+
+    scenario = open_scenario(ROOT / "specs" / "thesis" / f"{scenario_name}.scenario.yaml")
+    result = solve(scenario.compilation.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.compilation.spec)
+    assert trace.end == "duration"
+    return [
+        (
+            event.t,
+            str(event.detail["region"]),
+            tuple(sorted(RENAME.get(str(o), str(o)) for o in event.detail["outputs"])),  # type: ignore[union-attr]
+        )
+        for event in trace.events
+        if event.kind == "state"
+    ]
+
+
+def test_listing4_runs_the_restaurant_scenario_as_listing3_does() -> None:
+    """Same events, same moves and the same memories at the same times; only *5's own dock memory,
+    set at the dock after the truck, is Listing 3's alone (this run does not tell the two apart)."""
+    listing3, listing4 = run_states("listing3_restaurant"), run_states("listing4_restaurant")
+    without = [
+        (t, region, tuple(o for o in outputs if o != "m_truck_loading_dock"))
+        for t, region, outputs in listing3
+    ]
+    assert without == listing4
+    dock = next(t for t, region, _ in listing4 if region == "loading_dock")
+    assert all(("m_truck_loading_dock" in outputs) == (t >= dock) for t, _, outputs in listing3)
+
+
+def test_a_mission_where_listing3_is_unrealizable_and_listing4_realizable() -> None:
+    """The truck pulls in only while the robot is at the dock and then closes it: Listing 4's memo_dock
+    is set by the visit before the truck, Listing 3's *5 memory needs one after it, which never comes."""
+    from backends.solver import Realizable, Unrealizable, solve
+
+    traps = ROOT / "specs" / "traps"
+    listing3 = compile_file(traps / "dock_closed_listing3.spec").spec
+    listing4 = compile_file(traps / "dock_closed_listing4.spec").spec
+    assert isinstance(solve(listing3), Unrealizable)
+    assert isinstance(solve(listing4), Realizable)
+    # Without *5 (line 2) Listing 3's version is realizable again: that sentence is the difference.
+    text = (traps / "dock_closed_listing3.spec").read_text()
+    without_star5 = "\n".join(
+        line for line in text.splitlines() if not line.startswith("After the first time")
+    )
+    from compiler.pipeline import compile_source
+    from compiler.source import Source
+
+    spec = compile_source(Source(str(traps / "dock_closed_listing3.spec"), without_star5 + "\n")).spec
+    assert isinstance(solve(spec), Realizable)
