@@ -7,7 +7,8 @@ stderr). For `specs/errors/Y.spec`, `golden/errors/Y.txt`: the line `exit: N`, t
 For a scenario `specs/Z.scenario.yaml`, `golden/scenarios/Z/`: every file `hindsight run --no-picture`
 writes (the trace, the first automaton, each re-synthesis's mission and automaton) and `run.txt`.
 `python -m tests.golden_update` rewrites every golden, deletes orphans and prints what changed;
-tests/test_golden.py compares.
+tests/test_golden.py compares. The LTLMoP projects' goldens (golden/ltlmop/) are rewritten too, by
+tests/test_ltlmop_golden.py's writer, which also compares them.
 """
 
 from __future__ import annotations
@@ -202,6 +203,9 @@ def update() -> list[str]:
     for path in orphans(set(expected)):
         path.unlink()
         changes.append(f"deleted: {path.relative_to(REPO)}")
+    from tests.test_ltlmop_golden import rewrite  # golden/ltlmop/ (imported here: it imports this module)
+
+    changes += rewrite()
     for directory in sorted((p for p in GOLDEN.rglob("*") if p.is_dir()), reverse=True):
         if not any(directory.iterdir()):
             shutil.rmtree(directory)

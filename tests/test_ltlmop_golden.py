@@ -4,8 +4,9 @@ compile, synth and run say; for each error project its stderr; the export of the
 In: specs/ltlmop/**. Out: golden/ltlmop/<project>/ (the mission, map and report import-ltlmop writes,
 the emitted .gr1, compile.txt with compile's exit code, stdout and stderr, and synth's verdict),
 golden/ltlmop/errors/<name>.txt, golden/ltlmop/export/firefighting/ and golden/ltlmop/run/firefighting.txt.
-A missing golden is written and its test fails; `python -m tests.test_ltlmop_golden` rewrites them all
-(until tests/golden_update.py takes these over). Every code of compiler/ltlmop/codes.py is shown by one.
+A missing golden is written and its test fails; `make golden` (tests/golden_update.py) rewrites them
+with all others, `python -m tests.test_ltlmop_golden` these alone. Every code of compiler/ltlmop/codes.py
+is shown by one.
 """
 
 from __future__ import annotations
@@ -128,23 +129,33 @@ def test_every_ltlmop_code_is_shown_by_a_fixture() -> None:
     assert shown >= set(CODES), sorted(set(CODES) - shown)
 
 
-def main() -> int:
-    """Rewrite every golden under golden/ltlmop/ and print what changed."""
+def rewrite() -> list[str]:
+    """Rewrite every golden under golden/ltlmop/, delete orphans there; return one line per change.
+
+    Nothing is written when a run crashed: the one line then says which."""
     goldens = expected()
     crashed = [str(path.relative_to(REPO)) for path, text in goldens.items() if "internal error" in text]
     if crashed:
-        print(f"a run crashed, nothing rewritten: {crashed}")
-        return 1
+        return [f"not rewritten, a run crashed: {', '.join(crashed)}"]
+    changes = []
     for path, text in sorted(goldens.items()):
         old = path.read_text(encoding="utf-8") if path.exists() else None
         if old != text:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text, encoding="utf-8")
-            print(f"{'new' if old is None else 'changed'}: {path.relative_to(REPO)}")
+            changes.append(f"{'new' if old is None else 'changed'}: {path.relative_to(REPO)}")
     for path in sorted(p for p in GOLDEN.rglob("*") if p.is_file() and p not in goldens):
         path.unlink()
-        print(f"deleted: {path.relative_to(REPO)}")
-    return 0
+        changes.append(f"deleted: {path.relative_to(REPO)}")
+    return changes
+
+
+def main() -> int:
+    """Rewrite the goldens under golden/ltlmop/ only and print what changed (`make golden` does all)."""
+    changes = rewrite()
+    for line in changes:
+        print(line)
+    return 1 if any(line.startswith("not rewritten") for line in changes) else 0
 
 
 if __name__ == "__main__":
