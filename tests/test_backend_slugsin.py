@@ -485,3 +485,88 @@ def test_random_specs_round_trip_up_to_equivalence(pool: list[gr1.Formula]) -> N
         }
     )
     assert_equivalent(spec, read_slugsin(emit_slugsin(spec), "random.slugsin"))
+
+
+# ---------------------------------------------------------------- names (issue 12, defect 6)
+
+
+@pytest.mark.parametrize(
+    ("name", "column", "says"),
+    [
+        ("a:0...3", 1, "structuredslugs' integer syntax"),
+        ("x<y>&z", 2, "cannot contain '<'"),
+        ('a"];evil[label="x', 2, "cannot contain '\"'"),
+        ("a,b", 2, "cannot contain ','"),
+        ("a:b", 2, "cannot contain ':'"),
+        ("9lives", 1, "cannot start with '9'"),
+        ("next", 1, "a word of Hindsight's GR(1) text"),
+        ("x'", 2, "cannot contain a prime"),
+    ],
+)
+def test_a_name_no_writer_can_write_back_is_refused_at_its_character(
+    name: str, column: int, says: str
+) -> None:
+    text = f"[INPUT]\n{name}\n[OUTPUT]\nq\n"
+    with pytest.raises(SlugsinError) as caught:
+        read_slugsin(text, "n.slugsin")
+    error = caught.value
+    assert (error.line, error.column, error.code.code) == (2, column, "slugsin-name")
+    shown = str(error)  # rendered as a spec's error: path:line:col, the line, a caret, code and hint
+    lines = shown.splitlines()
+    assert lines[0].startswith(f"n.slugsin:2:{column}: error: not a valid input name: ")
+    assert says in lines[0] and lines[0].endswith("[slugsin-name]")
+    assert lines[1] == f"     2 | {name}" and lines[2].index("^") == len("       | ") + column - 1
+    assert lines[3].startswith("  hint: ")
+    if name == "a:0...3":
+        assert "compileStructuredSpecToSlugsPlainSpec" in lines[3]
+
+
+def test_formula_errors_render_with_code_hint_and_caret() -> None:
+    text = "[INPUT]\nfire\n[OUTPUT]\nsiren\n[SYS_TRANS]\n| fire sirn'\n"
+    with pytest.raises(SlugsinError) as caught:
+        read_slugsin(text, "f.slugsin")
+    assert str(caught.value).splitlines() == [
+        "f.slugsin:6:8: error: unknown variable; did you mean 'siren'? [slugsin-variable]",
+        "     6 | | fire sirn'",
+        "       |        ^^^^^",
+        "  hint: every variable is declared under [INPUT] or [OUTPUT]",
+    ]
+
+
+def _writers_keep(name: str) -> None:
+    """Every writer of Hindsight writes `name` and reads it back (or, for DOT, quotes it whole)."""
+    from backends.automaton import Automaton, State
+    from backends.automaton_aut import emit_aut, read_aut
+    from backends.automaton_dot import emit_automaton_dot
+    from backends.automaton_json import emit_automaton_json, read_automaton_json
+    from backends.gr1_text import emit_gr1, read_gr1
+
+    spec = read_slugsin(f"[INPUT]\n{name}\n[OUTPUT]\nq\n[SYS_TRANS]\n| ! {name} q'\n", "n.slugsin")
+    assert [v.name for v in read_gr1(emit_gr1(spec), "n.gr1").variables] == [name, "q"]
+    states = (State(0, (False, True), 0, (1,)), State(1, (True, True), 0, (0,)))
+    automaton = Automaton((name,), ("q",), ("true",), (0,), states)
+    assert read_aut(emit_aut(automaton), [name]).variables == (name, "q")
+    assert read_automaton_json(emit_automaton_json(automaton, spec)).variables == (name, "q")
+    dot = emit_automaton_dot(automaton, spec)
+    assert name in dot and all(line.count('"') % 2 == 0 for line in dot.splitlines())
+
+
+@pytest.mark.parametrize("name", ["x@0.0.3", "y5@0.0.14", "_a.b", "Fire_2", "e@1"])
+def test_names_slugs_writes_go_through_every_writer(name: str) -> None:
+    _writers_keep(name)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.text(st.characters(codec="utf-8", exclude_categories=("Cs",)), min_size=1, max_size=12))
+def test_a_declared_name_is_refused_where_it_is_or_every_writer_keeps_it(word: str) -> None:
+    token = word.split()[0] if word.split() else ""
+    if not token or token.startswith(("[", "#")) or token == "q":
+        return
+    try:
+        read_slugsin(f"[INPUT]\n{token}\n[OUTPUT]\nq\n", "n.slugsin")
+    except SlugsinError as error:
+        assert error.line == 2 and 1 <= error.column <= len(token), str(error)
+        assert error.code.code in ("slugsin-name", "slugsin-syntax")
+        assert "\n     2 | " in str(error) and "^" in str(error)
+        return
+    _writers_keep(token)

@@ -111,12 +111,14 @@ def test_a_spec_that_is_a_device_is_refused(tmp_path: Path) -> None:
     "sentence",
     ["Always " + " or ".join(["siren"] * 400), "Always " + "not " * 1200 + "siren"],
 )
-def test_a_sentence_nested_too_deep_is_a_located_error(tmp_path: Path, sentence: str) -> None:
+def test_a_sentence_nested_deep_works_or_is_a_located_error(tmp_path: Path, sentence: str) -> None:
     spec = tmp_path / "deep.spec"
     spec.write_text(f"actions: [siren]\n---\n{sentence}.\n", encoding="utf-8")
     result = _hindsight("explain", str(spec))
-    assert result.returncode == 1, result.stderr
-    assert "deep.spec:3:1: error: this sentence nests" in result.stderr and "[too-deep]" in result.stderr
+    # deep or long input either works or is refused where it is (the passes are being made iterative)
+    assert result.returncode in (0, 1) and "Traceback" not in result.stderr, result.stderr
+    if result.returncode == 1:
+        assert "deep.spec:3:1: error: this sentence nests" in result.stderr and "[too-deep]" in result.stderr
 
 
 def test_a_chain_within_the_limit_goes_through_every_backend(tmp_path: Path) -> None:
@@ -232,3 +234,118 @@ def test_an_empty_slugsin_is_an_error_and_one_without_formulas_a_warning(tmp_pat
     (tmp_path / "n.slugsin").write_text("[INPUT]\na\n[OUTPUT]\nb\n", encoding="utf-8")
     result = _hindsight("synth", str(tmp_path / "n.slugsin"), "-o", str(tmp_path / "n"))
     assert result.returncode == 0 and "warning: " in result.stderr and "has no formulas" in result.stderr
+
+
+# ---------------------------------------------------------------- defect 1: every reader, the cap itself
+
+REPO = MAPS.parent.parent
+
+
+@pytest.mark.parametrize("cap", ["lots", "0", "-1", "nan", "inf", "1e30"])
+def test_a_malformed_size_cap_is_a_usage_error_before_anything_is_read(
+    cap: str, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from hindsight.cli import main
+
+    monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", cap)
+    with pytest.raises(SystemExit) as stopped:
+        main(["compile", str(REPO / "specs" / "firefighting.spec")])
+    assert stopped.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("hindsight: error: HINDSIGHT_MAX_FILE_MB must be a number of megabytes") and (
+        "internal error" not in err
+    ), err
+
+
+@pytest.mark.parametrize(
+    "words",
+    [
+        ["run", "specs/firefighting.scenario.yaml"],
+        ["explain", "specs/firefighting.spec"],
+        ["synth", "bench/slugs/unrealizable1.slugsin"],
+        ["import-ltlmop", "specs/ltlmop/compat/compat.spec"],
+        ["verify", "x.json", "specs/firefighting.spec"],
+    ],
+)
+def test_every_command_refuses_a_malformed_cap_with_exit_2(words: list[str]) -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "hindsight", *words],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env={**os.environ, "HINDSIGHT_MAX_FILE_MB": "twelve"},
+        timeout=120,
+    )
+    assert result.returncode == 2 and "HINDSIGHT_MAX_FILE_MB" in result.stderr, result.stderr
+    assert "internal error" not in result.stderr
+
+
+def test_compile_check_reads_the_map_within_the_cap(monkeypatch: pytest.MonkeyPatch) -> None:
+    from compiler.pipeline import compile_file
+    from compiler.recheck import recheck_passes
+
+    path = REPO / "specs" / "firefighting.spec"
+    compilation = compile_file(path)
+    source = Source(str(path), path.read_text(encoding="utf-8"))
+    assert recheck_passes(source, compilation) == []
+    monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", "0.0005")  # 524 bytes: the spec's map is larger
+    assert recheck_passes(source, compilation) == [
+        "after parse: the second run reported errors the first did not"
+    ]
+
+
+def test_an_ltlmop_region_file_that_is_a_device_is_a_located_error(tmp_path: Path) -> None:
+    project = REPO / "specs" / "ltlmop" / "compat"
+    shutil.copy(project / "compat.spec", tmp_path / "compat.spec")
+    (tmp_path / "compat.regions").symlink_to("/dev/zero")
+    result = _hindsight("explain", str(tmp_path / "compat.spec"))
+    assert result.returncode == 1, result.stderr
+    assert "is a device, not a regular file [ltlmop-region-file-missing]" in result.stderr, result.stderr
+    assert f"{tmp_path / 'compat.spec'}:" in result.stderr  # located at the RegionFile line
+
+
+# ---------------------------------------------------------------- defect 7: an empty mission
+
+
+def test_a_mission_without_sentences_compiles_with_a_warning(tmp_path: Path) -> None:
+    spec = tmp_path / "e.spec"
+    spec.write_text("actions: [beep]\n---\n# nothing yet\n", encoding="utf-8")
+    result = _hindsight("compile", str(spec), "-o", str(tmp_path / "out"))
+    assert result.returncode == 0, result.stderr
+    assert f"{spec}:2:1: warning: the mission has no sentences" in result.stderr
+    assert "[empty-mission]" in result.stderr and "     2 | ---\n       | ^^^\n" in result.stderr
+
+
+def test_an_empty_spec_file_is_an_error(tmp_path: Path) -> None:
+    spec = tmp_path / "e.spec"
+    spec.write_text("", encoding="utf-8")
+    result = _hindsight("compile", str(spec), "-o", str(tmp_path / "out"))
+    assert result.returncode == 1 and f"{spec}:1:1: error:" in result.stderr, result.stderr
+    assert not (tmp_path / "out").exists()
+
+
+# ---------------------------------------------------------------- defect 8: semantics between commands
+
+
+def test_synth_of_a_compiled_slugsin_keeps_the_mission_semantics(tmp_path: Path) -> None:
+    mission = REPO / "specs" / "firefighting.spec"
+    env = {"HINDSIGHT_DOT": "none"}
+    assert _hindsight("compile", str(mission), "-o", str(tmp_path / "c"), env=env).returncode == 0
+    slugsin = tmp_path / "c" / "firefighting.slugsin"
+    result = _hindsight("synth", str(slugsin), "-o", str(tmp_path / "s"), env=env)
+    assert result.returncode == 0, result.stderr
+    assert f"hindsight synth: {slugsin}: robotics initial semantics (as its header says)\n" in result.stderr
+    verified = _hindsight("verify", str(tmp_path / "s" / "firefighting.json"), str(mission))
+    assert verified.returncode == 0 and "(robotics semantics)" in verified.stdout, verified.stdout
+    # the flag overrides the header; the result is then (rightly) not the mission's controller
+    result = _hindsight("synth", str(slugsin), "--semantics", "standard", "-o", str(tmp_path / "t"), env=env)
+    assert "standard initial semantics (as asked; the header says robotics)" in result.stderr
+    verified = _hindsight("verify", str(tmp_path / "t" / "firefighting.json"), str(mission))
+    assert verified.returncode == 1 and "built for standard initial semantics" in verified.stdout
+
+
+def test_synth_refuses_contradicting_semantics_flags(tmp_path: Path) -> None:
+    slugsin = tmp_path / "x.slugsin"
+    slugsin.write_text("[INPUT]\na\n[OUTPUT]\nb\n[SYS_TRANS]\n| ! a b'\n", encoding="utf-8")
+    result = _hindsight("synth", str(slugsin), "--sys-init-robotics", "--semantics", "standard")
+    assert result.returncode == 2 and "contradicts --semantics standard" in result.stderr
