@@ -173,7 +173,7 @@ def simulate(
         (directory / f"{name}.html").write_text(
             replay_html(scenario, trace, hook.steps, name), encoding="utf-8"
         )
-    _summarize(name, compilation, trace, hook, stdout)
+    _summarize(name, compilation, automaton, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
 
 
@@ -194,7 +194,9 @@ def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
     return False
 
 
-def _summarize(name: str, compilation: Compilation, trace: Trace, hook: Resynthesizer, out: TextIO) -> None:
+def _summarize(
+    name: str, compilation: Compilation, automaton: Automaton, trace: Trace, hook: Resynthesizer, out: TextIO
+) -> None:
     """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended."""
     states = sum(event.kind == "state" for event in trace.events)
     violations = sum(event.kind == "violation" for event in trace.events)
@@ -214,10 +216,15 @@ def _summarize(name: str, compilation: Compilation, trace: Trace, hook: Resynthe
         print(f"  {violations} environment-assumption violations (see the trace)", file=out)
     from runtime.progress import goals_met
 
-    specs = [compilation.spec, *(s.compilation.spec for s in hook.steps if s.compilation and s.automaton)]
+    done = [s for s in hook.steps if s.compilation and s.automaton]
+    specs = [compilation.spec, *(s.compilation.spec for s in done if s.compilation)]
+    automata = [automaton, *(s.automaton for s in done if s.automaton)]
     print("  goals met (times):", file=out)
-    for text, times in goals_met(trace, specs, _goal_texts):
-        print(f"    {times:4d}  {text}" if times else f"   never  {text}", file=out)
+    for tally in goals_met(trace, specs, _goal_texts, automata):
+        times = f"    {tally.met:4d}" if tally.met else "   never"
+        # an `If C then visit R` met while C was false asked nothing of the robot
+        vacuous = f" (and {tally.vacuous} vacuously: its condition was false)" if tally.vacuous else ""
+        print(f"{times}  {tally.text}{vacuous}", file=out)
 
 
 def _goal_texts(spec: gr1.Spec) -> list[str]:
