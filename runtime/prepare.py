@@ -19,7 +19,7 @@ from compiler import files, gr1, maps
 from compiler.diagnostics import CompileError, Diagnostics, did_you_mean
 from compiler.ltlmop.project import compile_project, is_ltlmop_spec
 from compiler.map_reader import check_region_name
-from compiler.pipeline import Compilation, compile_source
+from compiler.pipeline import Checked, Compilation, compile_source
 from compiler.source import Source
 from compiler.yaml_reader import YamlReader
 from runtime.scenario import (
@@ -32,6 +32,7 @@ from runtime.scenario import (
     ScenarioFile,
     ScriptedEvent,
     SensorEvent,
+    SizeClass,
     read_scenario,
     read_scenario_text,
 )
@@ -77,13 +78,18 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         return None
     spec = compilation.spec
     sensors = tuple(v.name for v in spec.variables if v.kind == "sensor")
-    hidden = _check_hidden(check, data.hidden, world, sensors)
-    driven = {h.sensor: h.region.name for h in hidden}
+    classes = _check_size_classes(check, data, sensors)
+    hidden = _check_hidden(check, data.hidden, world, sensors, classes, bool(data.size_classes))
+    driven = {c.sensor: "reports the regions of its size class" for c in classes} | {
+        h.sensor: f"reports hidden region '{h.region.name}'" for h in hidden
+    }
     start = _check_start(check, data.start, world)
     initial = {name.text: value for name, value in data.sensors if _sensor_fits(check, name, sensors, driven)}
     regions = (*world.names, *(h.region.name for h in hidden))
     events = tuple(
-        SensorEvent(event.sensor.text, event.value, event.trigger, event.hold, event.span)
+        SensorEvent(
+            event.sensor.text, event.value, event.trigger, event.hold, event.span, event.once, event.after
+        )
         for event in data.events
         if _event_fits(check, event, sensors, driven, regions)
     )
@@ -105,7 +111,14 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         events=events,
         hidden=hidden,
         diagnostics=tuple(d for d in diagnostics.items if d.severity == "warning"),
+        actions=data.actions or ("immediate" if _fastslow(compilation) else "on-arrival"),
+        size_classes=classes,
     )
+
+
+def _fastslow(compilation: Compilation) -> bool:
+    """Return whether the spec was synthesized for immediate actions (its header's `fastslow`)."""
+    return bool(getattr(compilation.stage(Checked).syntax.header, "fastslow", False))
 
 
 def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None:
@@ -170,7 +183,7 @@ def _sensor_fits(check: _Check, name: Named, sensors: Sequence[str], driven: dic
     if name.text in driven:
         check.error(
             "scenario-schema",
-            f"sensor '{name.text}' reports hidden region '{driven[name.text]}' and cannot be scripted",
+            f"sensor '{name.text}' {driven[name.text]} and cannot be scripted",
             name.span,
             "a new-region sensor is true from when its region is seen until the robot re-synthesizes",
         )
@@ -200,8 +213,61 @@ def _event_fits(
 # ---------------------------------------------------------------- hidden regions
 
 
+def _check_size_classes(check: _Check, data: ScenarioFile, sensors: Sequence[str]) -> tuple[SizeClass, ...]:
+    """Check that the size classes name sensors of the spec."""
+    classes = []
+    for name, up_to in data.size_classes:
+        if name.text not in sensors:
+            check.unknown(name, "sensor", sensors)
+        else:
+            classes.append(SizeClass(name.text, up_to))
+    return tuple(classes) if len(classes) == len(data.size_classes) else ()
+
+
+def classify(area: float, classes: Sequence[SizeClass]) -> str | None:
+    """Return the sensor of the first size class the area fits (at most its `up_to`), None if none."""
+    for size in classes:
+        if size.up_to is None or area <= size.up_to + maps.MIN_OVERLAP_AREA:
+            return size.sensor
+    return None
+
+
+def _sensor_of(
+    check: _Check, entry: HiddenEntry, classes: Sequence[SizeClass], classes_written: bool
+) -> tuple[str, float | None] | None:
+    """Return the hidden region's sensor (as written, or its size class's) and the area it was classed by."""
+    if entry.sensor is not None:
+        return entry.sensor.text, None
+    area = round(Polygon(entry.region.points).area, 6)
+    if not classes:
+        if not classes_written:  # written but wrong: reported already
+            check.error(
+                "scenario-schema",
+                f"hidden region '{entry.region.name}' has no 'sensor' and the scenario no 'size_classes'",
+                entry.region.span,
+                "add 'sensor: SENSOR', or 'size_classes:' that classify discovered regions by area",
+            )
+        return None
+    sensor = classify(area, classes)
+    if sensor is None:
+        largest = max(c.up_to for c in classes if c.up_to is not None)
+        check.error(
+            "scenario-schema",
+            f"hidden region '{entry.region.name}' ({area:g} m²) is larger than every size class"
+            f" (the largest goes up to {largest:g} m²)",
+            entry.points_span,
+            "give the last size class no 'up_to', so that it takes every larger region",
+        )
+    return (sensor, area) if sensor is not None else None
+
+
 def _check_hidden(
-    check: _Check, entries: Sequence[HiddenEntry], world: maps.Map, sensors: Sequence[str]
+    check: _Check,
+    entries: Sequence[HiddenEntry],
+    world: maps.Map,
+    sensors: Sequence[str],
+    classes: Sequence[SizeClass],
+    classes_written: bool,
 ) -> tuple[HiddenRegion, ...]:
     """Check the hidden regions' sensors, names, geometry and neighbours against the map."""
     kept = [entry for entry in entries if _names_fit(check, entry, world, sensors)]
@@ -231,14 +297,17 @@ def _check_hidden(
                 entry.points_span,
                 "add 'seen_from: [REGION, ...]', the known regions it is seen from",
             )
-        hidden.append(HiddenRegion(entry.region, entry.sensor.text, seen_from))
-    return tuple(hidden)
+        found = _sensor_of(check, entry, classes, classes_written)
+        if found is not None:
+            sensor, area = found
+            hidden.append(HiddenRegion(entry.region, sensor, seen_from, entry.opens_at, area))
+    return tuple(hidden) if len(hidden) == len(kept) else ()
 
 
 def _names_fit(check: _Check, entry: HiddenEntry, world: maps.Map, sensors: Sequence[str]) -> bool:
     """Report a hidden region's sensor that is no sensor of the spec and seen_from names not on the map."""
-    good = entry.sensor.text in sensors
-    if not good:
+    good = entry.sensor is None or entry.sensor.text in sensors
+    if entry.sensor is not None and not good:
         check.unknown(entry.sensor, "sensor", sensors)
     for name in entry.seen_from or ():
         if name.text not in world.names:

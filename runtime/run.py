@@ -1,12 +1,13 @@
 """The execution loop: a scenario, an automaton and its spec in, a `Trace` of poses and events out.
 
 LTLMoP's control loop (executeStrategy.py) at a fixed timestep: read the sensors (scripted events,
-new-region sensors of hidden regions coming into view), pick the successor with `executor.step`,
-drive towards its region until arrived, then make it the current state. When the successor asks to
-re-synthesize while a discovery is pending, the `resynthesize` hook gets a `Request` and may return
-a new spec and automaton; the run goes on from the new automaton's initial state that matches the
-current readings. Deterministic: the world is pymunk at a fixed timestep, the noise comes from the
-scenario's seed, and nothing reads a clock.
+doors that open, new-region sensors of hidden regions coming into view, one region at a time), pick
+the successor with `executor.step`, drive towards its region until arrived, then make it the current
+state. Its actions take effect on arrival, or when it is chosen with the scenario's `actions:
+immediate` (LTLMoP's fast-slow mode). When the successor asks to re-synthesize while a discovery is
+pending, the `resynthesize` hook gets a `Request` and may return a new spec and automaton; the run goes
+on from the new automaton's initial state that matches the current readings. Deterministic: the
+world is pymunk at a fixed timestep, the noise comes from the scenario's seed, nothing reads a clock.
 """
 
 from __future__ import annotations
@@ -32,7 +33,9 @@ from runtime.world import World
 EventKind = Literal[
     "state",  # the robot is in a new automaton state (the first one too)
     "sensor",  # a sensor changed
-    "discovery",  # a hidden region came into view; its new-region sensor is true until re-synthesis
+    "door",  # the door to a hidden region opened: it can be seen and entered from now on
+    "discovery",  # the new-region sensor reports a hidden region; its sensor is true until re-synthesis
+    "actions",  # immediate actions: the chosen successor's actions took effect before the robot arrived
     "resynthesis",  # the hook returned a new automaton; the hidden region is now known
     "resynthesis-requested",  # re-synthesis was asked for and there is no hook: the run stops
     "resynthesis-failed",  # the hook returned None: the run stops
@@ -91,7 +94,17 @@ class Request:
     time: float
 
 
-Resynthesize = Callable[[Request], tuple[gr1.Spec, Automaton] | None]
+@dataclass(frozen=True, slots=True)
+class Refusal:
+    """The hook's answer when the robot cannot go on: the reason in a line, the full explanation (the
+    unrealizability diagnosis, as `hindsight explain` gives it, or the rendered diagnostic)."""
+
+    reason: str
+    explanation: str = ""
+
+
+Resynthesize = Callable[[Request], tuple[gr1.Spec, Automaton] | Refusal | None]
+Progress = Callable[[float, float], None]  # (simulated seconds so far, duration)
 
 # ---------------------------------------------------------------- the loop
 
@@ -109,7 +122,10 @@ class _Run:
     fired: set[int] = field(default_factory=set)  # 'at' events that have happened
     reverts: list[tuple[float, int, str, bool]] = field(default_factory=list)  # (due, order, sensor, value)
     discovered: set[str] = field(default_factory=set)
-    pending: list[HiddenRegion] = field(default_factory=list)
+    pending: list[HiddenRegion] = field(default_factory=list)  # seen; the sensor reports pending[0]
+    reported: str | None = None  # the region the new-region sensor reports
+    opened: set[str] = field(default_factory=set)  # hidden regions whose door has opened
+    acting: tuple[str, ...] | None = None  # the actions in effect (immediate actions)
     violation: tuple[int, tuple[tuple[str, bool], ...]] | None = None
     heading: tuple[str, str, float] | None = None  # (from region, to region, since when)
     events: list[Event] = field(default_factory=list)
@@ -119,11 +135,19 @@ EPSILON = 1e-9
 
 
 def run(
-    scenario: Scenario, automaton: Automaton, spec: gr1.Spec, *, resynthesize: Resynthesize | None = None
+    scenario: Scenario,
+    automaton: Automaton,
+    spec: gr1.Spec,
+    *,
+    resynthesize: Resynthesize | None = None,
+    progress: Progress | None = None,
 ) -> Trace:
-    """Simulate the scenario with the automaton; call `resynthesize` when a discovery asks for it."""
+    """Simulate the scenario with the automaton; call `resynthesize` when a discovery asks for it.
+
+    `progress`, if given, is called with the simulated time every `sample` seconds."""
     start = motion.start_point(scenario.world.regions[scenario.world.index(scenario.start)])
-    world = World(scenario.world, [h.region for h in scenario.hidden], start)
+    closed = [h.region.name for h in scenario.hidden if h.opens_at is not None and h.opens_at > 0]
+    world = World(scenario.world, [h.region for h in scenario.hidden], start, closed=closed)
     loop = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start)
     rng = random.Random(scenario.seed)
     every = max(1, round(scenario.sample / scenario.dt))
@@ -135,6 +159,8 @@ def run(
         pose = world.pose()
         if tick % every == 0 or tick == ticks:
             poses.append((t, pose[0], pose[1]))
+            if progress is not None:
+                progress(t, scenario.duration)
         if tick == ticks:
             break
         _sense(loop, scenario, t, pose)
@@ -176,20 +202,40 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
             if event.hold is not None:
                 loop.reverts.append((t + event.hold, order, event.sensor, not event.value))
     for hidden in scenario.hidden:
+        name = hidden.region.name
+        if hidden.opens_at is not None and name not in loop.opened and t + EPSILON >= hidden.opens_at:
+            loop.opened.add(name)
+            loop.world.open_door(name)
+            if hidden.opens_at > 0:
+                _log(loop, t, "door", pose, {"region": name})
         if (
-            hidden.region.name not in loop.discovered
+            name not in loop.discovered
+            and (hidden.opens_at is None or name in loop.opened)
             and loop.place in hidden.seen_from
             and _borders_known_map(loop.world.known, hidden.region)
         ):
-            loop.discovered.add(hidden.region.name)
+            loop.discovered.add(name)
             loop.pending.append(hidden)
-            _log(loop, t, "discovery", pose, {"region": hidden.region.name, "sensor": hidden.sensor})
-    for sensor in sorted({h.sensor for h in scenario.hidden}):
-        loop.readings[sensor] = any(p.sensor == sensor for p in loop.pending)
+    _report(loop, t, pose)
+    for sensor in sorted({h.sensor for h in scenario.hidden} | {c.sensor for c in scenario.size_classes}):
+        loop.readings[sensor] = bool(loop.pending) and loop.pending[0].sensor == sensor
         causes.setdefault(sensor, "discovery")
     for name, value in loop.readings.items():
         if before.get(name) != value:
             _log(loop, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
+
+
+def _report(loop: _Run, t: float, pose: tuple[float, float]) -> None:
+    """Let the new-region sensor report the first region seen and not yet added (one at a time, so
+    that two rooms seen together raise their sensors one after the other)."""
+    if not loop.pending or loop.pending[0].region.name == loop.reported:
+        return
+    hidden = loop.pending[0]
+    loop.reported = hidden.region.name
+    detail: dict[str, Detail] = {"region": hidden.region.name, "sensor": hidden.sensor}
+    if hidden.area is not None:
+        detail["area"] = hidden.area
+    _log(loop, t, "discovery", pose, detail)
 
 
 def patience(world: maps.Map, here: str, there: str, speed: float) -> float:
@@ -222,11 +268,20 @@ def _fires(
             loop.fired.add(order)
             return True
         case Entering(region):
-            return entered == region
+            return _armed(event, order, loop, t, entered == region)
         case Leaving(region):
-            return left == region
+            return _armed(event, order, loop, t, left == region)
         case _:
             assert_never(event.trigger)
+
+
+def _armed(event: SensorEvent, order: int, loop: _Run, t: float, happened: bool) -> bool:
+    """Return whether an on_entering/on_leaving event fires: it happened, after `after`, not spent."""
+    if not happened or t + EPSILON < event.after or (event.once and order in loop.fired):
+        return False
+    if event.once:
+        loop.fired.add(order)
+    return True
 
 
 def _describe(event: SensorEvent) -> str:
@@ -261,6 +316,8 @@ def _decide(
     here, there = region_of(loop.spec, loop.automaton, current), region_of(loop.spec, loop.automaton, target)
     known = loop.world.known
     if there != here and not motion.arrived(known, pose, there):
+        if scenario.actions == "immediate":  # LTLMoP's fast-slow: the actions switch before the motion
+            _act(loop, t, pose, target)
         if loop.heading is None or loop.heading[:2] != (here, there):
             loop.heading = (here, there, t)
         elif t - loop.heading[2] > patience(known, here, there, scenario.speed):
@@ -335,15 +392,21 @@ def _resynthesize(
     )
     discovery = Discovery(hidden.region, hidden.sensor, scenario.source)
     result = resynthesize(Request(snapshot, discovery, loop.spec, loop.world.known, t))
-    if result is None:
+    if result is None or isinstance(result, Refusal):
+        if result is not None:
+            detail["reason"] = result.reason
+            if result.explanation:
+                detail["explanation"] = result.explanation
         _log(loop, t, "resynthesis-failed", pose, detail)
         return "resynthesis failed"
     loop.spec, loop.automaton = result
     loop.world.reveal(hidden.region.name)
     loop.pending.pop(0)
-    loop.readings[hidden.sensor] = any(p.sensor == hidden.sensor for p in loop.pending)
-    if not loop.readings[hidden.sensor]:
-        _log(loop, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
+    loop.reported = (
+        None  # the sensor resets (Algorithm 2, line 1); the next region seen is reported next tick
+    )
+    loop.readings[hidden.sensor] = False
+    _log(loop, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
     _log(loop, t, "resynthesis", pose, {**detail, "states": len(loop.automaton.states)})
     readings = _with_env_memories(loop.spec, loop.automaton, None, loop.readings)
     location = {**readings, **region_bits(loop.spec, region)}
@@ -409,8 +472,23 @@ def _log(loop: _Run, t: float, kind: EventKind, pose: tuple[float, float], detai
     loop.events.append(Event(t, kind, pose[0], pose[1], detail))
 
 
+def _actions(loop: _Run, state: State) -> tuple[str, ...]:
+    """Return the actions (outputs of kind action) true in a state."""
+    values = loop.automaton.valuation(state)
+    return tuple(v.name for v in loop.spec.variables if v.kind == "action" and values.get(v.name, False))
+
+
+def _act(loop: _Run, t: float, pose: tuple[float, float], target: State) -> None:
+    """Apply the chosen successor's actions now (immediate actions); log them when they change."""
+    acting = _actions(loop, target)
+    if acting != loop.acting:
+        loop.acting = acting
+        _log(loop, t, "actions", pose, {"state": target.id, "actions": acting})
+
+
 def _log_state(loop: _Run, t: float, pose: tuple[float, float]) -> None:
     assert loop.state is not None
+    loop.acting = _actions(loop, loop.state)
     values = loop.automaton.valuation(loop.state)
     bits = set(loop.spec.regions.bits) if loop.spec.regions is not None else set()
     true = tuple(name for name in loop.automaton.outputs if values[name] and name not in bits)

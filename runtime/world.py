@@ -3,8 +3,9 @@
 In: the known `Map`, the regions beyond it (hidden until revealed), the start point. Out: a world
 that takes a velocity command for one fixed timestep and reports the robot's pose and the known
 region it is in. The walls are the outer boundary of all regions, known and hidden, and the map's
-obstacles, so the robot cannot leave the world. pymunk is deterministic for the same sequence of
-calls; nothing here reads a clock or draws a random number.
+obstacles, so the robot cannot leave the world; a hidden region behind a closed door stays walled off
+until `open_door`. pymunk is deterministic for the same sequence of calls; nothing here reads a clock or
+draws a random number.
 """
 
 from __future__ import annotations
@@ -34,9 +35,12 @@ class World:
         hidden: Sequence[maps.Region],
         start: tuple[float, float],
         radius: float = ROBOT_RADIUS,
+        closed: Sequence[str] = (),
     ) -> None:
         self._known = known
         self._hidden = {region.name: region for region in hidden}
+        self._closed = set(closed)  # hidden regions behind a door that has not opened yet
+        self._walls: list[pymunk.Segment] = []
         self._space = pymunk.Space()
         self._space.iterations = 20
         self._space.collision_slop = 0.001  # pymunk's default lets shapes overlap by 0.1
@@ -54,11 +58,7 @@ class World:
         drag.max_bias = 0.0
         drag.max_force = ROBOT_MASS * 100.0  # reaches a commanded 1 m/s within one substep
         self._space.add(self._body, disc, self._control, drag)
-        for a, b in wall_segments(known, hidden):
-            wall = pymunk.Segment(self._space.static_body, a, b, 0.0)
-            wall.friction = 0.0
-            wall.elasticity = 0.0
-            self._space.add(wall)
+        self._build_walls()
         self._prepare()
 
     @property
@@ -87,10 +87,29 @@ class World:
 
     def reveal(self, name: str) -> maps.Region:
         """Add a hidden region to the known map and return it."""
+        self.open_door(name)
         region = self._hidden.pop(name)
         self._known = maps.add_region(self._known, region)
         self._prepare()
         return region
+
+    def open_door(self, name: str) -> None:
+        """Take away the wall between a hidden region and the rest of the world (it becomes reachable)."""
+        if name in self._closed:
+            self._closed.discard(name)
+            self._build_walls()
+
+    def _build_walls(self) -> None:
+        if self._walls:
+            self._space.remove(*self._walls)
+        reachable = [region for name, region in self._hidden.items() if name not in self._closed]
+        self._walls = []
+        for a, b in wall_segments(self._known, reachable):
+            wall = pymunk.Segment(self._space.static_body, a, b, 0.0)
+            wall.friction = 0.0
+            wall.elasticity = 0.0
+            self._walls.append(wall)
+        self._space.add(*self._walls)
 
     def _prepare(self) -> None:
         self._polygons: tuple[tuple[str, shapely.Geometry], ...] = tuple(

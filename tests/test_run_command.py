@@ -24,7 +24,7 @@ from compiler.source import Span
 from hindsight.cli import main
 from runtime.prepare import open_scenario
 from runtime.resynthesizer import Resynthesizer
-from runtime.run import Request, run
+from runtime.run import Refusal, Request, run
 
 ROOT = Path(__file__).resolve().parent.parent
 RESCUE = ROOT / "specs" / "search_and_rescue.scenario.yaml"
@@ -195,7 +195,7 @@ def test_a_region_beyond_a_hidden_one_is_seen_once_that_one_is_known(
 
 
 def test_the_hook_refuses_a_region_that_cannot_join_the_map() -> None:
-    """Called directly with a region bordering nothing known, the hook says why and returns None."""
+    """Called directly with a region bordering nothing known, the hook says why (a `Refusal`)."""
     scenario = open_scenario(RESCUE)
     spec = scenario.compilation.spec
     result = solve(spec)
@@ -205,29 +205,30 @@ def test_the_hook_refuses_a_region_that_cannot_join_the_map() -> None:
     outputs = {name: False for name in result.automaton.outputs if not name.startswith("bit")}
     snapshot = Snapshot(region="r2", outputs=outputs, sensors={name: False for name in spec.inputs}, goal=0)
     discovery = Discovery(far, "safe_new_region", scenario.source)
-    assert hook(Request(snapshot, discovery, spec, scenario.world, 3.0)) is None
+    refusal = hook(Request(snapshot, discovery, spec, scenario.world, 3.0))
+    assert isinstance(refusal, Refusal) and "[isolated-region]" in refusal.explanation
     (step,) = hook.steps
     assert step.automaton is None and step.failure is not None and "[isolated-region]" in step.failure
     assert hook.compilation is scenario.compilation  # the mission is unchanged
 
 
-def test_the_classroom_assistant_finds_an_office_then_a_classroom(tmp_path: Path) -> None:
-    """Thesis Example 2 (Listing 2): each discovery joins its group and becomes the first goal."""
+def test_the_classroom_assistant_files_each_new_room_by_its_size(tmp_path: Path) -> None:
+    """Thesis Example 2 (Listing 2): each discovery joins its size class's group, the first goal."""
     scenario = ROOT / "specs" / "thesis" / "listing2_classroom.scenario.yaml"
     stdout = io.StringIO()
     with contextlib.redirect_stdout(stdout):
         assert main(["run", str(scenario), "-o", str(tmp_path / "out"), "--no-picture"]) == 0
     lines = stdout.getvalue().splitlines()
     found = [k for k, line in enumerate(lines) if ": found " in line]
-    assert [lines[k].split(": found ")[1].split(" ")[0] for k in found] == ["office2", "classroom3"]
-    assert lines[found[0] + 1].endswith("(all Offices = office2)")
-    assert lines[found[1] + 1].endswith("(all Classrooms = classroom3)")
-    step2 = read_gr1((tmp_path / "out" / "listing2_classroom.step2.gr1").read_text(), "step2.gr1")
-    assert dict(step2.groups) == {
-        "Classrooms": ("classroom1", "classroom3"),
-        "Offices": ("office1", "office2"),
+    assert [lines[k].split(": found ")[1].split(" ")[0] for k in found] == ["new1", "new2", "new3", "new4"]
+    assert lines[found[0] + 1].endswith("(all Classrooms = new1)")
+    assert lines[found[2] + 1].endswith("(all Offices = new3)")
+    step4 = read_gr1((tmp_path / "out" / "listing2_classroom.step4.gr1").read_text(), "step4.gr1")
+    assert dict(step4.groups) == {
+        "Classrooms": ("classroom1", "new1", "new2"),
+        "Offices": ("office1", "new3", "new4"),
     }
-    for step in (1, 2):
+    for step in (1, 2, 3, 4):
         automaton = read_automaton_json(
             (tmp_path / "out" / f"listing2_classroom.step{step}.json").read_text()
         )
