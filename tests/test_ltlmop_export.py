@@ -15,7 +15,12 @@ from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source
 
 REPO = Path(__file__).resolve().parent.parent
-PROJECTS = ["firefighting", "gaps", "walls", "topology", "compat", "locatives", "groups", "customs"]
+# Every fixture with sentences (a raw LTL project, parser: ltl, has no mission to export).
+PROJECTS = sorted(
+    spec.parent.name
+    for spec in (REPO / "specs" / "ltlmop").glob("*/*.spec")
+    if spec.parent.name != "errors" and not re.search(r"^parser:\s*ltl\s*$", spec.read_text(), re.MULTILINE)
+)
 
 
 def import_into(spec: Path, directory: Path) -> dict[str, str]:
@@ -51,6 +56,11 @@ def test_import_export_import_gives_the_same_mission(name: str, tmp_path: Path) 
     assert without_comments(second[f"{name}.map.yaml"]) == without_comments(first[f"{name}.map.yaml"])
     again = compile_file(tmp_path / "second" / f"{name}.spec")
     assert again.spec.part("sys_safety") == compilation.spec.part("sys_safety")
+
+
+def test_every_fixture_with_sentences_takes_the_round_trip() -> None:
+    fixtures = {p.parent.name for p in (REPO / "specs" / "ltlmop").glob("*/*.spec")} - {"errors"}
+    assert fixtures - set(PROJECTS) == {"raw_ltl", "raw_ltl_unreal"}
 
 
 def test_the_exported_regions_are_ltlmop_json_with_transitions(tmp_path: Path) -> None:

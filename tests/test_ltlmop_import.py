@@ -37,6 +37,8 @@ VERDICTS = {
     "conflict_unreal/conflict_unreal.spec": "unrealizable",
     "raw_ltl/raw_ltl.spec": "realizable",
     "raw_ltl_unreal/raw_ltl_unreal.spec": "unrealizable",
+    "options/options.spec": "realizable",
+    "nonconvex/nonconvex.spec": "realizable",
 }
 
 
@@ -70,6 +72,39 @@ def test_every_fixture_compiles_and_gets_ltlmops_verdict(name: str) -> None:
     compilation = compiled(name)
     assert compilation.spec.initial == "robotics"
     assert verdict(compilation.spec) == VERDICTS[name]
+
+
+def test_each_compile_option_of_the_options_fixture_has_its_counterpart_in_the_report() -> None:
+    translation, diagnostics = translate("options/options.spec")
+    assert translation is not None, render_all(diagnostics.items)
+    report = translation.imported.report
+    assert "fastslow: True -> run time: actions switch before the motion" in report
+    assert "`actions: immediate`" in report and "falls back to the plain game" in report
+    assert "symbolic: True -> NO COUNTERPART: no .bdd strategy file" in report
+    assert "synthesizer: slugs -> Hindsight's own GR(1) solver" in report
+    assert "slugs --sysInitRoboticsSemantics" in report
+    assert "use_region_bit_encoding: False -> encoding: one-hot" in report
+    assert "encoding: one-hot" in translation.source.text.splitlines()[0]
+    assert "NO COUNTERPART: an option Hindsight does not know" not in report
+
+
+def test_fastslow_does_not_change_the_verdict_of_a_project_the_plain_game_wins() -> None:
+    """JTLV falls back to the plain game when the fast/slow one fails: a plain win is LTLMoP's verdict."""
+    text = read_file(FIXTURES / "options/options.spec")
+    assert verdict(
+        compiled("options/options.spec", text.replace("fastslow: True", "fastslow: False")).spec
+    ) == (verdict(compiled("options/options.spec").spec))
+
+
+def test_a_non_convex_region_is_kept_whole_without_convexify_and_cut_with_it() -> None:
+    whole = compiled("nonconvex/nonconvex.spec")
+    assert [d.code for d in whole.diagnostics] == ["nonconvex-region"]
+    assert whole.unit.world is not None and "hall" in whole.unit.world.names
+    text = read_file(FIXTURES / "nonconvex/nonconvex.spec").replace("convexify: False", "convexify: True")
+    cut = compiled("nonconvex/nonconvex.spec", text)
+    assert cut.unit.world is not None and "hall" not in cut.unit.world.names
+    assert not [d for d in cut.diagnostics if d.code == "nonconvex-region"]
+    assert verdict(cut.spec) == verdict(whole.spec) == "realizable"
 
 
 def test_gaps_need_the_free_space_without_it_the_goals_are_unreachable() -> None:
@@ -155,9 +190,7 @@ def test_a_syntax_error_is_reported_on_the_line_of_the_ltlmop_file() -> None:
     with pytest.raises(AssertionError) as raised:
         compiled("customs/customs.spec", text)
     line = text.splitlines().index("Visit dock dock") + 1
-    assert str(raised.value).startswith(
-        f"specs/ltlmop/customs/customs.spec:{line}:12: error:"
-    )
+    assert str(raised.value).startswith(f"specs/ltlmop/customs/customs.spec:{line}:12: error:")
 
 
 def test_slurp_projects_get_not_supported_at_the_parser_option() -> None:

@@ -29,20 +29,26 @@ _OPTION_MEANING: dict[tuple[str, str], str] = {
     ("use_region_bit_encoding", "true"): "encoding: binary (bit0 the most significant bit, as LTLMoP)",
     ("use_region_bit_encoding", "false"): "encoding: one-hot (one variable per region, mutual exclusion)",
     ("fastslow", "false"): "nothing to do (actions and motion change in the same step)",
-    ("fastslow", "true"): "NO COUNTERPART: Hindsight synthesizes without the fast/slow split "
-    "(JTLV's --fastslow); realizable without it implies realizable with it, not the other way",
+    ("fastslow", "true"): "run time: actions switch before the motion, as `hindsight run` does with the "
+    "scenario key `actions: immediate` (set it in the scenario); synthesis: the plain game, without "
+    "JTLV's --fastslow split (JTLV falls back to the plain game when the split fails, so a realizable "
+    "verdict here is LTLMoP's too)",
     ("symbolic", "false"): "the explicit automaton (our .json and LTLMoP's .aut)",
-    ("symbolic", "true"): "NO COUNTERPART: no .bdd strategy file; Hindsight writes the explicit automaton",
+    ("symbolic", "true"): "NO COUNTERPART: no .bdd strategy file (JTLV's DDDMP dump); Hindsight solves "
+    "symbolically too (BDDs) and writes the explicit automaton (.json, and LTLMoP's .aut)",
     ("parser", "structured"): "dialect: classic (LTLMoP's structured English)",
+    ("parser", "ltl"): "raw LTL: each formula becomes GR(1) as JTLV sorts it ([]<> goal, [] safety, else "
+    "initial); there are no sentences, so no mission: the GR(1) is written as .gr1",
 }
 
 
 def _option_meaning(key: str, value: str) -> str:
     lowered = value.strip().lower()
     if key == "synthesizer":
+        flag = " and slugs --sysInitRoboticsSemantics" if lowered == "slugs" else ""
         return (
             f"Hindsight's own GR(1) solver instead of {value}, with robotics initial semantics "
-            "(initial: robotics, as LTLMoP and slugs --sysInitRoboticsSemantics)"
+            f"(initial: robotics, as LTLMoP{flag}: every state both inits allow must be winning)"
         )
     if (key, lowered) in _OPTION_MEANING:
         return _OPTION_MEANING[(key, lowered)]
@@ -193,8 +199,9 @@ def _verdict_notes(
     ]
     if project.flag("fastslow"):
         notes.append(
-            "fastslow is on: LTLMoP synthesizes with the fast/slow split, Hindsight without it; where "
-            "Hindsight says unrealizable LTLMoP may say realizable"
+            "fastslow is on: JTLV tries the fast/slow game first and falls back to the plain one, which "
+            "Hindsight solves; realizable here is realizable in LTLMoP, and an unrealizable verdict is "
+            "LTLMoP's unless its fast/slow game alone is won"
         )
     periods = [line for line, rewrite in rewrites if rewrite.text.rstrip().endswith(".")]
     if periods:
