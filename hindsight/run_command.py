@@ -154,7 +154,16 @@ def simulate(
     compilation = scenario.compilation
     spec = compilation.spec
     hook = Resynthesizer(compilation, scenario.source, limits=limits)
-    trace = run_scenario(scenario, automaton, spec, resynthesize=hook)
+    status = None
+    if sys.stderr.isatty():  # a long run shows how far it is (hindsight/run_progress.py)
+        from hindsight.run_progress import RunStatus
+
+        status = RunStatus(name=name)
+    try:
+        trace = run_scenario(scenario, automaton, spec, resynthesize=hook, progress=status)
+    finally:
+        if status is not None:
+            status.close()
     (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
     (directory / f"{name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
     done = [step for step in hook.steps if step.automaton is not None]
@@ -208,6 +217,8 @@ def _summarize(
         head = f"  {step.time:g} s: found {step.region} ({step.sensor})"
         if step.automaton is None or step.compilation is None:
             print(f"{head}: re-synthesis failed: {step.failure}", file=out)
+            for line in (step.explanation or "").splitlines():  # the core and the play-out, in full
+                print(f"    {line}" if line else "", file=out)
             continue
         print(f"{head}: re-synthesized, {len(step.automaton.states)} states; the goals now:", file=out)
         for number, goal in enumerate(_goal_texts(step.compilation.spec)):
