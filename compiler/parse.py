@@ -15,9 +15,10 @@ from importlib import resources
 from typing import Any, Literal
 
 import lark
-from lark import Token, Transformer, v_args
+from lark import Token, Transformer_NonRecursive, v_args
 
 from compiler import syntax as s
+from compiler import walk
 from compiler.diagnostics import Diagnostics, did_you_mean
 from compiler.header import read_header
 from compiler.names import RESERVED, RESYNTHESIZE
@@ -112,34 +113,26 @@ def _parse_sentences(source: Source, body_start: int, diagnostics: Diagnostics) 
         except lark.exceptions.UnexpectedInput as error:
             _report_syntax_error(source, chunk.start, text, error, diagnostics)
             continue
-        depth = _depth(tree)
+        body = walk.map_body(_Build(chunk.start).transform(tree), walk.balance_chains, walk.balance_chains)
+        depth = max((walk.depth(expr) for expr in walk.body_exprs(body)), default=0)
         if depth > MAX_NESTING:
             diagnostics.error(
                 "too-deep",
                 f"this sentence nests {depth} levels deep; Hindsight reads at most {MAX_NESTING}",
                 source,
                 Span(chunk.start, end),
-                "each 'not', parenthesis and each term of an 'and'/'or' chain is one level: "
-                "split the sentence, or name a part with a Group or a custom proposition",
+                "each 'not', each operator inside parentheses and each phrase is one level (a long "
+                "'and'/'or' chain is not): split the sentence, or name a part with a custom proposition",
             )
             continue
-        body = _Build(chunk.start).transform(tree)
         sentences.append(s.Sentence(len(sentences), words, body, Span(chunk.start, end)))
     return sentences
 
 
-MAX_NESTING = 200  # levels of a sentence's parse tree (docs/language.md); the passes recurse over it
-
-
-def _depth(tree: lark.Tree[Token]) -> int:
-    """The depth of a parse tree, measured without recursion (a sentence may be nested very deep)."""
-    deepest = 0
-    stack: list[tuple[lark.Tree[Token], int]] = [(tree, 1)]
-    while stack:
-        node, level = stack.pop()
-        deepest = max(deepest, level)
-        stack.extend((child, level + 1) for child in node.children if isinstance(child, lark.Tree))
-    return deepest
+# Levels of a sentence's expressions (docs/language.md); the passes recurse over them. The tree is built
+# without recursion and long and/or chains are balanced first (walk.balance_chains), so only real
+# nesting counts.
+MAX_NESTING = 200
 
 
 def _blank_comments(text: str) -> str:
@@ -269,7 +262,7 @@ def _phrase_parts(text: str) -> tuple[s.PhraseKind, s.Tense, bool]:
     return kind, ("past" if past else "present"), negated
 
 
-class _Build(Transformer[Token, Any]):
+class _Build(Transformer_NonRecursive[Token, Any]):
     """Turn lark's tree into syntax nodes, with spans shifted to file offsets.
 
     Keywords are `_`-terminals, which lark leaves out of the tree, so each method receives exactly the

@@ -9,10 +9,12 @@ rest to `map_children`, and mypy checks that what the pass removes is gone from 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar, overload
 
 from compiler import syntax as s
+from compiler.source import Span
+from compiler.syntax import NO_SPAN
 
 A = TypeVar("A")
 B = TypeVar("B")
@@ -34,17 +36,113 @@ def children(expr: s.Expr) -> tuple[s.Expr, ...]:
 
 
 def preorder(expr: s.Expr) -> Iterator[s.Expr]:
-    """Yield an expression, then its sub-expressions, depth first, left to right."""
-    yield expr
-    for child in children(expr):
-        yield from preorder(child)
+    """Yield an expression, then its sub-expressions, depth first, left to right (without recursion)."""
+    stack = [expr]
+    while stack:
+        node = stack.pop()
+        yield node
+        stack.extend(reversed(children(node)))
 
 
 def postorder(expr: s.Expr) -> Iterator[s.Expr]:
     """Yield the sub-expressions of an expression depth first, left to right, each before its parent."""
-    for child in children(expr):
-        yield from postorder(child)
-    yield expr
+    stack: list[tuple[s.Expr, bool]] = [(expr, False)]
+    while stack:
+        node, expanded = stack.pop()
+        if expanded:
+            yield node
+            continue
+        stack.append((node, True))
+        stack.extend((child, False) for child in reversed(children(node)))
+
+
+def depth(expr: s.Expr) -> int:
+    """Return how many levels an expression nests (a name is 1), measured without recursion."""
+    deepest = 0
+    stack = [(expr, 1)]
+    while stack:
+        node, level = stack.pop()
+        deepest = max(deepest, level)
+        stack.extend((child, level + 1) for child in children(node))
+    return deepest
+
+
+# ---------------------------------------------------------------- long and/or chains
+
+# A chain of more `and`s or `or`s than this is rebuilt as a balanced tree, so that it nests about
+# log2(n) levels instead of n and every later pass may recurse over it; a shorter chain keeps the
+# left-nested shape the parser gives (so its dumps and goldens stay as they are).
+CHAIN_LIMIT = 64
+
+
+def balanced(join: Callable[[A, A, Span], A], operands: Sequence[A], span: Span | None = None) -> A:
+    """Join operands with `join` (s.And or s.Or): left-nested up to CHAIN_LIMIT, balanced beyond.
+
+    `span` is the span of every node made; by default a node spans its two operands.
+    """
+    assert operands, "a chain has at least one operand"
+    if len(operands) <= CHAIN_LIMIT:
+        result = operands[0]
+        for operand in operands[1:]:
+            result = join(result, operand, span or _joined(result, operand))
+        return result
+    level = list(operands)
+    while len(level) > 1:
+        paired = [
+            join(level[i], level[i + 1], span or _joined(level[i], level[i + 1]))
+            for i in range(0, len(level) - 1, 2)
+        ]
+        if len(level) % 2:
+            paired.append(level[-1])
+        level = paired
+    return level[0]
+
+
+def _joined(left: object, right: object) -> Span:
+    first, last = getattr(left, "span", NO_SPAN), getattr(right, "span", NO_SPAN)
+    return Span(min(first.start, last.start), max(first.end, last.end))
+
+
+def balance_chains(expr: s.Expr) -> s.Expr:
+    """Rebuild every `and`/`or` chain longer than CHAIN_LIMIT as a balanced tree, without recursion.
+
+    A chain is what the parser nests to the left: `a or b or c` is Or(Or(a, b), c). Shorter chains,
+    and chains in parentheses on the right, keep their shape.
+    """
+    done: dict[int, s.Expr] = {}
+    stack: list[tuple[s.Expr, bool]] = [(expr, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in done:
+            continue
+        spine = _left_spine(node)
+        if not ready:
+            stack.append((node, True))
+            below = spine if len(spine) > CHAIN_LIMIT else children(node)
+            stack.extend((child, False) for child in below if id(child) not in done)
+            continue
+        if len(spine) > CHAIN_LIMIT and isinstance(node, s.And | s.Or):
+            join: Callable[[s.Expr, s.Expr, Span], s.Expr] = s.And if isinstance(node, s.And) else s.Or
+            done[id(node)] = balanced(join, [done[id(operand)] for operand in spine])
+        else:
+            done[id(node)] = map_children(node, lambda child: done[id(child)])
+    return done[id(expr)]
+
+
+def _left_spine(node: s.Expr) -> list[s.Expr]:
+    """Return the operands of the left-nested chain of `node`'s connective, left to right.
+
+    Only the operands are listed; a node that is no `and`/`or` is its own one-operand chain.
+    """
+    if not isinstance(node, s.And | s.Or):
+        return [node]
+    join = type(node)
+    rights: list[s.Expr] = []
+    current: s.Expr = node
+    while isinstance(current, join):
+        rights.append(current.right)
+        current = current.left
+    return [current, *reversed(rights)]
 
 
 @overload
