@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import itertools
 import json
 import math
@@ -18,6 +20,8 @@ from compiler import gr1, map_reader, maps
 from compiler.diagnostics import CompileError, Diagnostics, render_all
 from compiler.pipeline import compile_file, compile_source
 from compiler.source import Source, Span
+from hindsight.cli import main
+from hindsight.run_progress import RunStatus
 from runtime import motion
 from runtime.picture import draw_run
 from runtime.prepare import open_scenario
@@ -476,3 +480,111 @@ def test_a_start_the_automaton_does_not_allow_ends_the_run_at_once(tmp_path: Pat
     trace = run(scenario, result.automaton, scenario.spec)
     assert [e.kind for e in trace.events] == ["no-initial-state", "end"] and trace.end == "no initial state"
     assert trace.ticks == 0 and trace.poses == ((0.0, 8.0, 1.5),)
+
+
+# ---------------------------------------------------------------- issue 11 and 12: limits, classes, doors
+
+CORRIDOR = """regions:
+  - name: r0
+    points: [[0, 0], [4, 0], [4, 2], [0, 2]]
+  - name: r1
+    points: [[4, 0], [8, 0], [8, 2], [4, 2]]
+  - name: r2
+    points: [[0, 2], [2, 2], [2, 4], [0, 4]]
+"""
+DEAD_END = """map: corridor.map.yaml
+sensors: [newRoom]
+dialect: classic
+---
+Group Targets is r1
+Robot starts in r0
+Always not r2
+If you are sensing newRoom then do re-synthesize and add to Targets
+If you are sensing newRoom then stay
+If you are not sensing newRoom then do not re-synthesize
+If you are not sensing newRoom and you are not activating re-synthesize then visit all Targets
+"""
+
+
+def test_a_duration_beyond_the_maximum_is_a_located_error(tmp_path: Path) -> None:
+    text = _scenario_errors(tmp_path, f"spec: {FIREFIGHTING}\nstart: porch\nduration: 1e9\n")
+    assert (
+        "bad.scenario.yaml:3:11: error: 'duration' must be a positive number of seconds, at most 86400"
+        in text
+    )
+    text = _scenario_errors(tmp_path, f"spec: {FIREFIGHTING}\nstart: porch\nduration: 86400\ndt: 0.01\n")
+    assert "'duration' / 'dt' is 8.64e+06 timesteps, more than 1,000,000" in text
+
+
+def test_a_hidden_region_without_a_sensor_needs_size_classes_that_fit_it(tmp_path: Path) -> None:
+    example1 = (ROOT / "specs/thesis/example1_search_and_rescue.spec").as_posix()
+    room = "hidden:\n  - {name: safe1, points: [[-2, 5], [0, 5], [0, 8], [-2, 8]], seen_from: [r0]}\n"
+    text = _scenario_errors(tmp_path, f"spec: {example1}\nstart: r0\nduration: 10\n{room}")
+    assert "hidden region 'safe1' has no 'sensor' and the scenario no 'size_classes'" in text
+    small = "size_classes:\n  - {sensor: safe_new_region, up_to: 5}\n"
+    text = _scenario_errors(tmp_path, f"spec: {example1}\nstart: r0\nduration: 10\n{small}{room}")
+    assert (
+        "hidden region 'safe1' (6 m²) is larger than every size class (the largest goes up to 5 m²)" in text
+    )
+    backwards = "size_classes:\n  - {sensor: safe_new_region}\n  - {sensor: dangerous_new_region, up_to: 4}\n"
+    text = _scenario_errors(tmp_path, f"spec: {example1}\nstart: r0\nduration: 10\n{backwards}{room}")
+    assert "the size classes must go from small to large" in text
+
+
+def test_an_unrealizable_resynthesis_stops_the_run_with_the_full_explanation(tmp_path: Path) -> None:
+    """The new room lies beyond r2, which the robot must avoid: the trace and summary say why in full."""
+    (tmp_path / "corridor.map.yaml").write_text(CORRIDOR, encoding="utf-8")
+    (tmp_path / "mission.spec").write_text(DEAD_END, encoding="utf-8")
+    path = tmp_path / "attic.scenario.yaml"
+    path.write_text(
+        "spec: mission.spec\nstart: r0\nduration: 20\nhidden:\n"
+        "  - {name: attic, points: [[0, 4], [2, 4], [2, 6], [0, 6]], sensor: newRoom, seen_from: [r0]}\n",
+        encoding="utf-8",
+    )
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        assert main(["run", str(path), "-o", str(tmp_path / "out"), "--no-picture"]) == 1
+    trace = json.loads((tmp_path / "out" / "attic.trace.json").read_text(encoding="utf-8"))
+    (failed,) = [e for e in trace["events"] if e["kind"] == "resynthesis-failed"]
+    assert failed["detail"]["reason"].startswith("unrealizable")
+    explanation = failed["detail"]["explanation"]
+    assert "core: these sentences cannot all be met" in explanation
+    assert "mission.spec:7: Always not r2" in explanation
+    assert "how the environment wins:" in explanation
+    summary = stdout.getvalue()
+    assert "found attic (newRoom): re-synthesis failed: unrealizable" in summary
+    assert "    core: these sentences cannot all be met" in summary
+    assert trace["end"] == "resynthesis failed"
+
+
+def test_a_door_keeps_its_room_walled_off_and_unseen_until_it_opens(tmp_path: Path) -> None:
+    world = maps.Map(
+        Source("m", ""),
+        (maps.Region("a", ((0, 0), (2, 0), (2, 2), (0, 2)), Span(0, 0)),),
+        (),
+        ((),),
+    )
+    room = maps.Region("b", ((2, 0), (4, 0), (4, 2), (2, 2)), Span(0, 0))
+    closed = World(world, [room], (1.0, 1.0), closed=["b"])
+    for _ in range(40):
+        closed.step((1.0, 0.0), 0.1)
+    assert closed.pose()[0] <= 2.0 - 0.2 + 1e-3  # against the door
+    closed.open_door("b")
+    for _ in range(10):
+        closed.step((1.0, 0.0), 0.1)
+    assert closed.pose()[0] > 2.5  # through it
+
+
+def test_a_long_run_draws_a_progress_bar_and_takes_it_away() -> None:
+    stream = io.StringIO()
+    status = RunStatus(stream, delay=0.0, name="x")
+    for t in (0.0, 30.0, 60.0):
+        status(t, 120.0)
+    assert status.bar is not None and status.bar.n == pytest.approx(60.0)
+    status.close()
+    assert "hindsight run x" in stream.getvalue() and status.bar is None
+    quiet = io.StringIO()
+    late = RunStatus(quiet, delay=3600.0)
+    late(10.0, 120.0)
+    late.close()
+    assert quiet.getvalue() == ""  # a short run prints nothing
