@@ -2,11 +2,12 @@
 
 In: a scenario (`*.scenario.yaml`, docs/runtime.md) naming its mission. Out, written all at once into
 DIR (default `build/<scenario name>`): the trace (`NAME.trace.json`), the picture of the run
-(`NAME.png`), the automaton it started with (`NAME.json`: synthesized, or the `--automaton` given, ours
-or slugs' JSON) and, for each re-synthesis K, the rewritten mission (`NAME.stepK.gr1`) and its
-automaton (`NAME.stepK.json`); a summary on stdout. Every automaton is checked by the independent
-verifier before the robot runs it. Exit code 0 when the run lasted its duration, 1 for a wrong
-scenario or mission, an unrealizable one, an automaton that does not realize it, or a run that had to
+(`NAME.png`) and what it shows (`NAME.picture.json`), the automaton it started with (`NAME.json`:
+synthesized, or the `--automaton` given, ours or slugs' JSON) and, for each re-synthesis K, the
+rewritten mission (`NAME.stepK.gr1`) and its automaton (`NAME.stepK.json`); a summary on stdout.
+Every automaton is checked by the independent verifier before the robot runs it. Exit code 0 when
+the run lasted its duration, 1 for a wrong scenario or mission, an unrealizable one, an automaton
+that does not realize it, or a run that had to
 stop; 2 for an unreadable --automaton file.
 """
 
@@ -146,7 +147,7 @@ def simulate(
     `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
     from backends.automaton_json import emit_automaton_json
     from backends.gr1_text import emit_gr1
-    from runtime.picture import draw_run
+    from runtime.picture import draw_run, picture_to_json
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import run as run_scenario
     from runtime.run import trace_to_json
@@ -174,8 +175,16 @@ def simulate(
         (directory / f"{stem}.json").write_text(
             emit_automaton_json(step.automaton, step.compilation.spec), encoding="utf-8"
         )
-    if picture:
-        draw_run(scenario.world, scenario.hidden, trace, directory / f"{name}.png")
+    if picture:  # the PNG, and what it shows as data (NAME.picture.json, pinned by the goldens)
+        drawn = draw_run(
+            scenario.world,
+            scenario.hidden,
+            trace,
+            directory / f"{name}.png",
+            variables=spec.variables,
+            sensors=scenario.sensors,
+        )
+        (directory / f"{name}.picture.json").write_text(picture_to_json(drawn), encoding="utf-8")
     if html:  # the Studio's replay as one file (studio/export.py)
         from studio.export import replay_html
 

@@ -31,6 +31,7 @@ RESCUE = ROOT / "specs" / "search_and_rescue.scenario.yaml"
 FILES = {
     "search_and_rescue.trace.json",
     "search_and_rescue.png",
+    "search_and_rescue.picture.json",
     "search_and_rescue.json",
     "search_and_rescue.step1.gr1",
     "search_and_rescue.step1.json",
@@ -134,7 +135,7 @@ def test_runs_are_byte_identical(rescue_run: tuple[int, str, Path], tmp_path: Pa
     _, _, out = rescue_run
     again = tmp_path / "again"
     assert main(["run", str(RESCUE), "-o", str(again), "--no-picture"]) == 0
-    for name in FILES - {"search_and_rescue.png"}:
+    for name in FILES - {"search_and_rescue.png", "search_and_rescue.picture.json"}:
         assert (again / name).read_bytes() == (out / name).read_bytes(), name
 
 
