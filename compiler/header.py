@@ -17,12 +17,23 @@ from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
 from compiler.yaml_reader import YamlReader, node_span
 
-HEADER_KEYS = ("map", "sensors", "actions", "customs", "dialect", "initial", "encoding", "exploration")
+HEADER_KEYS = (
+    "map",
+    "sensors",
+    "actions",
+    "customs",
+    "dialect",
+    "initial",
+    "encoding",
+    "exploration",
+    "kinds",
+)
 CHOICES = {
     "dialect": ("memory", "classic"),
     "initial": ("robotics", "standard"),
     "encoding": ("binary", "one-hot"),
     "exploration": ("depth-first", "breadth-first"),
+    "kinds": ("strict", "lenient"),
 }
 
 
@@ -90,6 +101,7 @@ def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
         initial=values.get("initial", "robotics"),
         encoding=values.get("encoding", "binary"),
         exploration=values.get("exploration", "depth-first"),
+        kinds=values.get("kinds", "strict"),
     )
 
 

@@ -1,7 +1,7 @@
 """The surface language: a spec's header and its sentences, as written, with a span on every node.
 
     spec      = Spec(header, sentences)
-    header    = Header(map, sensors, actions, customs, dialect, initial, encoding, exploration)
+    header    = Header(map, sensors, actions, customs, dialect, initial, encoding, exploration, kinds)
     sentence  = EnvInit(expr) | RobotInit(region?, actions?) | Requirement(req)
               | IfThen(cond, req) | Unless(req, cond) | IfAndOnlyIf(req, cond)
               | SetReset(target, set, reset) | Toggle(target, trigger) | GroupDef(name, members)
@@ -9,6 +9,7 @@
     expr      = Name | Bool | Phrase(kind, tense, negated, expr) | Edge(edge, name)
               | Not(expr) | And(expr, expr) | Or(expr, expr) | Implies(expr, expr) | Iff(expr, expr)
               | Quantified(quantifier, group) | Perfect(kind, negated, expr) | AddTo(group)
+              | GroupEdit(edit, group) | Locative(kind, regions, distance)   -- removed by expand_groups
     memory    = Memory(form, cond?, req, until?)       -- thesis Table 5.1; removed by desugar_memory
 
 A `Phrase` is a tense phrase ("you are in", "you sensed", ...) governing the expression after it; a
@@ -145,6 +146,51 @@ class AddTo:
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
+@dataclass(frozen=True, slots=True)
+class GroupEdit:
+    """`add to G` as a sentence, `remove from G` (LTLMoP): the robot output `_add_to_G` / `_remove_from_G`.
+
+    LTLMoP's group editing: the output's rising edge asks the executor to change group G. expand_groups
+    makes it that output, declared as a custom proposition.
+    """
+
+    edit: Literal["add", "remove"]
+    group: Name
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+    @property
+    def output(self) -> str:
+        return f"_{'add_to' if self.edit == 'add' else 'remove_from'}_{self.group.name}"
+
+
+LocativeKind = Literal["near", "within", "between"]
+NEAR_DISTANCE = 0.5  # metres: LTLMoP's 'near' is 50 map units, 0.5 m at the importer's 0.01 m a pixel
+
+
+@dataclass(frozen=True, slots=True)
+class Locative:
+    """`near A`, `within D of A` (or `from A`), `between A and B`: the region a locative phrase names.
+
+    expand_groups makes it the map regions that reach into the locative's shape (compiler/locatives.py).
+    """
+
+    kind: LocativeKind
+    regions: tuple[Name, ...]
+    distance: float  # metres (near: NEAR_DISTANCE); 0 for between
+    span: Span = field(default=NO_SPAN, compare=False, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The derived region's name: near_A, within_2_of_A, within_0_5_of_A, between_A_and_B."""
+        if self.kind == "between":
+            return f"between_{self.regions[0].name}_and_{self.regions[1].name}"
+        if self.kind == "near":
+            return f"near_{self.regions[0].name}"
+        distance = self.distance
+        written = str(int(distance)) if distance == int(distance) else str(distance).replace(".", "_")
+        return f"within_{written}_of_{self.regions[0].name}"
+
+
 Expr: TypeAlias = Union[
     Name,
     Bool,
@@ -158,6 +204,8 @@ Expr: TypeAlias = Union[
     Quantified,
     "Perfect[Expr]",
     AddTo,
+    GroupEdit,
+    Locative,
 ]
 
 # ---------------------------------------------------------------- requirements
@@ -272,10 +320,10 @@ class Toggle(Generic[E]):
 
 @dataclass(frozen=True, slots=True)
 class GroupDef:
-    """`Group G is a, b, c`."""
+    """`Group G is a, b, c`; a member may be a locative (`Group G is near a, b`)."""
 
     name: Name
-    members: tuple[Name, ...]
+    members: tuple[Name | Locative, ...]
     span: Span = field(default=NO_SPAN, compare=False, repr=False)
 
 
@@ -347,6 +395,7 @@ Dialect = Literal["memory", "classic"]
 Initial = Literal["robotics", "standard"]
 Encoding = Literal["binary", "one-hot"]
 Exploration = Literal["depth-first", "breadth-first"]
+Kinds = Literal["strict", "lenient"]  # lenient: a phrase of the wrong kind is a warning (imported specs)
 
 
 @dataclass(frozen=True, slots=True)
@@ -359,6 +408,7 @@ class Header:
     initial: Initial = "robotics"
     encoding: Encoding = "binary"
     exploration: Exploration = "depth-first"
+    kinds: Kinds = "strict"
 
 
 @dataclass(frozen=True, slots=True)
@@ -389,6 +439,8 @@ def dump(node: object, indent: int = 0) -> str:
             lines.append(f"{pad}  {label}: [{', '.join(d.name for d in names)}]")
         for label in ("dialect", "initial", "encoding", "exploration"):
             lines.append(f"{pad}  {label}: {getattr(node, label)}")
+        if node.kinds != "strict":  # shown only when set, so the dumps of other specs stay as they were
+            lines.append(f"{pad}  kinds: {node.kinds}")
         return "\n".join(lines)
     return pad + _inline(node)
 
