@@ -4,8 +4,9 @@ In: `specs/**/*.spec` and `specs/**/*.scenario.yaml`. Out: for a spec `specs/X.s
 `<pass>.txt` (the dump after each pass), every file `hindsight compile --synth` writes (text targets and
 automaton files; never pictures, which are not drawn here) and `run.txt` (its exit code, stdout and
 stderr). For `specs/errors/Y.spec`, `golden/errors/Y.txt`: the line `exit: N`, then the exact stderr.
-For a scenario `specs/Z.scenario.yaml`, `golden/scenarios/Z/`: every file `hindsight run --no-picture`
-writes (the trace, the first automaton, each re-synthesis's mission and automaton) and `run.txt`.
+For a scenario `specs/Z.scenario.yaml`, `golden/scenarios/Z/`: every file `hindsight run` writes but
+the PNG (the trace, what the picture shows as `NAME.picture.json`, the first automaton, each
+re-synthesis's mission and automaton) and `run.txt`.
 `python -m tests.golden_update` rewrites every golden, deletes orphans and prints what changed;
 tests/test_golden.py compares. The LTLMoP projects' goldens (golden/ltlmop/) are rewritten too, by
 tests/test_ltlmop_golden.py's writer, which also compares them.
@@ -56,14 +57,15 @@ def scenario_golden_path(scenario: str) -> Path:
 
 
 def expected_scenario_files(scenario: str) -> dict[str, str]:
-    """Return the golden files of a scenario: what `hindsight run --no-picture` writes, and run.txt."""
+    """Return the golden files of a scenario: what `hindsight run` writes (the picture's data, not its
+    pixels), and run.txt."""
     with tempfile.TemporaryDirectory() as directory:
         output = Path(directory) / "out"
-        code, stdout, stderr = run_cli("run", scenario, "-o", str(output), "--no-picture")
+        code, stdout, stderr = run_cli("run", scenario, "-o", str(output))
         files = {
             path.relative_to(output).as_posix(): path.read_text(encoding="utf-8")
             for path in sorted(output.rglob("*"))
-            if path.is_file()
+            if path.is_file() and path.suffix not in PICTURES
         }
     stdout = stdout.replace(str(output), "OUT")
     files["run.txt"] = f"exit: {code}\nstdout:\n{stdout}stderr:\n{stderr}"
