@@ -3,7 +3,8 @@ compile, synth and run say; for each error project its stderr; the export of the
 
 In: specs/ltlmop/**. Out: golden/ltlmop/<project>/ (the mission, map and report import-ltlmop writes,
 the emitted .gr1, compile.txt with compile's exit code, stdout and stderr, and synth's verdict),
-golden/ltlmop/errors/<name>.txt, golden/ltlmop/export/firefighting/ and golden/ltlmop/run/firefighting.txt.
+golden/ltlmop/errors/<name>.txt, golden/ltlmop/export/firefighting/ and golden/ltlmop/run/<name>.txt for
+each <name>.run.yaml beside a project.
 A missing golden is written and its test fails; `make golden` (tests/golden_update.py) rewrites them
 with all others, `python -m tests.test_ltlmop_golden` these alone. Every code of compiler/ltlmop/codes.py
 is shown by one.
@@ -25,6 +26,7 @@ SPECS = REPO / "specs" / "ltlmop"
 GOLDEN = REPO / "golden" / "ltlmop"
 PROJECTS = sorted(p.parent.name for p in SPECS.glob("*/*.spec") if p.parent.name != "errors")
 ERRORS = sorted(p.stem for p in (SPECS / "errors").glob("*.spec"))
+RUNS = sorted(p.parent.name for p in SPECS.glob("*/*.run.yaml"))  # scenarios naming a project as it is
 
 
 def project_files(name: str) -> dict[str, str]:
@@ -63,11 +65,11 @@ def export_files() -> dict[str, str]:
         return {p.name: p.read_text(encoding="utf-8") for p in sorted(output.iterdir())}
 
 
-def run_text() -> str:
+def run_text(name: str) -> str:
     with tempfile.TemporaryDirectory() as directory:
         output = Path(directory) / "out"
         code, stdout, stderr = run_cli(
-            "run", "specs/ltlmop/firefighting/firefighting.run.yaml", "-o", str(output), "--no-picture"
+            "run", f"specs/ltlmop/{name}/{name}.run.yaml", "-o", str(output), "--no-picture"
         )
     return f"exit: {code}\nstdout:\n{stdout.replace(str(output), 'OUT')}stderr:\n{stderr}"
 
@@ -82,7 +84,8 @@ def expected() -> dict[Path, str]:
         goldens[GOLDEN / "errors" / f"{name}.txt"] = error_text(name)
     for file, text in export_files().items():
         goldens[GOLDEN / "export" / "firefighting" / file] = text
-    goldens[GOLDEN / "run" / "firefighting.txt"] = run_text()
+    for name in RUNS:
+        goldens[GOLDEN / "run" / f"{name}.txt"] = run_text(name)
     return goldens
 
 
@@ -118,8 +121,9 @@ def test_export_of_the_bundled_firefighting_matches_its_goldens() -> None:
         _compare(GOLDEN / "export" / "firefighting" / file, text)
 
 
-def test_a_run_of_the_ltlmop_project_matches_its_golden() -> None:
-    _compare(GOLDEN / "run" / "firefighting.txt", run_text())
+@pytest.mark.parametrize("name", RUNS)
+def test_a_run_of_the_ltlmop_project_matches_its_golden(name: str) -> None:
+    _compare(GOLDEN / "run" / f"{name}.txt", run_text(name))
 
 
 def test_every_ltlmop_code_is_shown_by_a_fixture() -> None:

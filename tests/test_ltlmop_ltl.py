@@ -119,7 +119,7 @@ def test_the_fixture_checks_imports_and_dumps_from_the_command_line(tmp_path: Pa
     code, stdout, _ = run_cli("compile", spec, "--dump-after", "parse")
     assert code == 0 and "has no sentences" in stdout
     code, stdout, _ = run_cli("compile", spec, "--dump-after", "lower_to_gr1")
-    assert code == 0 and "grab' <-> order' & shelf' & !carrying'" in stdout
+    assert code == 0 and "grab' <-> order' & shelf' & !carrying" in stdout
     code, stdout, stderr = run_cli("import-ltlmop", spec, "-o", str(tmp_path / "i"))
     assert code == 0, stderr
     assert sorted(p.name for p in (tmp_path / "i").iterdir()) == [
@@ -128,7 +128,7 @@ def test_the_fixture_checks_imports_and_dumps_from_the_command_line(tmp_path: Pa
         "raw_ltl.map.yaml",
     ]
     report = (tmp_path / "i" / "raw_ltl.import.txt").read_text(encoding="utf-8")
-    assert "-> sys_liveness: order -> shelf" in report
+    assert "-> sys_liveness: shelf" in report
 
 
 def test_synth_names_the_conflicting_lines_of_the_unrealizable_fixture() -> None:
@@ -149,3 +149,18 @@ def test_ltlmops_own_construct_example_compiles(tmp_path: Path) -> None:
     )
     spec = compile_text(path)
     assert len(spec.sys_liveness) == 2 and len(spec.env_init) == 0
+
+
+@pytest.mark.parametrize(
+    ("parser", "hint"),
+    [("slurp", "SLURP parsed free English"), ("nltk", "set 'parser: structured' and fix the sentences")],
+)
+def test_slurp_and_nltk_projects_are_refused_at_the_setting(tmp_path: Path, parser: str, hint: str) -> None:
+    path = project(tmp_path, "--\ns.dock\n")
+    path.write_text(
+        path.read_text(encoding="utf-8").replace("parser: ltl", f"parser: {parser}"), encoding="utf-8"
+    )
+    text = errors(path)
+    line = path.read_text(encoding="utf-8").splitlines().index(f"parser: {parser}") + 1
+    assert f"raw_ltl.spec:{line}:1: error: LTLMoP's '{parser}' parser is not supported" in text
+    assert "[ltlmop-unsupported-parser]" in text and hint in text

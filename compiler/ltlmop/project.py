@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from compiler import files
+from compiler import files, syntax
 from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from compiler.lowered import Spec as LoweredSpec
 from compiler.lowered import dump
@@ -106,7 +106,7 @@ def _compile_formulas(
     translation: Translation, spec: LoweredSpec, diagnostics: Diagnostics, stop_after: str | None
 ) -> Compilation:
     """Compile a raw LTL project: its lowered GR(1) through the passes from encode_regions on."""
-    from compiler.pipeline import PASS_NAMES, Lowered, Unit, compilation_of, run_passes
+    from compiler.pipeline import PASS_NAMES, Checked, Lowered, Parsed, Unit, compilation_of, run_passes
 
     imported = translation.imported
     source = imported.project.source
@@ -116,9 +116,18 @@ def _compile_formulas(
     pieces = tuple(piece.name for piece in imported.decomposition.pieces)
     assert world is None or world.names == pieces, f"the map's regions {world.names} are not {pieces}"
     encoding: Encoding = "binary" if imported.project.flag("use_region_bit_encoding") else "one-hot"
-    stage = Lowered(Unit(source, world), spec, encoding)
+    unit = Unit(source, world)
+    stage = Lowered(unit, spec, encoding)
+    # Its surface program is its declarations alone (the runtime reads the header of a Checked stage).
+    program = syntax.Spec(source, _header(spec, imported.map_name, encoding), ())
     first = PASS_NAMES.index("lower_to_gr1")
-    dumps = (*((name, RAW_LTL_DUMP) for name in PASS_NAMES[:first]), ("lower_to_gr1", dump(spec)))
+    dumps = (
+        ("parse", RAW_LTL_DUMP + syntax.dump(program) + "\n"),
+        ("check_names", RAW_LTL_DUMP + syntax.dump(program) + "\n"),
+        *((name, RAW_LTL_DUMP) for name in PASS_NAMES[2:first]),
+        ("lower_to_gr1", dump(spec)),
+    )
+    assert tuple(name for name, _ in dumps) == PASS_NAMES[: first + 1]
     later: tuple[tuple[Stage, ...], tuple[tuple[str, str], ...]] = ((), ())
     if stop_after is None or PASS_NAMES.index(stop_after) > first:
         try:
@@ -126,10 +135,28 @@ def _compile_formulas(
         except CompileError as error:
             raise CompileError((*diagnostics.items, *relocate(error.diagnostics, translation))) from None
     elif stop_after is not None:
-        dumps = dumps[: PASS_NAMES.index(stop_after) + 1]
-    compilation = compilation_of((stage, *later[0]), (*dumps, *later[1]), found, Path(source.path).stem)
+        dumps = dumps[: PASS_NAMES.index(stop_after) + 1]  # the stages are all kept: they are at hand
+    stages = (Parsed(unit, program), Checked(unit, program), stage, *later[0])
+    compilation = compilation_of(stages, (*dumps, *later[1]), found, Path(source.path).stem)
     moved = relocate(compilation.diagnostics, translation)
     return replace(compilation, diagnostics=(*diagnostics.items, *moved))
+
+
+def _header(spec: LoweredSpec, map_name: str, encoding: Encoding) -> syntax.Header:
+    """Return the header a raw LTL project declares: its map, sensors, actions and customs."""
+
+    def declared(*kinds: str) -> tuple[syntax.Declared, ...]:
+        return tuple(syntax.Declared(v.name) for v in spec.variables if v.kind in kinds)
+
+    return syntax.Header(
+        syntax.Declared(map_name),
+        declared("sensor"),
+        declared("action"),
+        declared("custom"),
+        dialect="classic",
+        initial=spec.initial,
+        encoding=encoding,
+    )
 
 
 def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> tuple[Diagnostic, ...]:

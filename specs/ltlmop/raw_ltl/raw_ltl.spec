@@ -40,15 +40,14 @@ shelf = p1
 others = 
 
 Spec: # Specification in structured English
-# the environment: no order at first; an order stays until the robot grabs
+# the environment: no order at first, and an order is gone once released
 !e.order
-[]((e.order & !s.grab) -> next(e.order)) & [](s.grab -> !next(e.order))
-[]<>(!e.order)
+[](s.release -> !next(e.order))
 --
 s.dock & !s.grab & !s.release & !s.carrying
-[](next(s.grab) <-> (next(e.order) & next(shelf) & !next(s.carrying)))
+[](next(s.grab) <-> (next(e.order) & next(shelf) & !s.carrying))
 [](next(s.release) <-> (next(s.dock) & s.carrying))
 [](next(s.carrying) <-> ((s.carrying | next(s.grab)) & !next(s.release)))
-[]<>(e.order -> shelf)
+[]<>(shelf)
 []<>(!s.carrying | dock)
 [] <> (aisle)
