@@ -5,10 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compiler import gr1
-from compiler.diagnostics import CompileError, render_all
+from compiler.diagnostics import CompileError, Diagnostics, render_all
+from compiler.ltlmop.ltl_spec import Names, translate_ltl
 from compiler.ltlmop.project import compile_project
+from compiler.ltlmop.sections import Line
 from compiler.source import Source
 from tests.golden_update import run_cli
 
@@ -164,3 +168,50 @@ def test_slurp_and_nltk_projects_are_refused_at_the_setting(tmp_path: Path, pars
     line = path.read_text(encoding="utf-8").splitlines().index(f"parser: {parser}") + 1
     assert f"raw_ltl.spec:{line}:1: error: LTLMoP's '{parser}' parser is not supported" in text
     assert "[ltlmop-unsupported-parser]" in text and hint in text
+
+
+# ---------------------------------------------------------------- fuzzing the formula reader
+
+TOKENS = st.sampled_from(
+    ["[]", "<>", "[]<>", "next", "(", ")", "!", "&", "|", "->", "<->", "U", "W", "TRUE", "false", "e.order",
+     "s.grab", "s.dock", "shelf", "others", "s.bit0", "nowhere", "e.grab", "$", "--", "\n"]
+)  # fmt: skip
+NAMES = Names(
+    kinds={"order": "sensor", "grab": "action", "dock": "region", "shelf": "region", "others": "region"},
+    enabled=frozenset({"order", "grab"}),
+    renames={},
+    pieces={"dock": ("dock",), "shelf": ("shelf_1", "shelf_2"), "others": ()},
+)
+VARIABLES = tuple(
+    gr1.Variable(name, kind)  # type: ignore[arg-type]
+    for name, kind in (("order", "sensor"), ("grab", "action"), ("dock", "region"), ("shelf_1", "region"))
+)
+
+
+def check_reader(tokens: list[str]) -> None:
+    """Read random token strings as a Spec section: a GR(1) spec or located diagnostics, never a traceback."""
+    text = " ".join(tokens)
+    source = Source("fuzz.spec", text)
+    lines, offset = [], 0
+    for raw in text.splitlines(keepends=True):
+        lines.append(Line(raw.rstrip("\n"), offset))
+        offset += len(raw)
+    diagnostics = Diagnostics()
+    result = translate_ltl(source, lines, NAMES, VARIABLES, diagnostics)
+    assert (result is None) == diagnostics.has_errors
+    for item in diagnostics.items:
+        assert item.span is not None and 0 <= item.span.start <= item.span.end <= len(text) + 1
+        render_all([item])
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(TOKENS, max_size=24))
+def test_the_formula_reader_never_raises(tokens: list[str]) -> None:
+    check_reader(tokens)
+
+
+@pytest.mark.fuzz
+@settings(max_examples=5000, deadline=None)
+@given(st.lists(TOKENS, max_size=40))
+def test_the_formula_reader_never_raises_fuzz(tokens: list[str]) -> None:
+    check_reader(tokens)
