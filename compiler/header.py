@@ -15,7 +15,7 @@ from compiler import syntax as s
 from compiler.diagnostics import Diagnostics, did_you_mean
 from compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from compiler.source import Source, Span
-from compiler.yaml_reader import YamlReader, node_span
+from compiler.yaml_reader import YamlReader, node_span, read_boolean
 
 HEADER_KEYS = (
     "map",
@@ -27,6 +27,7 @@ HEADER_KEYS = (
     "encoding",
     "exploration",
     "kinds",
+    "fastslow",
 )
 CHOICES = {
     "dialect": ("memory", "classic"),
@@ -102,6 +103,7 @@ def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
         encoding=values.get("encoding", "binary"),
         exploration=values.get("exploration", "depth-first"),
         kinds=values.get("kinds", "strict"),
+        fastslow=values.get("fastslow", False),
     )
 
 
@@ -113,6 +115,12 @@ def _header_value(reader: YamlReader, key: str, node: yaml.Node) -> Any:
             reader.schema("'map' must be a file name", span)
             return None
         return s.Declared(node.value, span)
+    if key == "fastslow":  # LTLMoP's compile option: synthesize for immediate actions
+        flag = read_boolean(node)
+        if flag is None:
+            reader.error("bad-setting", "'fastslow' must be true or false", span)
+            return False
+        return flag
     if key in CHOICES:
         choices = CHOICES[key]
         if not isinstance(node, yaml.ScalarNode) or node.value not in choices:

@@ -30,6 +30,7 @@ from compiler.passes.collect_resynthesis import collect_resynthesis
 from compiler.passes.desugar_memory import desugar_memory
 from compiler.passes.encode_regions import encode_regions
 from compiler.passes.expand_groups import expand_groups
+from compiler.passes.fastslow import add_intermediate_safety
 from compiler.passes.lower_to_gr1 import lower_to_gr1
 from compiler.passes.validate_gr1 import validate_gr1
 from compiler.source import Source, Span
@@ -80,6 +81,7 @@ class Lowered:
     unit: Unit
     spec: lowered.Spec
     encoding: s.Encoding  # the header's region encoding, for encode_regions
+    fastslow: bool = False  # the header's fastslow: encode_regions adds the moment before the motion
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,11 +137,14 @@ def _desugar_memory(stage: Expanded, diagnostics: Diagnostics, read: ReadFile) -
 def _lower_to_gr1(stage: Desugared, diagnostics: Diagnostics, read: ReadFile) -> Lowered:
     spec = lower_to_gr1(stage.spec, stage.unit.regions, diagnostics)
     rules = collect_resynthesis(stage.spec, diagnostics)
-    return Lowered(stage.unit, replace(spec, resynthesis=rules), stage.spec.header.encoding)
+    header = stage.spec.header
+    return Lowered(stage.unit, replace(spec, resynthesis=rules), header.encoding, header.fastslow)
 
 
 def _encode_regions(stage: Lowered, diagnostics: Diagnostics, read: ReadFile) -> Encoded:
-    return Encoded(stage.unit, encode_regions(stage.spec, stage.unit.world, stage.encoding))
+    spec = encode_regions(stage.spec, stage.unit.world, stage.encoding)
+    # immediate actions need the region bits, so their safety comes with the encoding (fastslow.py)
+    return Encoded(stage.unit, add_intermediate_safety(spec) if stage.fastslow else spec)
 
 
 def _validate_gr1(stage: Encoded, diagnostics: Diagnostics, read: ReadFile) -> Validated:

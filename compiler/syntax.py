@@ -409,6 +409,7 @@ class Header:
     encoding: Encoding = "binary"
     exploration: Exploration = "depth-first"
     kinds: Kinds = "strict"
+    fastslow: bool = False  # synthesize for immediate actions (compiler/passes/fastslow.py)
 
 
 @dataclass(frozen=True, slots=True)
