@@ -307,7 +307,7 @@ def _labels(
         step = max(height / 2, 0.1)
         # inside the region if it fits, else round its representative point
         outside = layout.around((anchor.x, anchor.y), width, height, [0.0, *(gap * metre for gap in GAPS)])
-        candidates = layout.within(polygon, width, height, step) + ((anchor.x, anchor.y), *outside)
+        candidates = (*layout.within(polygon, width, height, step), (anchor.x, anchor.y), *outside)
         wanted.append(
             (
                 text,
@@ -335,10 +335,11 @@ def _labels(
 @lru_cache(maxsize=4096)
 def _text_box(text: str, size: float) -> tuple[float, float]:
     """Return the size in points of a label's box: its text as Agg draws it, and the padding."""
-    figure = Figure(figsize=(4, 4), dpi=72)
+    figure = Figure(figsize=(4, 4), dpi=DPI)  # at the picture's resolution: hinting changes sizes
     artist = figure.text(0, 0, text, fontsize=size, family=FONT)
     extent = artist.get_window_extent()
-    return extent.width + 2 * PAD + 1.0, extent.height + 2 * PAD + 1.0
+    points = 72.0 / DPI
+    return extent.width * points + 2 * PAD + 1.0, extent.height * points + 2 * PAD + 1.0
 
 
 # ---------------------------------------------------------------- drawing
