@@ -92,6 +92,11 @@ def test_names_are_checked_against_the_project(tmp_path: Path) -> None:
     assert "'s.bit0' is a bit of LTLMoP's region encoding" in text
 
 
+def test_ltlmops_follow_macro_is_named_when_refused(tmp_path: Path) -> None:
+    text = errors(project(tmp_path, "FOLLOW_SENSOR_CONSTRAINTS\n--\ns.dock\n"))
+    assert "LTLMoP's FOLLOW_SENSOR_CONSTRAINTS macro" in text and "[ltlmop-ltl-not-gr1]" in text
+
+
 def test_a_spec_without_its_line_of_dashes_is_an_error(tmp_path: Path) -> None:
     assert "no line of dashes between the assumptions and the guarantees [ltlmop-ltl-syntax]" in errors(
         project(tmp_path, "s.dock\n[]<>(s.shelf)\n")

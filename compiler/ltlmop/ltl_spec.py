@@ -398,6 +398,14 @@ class _Translate:
                 node.span,
                 "name the regions instead (s.kitchen); the encoding's bits follow from the map",
             )
+        if written == "FOLLOW_SENSOR_CONSTRAINTS":
+            raise _Problem(
+                codes.LTL_NOT_GR1,
+                "LTLMoP's FOLLOW_SENSOR_CONSTRAINTS macro (a copy of the map's topology on sensors sbit*) "
+                "is not supported",
+                node.span,
+                "write the target's moves as assumptions over its sensors, one '[](...)' per region",
+            )
         if kind is None or kind == "group":
             known = [n for n, k in self.names.kinds.items() if k != "group"]
             raise _Problem(
