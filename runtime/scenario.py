@@ -63,7 +63,14 @@ class Leaving:
     region: str
 
 
-Trigger = At | Entering | Leaving
+@dataclass(frozen=True, slots=True)
+class Arriving:
+    """Each time the robot arrives in a region: its automaton state moves there (after the motion)."""
+
+    region: str
+
+
+Trigger = At | Entering | Leaving | Arriving
 
 
 @dataclass(frozen=True, slots=True)
@@ -215,8 +222,8 @@ _KEYS = (
     "arrival",
 )
 _REQUIRED = ("spec", "start", "duration")
-_EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "for", "once", "after")
-_TRIGGERS = ("at", "on_entering", "on_leaving")
+_EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "on_arriving", "for", "once", "after")
+_TRIGGERS = ("at", "on_entering", "on_leaving", "on_arriving")
 _HIDDEN_KEYS = ("name", "points", "sensor", "seen_from", "opens_at")
 _ACTIONS: tuple[Actions, ...] = ("on-arrival", "immediate")
 
@@ -522,7 +529,7 @@ def _read_event(reader: _Reader, node: yaml.Node) -> ScriptedEvent | None:
     once, after = False, 0.0
     for key in ("once", "after"):
         if key in keys and isinstance(trigger, At):
-            reader.schema(f"'{key}' is for 'on_entering' and 'on_leaving' events", node_span(keys[key]))
+            reader.schema(f"'{key}' is for events on the robot's moves, not 'at'", node_span(keys[key]))
             good = False
     if "once" in keys:
         flag = read_boolean(keys["once"])
@@ -539,7 +546,7 @@ def _read_event(reader: _Reader, node: yaml.Node) -> ScriptedEvent | None:
             after = found
     if not good or trigger is None or sensor is None or value is None:
         return None
-    place = next((node_span(keys[key]) for key in ("on_entering", "on_leaving") if key in keys), None)
+    place = next((node_span(keys[key]) for key in _TRIGGERS[1:] if key in keys), None)
     return ScriptedEvent(sensor, value, trigger, place, hold, node_span(node), once, after)
 
 
@@ -547,10 +554,11 @@ def _read_trigger(reader: _Reader, node: yaml.MappingNode, keys: dict[str, yaml.
     given = [key for key in _TRIGGERS if key in keys]
     if len(given) != 1:
         reader.schema(
-            "an event needs exactly one of 'at', 'on_entering', 'on_leaving'"
+            "an event needs exactly one of 'at', 'on_entering', 'on_leaving', 'on_arriving'"
             + (f" (it has {', '.join(repr(k) for k in given)})" if given else ""),
             node_span(keys[given[1]]) if len(given) > 1 else node_span(node),
-            "'at: SECONDS' for a time, 'on_entering: REGION' or 'on_leaving: REGION' for the robot's moves",
+            "'at: SECONDS' for a time, 'on_entering: REGION', 'on_leaving: REGION' or 'on_arriving: REGION'"
+            " for the robot's moves",
         )
         return None
     key = given[0]
@@ -563,6 +571,8 @@ def _read_trigger(reader: _Reader, node: yaml.MappingNode, keys: dict[str, yaml.
     name = reader.named(keys[key], f"'{key}'", "write the name of a region")
     if name is None:
         return None
+    if key == "on_arriving":
+        return Arriving(name.text)
     return Entering(name.text) if key == "on_entering" else Leaving(name.text)
 
 
