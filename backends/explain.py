@@ -2,8 +2,11 @@
 
 Each source sentence is listed with the GR(1) conjuncts it produced, grouped by part; then the
 conjuncts no sentence produced (topology, encoding, ...) grouped by origin; then the system goals
-in goal order with the sentence of each. `describe_provenance` is the one-line provenance comment
-that the other text backends write beside each conjunct.
+in goal order with the sentence of each; then warnings: a conditional goal `[]<>(C -> R)` whose
+condition C (over sensors) the environment can keep false for ever, which the robot then meets without
+doing anything (decided by the solver on the game where the robot must make C true infinitely often).
+`describe_provenance` is the one-line provenance comment that the other text backends write beside
+each conjunct.
 """
 
 from __future__ import annotations
@@ -128,7 +131,7 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
                 "note": provenance.note,
             }
         )
-    return {
+    report: dict[str, Any] = {
         "generator": f"{GENERATOR}: explanation of {spec.name or 'a GR(1) spec'}",
         "name": spec.name,
         "initial": spec.initial,
@@ -136,6 +139,92 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
         "other": others,
         "goals": goals,
     }
+    warnings = vacuous_goals(spec)
+    if warnings:  # only then, so that a report without warnings keeps its shape
+        report["warnings"] = warnings
+    return report
+
+
+# ---------------------------------------------------------------- goals the environment can void
+
+
+def vacuous_goals(spec: gr1.Spec) -> list[dict[str, Any]]:
+    """Return a warning for each goal `C -> R` whose sensor condition C the environment can keep false."""
+    sensors = {v.name for v in spec.variables if v.kind == "sensor"}
+    memories = {v.name for v in spec.variables if v.kind in _MEMORY_KINDS}
+    by_index = {sentence.index: sentence for sentence in spec.sentences}
+    warnings: list[dict[str, Any]] = []
+    for number, conjunct in enumerate(spec.sys_liveness):
+        formula = conjunct.formula
+        if not isinstance(formula, gr1.Implies):
+            continue
+        condition = formula.left
+        atoms = set(gr1.atoms(condition))
+        if not atoms or any(primed or name not in sensors for name, primed in atoms):
+            continue
+        if any(name in memories for name, _ in gr1.atoms(formula.right)):
+            continue  # `While C then R` and the "only once" forms: a memory of R met while C, as meant
+        if not _environment_can_keep_false(spec, condition):
+            continue
+        sentence = (
+            by_index.get(conjunct.provenance.sentence) if conjunct.provenance.sentence is not None else None
+        )
+        shown = gr1.show(condition)
+        warnings.append(
+            {
+                "goal": number,
+                "sentence": sentence.index + 1 if sentence else None,
+                "line": sentence.line if sentence else None,
+                "text": sentence.text if sentence else None,
+                "message": f"goal {number} is met whenever '{shown}' is false, and the environment can keep "
+                "it false for ever: then the robot never has to do anything for it",
+                "hint": _after_form(sentence.text if sentence else None),
+            }
+        )
+    return warnings
+
+
+def _environment_can_keep_false(spec: gr1.Spec, condition: gr1.Formula) -> bool:
+    """Tell whether even a robot bound by nothing cannot make `condition` true infinitely often."""
+    from dataclasses import replace
+
+    from backends.solver import Unrealizable, solve
+
+    why = gr1.Provenance("sentence", note="the condition, infinitely often")
+    game = replace(spec, sys_init=(), sys_safety=(), sys_liveness=(gr1.Conjunct(condition, why),))
+    return isinstance(solve(game, strategy=False), Unrealizable)
+
+
+# The classic condition's present tense, and the perfect tense of the memory dialect's "after each time".
+_PERFECT = (
+    (r"\b(?:you|the robot|it)\s+(?:are|is|were|was)\s+sensing\b", "you have sensed"),
+    (r"\b(?:you|the robot|it)\s+sensed\b", "you have sensed"),
+    (r"\b(?:you|the robot|it)\s+(?:are|is|were|was)\s+activating\b", "you have activated"),
+    (r"\b(?:you|the robot|it)\s+activated\b", "you have activated"),
+    (r"\b(?:you|the robot|it)\s+(?:are|is|were|was)\s+in\b", "you have visited"),
+)
+
+
+def _after_form(text: str | None) -> str:
+    """Suggest the memory dialect's rewording of `If C then visit R`: R each time C has happened."""
+    generic = (
+        "to send the robot each time the condition happens, write 'After each time you have sensed ..., "
+        "go to ...' (Table 5.1 *4, docs/memory.md)"
+    )
+    match = re.fullmatch(
+        r"\s*if\s+(.+?)\s*,?\s*then\s+(?:visit|go\s+to)\s+(.+?)\s*", one_line(text or ""), re.I
+    )
+    if match is None or re.search(r"\bnot\b|\bdid\b", match.group(1), re.I):
+        return generic
+    condition = match.group(1)
+    for pattern, perfect in _PERFECT:
+        condition = re.sub(pattern, perfect, condition, flags=re.I)
+    if "you have" not in condition:
+        condition = f"you have sensed {condition}"
+    return (
+        f"to send the robot each time it happens, write 'After each time {condition}, go to "
+        f"{match.group(2)}' (Table 5.1 *4, docs/memory.md)"
+    )
 
 
 def _parts(located: list[Located]) -> list[dict[str, Any]]:
@@ -188,6 +277,9 @@ def emit_explain(spec: gr1.Spec) -> str:
         lines.append(f"  {goal['goal']}: {goal['formula']}    <- {source}")
     if not report["goals"]:
         lines.append("  (none: the goal is true)")
+    for warning in report.get("warnings", []):
+        where = f"s{warning['sentence']} (line {warning['line']})" if warning["sentence"] else "a goal"
+        lines.extend(("", f"warning: {where}: {warning['message']}", f"  hint: {warning['hint']}"))
     return "\n".join(lines) + "\n"
 
 

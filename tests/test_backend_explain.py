@@ -215,3 +215,53 @@ def test_emit_explain_json_exact_text_for_a_tiny_spec() -> None:
         name="tiny",
     )
     assert emit_explain_json(spec) == TINY_JSON
+
+
+LOW_BATTERY = """map: maps/restaurant.map.yaml
+sensors: [low_battery]
+dialect: classic
+---
+Robot starts in entrance
+Visit room1
+If you are sensing low_battery then go to loading_dock
+"""
+
+
+def compiled(text: str) -> gr1.Spec:
+    from pathlib import Path
+
+    from compiler.pipeline import compile_source
+    from compiler.source import Source
+
+    path = Path(__file__).resolve().parent.parent / "specs" / "explain-example.spec"
+    return compile_source(Source(str(path), text)).spec
+
+
+def test_a_goal_whose_sensor_condition_the_environment_can_keep_false_is_flagged() -> None:
+    report = explain(compiled(LOW_BATTERY))
+    (warning,) = report["warnings"]
+    assert (warning["goal"], warning["sentence"], warning["line"]) == (1, 3, 7)
+    assert "'low_battery' is false" in warning["message"]
+    assert "After each time you have sensed low_battery, go to loading_dock" in warning["hint"]
+    text = emit_explain(compiled(LOW_BATTERY))
+    assert "warning: s3 (line 7): goal 1 is met whenever 'low_battery' is false" in text
+    assert "  hint: to send the robot each time it happens" in text
+
+
+def test_a_condition_the_environment_must_make_true_again_is_not_flagged() -> None:
+    assert "warnings" not in explain(compiled(LOW_BATTERY + "Infinitely often sense low_battery\n"))
+
+
+def test_a_condition_the_robot_decides_and_the_memory_forms_are_not_flagged() -> None:
+    robot = LOW_BATTERY.replace("sensors: [low_battery]", "sensors: [low_battery]\nactions: [beep]")
+    robot += (
+        "If you are activating beep then visit kitchen\nDo beep if and only if you are sensing low_battery\n"
+    )
+    report = explain(compiled(robot))
+    assert [w["goal"] for w in report["warnings"]] == [1]  # the sensor goal, not the action goal
+    memory = LOW_BATTERY.replace("dialect: classic", "dialect: memory").replace(
+        "If you are sensing low_battery then go to loading_dock",
+        "After each time you have sensed low_battery, go to loading_dock\n"
+        "While you are sensing low_battery then visit kitchen",
+    )
+    assert "warnings" not in explain(compiled(memory))
