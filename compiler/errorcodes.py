@@ -83,6 +83,9 @@ WRONG_KIND = _code("wrong-kind", "a name used where another kind is needed (an a
 UNUSED_NAME = _code("unused-name", "(warning) a declared name no sentence uses", "names")
 EMPTY_GROUP = _code("empty-group", "a quantifier over a group with no members", "names")
 ADD_TO_NEEDS_SENSOR = _code("add-to-needs-sensor", "'add to' without a condition on its sensor", "names")
+EMPTY_LOCATIVE = _code(
+    "empty-locative", "'near A', 'within D of A' or 'between A and B' reaches no region", "names"
+)
 
 # ---------------------------------------------------------------- memory
 

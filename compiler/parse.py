@@ -318,10 +318,24 @@ class _Build(Transformer_NonRecursive[Token, Any]):
         return s.GroupDef(self._name(name), members, self._span(meta))
 
     @_parts
-    def members(self, meta: Any, *names: Token) -> tuple[s.Name, ...]:
-        built = tuple(self._name(name) for name in names)
+    def members(self, meta: Any, *members: Token | s.Locative) -> tuple[s.Name | s.Locative, ...]:
+        built = tuple(self._name(m) if isinstance(m, Token) else m for m in members)
         # `Group G is empty` (LTLMoP): a group that re-synthesis will fill
-        return () if [n.name.lower() for n in built] == ["empty"] else built
+        return () if [getattr(n, "name", "").lower() for n in built] == ["empty"] else built
+
+    # locatives (LTLMoP): the derived regions `near A`, `within D of A`, `between A and B`
+    @_parts
+    def near(self, meta: Any, region: Token) -> s.Locative:
+        return s.Locative("near", (self._name(region),), s.NEAR_DISTANCE, self._span(meta))
+
+    @_parts
+    def within(self, meta: Any, words: Token, region: Token) -> s.Locative:
+        distance = float(re.findall(r"\d+(?:\.\d+)?", str(words))[0])
+        return s.Locative("within", (self._name(region),), distance, self._span(meta))
+
+    @_parts
+    def between(self, meta: Any, first: Token, second: Token) -> s.Locative:
+        return s.Locative("between", (self._name(first), self._name(second)), 0.0, self._span(meta))
 
     @_parts
     def env_init(self, meta: Any, condition: s.Expr) -> s.EnvInit:
@@ -350,6 +364,18 @@ class _Build(Transformer_NonRecursive[Token, Any]):
         for expr in rest:
             result = s.And(result, expr, self._span(meta))
         return s.Safety(result, "auto", self._span(meta))
+
+    @_parts
+    def add_to_sentence(self, meta: Any, group: Token) -> s.Safety:
+        return s.Safety(s.GroupEdit("add", self._name(group), self._span(meta)), "auto", self._span(meta))
+
+    @_parts
+    def remove_from_sentence(self, meta: Any, group: Token) -> s.Safety:
+        return s.Safety(s.GroupEdit("remove", self._name(group), self._span(meta)), "auto", self._span(meta))
+
+    @_parts
+    def remove_from_group(self, meta: Any, group: Token) -> s.GroupEdit:
+        return s.GroupEdit("remove", self._name(group), self._span(meta))
 
     @_parts
     def do_not_sense(self, meta: Any, expr: s.Expr) -> s.Safety:

@@ -19,7 +19,7 @@ from compiler.syntax import NO_SPAN
 A = TypeVar("A")
 B = TypeVar("B")
 # The nodes without expression children, which every rebuilder returns unchanged.
-Leaf = TypeVar("Leaf", s.Name, s.Bool, s.Edge, s.Quantified, s.AddTo)
+Leaf = TypeVar("Leaf", s.Name, s.Bool, s.Edge, s.Quantified, s.AddTo, s.GroupEdit, s.Locative)
 
 # ---------------------------------------------------------------- expressions
 
@@ -178,7 +178,7 @@ def map_children(expr: object, rewrite: Callable[[A], B]) -> object:
             return s.Implies(rewrite(left), rewrite(right), expr.span)
         case s.Iff(left, right):
             return s.Iff(rewrite(left), rewrite(right), expr.span)
-        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo():
+        case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo() | s.GroupEdit() | s.Locative():
             return expr
     raise AssertionError(f"unexpected expression {expr!r}")
 
@@ -192,6 +192,8 @@ def names(expr: s.Expr) -> list[s.Name]:
                 found.append(node)
             case s.Edge(_, name):
                 found.append(name)
+            case s.Locative(_, regions):
+                found.extend(regions)
     return found
 
 

@@ -6,7 +6,7 @@ unknown, duplicate or misused names, warnings for declarations no sentence uses.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import Literal
 
@@ -36,6 +36,12 @@ PERFECT_WORDS = {
     "action": "'you have activated'",
 }
 PHRASE_WORDS = {"region": "'you are in'", "sensor": "'you are sensing'", "action": "'you are activating'"}
+_PHRASE_OF: dict[Kind, s.PhraseKind] = {
+    "region": "region",
+    "sensor": "sensor",
+    "action": "action",
+    "custom": "action",
+}
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,7 +96,7 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
     table = declared_names(spec, regions)
     used: set[str] = set()
     for sentence in spec.sentences:
-        _check_sentence(sentence, table, source, diagnostics, used)
+        _check_sentence(sentence, table, source, diagnostics, used, spec.header.kinds == "lenient")
     for declared, kind in _header_names(spec.header):
         if declared.name not in used and declared.name not in duplicated:
             diagnostics.warning(
@@ -102,12 +108,38 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
     return spec
 
 
+def group_named(word: str, groups: Iterable[str]) -> str | None:
+    """Return the group a quantifier's word names: the group itself, or its singular or plural.
+
+    LTLMoP defines both numbers of a group's name: `Group Corners is ...` then `any Corner`. The word
+    matches a group's name ignoring case, with or without a final 's', when exactly one group matches.
+    """
+    names = list(groups)
+    if word in names:
+        return word
+    lowered = word.lower()
+    found = [
+        name
+        for name in names
+        if lowered in (name.lower(), f"{name.lower()}s")
+        or (name.lower().endswith("s") and lowered == name.lower()[:-1])
+    ]
+    return found[0] if len(found) == 1 else None
+
+
 def _check_sentence(
-    sentence: s.Sentence, table: NameTable, source: Source, diagnostics: Diagnostics, used: set[str]
+    sentence: s.Sentence,
+    table: NameTable,
+    source: Source,
+    diagnostics: Diagnostics,
+    used: set[str],
+    lenient: bool,
 ) -> None:
+    """Check a sentence's names; `lenient` (kinds: lenient) makes a phrase's kind check a warning."""
+
     def check(expr: s.Expr, allowed: frozenset[Kind] | None, what: str) -> None:
-        for name, phrase_allowed, phrase_what in _names(expr, allowed, what):
-            _check_name(name, phrase_allowed, phrase_what, table, source, diagnostics, used)
+        for name, phrase_allowed, phrase_what in _names(expr, allowed, what, table):
+            _check_name(name, phrase_allowed, phrase_what, table, source, diagnostics, used, lenient)
 
     body = sentence.body
     match body:
@@ -124,6 +156,9 @@ def _check_sentence(
                 check(expr, None, "")
         case s.GroupDef(name, members):
             for member in members:
+                if isinstance(member, s.Locative):
+                    check(member, None, "")
+                    continue
                 any_kind = frozenset[Kind]({"region", "sensor", "action", "custom"})
                 _check_name(member, any_kind, "", table, source, diagnostics, used)
             if table.kind(name.name) != "group":
@@ -153,7 +188,7 @@ def _check_target(
 
 
 def _names(
-    expr: s.Expr, allowed: frozenset[Kind] | None, what: str
+    expr: s.Expr, allowed: frozenset[Kind] | None, what: str, table: NameTable
 ) -> Iterator[tuple[s.Name, frozenset[Kind] | None, str]]:
     """Yield each name with the kinds its position allows (None: any kind) and why."""
     match expr:
@@ -162,18 +197,29 @@ def _names(
         case s.Edge(_, name):
             yield name, allowed, what
         case s.Quantified(_, group):
-            yield group, frozenset({"group"}), "a quantifier takes a group"
+            groups = [n for n, k in table.kinds.items() if k == "group"]
+            named = group_named(group.name, groups) if table.kind(group.name) != "group" else None
+            yield s.Name(named, group.span) if named else group, GROUP_ONLY, "a quantifier takes a group"
         case s.AddTo(group):
-            yield group, frozenset({"group"}), "'add to' takes a group"
+            yield group, GROUP_ONLY, "'add to' takes a group"
+        case s.GroupEdit(edit, group):
+            yield group, GROUP_ONLY, f"'{'add to' if edit == 'add' else 'remove from'}' takes a group"
+        case s.Locative(kind, regions):
+            for region in regions:
+                yield region, frozenset({"region"}), f"'{kind}' takes a region of the map"
         case s.Phrase(kind, _, _, arg):
             words = f"{PHRASE_WORDS[kind]} takes a {kind}"
-            yield from _scoped(_names(arg, None, ""), PHRASE_KINDS[kind], words)
+            yield from _scoped(_names(arg, None, "", table), PHRASE_KINDS[kind], words + LENIENT)
         case s.Perfect(kind, _, arg):
             words = f"{PERFECT_WORDS[kind]} takes a {kind}"
-            yield from _scoped(_names(arg, None, ""), PHRASE_KINDS[kind], words)
+            yield from _scoped(_names(arg, None, "", table), PHRASE_KINDS[kind], words + LENIENT)
         case _:  # connectives pass the position on; true and false name nothing
             for child in walk.children(expr):
-                yield from _names(child, allowed, what)
+                yield from _names(child, allowed, what, table)
+
+
+GROUP_ONLY = frozenset[Kind]({"group"})
+LENIENT = "\0"  # marks the kind checks of phrases, which `kinds: lenient` makes warnings (LTLMoP's)
 
 
 def _scoped(
@@ -195,7 +241,10 @@ def _check_name(
     source: Source,
     diagnostics: Diagnostics,
     used: set[str],
+    lenient: bool = False,
 ) -> None:
+    phrase = what.endswith(LENIENT)
+    what = what.removesuffix(LENIENT)
     kind = table.kind(name.name)
     if kind is None:
         candidates = [n for n, k in table.kinds.items() if allowed is None or k in allowed]
@@ -212,6 +261,18 @@ def _check_name(
     if allowed is not None and kind not in allowed:
         candidates = [n for n, k in table.kinds.items() if k in allowed]
         close = did_you_mean(name.name, candidates)
+        if phrase and lenient:  # LTLMoP never checked a phrase's kind; its tense still applies
+            diagnostics.warning(
+                "wrong-kind",
+                f"'{name.name}' is {_article(KIND_WORDS[kind])}; {what}: read as the {KIND_WORDS[kind]} "
+                "it is, in the phrase's tense (kinds: lenient)",
+                source,
+                name.span,
+                f"write the phrase of its kind, {PHRASE_WORDS[_PHRASE_OF[kind]][:-1]} {name.name}'"
+                if kind in _PHRASE_OF
+                else None,
+            )
+            return
         diagnostics.error(
             "wrong-kind",
             f"'{name.name}' is {_article(KIND_WORDS[kind])}; {what}",
