@@ -1,0 +1,77 @@
+"""Arrival settings (runtime/motion.py, the scenario key 'arrival'): where a robot sent to a region
+counts as arrived, read from the scenario, and what each setting does to a robot crossing a door."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from shapely import Point
+
+from compiler.diagnostics import CompileError, render_all
+from compiler.pipeline import compile_file
+from runtime import motion
+from runtime.prepare import open_scenario
+from runtime.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+FIREFIGHTING = (ROOT / "specs" / "firefighting.spec").as_posix()
+DT = 0.1
+
+
+def _scenario(tmp_path: Path, line: str) -> Path:
+    path = tmp_path / "arrival.scenario.yaml"
+    path.write_text(f"spec: {FIREFIGHTING}\nstart: porch\nduration: 10\n{line}", encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("line", "expected"),
+    [
+        ("", motion.POINT),
+        ("arrival: point\n", motion.POINT),
+        ("arrival: crossing\n", motion.CROSSING),
+        ("arrival: {depth: 0.8}\n", motion.Inside(0.8)),
+    ],
+)
+def test_the_scenario_says_where_a_robot_arrives(tmp_path: Path, line: str, expected: motion.Arrival) -> None:
+    assert load_scenario(_scenario(tmp_path, line)).arrival == expected
+
+
+@pytest.mark.parametrize(
+    ("line", "message"),
+    [
+        ("arrival: centre\n", "'arrival' must be 'point', 'crossing' or '{depth: METRES}'"),
+        ("arrival: {depth: -1}\n", "'arrival: {depth: ...}' must be a positive number of metres"),
+        ("arrival: {deep: 1}\n", "unknown key 'deep'"),
+    ],
+)
+def test_a_wrong_arrival_is_a_located_schema_error(tmp_path: Path, line: str, message: str) -> None:
+    with pytest.raises(CompileError) as raised:
+        open_scenario(_scenario(tmp_path, line))
+    text = render_all(raised.value.diagnostics)
+    assert message in text and "arrival.scenario.yaml:4:" in text and "[scenario-schema]" in text
+
+
+@pytest.mark.parametrize("arrival", [motion.POINT, motion.Inside(1.0), motion.CROSSING])
+def test_each_setting_takes_the_robot_as_far_into_the_kitchen_as_it_says(arrival: motion.Arrival) -> None:
+    world = compile_file(ROOT / "specs" / "firefighting.spec").unit.world
+    assert world is not None
+    kitchen = world.regions[world.index("kitchen")].polygon
+    pose = motion.start_point(world.regions[world.index("living")])
+    for _ in range(200):
+        if motion.arrived(world, pose, "kitchen", arrival):
+            break
+        vx, vy = motion.velocity(world, pose, "living", "kitchen", 1.0, arrival)
+        pose = (pose[0] + vx * DT, pose[1] + vy * DT)
+    else:
+        pytest.fail(f"not arrived (at {pose})")
+    depth = kitchen.exterior.distance(Point(pose))
+    match arrival:
+        case motion.AtPoint():
+            centre = motion.arrival_point(world, "kitchen")
+            assert centre == (kitchen.centroid.x, kitchen.centroid.y)
+            assert math.dist(pose, centre) <= motion.ARRIVAL_RADIUS
+        case motion.Inside(wanted):
+            assert wanted <= depth < wanted + 0.11  # one timestep past the depth at most
