@@ -127,7 +127,7 @@ def _check_names(stage: Parsed, diagnostics: Diagnostics, read: ReadFile) -> Che
 
 
 def _expand_groups(stage: Checked, diagnostics: Diagnostics, read: ReadFile) -> Expanded:
-    return Expanded(stage.unit, expand_groups(stage.syntax, diagnostics))
+    return Expanded(stage.unit, expand_groups(stage.syntax, diagnostics, stage.unit.world))
 
 
 def _desugar_memory(stage: Expanded, diagnostics: Diagnostics, read: ReadFile) -> Desugared:
