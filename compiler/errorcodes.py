@@ -110,6 +110,9 @@ ENV_READS_ROBOT_NOW = _code(
     "env-reads-robot-now", "(warning) an assumption reads a robot proposition at the current step", "gr1"
 )
 MIXED_SAFETY = _code("mixed-safety", "a robot proposition in a requirement about sensors", "gr1")
+REGIONS_AT_ONCE = _code(
+    "regions-at-once", "(warning) a sentence that needs the robot in two regions at one step", "gr1"
+)
 IFF_STAY = _code("iff-stay", "'stay there' as the requirement of 'if and only if'", "gr1")
 
 # ---------------------------------------------------------------- maps
