@@ -23,6 +23,7 @@ from compiler.pipeline import Checked, Compilation, compile_source
 from compiler.source import Source
 from compiler.yaml_reader import YamlReader
 from runtime.scenario import (
+    Arriving,
     Entering,
     HiddenEntry,
     HiddenRegion,
@@ -204,7 +205,11 @@ def _event_fits(
     """Report an event's sensor that cannot be scripted and a region that is neither known nor hidden."""
     good = _sensor_fits(check, event.sensor, sensors, driven)
     trigger, place = event.trigger, event.place
-    if isinstance(trigger, Entering | Leaving) and place is not None and trigger.region not in regions:
+    if (
+        isinstance(trigger, Entering | Leaving | Arriving)
+        and place is not None
+        and trigger.region not in regions
+    ):
         check.unknown(Named(trigger.region, place), "region", regions)
         good = False
     return good

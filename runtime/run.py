@@ -25,7 +25,7 @@ from compiler import gr1, maps
 from compiler.resynthesis import Discovery, Snapshot
 from runtime import motion
 from runtime.executor import NoMove, initial_state, step
-from runtime.scenario import At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
+from runtime.scenario import Arriving, At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
 from runtime.world import World
 
 # ---------------------------------------------------------------- what the run produces
@@ -119,6 +119,7 @@ class _Run:
     readings: dict[str, bool]
     state: State | None = None
     place: str | None = None  # the known region the robot was last seen in
+    settled: str | None = None  # the region of the automaton state at the last sensing
     fired: set[int] = field(default_factory=set)  # 'at' events that have happened
     reverts: list[tuple[float, int, str, bool]] = field(default_factory=list)  # (due, order, sensor, value)
     discovered: set[str] = field(default_factory=set)
@@ -148,7 +149,7 @@ def run(
     start = motion.start_point(scenario.world.regions[scenario.world.index(scenario.start)])
     closed = [h.region.name for h in scenario.hidden if h.opens_at is not None and h.opens_at > 0]
     world = World(scenario.world, [h.region for h in scenario.hidden], start, closed=closed)
-    loop = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start)
+    loop = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start, settled=scenario.start)
     rng = random.Random(scenario.seed)
     every = max(1, round(scenario.sample / scenario.dt))
     ticks = round(scenario.duration / scenario.dt)
@@ -188,13 +189,17 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
     left = loop.place if entered is not None else None
     if here is not None:
         loop.place = here
+    state_region = region_of(loop.spec, loop.automaton, loop.state) if loop.state is not None else None
+    arrived = state_region if state_region not in (None, loop.settled) else None
+    if state_region is not None:
+        loop.settled = state_region
     due = sorted(r for r in loop.reverts if r[0] <= t + EPSILON)
     loop.reverts = [r for r in loop.reverts if r[0] > t + EPSILON]
     for _, _, sensor, value in due:
         loop.readings[sensor] = value
         causes[sensor] = "end of hold"
     for order, event in enumerate(scenario.events):
-        if _fires(event, order, loop, t, entered, left):
+        if _fires(event, order, loop, t, entered, left, arrived):
             loop.readings[event.sensor] = event.value
             causes[event.sensor] = _describe(event)
             # the latest event of a sensor decides: an earlier hold no longer ends it
@@ -259,7 +264,13 @@ def _borders_known_map(known: maps.Map, region: maps.Region) -> bool:
 
 
 def _fires(
-    event: SensorEvent, order: int, loop: _Run, t: float, entered: str | None, left: str | None
+    event: SensorEvent,
+    order: int,
+    loop: _Run,
+    t: float,
+    entered: str | None,
+    left: str | None,
+    arrived: str | None,
 ) -> bool:
     match event.trigger:
         case At(time):
@@ -271,12 +282,14 @@ def _fires(
             return _armed(event, order, loop, t, entered == region)
         case Leaving(region):
             return _armed(event, order, loop, t, left == region)
+        case Arriving(region):
+            return _armed(event, order, loop, t, arrived == region)
         case _:
             assert_never(event.trigger)
 
 
 def _armed(event: SensorEvent, order: int, loop: _Run, t: float, happened: bool) -> bool:
-    """Return whether an on_entering/on_leaving event fires: it happened, after `after`, not spent."""
+    """Return whether an event on the robot's moves fires: it happened, after `after`, not spent."""
     if not happened or t + EPSILON < event.after or (event.once and order in loop.fired):
         return False
     if event.once:
@@ -292,6 +305,8 @@ def _describe(event: SensorEvent) -> str:
             return f"entering {region}"
         case Leaving(region):
             return f"leaving {region}"
+        case Arriving(region):
+            return f"arriving in {region}"
         case _:
             assert_never(event.trigger)
 

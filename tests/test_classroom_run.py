@@ -96,7 +96,7 @@ def test_step_2_from_hall2_new2_a_classroom_then_right_after_new3_an_office(trac
 
 def test_step_3_the_assignment_is_handed_over_in_new2(trace: Trace) -> None:
     (given,) = sensed(trace, "assignment", True)
-    assert given.detail["cause"] == "entering new2" and inside(trace, given, "new2")
+    assert given.detail["cause"] == "arriving in new2" and inside(trace, given, "new2")
     assert given.t > events(trace, "resynthesis")[2].t  # after new3 joined the Offices
 
 
@@ -126,7 +126,7 @@ def test_step_5_a_door_opens_new4_appears_while_carrying_and_the_assignment_goes
         c for c in step.compilation.spec.env_init if c.provenance.note == "assignment = true (snapshot)"
     ]
     assert carrying, "the new mission starts with the assignment sensed"
-    assert taken.detail["cause"] == "entering new4" and inside(trace, taken, "new4")
+    assert taken.detail["cause"] == "arriving in new4" and inside(trace, taken, "new4")
 
 
 def test_step_6_afterwards_classroom2_which_it_had_not_visited_is_on_the_first_round(trace: Trace) -> None:

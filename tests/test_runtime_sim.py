@@ -180,7 +180,8 @@ def test_a_misspelt_key_is_reported_with_its_line_carets_and_a_suggestion(tmp_pa
         (
             "start: porch\nduration: 10\nevents:\n"
             "  - {sensor: fire, value: true, at: 3, on_entering: deck}\n",
-            "an event needs exactly one of 'at', 'on_entering', 'on_leaving' (it has 'at', 'on_entering')",
+            "an event needs exactly one of 'at', 'on_entering', 'on_leaving', 'on_arriving'"
+            " (it has 'at', 'on_entering')",
         ),
         (
             "start: porch\nduration: 10\nevents:\n  - {sensor: smoke, value: true, at: 3}\n",

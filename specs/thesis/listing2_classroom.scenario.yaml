@@ -24,8 +24,8 @@ size_classes:
   - {sensor: newOffice, up_to: 12}
   - {sensor: newClassroom}
 events:
-  - {sensor: assignment, value: true, on_entering: new2, once: true}
-  - {sensor: assignment, value: false, on_entering: new4}
+  - {sensor: assignment, value: true, on_arriving: new2, once: true}
+  - {sensor: assignment, value: false, on_arriving: new4}
   - {sensor: hazardous, value: true, on_entering: hall2, after: 118, once: true, for: 15}
 hidden:
   - {name: new1, points: [[-5, 4], [0, 4], [0, 11], [-5, 11]], seen_from: [hall1]}
