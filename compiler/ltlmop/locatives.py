@@ -13,11 +13,13 @@ from collections.abc import Sequence
 import shapely
 
 from compiler.diagnostics import Diagnostics, did_you_mean
+from compiler.locative_regions import locative_shape
 from compiler.ltlmop import codes
 from compiler.ltlmop.decompose import GRID, MIN_AREA, Shape, _polygonal
 from compiler.ltlmop.sentences import Locative, describe
 from compiler.ltlmop.units import PixelTransform
 from compiler.source import Source, Span
+from compiler.syntax import LocativeKind
 
 
 def build_locatives(
@@ -46,11 +48,8 @@ def build_locatives(
             failed = True
             continue
         parts = [by_name[name].geometry for name in locative.regions]
-        if locative.kind == "between":
-            hull = shapely.convex_hull(shapely.union_all(parts, grid_size=GRID))
-            geometry = shapely.difference(hull, shapely.union_all(parts, grid_size=GRID), grid_size=GRID)
-        else:
-            geometry = shapely.buffer(parts[0], locative.distance * transform.unit, quad_segs=2)
+        kind: LocativeKind = "between" if locative.kind == "between" else "within"
+        geometry = locative_shape(kind, parts, locative.distance * transform.unit, GRID)
         if boundary is not None:
             geometry = shapely.intersection(geometry, boundary.geometry, grid_size=GRID)
         polygonal = _polygonal(shapely.set_precision(geometry, GRID))
