@@ -45,7 +45,7 @@ DPI = 110
 MAP_WIDTH, MAP_HEIGHT = 7.0, 6.0  # inches, the most the map may take
 LEFT, RIGHT, TOP, BELOW_MAP = 1.3, 0.7, 0.45, 0.5  # inches round the map
 ROW, TIMELINE_AXIS, LEGEND_ROW, LEGEND_COLUMNS = 0.15, 0.42, 0.2, 4  # inches, and entries a row
-REGION_FONT, EVENT_FONT = 9.0, 7.0  # points
+REGION_FONT, SMALL_REGION_FONT, EVENT_FONT = 9.0, 7.0, 7.0  # points
 PAD = 2.0  # points of padding round a label's text (its white box)
 GAPS = (4.0, 12.0, 24.0, 38.0, 56.0, 78.0)  # points from an anchor to its label's box, tried in turn
 RAIL = 2.6  # points between the path and each memory's line beside it
@@ -301,21 +301,17 @@ def _labels(
     ]
     for region, note in regions:
         text = region.name + (f"\n{note}" if note else "")
-        width, height = (v * metre for v in _text_box(text, REGION_FONT))
         polygon = region.polygon
-        anchor = polygon.representative_point()
-        step = max(height / 2, 0.1)
+        anchor = (polygon.representative_point().x, polygon.representative_point().y)
+        for size in (REGION_FONT, SMALL_REGION_FONT):  # smaller where the name does not fit inside
+            width, height = (v * metre for v in _text_box(text, size))
+            inside = layout.within(polygon, width, height, max(height / 2, 0.1))
+            if inside:
+                break
         # inside the region if it fits, else round its representative point
-        outside = layout.around((anchor.x, anchor.y), width, height, [0.0, *(gap * metre for gap in GAPS)])
-        candidates = (*layout.within(polygon, width, height, step), (anchor.x, anchor.y), *outside)
-        wanted.append(
-            (
-                text,
-                "region",
-                REGION_FONT,
-                layout.Label((anchor.x, anchor.y), width, height, candidates, polygon),
-            )
-        )
+        outside = layout.around(anchor, width, height, [0.0, *(gap * metre for gap in GAPS)])
+        candidates = (*inside, anchor, *outside)
+        wanted.append((text, "region", size, layout.Label(anchor, width, height, candidates, polygon)))
     for anchor, text in _event_texts(changes):
         width, height = (v * metre for v in _text_box(text, EVENT_FONT))
         gaps = [gap * metre for gap in GAPS]
