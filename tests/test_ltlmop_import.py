@@ -40,6 +40,10 @@ VERDICTS = {
     "options/options.spec": "realizable",
     "nonconvex/nonconvex.spec": "realizable",
 }
+# Where Hindsight's verdict differs from LTLMoP's by design, with the report's reason: LTLMoP's, ours.
+DIFFERENCES = {
+    "fastslow_fallback/fastslow_fallback.spec": ("realizable", "unrealizable", "JTLV falls back"),
+}
 
 
 def read_file(path: Path) -> str:
@@ -74,12 +78,21 @@ def test_every_fixture_compiles_and_gets_ltlmops_verdict(name: str) -> None:
     assert verdict(compilation.spec) == VERDICTS[name]
 
 
+@pytest.mark.parametrize("name", sorted(DIFFERENCES))
+def test_a_fixture_whose_verdict_differs_from_ltlmops_says_why(name: str) -> None:
+    ltlmops, ours, reason = DIFFERENCES[name]
+    assert verdict(compiled(name).spec) == ours != ltlmops
+    translation, _ = translate(name)
+    assert translation is not None and reason in translation.imported.report
+
+
 def test_each_compile_option_of_the_options_fixture_has_its_counterpart_in_the_report() -> None:
     translation, diagnostics = translate("options/options.spec")
     assert translation is not None, render_all(diagnostics.items)
     report = translation.imported.report
-    assert "fastslow: True -> run time: actions switch before the motion" in report
+    assert "fastslow: True -> fastslow: true, Hindsight's immediate actions" in report
     assert "`actions: immediate`" in report and "falls back to the plain game" in report
+    assert "fastslow: true" in translation.source.text.splitlines()[0]
     assert "symbolic: True -> NO COUNTERPART: no .bdd strategy file" in report
     assert "synthesizer: slugs -> Hindsight's own GR(1) solver" in report
     assert "slugs --sysInitRoboticsSemantics" in report
@@ -88,12 +101,14 @@ def test_each_compile_option_of_the_options_fixture_has_its_counterpart_in_the_r
     assert "NO COUNTERPART: an option Hindsight does not know" not in report
 
 
-def test_fastslow_does_not_change_the_verdict_of_a_project_the_plain_game_wins() -> None:
-    """JTLV falls back to the plain game when the fast/slow one fails: a plain win is LTLMoP's verdict."""
-    text = read_file(FIXTURES / "options/options.spec")
-    assert verdict(
-        compiled("options/options.spec", text.replace("fastslow: True", "fastslow: False")).spec
-    ) == (verdict(compiled("options/options.spec").spec))
+def test_fastslow_is_the_fast_slow_game_and_its_fallback_the_plain_one() -> None:
+    """Actions that read the region the robot was in win both games; actions that must switch exactly
+    as the robot enters a region win only the plain game, which JTLV falls back to (LTLMoP's verdict)."""
+    assert verdict(compiled("options/options.spec").spec) == "realizable"
+    name = "fastslow_fallback/fastslow_fallback.spec"
+    text = read_file(FIXTURES / name)
+    assert verdict(compiled(name).spec) == "unrealizable"
+    assert verdict(compiled(name, text.replace("fastslow: True", "fastslow: False")).spec) == "realizable"
 
 
 def test_a_non_convex_region_is_kept_whole_without_convexify_and_cut_with_it() -> None:
@@ -290,7 +305,7 @@ def test_imports_are_byte_stable_across_hash_seeds() -> None:
             check=True,
         )
         outputs.append(run.stdout)
-    assert outputs[0] == outputs[1] and outputs[0].count("\n") == len(VERDICTS)
+    assert outputs[0] == outputs[1] and outputs[0].count("\n") == len(VERDICTS) + len(DIFFERENCES)
 
 
 CONFIG = """[General Config]

@@ -69,7 +69,7 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
     options = {
         "convexify": "False",
         "decompose": "False",
-        "fastslow": "False",
+        "fastslow": "True" if header.fastslow else "False",
         "parser": "structured",
         "symbolic": "False",
         "synthesizer": "slugs",

@@ -328,6 +328,8 @@ def _header(project: Project, map_name: str, renames: dict[str, str], customs: l
         "dialect": "classic",
         "initial": "robotics",
         "encoding": "binary" if project.flag("use_region_bit_encoding") else "one-hot",
+        "kinds": "lenient",  # LTLMoP never checked a phrase's kind: a mismatch warns, in the phrase's tense
+        **({"fastslow": "true"} if project.flag("fastslow") else {}),  # synthesis for immediate actions
     }
 
 

@@ -117,9 +117,10 @@ def _compile_formulas(
     assert world is None or world.names == pieces, f"the map's regions {world.names} are not {pieces}"
     encoding: Encoding = "binary" if imported.project.flag("use_region_bit_encoding") else "one-hot"
     unit = Unit(source, world)
-    stage = Lowered(unit, spec, encoding)
+    stage = Lowered(unit, spec, encoding, imported.project.flag("fastslow"))
     # Its surface program is its declarations alone (the runtime reads the header of a Checked stage).
-    program = syntax.Spec(source, _header(spec, imported.map_name, encoding), ())
+    header = _header(spec, imported.map_name, encoding, imported.project.flag("fastslow"))
+    program = syntax.Spec(source, header, ())
     first = PASS_NAMES.index("lower_to_gr1")
     dumps = (
         ("parse", RAW_LTL_DUMP + syntax.dump(program) + "\n"),
@@ -142,7 +143,7 @@ def _compile_formulas(
     return replace(compilation, diagnostics=(*diagnostics.items, *moved))
 
 
-def _header(spec: LoweredSpec, map_name: str, encoding: Encoding) -> syntax.Header:
+def _header(spec: LoweredSpec, map_name: str, encoding: Encoding, fastslow: bool) -> syntax.Header:
     """Return the header a raw LTL project declares: its map, sensors, actions and customs."""
 
     def declared(*kinds: str) -> tuple[syntax.Declared, ...]:
@@ -156,6 +157,7 @@ def _header(spec: LoweredSpec, map_name: str, encoding: Encoding) -> syntax.Head
         dialect="classic",
         initial=spec.initial,
         encoding=encoding,
+        fastslow=fastslow,
     )
 
 

@@ -29,10 +29,9 @@ _OPTION_MEANING: dict[tuple[str, str], str] = {
     ("use_region_bit_encoding", "true"): "encoding: binary (bit0 the most significant bit, as LTLMoP)",
     ("use_region_bit_encoding", "false"): "encoding: one-hot (one variable per region, mutual exclusion)",
     ("fastslow", "false"): "nothing to do (actions and motion change in the same step)",
-    ("fastslow", "true"): "run time: actions switch before the motion, as `hindsight run` does with the "
-    "scenario key `actions: immediate` (set it in the scenario); synthesis: the plain game, without "
-    "JTLV's --fastslow split (JTLV falls back to the plain game when the split fails, so a realizable "
-    "verdict here is LTLMoP's too)",
+    ("fastslow", "true"): "fastslow: true, Hindsight's immediate actions: synthesis adds the moment between "
+    "a transition's actions and its motion (JTLV's --fastslow game) and `hindsight run` switches actions "
+    "before the motion (the scenario's `actions: immediate`)",
     ("symbolic", "false"): "the explicit automaton (our .json and LTLMoP's .aut)",
     ("symbolic", "true"): "NO COUNTERPART: no .bdd strategy file (JTLV's DDDMP dump); Hindsight solves "
     "symbolically too (BDDs) and writes the explicit automaton (.json, and LTLMoP's .aut)",
@@ -199,9 +198,10 @@ def _verdict_notes(
     ]
     if project.flag("fastslow"):
         notes.append(
-            "fastslow is on: JTLV tries the fast/slow game first and falls back to the plain one, which "
-            "Hindsight solves; realizable here is realizable in LTLMoP, and an unrealizable verdict is "
-            "LTLMoP's unless its fast/slow game alone is won"
+            "fastslow is on: Hindsight's verdict is the fast/slow game's; where that game is lost and the "
+            "plain one won, JTLV falls back to the plain game and LTLMoP says realizable (not under "
+            "fast/slow) where Hindsight says unrealizable and explains; 'fastslow: False' asks for the plain "
+            "game"
         )
     periods = [line for line, rewrite in rewrites if rewrite.text.rstrip().endswith(".")]
     if periods:

@@ -7,6 +7,7 @@ customs: [carrying, lamp]
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Robot starts in dock with false
 Environment starts with false

@@ -7,6 +7,7 @@ customs: [carrying_item]
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 # Initial conditions
 Environment starts with false

@@ -7,6 +7,7 @@ customs: [_add_to_Corners, _remove_from_Corners]
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Group Corners is c1, c2, c3
 Robot starts in c1 with false

@@ -7,6 +7,7 @@ customs: []
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Group Spots is living_near_kitchen, kitchen, near_kitchen_only, between_deck_and_garage_only, between_deck_and_garage_within_40_of_deck
 Robot starts in (living_only or living_near_kitchen)

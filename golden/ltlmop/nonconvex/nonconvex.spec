@@ -7,6 +7,7 @@ customs: []
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Robot starts in a with false
 Do light if and only if you are sensing dark and you are in hall

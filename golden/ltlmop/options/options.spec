@@ -7,13 +7,15 @@ customs: [carrying, lamp]
 dialect: classic
 initial: robotics
 encoding: one-hot
+kinds: lenient
+fastslow: true
 ---
 Robot starts in dock with false
 Environment starts with false
 carrying is set on grab and reset on release
 lamp is toggled on start of order
-Do grab if and only if you are in shelf and you are not activating carrying
-Do release if and only if you are in dock and you are activating carrying
+Do grab if and only if you were in shelf and you are not activating carrying
+Do release if and only if you were in dock and you are activating carrying
 If you are not activating carrying then visit shelf
 If you are activating carrying then visit dock
 Visit dock

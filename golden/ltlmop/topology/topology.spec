@@ -7,6 +7,7 @@ customs: []
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Robot starts in storage with false
 Visit lab

@@ -7,6 +7,7 @@ customs: [FoodObtained, Orderc1c2, SakeOrdered, RiceOrdered]
 dialect: classic
 initial: robotics
 encoding: binary
+kinds: lenient
 ---
 Robot starts in bar
 # The customers never order at once

@@ -1,6 +1,7 @@
 # This is a specification definition file for the LTLMoP toolkit.
 # Format details are described at the beginning of each section below.
 # Options: fast/slow, a symbolic strategy, slugs and one-hot regions; each setting's counterpart is in the report.
+# The actions depend on the region the robot was in, so the fast/slow game is won as well as the plain one.
 
 ======== SETTINGS ========
 
@@ -40,8 +41,8 @@ Robot starts in dock with false
 Environment starts with false
 carrying is set on grab and reset on release
 lamp is toggled on start of order
-Do grab if and only if you are in shelf and you are not activating carrying
-Do release if and only if you are in dock and you are activating carrying
+Do grab if and only if you were in shelf and you are not activating carrying
+Do release if and only if you were in dock and you are activating carrying
 If you are not activating carrying then visit shelf
 If you are activating carrying then visit dock
 Visit dock
