@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler import lowered
+from compiler import gr1, lowered
 from compiler import syntax as s
 from compiler.diagnostics import CompileError, Diagnostic
 from compiler.locative_regions import locative_regions
@@ -249,3 +249,39 @@ def test_lenient_kinds_do_not_excuse_other_misuse(tmp_path: Path) -> None:
 def test_the_kinds_setting_is_checked(tmp_path: Path) -> None:
     (error,) = _errors(tmp_path, "Visit a\nAlways not flash or beep", HEADER + "kinds: lenien\n")
     assert error.code == "bad-setting" and error.hint == "did you mean 'lenient'?"
+
+
+# ---------------------------------------------------------------- parity with the importer's rewrites
+
+LTLMOP_LINES = [
+    "Group Corners is a, b, c",
+    "Robot starts in a with false",
+    "Environment starts with false",
+    "Visit all Corners",
+    "If you are in any Corner then do flash",
+    "Add to Corners if and only if you are sensing new_corner",
+    "If you are sensing alarm then remove from Corners",
+    "If you are activating alarm then always do flash and do not beep",
+    "Infinitely often not alarm",
+]
+
+
+def test_the_native_forms_compile_as_the_importers_rewrites_do(tmp_path: Path) -> None:
+    from compiler.ltlmop.sentences import Context, rewrite_line
+
+    def mission(native: bool) -> list[tuple[str, list[str]]]:
+        kinds = {"alarm": "sensor", "new_corner": "sensor", "beep": "action", "flash": "action"}
+        kinds |= {region: "region" for region in "abcde"} | {"Corners": "group"}
+        context = Context(kinds, {}, {}, {}, {"Corner": "Corners"}, lenient_kinds=native, native_forms=native)
+        texts = [rewrite_line(line, context).text for line in LTLMOP_LINES]
+        customs = "" if native else "customs: [_add_to_Corners, _remove_from_Corners]\n"
+        header = HEADER + customs + ("kinds: lenient\n" if native else "")
+        folder = tmp_path / ("native" if native else "rewritten")
+        folder.mkdir()
+        compilation = _compile(folder, "\n".join(texts), header)
+        if native:
+            assert texts == LTLMOP_LINES  # nothing rewritten
+        parts = ("env_init", "env_safety", "env_liveness", "sys_init", "sys_safety", "sys_liveness")
+        return [(part, [gr1.show(c.formula) for c in compilation.spec.part(part)]) for part in parts]  # type: ignore[arg-type]
+
+    assert mission(native=True) == mission(native=False)

@@ -64,6 +64,12 @@ class Context:
     region_pieces: dict[str, tuple[str, ...]]  # the same, as piece names (for Group lists)
     singular: dict[str, str]  # the singular of a plural group name -> the group
     edited_groups: set[str] = field(default_factory=set)  # groups of 'add to' / 'remove from'
+    # Our grammar reads these LTLMoP forms itself (docs/language.md), so the importer may leave them as
+    # written: `lenient_kinds` keeps a phrase of the wrong kind (the mission then needs `kinds: lenient`,
+    # whose compile warns at each), `native_forms` keeps singular/plural group names, `Add to G`,
+    # `remove from G` and `Always do X and do Y`. Both off: every such form is rewritten, as before.
+    lenient_kinds: bool = False
+    native_forms: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -105,14 +111,16 @@ def rewrite_line(line: str, context: Context) -> Rewrite:
     notes: list[str] = []
     text = body.strip()
     text = _locatives(text, notes)
-    text = _group_edits(text, context, notes)
-    always = _ALWAYS_DO_AND_DO.search(text)
-    if always is not None:
-        do = "Do " if always.start() == 0 else "do "
-        text = text[: always.start()] + do + text[always.end() :]
-        notes.append("'always do X and do Y' is written 'do X and do Y' (the same safety, one sentence)")
-    text = _plurals(text, context, notes)
-    text = _kinds(text, context, notes)
+    if not context.native_forms:
+        text = _group_edits(text, context, notes)
+        always = _ALWAYS_DO_AND_DO.search(text)
+        if always is not None:
+            do = "Do " if always.start() == 0 else "do "
+            text = text[: always.start()] + do + text[always.end() :]
+            notes.append("'always do X and do Y' is written 'do X and do Y' (the same safety, one sentence)")
+        text = _plurals(text, context, notes)
+    if not context.lenient_kinds:
+        text = _kinds(text, context, notes)
     text = _names(text, context, notes)
     return Rewrite(line, text, comment.strip() if hash_ else "", tuple(notes))
 
