@@ -180,3 +180,18 @@ def test_a_bare_new_region_sensor_is_read_when_the_robot_re_synthesizes() -> Non
     shown = [gr1.show(c.formula) for c in spec.sys_safety]
     assert shown == ["found' -> resynthesize'", "order -> resynthesize'", "customer -> greet'"]
     assert [(r.sensor, r.group) for r in spec.resynthesis] == [("found", "dining_rooms"), ("order", None)]
+
+
+def test_all_g_in_a_present_tense_condition_warns_that_it_never_holds() -> None:
+    path = ROOT / "specs" / "trap-example.spec"
+    sentence = "Once you are in all dining_rooms then do greet from now on\n"
+    compilation = compile_source(Source(str(path), HEADER + sentence), stop_after="lower_to_gr1")
+    (warning,) = [d for d in compilation.diagnostics if d.code == "regions-at-once"]
+    assert "'room1 and room2' can never hold" in warning.message
+    assert warning.span is not None and (HEADER + sentence)[warning.span.start :].startswith(
+        "Once you are in"
+    )
+    assert warning.hint and "you have visited all" in warning.hint
+    visited = "Once you have visited all dining_rooms then do greet from now on\n"
+    later = compile_source(Source(str(path), HEADER + visited), stop_after="lower_to_gr1")
+    assert not [d for d in later.diagnostics if d.code == "regions-at-once"]

@@ -126,7 +126,48 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
     )
     if not regions and not diagnostics.has_errors:
         _report_stay_without_map(result, source, diagnostics)
+    _report_regions_at_once(result, frozenset(regions), source, diagnostics)
     return result
+
+
+def _report_regions_at_once(
+    spec: lowered.Spec, regions: frozenset[str], source: Source, diagnostics: Diagnostics
+) -> None:
+    """Warn of a sentence that asks for two regions at one step (`If you are in all G`): never true."""
+    reported: set[int | None] = set()
+    for part in gr1.PARTS:
+        for conjunct in spec.part(part):
+            pair = _regions_at_once(conjunct.formula, regions)
+            why = conjunct.provenance
+            if pair is None or why.sentence in reported:
+                continue
+            reported.add(why.sentence)
+            diagnostics.warning(
+                "regions-at-once",
+                f"'{pair[0]} and {pair[1]}' can never hold: the robot is in one region at a time",
+                source,
+                why.span,
+                "for each of them at some time write 'you have visited all <group>' (or '... a and you "
+                "have visited b'); for one of them write 'any <group>' or 'or'",
+            )
+
+
+def _regions_at_once(formula: lowered.Formula, regions: frozenset[str]) -> tuple[str, str] | None:
+    """Return two regions a conjunction in the formula needs at the same step, if there are such."""
+    stack = [formula]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, gr1.And):
+            found: dict[bool, str] = {}
+            for arg in node.args:
+                primed = isinstance(arg, gr1.Next)
+                atom = arg.arg if isinstance(arg, gr1.Next) else arg
+                if isinstance(atom, gr1.Var) and atom.name in regions:
+                    if primed in found and found[primed] != atom.name:
+                        return found[primed], atom.name
+                    found[primed] = atom.name
+        stack.extend(lowered.children(node))
+    return None
 
 
 def _report_stay_without_map(spec: lowered.Spec, source: Source, diagnostics: Diagnostics) -> None:
