@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from tests.golden_update import run_cli
 
 REPO = Path(__file__).resolve().parent.parent
@@ -73,3 +75,19 @@ def test_export_writes_a_project_that_compiles_as_it_is(tmp_path: Path) -> None:
 def test_export_of_a_broken_mission_writes_nothing(tmp_path: Path) -> None:
     code, _, stderr = run_cli("export-ltlmop", "specs/errors/unknown-name.spec", "-o", str(tmp_path / "x"))
     assert code == 1 and not (tmp_path / "x").exists() and "[unknown-name]" in stderr
+
+
+FIXTURES = sorted(p.relative_to(REPO).as_posix() for p in (REPO / "specs" / "ltlmop").glob("*/*.spec"))
+
+
+@pytest.mark.parametrize("spec", [s for s in FIXTURES if "/errors/" not in s])
+def test_compile_check_accepts_every_fixture_as_it_is(spec: str) -> None:
+    """compile --check on a project: one translation twice, the passes again, the readers' round trips."""
+    from compiler.ltlmop.project import compile_project
+    from compiler.source import Source
+    from hindsight.check import check_compilation
+    from tests.golden_update import in_repo
+
+    with in_repo():
+        source = Source(spec, (REPO / spec).read_text(encoding="utf-8"))
+        assert check_compilation(source, compile_project(source)) == []
