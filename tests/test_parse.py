@@ -499,7 +499,7 @@ def test_do_repeated_inside_a_requirement() -> None:
 
 # The only tokens that stay in lark's tree: the ones whose text the builder reads. Every other keyword is
 # a `_`-terminal that lark leaves out, so a builder method receives exactly the parts its rule names.
-KEPT_TOKENS = {"NAME", "PHRASE", "PERFECT", "EDGE", "QUANTIFIER", "TRUE", "FALSE", "RESYNTHESIZE"}
+KEPT_TOKENS = {"NAME", "PHRASE", "PERFECT", "EDGE", "QUANTIFIER", "TRUE", "FALSE", "RESYNTHESIZE", "WITHIN"}
 
 
 def _spec_sentences() -> list[str]:

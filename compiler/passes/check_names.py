@@ -208,10 +208,10 @@ def _names(
             for region in regions:
                 yield region, frozenset({"region"}), f"'{kind}' takes a region of the map"
         case s.Phrase(kind, _, _, arg):
-            words = f"{PHRASE_WORDS[kind]} takes a {kind}"
+            words = f"{PHRASE_WORDS[kind]} takes {_article(kind)}"
             yield from _scoped(_names(arg, None, "", table), PHRASE_KINDS[kind], words + LENIENT)
         case s.Perfect(kind, _, arg):
-            words = f"{PERFECT_WORDS[kind]} takes a {kind}"
+            words = f"{PERFECT_WORDS[kind]} takes {_article(kind)}"
             yield from _scoped(_names(arg, None, "", table), PHRASE_KINDS[kind], words + LENIENT)
         case _:  # connectives pass the position on; true and false name nothing
             for child in walk.children(expr):
