@@ -72,7 +72,7 @@ def test_formulas_outside_gr1_are_located_at_the_operator(tmp_path: Path) -> Non
     lines = path.read_text().splitlines()
     row = {formula: lines.index(formula) + 1 for formula in lines}
     assert f":{row['[](s.grab -> <>s.shelf)']}:14: error: '<>' inside another temporal operator" in text
-    assert f":{row['s.dock U s.shelf']}:1: error: 'U' is not GR(1)" in text
+    assert f":{row['s.dock U s.shelf']}:8: error: 'U' is not GR(1)" in text
     assert f":{row['<>s.dock']}:1: error: '<>' alone (eventually, once) is not GR(1)" in text
     assert f":{row['[](next(next(s.grab)))']}:8: error: next inside next is not GR(1)" in text
     assert text.count("[ltlmop-ltl-not-gr1]") == 4

@@ -47,6 +47,7 @@ class Node:
     args: tuple[Node, ...]
     span: Span
     text: str = ""  # the name or constant as written
+    at: Span | None = None  # a binary temporal operator's own token (U, W), where its error points
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,6 +70,8 @@ class Formula:
 
 
 class _Problem(Exception):
+    """A located problem with a formula: raised while reading or sorting one, reported by the caller."""
+
     def __init__(self, code: str, message: str, span: Span, hint: str) -> None:
         super().__init__(message)
         self.code, self.message, self.span, self.hint = code, message, span, hint
@@ -243,7 +246,8 @@ class _Parser:
         token = self._take("until", "weak_until")
         if token is not None:
             right = self._unary()
-            return Node(token.kind, (node, right), Span(node.span.start, right.span.end), token.text)
+            span = Span(node.span.start, right.span.end)
+            return Node(token.kind, (node, right), span, token.text, token.span)
         return node
 
     def _unary(self) -> Node:
@@ -376,7 +380,7 @@ class _Translate:
         if node.op in ("until", "weak_until"):
             return (
                 f"'{written}' is not GR(1)",
-                node.span,
+                node.at or node.span,
                 "GR(1) has initial conditions, safeties '[](...)' and goals '[]<>(...)'; "
                 "a custom proposition set and reset by safeties can remember what 'U' waits for",
             )
