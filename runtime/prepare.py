@@ -114,6 +114,7 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         diagnostics=tuple(d for d in diagnostics.items if d.severity == "warning"),
         actions=data.actions or ("immediate" if _fastslow(compilation) else "on-arrival"),
         size_classes=classes,
+        arrival=data.arrival,
     )
 
 

@@ -330,7 +330,7 @@ def _decide(
     loop.violation = None
     here, there = region_of(loop.spec, loop.automaton, current), region_of(loop.spec, loop.automaton, target)
     known = loop.world.known
-    if there != here and not motion.arrived(known, pose, there):
+    if there != here and not motion.arrived(known, pose, there, scenario.arrival):
         if scenario.actions == "immediate":  # LTLMoP's fast-slow: the actions switch before the motion
             _act(loop, t, pose, target)
         if loop.heading is None or loop.heading[:2] != (here, there):
@@ -339,7 +339,7 @@ def _decide(
             detail: dict[str, Detail] = {"from": here, "to": there, "seconds": round(t - loop.heading[2], 3)}
             _log(loop, t, "stuck", pose, detail)
             return "stuck"
-        return motion.velocity(known, pose, here, there, scenario.speed)
+        return motion.velocity(known, pose, here, there, scenario.speed, scenario.arrival)
     loop.heading = None
     # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
     loop.state = target
@@ -365,9 +365,9 @@ def _onwards(
         return (0.0, 0.0)
     here = region_of(loop.spec, loop.automaton, loop.state)
     there = region_of(loop.spec, loop.automaton, following)
-    if there == here or motion.arrived(loop.world.known, pose, there):
+    if there == here or motion.arrived(loop.world.known, pose, there, scenario.arrival):
         return (0.0, 0.0)
-    return motion.velocity(loop.world.known, pose, here, there, scenario.speed)
+    return motion.velocity(loop.world.known, pose, here, there, scenario.speed, scenario.arrival)
 
 
 def _begin(

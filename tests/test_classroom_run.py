@@ -1,13 +1,15 @@
 """Thesis Section 4.3.3 (Listing 2) in simulation: the classroom assistant's run, step by step.
 
 The scenario (specs/thesis/listing2_classroom.scenario.yaml) lets the new-region sensor classify each
-discovered room by its area (up to 12 m² an office, larger a classroom), opens a door at 45 s and
-hands over and takes back the assignment where the thesis says. Each test checks one step of the
-story, in order, on the trace of one run with immediate actions (LTLMoP's fast-slow mode).
+discovered room by its area (up to 12 m² an office, larger a classroom), opens a door at 60 s and
+hands over and takes back the assignment where the thesis says (on arriving in new2 and new4). Each
+test checks one step of the story, in order, on the trace of one run with immediate actions (LTLMoP's
+fast-slow mode).
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -109,11 +111,12 @@ def test_step_4_the_offices_new3_and_office1_are_searched_without_handing_over(t
 
 
 def test_step_5_a_door_opens_new4_appears_while_carrying_and_the_assignment_goes_there(
-    story: tuple[Trace, Resynthesizer],
+    story: tuple[Trace, Resynthesizer], scenario: Scenario
 ) -> None:
     trace, hook = story
     (door,) = events(trace, "door")
-    assert door.detail == {"region": "new4"} and door.t == pytest.approx(45.0)
+    (behind,) = [h for h in scenario.hidden if h.opens_at is not None]
+    assert door.detail == {"region": "new4"} and door.t == pytest.approx(behind.opens_at)
     found = events(trace, "discovery")[3]
     assert (found.detail["region"], found.detail["sensor"]) == ("new4", "newOffice")
     assert found.t == pytest.approx(door.t)
@@ -169,12 +172,11 @@ def flag_raised(trace: Trace) -> float:
 def test_immediate_actions_raise_the_flag_when_the_move_is_chosen_not_on_arrival(
     actions: str, late: bool
 ) -> None:
-    """A hazard while the robot crosses hall1 to hall2 (117 s): the first successor is in hall2."""
+    """A hazard while the robot crosses hall1 to hall2 (131 s): the first successor is in hall2."""
     text = CLASSROOM.read_text(encoding="utf-8")
     text = text.replace("actions: immediate", f"actions: {actions}")
-    text = text.replace(
-        "{sensor: hazardous, value: true, on_entering: hall2, after: 118, once: true, for: 15}",
-        "{sensor: hazardous, value: true, at: 117, for: 15}",
+    text = re.sub(
+        r"(?m)^  - \{sensor: hazardous.*$", "  - {sensor: hazardous, value: true, at: 131, for: 15}", text
     )
     diagnostics = Diagnostics()
     changed = prepare_scenario(Source(str(CLASSROOM), text), diagnostics)
