@@ -310,7 +310,9 @@ def _context(
             kinds[found[1]] = "group"
             if found[1].endswith("s") and len(found[1]) > 1:
                 groups[found[1][:-1]] = found[1]
-    return Context(kinds, renames, words, pieces_of, groups)
+    # Our grammar reads LTLMoP's wrong-kind phrases (kinds: lenient, in the header), singular group
+    # names, Add to / remove from and 'Always do X and do Y': those sentences pass through as written.
+    return Context(kinds, renames, words, pieces_of, groups, lenient_kinds=True, native_forms=True)
 
 
 # ---------------------------------------------------------------- texts

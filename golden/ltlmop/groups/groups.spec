@@ -3,7 +3,7 @@
 map: groups.map.yaml
 sensors: [new_corner, alarm]
 actions: [beep, flash]
-customs: [_add_to_Corners, _remove_from_Corners]
+customs: []
 dialect: classic
 initial: robotics
 encoding: binary
@@ -13,8 +13,8 @@ Group Corners is c1, c2, c3
 Robot starts in c1 with false
 Environment starts with false
 Visit all Corners
-If you are in any Corners then do flash
-Do _add_to_Corners if and only if you are sensing new_corner
-If you are sensing alarm then do _remove_from_Corners
-If you are sensing alarm then do flash and do not beep
+If you are in any Corner then do flash
+Add to Corners if and only if you are sensing new_corner
+If you are sensing alarm then remove from Corners
+If you are activating alarm then always do flash and do not beep
 Infinitely often not alarm
