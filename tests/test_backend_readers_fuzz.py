@@ -91,13 +91,6 @@ def test_fuzz_read_gr1_on_mangled_text(text: str) -> None:
 
 
 @pytest.mark.fuzz
-@settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.sampled_from(SLUGSIN_TEXTS).flatmap(lambda text: mangle(text, PIECES)))
-def test_fuzz_read_slugsin_on_mangled_text(text: str) -> None:
-    read_or_fail_cleanly_slugsin(text)
-
-
-@pytest.mark.fuzz
 @settings(max_examples=5000, deadline=None)
 @given(formulas())
 def test_fuzz_show_then_parse_is_the_identity(formula: gr1.Formula) -> None:

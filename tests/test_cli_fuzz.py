@@ -4,8 +4,8 @@ hypothesis picks a subcommand, a subset of its options with values, input files 
 broken one, binary bytes, an empty file, a directory, a missing path, the mission's own slugsin and
 automaton, garbage JSON, scenarios that stop before simulating) and output paths (new, existing, a
 file, under /proc, under /dev/null). Every run must end with an exit code of the documented set and
-no internal error or traceback. A quick slice runs in `make test`; `make fuzz` runs many more and
-prints how many it tried.
+no internal error or traceback. A quick slice runs in `make test`; under `make fuzz` these command
+lines are the campaign's "command line" reader (tests/test_fuzz_campaign.py), which counts them.
 """
 
 from __future__ import annotations
@@ -15,13 +15,11 @@ import io
 import os
 from pathlib import Path
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from hindsight import cli
 
-FUZZ = bool(os.environ.get("HINDSIGHT_FUZZ"))
 DOCUMENTED_EXITS = {0, 1, 2, 141}
 
 MISSION = (
@@ -62,6 +60,10 @@ def _workspace(root: Path) -> dict[str, str]:
     paths["mission.json"] = str(root / "built" / "mission.json")
     paths["mission.aut"] = str(root / "built" / "mission.aut")
     paths["missing.spec"] = str(root / "missing.spec")
+    project = Path(__file__).resolve().parent.parent / "specs" / "ltlmop" / "compat"
+    for name in ("compat.spec", "compat.regions"):
+        (root / name).write_text((project / name).read_text(encoding="utf-8"), encoding="utf-8")
+        paths[name] = str(root / name)
     return paths
 
 
@@ -74,6 +76,14 @@ def _outputs(root: Path) -> list[str]:
         "/proc/hindsight-fuzz/out",
         "/dev/null/out",
         str(root / "deep" / "er" / "out"),
+        "/sys/hindsight-fuzz",  # a read-only file system, even for root
+        "/dev/full",
+        "",
+        "-",
+        str(root / ("x" * 300)),  # a name longer than the file system takes
+        str(root / "new\nline out"),
+        str(root / "nul\0byte"),
+        str(root / "ünï çødé"),
     ]
 
 
@@ -83,9 +93,18 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
     specs = [p for n, p in paths.items() if n.endswith(".spec")]
     anything = sorted(paths.values())
     scenarios = [p for n, p in paths.items() if n.endswith(".scenario.yaml")] + [paths["binary.spec"]]
-    command = draw(st.sampled_from(["compile", "explain", "synth", "verify", "run", "bogus"]))
+    command = draw(
+        st.sampled_from(
+            ["compile", "explain", "synth", "verify", "run", "import-ltlmop", "export-ltlmop", "bogus"]
+        )
+    )
     argv = [command]
     flags: list[list[str]] = []
+    number = st.sampled_from(["0", "0.01", "5", "-1", "nan", "inf", "x", "1e400", ""])
+    roots = st.sampled_from(
+        [str(Path(paths["mission.spec"]).parent), "/", "/nonexistent", paths["mission.spec"]]
+    )
+    shared = [["--root", draw(roots)], ["--timeout", draw(number)], ["--max-memory", draw(number)]]
     match command:
         case "compile":
             argv.append(draw(st.sampled_from(specs)))
@@ -95,10 +114,11 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
                 ["--dump-after", draw(st.sampled_from(["parse", "encode_regions", "no_pass"]))],
                 ["--check"],
                 ["--synth"],
+                *shared,
             ]
         case "explain":
             argv.append(draw(st.sampled_from(specs)))
-            flags = [["--json"]]
+            flags = [["--json"], shared[0]]
         case "synth":
             argv.append(draw(st.sampled_from(anything)))
             flags = [
@@ -107,6 +127,12 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
                 ["--sys-init-robotics"],
                 ["--json-slugs"],
                 ["--no-reorder"],
+                ["--semantics", draw(st.sampled_from(["robotics", "standard", "other"]))],
+                ["--explain"],
+                ["--no-explain"],
+                ["--no-progress"],
+                ["--counter-strategy", draw(st.sampled_from([*outputs, str(Path(outputs[0]) / "c.json")]))],
+                *shared,
             ]
         case "verify":
             argv += [draw(st.sampled_from(anything)), draw(st.sampled_from(anything))]
@@ -114,6 +140,7 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
                 ["--slugs-json"],
                 ["--semantics", draw(st.sampled_from(["robotics", "standard", "other"]))],
                 ["--max-problems", draw(st.sampled_from(["0", "3", "-1", "x"]))],
+                shared[0],
             ]
         case "run":
             argv.append(draw(st.sampled_from(scenarios)))
@@ -122,7 +149,12 @@ def command_lines(draw: st.DrawFn, paths: dict[str, str], outputs: list[str]) ->
                 ["--no-picture"],
                 ["--automaton", draw(st.sampled_from(anything))],
                 ["--slugs-json"],
+                ["--html"],
+                *shared,
             ]
+        case "import-ltlmop" | "export-ltlmop":
+            argv.append(draw(st.sampled_from(anything)))
+            flags = [["-o", draw(st.sampled_from(outputs))], ["--scale", draw(number)]]
         case _:
             flags = [["--help"], ["-x"]]
     chosen = draw(st.lists(st.sampled_from(range(len(flags))), unique=True, max_size=len(flags)))
@@ -171,10 +203,3 @@ def _campaign(tmp_path: Path, examples: int) -> int:
 
 def test_random_command_lines_end_with_a_documented_exit(tmp_path: Path) -> None:
     assert _campaign(tmp_path, 30) >= 30
-
-
-@pytest.mark.fuzz
-@pytest.mark.skipif(not FUZZ, reason="long fuzzing run: make fuzz")
-def test_many_random_command_lines(tmp_path: Path) -> None:
-    tried = _campaign(tmp_path, 2000)
-    print(f"\ncommand-line fuzz: {tried} command lines tried, 0 internal errors")

@@ -4,7 +4,8 @@ Inputs are mutations of the bundled specs (words deleted, duplicated, swapped or
 unicode, very long lines, a missing or garbage header) and of maps (random, overlapping and degenerate
 polygons, bad YAML). The only acceptable outcomes of `compile_source` are a compilation whose text
 backends all emit, or a `CompileError` whose diagnostics render; any other exception is a bug.
-About 200 examples run in `make test`; `make fuzz` (HINDSIGHT_FUZZ=1) runs 5,000.
+About 200 examples run in `make test`; under `make fuzz` these strategies feed the campaign of
+tests/fuzz_readers.py (tests/test_fuzz_campaign.py), which counts what it tries.
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -37,7 +37,6 @@ KEYWORDS = [*sorted(RESERVED), ",", "(", ")", ".", "!", "&", "|", "->", "<->", "
 NAMES = sorted({word for text in SENTENCES for word in re.findall(r"[A-Za-z_]\w*", text)})
 
 QUICK = settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-LONG = settings(max_examples=5000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 # ---------------------------------------------------------------- sentences
 
@@ -178,11 +177,4 @@ def test_bundled_sentences_were_found() -> None:
 @QUICK
 @given(spec_text(), world())
 def test_mutated_specs_compile_or_fail_cleanly(text: str, map_text: str) -> None:
-    compile_and_render(text, map_text)
-
-
-@pytest.mark.fuzz
-@LONG
-@given(spec_text(), world())
-def test_mutated_specs_compile_or_fail_cleanly_long(text: str, map_text: str) -> None:
     compile_and_render(text, map_text)
