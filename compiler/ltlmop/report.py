@@ -215,8 +215,4 @@ def _verdict_notes(
             "pieces with holes were cut (map regions have none), so a region may have more pieces than "
             "in LTLMoP: moving through it can take more steps, and 'stay there' keeps the robot in its piece"
         )
-    if any("lenient kinds" in note for _, rewrite in rewrites for note in rewrite.notes):
-        notes.append(
-            "phrases of the wrong kind are read as LTLMoP read them (same tense): no change of verdict"
-        )
     return notes
