@@ -7,11 +7,14 @@ its way after the sensor is gone: to the loading dock after a 2 s truck, round t
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from pathlib import Path
 
 import pytest
 
 from backends.solver import Realizable, solve
+from runtime import motion
 from runtime.prepare import open_scenario
 from runtime.run import Event, Trace, run
 
@@ -19,9 +22,14 @@ ROOT = Path(__file__).resolve().parent.parent
 RESTAURANT = ROOT / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
 
 
-@pytest.fixture(scope="module")
-def trace() -> Trace:
+@pytest.fixture(scope="module", params=["point", "crossing"])
+def trace(request: pytest.FixtureRequest) -> Trace:
+    """The run as the scenario says (arrival at each room's arrival point), and with LTLMoP's arrival
+    on crossing: the narrative holds under both."""
     scenario = open_scenario(RESTAURANT)
+    assert scenario.arrival == motion.POINT
+    if request.param == "crossing":
+        scenario = dataclasses.replace(scenario, arrival=motion.CROSSING)
     result = solve(scenario.compilation.spec)
     assert isinstance(result, Realizable) and result.automaton is not None
     return run(scenario, result.automaton, scenario.compilation.spec)
@@ -90,3 +98,22 @@ def test_line_6_a_one_second_order_is_taken_to_the_kitchen(trace: Trace) -> None
         assert kitchen - order > 1.0  # the order sensor was false long before arrival
         assert "m_order_kitchen" not in outputs_at(trace, kitchen)  # reset in the kitchen
         assert "m_order_kitchen" in outputs_at(trace, order + 1.5)
+
+
+def test_a_robot_sent_to_a_room_goes_into_it() -> None:
+    """With the scenario's arrival points, each visit begins at the room's arrival point (the kitchen's
+    middle, not its corner by the door), as a viewer of Fig. 5.2 expects."""
+    scenario = open_scenario(RESTAURANT)
+    result = solve(scenario.compilation.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.compilation.spec)
+    visits = [
+        e
+        for e, before in zip(states(trace)[1:], states(trace), strict=False)
+        if e.detail["region"] != before.detail["region"]
+    ]
+    assert {str(e.detail["region"]) for e in visits} >= {"kitchen", "loading_dock", "room1", "room2", "room3"}
+    for visit in visits:
+        point = motion.arrival_point(scenario.world, str(visit.detail["region"]))
+        assert math.dist((visit.x, visit.y), point) <= motion.ARRIVAL_RADIUS, visit
+    assert motion.arrival_point(scenario.world, "kitchen") == (11.5, 6.5)
