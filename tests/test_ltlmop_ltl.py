@@ -220,3 +220,21 @@ def test_the_formula_reader_never_raises(tokens: list[str]) -> None:
 @given(st.lists(TOKENS, max_size=40))
 def test_the_formula_reader_never_raises_fuzz(tokens: list[str]) -> None:
     check_reader(tokens)
+
+
+def test_a_run_of_the_raw_ltl_project_grabs_at_the_shelf_and_releases_at_the_dock(tmp_path: Path) -> None:
+    import json
+
+    code, _, stderr = run_cli(
+        "run", "specs/ltlmop/raw_ltl/raw_ltl.run.yaml", "-o", str(tmp_path), "--no-picture"
+    )
+    assert code == 0, stderr
+    trace = json.loads((tmp_path / "raw_ltl.run.trace.json").read_text(encoding="utf-8"))
+    acts = [
+        (e["detail"]["region"], a)
+        for e in trace["events"]
+        if e["kind"] == "state"
+        for a in e["detail"]["outputs"]
+    ]
+    assert ("shelf", "grab") in acts and ("dock", "release") in acts
+    assert acts.index(("shelf", "grab")) < acts.index(("dock", "release"))
