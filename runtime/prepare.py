@@ -120,7 +120,10 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
 
 def _fastslow(compilation: Compilation) -> bool:
     """Return whether the spec was synthesized for immediate actions (its header's `fastslow`)."""
-    return bool(getattr(compilation.stage(Checked).syntax.header, "fastslow", False))
+    try:
+        return compilation.stage(Checked).syntax.header.fastslow
+    except ValueError:  # a compilation without a checked program (none is run today)
+        return False
 
 
 def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None:
