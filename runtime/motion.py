@@ -302,18 +302,8 @@ def _straight_segments(line: LineString) -> list[tuple[Vector, Vector]]:
     return segments
 
 
-def _distance_to_segment(point: Vector, a: Vector, b: Vector) -> float:
-    ab, ap = _minus(b, a), _minus(point, a)
-    fraction = max(0.0, min(1.0, _dot(ap, ab) / max(_dot(ab, ab), 1e-18)))
-    return math.dist(point, (a[0] + ab[0] * fraction, a[1] + ab[1] * fraction))
-
-
 def _minus(a: Vector, b: Vector) -> Vector:
     return (a[0] - b[0], a[1] - b[1])
-
-
-def _dot(a: Vector, b: Vector) -> float:
-    return a[0] * b[0] + a[1] * b[1]
 
 
 def _cross(a: Vector, b: Vector) -> float:
