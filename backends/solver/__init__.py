@@ -55,6 +55,7 @@ def solve(
     *,
     strategy: bool = True,
     reorder: bool = True,
+    static_order: bool = True,
     recycle: bool = True,
     early_exit: bool | None = None,
     limits: Limits | None = None,
@@ -67,7 +68,15 @@ def solve(
     watch = Watch(limits, progress)
     limit: LimitExceeded
     try:
-        return _solve(spec, watch, strategy=strategy, reorder=reorder, recycle=recycle, early_exit=early_exit)
+        return _solve(
+            spec,
+            watch,
+            strategy=strategy,
+            reorder=reorder,
+            static_order=static_order,
+            recycle=recycle,
+            early_exit=early_exit,
+        )
     except (ValueError, RuntimeError, MemoryError, LimitExceeded) as error:
         stopped = watch.stopped(error)  # CUDD gave up an operation at a limit: dd raised on its NULL
         if stopped is None:
@@ -81,10 +90,17 @@ def solve(
 
 
 def _solve(
-    spec: gr1.Spec, watch: Watch, *, strategy: bool, reorder: bool, recycle: bool, early_exit: bool | None
+    spec: gr1.Spec,
+    watch: Watch,
+    *,
+    strategy: bool,
+    reorder: bool,
+    static_order: bool,
+    recycle: bool,
+    early_exit: bool | None,
 ) -> Result:
     started = time.perf_counter()
-    encoding = encode_spec(spec, reorder=reorder, watch=watch)
+    encoding = encode_spec(spec, reorder=reorder, static_order=static_order, watch=watch)
     encoded = time.perf_counter()
     if early_exit is None:
         early_exit = not strategy

@@ -1,11 +1,11 @@
 """The few CUDD functions the solver needs that `dd.cudd` does not wrap, called through ctypes.
 
-- **Reordering** (`enable_reordering`): dd turns dynamic reordering on as group sifting from CUDD's
-  default first threshold of 4,004 live nodes, and offers no way to change either. Both cost us: on the
-  grid benchmark the early reorderings (made while one cpre's intermediate products are alive) pick
-  orders that make the rest of the fixpoint 2-3x slower, and plain sifting beat group sifting on every
-  bench file (docs/solver.md, "Speed"). We ask for `CUDD_REORDER_SIFT`, first once the live nodes pass
-  10,000 or twice those alive when reordering is turned on (the spec's own BDDs), whichever is larger.
+- **Reordering** (`enable_reordering`): dd turns dynamic reordering on as group sifting, and offers no
+  way to choose the method or the first threshold. Plain sifting beat group sifting on the bench files
+  (docs/solver.md, "Speed"), so we ask for `CUDD_REORDER_SIFT`. The first threshold is CUDD's 4,004 live
+  nodes (`FIRST_REORDERING`, `GROWTH`): from the support order (order.py) the first sifting comes right
+  after the encoding, and that was as fast or faster on every family than waiting for 10,000 nodes or
+  twice the encoding's (session 3's setting, tuned for the declared order).
 - **Priming** (`primer`): a predicate over current variables read at the next step is a renaming x -> x'.
   dd's `_swap` (Cudd_bddSwapVariables) rebuilds it on every call; `Cudd_SetVarMap` registers the
   renaming once per manager and `Cudd_bddVarMap` then goes through CUDD's computed table, so the
@@ -27,8 +27,8 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
-FIRST_REORDERING = 10_000  # live nodes before the first reordering at least (CUDD's default: 4,004)
-GROWTH = 2  # ... and at least this many times the nodes alive when reordering is turned on
+FIRST_REORDERING = 4_004  # live nodes before the first reordering at least (CUDD's default)
+GROWTH = 0  # ... and at least this many times the nodes alive when reordering is turned on
 CUDD_REORDER_SIFT = 4  # Cudd_ReorderingType in cudd.h
 _CHECKED_DD_VERSIONS = ("0.6.0",)
 _POINTER = ctypes.sizeof(ctypes.c_void_p)

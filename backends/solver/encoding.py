@@ -16,6 +16,7 @@ from backends.solver import capi, engine
 from backends.solver.engine import BDD as BDD
 from backends.solver.engine import Function as Function
 from backends.solver.limits import Watch
+from backends.solver.order import support_order
 from compiler import gr1
 
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = engine.and_exists
@@ -65,6 +66,11 @@ class Encoding:
         return self.primer(u)
 
 
+def declaration_order(spec: gr1.Spec, static_order: bool = True) -> tuple[str, ...]:
+    """Return the order the variables are declared in (each is followed by its primed copy)."""
+    return support_order(spec) if static_order else tuple(variable.name for variable in spec.variables)
+
+
 def primed(name: str) -> str:
     """Return the BDD name of a variable's next value."""
     return f"{name}'"
@@ -74,6 +80,7 @@ def encode_spec(
     spec: gr1.Spec,
     *,
     reorder: bool = True,
+    static_order: bool = True,
     cluster_nodes: int = CLUSTER_NODES,
     group_primes: bool = False,
     watch: Watch | None = None,
@@ -82,16 +89,17 @@ def encode_spec(
 
     Dynamic reordering starts after the encoding (or as soon as one conjunct's BDD grows past
     `REORDER_DURING_ENCODING` nodes): sifting for the sake of the relation alone picked orders that made
-    the fixpoint 2-7x slower on our benchmarks, while the declared order is usually fine to build it.
+    the fixpoint 2-7x slower on our benchmarks, while the initial order is usually fine to build it.
+    The initial order is the support order (order.py) with `static_order`, else the spec's own.
     """
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
     if watch is not None:
         watch.attach(bdd)
-    for variable in spec.variables:
-        bdd.declare(variable.name, primed(variable.name))
+    for name in declaration_order(spec, static_order):
+        bdd.declare(name, primed(name))
         if group_primes:
-            bdd.group({variable.name: 2})
+            bdd.group({name: 2})
     memo: dict[tuple[int, bool], Function] = {}
     primer = capi.primer(bdd, {v.name: primed(v.name) for v in spec.variables})
 

@@ -1,0 +1,66 @@
+"""The initial variable order (backends/solver/order.py) and its use by the encoding."""
+
+from __future__ import annotations
+
+from backends.slugsin import read_slugsin
+from backends.solver import solve
+from backends.solver.encoding import encode_spec, primed
+from backends.solver.order import conjunct_supports, support_order
+
+# a, c, b, d are declared apart from the partners they share conjuncts with
+CROSSED = """[INPUT]
+a
+c
+
+[OUTPUT]
+b
+d
+
+[SYS_TRANS]
+| ! a' b'
+| ! c' d'
+| ! a b
+| ! c d
+"""
+
+
+def test_conjunct_supports_ignore_primes_and_share_subformulas() -> None:
+    spec = read_slugsin(CROSSED + "\n[SYS_LIVENESS]\n$ 2 & a c | ? 0 b\n", "crossed")
+    supports = conjunct_supports(spec)
+    assert frozenset({"a", "b"}) in supports
+    assert frozenset({"c", "d"}) in supports
+    assert frozenset({"a", "b", "c"}) in supports  # through the buffer
+
+
+def test_variables_that_share_conjuncts_are_neighbours() -> None:
+    spec = read_slugsin(CROSSED, "crossed")
+    assert spec.inputs + spec.outputs == ("a", "c", "b", "d")
+    order = support_order(spec)
+    assert sorted(order) == ["a", "b", "c", "d"]
+    assert abs(order.index("a") - order.index("b")) == 1
+    assert abs(order.index("c") - order.index("d")) == 1
+    assert support_order(spec) == order  # deterministic
+
+
+def test_a_variable_in_no_conjunct_keeps_a_place() -> None:
+    spec = read_slugsin("[INPUT]\nlonely\n\n[OUTPUT]\nx\ny\n\n[SYS_TRANS]\n| x' y'\n", "lonely")
+    assert sorted(support_order(spec)) == ["lonely", "x", "y"]
+
+
+def test_the_encoding_declares_the_support_order_with_each_primed_copy_next() -> None:
+    spec = read_slugsin(CROSSED, "crossed")
+    encoding = encode_spec(spec, reorder=False)
+    bdd = encoding.bdd
+    levels = sorted(spec.inputs + spec.outputs, key=bdd.level_of_var)
+    assert tuple(levels) == support_order(spec)
+    for name in levels:
+        assert bdd.level_of_var(primed(name)) == bdd.level_of_var(name) + 1
+    assert encoding.inputs == ("a", "c") and encoding.outputs == ("b", "d")  # the spec's own order
+
+
+def test_the_order_changes_no_verdict_or_automaton() -> None:
+    spec = read_slugsin(CROSSED + "\n[SYS_LIVENESS]\nb\n\n[ENV_LIVENESS]\na\n", "crossed")
+    with_order = solve(spec)
+    without = solve(spec, static_order=False)
+    assert type(with_order) is type(without)
+    assert with_order.automaton == without.automaton  # type: ignore[union-attr]
