@@ -19,6 +19,8 @@ from shapely import Polygon, box
 
 Vector = tuple[float, float]
 
+MAX_ROWS, MAX_COLUMNS = 16, 9  # candidate places of a name inside its region
+
 DIRECTIONS = (  # unit steps round an anchor: right, up, left, down, then the diagonals
     (1.0, 0.0),
     (0.0, 1.0),
@@ -93,19 +95,22 @@ def around(anchor: Vector, width: float, height: float, gaps: Sequence[float]) -
 
 
 def within(area: Polygon, width: float, height: float, step: float) -> tuple[Vector, ...]:
-    """Return centres of boxes inside an area, from its top down, each row centre first then outwards."""
+    """Return centres of boxes inside an area, from its top down, each row centre first then outwards
+    (at most MAX_ROWS x MAX_COLUMNS of them: the step grows in a large area)."""
     x0, y0, x1, y1 = area.bounds
     inset = step / 2
-    rows = max(1, math.floor((y1 - y0 - height - 2 * inset) / step) + 1)
-    columns = max(1, math.floor((x1 - x0 - width - 2 * inset) / step) + 1)
+    across, down = x1 - x0 - width - 2 * inset, y1 - y0 - height - 2 * inset
+    step_x, step_y = max(step, across / (MAX_COLUMNS - 1)), max(step, down / (MAX_ROWS - 1))
+    rows = max(1, math.floor(down / step_y + 1e-9) + 1)
+    columns = max(1, math.floor(across / step_x + 1e-9) + 1)
     middle = (x0 + x1) / 2
     spread = sorted(range(columns), key=lambda k: (abs(k - (columns - 1) / 2), k))
-    left = middle - (columns - 1) * step / 2
+    left = middle - (columns - 1) * step_x / 2
     centres = []
     for row in range(rows):
-        y = y1 - inset - height / 2 - row * step
+        y = y1 - inset - height / 2 - row * step_y
         for k in spread:
-            centre = (left + k * step, y)
+            centre = (left + k * step_x, y)
             if area.contains(centred(centre, width, height).as_polygon()):
                 centres.append(centre)
     return tuple(centres)
