@@ -104,3 +104,47 @@ def test_a_file_problem_is_an_os_error_with_strerror(tmp_path: Path) -> None:
         read_text(tmp_path)
     except OSError as error:  # callers that report unreadable files report these the same way
         assert error.strerror is not None and "directory" in error.strerror
+
+
+@pytest.mark.parametrize("cap", ["lots", "0", "-2", "nan", "inf", "1e30", "1048576"])
+def test_a_malformed_cap_is_a_limits_error(monkeypatch: pytest.MonkeyPatch, cap: str) -> None:
+    from compiler.files import LimitsError
+
+    monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", cap)
+    with pytest.raises(LimitsError, match="HINDSIGHT_MAX_FILE_MB must be a number of megabytes"):
+        limits_from_environment()
+
+
+def test_root_given_stops_on_a_malformed_cap_as_a_usage_error(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from compiler.files import root_given
+
+    monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", "many")
+    with pytest.raises(SystemExit) as stopped, root_given(None):
+        pytest.fail("the block must not run")
+    assert stopped.value.code == 2
+    assert (
+        capsys.readouterr().err
+        == "hindsight: error: HINDSIGHT_MAX_FILE_MB must be a number of megabytes, not 'many'\n"
+    )
+
+
+def test_read_referenced_keeps_to_the_root_and_the_cap(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from compiler.files import read_referenced, root_given
+
+    inside, outside = tmp_path / "in", tmp_path / "out.yaml"
+    inside.mkdir()
+    (inside / "m.yaml").write_text("regions: []\n", encoding="utf-8")
+    outside.write_text("x" * 2000, encoding="utf-8")
+    with root_given(inside):
+        assert read_referenced(inside / "m.yaml") == "regions: []\n"
+        with pytest.raises(FileProblem) as caught:
+            read_referenced(inside / ".." / "out.yaml")
+        assert caught.value.code == "path-outside-root"
+    monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", "0.001")
+    with pytest.raises(FileProblem) as caught:
+        read_referenced(outside)
+    assert caught.value.code == "file-too-large"
