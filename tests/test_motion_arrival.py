@@ -3,16 +3,19 @@ counts as arrived, read from the scenario, and what each setting does to a robot
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
 import pytest
 from shapely import Point
 
+from backends.solver import Realizable, solve
 from compiler.diagnostics import CompileError, render_all
 from compiler.pipeline import compile_file
 from runtime import motion
 from runtime.prepare import open_scenario
+from runtime.run import run
 from runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -75,3 +78,26 @@ def test_each_setting_takes_the_robot_as_far_into_the_kitchen_as_it_says(arrival
             assert math.dist(pose, centre) <= motion.ARRIVAL_RADIUS
         case motion.Inside(wanted):
             assert wanted <= depth < wanted + 0.11  # one timestep past the depth at most
+
+
+@pytest.mark.parametrize("line", ["arrival: crossing\n", ""])
+def test_the_run_takes_the_scenarios_arrival(tmp_path: Path, line: str) -> None:
+    path = tmp_path / "visit.scenario.yaml"
+    path.write_text(f"spec: {FIREFIGHTING}\nstart: porch\nduration: 20\n{line}", encoding="utf-8")
+    scenario = open_scenario(path)
+    result = solve(scenario.spec)
+    assert isinstance(result, Realizable) and result.automaton is not None
+    trace = run(scenario, result.automaton, scenario.spec)
+    states = [e for e in trace.events if e.kind == "state"]
+    arrivals = [
+        e for before, e in itertools.pairwise(states) if e.detail["region"] != before.detail["region"]
+    ]
+    assert arrivals
+    for event in arrivals:
+        region = scenario.world.regions[scenario.world.index(str(event.detail["region"]))].polygon
+        depth = region.exterior.distance(Point(event.x, event.y))
+        if scenario.arrival == motion.CROSSING:  # just across the door
+            assert motion.ARRIVAL_MARGIN <= depth < motion.ARRIVAL_MARGIN + 0.11, event
+        else:  # at the region's arrival point
+            point = motion.arrival_point(scenario.world, str(event.detail["region"]))
+            assert math.dist((event.x, event.y), point) <= motion.ARRIVAL_RADIUS, event
