@@ -303,16 +303,14 @@ def _context(
         kinds[name] = "obstacle"
         words[name] = "false"
         pieces_of[name] = ()
-    groups: dict[str, str] = {}
     for line in project.spec:
         found = re.match(r"\s*group\s+([A-Za-z_]\w*)\s+(?:is|are)\b", line.text, re.IGNORECASE)
         if found is not None:
             kinds[found[1]] = "group"
-            if found[1].endswith("s") and len(found[1]) > 1:
-                groups[found[1][:-1]] = found[1]
     # Our grammar reads LTLMoP's wrong-kind phrases (kinds: lenient, in the header), singular group
-    # names, Add to / remove from and 'Always do X and do Y': those sentences pass through as written.
-    return Context(kinds, renames, words, pieces_of, groups, lenient_kinds=True, native_forms=True)
+    # names, Add to / remove from and 'Always do X and do Y': those sentences pass through as written,
+    # so no singular names are needed.
+    return Context(kinds, renames, words, pieces_of, {}, lenient_kinds=True, native_forms=True)
 
 
 # ---------------------------------------------------------------- texts
