@@ -589,3 +589,28 @@ def test_a_long_run_draws_a_progress_bar_and_takes_it_away() -> None:
     late(10.0, 120.0)
     late.close()
     assert quiet.getvalue() == ""  # a short run prints nothing
+
+
+def test_a_written_sensor_wins_over_the_size_classes(tmp_path: Path) -> None:
+    example1 = (ROOT / "specs/thesis/example1_search_and_rescue.spec").as_posix()
+    path = tmp_path / "labelled.scenario.yaml"
+    path.write_text(
+        f"spec: {example1}\nstart: r0\nduration: 10\n"
+        "size_classes:\n  - {sensor: safe_new_region, up_to: 100}\n  - {sensor: dangerous_new_region}\n"
+        "hidden:\n"
+        "  - {name: safe1, points: [[-2, 5], [0, 5], [0, 8], [-2, 8]], seen_from: [r0]}\n"
+        "  - {name: danger1, points: [[6, 3], [8, 3], [8, 5], [6, 5]], sensor: dangerous_new_region}\n",
+        encoding="utf-8",
+    )
+    safe, danger = open_scenario(path).hidden
+    assert (safe.sensor, safe.area) == ("safe_new_region", 6.0)  # classified: 6 m² is up to 100
+    assert (danger.sensor, danger.area) == ("dangerous_new_region", None)  # as written
+
+
+def test_once_and_after_belong_to_events_on_the_robots_moves(tmp_path: Path) -> None:
+    text = _scenario_errors(
+        tmp_path,
+        f"spec: {FIREFIGHTING}\nstart: porch\nduration: 10\n"
+        "events:\n  - {sensor: fire, value: true, at: 3, once: true}\n",
+    )
+    assert "'once' is for events on the robot's moves, not 'at'" in text
