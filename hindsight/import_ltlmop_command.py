@@ -58,9 +58,13 @@ def run(args: argparse.Namespace) -> int:
     files = imported_files(imported, stem)
     if imported.formulas is not None:  # raw LTL: no sentences to write, so the GR(1) it compiles to
         from backends.gr1_text import emit_gr1
-        from hindsight.common import compile_or_fail
+        from compiler.diagnostics import CompileError
+        from compiler.ltlmop.project import compile_project
 
-        files[f"{stem}.gr1"] = emit_gr1(compile_or_fail(source).spec)
+        try:  # its warnings are the import's, printed above
+            files[f"{stem}.gr1"] = emit_gr1(compile_project(source, scale=args.scale).spec)
+        except CompileError as error:
+            raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
     with staging(output) as stage:
         for name, text in files.items():
             (stage / name).write_text(text, encoding="utf-8")
