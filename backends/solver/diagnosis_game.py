@@ -20,6 +20,7 @@ from backends.solver.encoding import (
     Encoding,
     Function,
     Relation,
+    declaration_order,
     partition,
     primed,
     translate,
@@ -108,12 +109,13 @@ class ConjunctBdds:
         )
 
 
-def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True) -> ConjunctBdds:
-    """Translate every conjunct of a spec into one fresh manager (each variable beside its primed copy)."""
+def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True, static_order: bool = True) -> ConjunctBdds:
+    """Translate every conjunct of a spec into one fresh manager (each variable beside its primed copy),
+    declared in the solver's order (`encoding.declaration_order`)."""
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
-    for variable in spec.variables:
-        bdd.declare(variable.name, primed(variable.name))
+    for name in declaration_order(spec, static_order):
+        bdd.declare(name, primed(name))
     memo: dict[tuple[int, bool], Function] = {}
     parts = {
         part: tuple(translate(bdd, conjunct.formula, memo) for conjunct in spec.part(part))
