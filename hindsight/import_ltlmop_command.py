@@ -32,6 +32,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 def run(args: argparse.Namespace) -> int:
     """Import a project; write the mission, the map and the report atomically into DIR."""
     from compiler.diagnostics import Diagnostics, render_all
+    from compiler.files import read_referenced
     from compiler.ltlmop.importer import import_project
     from compiler.ltlmop.project import imported_files, is_ltlmop_spec, map_file_name
 
@@ -45,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
     diagnostics = Diagnostics()
     imported = import_project(
         source,
-        lambda path: Path(path).read_text(encoding="utf-8"),
+        read_referenced,  # the RegionFile and config: size cap, regular file, inside --root
         diagnostics,
         map_name=map_file_name(args.project),
         scale=args.scale,
