@@ -76,13 +76,6 @@ def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) 
     }
 
 
-def _solve(spec: Any, limits: Budget, report: Report) -> Any:
-    """Call the solver with the Studio's limits and a progress callback."""
-    from backends.solver import solve
-
-    return solve(spec, **_solver_options(limits, report))
-
-
 def _solver_options(limits: Budget, report: Report) -> dict[str, Any]:
     """Return the solver's `progress` and `limits` keywords (those its signature takes)."""
     from backends.solver import solve
@@ -219,8 +212,7 @@ def _svg(dot: str) -> str | None:
 
 def simulate(root: str, path: str, text: str | None, limits: Budget, report: Report) -> dict[str, Any]:
     """Run a scenario (the file at `path`, or `text` as if it were that file); the replay's data."""
-    from backends.solver import Realizable
-    from backends.verifier.verify import verify
+    from backends.synthesis import Verified, synthesize_verified
     from runtime.prepare import prepare_scenario
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import run
@@ -239,11 +231,16 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
         return {"kind": "error", "diagnostics": [diagnostic_data(d, path) for d in items]}
     spec = scenario.compilation.spec
     report(0.2, "solving")
-    result = _solve(spec, limits, lambda fraction, stage: report(0.2, stage))
-    if not isinstance(result, Realizable) or result.automaton is None:
+    try:  # verified as `hindsight run` does; a wrong automaton raises VerificationError
+        result = synthesize_verified(
+            spec, explain=False, **_solver_options(limits, lambda fraction, stage: report(0.2, stage))
+        )
+    except Exception as error:
+        if type(error).__name__ != "LimitExceeded":
+            raise
+        return {"kind": "limit", "message": str(error)}
+    if not isinstance(result, Verified) or result.automaton is None:
         return {"kind": "unrealizable", "message": "the mission is unrealizable: nothing to run"}
-    if not verify(result.automaton, spec).ok:
-        raise AssertionError("the solver's automaton fails verification")
     report(0.4, "simulating")
     hook = Resynthesizer(scenario.compilation, scenario.source)
     trace = run(scenario, result.automaton, spec, resynthesize=hook)
