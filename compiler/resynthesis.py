@@ -16,7 +16,7 @@ through the passes to `encode_regions`; `restart` rewrites that encoded spec; `v
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Mapping, Sequence
+from collections.abc import Collection, Hashable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import assert_never
 
@@ -61,6 +61,9 @@ class Snapshot:
     outputs: Mapping[str, bool]  # every non-region output: actions, customs, memories, resynthesize
     sensors: Mapping[str, bool]  # every input: sensors and environment memories
     goal: int  # gamma_r: the goal being pursued, a 0-based index into the compilation's sys_liveness
+    # the goals (indices as `goal`) the robot has never met but only passed vacuously (their condition
+    # false): Algorithm 3 counts them incomplete even when numbered below `goal` (`reorder_goals`)
+    unmet: frozenset[int] = frozenset()
 
 
 @dataclass(frozen=True, slots=True)
@@ -139,6 +142,8 @@ def check_snapshot(spec: gr1.Spec, world: maps.Map, snapshot: Snapshot) -> None:
             problems.append(f"{', '.join(unknown)} are not {what} of the spec")
     if not 0 <= snapshot.goal < max(1, len(spec.sys_liveness)):
         problems.append(f"goal {snapshot.goal} is not one of the spec's {len(spec.sys_liveness)} goals")
+    if outside := sorted(j for j in snapshot.unmet if not 0 <= j < len(spec.sys_liveness)):
+        problems.append(f"the unmet goals {', '.join(map(str, outside))} are not goals of the spec")
     if problems:
         raise ValueError("the snapshot does not fit the spec: " + "; ".join(problems))
 
@@ -233,7 +238,7 @@ def restart(
     spec: gr1.Spec, old: gr1.Spec, sensor: str, snapshot: Snapshot, exploration: s.Exploration
 ) -> gr1.Spec:
     """Return the encoded spec starting in the snapshot, with its goals in Algorithm 3's order."""
-    order = reorder_goals(goal_keys(old), goal_keys(spec), snapshot.goal, exploration)
+    order = reorder_goals(goal_keys(old), goal_keys(spec), snapshot.goal, exploration, snapshot.unmet)
     env_init, sys_init = snapshot_init(spec, sensor, snapshot)
     return replace(
         spec,
@@ -309,11 +314,19 @@ def goal_keys(spec: gr1.Spec) -> tuple[GoalKey, ...]:
 
 
 def reorder_goals(
-    old: Sequence[Hashable], new: Sequence[Hashable], current: int, exploration: s.Exploration
+    old: Sequence[Hashable],
+    new: Sequence[Hashable],
+    current: int,
+    exploration: s.Exploration,
+    unmet: Collection[int] = (),
 ) -> tuple[int, ...]:
     """Return the indices of `new` in Algorithm 3's order: the goals old had at numbers >= `current`
-    (incomplete) and < `current` (complete), each class in old's order, and the goals old did not have
-    (new) in new's order: depth-first new, incomplete, complete; breadth-first incomplete, new, complete."""
+    or in `unmet` (incomplete) and the others, below `current` (complete), each class in old's order,
+    and the goals old did not have (new) in new's order: depth-first new, incomplete, complete;
+    breadth-first incomplete, new, complete.
+
+    `unmet` (old indices) are the goals the robot has never met, only passed because their condition
+    was false (`vacuously_met`): numbered below `current` they were passed, not completed."""
     rank = {key: i for i, key in enumerate(old)}
     if len(rank) != len(old):
         raise ValueError("the old goals' keys are not distinct")
@@ -321,10 +334,13 @@ def reorder_goals(
         raise ValueError("the new goals' keys are not distinct")
     if not 0 <= current < max(1, len(old)):
         raise ValueError(f"goal {current} is not one of the {len(old)} old goals")
+    if outside := sorted(j for j in unmet if not 0 <= j < len(old)):
+        raise ValueError(f"the unmet goals {outside} are not among the {len(old)} old goals")
     fresh = [j for j, key in enumerate(new) if key not in rank]
     kept = sorted((j for j, key in enumerate(new) if key in rank), key=lambda j: rank[new[j]])
-    incomplete = [j for j in kept if rank[new[j]] >= current]
-    complete = [j for j in kept if rank[new[j]] < current]
+    done = {i for i in range(current) if i not in unmet}
+    incomplete = [j for j in kept if rank[new[j]] not in done]
+    complete = [j for j in kept if rank[new[j]] in done]
     match exploration:
         case "depth-first":
             return (*fresh, *incomplete, *complete)
@@ -332,3 +348,12 @@ def reorder_goals(
             return (*incomplete, *fresh, *complete)
         case _:
             assert_never(exploration)
+
+
+def vacuously_met(goal: gr1.Formula, values: Mapping[str, bool]) -> bool:
+    """Tell whether a goal holds in a state only because its condition is false: an implication
+    `C -> R` where neither C nor R holds (the rule of the run summary's "vacuously", runtime/progress.py).
+    A goal that is not an implication, or whose requirement R holds, is met."""
+    if not isinstance(goal, gr1.Implies):
+        return False
+    return not gr1.evaluate(goal.left, values, values) and not gr1.evaluate(goal.right, values, values)

@@ -22,7 +22,7 @@ from typing import Literal, assert_never
 
 from backends.automaton import Automaton, State
 from compiler import gr1, maps
-from compiler.resynthesis import Discovery, Snapshot
+from compiler.resynthesis import Discovery, GoalKey, Snapshot, goal_keys, vacuously_met
 from runtime import motion
 from runtime.executor import NoMove, initial_state, step
 from runtime.scenario import Arriving, At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
@@ -130,6 +130,7 @@ class _Run:
     violation: tuple[int, tuple[tuple[str, bool], ...]] | None = None
     heading: tuple[str, str, float] | None = None  # (from region, to region, since when)
     events: list[Event] = field(default_factory=list)
+    met: set[GoalKey] = field(default_factory=set)  # goals met at least once, not only vacuously
 
 
 EPSILON = 1e-9
@@ -342,6 +343,7 @@ def _decide(
         return motion.velocity(known, pose, here, there, scenario.speed, scenario.arrival)
     loop.heading = None
     # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
+    _passed(loop, current, target)
     loop.state = target
     if target.id != current.id:
         _log_state(loop, t, pose)
@@ -404,6 +406,7 @@ def _resynthesize(
         },
         sensors={**loop.readings, hidden.sensor: False},
         goal=loop.state.goal,
+        unmet=frozenset(j for j, key in enumerate(goal_keys(loop.spec)) if key not in loop.met),
     )
     discovery = Discovery(hidden.region, hidden.sensor, scenario.source)
     result = resynthesize(Request(snapshot, discovery, loop.spec, loop.world.known, t))
@@ -454,6 +457,24 @@ def region_bits(spec: gr1.Spec, region: str) -> dict[str, bool]:
     encoding = spec.regions
     assert encoding is not None, "a spec that runs has regions"
     return maps.code(encoding, region)
+
+
+def _passed(loop: _Run, left: State, entered: State) -> None:
+    """Record the goals the strategy passed on a step, in the state it left (from the goal that state
+    pursued up to the one the next pursues, cyclically), unless they held only vacuously there.
+
+    Goals are told apart by `GoalKey`, which survives the reordering of a re-synthesis, so what the
+    robot met before one still counts after it (Algorithm 3's complete goals, `Snapshot.unmet`)."""
+    goals = loop.spec.sys_liveness
+    j, k = left.goal, entered.goal
+    if j == k or not (0 <= j < len(goals) and 0 <= k < len(goals)):
+        return
+    keys = goal_keys(loop.spec)
+    values = loop.automaton.valuation(left)
+    while j != k:
+        if not vacuously_met(goals[j].formula, values):
+            loop.met.add(keys[j])
+        j = (j + 1) % len(goals)
 
 
 def _asks_resynthesis(spec: gr1.Spec, automaton: Automaton, state: State) -> bool:

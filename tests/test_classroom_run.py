@@ -15,12 +15,14 @@ from pathlib import Path
 import pytest
 from shapely import Point
 
+from backends.automaton import Automaton
 from backends.synthesis import Verified, synthesize_verified
+from compiler import gr1
 from compiler.diagnostics import Diagnostics
 from compiler.source import Source
 from runtime.prepare import open_scenario, prepare_scenario
 from runtime.resynthesizer import Resynthesizer
-from runtime.run import Event, Trace, run
+from runtime.run import Event, Refusal, Request, Trace, run
 from runtime.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -33,16 +35,28 @@ def scenario() -> Scenario:
     return open_scenario(CLASSROOM)
 
 
+class Recorded(Resynthesizer):
+    """The re-synthesizer, keeping the run's requests (the snapshots Algorithm 3 orders the goals by)."""
+
+    def __init__(self, scenario: Scenario) -> None:
+        super().__init__(scenario.compilation, scenario.source)
+        self.requests: list[Request] = []
+
+    def __call__(self, request: Request) -> tuple[gr1.Spec, Automaton] | Refusal:
+        self.requests.append(request)
+        return super().__call__(request)
+
+
 @pytest.fixture(scope="module")
-def story(scenario: Scenario) -> tuple[Trace, Resynthesizer]:
+def story(scenario: Scenario) -> tuple[Trace, Recorded]:
     result = synthesize_verified(scenario.spec)
     assert isinstance(result, Verified) and result.automaton is not None
-    hook = Resynthesizer(scenario.compilation, scenario.source)
+    hook = Recorded(scenario)
     return run(scenario, result.automaton, scenario.spec, resynthesize=hook), hook
 
 
 @pytest.fixture(scope="module")
-def trace(story: tuple[Trace, Resynthesizer]) -> Trace:
+def trace(story: tuple[Trace, Recorded]) -> Trace:
     return story[0]
 
 
@@ -111,7 +125,7 @@ def test_step_4_the_offices_new3_and_office1_are_searched_without_handing_over(t
 
 
 def test_step_5_a_door_opens_new4_appears_while_carrying_and_the_assignment_goes_there(
-    story: tuple[Trace, Resynthesizer], scenario: Scenario
+    story: tuple[Trace, Recorded], scenario: Scenario
 ) -> None:
     trace, hook = story
     (door,) = events(trace, "door")
@@ -132,17 +146,41 @@ def test_step_5_a_door_opens_new4_appears_while_carrying_and_the_assignment_goes
     assert taken.detail["cause"] == "arriving in new4" and inside(trace, taken, "new4")
 
 
-def test_step_6_afterwards_classroom2_which_it_had_not_visited_is_on_the_first_round(trace: Trace) -> None:
+def test_step_6_after_the_hand_over_it_starts_with_classroom2_which_it_had_not_visited_yet(
+    story: tuple[Trace, Recorded],
+) -> None:
+    trace, hook = story
     taken = sensed(trace, "assignment", False)[0].t
     hazard = sensed(trace, "hazardous", True)[0].t
     assert "classroom2" not in regions_visited(trace, 0.0, taken)  # never visited before the hand-over
     classrooms = [r for r in regions_visited(trace, taken, hazard) if r in CLASSROOMS]
-    first = classrooms.index("classroom2")
-    assert len(set(classrooms[: first + 1])) == first + 1  # reached before any classroom comes twice
+    assert classrooms[0] == "classroom2"  # the first classroom after the hand-over
+    # why (Algorithm 3 at new4's re-synthesis): classroom2's goal, passed only while carrying (its
+    # condition false), is the one goal never met, so it is incomplete; new2's, met on arriving there,
+    # is complete; of the incomplete classroom goals classroom2's comes first
+    request, step = hook.requests[3], hook.steps[3]
+    assert request.discovery.region.name == "new4" and step.compilation is not None
+    before, after = request.spec, step.compilation.spec
+    assert [goal_name(before, j) for j in sorted(request.snapshot.unmet)] == ["classroom2"]
+    order = [goal_name(after, j) for j in range(len(after.sys_liveness))]
+    assert order[0] == "new4"
+    assert next(name for name in order if name in CLASSROOMS) == "classroom2"
+    assert order.index("new2") > order.index("classroom2")  # complete: at the end
+
+
+def goal_name(spec: gr1.Spec, j: int) -> str:
+    """Return the region a goal of Listing 2 visits: the member of `visit all G`, or classroom2."""
+    provenance = spec.sys_liveness[j].provenance
+    if "=" in provenance.note:  # "all Classrooms = new1"
+        return provenance.note.split("=")[1].strip()
+    assert provenance.sentence is not None and spec.sentences[provenance.sentence].text.endswith(
+        "visit classroom2"
+    )
+    return "classroom2"
 
 
 def test_step_7_a_hazard_seen_in_hall2_on_the_way_to_classroom2_raises_the_flag_at_once(
-    story: tuple[Trace, Resynthesizer],
+    story: tuple[Trace, Recorded],
 ) -> None:
     trace, hook = story
     (hazard,) = sensed(trace, "hazardous", True)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -27,6 +28,7 @@ from compiler.resynthesis import (
     goal_keys,
     reorder_goals,
     resynthesize_spec,
+    vacuously_met,
 )
 from compiler.source import Source, Span
 
@@ -142,6 +144,58 @@ def test_reorder_goals_rejects_what_no_compilation_gives(
 ) -> None:
     with pytest.raises(ValueError):
         reorder_goals(old, new, current, "depth-first")
+
+
+@pytest.mark.parametrize(
+    ("current", "unmet", "exploration", "expected"),
+    [
+        # r2 was only passed (its condition false), never met: incomplete although numbered below 1
+        (1, {0}, "depth-first", ["danger1", "r2", "r3", "safe"]),
+        (1, {0}, "breadth-first", ["r2", "r3", "safe", "danger1"]),
+        (2, {0}, "depth-first", ["danger1", "r2", "safe", "r3"]),  # r3 met, r2 not
+        (2, {1}, "breadth-first", ["r3", "safe", "danger1", "r2"]),
+        (1, {1, 2}, "depth-first", ["danger1", "r3", "safe", "r2"]),  # unmet and incomplete anyway
+    ],
+)
+def test_reorder_goals_counts_a_goal_never_met_as_incomplete(
+    current: int, unmet: set[int], exploration: str, expected: list[str]
+) -> None:
+    new = ("r2", "r3", "danger1", "safe")
+    order = reorder_goals(OLD, new, current, exploration, unmet)  # type: ignore[arg-type]
+    assert [new[j] for j in order] == expected
+
+
+def test_reorder_goals_rejects_unmet_goals_it_does_not_have() -> None:
+    with pytest.raises(ValueError, match="unmet goals"):
+        reorder_goals(OLD, OLD, 1, "depth-first", {3})
+
+
+def test_a_goal_is_met_vacuously_only_when_neither_its_condition_nor_its_requirement_holds() -> None:
+    goal = Implies(Not(Var("carrying")), Var("classroom2"))
+    assert vacuously_met(goal, {"carrying": True, "classroom2": False})
+    assert not vacuously_met(goal, {"carrying": True, "classroom2": True})  # there: visited
+    assert not vacuously_met(goal, {"carrying": False, "classroom2": True})
+    assert not vacuously_met(Var("classroom2"), {"classroom2": True})  # not an implication
+
+
+def test_a_snapshot_with_unmet_goals_orders_them_as_incomplete() -> None:
+    compilation = example1("depth-first")
+    plain = resynthesize_spec(compilation, DANGER1, thesis_snapshot(compilation))
+    only_passed = replace(thesis_snapshot(compilation), unmet=frozenset({0}))
+    passed = resynthesize_spec(compilation, DANGER1, only_passed)
+    spec = plain.spec
+    assert goals(spec) == [
+        goal(spec, False, "danger1"),
+        goal(spec, False, "r3"),
+        goal(spec, True, "r0", "r1"),
+        goal(spec, False, "r2"),
+    ]
+    assert goals(passed.spec) == [  # r2 only passed (guide on): not complete
+        goal(spec, False, "danger1"),
+        goal(spec, False, "r2"),
+        goal(spec, False, "r3"),
+        goal(spec, True, "r0", "r1"),
+    ]
 
 
 # ---------------------------------------------------------------- Example 1: danger1
@@ -395,6 +449,7 @@ def test_a_discovery_points_into_the_file_that_describes_it() -> None:
     [
         ({"region": "danger1"}, "the robot's region 'danger1' is not on the map"),
         ({"goal": 3}, "goal 3 is not one of the spec's 3 goals"),
+        ({"unmet": frozenset({0, 3})}, "the unmet goals 3 are not goals of the spec"),
         ({"outputs": {"guide": False}}, "no value for the outputs resynthesize"),
         (
             {"sensors": {"safe_new_region": False, "dangerous_new_region": True, "fire": True}},
@@ -405,7 +460,12 @@ def test_a_discovery_points_into_the_file_that_describes_it() -> None:
 def test_a_snapshot_that_does_not_fit_is_a_bug_of_the_caller(change: dict[str, object], message: str) -> None:
     compilation = example1()
     state = thesis_snapshot(compilation)
-    fields = {"region": state.region, "outputs": state.outputs, "sensors": state.sensors, "goal": state.goal}
+    fields: dict[str, object] = {
+        "region": state.region,
+        "outputs": state.outputs,
+        "sensors": state.sensors,
+        "goal": state.goal,
+    }
     fields.update(change)
     with pytest.raises(ValueError, match=message):
         resynthesize_spec(compilation, DANGER1, Snapshot(**fields))  # type: ignore[arg-type]

@@ -26,9 +26,9 @@ size_classes:
 events:
   - {sensor: assignment, value: true, on_arriving: new2, once: true}
   - {sensor: assignment, value: false, on_arriving: new4}
-  - {sensor: hazardous, value: true, on_entering: hall2, after: 136, once: true, for: 15}
+  - {sensor: hazardous, value: true, on_entering: hall2, after: 120, once: true, for: 15}
 hidden:
   - {name: new1, points: [[-5, 4], [0, 4], [0, 11], [-5, 11]], seen_from: [hall1]}
   - {name: new2, points: [[12, 0], [17, 0], [17, 6], [12, 6]], seen_from: [hall2]}
   - {name: new3, points: [[8, 1], [11, 1], [11, 4], [8, 4]], seen_from: [hall2]}
-  - {name: new4, points: [[3, 1], [6, 1], [6, 4], [3, 4]], seen_from: [hall1], opens_at: 60}
+  - {name: new4, points: [[3, 1], [6, 1], [6, 4], [3, 4]], seen_from: [hall1], opens_at: 66}
