@@ -61,6 +61,11 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--no-reorder", action="store_true", help="turn off CUDD's dynamic variable reordering"
     )
+    parser.add_argument(
+        "--declared-order",
+        action="store_true",
+        help="start from the variables' declared order instead of the support order (docs/solver.md)",
+    )
     add_limit_options(parser)
     parser.add_argument(
         "--explain",
@@ -211,6 +216,7 @@ def _synthesize_args(
             only_realizability=args.only_realizability,
             json_slugs=args.json_slugs,
             reorder=not args.no_reorder,
+            static_order=not args.declared_order,
             source_path=source_path,
             explain=explain,
             limits=limits_of(args),
@@ -245,6 +251,7 @@ def synthesize(
     only_realizability: bool = False,
     json_slugs: bool = False,
     reorder: bool = True,
+    static_order: bool = True,
     stdout: TextIO | None = None,
     source_path: str | None = None,
     explain: bool = True,
@@ -270,6 +277,7 @@ def synthesize(
             strategy=strategy,
             explain=explain,
             reorder=reorder,
+            static_order=static_order,
             source_path=source_path,
             limits=limits,
             progress=progress,

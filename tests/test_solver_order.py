@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import pytest
+
 from backends.slugsin import read_slugsin
 from backends.solver import solve
 from backends.solver.encoding import encode_spec, primed
 from backends.solver.order import conjunct_supports, support_order
+from hindsight.cli import main
 
 # a, c, b, d are declared apart from the partners they share conjuncts with
 CROSSED = """[INPUT]
@@ -64,3 +69,15 @@ def test_the_order_changes_no_verdict_or_automaton() -> None:
     without = solve(spec, static_order=False)
     assert type(with_order) is type(without)
     assert with_order.automaton == without.automaton  # type: ignore[union-attr]
+
+
+def test_declared_order_on_the_command_line_gives_the_same_verdict(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "crossed.slugsin"
+    path.write_text(CROSSED + "\n[SYS_LIVENESS]\nb\n\n[ENV_LIVENESS]\na\n")
+    verdicts = []
+    for extra in ([], ["--declared-order"]):
+        status = main(["synth", str(path), "--only-realizability", *extra])
+        verdicts.append((status, capsys.readouterr().out))
+    assert verdicts[0] == verdicts[1] == (0, "realizable\n")
