@@ -127,7 +127,6 @@ SELF_INTERSECTING_REGION = _code(
     "self-intersecting-region", "a region boundary that crosses or touches itself", "map"
 )
 OVERLAPPING_REGIONS = _code("overlapping-regions", "two regions that overlap", "map")
-NONCONVEX_REGION = _code("nonconvex-region", "(warning) a region that is not convex", "map")
 ISOLATED_REGION = _code("isolated-region", "(warning) a region that shares no edge with another", "map")
 
 # ---------------------------------------------------------------- files (any reader)

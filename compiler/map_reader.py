@@ -351,14 +351,7 @@ def _check_geometry(entry: _Entry, report: YamlReader) -> Polygon | None:
         return None
     polygon = Polygon(entry.points)
     if polygon.is_valid and polygon.area > 0:
-        if entry.kind == "region" and _is_nonconvex(polygon):
-            report.warning(
-                "nonconvex-region",
-                f"region '{entry.name}' is not convex",
-                entry.name_span,
-                "the motion controller drives within convex regions; split it into convex parts",
-            )
-        return polygon
+        return polygon  # convex or not: the runtime's planner (runtime/planner.py) crosses any shape
     reason = shapely.is_valid_reason(polygon)
     where = _reason_location(reason)
     if polygon.convex_hull.area == 0:
@@ -401,10 +394,6 @@ def _reason_location(reason: str) -> str | None:
 
 def _number_text(value: float) -> str:
     return str(int(value)) if value == int(value) else f"{value:g}"
-
-
-def _is_nonconvex(polygon: Polygon) -> bool:
-    return bool(polygon.convex_hull.area - polygon.area > MIN_OVERLAP_AREA)
 
 
 def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: YamlReader) -> None:

@@ -157,7 +157,6 @@ def test_scenario_example_shows_its_code(code: str, tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("code", "regions"),
     [
-        ("nonconvex-region", "  - name: a\n    points: [[0, 0], [4, 0], [4, 4], [3, 4], [3, 1], [0, 1]]\n"),
         (
             "isolated-region",
             MAP_OF_TWO.removeprefix("regions:\n") + "  - name: far\n    points: "

@@ -77,7 +77,7 @@ def test_error_goldens_show_an_exit_code_then_the_diagnostics() -> None:
 
 # Map warnings whose demonstration needs a map file that specs/errors/maps/ does not have yet (a
 # non-convex region, an isolated region): tests/test_errorcodes.py shows them on maps of its own.
-NO_ERROR_SPEC = frozenset({"nonconvex-region", "isolated-region"})
+NO_ERROR_SPEC = frozenset({"isolated-region"})
 
 
 def mission_codes() -> set[str]:

@@ -113,12 +113,11 @@ def test_fastslow_is_the_fast_slow_game_and_its_fallback_the_plain_one() -> None
 
 def test_a_non_convex_region_is_kept_whole_without_convexify_and_cut_with_it() -> None:
     whole = compiled("nonconvex/nonconvex.spec")
-    assert [d.code for d in whole.diagnostics] == ["nonconvex-region"]
+    assert [d.code for d in whole.diagnostics] == []  # the planner crosses it: no warning
     assert whole.unit.world is not None and "hall" in whole.unit.world.names
     text = read_file(FIXTURES / "nonconvex/nonconvex.spec").replace("convexify: False", "convexify: True")
     cut = compiled("nonconvex/nonconvex.spec", text)
     assert cut.unit.world is not None and "hall" not in cut.unit.world.names
-    assert not [d for d in cut.diagnostics if d.code == "nonconvex-region"]
     assert verdict(cut.spec) == verdict(whole.spec) == "realizable"
 
 

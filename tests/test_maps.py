@@ -470,14 +470,12 @@ def test_a_character_yaml_rejects_is_a_syntax_error() -> None:
     assert items[0].span == Span(20, 21)
 
 
-def test_nonconvex_regions_warn_and_still_load() -> None:
+def test_nonconvex_regions_load_without_a_warning() -> None:
+    """The runtime's planner crosses any shape, so an L-shaped region is an ordinary region."""
     text = "regions:\n  - name: ell\n    points: [[0, 0], [4, 0], [4, 1], [1, 1], [1, 4], [0, 4]]\n"
     world, items = load(text)
-    assert world is not None
-    assert [(i.severity, i.code, i.message) for i in items] == [
-        ("warning", "nonconvex-region", "region 'ell' is not convex")
-    ]
-    assert underlined(render(items[0])) == "ell"
+    assert world is not None and "ell" in world.names
+    assert not items
 
 
 def test_isolated_regions_warn_but_a_single_region_map_does_not() -> None:

@@ -175,8 +175,7 @@ def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> t
     moved: list[Diagnostic] = []
     for item in diagnostics:
         if item.source is not None and item.source.path == virtual_map:
-            if not (translation.imported.regions.topology_only and item.code == "nonconvex-region"):
-                moved.append(_map_diagnostic(item, translation))  # synthetic geometry: its shape is ours
+            moved.append(_map_diagnostic(item, translation))
             continue
         if item.source is not aligned or item.span is None:
             moved.append(item)
@@ -211,10 +210,7 @@ def _map_diagnostic(item: Diagnostic, translation: Translation) -> Diagnostic:
         first = imported.regions.regions[0].span if imported.regions.regions else Span(0, 1)
         region = first
     message = f"{item.message} (a piece of the map Hindsight made from this file)"
-    hint = "set 'convexify: True' under CompileOptions to cut the pieces into convex parts"
-    if item.code != "nonconvex-region":
-        hint = item.hint or ""
-    return replace(item, source=imported.regions.source, span=region, message=message, hint=hint)
+    return replace(item, source=imported.regions.source, span=region, message=message)
 
 
 def original_offset(source: Source, line: int) -> int:
