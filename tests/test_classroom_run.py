@@ -155,12 +155,20 @@ def test_step_6_after_the_hand_over_it_starts_with_classroom2_which_it_had_not_v
     assert "classroom2" not in regions_visited(trace, 0.0, taken)  # never visited before the hand-over
     classrooms = [r for r in regions_visited(trace, taken, hazard) if r in CLASSROOMS]
     assert classrooms[0] == "classroom2"  # the first classroom after the hand-over
-    # why (Algorithm 3 at new4's re-synthesis): classroom2's goal, passed only while carrying (its
-    # condition false), is the one goal never met, so it is incomplete; new2's, met on arriving there,
-    # is complete; of the incomplete classroom goals classroom2's comes first
+    # why (Algorithm 3): at new1's re-synthesis office1's goal, passed at the start with no
+    # assignment, was never met, so it stays incomplete, ahead of classroom2's
+    first, step = hook.requests[0], hook.steps[0]
+    assert first.discovery.region.name == "new1" and step.compilation is not None
+    passed = [j for j in sorted(first.snapshot.unmet) if j < first.snapshot.goal]
+    assert [goal_name(first.spec, j) for j in passed] == ["office1"]  # numbered below, yet not complete
+    order = [goal_name(step.compilation.spec, j) for j in range(len(step.compilation.spec.sys_liveness))]
+    assert order == ["new1", "office1", "classroom2", "classroom1"]
+    # at new4's, carrying, it pursues office1's goal: classroom2's comes after it and was never met
+    # (passed only while carrying): incomplete; new2's, met on arriving there, complete
     request, step = hook.requests[3], hook.steps[3]
     assert request.discovery.region.name == "new4" and step.compilation is not None
     before, after = request.spec, step.compilation.spec
+    assert goal_name(before, request.snapshot.goal) == "office1"
     assert [goal_name(before, j) for j in sorted(request.snapshot.unmet)] == ["classroom2"]
     order = [goal_name(after, j) for j in range(len(after.sys_liveness))]
     assert order[0] == "new4"
@@ -210,7 +218,7 @@ def flag_raised(trace: Trace) -> float:
 def test_immediate_actions_raise_the_flag_when_the_move_is_chosen_not_on_arrival(
     actions: str, late: bool
 ) -> None:
-    """A hazard while the robot crosses hall1 to hall2 (131 s): the first successor is in hall2."""
+    """A hazard while the robot goes from classroom2 to hall2 (131 s): the first successor is in hall2."""
     text = CLASSROOM.read_text(encoding="utf-8")
     text = text.replace("actions: immediate", f"actions: {actions}")
     text = re.sub(
