@@ -61,8 +61,10 @@ def replay_page(data: dict[str, Any]) -> str:
     )
 
 
-def replay_html(scenario: Any, trace: Any, steps: Sequence[Any], name: str) -> str:
-    """Return the static replay page of one run (what `hindsight run --html` writes as NAME.html)."""
-    data = replay_data(scenario, trace, steps, name=name)
+def replay_html(scenario: Any, trace: Any, steps: Sequence[Any], name: str, automaton: Any = None) -> str:
+    """Return the static replay page of one run (what `hindsight run --html` writes as NAME.html).
+
+    `automaton`, the one the run started with, lets the goals summary tell vacuous visits apart."""
+    data = replay_data(scenario, trace, steps, name=name, automaton=automaton)
     data["groups"] = [[group, list(members)] for group, members in scenario.compilation.spec.groups]
     return replay_page(data)

@@ -216,7 +216,7 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     from runtime.prepare import prepare_scenario
     from runtime.resynthesizer import Resynthesizer
     from runtime.run import run
-    from studio.replay import replay_data
+    from studio.replay import relative_to, replay_data
 
     folder = Folder.at(root)
     where = folder.resolve(path, kind="scenario")
@@ -245,8 +245,8 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     hook = Resynthesizer(scenario.compilation, scenario.source)
     trace = run(scenario, result.automaton, spec, resynthesize=hook)
     report(0.9, "preparing the replay")
-    data = replay_data(scenario, trace, hook.steps, name=Path(path).name)
-    return {"kind": "run", "replay": data}
+    data = replay_data(scenario, trace, hook.steps, name=Path(path).name, automaton=result.automaton)
+    return {"kind": "run", "replay": relative_to(data, str(folder.root))}
 
 
 def confine_scenario(folder: Folder, where: Path, text: str) -> None:

@@ -136,7 +136,8 @@ def open_studio(page: Page, mission: str) -> None:
     base = page.base_url  # type: ignore[attr-defined]
     page.goto(f"{base}/?token={TOKEN}#open={mission}")
     expect(page.locator("#status")).to_contain_text(f"opened {mission}")
-    expect(page.locator("#problems")).not_to_be_empty()
+    # the live check compiles the mission: allow for a loaded machine (2 cores shared by test suites)
+    expect(page.locator("#problems")).not_to_be_empty(timeout=30_000)
 
 
 def place_caret(page: Page, offset: int) -> None:
@@ -238,6 +239,113 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
         expect(page.locator(".now-state")).to_contain_text("automaton state")
         expect(page.locator(".timeline .tl-bar.tl-sensors").first).to_be_attached()
         shot("scrubbed")
+
+
+def run_scenario(page: Page, mission: str, scenario: str) -> None:
+    open_studio(page, mission)
+    page.locator(".tab[data-tab=simulate]").click()
+    page.locator("#scenario").select_option(scenario)
+    page.locator("#run").click()
+    expect(page.locator(".replay .time-slider")).to_be_visible(timeout=120_000)
+
+
+def test_the_classroom_replay_shows_the_door_the_timeline_and_the_goals(page: Page) -> None:
+    """Thesis Example 2: the door to new4 opens during the run; the timeline and the summary follow."""
+    with screenshots(page, "classroom") as shot:
+        run_scenario(page, "thesis/listing2_classroom.spec", "thesis/listing2_classroom.scenario.yaml")
+        shot("loaded")
+        door_line = page.locator(".hidden-door[data-region=new4]").first
+        expect(door_line).to_be_attached()
+        expect(page.locator(".hidden-door.open")).to_have_count(0)  # shut at the start
+        expect(page.locator(".hidden-label[data-region=new4]")).to_contain_text("door at")
+        door = page.locator(".event.ev-door")
+        expect(door).to_have_count(1)
+        expect(door).to_contain_text("the door to new4 opened")
+        door.click()
+        expect(page.locator(".now-event.ev-door")).to_contain_text("the door to new4 opened")
+        expect(page.locator(".hidden-door.open[data-region=new4]").first).to_be_attached()
+        # seen through the door in the same tick: discovered and re-synthesized at once
+        expect(page.locator(".hidden-label[data-region=new4]")).to_contain_text("revealed at")
+        # the discovery that follows names the size class the area chose
+        expect(page.locator(".event.ev-discovery", has_text="discovered new4").first).to_contain_text("m²")
+        # the timeline (runtime/timeline.py's rows): the sensors, flag, and the door on the events row
+        timeline = page.locator(".timeline")
+        expect(timeline.locator(".tl-mark-door")).to_have_count(1)
+        expect(timeline.locator("text.tl-label", has_text="assignment")).to_have_count(1)
+        expect(timeline.locator(".tl-bar.tl-sensors").first).to_be_attached()
+        expect(timeline.locator(".tl-bar.tl-actions").first).to_be_attached()
+        # the summary: four re-syntheses and the goals met, with the vacuous visits apart
+        summary = page.locator(".run-summary")
+        expect(summary.locator("ol.resyntheses > li.step-done")).to_have_count(4)
+        expect(summary.locator("table.goals-met th").nth(1)).to_have_text("vacuously")
+        expect(summary.locator("table.goals-met tbody tr")).to_have_count(7)
+        expect(summary).to_contain_text("actions take effect at once")
+        page.locator(".replay-controls").scroll_into_view_if_needed()
+        shot("door-opened")
+        page.locator(".run-summary").scroll_into_view_if_needed()
+        shot("summary")
+
+
+def test_the_restaurant_replay_draws_memory_spans(page: Page) -> None:
+    """Thesis Example 3 (Fig. 5.2): each memory a dashed line beside the path, set and reset marked."""
+    with screenshots(page, "restaurant") as shot:
+        run_scenario(page, "thesis/listing3_restaurant.spec", "thesis/listing3_restaurant.scenario.yaml")
+        expect(page.locator(".memory-span[data-memory=m_truck]")).to_have_count(1)
+        assert page.locator(".memory-span[data-memory=m_customer_order]").count() == 2
+        expect(page.locator(".memory-change.memory-set").first).to_be_attached()
+        expect(page.locator(".memory-change.memory-reset").first).to_be_attached()
+        expect(page.locator(".replay-legend")).to_contain_text("m_truck true")
+        truck = page.locator(".memory-change title", has_text="truck on, m_truck set")
+        expect(truck).to_have_count(1)
+        shot("spans")
+
+
+DEAD_END_MAP = """regions:
+  - name: r0
+    points: [[0, 0], [4, 0], [4, 2], [0, 2]]
+  - name: r1
+    points: [[4, 0], [8, 0], [8, 2], [4, 2]]
+  - name: r2
+    points: [[0, 2], [2, 2], [2, 4], [0, 4]]
+"""
+DEAD_END = """map: corridor.map.yaml
+sensors: [newRoom]
+dialect: classic
+---
+Group Targets is r1
+Robot starts in r0
+Always not r2
+If you are sensing newRoom then do re-synthesize and add to Targets
+If you are sensing newRoom then stay
+If you are not sensing newRoom then do not re-synthesize
+If you are not sensing newRoom and you are not activating re-synthesize then visit all Targets
+"""
+ATTIC = """spec: dead_end.spec
+start: r0
+duration: 20
+hidden:
+  - {name: attic, points: [[0, 4], [2, 4], [2, 6], [0, 6]], sensor: newRoom, seen_from: [r0]}
+"""
+
+
+def test_a_failed_resynthesis_shows_its_full_explanation(page: Page, folder: Path) -> None:
+    (folder / "corridor.map.yaml").write_text(DEAD_END_MAP, encoding="utf-8")
+    (folder / "dead_end.spec").write_text(DEAD_END, encoding="utf-8")
+    (folder / "attic.scenario.yaml").write_text(ATTIC, encoding="utf-8")
+    with screenshots(page, "failed") as shot:
+        run_scenario(page, "dead_end.spec", "attic.scenario.yaml")
+        failed = page.locator(".event.ev-resynthesis-failed")
+        expect(failed).to_contain_text("re-synthesis failed for attic: unrealizable")
+        failed.locator("summary").click()
+        expect(failed.locator("pre.explanation")).to_contain_text("core: these sentences cannot all be met")
+        failed.locator(".what").click()
+        why = page.locator(".now pre.now-why")
+        expect(why).to_contain_text("dead_end.spec:7: Always not r2")
+        expect(why).to_contain_text("how the environment wins:")
+        step = page.locator(".run-summary li.step-failed")
+        expect(step).to_contain_text("re-synthesis failed: unrealizable")
+        expect(step.locator("pre.step-why")).to_contain_text("how the environment wins:")
+        shot("explained")
 
 
 def test_a_scenario_made_from_the_map_runs(page: Page) -> None:

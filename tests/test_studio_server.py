@@ -7,6 +7,7 @@ realizable and an unrealizable mission, too many at once, a cancel, a timeout); 
 
 from __future__ import annotations
 
+import json
 import shutil
 import time
 import warnings
@@ -383,6 +384,37 @@ def test_simulate_search_and_rescue_gives_a_replay(client: TestClient) -> None:
     assert [h["name"] for h in replay["hidden"]] == ["danger1", "safe1"]
     person = next(row for row in replay["timeline"] if row["name"] == "person")
     assert person["intervals"] == [[30.0, 38.0]]
+    # the summary: hindsight run's goal counts, vacuous visits apart (the run's first automaton is known)
+    summary = replay["summary"]
+    assert summary["vacuous_known"] is True and summary["goals"]
+    assert all(set(goal) == {"text", "met", "vacuous"} for goal in summary["goals"])
+    assert sum(goal["met"] + goal["vacuous"] for goal in summary["goals"]) > 0
+    steps = replay["resyntheses"]
+    assert [step["region"] for step in steps] == ["danger1", "safe1"]
+    assert all(step["goals"] and step["explanation"] is None for step in steps)
+
+
+def test_a_refused_resynthesis_comes_with_its_full_explanation(client: TestClient, folder: Path) -> None:
+    """The new room lies beyond r2, which the robot must avoid: the replay says why in full, naming the
+    mission as the Studio does (relative to its folder)."""
+    from tests.test_studio_browser import ATTIC, DEAD_END, DEAD_END_MAP
+
+    (folder / "corridor.map.yaml").write_text(DEAD_END_MAP, encoding="utf-8")
+    (folder / "dead_end.spec").write_text(DEAD_END, encoding="utf-8")
+    (folder / "attic.scenario.yaml").write_text(ATTIC, encoding="utf-8")
+    view = wait(client, client.post("/api/simulate", json={"path": "attic.scenario.yaml"}).json())
+    assert view["status"] == "done", view
+    replay = view["result"]["replay"]
+    assert replay["end"] == "resynthesis failed"
+    (failed,) = [e for e in replay["trace"]["events"] if e["kind"] == "resynthesis-failed"]
+    explanation = failed["detail"]["explanation"]
+    assert "core: these sentences cannot all be met" in explanation
+    assert "how the environment wins:" in explanation
+    assert "\n  dead_end.spec:7: Always not r2" in explanation
+    (step,) = replay["resyntheses"]
+    assert step["explanation"] == explanation and step["states"] is None and step["goals"] == []
+    assert step["failure"].startswith("unrealizable")
+    assert str(folder) not in json.dumps(replay)
 
 
 def test_simulate_refuses_a_spec_outside_the_folder(client: TestClient, folder: Path) -> None:

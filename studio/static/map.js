@@ -26,6 +26,17 @@ HS.el = function (name, attributes, parent, text) {
 
 HS.GROUP_COLOURS = ["#cfe3f7", "#f9dcc4", "#d8f0d2", "#eadcf5", "#fbf3c4", "#d4efee", "#f6d4dc"];
 
+// A text's lines as tspans, centred on its (x, y): a long label stays inside a small room.
+HS.setLines = function (text, lines) {
+  while (text.firstChild) text.removeChild(text.firstChild);
+  var x = text.getAttribute("x");
+  lines.forEach(function (line, k) {
+    var span = HS.svg("tspan", { x: x, dy: k === 0 ? (-(lines.length - 1) * 0.6) + "em" : "1.2em" }, text);
+    if (k > 0) span.setAttribute("class", "label-note");
+    span.textContent = line;
+  });
+};
+
 HS.centroid = function (points) {
   var area = 0, cx = 0, cy = 0;
   for (var i = 0; i < points.length; i++) {
@@ -57,6 +68,10 @@ HS.MapView = function (container, map, options) {
       (height + 2 * margin) * this.scale].join(" "),
     class: "map", role: "img", "aria-label": "map"
   });
+  // region names keep a readable size on a large map (the SVG is scaled down to fit its box)
+  this.ui = Math.max(1, (width + 2 * margin) * this.scale / 900);  // how much bigger marks and lines are drawn
+  this.root.style.setProperty("--label-size", Math.max(15, (width + 2 * margin) * this.scale / 50).toFixed(1) + "px");
+  this.root.style.setProperty("--ui", this.ui.toFixed(3));
   container.appendChild(this.root);
   var defs = HS.svg("defs", {}, this.root);
   var hatch = HS.svg("pattern", { id: "hatch" + HS.MapView.count, width: 8, height: 8, patternUnits: "userSpaceOnUse",
@@ -104,7 +119,10 @@ HS.MapView.prototype.draw = function () {
     node.dataset.region = region.name;
     var c = HS.centroid(region.points);
     var label = HS.svg("text", { x: self.x(c[0]), y: self.y(c[1]), class: "label hidden-label" }, self.layers.labels);
-    label.textContent = region.name + " (hidden)";
+    label.dataset.region = region.name;
+    HS.setLines(label, region.opens_at !== undefined && region.opens_at !== null ?
+      [region.name + " (hidden)", "door at " + region.opens_at + " s"] : [region.name + " (hidden)"]);
+    if (region.doors && region.doors.length) node.classList.add("behind-door");
   });
   map.regions.forEach(function (region) {
     var node = HS.svg("polygon", { points: self.pointsAttr(region.points), class: "region" }, self.layers.regions);

@@ -1,9 +1,28 @@
-// Hindsight Studio: the replay of a run (robot on the map, trajectory coloured by time, a time slider
-// with play/pause, the events, the automaton state, and a sensors/actions/memories timeline in the
-// manner of the thesis's Fig. 5.2). Shared by the Studio and `hindsight run --html`; needs map.js.
+// Hindsight Studio: the replay of a run (robot on the map, trajectory coloured by time, memory spans
+// beside it, a time slider with play/pause, the events, the automaton state, a sensors/actions/memories
+// timeline in the manner of the thesis's Fig. 5.2, and the run's summary). Shared by the Studio and
+// `hindsight run --html`; needs map.js. Every number drawn comes from studio/replay.py.
 "use strict";
 
 var HS = window.HS || (window.HS = {});
+
+// The memories' colours and dashes, in the spec's order (the run picture's, runtime/picture.py).
+HS.MEMORY_STYLES = [["#d62728", "2 3"], ["#1f77b4", "8 4"], ["#ff7f0e", "12 4 2 4"], ["#8c564b", "4 4"],
+  ["#e377c2", "16 6"], ["#17becf", "6 3 2 3"], ["#7f7f7f", "2 6"], ["#bcbd22", "10 3 3 3"]];
+
+// A time in seconds as short as it is exact to the hundredth (a run cut short at 0.1 s is not "0 s").
+HS.seconds = function (t) { return String(Math.round(t * 100) / 100) + " s"; };
+
+// Round times for the timeline's axis: a step of 1, 2, 3 or 5 times a power of ten, at most 8 steps.
+HS.ticks = function (duration) {
+  if (!(duration > 0)) return [0];
+  var step = Math.pow(10, Math.floor(Math.log10(duration / 8)));
+  for (var i = 0; [1, 2, 3, 5, 10][i] * step * 8 < duration; i++);
+  step *= [1, 2, 3, 5, 10][i];
+  var ticks = [];
+  for (var k = 0; k * step <= duration + 1e-9; k++) ticks.push(Math.round(k * step * 1000) / 1000);
+  return ticks;
+};
 
 HS.describeEvent = function (event) {
   var d = event.detail || {};
@@ -11,16 +30,25 @@ HS.describeEvent = function (event) {
     case "state": return "state " + d.state + " in " + d.region + ", goal " + d.goal +
       (d.outputs && d.outputs.length ? " (" + d.outputs.join(", ") + ")" : "");
     case "sensor": return d.sensor + " = " + d.value + " (" + d.cause + ")";
-    case "discovery": return "discovered " + d.region + " (" + d.sensor + ")";
+    case "door": return "the door to " + d.region + " opened";
+    case "discovery": return "discovered " + d.region + " (" + d.sensor +
+      (d.area !== undefined && d.area !== null ? ": " + d.area + " m\u00b2" : "") + ")";
+    case "actions": return "actions at once, heading for state " + d.state + ": " +
+      (d.actions && d.actions.length ? d.actions.join(", ") + " on, the others off" : "all off");
     case "resynthesis": return "re-synthesized for " + d.region + ": " + d.states + " states";
     case "resynthesis-requested": return "re-synthesis requested for " + d.region;
-    case "resynthesis-failed": return "re-synthesis failed for " + d.region;
+    case "resynthesis-failed": return "re-synthesis failed for " + d.region + (d.reason ? ": " + d.reason : "");
     case "violation": return "environment assumption broken: " + d.reason;
     case "no-initial-state": return "no initial state: " + d.reason;
     case "stuck": return "stuck between " + d.from + " and " + d.to;
     case "end": return "end: " + d.reason;
     default: return event.kind;
   }
+};
+
+// The full explanation of a failed re-synthesis (the diagnosis: why, the core, the play-out), or null.
+HS.explanationOf = function (event) {
+  return event.kind === "resynthesis-failed" && event.detail && event.detail.explanation ? event.detail.explanation : null;
 };
 
 HS.Replay = function (container, data) {
@@ -32,8 +60,14 @@ HS.Replay = function (container, data) {
   var self = this;
   var events = data.trace.events;
   this.reveals = {};
+  this.opened = {};
   events.forEach(function (e) {
     if (e.kind === "resynthesis" && !(e.detail.region in self.reveals)) self.reveals[e.detail.region] = e.t;
+    if (e.kind === "door" && !(e.detail.region in self.opened)) self.opened[e.detail.region] = e.t;
+  });
+  this.memoryStyle = {};
+  (data.timeline || []).filter(function (row) { return row.group === "memories"; }).forEach(function (row, k) {
+    self.memoryStyle[row.name] = k;
   });
 
   container.classList.add("replay");
@@ -41,10 +75,13 @@ HS.Replay = function (container, data) {
   var left = HS.el("div", { class: "replay-map" }, top);
   var right = HS.el("div", { class: "replay-side" }, top);
   this.view = new HS.MapView(left, data.map, { hidden: data.hidden, groups: data.groups || [] });
+  this.drawDoors();
+  this.drawMemorySpans();
   this.drawPath();
   this.robot = HS.svg("circle", { r: 0.2 * this.view.scale, class: "robot" }, this.view.layers.robot);
+  this.drawLegend(left);
 
-  var controls = HS.el("div", { class: "replay-controls" }, container);
+  var controls = HS.el("div", { class: "replay-controls" }, left);  // under the map, wherever the side goes
   this.playButton = HS.el("button", { type: "button", class: "play", "aria-label": "play" }, controls, "Play");
   this.slider = HS.el("input", { type: "range", min: 0, max: this.duration, step: data.trace.dt || 0.1,
     value: 0, class: "time-slider", "aria-label": "time" }, controls);
@@ -68,11 +105,80 @@ HS.Replay = function (container, data) {
     var item = HS.el("li", { class: "event ev-" + e.kind }, self.list);
     HS.el("span", { class: "t" }, item, e.t.toFixed(1) + " s");
     HS.el("span", { class: "what" }, item, HS.describeEvent(e));
+    var why = HS.explanationOf(e);
+    if (why) {
+      var more = HS.el("details", { class: "event-why" }, item);
+      HS.el("summary", {}, more, "why (the full explanation)");
+      HS.el("pre", { class: "explanation" }, more, why);
+      more.addEventListener("click", function (event) { event.stopPropagation(); });
+    }
     item.addEventListener("click", function () { self.seek(e.t); });
     self.items.push([e, item]);
   });
+  HS.el("h4", { class: "timeline-title" }, container, "Timeline: sensors, actions, memories");
   this.drawTimeline(HS.el("div", { class: "timeline" }, container));
+  this.drawSummary(HS.el("div", { class: "run-summary" }, container));
   this.seek(0);
+};
+
+// A hidden region's door (its edges with the known map) is drawn shut until its `door` event.
+HS.Replay.prototype.drawDoors = function () {
+  var view = this.view, self = this;
+  this.doorNodes = [];
+  (this.data.hidden || []).forEach(function (region) {
+    (region.doors || []).forEach(function (edge) {
+      var line = HS.svg("line", { x1: view.x(edge[0][0]), y1: view.y(edge[0][1]), x2: view.x(edge[1][0]),
+        y2: view.y(edge[1][1]), class: "hidden-door" }, view.layers.doors);
+      line.dataset.region = region.name;
+      var title = HS.svg("title", {}, line);
+      title.textContent = "the door to " + region.name + ": opens at " + region.opens_at + " s";
+      line.addEventListener("click", function () { self.seek(region.opens_at); });
+      self.doorNodes.push(line);
+    });
+  });
+};
+
+// Each memory proposition: a line of its own colour and dashes beside the path while it is true.
+HS.Replay.prototype.drawMemorySpans = function () {
+  var self = this, view = this.view, poses = this.data.trace.poses;
+  (this.data.timeline || []).forEach(function (row) {
+    if (row.group !== "memories") return;
+    var k = self.memoryStyle[row.name], style = HS.MEMORY_STYLES[k % HS.MEMORY_STYLES.length];
+    row.intervals.forEach(function (span) {
+      var points = [self.poseAt(span[0])];
+      poses.forEach(function (p) { if (p[0] > span[0] && p[0] < span[1]) points.push([p[1], p[2]]); });
+      points.push(self.poseAt(span[1]));
+      var screen = HS.beside(points.map(function (p) { return [view.x(p[0]), view.y(p[1])]; }), 6 * view.ui * (k + 1));
+      if (screen.length < 2) return;
+      var line = HS.svg("polyline", { points: screen.map(function (p) { return p[0].toFixed(1) + "," + p[1].toFixed(1); }).join(" "),
+        class: "memory-span" }, view.layers.path);
+      line.dataset.memory = row.name;
+      line.style.stroke = style[0];
+      line.style.strokeDasharray = style[1];
+      var title = HS.svg("title", {}, line);
+      title.textContent = row.name + " true: " + span[0].toFixed(1) + " - " + span[1].toFixed(1) + " s";
+    });
+  });
+};
+
+// A polyline moved `offset` units to its left (in screen coordinates, y down); standing points dropped.
+HS.beside = function (points, offset) {
+  var kept = points.filter(function (p, k) {
+    return k === 0 || Math.hypot(p[0] - points[k - 1][0], p[1] - points[k - 1][1]) > 1e-6;
+  });
+  if (kept.length < 2) return kept;
+  var normals = [];
+  for (var i = 1; i < kept.length; i++) {
+    var dx = kept[i][0] - kept[i - 1][0], dy = kept[i][1] - kept[i - 1][1], n = Math.hypot(dx, dy);
+    normals.push([dy / n, -dx / n]);
+  }
+  return kept.map(function (p, k) {
+    var around = [normals[k - 1], normals[k]].filter(function (v) { return v; });
+    var nx = around.reduce(function (s, v) { return s + v[0]; }, 0), ny = around.reduce(function (s, v) { return s + v[1]; }, 0);
+    var norm = Math.hypot(nx, ny);
+    if (norm < 1e-9) { nx = around[0][0]; ny = around[0][1]; norm = 1; }
+    return [p[0] + nx / norm * offset, p[1] + ny / norm * offset];
+  });
 };
 
 HS.Replay.prototype.drawPath = function () {
@@ -84,13 +190,43 @@ HS.Replay.prototype.drawPath = function () {
     line.style.stroke = HS.timeColour(a[0] / duration);
   }
   var self = this;
+  (this.data.changes || []).forEach(function (c) {  // memories set (filled) and reset (open)
+    var mark = HS.svg("circle", { cx: view.x(c.x), cy: view.y(c.y), r: 6 * view.ui,
+      class: "mark memory-change " + (c.set ? "memory-set" : "memory-reset") }, view.layers.marks);
+    HS.svg("title", {}, mark).textContent = c.text;
+    mark.addEventListener("click", function () { self.seek(c.t); });
+  });
   this.data.trace.events.forEach(function (e) {
-    if (["discovery", "resynthesis", "violation", "stuck"].indexOf(e.kind) < 0) return;
-    var mark = HS.svg("circle", { cx: view.x(e.x), cy: view.y(e.y), r: 7, class: "mark mark-" + e.kind }, view.layers.marks);
+    if (["discovery", "resynthesis", "resynthesis-failed", "violation", "stuck"].indexOf(e.kind) < 0) return;
+    var mark = HS.svg("circle", { cx: view.x(e.x), cy: view.y(e.y), r: 7 * view.ui, class: "mark mark-" + e.kind }, view.layers.marks);
     var title = HS.svg("title", {}, mark);
     title.textContent = e.t.toFixed(1) + " s: " + HS.describeEvent(e);
     mark.addEventListener("click", function () { self.seek(e.t); });
   });
+};
+
+HS.Replay.prototype.drawLegend = function (box) {
+  var legend = HS.el("div", { class: "legend replay-legend" }, box);
+  var entry = HS.el("span", { class: "legend-entry" }, legend);
+  HS.el("span", { class: "swatch time-swatch" }, entry);
+  HS.el("span", {}, entry, "path: time, blue to red");
+  var memories = Object.keys(this.memoryStyle);
+  memories.forEach(function (name) {
+    var style = HS.MEMORY_STYLES[this.memoryStyle[name] % HS.MEMORY_STYLES.length];
+    var item = HS.el("span", { class: "legend-entry" }, legend);
+    var sample = HS.svg("svg", { width: 26, height: 8, class: "memory-sample" }, item);
+    var line = HS.svg("line", { x1: 1, y1: 4, x2: 25, y2: 4 }, sample);
+    line.style.stroke = style[0]; line.style.strokeDasharray = style[1].split(" ").map(function (n) { return n / 2; }).join(" ");
+    HS.el("span", { class: "memory-name" }, item, name + " true");
+  }, this);
+  if ((this.data.changes || []).length) {
+    var set = HS.el("span", { class: "legend-entry" }, legend);
+    HS.el("span", { class: "dot memory-set" }, set);
+    HS.el("span", {}, set, "memory set");
+    var reset = HS.el("span", { class: "legend-entry" }, legend);
+    HS.el("span", { class: "dot memory-reset" }, reset);
+    HS.el("span", {}, reset, "reset");
+  }
 };
 
 HS.Replay.prototype.poseAt = function (t) {
@@ -107,10 +243,20 @@ HS.Replay.prototype.poseAt = function (t) {
   return [a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])];
 };
 
+HS.Replay.prototype.hiddenLines = function (region) {
+  var revealed = this.reveals[region.name], opens = this.opened[region.name];
+  if (revealed !== undefined && this.t >= revealed) return [region.name, "revealed at " + revealed.toFixed(1) + " s"];
+  if (region.opens_at !== undefined && region.opens_at !== null) {
+    if (opens !== undefined && this.t >= opens) return [region.name + " (hidden)", "door opened " + opens.toFixed(1) + " s"];
+    return [region.name + " (hidden)", "door at " + region.opens_at + " s"];
+  }
+  return [region.name + " (hidden)"];
+};
+
 HS.Replay.prototype.seek = function (t) {
   this.t = Math.max(0, Math.min(this.duration, t));
   this.slider.value = String(this.t);
-  this.clock.textContent = this.t.toFixed(1) + " s / " + this.duration.toFixed(0) + " s";
+  this.clock.textContent = this.t.toFixed(1) + " s / " + HS.seconds(this.duration);
   var pose = this.poseAt(this.t);
   this.robot.setAttribute("cx", this.view.x(pose[0]));
   this.robot.setAttribute("cy", this.view.y(pose[1]));
@@ -118,6 +264,16 @@ HS.Replay.prototype.seek = function (t) {
   Array.prototype.forEach.call(this.view.layers.hidden.childNodes, function (node) {
     var at = self.reveals[node.dataset.region];
     node.classList.toggle("revealed", at !== undefined && self.t >= at);
+  });
+  var byName = {};
+  (this.data.hidden || []).forEach(function (region) { byName[region.name] = region; });
+  Array.prototype.forEach.call(this.view.layers.labels.querySelectorAll(".hidden-label"), function (label) {
+    var region = byName[label.dataset.region];
+    if (region) HS.setLines(label, self.hiddenLines(region));
+  });
+  this.doorNodes.forEach(function (line) {
+    var at = self.opened[line.dataset.region];
+    line.classList.toggle("open", at !== undefined && self.t >= at);
   });
   var state = null, last = null;
   this.data.trace.events.forEach(function (e) {
@@ -133,19 +289,32 @@ HS.Replay.prototype.seek = function (t) {
   if (state) {
     HS.el("div", { class: "now-state" }, now, "automaton state " + state.detail.state + ", region " +
       state.detail.region + ", goal " + state.detail.goal);
-    var goal = (this.data.goals || [])[state.detail.goal];
+    var goal = this.goalsAt(state.t)[state.detail.goal];
     if (goal) HS.el("div", { class: "now-goal" }, now, "pursuing: " + goal);
     HS.el("div", { class: "now-outputs" }, now, "true: " + (state.detail.outputs.length ? state.detail.outputs.join(", ") : "-"));
   }
   if (last) {  // every event of that tick: a discovery and its re-synthesis happen together
     this.data.trace.events.forEach(function (e) {
-      if (e.kind !== "state" && e.t === last.t) HS.el("div", { class: "now-event ev-" + e.kind }, now, e.t.toFixed(1) + " s: " + HS.describeEvent(e));
+      if (e.kind === "state" || e.t !== last.t) return;
+      HS.el("div", { class: "now-event ev-" + e.kind }, now, e.t.toFixed(1) + " s: " + HS.describeEvent(e));
+      var why = HS.explanationOf(e);
+      if (why) HS.el("pre", { class: "explanation now-why" }, now, why);
     });
   }
   if (this.cursor) {
     var x = this.timeX(this.t);
     this.cursor.setAttribute("x1", x); this.cursor.setAttribute("x2", x);
   }
+};
+
+// The goals in force at time t: the first mission's, then each successful re-synthesis's (goal order
+// changes with Algorithm 3, so a state's goal number is read in the mission it ran in).
+HS.Replay.prototype.goalsAt = function (t) {
+  var goals = this.data.goals || [];
+  (this.data.resyntheses || []).forEach(function (step) {
+    if (step.states !== null && step.states !== undefined && step.goals && step.goals.length && step.time <= t + 1e-9) goals = step.goals;
+  });
+  return goals;
 };
 
 HS.Replay.prototype.toggle = function () {
@@ -167,33 +336,91 @@ HS.Replay.prototype.toggle = function () {
 
 HS.Replay.prototype.timeX = function (t) { return 160 + (t / (this.duration || 1)) * 590; };
 
+HS.TIMELINE_MARKS = { door: "door opened", discovery: "discovery", resynthesis: "re-synthesis",
+  "resynthesis-failed": "re-synthesis failed", violation: "assumption broken" };
+
 HS.Replay.prototype.drawTimeline = function (box) {
-  var rows = this.data.timeline || [], self = this, height = 16;
-  var svg = HS.svg("svg", { viewBox: "0 0 760 " + (rows.length * height + 24), class: "timeline-svg",
+  var rows = this.data.timeline || [], self = this, height = 16, top = 18;
+  var svg = HS.svg("svg", { viewBox: "0 0 760 " + (top + rows.length * height + 24), class: "timeline-svg",
     role: "img", "aria-label": "timeline" }, box);
+  // the top row: the run's events (doors, discoveries, re-syntheses), each a mark at its time
+  HS.svg("text", { x: 154, y: 12, class: "tl-label tl-events" }, svg).textContent = "events";
+  this.data.trace.events.forEach(function (e) {
+    if (!(e.kind in HS.TIMELINE_MARKS)) return;
+    var x = self.timeX(e.t);
+    var mark = HS.svg("path", { d: "M" + x + " 14 l-4 -9 h8 z", class: "tl-mark tl-mark-" + e.kind }, svg);
+    HS.svg("title", {}, mark).textContent = e.t.toFixed(1) + " s: " + HS.describeEvent(e);
+  });
   rows.forEach(function (row, k) {
-    var y = k * height;
+    var y = top + k * height;
     var label = HS.svg("text", { x: 154, y: y + 12, class: "tl-label tl-" + row.group }, svg);
     label.textContent = row.name;
     HS.svg("line", { x1: 160, x2: 750, y1: y + height - 1, y2: y + height - 1, class: "tl-rule" }, svg);
+    var colour = row.group === "memories" ? HS.MEMORY_STYLES[self.memoryStyle[row.name] % HS.MEMORY_STYLES.length][0] : null;
     row.intervals.forEach(function (span) {
       var x0 = self.timeX(span[0]), x1 = self.timeX(span[1]);
       var bar = HS.svg("rect", { x: x0, y: y + 3, width: Math.max(1.5, x1 - x0), height: height - 6,
         class: "tl-bar tl-" + row.group }, svg);
+      if (colour) bar.style.fill = colour;
       var title = HS.svg("title", {}, bar);
       title.textContent = row.name + ": " + span[0].toFixed(1) + " - " + span[1].toFixed(1) + " s";
     });
   });
-  var axis = rows.length * height + 14;
-  for (var s = 0; s <= 5; s++) {
-    var t = this.duration * s / 5;
-    var tick = HS.svg("text", { x: this.timeX(t), y: axis, class: "tl-tick" }, svg);
-    tick.textContent = t.toFixed(0) + " s";
-  }
-  this.cursor = HS.svg("line", { x1: 160, x2: 160, y1: 0, y2: rows.length * height, class: "tl-cursor" }, svg);
+  var axis = top + rows.length * height + 14;
+  HS.ticks(this.duration).forEach(function (t) {
+    var tick = HS.svg("text", { x: self.timeX(t), y: axis, class: "tl-tick" }, svg);
+    if (self.timeX(t) > 735) tick.setAttribute("text-anchor", "end");
+    tick.textContent = HS.seconds(t);
+  });
+  this.cursor = HS.svg("line", { x1: 160, x2: 160, y1: 0, y2: top + rows.length * height, class: "tl-cursor" }, svg);
   svg.addEventListener("click", function (event) {
     var box = svg.getBoundingClientRect();
     var x = (event.clientX - box.left) / box.width * 760;
     if (x >= 160) self.seek((x - 160) / 590 * self.duration);
   });
+};
+
+// The run's summary, as `hindsight run` prints it: each re-synthesis (a failed one with its full
+// explanation) and how often each goal was met, the vacuous visits counted apart.
+HS.Replay.prototype.drawSummary = function (box) {
+  var data = this.data, summary = data.summary, self = this;
+  HS.el("h4", {}, box, "Summary");
+  var line = data.duration + " simulated s, ended by " + data.end;
+  if (summary) line += "; " + summary.states + " automaton states entered" +
+    (summary.violations ? ", " + summary.violations + " environment-assumption violations" : "");
+  if (data.actions === "immediate") line += "; actions take effect at once (fast-slow)";
+  HS.el("p", { class: "summary-line" }, box, line);
+  var steps = data.resyntheses || [];
+  if (steps.length) {
+    var list = HS.el("ol", { class: "resyntheses" }, box);
+    steps.forEach(function (step) {
+      var item = HS.el("li", { class: step.states === null || step.states === undefined ? "step-failed" : "step-done" }, list);
+      var head = HS.el("span", { class: "step-head" }, item, step.time + " s: found " + step.region + " (" + step.sensor + "): " +
+        (step.states === null || step.states === undefined ? "re-synthesis failed: " + step.failure : "re-synthesized, " + step.states + " states"));
+      head.addEventListener("click", function () { self.seek(step.time); });
+      if (step.explanation) HS.el("pre", { class: "explanation step-why" }, item, step.explanation);
+      if (step.goals && step.goals.length) {
+        var goals = HS.el("details", { class: "step-goals" }, item);
+        HS.el("summary", {}, goals, "the goals now (" + step.goals.length + ")");
+        var ordered = HS.el("ol", { start: 0 }, goals);
+        step.goals.forEach(function (goal) { HS.el("li", {}, ordered, goal); });
+      }
+    });
+  }
+  if (!summary || !summary.goals.length) return;
+  var table = HS.el("table", { class: "goals-met" }, box);
+  var head = HS.el("tr", {}, HS.el("thead", {}, table));
+  HS.el("th", {}, head, "met");
+  HS.el("th", {}, head, summary.vacuous_known ? "vacuously" : "");
+  HS.el("th", {}, head, "goal");
+  var body = HS.el("tbody", {}, table);
+  summary.goals.forEach(function (goal) {
+    var row = HS.el("tr", { class: goal.met ? "" : "never" }, body);
+    HS.el("td", { class: "num" }, row, goal.met ? goal.met : "never");
+    HS.el("td", { class: "num" }, row, summary.vacuous_known ? (goal.vacuous ? goal.vacuous : "-") : "");
+    HS.el("td", {}, row, goal.text);
+  });
+  HS.el("p", { class: "muted goals-note" }, box, summary.vacuous_known ?
+    "A goal \u201cIf C then visit R\u201d met while C was false asked nothing of the robot: it is counted as vacuous, not as met." :
+    "Vacuous visits (a goal met because its condition was false) are not told apart here: the run's first automaton was not given.");
 };
