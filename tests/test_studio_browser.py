@@ -282,7 +282,7 @@ def test_the_classroom_replay_shows_the_door_the_timeline_and_the_goals(page: Pa
         expect(summary).to_contain_text("actions take effect at once")
         page.locator(".replay-controls").scroll_into_view_if_needed()
         shot("door-opened")
-        page.locator(".run-summary").scroll_into_view_if_needed()
+        page.locator(".replay .timeline-title").evaluate("(title) => title.scrollIntoView({block: 'start'})")
         shot("summary")
 
 

@@ -79,6 +79,8 @@ HS.Replay = function (container, data) {
   this.drawMemorySpans();
   this.drawPath();
   this.robot = HS.svg("circle", { r: 0.2 * this.view.scale, class: "robot" }, this.view.layers.robot);
+  // region names over the path and its marks (with a white halo), so a busy path never hides them
+  this.view.root.insertBefore(this.view.layers.labels, this.view.layers.robot);
   this.drawLegend(left);
 
   var controls = HS.el("div", { class: "replay-controls" }, left);  // under the map, wherever the side goes
@@ -369,7 +371,7 @@ HS.Replay.prototype.drawTimeline = function (box) {
   var axis = top + rows.length * height + 14;
   HS.ticks(this.duration).forEach(function (t) {
     var tick = HS.svg("text", { x: self.timeX(t), y: axis, class: "tl-tick" }, svg);
-    if (self.timeX(t) > 735) tick.setAttribute("text-anchor", "end");
+    if (self.timeX(t) > 735) tick.style.textAnchor = "end";  // the last tick stays inside the picture
     tick.textContent = HS.seconds(t);
   });
   this.cursor = HS.svg("line", { x1: 160, x2: 160, y1: 0, y2: top + rows.length * height, class: "tl-cursor" }, svg);
