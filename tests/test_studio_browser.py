@@ -363,9 +363,12 @@ def test_a_scenario_made_from_the_map_runs(page: Page) -> None:
         page.locator("#make-hidden .hid-sensor").select_option("dangerous_new_region")
         page.locator("#make-hidden .hid-points").fill("[[6, 3], [8, 3], [8, 5], [6, 5]]")
         page.locator("#make-hidden .hid-seen").fill("r2")
+        page.locator("#make-hidden .hid-opens").fill("2.5")  # behind a door until 2.5 s
         shot("made")
         page.locator("#make-run").click()
         expect(page.locator(".replay .time-slider")).to_be_visible(timeout=45_000)
+        expect(page.locator(".event.ev-door")).to_contain_text("2.5 s")
+        expect(page.locator(".event.ev-door")).to_contain_text("the door to annex opened")
         expect(page.locator(".event.ev-discovery").first).to_contain_text("discovered annex")
         expect(page.locator(".event.ev-sensor", has_text="person = true (at 4 s)")).to_have_count(1)
         shot("ran")

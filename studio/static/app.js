@@ -385,8 +385,9 @@ var HS = window.HS || (window.HS = {});
     HS.el("input", { class: "hid-name", type: "text", value: "room1", size: 8 }, HS.el("td", {}, row));
     var sensor = HS.el("select", { class: "hid-sensor" }, HS.el("td", {}, row));
     sensors.forEach(function (s) { HS.el("option", { value: s }, sensor, s); });
-    HS.el("input", { class: "hid-points", type: "text", size: 26, placeholder: "[[6, 3], [8, 3], [8, 5], [6, 5]]" }, HS.el("td", {}, row));
+    HS.el("input", { class: "hid-points", type: "text", size: 20, placeholder: "[[6, 3], [8, 3], [8, 5], [6, 5]]" }, HS.el("td", {}, row));
     HS.el("input", { class: "hid-seen", type: "text", size: 8, placeholder: "r2" }, HS.el("td", {}, row));
+    HS.el("input", { class: "hid-opens", type: "number", min: 0, step: 0.5, placeholder: "open", "aria-label": "door opens at (s)" }, HS.el("td", {}, row));
     var remove = HS.el("button", { type: "button" }, HS.el("td", {}, row), "remove");
     remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
   }
@@ -413,7 +414,8 @@ var HS = window.HS || (window.HS = {});
         // the points go in as the user typed them: the scenario reader checks them (YAML flow syntax)
         lines.push("  - {name: " + JSON.stringify(row.querySelector(".hid-name").value) + ", sensor: " +
           JSON.stringify(row.querySelector(".hid-sensor").value) + ", points: " + (row.querySelector(".hid-points").value.replace(/[\n{}]/g, " ") || "[]") +
-          (seen.length ? ", seen_from: " + JSON.stringify(seen) : "") + "}");
+          (seen.length ? ", seen_from: " + JSON.stringify(seen) : "") +
+          (row.querySelector(".hid-opens").value !== "" ? ", opens_at: " + Number(row.querySelector(".hid-opens").value) : "") + "}");
       });
     }
     var folder = app.path.indexOf("/") >= 0 ? app.path.slice(0, app.path.lastIndexOf("/") + 1) : "";

@@ -424,5 +424,5 @@ HS.Replay.prototype.drawSummary = function (box) {
   });
   HS.el("p", { class: "muted goals-note" }, box, summary.vacuous_known ?
     "A goal \u201cIf C then visit R\u201d met while C was false asked nothing of the robot: it is counted as vacuous, not as met." :
-    "Vacuous visits (a goal met because its condition was false) are not told apart here: the run's first automaton was not given.");
+    "Here a goal met only because its condition was false is counted as met: this page was written without the run's first automaton, which tells such visits apart.");
 };
