@@ -274,6 +274,11 @@ def test_the_classroom_replay_shows_the_door_the_timeline_and_the_goals(page: Pa
         expect(timeline.locator("text.tl-label", has_text="assignment")).to_have_count(1)
         expect(timeline.locator(".tl-bar.tl-sensors").first).to_be_attached()
         expect(timeline.locator(".tl-bar.tl-actions").first).to_be_attached()
+        # actions: immediate: the flag goes off when the hazard ends, before the robot arrives
+        acting = page.locator(".event.ev-actions").first
+        expect(acting).to_contain_text("actions at once, heading for state")
+        acting.click()
+        expect(page.locator(".now-actions")).to_contain_text("actions in effect (at once, for state")
         # the summary: four re-syntheses and the goals met, with the vacuous visits apart
         summary = page.locator(".run-summary")
         expect(summary.locator("ol.resyntheses > li.step-done")).to_have_count(4)

@@ -55,6 +55,11 @@ def test_the_page_is_self_contained_and_holds_the_run(written: Path) -> None:
     trace = json.loads((written.parent / "search_and_rescue.trace.json").read_text(encoding="utf-8"))
     assert data["trace"] == trace
     assert [h["name"] for h in data["hidden"]] == ["danger1", "safe1"]  # type: ignore[attr-defined,index]
+    summary: dict[str, object] = data["summary"]  # type: ignore[assignment]
+    goals: list[dict[str, object]] = summary["goals"]  # type: ignore[assignment]
+    assert goals and all(set(goal) == {"text", "met", "vacuous"} for goal in goals)
+    rows: list[dict[str, object]] = data["timeline"]  # type: ignore[assignment]
+    assert {row["group"] for row in rows} == {"sensors", "actions"}  # Example 1 keeps no memory
     assert "HS.Replay" in page and "HS.MapView" in page
 
 

@@ -277,11 +277,12 @@ HS.Replay.prototype.seek = function (t) {
     var at = self.opened[line.dataset.region];
     line.classList.toggle("open", at !== undefined && self.t >= at);
   });
-  var state = null, last = null;
+  var state = null, last = null, acting = null;
   this.data.trace.events.forEach(function (e) {
     if (e.t <= self.t + 1e-9) {
-      if (e.kind === "state") state = e;
+      if (e.kind === "state") { state = e; acting = null; }
       else last = e;
+      if (e.kind === "actions") acting = e;
     }
   });
   this.items.forEach(function (pair) { pair[1].classList.toggle("past", pair[0].t <= self.t + 1e-9); });
@@ -294,6 +295,10 @@ HS.Replay.prototype.seek = function (t) {
     var goal = this.goalsAt(state.t)[state.detail.goal];
     if (goal) HS.el("div", { class: "now-goal" }, now, "pursuing: " + goal);
     HS.el("div", { class: "now-outputs" }, now, "true: " + (state.detail.outputs.length ? state.detail.outputs.join(", ") : "-"));
+    if (acting) {  // immediate actions: the successor's actions are in effect before the robot arrives
+      HS.el("div", { class: "now-actions" }, now, "actions in effect (at once, for state " + acting.detail.state + "): " +
+        (acting.detail.actions.length ? acting.detail.actions.join(", ") : "none"));
+    }
   }
   if (last) {  // every event of that tick: a discovery and its re-synthesis happen together
     this.data.trace.events.forEach(function (e) {
