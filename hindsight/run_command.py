@@ -189,7 +189,7 @@ def simulate(
         from studio.export import replay_html
 
         (directory / f"{name}.html").write_text(
-            replay_html(scenario, trace, hook.steps, name), encoding="utf-8"
+            replay_html(scenario, trace, hook.steps, name, automaton), encoding="utf-8"
         )
     _summarize(name, compilation, automaton, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED

@@ -2,7 +2,8 @@
 
 For each sensor, action and memory proposition, the intervals when it was true, and every change of
 one (its time and where the robot was). Sensors change at the trace's `sensor` events; actions and
-memories are outputs, so they change at its `state` events. This is what the thesis's Fig. 5.2 shows
+memories are outputs, so they change at its `state` events, and actions also at its `actions` events
+(immediate actions take effect when the transition is chosen). This is what the thesis's Fig. 5.2 shows
 on its path (memory spans, the points where memories are set and reset) and what the picture's
 timeline strip draws. Pure; no drawing.
 """
@@ -112,6 +113,11 @@ def timeline_of(
             for name, group in groups.items():
                 if group != "sensor":
                     switch(name, name in true, event.t, event.x, event.y)
+        elif event.kind == "actions":  # immediate actions: in effect before the state is reached
+            acting = set(_outputs(event.detail, "actions"))
+            for name, group in groups.items():
+                if group == "action":
+                    switch(name, name in acting, event.t, event.x, event.y)
     for name, begun in sorted(since.items()):
         intervals[name].append((begun, duration))
     order = {"sensor": 0, "action": 1, "memory": 2}
@@ -120,6 +126,6 @@ def timeline_of(
     return Timeline(duration, rows, tuple(changes))
 
 
-def _outputs(detail: Mapping[str, object]) -> tuple[str, ...]:
-    outputs = detail.get("outputs", ())
+def _outputs(detail: Mapping[str, object], key: str = "outputs") -> tuple[str, ...]:
+    outputs = detail.get(key, ())
     return tuple(str(name) for name in outputs) if isinstance(outputs, tuple | list) else ()
