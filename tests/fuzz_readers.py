@@ -424,8 +424,12 @@ class Tally:
             self.problems[kind] = f"{detail}\n  input: {value!r}"[:3000]
 
 
-def campaign(reader: Reader, examples: int, check: Callable[[Any], Outcome] | None = None) -> Tally:
-    """Feed `examples` hypothesis inputs to a reader; count them; keep going past problems."""
+def campaign(
+    reader: Reader, examples: int, check: Callable[[Any], Outcome] | None = None, *, derandomize: bool = False
+) -> Tally:
+    """Feed `examples` hypothesis inputs to a reader; count them; keep going past problems.
+
+    `derandomize`: the same inputs on every run (the quick slice of `make test` must not flicker)."""
     tally = Tally(reader.name)
     run = check or reader.check
 
@@ -433,6 +437,7 @@ def campaign(reader: Reader, examples: int, check: Callable[[Any], Outcome] | No
         max_examples=examples,
         deadline=None,
         database=None,
+        derandomize=derandomize,
         phases=[Phase.generate],  # no shrinking: every input counts, problems are kept with their input
         suppress_health_check=list(HealthCheck),
     )

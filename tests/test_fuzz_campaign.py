@@ -8,6 +8,7 @@ does not say where it is; the failure lists each distinct problem with the input
 
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
 from typing import Any
@@ -62,11 +63,11 @@ def _report(tally: Tally) -> str:
     return f"{tally.name}: {tally.tried} inputs, {tally.refused} refused, problems:\n{problems}"
 
 
-def _in(root: Path, reader: Reader, examples: int) -> Tally:
+def _in(root: Path, reader: Reader, examples: int, *, derandomize: bool = False) -> Tally:
     cwd = Path.cwd()
     os.chdir(root)  # a relative default output (build/...) lands in the sandbox
     try:
-        return campaign(reader, examples)
+        return campaign(reader, examples, derandomize=derandomize)
     finally:
         os.chdir(cwd)
 
@@ -75,25 +76,52 @@ def test_the_budget_is_the_campaign_target() -> None:
     assert set(BUDGET) == {*READERS, "command line"} and sum(BUDGET.values()) == 100_000
 
 
-# A defect the campaign found in a file outside this test's reach: read_aut calls int() on a successor
-# or rank token ('With', '0e', '-'), so `verify x.aut S` and `run --automaton x.aut` exit 3. Remove
-# the mark once backends/automaton_aut.py raises AutomatonFormatError for them.
-AUT_DEFECT = pytest.mark.xfail(
-    reason="backends/automaton_aut.py:55/59: int() on a bad rank or successor raises ValueError", strict=False
-)
-
-
-@pytest.mark.parametrize(
-    "name", [pytest.param(n, marks=AUT_DEFECT) if n == "automata (.aut)" else n for n in sorted(READERS)]
-)
+@pytest.mark.parametrize("name", sorted(READERS))
 def test_a_quick_slice_of_each_reader(name: str) -> None:
-    tally = campaign(READERS[name], QUICK)
+    tally = campaign(READERS[name], QUICK, derandomize=True)
     assert tally.tried >= QUICK // 2 and not tally.problems, _report(tally)
+
+
+# Defects the campaign found in readers outside this test's files (100,000 inputs, 6 distinct problems,
+# all here): each exits 3 on `verify x.aut|x.json S` and `run --automaton`. strict: once the reader
+# raises AutomatonFormatError for them, these fail, and the marks come off.
+KNOWN = "read_aut / read_automaton_json let int() errors out (issue 12 fuzz campaign)"
+_AUT = "State 0 with rank 0 -> <a:0, b:1>\n\tWith successors : {}\n"
+
+
+@pytest.mark.xfail(strict=True, raises=(ValueError, OverflowError), reason=KNOWN)
+@pytest.mark.parametrize(
+    "text",
+    [
+        _AUT.format("With"),  # backends/automaton_aut.py:59, int() on a successor
+        _AUT.format("(3"),
+        "State 0 with rank (,) -> <a:0, b:1>\n\tWith no successors.\n",  # :55, int('') on the rank
+    ],
+)
+def test_known_defect_aut_reader(text: str) -> None:
+    from backends.automaton_aut import read_aut
+    from backends.automaton_json import AutomatonFormatError
+
+    with pytest.raises(AutomatonFormatError):
+        read_aut(text, ["a"])
+
+
+@pytest.mark.xfail(strict=True, raises=OverflowError, reason=KNOWN)
+@pytest.mark.parametrize("field", ["goal", "id"])
+def test_known_defect_json_reader_on_an_infinite_number(field: str) -> None:
+    from backends.automaton_json import AutomatonFormatError, read_automaton_json
+
+    state = {"id": 0, "values": [True], "goal": 0, "successors": [0], field: 1e999}
+    data = {"format": "hindsight-automaton", "version": 1, "semantics": "robotics", "inputs": ["a"]}
+    data |= {"outputs": [], "goals": [], "initial": [0], "states": [state]}
+    text = json.dumps(data).replace("Infinity", "1e999")  # backends/automaton_json.py:101/103: int(inf)
+    with pytest.raises(AutomatonFormatError):
+        read_automaton_json(text)
 
 
 def test_a_quick_slice_of_command_lines(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("HINDSIGHT_DOT", "none")  # pictures are Graphviz's time, not a reader's
-    tally = _in(tmp_path, _command_line_reader(tmp_path), QUICK_COMMAND_LINES)
+    tally = _in(tmp_path, _command_line_reader(tmp_path), QUICK_COMMAND_LINES, derandomize=True)
     assert tally.tried >= 1 and not tally.problems, _report(tally)
 
 
