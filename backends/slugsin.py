@@ -483,7 +483,14 @@ class _FormulaReader:
             position += 1
             value: gr1.Formula
             if token == "&" or token == "|" or token == "^":
-                stack.append(_Frame(token, 2))
+                top = stack[-1] if stack else None
+                last = top is not None and len(top.args) == top.needed - 1  # it is top's last operand
+                if token != "^" and top is not None and top.operator == token and last:
+                    # `& a & b c` is the one And(a, b, c) the writer wrote (n-ary as right-nested
+                    # binary): read so, a 20,000-term chain nests one level, not 20,000
+                    top.needed += 1
+                else:
+                    stack.append(_Frame(token, 2))
                 continue
             if token == "!":
                 stack.append(_Frame(token, 1))
@@ -571,9 +578,9 @@ class _FormulaReader:
             case "!":
                 return gr1.Not(args[0])
             case "&":
-                return gr1.And((args[0], args[1]))
+                return gr1.And(tuple(args))
             case "|":
-                return gr1.Or((args[0], args[1]))
+                return gr1.Or(tuple(args))
             case "^":
                 return gr1.Not(gr1.Iff(args[0], args[1]))
             case "$":

@@ -179,7 +179,7 @@ def test_read_slugsin_reads_slugs_examples_and_they_round_trip(path: Path) -> No
     assert spec.sys_liveness and spec.env_liveness
     again = read_slugsin(emit_slugsin(spec), "again.slugsin")
     assert_equivalent(spec, again)
-    # Reading what we wrote gives the very same trees: xor, buffers and binary operators are kept.
+    # Reading what we wrote gives the very same trees, up to the grouping of and/or chains: xor is kept.
     memo: set[tuple[int, int]] = set()
     for part in gr1.PARTS:
         mine = [c.formula for c in spec.part(part)] or [TRUE]  # an empty section is written as `1`
@@ -199,6 +199,7 @@ def same_structure(left: gr1.Formula, right: gr1.Formula, memo: set[tuple[int, i
         case (Not(a), Not(b)) | (Next(a), Next(b)):
             result = same_structure(a, b, memo)
         case (And(a), And(b)) | (Or(a), Or(b)):
+            a, b = _chain(left), _chain(right)
             result = len(a) == len(b) and all(same_structure(x, y, memo) for x, y in zip(a, b, strict=True))
         case (Iff(a, b), Iff(c, d)) | (Implies(a, b), Implies(c, d)):
             result = same_structure(a, c, memo) and same_structure(b, d, memo)
@@ -207,6 +208,23 @@ def same_structure(left: gr1.Formula, right: gr1.Formula, memo: set[tuple[int, i
     if result:
         memo.add(key)
     return result
+
+
+def _chain(node: And | Or) -> list[gr1.Formula]:
+    """The operands of an and/or chain, nested operands of the same operator spliced in.
+
+    slugsin's `| a | b c` is both Or(a, Or(b, c)) and Or(a, b, c); the reader takes the second (one
+    node however long the chain), so a chain written through a buffer and read back inline differs only
+    in this grouping."""
+    operands: list[gr1.Formula] = []
+    stack: list[gr1.Formula] = [node]
+    while stack:
+        item = stack.pop()
+        if type(item) is type(node):
+            stack.extend(reversed(item.args))  # type: ignore[union-attr]
+        else:
+            operands.append(item)
+    return operands
 
 
 def formula_tokens(text: str) -> int:

@@ -97,11 +97,6 @@ def test_compile_synth_on_a_long_chain_writes_every_file(tmp_path: Path, terms: 
         assert f"long{suffix}" in written, written
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="backends/slugsin.py reads `| a | b c` back as nested binary Ors (2,000 levels), and the "
-    "verifier's valuations and hindsight/check.py recurse over them; reading it as one n-ary Or fixes both",
-)
 def test_a_long_chain_survives_the_slugsin_round_trip(tmp_path: Path) -> None:
     spec = tmp_path / "long.spec"
     spec.write_text(_chain_spec(2000), encoding="utf-8")
