@@ -248,7 +248,7 @@ def test_ddmin_result_is_one_minimal_for_disjunctive_failures() -> None:
 
 def test_report_text_and_json(firefighting: Spec) -> None:
     text, data = explain_unrealizable(firefighting, "specs/firefighting_unrealizable.spec")
-    assert 'goal 1, "Visit deck" (line 36)' in text.splitlines()[1]
+    assert 'goal 0, "Visit deck" (line 36)' in text.splitlines()[1]
     for line, sentence in [
         (23, "Always not deck unless"),
         (33, "If you are sensing person"),

@@ -408,7 +408,7 @@ def test_an_unrealizable_mission_has_its_core_highlighted(page: Page) -> None:
         shot("core")
         # play the robot against the environment's counter-strategy (mopsy)
         page.locator(".tab[data-tab=play]").click()
-        expect(page.locator("#mopsy-blocking")).to_contain_text("keeps goal 1 out of reach: Visit deck")
+        expect(page.locator("#mopsy-blocking")).to_contain_text("keeps goal 0 out of reach: Visit deck")
         page.locator("#play .region[data-region=deck]").click()
         expect(page.locator("#mopsy-why")).to_contain_text("may not go to deck")
         expect(page.locator("#mopsy-why")).to_contain_text("from porch: stay or move to living")

@@ -81,7 +81,7 @@ def goal_words(spec: gr1.Spec, part: Literal["env_liveness", "sys_liveness"], j:
     shown = short_formula(goals[j].formula, GOAL_TEXT_LIMIT)
     if shown is None or shown.endswith("..."):
         return sentence_words(
-            spec, goals[j], f"{'robot' if part == 'sys_liveness' else 'environment'} goal {j + 1}"
+            spec, goals[j], f"{'robot' if part == 'sys_liveness' else 'environment'} goal {j}"
         )
     return sentence_words(spec, goals[j], f'"{shown}"')
 

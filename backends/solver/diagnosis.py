@@ -322,17 +322,17 @@ def category_message(spec: gr1.Spec, kind: CategoryKind, goal: int | None) -> st
             )
         case "goal-unsatisfiable":
             return (
-                f"Robot goal {j + 1}, {words}, can never be met: no move that follows the safety rules "
+                f"Robot goal {j}, {words}, can never be met: no move that follows the safety rules "
                 "satisfies it."
             )
         case "goal-unreachable":
             return (
-                f"Robot goal {j + 1}, {words}, cannot be reached from the start, even if the environment "
+                f"Robot goal {j}, {words}, cannot be reached from the start, even if the environment "
                 f"helps{earlier}."
             )
         case "goal-unrealizable":
             return (
-                f"The environment can keep the robot from ever meeting goal {j + 1}, {words}, while keeping "
+                f"The environment can keep the robot from ever meeting goal {j}, {words}, while keeping "
                 f"all of its own assumptions{earlier}."
             )
         case "realizable":
@@ -401,7 +401,7 @@ def assumption_warnings(spec: gr1.Spec, encoding: Encoding) -> tuple[AssumptionW
             warnings.append(
                 AssumptionWarning(
                     "env-goal-unsatisfiable",
-                    f"Environment assumption {i + 1}, {words}, can never hold: the robot's goals are "
+                    f"Environment assumption {i}, {words}, can never hold: the robot's goals are "
                     f"then met trivially.",
                     i,
                 )
@@ -410,7 +410,7 @@ def assumption_warnings(spec: gr1.Spec, encoding: Encoding) -> tuple[AssumptionW
             warnings.append(
                 AssumptionWarning(
                     "env-goal-preventable",
-                    f"Environment assumption {i + 1}, {words}, can be kept from ever holding again (by the "
+                    f"Environment assumption {i}, {words}, can be kept from ever holding again (by the "
                     f"robot's moves or by the environment's own safety assumptions); a controller may win "
                     f"that way instead of doing its tasks.",
                     i,

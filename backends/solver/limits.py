@@ -53,7 +53,7 @@ class Progress:
         if self.phase == "encoding":
             parts.append("while encoding the spec")
         else:
-            parts.append(f"Z iteration {self.z_iteration}, goal {self.goal + 1} of {self.goals}")
+            parts.append(f"Z iteration {self.z_iteration}, goal {self.goal} of 0-{self.goals - 1}")
             parts.append(f"{self.cpre_calls} cpre calls")
         if self.phase == "strategy":
             parts.append(f"extracting the strategy: {self.states} states found")

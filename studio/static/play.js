@@ -159,7 +159,7 @@ var HS = window.HS || (window.HS = {});
     mopsy.position = position;
     HS.el("div", { class: "answer" }, panel, "The robot is in " + position.region + (position.actions.length ? ", doing " + position.actions.join(", ") : "") +
       "; sensors: " + (position.sensors.join(", ") || "-"));
-    HS.el("div", { class: "answer refused", id: "mopsy-blocking" }, panel, "The environment keeps goal " + (position.blocking.goal + 1) + " out of reach: " +
+    HS.el("div", { class: "answer refused", id: "mopsy-blocking" }, panel, "The environment keeps goal " + position.blocking.goal + " out of reach: " +
       position.blocking.text + (position.meeting.text ? " (while meeting its assumption: " + position.meeting.text + ")" : ""));
     var row = HS.el("tr", {}, mopsy.log);
     [mopsy.step++, position.sensors.join(", ") || "-", position.region || "?", position.actions.join(", ") || "-", position.blocking.text].forEach(function (v) { HS.el("td", {}, row, v); });
