@@ -21,7 +21,12 @@ OK, PROBLEMS, USAGE = 0, 1, 2
 
 
 class UsageError(Exception):
-    """A file that cannot be read as what it should be: one line on stderr, exit code 2."""
+    """A file that cannot be read as what it should be: its message on stderr, exit code 2."""
+
+
+class RenderedError(UsageError):
+    """A usage error whose message is a rendered diagnostic (`path:line:col: error: ... [code]`), printed
+    as it is, as the other commands print one."""
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -52,6 +57,9 @@ def run(args: argparse.Namespace) -> int:
     try:
         spec = load_spec(Path(args.spec))
         automaton = load_automaton(Path(args.automaton), spec, slugs=args.slugs_json)
+    except RenderedError as error:
+        print(error, file=sys.stderr)
+        return USAGE
     except UsageError as error:
         print(f"hindsight verify: error: {error}", file=sys.stderr)
         return USAGE
@@ -87,8 +95,8 @@ def load_spec(path: Path) -> gr1.Spec:
 
             try:
                 return read_slugsin(text, str(path))
-            except SlugsinError as error:
-                raise UsageError(str(error)) from None
+            except SlugsinError as error:  # rendered with the file's line, as `synth` prints it
+                raise RenderedError(str(error)) from None
         case ".spec":
             from compiler.diagnostics import CompileError, render_all
             from compiler.pipeline import compile_source
@@ -121,8 +129,8 @@ def load_automaton(path: Path, spec: gr1.Spec, *, slugs: bool) -> Automaton:
             starts = tuple(s.id for s in automaton.states if _satisfies_init(automaton, s.values, spec))
             return dataclasses.replace(automaton, initial=starts)
         return read_slugs_json(text, spec.inputs) if slugs else read_automaton_json(text)
-    except AutomatonFormatError as error:
-        raise UsageError(f"{path}: {error}") from None
+    except AutomatonFormatError as error:  # located at the offending value when the reader knows it
+        raise UsageError(error.located(str(path), text)) from None
 
 
 def _satisfies_init(automaton: Automaton, values: tuple[bool, ...], spec: gr1.Spec) -> bool:

@@ -83,13 +83,11 @@ def test_a_quick_slice_of_each_reader(name: str) -> None:
 
 
 # Defects the campaign found in readers outside this test's files (100,000 inputs, 6 distinct problems,
-# all here): each exits 3 on `verify x.aut|x.json S` and `run --automaton`. strict: once the reader
-# raises AutomatonFormatError for them, these fail, and the marks come off.
-KNOWN = "read_aut / read_automaton_json let int() errors out (issue 12 fuzz campaign)"
+# all here): each exited 3 on `verify x.aut|x.json S` and `run --automaton`; the readers now refuse them
+# as located AutomatonFormatErrors (tests/test_automaton_readers.py checks the messages).
 _AUT = "State 0 with rank 0 -> <a:0, b:1>\n\tWith successors : {}\n"
 
 
-@pytest.mark.xfail(strict=True, raises=(ValueError, OverflowError), reason=KNOWN)
 @pytest.mark.parametrize(
     "text",
     [
@@ -106,7 +104,6 @@ def test_known_defect_aut_reader(text: str) -> None:
         read_aut(text, ["a"])
 
 
-@pytest.mark.xfail(strict=True, raises=OverflowError, reason=KNOWN)
 @pytest.mark.parametrize("field", ["goal", "id"])
 def test_known_defect_json_reader_on_an_infinite_number(field: str) -> None:
     from backends.automaton_json import AutomatonFormatError, read_automaton_json

@@ -272,6 +272,34 @@ def test_verify_command_refuses_unreadable_files(tmp_path: Path, capsys: pytest.
     assert "expected a .slugsin or .spec file" in capsys.readouterr().err
 
 
+def test_verify_command_prints_a_malformed_slugsin_as_a_diagnostic(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    solution = bruteforce.solve(FOLLOW_SLUGSIN)
+    assert solution.automaton is not None
+    paths = write_pair(tmp_path, emit_automaton_json(solution.automaton), "[INPUT]\nx\n[BOGUS]\n")
+    assert main(["verify", *paths]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{paths[1]}:3:1: error: ") and "[slugsin-syntax]" in err
+    assert "hindsight verify: error:" not in err and err.count("error:") == 1
+
+
+def test_verify_command_locates_a_malformed_aut(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from backends.automaton_aut import emit_aut
+
+    solution = bruteforce.solve(FOLLOW_SLUGSIN)
+    assert solution.automaton is not None
+    text = emit_aut(solution.automaton).replace("With successors : ", "With successors : With, ", 1)
+    automaton, spec = write_pair(tmp_path, text, emit_slugsin(FOLLOW_SLUGSIN))
+    aut = Path(automaton).with_suffix(".aut")
+    Path(automaton).rename(aut)
+    assert main(["verify", str(aut), spec]) == 2
+    first, shown, carets = capsys.readouterr().err.rstrip("\n").split("\n")
+    assert first == f"hindsight verify: error: {aut}:2:20: successor 'With' is not a state number"
+    assert shown == "     2 |  With successors : With, " + shown.split("With, ", 1)[1]
+    assert carets == "       | " + " " * 19 + "^^^^"
+
+
 def test_our_solver_strategy_for_an_ltlmop_spec_passes(tmp_path: Path) -> None:
     path = Path(__file__).parent.parent / "bench" / "slugs" / "firefighting.slugsin"
     spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
