@@ -33,6 +33,7 @@ from matplotlib.patches import Polygon as Patch2D
 
 from compiler import gr1, maps
 from runtime import layout
+from runtime.json_lines import json_items, round3
 from runtime.run import Event, Trace
 from runtime.scenario import HiddenRegion
 from runtime.timeline import Change, Timeline, timeline_of
@@ -572,7 +573,12 @@ def picture_to_json(picture: Picture) -> str:
                 "text": label.text,
                 "kind": label.kind,
                 "anchor": _point(label.anchor),
-                "box": [_r(label.box.x0), _r(label.box.y0), _r(label.box.x1), _r(label.box.y1)],
+                "box": [
+                    round3(label.box.x0),
+                    round3(label.box.y0),
+                    round3(label.box.x1),
+                    round3(label.box.y1),
+                ],
             },
             sort_keys=True,
         )
@@ -583,8 +589,8 @@ def picture_to_json(picture: Picture) -> str:
             {
                 "memory": span.memory,
                 "style": span.style,
-                "t0": _r(span.t0),
-                "t1": _r(span.t1),
+                "t0": round3(span.t0),
+                "t1": round3(span.t1),
                 "from": _point(span.points[0]),
                 "to": _point(span.points[-1]),
                 "points": len(span.points),
@@ -595,14 +601,25 @@ def picture_to_json(picture: Picture) -> str:
     ]
     changes = [
         json.dumps(
-            {"t": _r(c.t), "x": _r(c.x), "y": _r(c.y), "name": c.name, "group": c.group, "value": c.value},
+            {
+                "t": round3(c.t),
+                "x": round3(c.x),
+                "y": round3(c.y),
+                "name": c.name,
+                "group": c.group,
+                "value": c.value,
+            },
             sort_keys=True,
         )
         for c in picture.changes
     ]
     rows = [
         json.dumps(
-            {"name": row.name, "group": row.group, "intervals": [[_r(a), _r(b)] for a, b in row.intervals]},
+            {
+                "name": row.name,
+                "group": row.group,
+                "intervals": [[round3(a), round3(b)] for a, b in row.intervals],
+            },
             sort_keys=True,
         )
         for row in picture.timeline.rows
@@ -610,19 +627,19 @@ def picture_to_json(picture: Picture) -> str:
     lines = [
         "{",
         '  "changes": [',
-        *_items(changes),
+        *json_items(changes),
         "  ],",
         '  "format": "hindsight-picture",',
-        f'  "limits": {json.dumps([_r(v) for v in geometry.limits])},',
+        f'  "limits": {json.dumps([round3(v) for v in geometry.limits])},',
         '  "labels": [',
-        *_items(labels),
+        *json_items(labels),
         "  ],",
         f'  "size": {json.dumps(list(geometry.size))},',
         '  "spans": [',
-        *_items(spans),
+        *json_items(spans),
         "  ],",
         '  "timeline": [',
-        *_items(rows),
+        *json_items(rows),
         "  ],",
         f'  "title": {json.dumps(picture.title)},',
         f'  "version": {PICTURE_VERSION}',
@@ -631,14 +648,5 @@ def picture_to_json(picture: Picture) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _items(lines: Sequence[str]) -> list[str]:
-    return [f"    {line}{',' if i < len(lines) - 1 else ''}" for i, line in enumerate(lines)]
-
-
-def _r(value: float) -> float:
-    rounded = round(value, 3)
-    return 0.0 if rounded == 0 else rounded
-
-
 def _point(point: Vector) -> list[float]:
-    return [_r(point[0]), _r(point[1])]
+    return [round3(point[0]), round3(point[1])]

@@ -16,7 +16,7 @@ import itertools
 import json
 import math
 import random
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Literal, assert_never
 
@@ -25,6 +25,7 @@ from compiler import gr1, maps
 from compiler.resynthesis import Discovery, GoalKey, Snapshot, goal_keys, vacuously_met
 from runtime import motion
 from runtime.executor import NoMove, initial_state, step
+from runtime.json_lines import json_items, round3
 from runtime.scenario import Arriving, At, Entering, HiddenRegion, Leaving, Scenario, SensorEvent
 from runtime.world import World
 
@@ -547,27 +548,27 @@ def trace_to_json(trace: Trace) -> str:
     events = [
         json.dumps(
             {
-                "t": _round(event.t),
+                "t": round3(event.t),
                 "kind": event.kind,
-                "x": _round(event.x),
-                "y": _round(event.y),
+                "x": round3(event.x),
+                "y": round3(event.y),
                 "detail": {key: _plain(value) for key, value in event.detail.items()},
             },
             sort_keys=True,
         )
         for event in trace.events
     ]
-    poses = [json.dumps([_round(t), _round(x), _round(y)]) for t, x, y in trace.poses]
+    poses = [json.dumps([round3(t), round3(x), round3(y)]) for t, x, y in trace.poses]
     lines = [
         "{",
         f'  "dt": {json.dumps(trace.dt)},',
         f'  "end": {json.dumps(trace.end)},',
         '  "events": [',
-        *_items(events),
+        *json_items(events),
         "  ],",
         '  "format": "hindsight-trace",',
         '  "poses": [',
-        *_items(poses),
+        *json_items(poses),
         "  ],",
         f'  "ticks": {trace.ticks},',
         f'  "version": {TRACE_VERSION}',
@@ -576,18 +577,9 @@ def trace_to_json(trace: Trace) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _items(lines: Sequence[str]) -> list[str]:
-    return [f"    {line}{',' if i < len(lines) - 1 else ''}" for i, line in enumerate(lines)]
-
-
-def _round(value: float) -> float:
-    rounded = round(value, 3)
-    return 0.0 if rounded == 0 else rounded  # no "-0.0"
-
-
 def _plain(value: Detail) -> str | int | float | bool | list[str]:
     if isinstance(value, tuple):
         return list(value)
     if isinstance(value, float):
-        return _round(value)
+        return round3(value)
     return value

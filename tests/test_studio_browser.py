@@ -23,6 +23,9 @@ from typing import Any
 
 import pytest
 
+from tests.test_runtime_sim import CORRIDOR as DEAD_END_MAP
+from tests.test_runtime_sim import DEAD_END
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or "/usr/bin/chromium"
 ROOT = Path(__file__).resolve().parent.parent
 SHOTS = ROOT / "build" / "studio-screenshots"
@@ -305,26 +308,6 @@ def test_the_restaurant_replay_draws_memory_spans(page: Page) -> None:
         shot("spans")
 
 
-DEAD_END_MAP = """regions:
-  - name: r0
-    points: [[0, 0], [4, 0], [4, 2], [0, 2]]
-  - name: r1
-    points: [[4, 0], [8, 0], [8, 2], [4, 2]]
-  - name: r2
-    points: [[0, 2], [2, 2], [2, 4], [0, 4]]
-"""
-DEAD_END = """map: corridor.map.yaml
-sensors: [newRoom]
-dialect: classic
----
-Group Targets is r1
-Robot starts in r0
-Always not r2
-If you are sensing newRoom then do re-synthesize and add to Targets
-If you are sensing newRoom then stay
-If you are not sensing newRoom then do not re-synthesize
-If you are not sensing newRoom and you are not activating re-synthesize then visit all Targets
-"""
 ATTIC = """spec: dead_end.spec
 start: r0
 duration: 20
