@@ -296,7 +296,7 @@ def category_message(spec: gr1.Spec, kind: CategoryKind, goal: int | None) -> st
     """Return a category in one plain sentence, naming the goal by its sentence."""
     j = goal if goal is not None else 0
     words = goal_words(spec, "sys_liveness", j)
-    earlier = {0: "", 1: "; goal 1 alone can be met"}.get(j, f"; goals 1 to {j} alone can be met")
+    earlier = {0: "", 1: "; goal 0 alone can be met"}.get(j, f"; goals 0 to {j - 1} alone can be met")
     match kind:
         case "sys-init-unsatisfiable":
             return (
