@@ -24,9 +24,10 @@ from __future__ import annotations
 
 from collections.abc import Callable, Container, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Generic, Literal, TypeAlias, TypeVar, assert_never, cast
+from typing import TYPE_CHECKING, Generic, Literal, TypeAlias, TypeVar, assert_never, cast
 
-from compiler.source import Span
+if TYPE_CHECKING:  # only in annotations: reading a .slugsin does not load compiler/source.py (start-up)
+    from compiler.source import Span
 
 # ---------------------------------------------------------------- formulas
 
@@ -37,42 +38,58 @@ G = TypeVar("G")
 
 @dataclass(frozen=True, slots=True)
 class Const:
+    """The constant true or false."""
+
     value: bool
 
 
 @dataclass(frozen=True, slots=True)
 class Var:
+    """A variable, by name (its value now)."""
+
     name: str
 
 
 @dataclass(frozen=True, slots=True)
 class Next(Generic[Operand]):
+    """Its operand at the next step (x')."""
+
     arg: Operand
 
 
 @dataclass(frozen=True, slots=True)
 class Not(Generic[Operand]):
+    """Negation."""
+
     arg: Operand
 
 
 @dataclass(frozen=True, slots=True)
 class And(Generic[Operand]):
+    """Conjunction of its operands."""
+
     args: tuple[Operand, ...]
 
 
 @dataclass(frozen=True, slots=True)
 class Or(Generic[Operand]):
+    """Disjunction of its operands."""
+
     args: tuple[Operand, ...]
 
 
 @dataclass(frozen=True, slots=True)
 class Implies(Generic[Operand]):
+    """left -> right."""
+
     left: Operand
     right: Operand
 
 
 @dataclass(frozen=True, slots=True)
 class Iff(Generic[Operand]):
+    """left <-> right."""
+
     left: Operand
     right: Operand
 
@@ -371,6 +388,13 @@ VariableKind = Literal[
 ]
 INPUT_KINDS = frozenset({"sensor", "env_memory"})
 
+# A variable name every writer can write and GR(1) text (backends/gr1_text.py) reads back as one token,
+# and the words that text reserves. Here, so that reading a .slugsin checks its names without loading
+# the GR(1) text module (start-up, docs/solver.md); backends/gr1_text.py's NAME and KEYWORDS are the same
+# (tests/test_synth_startup.py checks that they agree).
+NAME = r"[A-Za-z_][A-Za-z0-9_@.]*"
+TEXT_WORDS = frozenset({"true", "false", "next", "STAY"})
+
 
 @dataclass(frozen=True, slots=True)
 class Provenance:
@@ -384,6 +408,8 @@ class Provenance:
 
 @dataclass(frozen=True, slots=True)
 class Conjunct:
+    """One conjunct of a part: its formula and where it came from (not compared)."""
+
     formula: Formula
     provenance: Provenance = field(compare=False)
 

@@ -12,21 +12,19 @@ import argparse
 import errno
 import os
 import re
-import shutil
 import sys
-import tempfile
 import time
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from compiler.diagnostics import CompileError, Diagnostic, render_all
-from compiler.source import Source
-
-if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile
+if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile; the
+    # diagnostics and the staging helpers (tempfile, shutil) only where they are used (start-up)
     from compiler import files
+    from compiler.diagnostics import Diagnostic
     from compiler.pipeline import Compilation
+    from compiler.source import Source
 
 OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
 PIPE_CLOSED = 128 + 13  # what a shell reports for a program ended by SIGPIPE
@@ -77,11 +75,14 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
 
 def read_spec(path: str) -> Source:
     """Read a spec file, or fail with a one-line message."""
+    from compiler.source import Source
+
     return Source(path, read_text(Path(path), "spec"))
 
 
 def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
     """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
+    from compiler.diagnostics import CompileError, render_all
     from compiler.ltlmop.project import compile_project, is_ltlmop_spec
     from compiler.pipeline import compile_source
 
@@ -104,6 +105,8 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
 def report(diagnostics: Sequence[Diagnostic], stream: TextIO) -> None:
     """Write rendered diagnostics (warnings of a successful run) to a stream."""
     if diagnostics:
+        from compiler.diagnostics import render_all
+
         stream.write(render_all(diagnostics))
 
 
@@ -123,6 +126,9 @@ def staging(output: Path) -> Iterator[Path]:
     files of earlier runs that this run does not write stay, and nothing else in it is touched. Staging
     directories of the same output left by a process that no longer runs are removed first, saying so.
     """
+    import shutil
+    import tempfile
+
     parent = output.absolute().parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -162,6 +168,8 @@ def _cannot_write(output: Path, error: OSError) -> Failure:
 
 def remove_stale_stages(output: Path, stream: TextIO) -> list[Path]:
     """Remove the staging directories of `output` whose process has ended; say so on `stream`."""
+    import shutil
+
     parent = output.absolute().parent
     prefix = f".{output.name}"
     removed = []

@@ -1,0 +1,72 @@
+"""Start-up of `hindsight synth FILE.slugsin` (issue 9; docs/solver.md, "Start-up").
+
+Deciding a small .slugsin loads only what reading and solving need: not the text emitters (GR(1)
+text, SMV, explain), not the diagnostics' renderer and error table, which load on an error or for
+writing. The slugsin reader checks names against compiler/gr1.py's NAME and TEXT_WORDS, which must be
+GR(1) text's own.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from backends import gr1_text, slugsin
+from compiler import gr1
+
+ROOT = Path(__file__).resolve().parent.parent
+SMALL = ROOT / "golden" / "firefighting" / "firefighting.slugsin"
+NOT_ON_THE_SYNTH_PATH = (
+    "backends.explain",
+    "backends.gr1_text",
+    "backends.smv",
+    "compiler.diagnostics",
+    "compiler.errorcodes",
+    "compiler.source",
+    "compiler.pipeline",
+)
+
+_PROBE = """
+import contextlib, io, json, sys
+from hindsight.cli import main
+out, err = io.StringIO(), io.StringIO()
+with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+    status = main(["synth", "--only-realizability", sys.argv[1]])
+print(json.dumps({"status": status, "out": out.getvalue(), "modules": sorted(sys.modules)}))
+"""
+
+
+def test_names_agree_with_gr1_text() -> None:
+    assert gr1.NAME == gr1_text.NAME
+    assert frozenset(gr1_text.KEYWORDS) == gr1.TEXT_WORDS
+
+
+def test_synth_loads_no_emitter_or_diagnostics() -> None:
+    done = subprocess.run(
+        [sys.executable, "-c", _PROBE, str(SMALL)], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    report = json.loads(done.stdout)
+    assert (report["status"], report["out"]) == (0, "realizable\n")
+    loaded = set(report["modules"])
+    assert "backends.slugsin" in loaded and "backends.solver" in loaded
+    assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
+
+
+def test_errors_still_render_with_code_and_caret() -> None:
+    text = "[INPUT]\nx\n[OUTPUT]\ny\n[SYS_TRANS]\n& x z\n"
+    try:
+        slugsin.read_slugsin(text, "bad.slugsin")
+    except slugsin.SlugsinError as error:
+        rendered = str(error)
+        assert error.code.code in rendered and "bad.slugsin:6:" in rendered and "^" in rendered
+        assert "unknown variable" in rendered
+    else:
+        raise AssertionError("an unknown variable was accepted")
+    try:
+        slugsin.read_slugsin("[INPUT]\ntrue\n[OUTPUT]\ny\n", "words.slugsin")
+    except slugsin.SlugsinError as error:
+        assert "a word of Hindsight's GR(1) text" in str(error)
+    else:
+        raise AssertionError("a reserved word was accepted as a name")
