@@ -7,6 +7,9 @@
 - Every unrealizable verdict is checked too: the environment's counter-strategy is extracted
   (`backends.solver.counterstrategy`) and checked by `backends.verifier.counter`, unless it has more than
   `COUNTER_STATES` states. A rejected counter-strategy fails the test that asked for the verdict.
+  A spec whose unrealizable verdict has been checked is remembered for the session (the solver is
+  deterministic), so a game solved again and again, such as `explain`'s check of a conditional goal on
+  firefighting, is checked once rather than in every test that compiles it.
 """
 
 from __future__ import annotations
@@ -23,6 +26,7 @@ from backends.verifier.verify import verify
 from compiler import gr1
 
 COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 9: at most 10^5 states)
+_CHECKED_UNREALIZABLE: set[gr1.Spec] = set()  # specs whose counter-strategy passed (or was too large)
 
 
 def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
@@ -32,7 +36,7 @@ def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
         assert verdict.ok, (
             f"the solver's strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
         )
-    if isinstance(result, backends.solver.Unrealizable):
+    if isinstance(result, backends.solver.Unrealizable) and spec not in _CHECKED_UNREALIZABLE:
         extract = _solve_and_verify.__counter_strategy__  # type: ignore[attr-defined]
         counter = extract(spec, max_states=COUNTER_STATES)
         if counter is not None:
@@ -40,6 +44,7 @@ def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
             assert verdict.ok, (
                 f"the counter-strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
             )
+        _CHECKED_UNREALIZABLE.add(spec)
     return result
 
 
