@@ -116,7 +116,7 @@ class Watch:
     def fixpoint(self, z_iteration: int, goal: int, goals: int, cpre_calls: int) -> None:
         """Note one step of the fixpoint, report it, and stop if a limit is passed."""
         self.snapshot = Progress(
-            "fixpoint", self._elapsed(), z_iteration, goal, goals, cpre_calls, self._live_nodes()
+            "fixpoint", self._elapsed(), z_iteration, goal, goals, cpre_calls, self._watched_nodes()
         )
         self._check()
 
@@ -130,17 +130,17 @@ class Watch:
             phase="strategy",
             elapsed=self._elapsed(),
             states=states,
-            live_nodes=self._live_nodes(),
+            live_nodes=self._watched_nodes(),
         )
         self._check()
         # the explicit strategy is Python objects, outside CUDD's bound: the same bound on the process
         if self.process_bound is not None and resident_bytes() > self.process_bound:
             bound = self.limits.max_memory or round(self.process_bound / MB)
-            raise LimitExceeded("memory", bound, self.snapshot)
+            raise LimitExceeded("memory", bound, replace(self.snapshot, live_nodes=self._live_nodes()))
 
     def encoding(self) -> None:
         """Note progress while encoding (one conjunct)."""
-        self.snapshot = replace(self.snapshot, elapsed=self._elapsed(), live_nodes=self._live_nodes())
+        self.snapshot = replace(self.snapshot, elapsed=self._elapsed(), live_nodes=self._watched_nodes())
         self._check()
 
     def _check(self) -> None:
@@ -172,6 +172,15 @@ class Watch:
 
     def _live_nodes(self) -> int:
         return len(self.bdd) if self.bdd is not None else 0
+
+    def _watched_nodes(self) -> int:
+        """Return the live nodes when someone will read them (a progress callback or a timeout's message).
+
+        Counting walks CUDD's whole unique table (`Cudd_CheckZeroRef`); at every cpre call of a small
+        solve that was half its time. Unwatched, the last count is kept; `stopped` counts afresh."""
+        if self.callback is None and self.deadline is None:
+            return self.snapshot.live_nodes
+        return self._live_nodes()
 
 
 def resident_bytes() -> int:
