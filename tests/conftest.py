@@ -26,7 +26,9 @@ from backends.verifier.verify import verify
 from compiler import gr1
 
 COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 9: at most 10^5 states)
-_CHECKED_UNREALIZABLE: set[gr1.Spec] = set()  # specs whose counter-strategy passed (or was too large)
+# (spec, extractor) pairs whose counter-strategy passed or was too large; a test that swaps the
+# extractor (tests/test_strategies_are_verified.py) is checked afresh
+_CHECKED_UNREALIZABLE: set[tuple[gr1.Spec, Any]] = set()
 
 
 def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
@@ -36,15 +38,15 @@ def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
         assert verdict.ok, (
             f"the solver's strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
         )
-    if isinstance(result, backends.solver.Unrealizable) and spec not in _CHECKED_UNREALIZABLE:
-        extract = _solve_and_verify.__counter_strategy__  # type: ignore[attr-defined]
+    extract = _solve_and_verify.__counter_strategy__  # type: ignore[attr-defined]
+    if isinstance(result, backends.solver.Unrealizable) and (spec, extract) not in _CHECKED_UNREALIZABLE:
         counter = extract(spec, max_states=COUNTER_STATES)
         if counter is not None:
             verdict = verify_counter(counter, spec)
             assert verdict.ok, (
                 f"the counter-strategy for {spec.name or 'a spec'} fails verification: {verdict.problems[:3]}"
             )
-        _CHECKED_UNREALIZABLE.add(spec)
+        _CHECKED_UNREALIZABLE.add((spec, extract))
     return result
 
 
