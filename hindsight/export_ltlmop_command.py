@@ -27,11 +27,12 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 def run(args: argparse.Namespace) -> int:
     """Export a mission; write the project's two files atomically into DIR."""
     from compiler.ltlmop.exporter import export_mission
-    from compiler.ltlmop.units import DEFAULT_SCALE
+    from compiler.ltlmop.units import DEFAULT_SCALE, scale_problem
 
     scale = DEFAULT_SCALE if args.scale is None else args.scale
-    if not scale > 0:
-        raise Failure("hindsight export-ltlmop: error: --scale must be a positive number of metres", USAGE)
+    problem = scale_problem(scale)
+    if problem is not None:
+        raise Failure(f"hindsight export-ltlmop: error: {problem}", USAGE)
     compilation = compile_or_fail(read_spec(args.spec))
     stem = Path(args.spec).stem
     output = Path(args.output) if args.output is not None else Path("build") / f"{stem}-ltlmop"

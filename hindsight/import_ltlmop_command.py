@@ -35,9 +35,11 @@ def run(args: argparse.Namespace) -> int:
     from compiler.files import read_referenced
     from compiler.ltlmop.importer import import_project
     from compiler.ltlmop.project import imported_files, is_ltlmop_spec, map_file_name
+    from compiler.ltlmop.units import scale_problem
 
-    if args.scale is not None and not args.scale > 0:
-        raise Failure("hindsight import-ltlmop: error: --scale must be a positive number of metres", USAGE)
+    problem = None if args.scale is None else scale_problem(args.scale)
+    if problem is not None:
+        raise Failure(f"hindsight import-ltlmop: error: {problem}", USAGE)
     source = read_spec(args.project)
     if not is_ltlmop_spec(source.text):
         raise Failure(

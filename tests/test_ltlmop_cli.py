@@ -61,6 +61,19 @@ def test_scale_sets_metres_per_pixel(tmp_path: Path) -> None:
     assert code == 2 and "--scale" in stderr
 
 
+@pytest.mark.parametrize("command", ["import-ltlmop", "export-ltlmop"])
+@pytest.mark.parametrize("scale", ["inf", "nan", "1e300", "-1", "101"])
+def test_a_scale_that_is_not_a_sensible_number_is_a_usage_error(
+    tmp_path: Path, command: str, scale: str
+) -> None:
+    """The fuzz campaign's find: --scale inf reached shapely and ended in a GEOS exception (exit 3)."""
+    spec = PROJECT if command == "import-ltlmop" else "specs/thesis/listing2_classroom.spec"
+    code, _, stderr = run_cli(command, spec, "-o", str(tmp_path / "out"), "--scale", scale)
+    assert code == 2, stderr
+    assert "--scale must be a number of metres per pixel above 0 and at most 100" in stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_export_writes_a_project_that_compiles_as_it_is(tmp_path: Path) -> None:
     code, stdout, stderr = run_cli(
         "export-ltlmop", "specs/thesis/listing2_classroom.spec", "-o", str(tmp_path / "x")

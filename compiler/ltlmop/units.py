@@ -15,6 +15,14 @@ Point = tuple[float, float]
 
 DEFAULT_SCALE = 0.01  # metres per pixel: LTLMoP's editor draws rooms of 100-400 px, so rooms of 1-4 m
 DIGITS = 6  # metres are rounded to micrometres, so written maps are byte-stable
+MAX_SCALE = 100.0  # metres per pixel accepted from --scale: beyond it a drawing is a continent
+
+
+def scale_problem(scale: float) -> str | None:
+    """Return why a --scale value cannot be used (None when it can): a finite number in (0, MAX_SCALE]."""
+    if not 0 < scale <= MAX_SCALE:  # also false for nan
+        return f"--scale must be a number of metres per pixel above 0 and at most {MAX_SCALE:g}"
+    return None
 
 
 @dataclass(frozen=True, slots=True)
