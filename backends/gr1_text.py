@@ -31,8 +31,8 @@ TOKENS = {
     "(": "open",
     ")": "close",
 }
-KEYWORDS = {"true": "true", "false": "false", "next": "next", "STAY": "stay"}
-NAME = r"[A-Za-z_][A-Za-z0-9_@.]*"
+KEYWORDS = {"true": "true", "false": "false", "next": "next", "STAY": "stay"}  # the words of gr1.TEXT_WORDS
+NAME = gr1.NAME  # one definition of a name, shared with the slugsin reader
 _ESCAPES = {"\\": "\\\\", "\n": "\\n", "\r": "\\r"}
 _SECTIONS = ("inputs", "outputs", "regions", "groups", "resynthesis", "sentences", *gr1.PARTS)
 

@@ -390,8 +390,8 @@ INPUT_KINDS = frozenset({"sensor", "env_memory"})
 
 # A variable name every writer can write and GR(1) text (backends/gr1_text.py) reads back as one token,
 # and the words that text reserves. Here, so that reading a .slugsin checks its names without loading
-# the GR(1) text module (start-up, docs/solver.md); backends/gr1_text.py's NAME and KEYWORDS are the same
-# (tests/test_synth_startup.py checks that they agree).
+# the GR(1) text module (start-up, docs/solver.md); backends/gr1_text.py takes NAME from here, and its
+# KEYWORDS are these words (tests/test_synth_startup.py checks that they agree).
 NAME = r"[A-Za-z_][A-Za-z0-9_@.]*"
 TEXT_WORDS = frozenset({"true", "false", "next", "STAY"})
 
