@@ -66,6 +66,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         action="store_true",
         help="start from the variables' declared order instead of the support order (docs/solver.md)",
     )
+    parser.add_argument(
+        "--portfolio",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="race the support order and the declared order in two processes; the first verdict wins"
+        " (default: on with two cores or more, off with --declared-order or --no-reorder; docs/solver.md)",
+    )
     add_limit_options(parser)
     parser.add_argument(
         "--explain",
@@ -203,6 +210,15 @@ def _synthesize_args(
 ) -> int:
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
+    portfolio = args.portfolio
+    if portfolio and args.declared_order:
+        print(
+            "hindsight synth: error: --declared-order chooses one configuration; --portfolio races two",
+            file=sys.stderr,
+        )
+        return USAGE
+    if portfolio is None:  # a configuration the user chose is not raced
+        portfolio = not (args.declared_order or args.no_reorder) and portfolio_default()
     show = args.progress if args.progress is not None else sys.stderr.isatty()
     status = None
     if show:
@@ -217,6 +233,7 @@ def _synthesize_args(
             json_slugs=args.json_slugs,
             reorder=not args.no_reorder,
             static_order=not args.declared_order,
+            portfolio=portfolio,
             source_path=source_path,
             explain=explain,
             limits=limits_of(args),
@@ -252,6 +269,7 @@ def synthesize(
     json_slugs: bool = False,
     reorder: bool = True,
     static_order: bool = True,
+    portfolio: bool = False,
     stdout: TextIO | None = None,
     source_path: str | None = None,
     explain: bool = True,
@@ -261,7 +279,8 @@ def synthesize(
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code.
 
-    With `counter_strategy`, an unrealizable spec's counter-strategy is written there.
+    With `counter_strategy`, an unrealizable spec's counter-strategy is written there. With `portfolio`,
+    the support order and the declared order race in two processes (`static_order` is then moot).
 
     Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
     written, exit code `LIMIT`.
@@ -271,16 +290,17 @@ def synthesize(
 
     out = stdout or sys.stdout
     strategy = not only_realizability and out_dir is not None
+    order = {"portfolio": True} if portfolio else {"static_order": static_order}
     try:
         result = synthesize_verified(
             spec,
             strategy=strategy,
             explain=explain,
             reorder=reorder,
-            static_order=static_order,
             source_path=source_path,
             limits=limits,
             progress=progress,
+            **order,
         )
     except LimitExceeded as stopped:
         if progress is not None and hasattr(progress, "close"):
@@ -339,6 +359,13 @@ def synthesize(
             file=sys.stderr,
         )
     return REALIZABLE
+
+
+def portfolio_default() -> bool:
+    """Return whether a solve races two configurations unless told (fork exists, two cores or more)."""
+    from backends.solver.portfolio import available
+
+    return available()
 
 
 def synthesize_to(
