@@ -267,6 +267,8 @@ class SlugsinError(Exception):
 
 @dataclass(frozen=True, slots=True)
 class _Line:
+    """A formula's line of the file: its number, its text and its tokens."""
+
     number: int
     text: str  # the line as written, for columns in errors
     tokens: tuple[str, ...]

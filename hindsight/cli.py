@@ -15,18 +15,27 @@ import errno
 import importlib
 import importlib.util
 import io
-import logging
 import os
 import signal
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
 from types import ModuleType
 from typing import TextIO
 
-import hindsight
-from compiler.files import root_given
-from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
+from compiler.deferred_imports import deferring
+
+# Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up (session 5)"): inspect
+# (with ast, dis and tokenize), which dataclasses imports to write a signature into the docstring of a
+# class that has none, and traceback (linecache, tokenize, textwrap), which logging imports to format
+# exceptions. A command that needs neither starts 10-15 ms sooner.
+STARTUP_DEFERRED = ("inspect", "traceback")
+with deferring(STARTUP_DEFERRED):
+    import logging
+    from dataclasses import dataclass
+
+    import hindsight
+    from compiler.files import root_given
+    from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
 
 __all__ = ["COMMANDS", "INTERNAL", "OK", "SPEC_ERROR", "USAGE", "Command", "build_parser", "main"]
 
@@ -57,20 +66,26 @@ PLUGINS = COMMANDS  # the name tests/golden_update.py looks the solver up by
 # ---------------------------------------------------------------- parser
 
 
-def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """Return the argument parser; the subcommand named `command` (if any) is imported to add its options."""
+def build_parser(command: str | None = None, *, others: bool = True) -> argparse.ArgumentParser:
+    """Return the argument parser; the subcommand named `command` (if any) is imported to add its options.
+
+    The other subcommands are listed (for the help and for the error on an unknown one) unless
+    `others` is false and `command` is one: `hindsight synth ...` shows only synth's usage, so it
+    skips seven parsers and the search for their modules (start-up, docs/solver.md).
+    """
     parser = argparse.ArgumentParser(
         prog="hindsight",
         description="Compile structured-English robot missions to GR(1), synthesize and check controllers.",
     )
     parser.add_argument("--version", action="version", version=f"hindsight {hindsight.__version__}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    chosen = next((entry for entry in COMMANDS if entry.name == command), None)
     for entry in COMMANDS:
-        if entry.name == command:
+        if entry is chosen:
             module = command_module(entry)
             module.add_parser(subparsers)
             subparsers.choices[entry.name].set_defaults(run=module.run)
-        elif plugin_available(entry):
+        elif (chosen is None or others) and plugin_available(entry):
             # Listed in the help only; its real options are added when it is the command.
             subparsers.add_parser(entry.name, help=entry.summary, add_help=False)
     return parser
@@ -197,7 +212,9 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(words: list[str]) -> int:
     try:
-        args = build_parser(_command_word(words)).parse_args(words)
+        command = _command_word(words)
+        # `hindsight --help synth` lists every subcommand; `hindsight synth ...` needs only its own
+        args = build_parser(command, others=words[:1] != [command]).parse_args(words)
         with root_given(getattr(args, "root", None)):  # --root DIR (compiler/files.py)
             status: int | None = args.run(args)
         return OK if status is None else int(status)

@@ -28,13 +28,34 @@ NOT_ON_THE_SYNTH_PATH = (
     "compiler.pipeline",
 )
 
+# dd.cudd's pure Python companions and what they import, and the standard library's modules that
+# dataclasses and logging import for work a verdict never does: deferred to first use (engine.py,
+# hindsight/cli.py; compiler/deferred_imports.py), so a stand-in may sit in sys.modules but its code
+# has not run.
+DEFERRED_ON_THE_SYNTH_PATH = (
+    "dd._copy",  # json, shelve
+    "dd._parser",  # astutils, ply
+    "dd.autoref",
+    "dd.bdd",
+    "astutils",
+    "ply",
+    "json",
+    "shelve",
+    "pprint",
+    "shlex",
+    "traceback",
+)
+
 _PROBE = """
-import contextlib, io, json, sys
+import contextlib, io, sys
 from hindsight.cli import main
+from compiler.deferred_imports import is_deferred
 out, err = io.StringIO(), io.StringIO()
 with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
     status = main(["synth", "--only-realizability", sys.argv[1]])
-print(json.dumps({"status": status, "out": out.getvalue(), "modules": sorted(sys.modules)}))
+loaded = sorted(name for name, module in sys.modules.items() if module and not is_deferred(module))
+import json  # the probe's own report: loaded after the list was taken
+print(json.dumps({"status": status, "out": out.getvalue(), "modules": loaded}))
 """
 
 
@@ -52,6 +73,37 @@ def test_synth_loads_no_emitter_or_diagnostics() -> None:
     loaded = set(report["modules"])
     assert "backends.slugsin" in loaded and "backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
+    assert "dd.cudd" in loaded and "logging" in loaded and "dataclasses" in loaded
+    deferred_but_loaded = sorted(loaded.intersection(DEFERRED_ON_THE_SYNTH_PATH))
+    assert not deferred_but_loaded, deferred_but_loaded
+
+
+_AFTER = """
+import contextlib, io, sys
+from hindsight.cli import main
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    main(["synth", "--only-realizability", sys.argv[1]])
+import dd.autoref, dd.cudd, pickle, traceback
+manager = dd.cudd.BDD()
+manager.declare("x", "y")
+u = manager.add_expr(r"x /\\ ~ y")  # dd._parser: astutils and ply
+other = dd.autoref.BDD()
+other.declare("x", "y")
+copied = manager.copy(u, other)  # dd._copy
+pairs = [(a, b) for a in (False, True) for b in (False, True)]
+models = [(a, b) for a, b in pairs if other.let({"x": a, "y": b}, copied) == other.true]
+either = other.add_expr(r"x \\/ y")
+print(models, other.count(either, nvars=2), manager.to_expr(u) == other.to_expr(copied))
+print(pickle.loads(pickle.dumps([1, 2])), "".join(traceback.format_stack(limit=1)).count("File"))
+"""
+
+
+def test_what_synth_defers_works_when_used() -> None:
+    """After a verdict, dd's parser, its pure Python BDDs, copying, pickle and traceback all load and work."""
+    done = subprocess.run(
+        [sys.executable, "-c", _AFTER, str(SMALL)], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    assert done.stdout.splitlines() == ["[(True, False)] 3 True", "[1, 2] 1"]
 
 
 def test_errors_still_render_with_code_and_caret() -> None:
