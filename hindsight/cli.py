@@ -20,7 +20,7 @@ import signal
 import sys
 from collections.abc import Sequence
 from types import ModuleType
-from typing import TextIO
+from typing import Any, TextIO
 
 from compiler.deferred_imports import deferring
 
@@ -66,6 +66,46 @@ PLUGINS = COMMANDS  # the name tests/golden_update.py looks the solver up by
 # ---------------------------------------------------------------- parser
 
 
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's help layout, at the terminal's width read without importing shutil.
+
+    argparse makes a formatter at every `add_argument` (to check the metavar), and the default one
+    takes its width from shutil.get_terminal_size: shutil imports bz2 and lzma with their C libraries,
+    3-5 ms of a verdict's start-up (docs/solver.md, "Start-up (session 5)"). The width is shutil's.
+    """
+
+    def __init__(
+        self, prog: str, indent_increment: int = 2, max_help_position: int = 24, width: int | None = None
+    ) -> None:
+        super().__init__(
+            prog, indent_increment, max_help_position, _columns() - 2 if width is None else width
+        )
+
+
+def _columns() -> int:
+    """The terminal width as shutil.get_terminal_size gives it: $COLUMNS, else stdout's terminal, else 80."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns > 0:
+        return columns
+    try:
+        columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+    except (AttributeError, ValueError, OSError):
+        columns = 0
+    return columns or 80
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose help formatter is `_HelpFormatter` unless told; its subparsers are too."""
+
+    def __init__(
+        self, *args: Any, formatter_class: type[argparse.HelpFormatter] = _HelpFormatter, **kwargs: Any
+    ):
+        super().__init__(*args, formatter_class=formatter_class, **kwargs)
+
+
 def build_parser(command: str | None = None, *, others: bool = True) -> argparse.ArgumentParser:
     """Return the argument parser; the subcommand named `command` (if any) is imported to add its options.
 
@@ -73,7 +113,7 @@ def build_parser(command: str | None = None, *, others: bool = True) -> argparse
     `others` is false and `command` is one: `hindsight synth ...` shows only synth's usage, so it
     skips seven parsers and the search for their modules (start-up, docs/solver.md).
     """
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hindsight",
         description="Compile structured-English robot missions to GR(1), synthesize and check controllers.",
     )

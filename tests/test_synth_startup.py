@@ -28,6 +28,9 @@ NOT_ON_THE_SYNTH_PATH = (
     "compiler.pipeline",
 )
 
+# argparse's default help formatter imports shutil (with bz2 and lzma) for the terminal's width;
+# hindsight/cli.py's reads it without
+NOT_LOADED_BY_THE_PARSER = ("shutil", "bz2", "lzma")
 # dd.cudd's pure Python companions and what they import, and the standard library's modules that
 # dataclasses and logging import for work a verdict never does: deferred to first use (engine.py,
 # hindsight/cli.py; compiler/deferred_imports.py), so a stand-in may sit in sys.modules but its code
@@ -74,6 +77,7 @@ def test_synth_loads_no_emitter_or_diagnostics() -> None:
     assert "backends.slugsin" in loaded and "backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
     assert "dd.cudd" in loaded and "logging" in loaded and "dataclasses" in loaded
+    assert loaded.isdisjoint(NOT_LOADED_BY_THE_PARSER), sorted(loaded.intersection(NOT_LOADED_BY_THE_PARSER))
     deferred_but_loaded = sorted(loaded.intersection(DEFERRED_ON_THE_SYNTH_PATH))
     assert not deferred_but_loaded, deferred_but_loaded
 
