@@ -7,7 +7,8 @@ rule tells the families apart (docs/solver.md, "Portfolio (session 5)"): moving_
 12 s in the support order and 4.4 s in the declared order, the cinderella files 1.5-2.4x the other way.
 
 How. The calling process (the coordinator) does no BDD work. It forks configuration A (the default,
-support order) at once, and configuration B (the declared order) only if A has not answered after
+support order) at once (a spec of at most `SMALL_SPEC` variables is solved in this process instead,
+without a race), and configuration B (the declared order) only if A has not answered after
 `HEAD_START` seconds, so a small spec pays one fork and nothing else. Each child runs `solve` and sends
 its outcome, pickled, up a pipe (the automaton too: the coordinator writes the files, after the race,
 so nothing is half-written and only one process ever writes). The first verdict wins; every child is
@@ -41,7 +42,6 @@ import signal
 import struct
 import sys
 import time
-import traceback
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -57,6 +57,9 @@ from backends.solver.limits import (
     resident_bytes,
 )
 
+# With this many variables (inputs and outputs) or fewer, a spec is solved in this process, without a
+# race: its state space is at most 2^20, its BDDs small in any order, and a fork costs 5-15 ms (docs).
+SMALL_SPEC = 20
 HEAD_START = 0.5  # seconds configuration A runs alone before B starts (docs/solver.md: measured)
 GRACE = 1.0  # seconds past the deadline a child has to report its own timeout before it is killed
 PROGRESS_INTERVAL = 0.1  # seconds between two progress snapshots a child sends
@@ -91,14 +94,20 @@ def solve_portfolio(
     limits: Limits | None = None,
     progress: ProgressCallback | None = None,
     head_start: float = HEAD_START,
+    small_spec: int = SMALL_SPEC,
     configurations: tuple[Mapping[str, Any], ...] = CONFIGURATIONS,
 ) -> Any:
     """Race `configurations` (each a dict of `solve` options) in child processes; return the first verdict.
 
     The same contract as `backends.solver.solve`: a `Realizable` or `Unrealizable`, or `LimitExceeded`
-    raised when the limits stop every configuration. `PortfolioError` if a child fails otherwise.
+    raised when the limits stop every configuration. `PortfolioError` if a child fails otherwise. A spec
+    of at most `small_spec` variables is solved here, in this process, with the first configuration.
     """
     options = {"strategy": strategy, "reorder": reorder, "recycle": recycle, "early_exit": early_exit}
+    if len(spec.variables) <= small_spec:
+        import backends.solver as solver  # looked up now: tests wrap `solve` to verify every automaton
+
+        return solver.solve(spec, limits=limits, progress=progress, **options, **configurations[0])
     race = _Race(spec, options, limits or Limits(), progress, configurations)
     return race.run(head_start)
 
@@ -347,6 +356,8 @@ def _child(
         except LimitExceeded as stopped:
             message = ("limit", (stopped.limit, stopped.bound, stopped.progress))
         except BaseException as error:  # a bug: the coordinator raises it with this traceback
+            import traceback  # only here: 3 ms at start-up
+
             message = ("error", f"{type(error).__name__}: {error}", traceback.format_exc())
         _send(fd, message)
     except BaseException:
