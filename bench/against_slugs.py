@@ -7,8 +7,13 @@ issue's target for that row. When `slugs` is on PATH it runs too, alternating wi
 slugs, ...), and its measured median replaces the recorded time; otherwise the recorded time is used
 (measured on another day: compare ratios, not absolute times). The ratio uses our CPU time, which
 a shared machine's load disturbs least (a single-threaded process on an idle machine has wall = CPU).
+With the portfolio (`synth --portfolio`, the default on two cores: docs/solver.md) two processes may
+race, the CPU column counts both and the wall column is what the user waits on a quiet machine:
+`--ratio wall` takes the ratio on wall time instead; `--synth-option=--no-portfolio` measures one
+process.
 
-    .venv/bin/python bench/against_slugs.py [--runs 3] [--timeout 600] [--max-slugs 300] [FILE ...]
+    .venv/bin/python bench/against_slugs.py [--runs 3] [--timeout 600] [--max-slugs 300]
+        [--ratio cpu|wall] [--synth-option OPTION ...] [FILE ...]
 """
 
 from __future__ import annotations
@@ -119,6 +124,19 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3, help="runs per file, medians reported (default 3)")
     parser.add_argument("--timeout", type=float, default=600, help="seconds per run (synth --timeout)")
     parser.add_argument("--max-slugs", type=float, default=math.inf, help="skip files slugs needs longer for")
+    parser.add_argument(
+        "--synth-option",
+        action="append",
+        default=[],
+        metavar="OPTION",
+        help="pass OPTION to `hindsight synth` (repeatable), e.g. --synth-option=--no-portfolio",
+    )
+    parser.add_argument(
+        "--ratio",
+        choices=("cpu", "wall"),
+        default="cpu",
+        help="our time in the ratio: CPU seconds (default) or wall seconds (the portfolio's two processes)",
+    )
     args = parser.parse_args()
     rows = [r for r in recorded_times(args.dir / "README.md") if not args.files or r.name in args.files]
     slugs_binary = shutil.which("slugs")
@@ -138,20 +156,29 @@ def main() -> None:
                 theirs.append(run_once([slugs_binary, path], args.timeout))
             ours.append(
                 run_once(
-                    [*HINDSIGHT, path, "--only-realizability", "--timeout", str(args.timeout)], args.timeout
+                    [
+                        *HINDSIGHT,
+                        path,
+                        "--only-realizability",
+                        "--timeout",
+                        str(args.timeout),
+                        *args.synth_option,
+                    ],
+                    args.timeout,
                 )
             )
             if ours[-1].verdict in ("stopped", "error"):
                 break
         cpu = statistics.median(r.cpu for r in ours)
         wall = statistics.median(r.wall for r in ours)
+        ratio_time = wall if args.ratio == "wall" else cpu
         slugs_seconds = statistics.median(r.wall for r in theirs) if theirs else row.seconds
         verdicts = {r.verdict for r in ours}
         verdict = verdicts.pop() if len(verdicts) == 1 else "/".join(sorted(verdicts))
         if verdict in ("stopped", "error"):
             verdict += f": {ours[-1].message}"
         if row.verdict == "unknown":
-            ratio, goal = f"< {cpu / slugs_seconds:.3f}", "decide in < 600 s"
+            ratio, goal = f"< {ratio_time / slugs_seconds:.3f}", "decide in < 600 s"
             goal = (
                 "ok" if verdict in ("realizable", "unrealizable") and cpu < 600 else "MISS"
             ) + f" ({goal})"
@@ -162,12 +189,12 @@ def main() -> None:
             if verdict != row.verdict:
                 verdict += " (DISAGREES)"
             ratio, goal, slugs_text = (
-                f"{cpu / slugs_seconds:.2f}",
-                target(slugs_seconds, cpu),
+                f"{ratio_time / slugs_seconds:.2f}",
+                target(slugs_seconds, ratio_time),
                 f"{slugs_seconds:g}",
             )
             if slugs_seconds > 0.5:
-                over_half.append(cpu / slugs_seconds)
+                over_half.append(ratio_time / slugs_seconds)
         print(
             f"| {row.name.removesuffix('.slugsin')} | {row.verdict} | {verdict} | {cpu:.3f} | {wall:.3f} "
             f"| {slugs_text} | {ratio} | {goal} |",
