@@ -10,7 +10,9 @@ from backends.solver.diagnosis import diagnose
 from backends.solver.diagnosis_game import (
     epre,
     least_layers,
+    lost_starts,
     safety_iterates,
+    safety_region,
     safety_winning,
     translate_conjuncts,
     winning_region,
@@ -93,3 +95,29 @@ def test_the_deadlock_attractor_is_the_complement_of_the_safety_iterates() -> No
         attractor = least_layers(lambda a, game=game: epre(game, game.prime(a)), game.bdd.false)
         assert attractor == tuple(~w for w in safety_iterates(bdds, game)), seed
         assert safety_iterates(bdds, game)[-1] == safety_winning(game), seed
+
+
+def test_the_safety_region_holds_the_winning_region_and_decides_as_the_core_search_needs() -> None:
+    """The core search solves a sub-spec's safety game first: a lost one must be a lost game, a won one's
+    W must hold Z (so that it bounds the GR(1) fixpoint), and W bounded by a smaller sub-spec's W is W."""
+    lost_early = 0
+    for seed, spec in seeded_specs(9_800, 60):
+        bdds = translate_conjuncts(spec)
+        every = bdds.everything()
+        safe = safety_iterates(bdds, bdds.encoding(every))[-1]
+        w = safety_region(bdds, every, spec.initial)
+        game_lost = winning_region(bdds.encoding(every, memo=False), spec.initial) is None
+        starts_lost = lost_starts(bdds.encoding(every), safe, spec.initial) != bdds.bdd.false
+        assert (w is None) == starts_lost, seed
+        if w is None:
+            assert game_lost, seed
+            lost_early += 1
+            continue
+        assert w == safe, seed
+        plain = solve_game(bdds.encoding(every, memo=False))
+        assert isinstance(plain, Fixpoint) and plain.z <= w, seed
+        smaller = {**every, "sys_safety": frozenset(sorted(every["sys_safety"])[::2])}
+        w_smaller = safety_region(bdds, smaller, spec.initial)
+        assert w_smaller is not None and w <= w_smaller, seed
+        assert safety_region(bdds, every, spec.initial, within=w_smaller) == w, seed
+    assert lost_early >= 5

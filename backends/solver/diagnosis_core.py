@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
-from backends.solver.diagnosis_game import ConjunctBdds, winning_region
+from backends.solver.diagnosis_game import ConjunctBdds, safety_region, winning_region
 from backends.solver.encoding import Function
 from compiler import gr1
 
@@ -169,6 +169,7 @@ def find_core(
     won: list[frozenset[int]] = []  # maximal sub-specs known to be realizable
     lost: list[frozenset[int]] = []  # minimal sub-specs known to be unrealizable
     regions: dict[frozenset[int], Function] = {}  # the winning region Z of each realizable one solved
+    safe: dict[frozenset[int], Function] = {}  # and the winning region W of its safety game
 
     def loses(chosen: frozenset[int]) -> bool:
         """Decide a sub-spec; each new one counts as a check, whether solved or implied by earlier ones.
@@ -176,7 +177,11 @@ def find_core(
         Removing a robot sentence only helps the robot, so a sub-spec of a realizable one is realizable
         and one that contains an unrealizable one is unrealizable: those need no solving. For the same
         reason the winning region of a realizable sub-spec contains that of every sub-spec containing it,
-        so their intersection bounds the fixpoint from above (`ConjunctBdds.encoding(within=)`).
+        so their intersection bounds the fixpoint from above (`ConjunctBdds.encoding(within=)`). The
+        safety game is solved first (`safety_region`, bounded the same way by the safety regions W of
+        realizable sub-specs below): most sub-specs the search finds unrealizable lose it already, in
+        one cpre a step instead of a GR(1) iteration, and the GR(1) fixpoint of one that wins it starts
+        below its W.
         """
         nonlocal calls
         if chosen in seen:
@@ -193,18 +198,26 @@ def find_core(
             for u in chosen:
                 for part, k in units[u].conjuncts:
                     keep[part].add(k)
-            bound = None
-            for other, z in regions.items():
-                if other <= chosen:
-                    bound = z if bound is None else bound & z
             selection = {part: frozenset(keep[part]) for part in gr1.PARTS}
-            region = winning_region(bdds.encoding(selection, memo=False, within=bound), spec.initial)
+            below = [other for other in regions if other <= chosen]
+            safe_bound = None
+            for other in below:
+                safe_bound = safe[other] if safe_bound is None else safe_bound & safe[other]
+            w = safety_region(bdds, selection, spec.initial, within=safe_bound)
+            region = None
+            if w is not None:
+                bound = w
+                for other in below:
+                    bound &= regions[other]
+                region = winning_region(bdds.encoding(selection, memo=False, within=bound), spec.initial)
             result = region is None
             if region is None:
                 lost[:] = [other for other in lost if not chosen <= other] + [chosen]
             else:
                 won[:] = [other for other in won if not other <= chosen] + [chosen]
                 regions[chosen] = region
+                assert w is not None
+                safe[chosen] = w
         seen[chosen] = result
         return result
 

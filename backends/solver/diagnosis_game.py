@@ -200,6 +200,33 @@ def safety_iterates(
         w = w_new
 
 
+def safety_region(
+    bdds: ConjunctBdds, keep: Selection, semantics: gr1.Initial, *, within: Function | None = None
+) -> Function | None:
+    """Return the winning region W of a sub-game's safety game (goals ignored), or None if it loses a start.
+
+    W holds the GR(1) winning region Z of the same sub-game (a play that meets the goals keeps the
+    safety rules too), so a lost safety game is a lost game, decided in one cpre per step instead of a
+    whole GR(1) iteration, and a won one bounds the GR(1) fixpoint from above (`encoding(within=W)`).
+    `within`, if given, must hold W (the W of a sub-game with fewer robot rules does): the iterates
+    start below it. They stop at the first that loses a start, as the category's do.
+    """
+    encoding = bdds.encoding(keep, memo=False, within=within)
+    bdd = encoding.bdd
+
+    def lost(w: Function) -> bool:
+        return bool(lost_starts(encoding, w, semantics) != bdd.false)
+
+    w = within if within is not None else bdd.true
+    while True:
+        if lost(w):
+            return None
+        w_new = cpre(encoding, encoding.prime(w))
+        if w_new == w:
+            return w
+        w = w_new
+
+
 def lost_starts(encoding: Encoding, winning: Function, semantics: gr1.Initial) -> Function:
     """Return the starts that `winning` fails to cover: states (robotics) or inputs (standard)."""
     if semantics == "robotics":
