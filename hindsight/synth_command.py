@@ -371,5 +371,7 @@ def portfolio_default() -> bool:
 def synthesize_to(
     spec: gr1.Spec, directory: Path, source_path: str | None = None, *, limits: Limits | None = None
 ) -> int:
-    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path)."""
-    return synthesize(spec, directory, source_path=source_path, limits=limits)
+    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path).
+
+    The portfolio as `synth`'s default decides (a mission of at most 20 variables is solved in-process)."""
+    return synthesize(spec, directory, source_path=source_path, limits=limits, portfolio=portfolio_default())
