@@ -88,6 +88,12 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         " for FILE.json, else slugs' --counterStrategy text; docs/automaton.md)",
     )
     parser.add_argument(
+        "--symbolic",
+        action="store_true",
+        help="write a checked symbolic strategy (BDDs, NAME.symbolic.json) instead of the automaton files"
+        " (for strategies too large to list; docs/automaton.md)",
+    )
+    parser.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
         default=None,
@@ -226,6 +232,19 @@ def _synthesize_args(
 
         status = StatusLine()
     try:
+        if getattr(args, "symbolic", False) and args.output and not args.only_realizability:
+            from hindsight.symbolic_synth import synthesize_symbolic  # None: unrealizable, explained below
+
+            written = synthesize_symbolic(
+                spec,
+                Path(args.output),
+                reorder=not args.no_reorder,
+                static_order=not args.declared_order,
+                limits=limits_of(args),
+                progress=status,
+            )
+            if written is not None:
+                return written
         return synthesize(
             spec,
             Path(args.output) if args.output else None,

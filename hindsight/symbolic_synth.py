@@ -1,0 +1,76 @@
+"""`hindsight synth FILE -o DIR --symbolic`: write a checked symbolic strategy, not the explicit automaton.
+
+In: a compiled `gr1.Spec` and the output directory. Out: for a realizable spec, `realizable` on stdout
+and DIR/NAME.symbolic.json (docs/automaton.md, "Symbolic strategies"), checked first by the independent
+symbolic checker (backends/verifier/symbolic.py), written whole or not at all; None for an unrealizable
+one, so that the caller's usual path prints the verdict and the explanation. For specs whose explicit
+automaton is too large to list (cinderella 14x6: ~383,000 states and ~900 inputs each).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING, TextIO
+
+from compiler import gr1
+
+if TYPE_CHECKING:
+    from backends.solver.limits import Limits, ProgressCallback
+
+REALIZABLE, LIMIT = 0, 4
+SUFFIX = ".symbolic.json"
+
+
+def synthesize_symbolic(
+    spec: gr1.Spec,
+    out_dir: Path,
+    *,
+    reorder: bool = True,
+    static_order: bool = True,
+    limits: Limits | None = None,
+    progress: ProgressCallback | None = None,
+    stdout: TextIO | None = None,
+) -> int | None:
+    """Solve; for a realizable spec check and write its symbolic strategy and return the exit code.
+
+    Returns None, having printed and written nothing, when the spec is unrealizable. Past a limit: one
+    line on stderr, nothing written, exit code 4 (as `synth_command.synthesize`).
+    """
+    from backends.explain import GENERATOR
+    from backends.solver.limits import LimitExceeded
+    from backends.solver.symbolic_strategy import solve_symbolic
+    from backends.symbolic_json import emit_symbolic_json
+    from backends.synthesis import VerificationError
+    from backends.verifier.symbolic import verify_symbolic
+
+    try:
+        strategy, _ = solve_symbolic(
+            spec, reorder=reorder, static_order=static_order, limits=limits, progress=progress
+        )
+    except LimitExceeded as stopped:
+        if progress is not None and hasattr(progress, "close"):
+            progress.close()
+        print(f"hindsight synth: {stopped}", file=sys.stderr)
+        return LIMIT
+    if progress is not None and hasattr(progress, "close"):
+        progress.close()
+    if strategy is None:
+        return None
+    verdict = verify_symbolic(strategy, spec)
+    if not verdict.ok:
+        raise VerificationError(f"the solver's symbolic strategy fails verification: {verdict.problems[:3]}")
+    print("realizable", file=stdout or sys.stdout)
+    write_atomically(out_dir / f"{spec.name or 'strategy'}{SUFFIX}", emit_symbolic_json(strategy, GENERATOR))
+    return REALIZABLE
+
+
+def write_atomically(path: Path, text: str) -> None:
+    """Write `text` to `path` whole or not at all: a temporary file beside it, then one rename."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(f".{path.name}.partial")
+    try:
+        partial.write_text(text, encoding="utf-8")
+        partial.replace(path)
+    finally:
+        partial.unlink(missing_ok=True)
