@@ -46,6 +46,7 @@ DEFERRED_ON_THE_SYNTH_PATH = (
     "shelve",
     "pprint",
     "shlex",
+    "textwrap",
     "traceback",
 )
 

@@ -19,11 +19,14 @@ from compiler.deferred_imports import deferring
 
 # What dd.cudd imports at load and calls only to copy, dump, load or parse BDDs, or to draw them: dd's
 # pure Python BDDs (dd.autoref, dd.bdd), their copying and JSON/shelve files (dd._copy), the expression
-# parser (dd._parser: astutils, ply), pickle and pprint, and the subprocess and shlex of dd._utils'
-# Graphviz call. Deferred, each loads on first use (compiler/deferred_imports.py): 20-25 ms of the
-# start-up, and 30 modules fewer (docs/solver.md, "Start-up (session 5)"). dd._abc and dd._utils are
-# read at load (the type aliases, BDD()'s memory check) and load as usual.
-DEFERRED = ("dd._copy", "dd._parser", "dd.autoref", "dd.bdd", "pickle", "pprint", "subprocess", "shlex")
+# parser (dd._parser: astutils, ply), pickle, pprint and textwrap, and the subprocess and shlex of
+# dd._utils' Graphviz call. Deferred, each loads on first use (compiler/deferred_imports.py): 20-25 ms
+# of the start-up, and 30 modules fewer (docs/solver.md, "Start-up (session 5)"). dd._abc and
+# dd._utils are read at load (the type aliases, BDD()'s memory check) and load as usual.
+DEFERRED = (
+    *("dd._copy", "dd._parser", "dd.autoref", "dd.bdd"),
+    *("pickle", "pprint", "textwrap", "subprocess", "shlex"),
+)
 
 
 def _import_cudd() -> Any | None:
