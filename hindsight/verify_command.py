@@ -1,6 +1,7 @@
 """`hindsight verify AUTOMATON SPEC`: check a synthesized automaton against its GR(1) spec.
 
-In: an automaton in Hindsight's JSON (slugs' JSON with `--slugs-json`; `.aut` text by its suffix) and
+In: an automaton in Hindsight's JSON (slugs' JSON with `--slugs-json`; `.aut` text by its suffix; a
+symbolic strategy of `synth --symbolic`, told by its header, is checked by backends/verifier/symbolic.py) and
 the spec it claims to realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok`
 and what was checked, or every problem the verifier found (states, variables, the broken conjunct) on
 stdout. Exit code 0 ok, 1 problems, 2 usage (missing or malformed files).
@@ -56,6 +57,8 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         spec = load_spec(Path(args.spec))
+        if not args.slugs_json and _is_symbolic(Path(args.automaton)):
+            return _verify_symbolic(args, spec)
         automaton = load_automaton(Path(args.automaton), spec, slugs=args.slugs_json)
     except RenderedError as error:
         print(error, file=sys.stderr)
@@ -81,6 +84,47 @@ def run(args: argparse.Namespace) -> int:
     hidden = len(verdict.problems) - args.max_problems
     more = f" ({hidden} not shown)" if hidden > 0 else ""
     print(f"{len(verdict.problems)} problems{more}: the automaton does not realize {spec.name or args.spec}")
+    return PROBLEMS
+
+
+def _is_symbolic(path: Path) -> bool:
+    """Whether the file is a symbolic strategy (its header says so; docs/automaton.md)."""
+    if path.suffix != ".json":
+        return False
+    from backends.symbolic_json import is_symbolic_json
+
+    return is_symbolic_json(_read(path))
+
+
+def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
+    """Check a symbolic strategy (`synth --symbolic`) with the independent symbolic checker."""
+    from backends.automaton_json import AutomatonFormatError
+    from backends.symbolic_json import read_symbolic_json
+    from backends.verifier.symbolic import verify_symbolic
+
+    path = Path(args.automaton)
+    text = _read(path)
+    try:
+        strategy = read_symbolic_json(text)
+    except AutomatonFormatError as error:
+        print(f"hindsight verify: error: {error.located(str(path), text)}", file=sys.stderr)
+        return USAGE
+    semantics = args.semantics or (
+        strategy.semantics if Path(args.spec).suffix == ".slugsin" else spec.initial
+    )
+    spec = dataclasses.replace(spec, initial=semantics)
+    verdict = verify_symbolic(strategy, spec)
+    if verdict.ok:
+        print(
+            f"ok: symbolic strategy, {verdict.reachable_states} reachable states and {verdict.transitions}"
+            f" transitions satisfy {spec.name or args.spec} ({semantics} semantics)"
+        )
+        return OK
+    for problem in verdict.problems[: args.max_problems]:
+        print(problem)
+    hidden = len(verdict.problems) - args.max_problems
+    more = f" ({hidden} not shown)" if hidden > 0 else ""
+    print(f"{len(verdict.problems)} problems{more}: the strategy does not realize {spec.name or args.spec}")
     return PROBLEMS
 
 
