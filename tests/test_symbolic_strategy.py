@@ -1,0 +1,303 @@
+"""Symbolic strategies (issue 9): extraction, the file, the independent checker, stepping, the CLI.
+
+The symbolic strategy (backends/solver/symbolic_strategy.py) must make the same moves as the explicit
+automaton (backends/solver/strategy.py) on every transition of the automaton, the independent checker
+(backends/verifier/symbolic.py) must accept it and reject broken ones, and the file must be the same
+bytes on every run. cinderella 14x6 is in bench/symbolic.py, not here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import random
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from backends.automaton import Automaton
+from backends.automaton_json import AutomatonFormatError
+from backends.slugsin import read_slugsin
+from backends.solver import Realizable, solve
+from backends.solver.encoding import Function, encode_spec, primed
+from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
+from backends.solver.symbolic_strategy import export, goal_bits, solve_symbolic, symbolic_roots
+from backends.symbolic_json import SymbolicStrategy, emit_symbolic_json, read_symbolic_json
+from backends.symbolic_step import NoMove, SymbolicController
+from backends.verifier.symbolic import verify_symbolic
+from compiler import gr1
+from tests.games import seeded_specs
+
+ROOT = Path(__file__).resolve().parent.parent
+GOLDEN_SLUGSIN = sorted((ROOT / "golden").glob("*/*.slugsin"))
+MISSIONS = [ROOT / "specs" / "firefighting.spec", ROOT / "specs" / "search_and_rescue.spec"]
+RANDOM_GAMES = 80
+
+
+def _slugsin(path: Path, semantics: gr1.Initial) -> gr1.Spec:
+    spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
+    return dataclasses.replace(spec, name=path.stem, initial=semantics)
+
+
+def _mission(path: Path) -> gr1.Spec:
+    from compiler.pipeline import compile_source
+    from compiler.source import Source
+
+    return compile_source(Source(str(path), path.read_text(encoding="utf-8"))).spec
+
+
+def _specs() -> Iterator[tuple[str, gr1.Spec]]:
+    for path in GOLDEN_SLUGSIN:
+        for semantics in ("robotics", "standard"):
+            yield f"{path.stem}-{semantics}", _slugsin(path, semantics)
+    for path in MISSIONS:
+        yield path.stem, _mission(path)
+
+
+def _moves_agree(automaton: Automaton, strategy: SymbolicStrategy) -> None:
+    """Every transition of the explicit automaton is the symbolic strategy's move, goal included."""
+    controller = SymbolicController(strategy)
+    for state in automaton.states:
+        now = dict(zip(automaton.variables, state.values, strict=True))
+        for target in state.successors:
+            after = dict(zip(automaton.variables, automaton.states[target].values, strict=True))
+            move = controller.step(now, state.goal, {name: after[name] for name in automaton.inputs})
+            assert move.outputs == {name: after[name] for name in automaton.outputs}, (state.id, target)
+            assert move.goal == automaton.states[target].goal, (state.id, target)
+
+
+def _check(spec: gr1.Spec) -> SymbolicStrategy | None:
+    """Solve both ways; on a realizable spec check the symbolic strategy and compare the moves."""
+    explicit = solve(spec)
+    symbolic, _ = solve_symbolic(spec)
+    assert isinstance(explicit, Realizable) == (symbolic is not None)
+    if symbolic is None:
+        return None
+    assert isinstance(explicit, Realizable) and explicit.automaton is not None
+    strategy = read_symbolic_json(emit_symbolic_json(symbolic))
+    assert strategy == symbolic
+    verdict = verify_symbolic(strategy, spec)
+    assert verdict.ok, verdict.problems
+    assert verdict.reachable_states == len(explicit.automaton.states)
+    _moves_agree(explicit.automaton, strategy)
+    return strategy
+
+
+@pytest.mark.parametrize(
+    ("name", "spec"), list(_specs()), ids=lambda value: value if isinstance(value, str) else ""
+)
+def test_repository_specs_agree_and_verify(name: str, spec: gr1.Spec) -> None:
+    _check(spec)
+
+
+def test_random_games_agree_and_verify() -> None:
+    realizable = 0
+    for seed, spec in seeded_specs(91_000, RANDOM_GAMES):
+        try:
+            strategy = _check(spec)
+        except AssertionError as error:
+            raise AssertionError(f"game seed {seed}: {error}") from error
+        realizable += strategy is not None
+    assert realizable >= RANDOM_GAMES // 4  # the comparison saw enough realizable games
+
+
+def test_random_plays_keep_safety() -> None:
+    """Random admissible inputs from the initial states: every move satisfies sys_safety."""
+    spec = _mission(MISSIONS[0])
+    strategy, _ = solve_symbolic(spec)
+    assert strategy is not None
+    controller = SymbolicController(strategy)
+    choose = random.Random(5)
+    env_safety = gr1.conj(c.formula for c in spec.env_safety)
+    sys_safety = gr1.conj(c.formula for c in spec.sys_safety)
+    starts = controller.initial()
+    assert starts
+    for _ in range(20):
+        state, goal = starts[choose.randrange(len(starts))]
+        for _ in range(30):
+            options = [
+                inputs
+                for inputs in _valuations(spec.inputs)
+                if gr1.evaluate(env_safety, state, {**state, **inputs})
+            ]
+            if not options:
+                break
+            inputs = options[choose.randrange(len(options))]
+            move = controller.step(state, goal, inputs)
+            after = {**inputs, **move.outputs}
+            assert gr1.evaluate(sys_safety, state, after)
+            state, goal = after, move.goal
+    with pytest.raises(NoMove):
+        bad = {name: True for name in spec.inputs + spec.outputs}  # every region bit at once: not winning
+        controller.step(bad, 0, {name: False for name in spec.inputs})
+
+
+def _valuations(names: tuple[str, ...]) -> list[dict[str, bool]]:
+    return [{name: bool(k >> i & 1) for i, name in enumerate(names)} for k in range(1 << len(names))]
+
+
+# ---------------------------------------------------------------- broken strategies are caught
+
+
+def _roots(spec: gr1.Spec) -> tuple[object, dict[str, Function], tuple[str, ...]]:
+    encoding = encode_spec(spec)
+    outcome = solve_game(encoding)
+    assert isinstance(outcome, Fixpoint) and initially_winning(encoding, outcome.z, spec.initial)
+    roots = symbolic_roots(encoding, outcome, spec.initial)
+    return encoding, roots, goal_bits(len(encoding.sys_liveness), encoding.variables)
+
+
+def _checked(
+    spec: gr1.Spec, encoding: object, roots: dict[str, Function], bits: tuple[str, ...]
+) -> list[str]:
+    goals = tuple(f"goal {j}" for j in range(max(1, len(spec.sys_liveness))))
+    strategy = export(encoding.bdd, spec.inputs, spec.outputs, bits, goals, spec.initial, roots)  # type: ignore[attr-defined]
+    return [
+        problem.check
+        for problem in verify_symbolic(read_symbolic_json(emit_symbolic_json(strategy)), spec).problems
+    ]
+
+
+def _one_cell(bdd: object, u: Function, names: list[str]) -> Function:
+    """Return the cube of one valuation of `names` inside u."""
+    values = bdd.pick(u, care_vars=set(names) | bdd.support(u))  # type: ignore[attr-defined]
+    return bdd.cube({name: values[name] for name in names})  # type: ignore[attr-defined]
+
+
+FIREFIGHTING = ROOT / "golden" / "firefighting" / "firefighting.slugsin"
+
+
+def test_dropping_a_move_is_caught() -> None:
+    spec = _slugsin(FIREFIGHTING, "robotics")
+    encoding, roots, bits = _roots(spec)
+    assert _checked(spec, encoding, roots, bits) == []
+    bdd = encoding.bdd  # type: ignore[attr-defined]
+    names = list(spec.inputs + spec.outputs + bits) + [primed(name) for name in spec.inputs]
+    cell = _one_cell(bdd, roots["strategy"] & roots["invariant"], names)
+    broken = dict(roots, strategy=roots["strategy"] & ~cell)
+    assert "missing-successor" in _checked(spec, encoding, broken, bits)
+
+
+def test_breaking_safety_is_caught() -> None:
+    spec = _slugsin(FIREFIGHTING, "robotics")
+    encoding, roots, bits = _roots(spec)
+    bdd = encoding.bdd  # type: ignore[attr-defined]
+    sys_safety = bdd.true
+    for part in encoding.sys_safety.parts:  # type: ignore[attr-defined]
+        sys_safety &= part
+    names = list(spec.inputs + spec.outputs + bits) + [primed(name) for name in spec.inputs]
+    # a state and next input where some move breaks sys_safety: answer with that move instead
+    moves = roots["strategy"] & roots["invariant"]
+    cells = bdd.exist([primed(n) for n in spec.outputs + bits], moves) & bdd.exist(
+        [primed(n) for n in spec.outputs], ~sys_safety
+    )
+    cell = _one_cell(bdd, cells, names)
+    unsafe = _one_cell(bdd, cell & ~sys_safety, names + [primed(n) for n in spec.outputs])
+    keep_goal = bdd.exist([primed(n) for n in spec.outputs], moves & cell)
+    broken = dict(roots, strategy=(roots["strategy"] & ~cell) | (unsafe & keep_goal))
+    assert "unsafe-transition" in _checked(spec, encoding, broken, bits)
+
+
+def test_never_reaching_a_goal_is_caught() -> None:
+    """A spec whose goal the robot meets only by moving; a strategy that never moves misses it."""
+    spec = read_slugsin("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_LIVENESS]\ny\n", "tiny.slugsin")
+    spec = dataclasses.replace(spec, initial="robotics")
+    encoding, roots, bits = _roots(spec)
+    assert _checked(spec, encoding, roots, bits) == []
+    bdd = encoding.bdd  # type: ignore[attr-defined]
+    lazy = bdd.exist([primed("y")], roots["strategy"]) & ~bdd.var(primed("y"))
+    assert "goal-cycle" in _checked(spec, encoding, dict(roots, strategy=lazy), bits)
+
+
+def test_missing_initial_states_and_nondeterminism_are_caught() -> None:
+    spec = _slugsin(FIREFIGHTING, "robotics")
+    encoding, roots, bits = _roots(spec)
+    bdd = encoding.bdd  # type: ignore[attr-defined]
+    assert "initial-missing" in _checked(spec, encoding, dict(roots, init=bdd.false), bits)
+    # every safe move that stays winning, at once: more than one move per input somewhere
+    loose = bdd.exist([primed(n) for n in spec.outputs], roots["strategy"]) & roots["invariant"]
+    sys_safety = bdd.true
+    for part in encoding.sys_safety.parts:  # type: ignore[attr-defined]
+        sys_safety &= part
+    permissive = roots["strategy"] | (loose & sys_safety & encoding.prime(roots["invariant"]))  # type: ignore[attr-defined]
+    assert "nondeterministic" in _checked(spec, encoding, dict(roots, strategy=permissive), bits)
+
+
+# ---------------------------------------------------------------- the file and the CLI
+
+
+def _hindsight(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, PYTHONHASHSEED=seed)
+    return subprocess.run(
+        [sys.executable, "-m", "hindsight", *args],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        check=False,
+    )
+
+
+def test_synth_symbolic_writes_the_same_bytes_and_verify_accepts_it(tmp_path: Path) -> None:
+    spec = str(FIREFIGHTING)
+    texts = []
+    for seed in ("1", "2"):
+        out = tmp_path / seed
+        result = _hindsight("synth", spec, "-o", str(out), "--symbolic", seed=seed)
+        assert result.returncode == 0, result.stderr
+        assert result.stdout == "realizable\n"
+        assert sorted(p.name for p in out.iterdir()) == ["firefighting.symbolic.json"]
+        texts.append((out / "firefighting.symbolic.json").read_bytes())
+    assert texts[0] == texts[1]
+    checked = _hindsight("verify", str(tmp_path / "1" / "firefighting.symbolic.json"), spec)
+    assert checked.returncode == 0, checked.stdout + checked.stderr
+    assert checked.stdout.startswith("ok: symbolic strategy, 306 reachable states")
+
+
+def test_verify_reports_a_broken_file(tmp_path: Path) -> None:
+    strategy, _ = solve_symbolic(_slugsin(FIREFIGHTING, "robotics"))
+    assert strategy is not None
+    root = strategy.root("strategy")
+    # the strategy's root replaced by FALSE: no move anywhere
+    broken = dataclasses.replace(
+        strategy, roots=tuple((n, 0 if n == "strategy" else k) for n, k in strategy.roots)
+    )
+    path = tmp_path / "broken.symbolic.json"
+    path.write_text(emit_symbolic_json(broken), encoding="utf-8")
+    result = _hindsight("verify", str(path), str(FIREFIGHTING))
+    assert result.returncode == 1
+    assert "[missing-successor]" in result.stdout
+    assert root > 1
+    path.write_text(emit_symbolic_json(strategy).replace('"version": 1', '"version": 7'), encoding="utf-8")
+    result = _hindsight("verify", str(path), str(FIREFIGHTING))
+    assert result.returncode == 2
+    assert "'version' is 7" in result.stderr
+
+
+def test_unrealizable_spec_with_symbolic_reports_as_usual(tmp_path: Path) -> None:
+    path = ROOT / "golden" / "firefighting_unrealizable" / "firefighting_unrealizable.slugsin"
+    result = _hindsight("synth", str(path), "-o", str(tmp_path / "out"), "--symbolic", "--no-explain")
+    assert result.returncode == 1
+    assert result.stdout == "unrealizable\n"
+
+
+@pytest.mark.parametrize(
+    ("mutate", "message"),
+    [
+        (
+            lambda text: text.replace('"complemented_edges": false', '"complemented_edges": true'),
+            "complemented",
+        ),
+        (lambda text: text.replace('"format": "hindsight-symbolic-strategy"', '"format": "x"'), "'format'"),
+        (lambda text: text.replace('"nodes": [\n    [', '"nodes": [\n    [9999', 1), "node 2 names variable"),
+    ],
+)
+def test_reader_refuses_malformed_files(mutate: object, message: str) -> None:
+    strategy, _ = solve_symbolic(_slugsin(FIREFIGHTING, "robotics"))
+    assert strategy is not None
+    text = mutate(emit_symbolic_json(strategy))  # type: ignore[operator]
+    with pytest.raises(AutomatonFormatError, match=message):
+        read_symbolic_json(text)
