@@ -69,7 +69,9 @@ def _core_text(core: Core, where: str) -> list[str]:
             shared = "; ".join(f"{_line_word(unit)} {_quoted(unit)}" for unit in core.shared)
             lines.append(f"in every core: {shared}: changing it may fix them all")
         if not core.complete:
-            lines.append("  (there may be more cores)")
+            lines.append(f"  (there may be more cores: the search stopped at {core.stopped or 'its limits'})")
+    elif core.minimal and not core.complete:
+        lines.append(f"other cores: there may be some (the search stopped at {core.stopped or 'its limits'})")
     lines.append(f"  ({core.solver_calls} realizability checks)")
     return lines
 

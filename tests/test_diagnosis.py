@@ -19,7 +19,7 @@ from backends.slugsin import read_slugsin
 from backends.solver import Realizable, Unrealizable, solve
 from backends.solver.counterplay import MAX_STEPS, Playout
 from backends.solver.diagnosis import check_assumptions, classify, diagnose
-from backends.solver.diagnosis_core import Unit, ddmin, hitting_sets, short_formula
+from backends.solver.diagnosis_core import FURTHER_BUDGET, Unit, ddmin, find_core, hitting_sets, short_formula
 from backends.solver.diagnosis_game import translate_conjuncts
 from backends.solver.encoding import encode_spec, primed
 from compiler import gr1
@@ -145,6 +145,30 @@ def test_firefighting_core_is_the_three_sentences(firefighting: Spec) -> None:
         check_core(firefighting, alternative)
     assert [unit.line for unit in core.shared] == [33]
     assert core.complete
+
+
+def test_a_spent_budget_for_further_cores_keeps_the_first_and_says_the_search_stopped(
+    firefighting: Spec,
+) -> None:
+    """With no time left for further cores, the first core is still minimal; the report does not say
+    the list is complete, and says why it stopped."""
+    unlimited = diagnose(firefighting, further_share=None)
+    whole = unlimited.core
+    core = find_core(firefighting, translate_conjuncts(firefighting), further_seconds=0.0)
+    assert whole is not None and whole.complete and core.minimal
+    assert core.units == whole.units or core.units in whole.alternatives
+    check_core(firefighting, core.units)
+    assert not core.complete and core.stopped == FURTHER_BUDGET
+    assert core.solver_calls < whole.solver_calls
+    for alternative in core.alternatives:  # only cores whose search ended: each is minimal
+        assert alternative in (whole.units, *whole.alternatives)
+    text = render_diagnosis_text(replace(unlimited, core=core))
+    stopped = "the search stopped at its time budget for further cores"
+    if core.alternatives:
+        assert f"  (there may be more cores: {stopped})" in text
+    else:
+        assert f"other cores: there may be some ({stopped})" in text
+    assert "there may be" not in render_diagnosis_text(unlimited)
 
 
 def test_firefighting_run_is_a_real_run(firefighting: Spec) -> None:

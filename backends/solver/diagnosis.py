@@ -82,23 +82,35 @@ class Diagnosis:
     seconds: float
 
 
+FURTHER_SHARE = 1.0  # the search for cores after the first may take this many times the category check
+FURTHER_FLOOR = 0.25  # ... and at least this many CPU seconds (small specs always search to the end)
+
+
 def diagnose(
     spec: gr1.Spec,
     *,
     core_calls: int = 400,
     core_seconds: float = 20.0,
     max_cores: int = 4,
+    further_share: float | None = FURTHER_SHARE,
 ) -> Diagnosis:
-    """Explain why a spec is unrealizable: its category, its cores of sentences and a losing run."""
+    """Explain why a spec is unrealizable: its category, its cores of sentences and a losing run.
+
+    The category check decides the whole spec again (the same fixpoints, stopping where it fails), so
+    its CPU time stands for the solve's: the search for further cores gets `further_share` times it
+    (at least `FURTHER_FLOOR` s; None: no such budget), the first core only the overall limits.
+    """
     started = time.perf_counter()
     problems: list[str] = []
     core: Core | None = None
     playout: Playout | None = None
     warnings: tuple[AssumptionWarning, ...] = ()
     try:
+        cpu = time.process_time()
         bdds = translate_conjuncts(spec)
         encoding = bdds.encoding(bdds.everything())
         category = classify(spec, encoding, bdds)
+        decided = time.process_time() - cpu
     except Exception as error:  # the diagnosis of a user's spec must never take the command down
         category = Category("unknown", "The failure could not be classified.")
         problems.append(f"classification failed: {type(error).__name__}: {error}")
@@ -107,7 +119,15 @@ def diagnose(
         )
     if category.kind != "realizable":
         try:
-            core = find_core(spec, bdds, max_cores=max_cores, max_calls=core_calls, max_seconds=core_seconds)
+            further = None if further_share is None else max(FURTHER_FLOOR, further_share * decided)
+            core = find_core(
+                spec,
+                bdds,
+                max_cores=max_cores,
+                max_calls=core_calls,
+                max_seconds=core_seconds,
+                further_seconds=further,
+            )
             core = lead_with_matching_core(spec, bdds, core, category)
         except Exception as error:
             problems.append(f"core search failed: {type(error).__name__}: {error}")

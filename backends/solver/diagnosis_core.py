@@ -54,6 +54,7 @@ class Core:
     complete: bool
     solver_calls: int
     seconds: float
+    stopped: str = ""  # why the search ended before `complete` could be known ("" when it did not)
 
 
 def removable_units(spec: gr1.Spec) -> tuple[tuple[Unit, ...], tuple[Unit, ...]]:
@@ -149,7 +150,7 @@ def short_formula(formula: gr1.Formula, limit: int) -> str | None:
 
 
 class Budget(Exception):
-    """The core search ran out of solver calls or time."""
+    """The core search ran out of solver calls or time; the message says which, for the report."""
 
 
 def find_core(
@@ -159,11 +160,18 @@ def find_core(
     max_cores: int = 4,
     max_calls: int = 400,
     max_seconds: float = 20.0,
+    further_seconds: float | None = None,
 ) -> Core:
-    """Return the minimal cores of an unrealizable spec (ddmin), the smallest first, within a budget."""
+    """Return the minimal cores of an unrealizable spec (ddmin), the smallest first, within a budget.
+
+    `max_calls` and `max_seconds` (wall clock) bound the whole search; `further_seconds` (CPU time)
+    bounds the search for cores after the first, which is what most of a large spec's checks go to:
+    past it the cores found so far are reported, each of them minimal, and `complete` is False.
+    """
     units, fixed = removable_units(spec)
     always = {part: frozenset(_fixed_positions(spec, part)) for part in gr1.PARTS}
     started = time.perf_counter()
+    further_from: list[float] = []  # CPU time when the search for further cores began
     calls = 0
     seen: dict[frozenset[int], bool] = {}
     won: list[frozenset[int]] = []  # maximal sub-specs known to be realizable
@@ -186,8 +194,16 @@ def find_core(
         nonlocal calls
         if chosen in seen:
             return seen[chosen]
-        if calls >= max_calls or time.perf_counter() - started > max_seconds:
-            raise Budget
+        if calls >= max_calls:
+            raise Budget(f"its limit of {max_calls} checks")
+        if time.perf_counter() - started > max_seconds:
+            raise Budget(f"its time limit of {max_seconds:g} s")
+        if (
+            further_from
+            and further_seconds is not None
+            and time.process_time() - further_from[0] > further_seconds
+        ):
+            raise Budget(FURTHER_BUDGET)
         calls += 1
         if any(chosen <= other for other in won):
             result = False
@@ -225,13 +241,16 @@ def find_core(
     cores: list[list[int]] = []
     progress = list(everything)
     minimal = complete = False
+    stopped = ""
     try:
         cores.append(
             ddmin(everything, loses, on_progress=lambda found: progress.__setitem__(slice(None), found))
         )
         minimal = True
-        complete = _more_cores(everything, cores, loses, max_cores)
-    except Budget:
+        further_from.append(time.process_time())
+        complete, stopped = _more_cores(everything, cores, loses, max_cores)
+    except Budget as budget:
+        stopped = str(budget)
         if not cores:
             cores.append(list(progress))
     ranked = sorted(cores, key=lambda core: (len(core), [_position(units[u]) for u in core]))
@@ -248,6 +267,7 @@ def find_core(
         complete=complete,
         solver_calls=calls,
         seconds=time.perf_counter() - started,
+        stopped=stopped,
     )
 
 
@@ -260,8 +280,9 @@ def _more_cores(
     cores: list[list[int]],
     loses: Callable[[frozenset[int]], bool],
     max_cores: int,
-) -> bool:
-    """Add cores that avoid the known ones; return whether no other core exists.
+) -> tuple[bool, str]:
+    """Add cores that avoid the known ones; return whether no other core exists, and if that is not
+    known, why the search stopped (in words for the report).
 
     A new minimal core cannot contain a known one, so it misses some unit of each: removing a hitting
     set of the known cores and solving says whether one remains, and ddmin on the rest finds it.
@@ -271,7 +292,7 @@ def _more_cores(
         found = False
         ways = hitting_sets(cores)
         if ways is None:
-            return False
+            return False, f"more than {HITTING_SETS} ways to break the cores found"
         for hitting in ways:
             if hitting in tried:
                 continue
@@ -279,15 +300,16 @@ def _more_cores(
             rest = [u for u in everything if u not in hitting]
             if loses(frozenset(rest)):
                 if len(cores) >= max_cores:
-                    return False
+                    return False, f"its limit of {max_cores} cores"
                 cores.append(ddmin(rest, loses))
                 found = True
                 break
         if not found:
-            return True
+            return True, ""
 
 
 HITTING_SETS = 200  # beyond this many ways of breaking the known cores, the search stops (incomplete)
+FURTHER_BUDGET = "its time budget for further cores"
 
 
 def hitting_sets(cores: list[list[int]]) -> list[frozenset[int]] | None:
