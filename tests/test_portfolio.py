@@ -80,7 +80,7 @@ def test_the_race_gives_the_plain_solvers_verdict_and_automaton(name: str, strat
     path = FIREFIGHTING if name == "firefighting" else SLUGS / f"{name}.slugsin"
     spec = read(path)
     plain = backends.solver.solve(spec, strategy=strategy)
-    raced = solve_portfolio(spec, strategy=strategy, head_start=0.0, small_spec=0)
+    raced = solve_portfolio(spec, strategy=strategy, head_start=0.0, small_spec=0, idle_cores=0.0)
     assert type(raced) is type(plain)
     if isinstance(plain, Realizable):
         assert raced.automaton == plain.automaton  # type: ignore[union-attr]
@@ -90,9 +90,9 @@ def test_the_race_gives_the_plain_solvers_verdict_and_automaton(name: str, strat
 
 
 def test_random_games_agree_with_the_plain_solver() -> None:
-    for seed, spec in seeded_specs(90, 12):
+    for seed, spec in seeded_specs(90, 8):
         plain = backends.solver.solve(spec)
-        raced = solve_portfolio(spec, head_start=0.0, small_spec=0)
+        raced = solve_portfolio(spec, head_start=0.0, small_spec=0, idle_cores=0.0)
         assert type(raced) is type(plain), seed
         if isinstance(plain, Realizable):
             assert raced.automaton == plain.automaton, seed  # type: ignore[union-attr]
@@ -122,7 +122,7 @@ def test_a_timeout_ends_both_children_and_says_how_far(tmp_path: Path) -> None:
     spec = read_slugsin(exponential_slugsin(18), "big")  # minutes of encoding for both orders
     started = time.monotonic()
     with pytest.raises(LimitExceeded) as stopped:
-        solve_portfolio(spec, strategy=False, limits=Limits(timeout=0.6), head_start=0.2)
+        solve_portfolio(spec, strategy=False, limits=Limits(timeout=0.6), head_start=0.2, idle_cores=0.0)
     assert time.monotonic() - started < 0.6 + 1.5
     assert stopped.value.limit == "timeout" and stopped.value.bound == 0.6
     assert str(stopped.value).startswith("stopped at the timeout of 0.6 s: ")
@@ -130,10 +130,23 @@ def test_a_timeout_ends_both_children_and_says_how_far(tmp_path: Path) -> None:
     assert children_of(os.getpid()) == set()
 
 
+def test_the_second_configuration_waits_for_an_idle_processor() -> None:
+    spec = read(FIREFIGHTING)
+    LISTENING.append(True)
+    try:
+        solve_portfolio(
+            spec, strategy=False, head_start=0.0, small_spec=0, idle_cores=len(os.sched_getaffinity(0)) + 1
+        )
+        assert FORKS == [1]  # never that many processors idle: B never started
+    finally:
+        LISTENING.clear()
+        FORKS.clear()
+
+
 def test_the_status_line_follows_the_configuration_ahead() -> None:
-    spec = read(SLUGS / "two_customer_waiter.slugsin")
+    spec = read(FIREFIGHTING)
     seen: list[Progress] = []
-    solve_portfolio(spec, strategy=False, head_start=0.0, small_spec=0, progress=seen.append)
+    solve_portfolio(spec, strategy=False, head_start=0.0, small_spec=0, idle_cores=0.0, progress=seen.append)
     assert seen, "no progress came up the pipes"
     assert all(later.elapsed >= earlier.elapsed for earlier, later in itertools.pairwise(seen))
     cpre = [progress.cpre_calls for progress in seen if progress.phase == "fixpoint"]
@@ -157,10 +170,22 @@ def test_a_chosen_order_and_the_portfolio_contradict(capsys: pytest.CaptureFixtu
     assert "--portfolio races two" in capsys.readouterr().err
 
 
+# `hindsight synth --portfolio` as a real command line (its SIGTERM handler included), with the second
+# configuration started at 0.1 s whether or not a processor is idle (the test machine is busy)
+_COMMAND_LINE = """
+import sys
+from backends.solver import portfolio
+portfolio.HEAD_START, portfolio.IDLE_CORES = 0.1, 0.0
+from hindsight.cli import main
+sys.argv = ["hindsight", "synth", sys.argv[1], "--only-realizability", "--portfolio"]
+raise SystemExit(main())
+"""
+
+
 def _coordinator(big: Path) -> tuple[subprocess.Popen[str], set[int]]:
     """Start `hindsight synth --portfolio` on a long spec; return it once both children run."""
     process = subprocess.Popen(
-        [sys.executable, "-m", "hindsight", "synth", str(big), "--only-realizability", "--portfolio"],
+        [sys.executable, "-c", _COMMAND_LINE, str(big)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

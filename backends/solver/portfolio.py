@@ -60,7 +60,12 @@ from backends.solver.limits import (
 # With this many variables (inputs and outputs) or fewer, a spec is solved in this process, without a
 # race: its state space is at most 2^20, its BDDs small in any order, and a fork costs 5-15 ms (docs).
 SMALL_SPEC = 20
-HEAD_START = 0.5  # seconds configuration A runs alone before B starts (docs/solver.md: measured)
+HEAD_START = 0.5  # seconds configuration A runs alone before B may start (docs/solver.md: measured)
+# B starts only when at least this many processors were idle, on average, since the last look (every
+# RECHECK seconds after the head start): on a busy machine the two would share one process's CPU share
+# (the scheduler's autogroups) and A would take twice as long (docs/solver.md, "Portfolio").
+IDLE_CORES = 0.5
+RECHECK = 0.5
 GRACE = 1.0  # seconds past the deadline a child has to report its own timeout before it is killed
 PROGRESS_INTERVAL = 0.1  # seconds between two progress snapshots a child sends
 PR_SET_PDEATHSIG = 1  # from <linux/prctl.h>
@@ -93,8 +98,9 @@ def solve_portfolio(
     early_exit: bool | None = None,
     limits: Limits | None = None,
     progress: ProgressCallback | None = None,
-    head_start: float = HEAD_START,
-    small_spec: int = SMALL_SPEC,
+    head_start: float | None = None,
+    small_spec: int | None = None,
+    idle_cores: float | None = None,
     configurations: tuple[Mapping[str, Any], ...] = CONFIGURATIONS,
 ) -> Any:
     """Race `configurations` (each a dict of `solve` options) in child processes; return the first verdict.
@@ -102,14 +108,24 @@ def solve_portfolio(
     The same contract as `backends.solver.solve`: a `Realizable` or `Unrealizable`, or `LimitExceeded`
     raised when the limits stop every configuration. `PortfolioError` if a child fails otherwise. A spec
     of at most `small_spec` variables is solved here, in this process, with the first configuration.
+    `head_start`, `small_spec` and `idle_cores` default to the module's `HEAD_START`, `SMALL_SPEC` and
+    `IDLE_CORES` (read at the call).
     """
-    options = {"strategy": strategy, "reorder": reorder, "recycle": recycle, "early_exit": early_exit}
+    head_start = HEAD_START if head_start is None else head_start
+    small_spec = SMALL_SPEC if small_spec is None else small_spec
+    idle_cores = IDLE_CORES if idle_cores is None else idle_cores
+    options: dict[str, Any] = {
+        "strategy": strategy,
+        "reorder": reorder,
+        "recycle": recycle,
+        "early_exit": early_exit,
+    }
     if len(spec.variables) <= small_spec:
         import backends.solver as solver  # looked up now: tests wrap `solve` to verify every automaton
 
         return solver.solve(spec, limits=limits, progress=progress, **options, **configurations[0])
-    race = _Race(spec, options, limits or Limits(), progress, configurations)
-    return race.run(head_start)
+    race = _Race(spec, options, limits or Limits(), progress, configurations, head_start, idle_cores)
+    return race.run()
 
 
 @dataclass
@@ -132,10 +148,16 @@ class _Race:
         limits: Limits,
         progress: ProgressCallback | None,
         configurations: tuple[Mapping[str, Any], ...],
+        head_start: float,
+        idle_cores: float,
     ) -> None:
         self.spec, self.options, self.limits, self.callback = spec, options, limits, progress
         self.configurations = configurations
         self.started = time.monotonic()
+        self.next_look = self.started + head_start  # when the next configuration may start
+        self.idle_cores = idle_cores
+        self.cpus = _processors()
+        self.ticks = _idle_ticks(self.cpus) if idle_cores > 0 else None
         self.deadline = None if limits.timeout is None else self.started + limits.timeout
         self.memory = _memory_shares(limits, len(configurations))
         # snapshots are wanted by a status line, and by a timeout's message (a child killed at GRACE)
@@ -145,11 +167,11 @@ class _Race:
 
     # ------------------------------------------------------------ the race
 
-    def run(self, head_start: float) -> Any:
+    def run(self) -> Any:
         try:
             self._start(0)
             while True:
-                outcome = self._step(head_start)
+                outcome = self._step()
                 if outcome is not None:
                     return outcome
                 now = time.monotonic()
@@ -164,18 +186,20 @@ class _Race:
     def _pending(self) -> bool:
         return len(self.children) < len(self.configurations)
 
-    def _step(self, head_start: float) -> Any:
+    def _step(self) -> Any:
         """Wait for messages (or the next start, or the deadline); return a verdict once one arrives."""
         now = time.monotonic()
-        if self._pending():
+        starting = self._pending() and (self.deadline is None or now < self.deadline)
+        if starting:
             alone = all(child.finished for child in self.children)  # A stopped at its memory share
-            due = alone or now >= self.started + head_start
-            if due and (self.deadline is None or now < self.deadline):
+            if alone or (now >= self.next_look and self._idle()):
                 self._start(len(self.children))
                 return None
+            if now >= self.next_look:
+                self.next_look = now + RECHECK
         wake: list[float] = []
-        if self._pending():
-            wake.append(self.started + head_start)
+        if starting:
+            wake.append(self.next_look)
         if self.deadline is not None:
             wake.append(self.deadline + GRACE)
         running = [child for child in self.children if not child.finished]
@@ -189,6 +213,17 @@ class _Race:
                 if verdict is not None:
                     return verdict
         return None
+
+    def _idle(self) -> bool:
+        """Return whether a processor was free since the last look (always, with `idle_cores` 0)."""
+        if self.ticks is None:
+            return True
+        ticks = _idle_ticks(self.cpus)
+        (idle, total), (idle_before, total_before) = ticks, self.ticks
+        self.ticks = ticks
+        if total <= total_before:
+            return False
+        return len(self.cpus) * (idle - idle_before) / (total - total_before) >= self.idle_cores
 
     def _read(self, child: _Child) -> Any:
         chunk = os.read(child.fd, 1 << 20)
@@ -293,6 +328,29 @@ class _Race:
             if child.fd >= 0:
                 os.close(child.fd)
                 child.fd = -1
+
+
+def _processors() -> frozenset[int]:
+    return frozenset(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else frozenset()
+
+
+def _idle_ticks(cpus: frozenset[int]) -> tuple[int, int]:
+    """Return (idle, all) clock ticks of these processors so far, from /proc/stat ((0, 0) elsewhere)."""
+    idle = total = 0
+    try:
+        with open("/proc/stat", "rb") as stat:
+            for line in stat:
+                name, *fields = line.split()
+                if not name.startswith(b"cpu") or name == b"cpu":
+                    continue
+                if int(name[3:]) not in cpus:
+                    continue
+                ticks = [int(field) for field in fields[:8]]  # user nice system idle iowait irq softirq steal
+                idle += ticks[3] + ticks[4]
+                total += sum(ticks)
+    except (OSError, ValueError):
+        return 0, 0
+    return idle, total
 
 
 def _how_far(progress: Progress) -> tuple[int, int, int, int]:
