@@ -37,13 +37,12 @@ import contextlib
 import gc
 import os
 import pickle
-import select
 import signal
 import struct
 import sys
 import time
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Any
 
 from backends.solver.limits import (
@@ -128,16 +127,17 @@ def solve_portfolio(
     return race.run()
 
 
-@dataclass
 class _Child:
-    index: int  # into the configurations
-    pid: int
-    fd: int  # the read end of its pipe
-    started: float
-    buffer: bytearray = field(default_factory=bytearray)
-    progress: Progress | None = None
-    stopped: LimitExceeded | None = None
-    finished: bool = False
+    """One configuration's process: its pid (0 once reaped), the read end of its pipe, what it sent."""
+
+    __slots__ = ("buffer", "fd", "finished", "index", "pid", "progress", "started", "stopped")
+
+    def __init__(self, index: int, pid: int, fd: int, started: float) -> None:
+        self.index, self.pid, self.fd, self.started = index, pid, fd, started  # index: the configuration
+        self.buffer = bytearray()
+        self.progress: Progress | None = None
+        self.stopped: LimitExceeded | None = None
+        self.finished = False
 
 
 class _Race:
@@ -206,6 +206,8 @@ class _Race:
         if not running:
             return None
         timeout = max(0.0, min(wake) - now) if wake else None
+        import select  # here: a small spec never races (start-up)
+
         ready, _, _ = select.select([child.fd for child in running], [], [], timeout)
         for child in running:
             if child.fd in ready:
