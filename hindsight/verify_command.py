@@ -116,8 +116,8 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
     verdict = verify_symbolic(strategy, spec)
     if verdict.ok:
         print(
-            f"ok: symbolic strategy, {verdict.reachable_states} reachable states and {verdict.transitions}"
-            f" transitions satisfy {spec.name or args.spec} ({semantics} semantics)"
+            f"ok: symbolic strategy, {verdict.reachable_states} invariant states and {verdict.transitions}"
+            f" transitions from them satisfy {spec.name or args.spec} ({semantics} semantics)"
         )
         return OK
     for problem in verdict.problems[: args.max_problems]:

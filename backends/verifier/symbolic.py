@@ -10,10 +10,15 @@ here, by this module's own translation: nothing is shared with the solver (backe
   valuation env_init allows);
 - (b) closure: from every invariant state and every next input env_safety allows, the strategy has a
   move, exactly one, it satisfies sys_safety, and it stays in the invariant (the goal counter valid);
-- (c) liveness: restricted to the states reachable from `init` in the closed loop, no cycle meets every
+- (c) liveness: among the states reachable from `init` in the closed loop, no cycle meets every
   environment goal infinitely often while missing a system goal j for ever: per j, the Emerson-Lei
   fixpoint nu Z. AND_i mu Y. pre(E_j & Z & ((A_i & Z') | Y')) on the closed-loop moves E_j that miss
-  goal j is empty.
+  goal j is empty. It is computed on the whole invariant first (closed under the moves, so it holds
+  every reachable state); only when it finds a cycle there are the reachable states computed and the
+  check repeated on them, so that only a cycle a run can reach is reported.
+
+`Verdict.reachable_states` and `transitions` count the invariant's states and the closed loop's moves
+from them (the symbolic checks cover all of them); `reachable(closed)` gives the reachable part.
 """
 
 from __future__ import annotations
@@ -118,10 +123,16 @@ class _Checker:
         if problems:
             return Verdict(tuple(problems))
         closed = self.moves & self.invariant & self.env_safety
-        reachable = self.reachable(closed)
-        problems += self.check_goal_cycles(closed & reachable, reachable)
-        states = int(bdd.count(reachable, nvars=len(self.state_vars)))
-        transitions = int(bdd.count(closed & reachable, nvars=2 * len(self.state_vars)))
+        # the invariant is closed under the moves (checked above) and holds every reachable state, so
+        # no bad cycle in it means none among the reachable states; only a cycle found there needs the
+        # reachable states, to tell one that can happen from one that cannot (the forward image is
+        # what costs: cinderella 14x6's fourth step took 33 s, the whole cycle check 0.2 s)
+        problems += self.check_goal_cycles(closed, self.invariant)
+        if problems:
+            reachable = self.reachable(closed)
+            problems = self.check_goal_cycles(closed & reachable, reachable)
+        states = int(bdd.count(self.invariant, nvars=len(self.state_vars)))
+        transitions = int(bdd.count(closed, nvars=2 * len(self.state_vars)))
         return Verdict(tuple(problems), states, transitions)
 
     # ------------------------------------------------------------ (a) initial states
