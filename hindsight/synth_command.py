@@ -8,7 +8,10 @@ verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the
 .png; for an unrealizable one the explanation (with `--explain`, the default for a mission unless only
 realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
 says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
-default when stderr is a terminal) shows a status line once the solve takes more than 2 s. Exit
+default when stderr is a terminal) shows a status line once the solve takes more than 2 s.
+`--portfolio` (the default with two cores or more, unless `--declared-order` or `--no-reorder` chose a
+configuration) races the support order and the declared order in two processes
+(`backends.solver.portfolio`); the first verdict wins and the output is the same. Exit
 code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
 
