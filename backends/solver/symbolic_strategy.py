@@ -126,8 +126,13 @@ def canonical_order(bdd: BDD) -> None:
     index = bdd._index_of_var if hasattr(bdd, "_index_of_var") else None
     if index is None:
         return  # dd.autoref: no dynamic reordering was on, the order is the declaration order
+    import gc
+
     from dd import cudd
 
+    # sifting sees every live node: BDDs held only by garbage that Python has not collected yet (cycles,
+    # a traceback's frames) would make the order depend on when Python's collector last ran
+    gc.collect()
     levels = {name: index[name] for name in bdd.vars}
     if levels != bdd.var_levels:
         cudd.reorder(bdd, levels)
