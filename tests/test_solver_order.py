@@ -81,3 +81,22 @@ def test_declared_order_on_the_command_line_gives_the_same_verdict(
         status = main(["synth", str(path), "--only-realizability", *extra])
         verdicts.append((status, capsys.readouterr().out))
     assert verdicts[0] == verdicts[1] == (0, "realizable\n")
+
+
+def test_with_the_support_order_sifting_keeps_each_primed_copy_beside_its_variable() -> None:
+    spec = read_slugsin(CROSSED, "crossed")
+    encoding = encode_spec(spec)
+    bdd = encoding.bdd
+    if not hasattr(bdd, "group"):
+        pytest.skip("dd.autoref has no variable groups")
+    # a relation whose best order separates x from x' (a' c' b' d' before a c b d would suit it)
+    u = bdd.add_expr(r"(a' <=> c) /\ (c' <=> b) /\ (b' <=> d) /\ (d' <=> a)")
+    bdd.reorder()
+    for name in spec.inputs + spec.outputs:
+        assert abs(bdd.level_of_var(primed(name)) - bdd.level_of_var(name)) == 1
+    assert u == bdd.add_expr(r"(a' <=> c) /\ (c' <=> b) /\ (b' <=> d) /\ (d' <=> a)")
+    declared = encode_spec(spec, static_order=False).bdd  # the declared order keeps slugs' plain sifting
+    v = declared.add_expr(r"(a' <=> c) /\ (c' <=> b) /\ (b' <=> d) /\ (d' <=> a)")
+    declared.reorder()
+    assert v == declared.add_expr(r"(a' <=> c) /\ (c' <=> b) /\ (b' <=> d) /\ (d' <=> a)")
+    assert any(abs(declared.level_of_var(primed(name)) - declared.level_of_var(name)) > 1 for name in "abcd")

@@ -82,7 +82,7 @@ def encode_spec(
     reorder: bool = True,
     static_order: bool = True,
     cluster_nodes: int = CLUSTER_NODES,
-    group_primes: bool = False,
+    group_primes: bool | None = None,
     watch: Watch | None = None,
 ) -> Encoding:
     """Build the BDD encoding of a spec in a fresh manager.
@@ -91,14 +91,23 @@ def encode_spec(
     `REORDER_DURING_ENCODING` nodes): sifting for the sake of the relation alone picked orders that made
     the fixpoint 2-7x slower on our benchmarks, while the initial order is usually fine to build it.
     The initial order is the support order (order.py) with `static_order`, else the spec's own.
+    With `group_primes` (on CUDD; by default with the support order only), each x and x' form a CUDD
+    group that sifting moves as one block (`Cudd_MakeTreeNode`; within the block the two may swap):
+    from the support order, moving_obstacle 24x24_8glitches' fixpoint went from 16-25 to 6.5-7.8 CPU
+    seconds with no family materially worse, while from the declared order it went from 4.3-6.4 to 9.4
+    (docs/solver.md, "Variable order (session 5)"); the declared order stays slugs' plain setting, the
+    portfolio's other configuration.
     """
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
     if watch is not None:
         watch.attach(bdd)
+    if group_primes is None:
+        group_primes = static_order
+    group = group_primes and hasattr(bdd, "group")  # dd.autoref has no groups
     for name in declaration_order(spec, static_order):
         bdd.declare(name, primed(name))
-        if group_primes:
+        if group:
             bdd.group({name: 2})
     memo: dict[tuple[int, bool], Function] = {}
     primer = capi.primer(bdd, {v.name: primed(v.name) for v in spec.variables})
