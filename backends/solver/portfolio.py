@@ -77,6 +77,10 @@ _HEADER = struct.Struct("!Q")  # each message: its length, then the pickle
 _PHASES = {"encoding": 0, "fixpoint": 1, "strategy": 2}
 
 
+class _NoFork(Exception):
+    """The first configuration's process could not be started: the solve runs in this process."""
+
+
 class PortfolioError(RuntimeError):
     """A solver process failed other than at a limit (a bug in Hindsight) or died unexpectedly."""
 
@@ -119,12 +123,15 @@ def solve_portfolio(
         "recycle": recycle,
         "early_exit": early_exit,
     }
-    if len(spec.variables) <= small_spec:
-        import backends.solver as solver  # looked up now: tests wrap `solve` to verify every automaton
+    if len(spec.variables) > small_spec:
+        race = _Race(spec, options, limits or Limits(), progress, configurations, head_start, idle_cores)
+        try:
+            return race.run()
+        except _NoFork:
+            pass
+    import backends.solver as solver  # looked up now: tests wrap `solve` to verify every automaton
 
-        return solver.solve(spec, limits=limits, progress=progress, **options, **configurations[0])
-    race = _Race(spec, options, limits or Limits(), progress, configurations, head_start, idle_cores)
-    return race.run()
+    return solver.solve(spec, limits=limits, progress=progress, **options, **configurations[0])
 
 
 class _Child:
@@ -163,7 +170,6 @@ class _Race:
         # snapshots are wanted by a status line, and by a timeout's message (a child killed at GRACE)
         self.report_progress = progress is not None or limits.timeout is not None
         self.children: list[_Child] = []
-        self.shown: Progress | None = None
 
     # ------------------------------------------------------------ the race
 
@@ -310,6 +316,13 @@ class _Race:
         gc.freeze()  # the children's garbage collector leaves the coordinator's objects (and pages) alone
         try:
             pid = os.fork()
+        except OSError:  # no process to be had (EAGAIN, ENOMEM): race with those running, or none
+            os.close(read_end)
+            os.close(write_end)
+            if index == 0:
+                raise _NoFork from None
+            self.configurations = self.configurations[:index]
+            return
         finally:
             if os.getpid() == coordinator:
                 gc.unfreeze()
