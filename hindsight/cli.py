@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import errno
+import gc
 import importlib
 import importlib.util
 import io
@@ -248,6 +249,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _stdout_status(guard, _run(words), real)
     finally:
         sys.stdout = saved
+        if real:
+            # The process ends next. Its shutdown runs three full garbage collections over every
+            # object the command made, 6% of a small verdict's instructions (docs/solver.md, "Start-up
+            # (session 5)"); frozen, they skip them. Exit handlers still run, and what reference
+            # counting frees is still freed; only objects kept alive by cycles are left to the OS.
+            gc.freeze()
 
 
 def _run(words: list[str]) -> int:

@@ -127,3 +127,21 @@ def test_errors_still_render_with_code_and_caret() -> None:
         assert "a word of Hindsight's GR(1) text" in str(error)
     else:
         raise AssertionError("a reserved word was accepted as a name")
+
+
+def test_the_real_command_line_writes_the_same_files(tmp_path: Path) -> None:
+    """`hindsight` freezes the garbage collector before the process ends; nothing it writes may change."""
+    outputs = []
+    for entry in ("sys.exit(main())", "sys.exit(main(sys.argv[1:]))"):  # the real one, and a caller's
+        out = tmp_path / str(len(outputs))
+        code = f"import sys; from hindsight.cli import main; {entry}"
+        done = subprocess.run(
+            [sys.executable, "-c", code, "synth", str(SMALL), "-o", str(out), "--json-slugs"],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+        )
+        files = {path.name: path.read_bytes() for path in sorted(out.iterdir())}
+        outputs.append((done.returncode, done.stdout, files))
+    assert outputs[0] == outputs[1]
+    assert outputs[0][0] == 0 and {".json", ".aut", ".dot"} <= {Path(name).suffix for name in outputs[0][2]}
