@@ -27,10 +27,11 @@ from compiler.deferred_imports import deferring
 
 # Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up (session 5)"): inspect
 # (with ast, dis and tokenize), which dataclasses imports to write a signature into the docstring of a
-# class that has none, and traceback (linecache, tokenize, textwrap), which logging imports to format
-# exceptions. A command that needs neither starts 10-15 ms sooner. Both are imported here, before any
-# module of ours needs them, so that the deferral holds whichever module comes first.
-STARTUP_DEFERRED = ("inspect", "traceback")
+# class that has none (and copy, for asdict and astuple), and traceback (linecache, tokenize,
+# textwrap), which logging imports to format exceptions. A command that needs none of them starts
+# 10-15 ms sooner. dataclasses and logging are imported here, before any module of ours needs them,
+# so that the deferral holds whichever module comes first.
+STARTUP_DEFERRED = ("inspect", "traceback", "copy")
 with deferring(STARTUP_DEFERRED):
     import dataclasses  # noqa: F401 (imported under the deferral)
     import logging

@@ -48,6 +48,7 @@ DEFERRED_ON_THE_SYNTH_PATH = (
     "shlex",
     "textwrap",
     "traceback",
+    "copy",
 )
 
 _PROBE = """
