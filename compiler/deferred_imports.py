@@ -58,7 +58,7 @@ class _DeferringFinder:
             return None
         for finder in sys.meta_path:
             find = getattr(finder, "find_spec", None)
-            if finder is self or find is None:
+            if isinstance(finder, _DeferringFinder) or find is None:  # nested blocks: wrap once
                 continue
             spec: importlib.machinery.ModuleSpec | None = find(name, path, target)
             if spec is not None:

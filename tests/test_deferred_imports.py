@@ -118,3 +118,14 @@ def test_an_error_in_the_module_surfaces_on_first_use(modules: Path) -> None:
     with pytest.raises(ImportError, match="needs something missing"):
         _ = deferred_probe_bad.ANYTHING
     assert is_deferred(deferred_probe_bad)  # not half-loaded: the next use tries again
+
+
+def test_nested_blocks_defer_once(modules: Path) -> None:
+    _write(modules, "deferred_probe_nested.py", "VALUE = 'ran'\n")
+    _write(modules, "deferred_probe_outer.py", "OUTER = 'ran'\n")
+    with deferring(["deferred_probe_nested", "deferred_probe_outer"]), deferring(["deferred_probe_nested"]):
+        import deferred_probe_nested
+        import deferred_probe_outer
+    assert is_deferred(deferred_probe_nested) and is_deferred(deferred_probe_outer) and _runs(modules) == []
+    assert deferred_probe_nested.VALUE == "ran" and deferred_probe_outer.OUTER == "ran"
+    assert _runs(modules) == ["deferred_probe_nested", "deferred_probe_outer"]
