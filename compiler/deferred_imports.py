@@ -10,7 +10,8 @@ import) runs that code, once, and from then on it is the real module, the same o
 
 This is `importlib.util.LazyLoader`, with the lock Python 3.12 added to it: on 3.11 a second thread
 reading the module while the first one loads it saw a half-built module. Imports that name no listed
-module, and modules already loaded, are untouched; the finder is gone when the block ends.
+module, and modules already loaded, are untouched; the finder is gone when the block ends (it sits on
+`sys.meta_path` meanwhile, so another thread's import of a listed module is deferred too).
 """
 
 from __future__ import annotations
