@@ -8,7 +8,7 @@ move per invariant state and admissible next input). The moves have the prioriti
 computed for every state at once: reach goal j inside Z; else move into the lowest Y rank below the
 state's own that some move reaches; else stay in the X of the first assumption i whose X holds the
 state, on a transition falsifying A_i. Ties: keep every output, then the region bits, then 0 per
-output bit in order (strategy.prefer_zero over the whole relation). The goal counter then advances
+output bit in order (`least`: strategy.prefer_zero by projections). The goal counter then advances
 as in the explicit automaton: past j and every following goal that holds on the same transition.
 So the explicit automaton is this relation's reachable part (tests/test_symbolic_strategy.py).
 docs/automaton.md ("Symbolic strategies") documents the file; docs/solver.md the measurements.
