@@ -67,7 +67,10 @@ def _core_text(core: Core, where: str) -> list[str]:
         lines.extend(f"  {_lines_of(alternative)}" for alternative in core.alternatives)
         if core.shared:
             shared = "; ".join(f"{_line_word(unit)} {_quoted(unit)}" for unit in core.shared)
-            lines.append(f"in every core: {shared}: changing it may fix them all")
+            if core.complete:
+                lines.append(f"in every core: {shared}: changing it may fix them all")
+            else:  # a core not found may not contain it
+                lines.append(f"in every core found: {shared}: changing it may fix those")
         if not core.complete:
             lines.append(f"  (there may be more cores: the search stopped at {core.stopped or 'its limits'})")
     elif core.minimal and not core.complete:
