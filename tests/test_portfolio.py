@@ -153,6 +153,47 @@ def test_the_status_line_follows_the_configuration_ahead() -> None:
     assert cpre == sorted(cpre)  # the furthest of the two, so it never goes back
 
 
+def test_a_memory_bound_holds_for_both_children_together() -> None:
+    from backends.solver.limits import MB, resident_bytes
+
+    spec = read_slugsin(exponential_slugsin(24), "big")  # 2^24 nodes: about 600 MB
+    bound = resident_bytes() // MB + 2  # each child gets CUDD's floor of 8 MB
+    with pytest.raises(LimitExceeded) as stopped:
+        solve_portfolio(spec, strategy=False, limits=Limits(max_memory=bound), head_start=0.0, idle_cores=0.0)
+    assert stopped.value.limit == "memory" and stopped.value.bound == bound
+    assert str(stopped.value).startswith(f"stopped at the memory limit of {bound} MB: ")
+    assert children_of(os.getpid()) == set()
+
+
+def padded_firefighting(extra: int) -> str:
+    """firefighting.slugsin with `extra` more outputs, each false at the start and false for ever."""
+    text = FIREFIGHTING.read_text()
+    names = [f"pad{i}" for i in range(extra)]
+    text = text.replace("[OUTPUT]\n", "[OUTPUT]\n" + "".join(f"{name}\n" for name in names), 1)
+    text = text.replace("[SYS_INIT]\n", "[SYS_INIT]\n" + "".join(f"! {name}\n" for name in names), 1)
+    return text.replace("[SYS_TRANS]\n", "[SYS_TRANS]\n" + "".join(f"! {name}'\n" for name in names), 1)
+
+
+def test_a_raced_synthesis_writes_the_same_files(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from backends.solver import portfolio
+
+    path = tmp_path / "padded.slugsin"
+    path.write_text(padded_firefighting(SMALL_SPEC))
+    assert len(read(path).variables) > SMALL_SPEC
+    monkeypatch.setattr(portfolio, "HEAD_START", 0.0)
+    monkeypatch.setattr(portfolio, "IDLE_CORES", 0.0)  # both configurations run
+    outputs = []
+    for choice in ("--portfolio", "--no-portfolio"):
+        out = tmp_path / choice.strip("-")
+        assert main(["synth", str(path), "-o", str(out), choice]) == 0
+        outputs.append({file.name: file.read_bytes() for file in sorted(out.iterdir())})
+    assert capsys.readouterr().out == "realizable\nrealizable\n"
+    assert outputs[0] == outputs[1] and "padded.json" in outputs[0]
+    assert children_of(os.getpid()) == set()
+
+
 def test_nothing_is_written_at_a_limit(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     big = tmp_path / "big.slugsin"
     big.write_text(exponential_slugsin(18))
