@@ -111,11 +111,15 @@ class ConjunctBdds:
 
 def translate_conjuncts(spec: gr1.Spec, *, reorder: bool = True, static_order: bool = True) -> ConjunctBdds:
     """Translate every conjunct of a spec into one fresh manager (each variable beside its primed copy),
-    declared in the solver's order (`encoding.declaration_order`)."""
+    declared in the solver's order (`encoding.declaration_order`); from the support order each x and x'
+    form a CUDD group, as in the solver's manager (`encoding.encode_spec`: moving_obstacle 2-3x faster)."""
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
+    group = static_order and hasattr(bdd, "group")  # dd.autoref has no groups
     for name in declaration_order(spec, static_order):
         bdd.declare(name, primed(name))
+        if group:  # x and x' sift as one block, as the solver's manager does (encoding.encode_spec)
+            bdd.group({name: 2})
     memo: dict[tuple[int, bool], Function] = {}
     parts = {
         part: tuple(translate(bdd, conjunct.formula, memo) for conjunct in spec.part(part))
