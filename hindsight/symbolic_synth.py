@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
+from hindsight.common import staging
 
 if TYPE_CHECKING:
     from backends.solver.limits import Limits, ProgressCallback
@@ -60,17 +61,8 @@ def synthesize_symbolic(
     verdict = verify_symbolic(strategy, spec)
     if not verdict.ok:
         raise VerificationError(f"the solver's symbolic strategy fails verification: {verdict.problems[:3]}")
+    text = emit_symbolic_json(strategy, GENERATOR)
+    with staging(out_dir) as stage:  # written whole or not at all, as the automaton files are
+        (stage / f"{spec.name or 'strategy'}{SUFFIX}").write_text(text, encoding="utf-8")
     print("realizable", file=stdout or sys.stdout)
-    write_atomically(out_dir / f"{spec.name or 'strategy'}{SUFFIX}", emit_symbolic_json(strategy, GENERATOR))
     return REALIZABLE
-
-
-def write_atomically(path: Path, text: str) -> None:
-    """Write `text` to `path` whole or not at all: a temporary file beside it, then one rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_name(f".{path.name}.partial")
-    try:
-        partial.write_text(text, encoding="utf-8")
-        partial.replace(path)
-    finally:
-        partial.unlink(missing_ok=True)

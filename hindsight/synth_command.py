@@ -220,6 +220,13 @@ def _synthesize_args(
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
     portfolio = args.portfolio
+    if getattr(args, "symbolic", False) and (not args.output or args.only_realizability):
+        print(
+            "hindsight synth: error: --symbolic writes a strategy: it needs -o DIR"
+            + (" and no --only-realizability" if args.only_realizability else ""),
+            file=sys.stderr,
+        )
+        return USAGE
     if portfolio and args.declared_order:
         print(
             "hindsight synth: error: --declared-order chooses one configuration; --portfolio races two",
@@ -235,7 +242,7 @@ def _synthesize_args(
 
         status = StatusLine()
     try:
-        if getattr(args, "symbolic", False) and args.output and not args.only_realizability:
+        if getattr(args, "symbolic", False):
             from hindsight.symbolic_synth import synthesize_symbolic  # None: unrealizable, explained below
 
             written = synthesize_symbolic(

@@ -288,6 +288,15 @@ def test_unrealizable_spec_with_symbolic_reports_as_usual(tmp_path: Path) -> Non
     assert result.stdout == "unrealizable\n"
 
 
+def test_symbolic_needs_an_output_directory(tmp_path: Path) -> None:
+    for extra in ((), ("-o", str(tmp_path / "out"), "--only-realizability")):
+        result = _hindsight("synth", str(FIREFIGHTING), "--symbolic", *extra)
+        assert result.returncode == 2, result.stderr
+        assert "--symbolic writes a strategy: it needs -o DIR" in result.stderr
+        assert result.stdout == ""
+    assert not (tmp_path / "out").exists()
+
+
 @pytest.mark.parametrize(
     ("mutate", "message"),
     [
