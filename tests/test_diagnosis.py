@@ -150,11 +150,11 @@ def test_firefighting_core_is_the_three_sentences(firefighting: Spec) -> None:
 def test_a_spent_budget_for_further_cores_keeps_the_first_and_says_the_search_stopped(
     firefighting: Spec,
 ) -> None:
-    """With no time left for further cores, the first core is still minimal; the report does not say
+    """With no checks left for further cores, the first core is still minimal; the report does not say
     the list is complete, and says why it stopped."""
     unlimited = diagnose(firefighting, further_share=None)
     whole = unlimited.core
-    core = find_core(firefighting, translate_conjuncts(firefighting), further_seconds=0.0)
+    core = find_core(firefighting, translate_conjuncts(firefighting), further_share=0.0)
     assert whole is not None and whole.complete and core.minimal
     assert core.units == whole.units or core.units in whole.alternatives
     check_core(firefighting, core.units)
@@ -163,7 +163,7 @@ def test_a_spent_budget_for_further_cores_keeps_the_first_and_says_the_search_st
     for alternative in core.alternatives:  # only cores whose search ended: each is minimal
         assert alternative in (whole.units, *whole.alternatives)
     text = render_diagnosis_text(replace(unlimited, core=core))
-    stopped = "the search stopped at its time budget for further cores"
+    stopped = "the search stopped at its budget of checks for further cores"
     if core.alternatives:
         assert f"  (there may be more cores: {stopped})" in text
     else:

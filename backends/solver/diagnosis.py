@@ -82,8 +82,8 @@ class Diagnosis:
     seconds: float
 
 
-FURTHER_SHARE = 1.0  # the search for cores after the first may take this many times the category check
-FURTHER_FLOOR = 0.25  # ... and at least this many CPU seconds (small specs always search to the end)
+FURTHER_SHARE = 1.0  # the search for cores after the first may make this many times the first's checks
+FURTHER_FLOOR = 200  # ... and at least this many (small specs always search to the end)
 
 
 def diagnose(
@@ -96,9 +96,10 @@ def diagnose(
 ) -> Diagnosis:
     """Explain why a spec is unrealizable: its category, its cores of sentences and a losing run.
 
-    The category check decides the whole spec again (the same fixpoints, stopping where it fails), so
-    its CPU time stands for the solve's: the search for further cores gets `further_share` times it
-    (at least `FURTHER_FLOOR` s; None: no such budget), the first core only the overall limits.
+    The search for cores after the first may make `further_share` times the checks (sub-spec solves)
+    the first core took, at least `FURTHER_FLOOR` (None: no such budget); the first core has only the
+    overall limits. The budget counts checks, not seconds, so that the text does not depend on the
+    machine's speed or load (the overall `core_seconds` still does, on specs that reach it).
     """
     started = time.perf_counter()
     problems: list[str] = []
@@ -106,11 +107,9 @@ def diagnose(
     playout: Playout | None = None
     warnings: tuple[AssumptionWarning, ...] = ()
     try:
-        cpu = time.process_time()
         bdds = translate_conjuncts(spec)
         encoding = bdds.encoding(bdds.everything())
         category = classify(spec, encoding, bdds)
-        decided = time.process_time() - cpu
     except Exception as error:  # the diagnosis of a user's spec must never take the command down
         category = Category("unknown", "The failure could not be classified.")
         problems.append(f"classification failed: {type(error).__name__}: {error}")
@@ -119,14 +118,14 @@ def diagnose(
         )
     if category.kind != "realizable":
         try:
-            further = None if further_share is None else max(FURTHER_FLOOR, further_share * decided)
             core = find_core(
                 spec,
                 bdds,
                 max_cores=max_cores,
                 max_calls=core_calls,
                 max_seconds=core_seconds,
-                further_seconds=further,
+                further_share=further_share,
+                further_floor=FURTHER_FLOOR,
             )
             core = lead_with_matching_core(spec, bdds, core, category)
         except Exception as error:

@@ -160,18 +160,20 @@ def find_core(
     max_cores: int = 4,
     max_calls: int = 400,
     max_seconds: float = 20.0,
-    further_seconds: float | None = None,
+    further_share: float | None = None,
+    further_floor: int = 0,
 ) -> Core:
     """Return the minimal cores of an unrealizable spec (ddmin), the smallest first, within a budget.
 
-    `max_calls` and `max_seconds` (wall clock) bound the whole search; `further_seconds` (CPU time)
-    bounds the search for cores after the first, which is what most of a large spec's checks go to:
-    past it the cores found so far are reported, each of them minimal, and `complete` is False.
+    `max_calls` and `max_seconds` (wall clock) bound the whole search; the search for cores after the
+    first, which is what most of a large spec's checks go to, may make `further_share` times the checks
+    the first core took, at least `further_floor` (None: only the overall bounds): past it the cores
+    found so far are reported, each of them minimal, and `complete` is False.
     """
     units, fixed = removable_units(spec)
     always = {part: frozenset(_fixed_positions(spec, part)) for part in gr1.PARTS}
     started = time.perf_counter()
-    further_from: list[float] = []  # CPU time when the search for further cores began
+    further: list[int] = []  # the checks the search for further cores may make, once it began
     calls = 0
     seen: dict[frozenset[int], bool] = {}
     won: list[frozenset[int]] = []  # maximal sub-specs known to be realizable
@@ -198,11 +200,7 @@ def find_core(
             raise Budget(f"its limit of {max_calls} checks")
         if time.perf_counter() - started > max_seconds:
             raise Budget(f"its time limit of {max_seconds:g} s")
-        if (
-            further_from
-            and further_seconds is not None
-            and time.process_time() - further_from[0] > further_seconds
-        ):
+        if further and calls >= further[0]:
             raise Budget(FURTHER_BUDGET)
         calls += 1
         if any(chosen <= other for other in won):
@@ -247,7 +245,8 @@ def find_core(
             ddmin(everything, loses, on_progress=lambda found: progress.__setitem__(slice(None), found))
         )
         minimal = True
-        further_from.append(time.process_time())
+        if further_share is not None:
+            further.append(calls + max(further_floor, int(further_share * calls)))
         complete, stopped = _more_cores(everything, cores, loses, max_cores)
     except Budget as budget:
         stopped = str(budget)
@@ -309,7 +308,7 @@ def _more_cores(
 
 
 HITTING_SETS = 200  # beyond this many ways of breaking the known cores, the search stops (incomplete)
-FURTHER_BUDGET = "its time budget for further cores"
+FURTHER_BUDGET = "its budget of checks for further cores"
 
 
 def hitting_sets(cores: list[list[int]]) -> list[frozenset[int]] | None:
