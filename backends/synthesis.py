@@ -21,18 +21,24 @@ if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-
 
 @dataclass(frozen=True, slots=True)
 class Verified:
+    """A realizable verdict whose automaton (if any) the independent verifier accepted."""
+
     automaton: Automaton | None  # None when only realizability was asked
     statistics: SolveStatistics
 
 
 @dataclass(frozen=True, slots=True)
 class Explanation:
+    """The diagnosis of an unrealizable spec, as text and as JSON."""
+
     text: str  # what the user reads (docs/diagnosis.md)
     json: str  # the x.diagnosis.json file
 
 
 @dataclass(frozen=True, slots=True)
 class Unrealized:
+    """An unrealizable verdict, with its explanation when one was asked."""
+
     reason: str
     explanation: Explanation | None  # None when no explanation was asked
     statistics: SolveStatistics

@@ -26,6 +26,8 @@ if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-
 
 @dataclass(frozen=True, slots=True)
 class SolveStatistics:
+    """What a solve did and how long each phase took."""
+
     variables: int
     z_iterations: int
     cpre_calls: int
@@ -37,12 +39,16 @@ class SolveStatistics:
 
 @dataclass(frozen=True, slots=True)
 class Realizable:
+    """The verdict for a realizable spec, with the strategy when one was asked."""
+
     automaton: Automaton | None  # None when only realizability was asked
     statistics: SolveStatistics
 
 
 @dataclass(frozen=True, slots=True)
 class Unrealizable:
+    """The verdict for an unrealizable spec, and which initial condition fails."""
+
     reason: str
     statistics: SolveStatistics
 

@@ -30,6 +30,8 @@ AVAILABLE_SHARE = 0.9  # without --max-memory, CUDD may use this share of the me
 
 @dataclass(frozen=True, slots=True)
 class Limits:
+    """The bounds of one solve: wall-clock seconds and megabytes (None: unbounded)."""
+
     timeout: float | None = None  # wall-clock seconds for the whole solve
     max_memory: int | None = None  # MB for the whole process (CUDD's tables and the explicit strategy)
 
