@@ -38,6 +38,8 @@ class Relation:
 
 @dataclass(frozen=True, slots=True)
 class Encoding:
+    """A spec as BDDs: its variables, initial conditions, partitioned safety relations and goals."""
+
     bdd: BDD
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]

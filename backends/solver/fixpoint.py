@@ -34,12 +34,16 @@ class GoalIterates:
 
 @dataclass(frozen=True, slots=True)
 class Statistics:
+    """How much work the fixpoint did."""
+
     z_iterations: int = 0
     cpre_calls: int = 0
 
 
 @dataclass(frozen=True, slots=True)
 class Fixpoint:
+    """The winning region Z and, per goal, the iterates a strategy is read from."""
+
     z: Function
     goals: tuple[GoalIterates, ...]
     statistics: Statistics = field(default_factory=Statistics)
