@@ -9,9 +9,9 @@ verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the
 realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
 says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
 default when stderr is a terminal) shows a status line once the solve takes more than 2 s.
-`--portfolio` (the default with two cores or more, unless `--declared-order` or `--no-reorder` chose a
-configuration) races the support order and the declared order in two processes
-(`backends.solver.portfolio`); the first verdict wins and the output is the same. Exit
+`--portfolio` (off by default: measured slower than one process once x and x' were grouped; docs/solver.md)
+races the support order and the declared order in two processes (`backends.solver.portfolio`); the
+first verdict wins and the output is the same. Exit
 code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
 
@@ -74,7 +74,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         action=argparse.BooleanOptionalAction,
         default=None,
         help="race the support order and the declared order in two processes; the first verdict wins"
-        " (default: on with two cores or more, off with --declared-order or --no-reorder; docs/solver.md)",
+        " (default: off; needs two cores; docs/solver.md)",
     )
     add_limit_options(parser)
     parser.add_argument(
@@ -391,10 +391,15 @@ def synthesize(
 
 
 def portfolio_default() -> bool:
-    """Return whether a solve races two configurations unless told (fork exists, two cores or more)."""
-    from backends.solver.portfolio import available
+    """Return whether a solve races two configurations unless told: no.
 
-    return available()
+    Measured at 20:00-20:10 UTC on 2026-12-17, quiet 2-core machine, once the support order grouped x
+    with x' (b35fd00): the race was slower in wall time than one process on every large bench file but
+    one (moving_obstacle 24x24_8 7.3 against 6.1 s, 32x32 16.7 against 14.1 s, cinderella 14x6 2.5
+    against 2.1 s; cinderella n6c1 7.0 against 7.9 s), the second process's CUDD work slowing the first
+    through the shared caches and memory bus (docs/solver.md, "Portfolio (session 5)").
+    """
+    return False
 
 
 def synthesize_to(
