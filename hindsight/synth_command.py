@@ -393,10 +393,10 @@ def synthesize(
 def portfolio_default() -> bool:
     """Return whether a solve races two configurations unless told: no.
 
-    Measured at 20:00-20:10 UTC on 2026-12-17, quiet 2-core machine, once the support order grouped x
-    with x' (b35fd00): the race was slower in wall time than one process on every large bench file but
-    one (moving_obstacle 24x24_8 7.3 against 6.1 s, 32x32 16.7 against 14.1 s, cinderella 14x6 2.5
-    against 2.1 s; cinderella n6c1 7.0 against 7.9 s), the second process's CUDD work slowing the first
+    Measured at 20:19-20:23 UTC on 2026-12-17, quiet 2-core machine, once the support order grouped x
+    with x' (b35fd00): the race was slower in wall time than one process on 7 of the 8 large bench
+    files (moving_obstacle 16x16 0.88 against 0.57 s, cinderella 14x6 2.2 against 1.7 s, geometric mean
+    of the ratios to slugs 0.296 against 0.271), the second process's CUDD work slowing the first
     through the shared caches and memory bus (docs/solver.md, "Portfolio (session 5)").
     """
     return False
