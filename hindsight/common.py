@@ -118,6 +118,17 @@ _STAGE = re.compile(r"\.(?P<pid>[0-9]+)-[^.]+\.tmp")
 
 
 @contextmanager
+def closing_status(status: object) -> Iterator[None]:
+    """Run a solve showing `status` (a status line, or None), and close it when the solve ends, however."""
+    try:
+        yield
+    finally:
+        close = getattr(status, "close", None)
+        if close is not None:
+            close()
+
+
+@contextmanager
 def staging(output: Path) -> Iterator[Path]:
     """Yield a temporary directory next to `output`; its files move into place only if the block succeeds.
 

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
-from hindsight.common import staging
+from hindsight.common import closing_status, staging
 
 if TYPE_CHECKING:
     from backends.solver.limits import Limits, ProgressCallback
@@ -46,16 +46,13 @@ def synthesize_symbolic(
     from backends.verifier.symbolic import verify_symbolic
 
     try:
-        strategy, _ = solve_symbolic(
-            spec, reorder=reorder, static_order=static_order, limits=limits, progress=progress
-        )
+        with closing_status(progress):
+            strategy, _ = solve_symbolic(
+                spec, reorder=reorder, static_order=static_order, limits=limits, progress=progress
+            )
     except LimitExceeded as stopped:
-        if progress is not None and hasattr(progress, "close"):
-            progress.close()
         print(f"hindsight synth: {stopped}", file=sys.stderr)
         return LIMIT
-    if progress is not None and hasattr(progress, "close"):
-        progress.close()
     if strategy is None:
         return None
     verdict = verify_symbolic(strategy, spec)

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
 from compiler import gr1
-from hindsight.common import add_root_option
+from hindsight.common import add_root_option, closing_status
 
 if TYPE_CHECKING:
     from backends.solver.limits import Limits, ProgressCallback
@@ -321,23 +321,20 @@ def synthesize(
     strategy = not only_realizability and out_dir is not None
     order = {"portfolio": True} if portfolio else {"static_order": static_order}
     try:
-        result = synthesize_verified(
-            spec,
-            strategy=strategy,
-            explain=explain,
-            reorder=reorder,
-            source_path=source_path,
-            limits=limits,
-            progress=progress,
-            **order,
-        )
+        with closing_status(progress):
+            result = synthesize_verified(
+                spec,
+                strategy=strategy,
+                explain=explain,
+                reorder=reorder,
+                source_path=source_path,
+                limits=limits,
+                progress=progress,
+                **order,
+            )
     except LimitExceeded as stopped:
-        if progress is not None and hasattr(progress, "close"):
-            progress.close()
         print(f"hindsight synth: {stopped}", file=sys.stderr)
         return LIMIT
-    if progress is not None and hasattr(progress, "close"):
-        progress.close()
     if isinstance(result, Unrealized):
         print("unrealizable", file=out)
         if counter_strategy is not None:
