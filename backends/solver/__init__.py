@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, assert_never
 
 from backends.solver.encoding import Function, encode_spec
 from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch
+from backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch, watched
 from compiler import gr1
 
 if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-up
@@ -71,10 +71,10 @@ def solve(
 
     Raises `LimitExceeded` (and only that) when `limits` stop the solve; `progress` sees each step.
     """
-    watch = Watch(limits, progress)
-    limit: LimitExceeded
-    try:
-        return _solve(
+    return watched(
+        limits,
+        progress,
+        lambda watch: _solve(
             spec,
             watch,
             strategy=strategy,
@@ -82,17 +82,8 @@ def solve(
             static_order=static_order,
             recycle=recycle,
             early_exit=early_exit,
-        )
-    except (ValueError, RuntimeError, MemoryError, LimitExceeded) as error:
-        stopped = watch.stopped(error)  # CUDD gave up an operation at a limit: dd raised on its NULL
-        if stopped is None:
-            raise
-        limit = stopped
-    finally:
-        watch.detach()
-    # raised out here, without the frames that hold the solve's BDDs: they are freed now, before the
-    # manager (dd asserts that no node is referenced when a manager goes away)
-    raise limit.with_traceback(None) from None
+        ),
+    )
 
 
 def _solve(

@@ -19,7 +19,7 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 from backends.solver import capi
 
@@ -183,6 +183,31 @@ class Watch:
         if self.callback is None and self.deadline is None:
             return self.snapshot.live_nodes
         return self._live_nodes()
+
+
+T = TypeVar("T")
+
+
+def watched(limits: Limits | None, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
+    """Run a solve's `body` under a `Watch` of `limits` and `progress`; return what it returns.
+
+    Raises `LimitExceeded` (and only that of the limits) when a limit stops it, including when CUDD gave
+    up an operation at one (dd raises on its NULL, which `Watch.stopped` tells from other errors).
+    """
+    watch = Watch(limits, progress)
+    limit: LimitExceeded
+    try:
+        return body(watch)
+    except (ValueError, RuntimeError, MemoryError, LimitExceeded) as error:
+        stopped = watch.stopped(error)
+        if stopped is None:
+            raise
+        limit = stopped
+    finally:
+        watch.detach()
+    # raised out here, without the frames that hold the solve's BDDs: they are freed now, before the
+    # manager (dd asserts that no node is referenced when a manager goes away)
+    raise limit.with_traceback(None) from None
 
 
 def resident_bytes() -> int:

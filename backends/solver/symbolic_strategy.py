@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 from backends.solver.encoding import BDD, Encoding, Function, encode_spec, primed
 from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from backends.solver.limits import LimitExceeded, Limits, ProgressCallback, Watch
+from backends.solver.limits import Limits, ProgressCallback, Watch, watched
 from backends.solver.strategy import prefer, prefer_zero
 from backends.symbolic_json import FALSE_NODE, TRUE_NODE, SymbolicStrategy
 from compiler import gr1
@@ -281,18 +281,11 @@ def solve_symbolic(
 
     Raises `LimitExceeded` (and only that) when `limits` stop the solve, as `backends.solver.solve`.
     """
-    watch = Watch(limits, progress)
-    limit: LimitExceeded
-    try:
-        return _solve_symbolic(spec, watch, reorder=reorder, static_order=static_order)
-    except (ValueError, RuntimeError, MemoryError, LimitExceeded) as error:
-        stopped = watch.stopped(error)
-        if stopped is None:
-            raise
-        limit = stopped
-    finally:
-        watch.detach()
-    raise limit.with_traceback(None) from None
+    return watched(
+        limits,
+        progress,
+        lambda watch: _solve_symbolic(spec, watch, reorder=reorder, static_order=static_order),
+    )
 
 
 def _solve_symbolic(
