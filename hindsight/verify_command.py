@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 from backends.automaton import Automaton
@@ -79,12 +80,9 @@ def run(args: argparse.Namespace) -> int:
             f" {verdict.transitions} transitions satisfy {spec.name or args.spec} ({semantics} semantics)"
         )
         return OK
-    for problem in verdict.problems[: args.max_problems]:
-        print(problem)
-    hidden = len(verdict.problems) - args.max_problems
-    more = f" ({hidden} not shown)" if hidden > 0 else ""
-    print(f"{len(verdict.problems)} problems{more}: the automaton does not realize {spec.name or args.spec}")
-    return PROBLEMS
+    return _report_problems(
+        verdict.problems, args.max_problems, f"the automaton does not realize {spec.name or args.spec}"
+    )
 
 
 def _is_symbolic(path: Path) -> bool:
@@ -120,11 +118,18 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
             f" transitions from them satisfy {spec.name or args.spec} ({semantics} semantics)"
         )
         return OK
-    for problem in verdict.problems[: args.max_problems]:
+    return _report_problems(
+        verdict.problems, args.max_problems, f"the strategy does not realize {spec.name or args.spec}"
+    )
+
+
+def _report_problems(problems: Sequence[object], shown: int, what: str) -> int:
+    """Print the first `shown` problems and their count, saying `what` they mean; return PROBLEMS."""
+    for problem in problems[:shown]:
         print(problem)
-    hidden = len(verdict.problems) - args.max_problems
+    hidden = len(problems) - shown
     more = f" ({hidden} not shown)" if hidden > 0 else ""
-    print(f"{len(verdict.problems)} problems{more}: the strategy does not realize {spec.name or args.spec}")
+    print(f"{len(problems)} problems{more}: {what}")
     return PROBLEMS
 
 
