@@ -1,19 +1,30 @@
-# Hindsight: `make compile SPEC=specs/x.spec` and `make test` on a fresh machine with Python >= 3.11.
+# Hindsight: `make compile SPEC=specs/firefighting.spec` and `make test` on a fresh machine with Python >= 3.11.
+# Every version comes from uv.lock (docs/decisions/0001-one-lock-with-uv.md): pip installs the locked
+# uv, hash-checked, into .venv-uv; uv then makes .venv hold exactly what the lock says.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
+UVENV  := .venv-uv
+UV     := $(UVENV)/bin/uv
 READY  := $(VENV)/.ready
 SPEC   ?= specs/firefighting.spec
 NAME    = $(basename $(notdir $(SPEC)))
 SCENARIO ?= specs/search_and_rescue.scenario.yaml
+export UV_PROJECT_ENVIRONMENT := $(VENV)
+export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: compile run test golden fuzz bench lint format clean
+.PHONY: compile run test test-all golden fuzz bench lint format lock upgrade wheel nox clean
 
-# The virtualenv is created and filled only when it is missing.
-$(READY):
-	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e '.[test]'
+$(UV): uv.lock
+	$(PYTHON) -m venv --clear $(UVENV)
+	$(PYTHON) tools/uvlock.py uv-requirement > $(UVENV)/uv-requirement.txt
+	$(UVENV)/bin/python -m pip install -q --disable-pip-version-check --require-hashes \
+		-r $(UVENV)/uv-requirement.txt
+	touch $(UV)
+
+# --locked: refuse to install when pyproject.toml and uv.lock disagree (`make lock` settles it).
+$(READY): $(UV) uv.lock pyproject.toml
+	$(UV) sync --locked --python $(PYTHON) --quiet
 	touch $(READY)
 
 compile: $(READY)
@@ -23,10 +34,11 @@ run: $(READY)
 	$(BIN)/hindsight run $(SCENARIO)
 
 test: $(READY)
+	$(UV) lock --check --quiet
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n auto
 
 golden: $(READY)
 	$(BIN)/python -m tests.golden_update
@@ -45,5 +57,20 @@ lint: $(READY)
 format: $(READY)
 	$(BIN)/ruff format .
 
+# uv.lock follows pyproject.toml, keeping every pin it can; `make upgrade` takes the newest allowed.
+lock: $(UV)
+	$(UV) lock
+
+upgrade: $(UV)
+	$(UV) lock --upgrade
+
+wheel: $(READY)
+	rm -rf dist
+	$(BIN)/python -m build --wheel --outdir dist --installer uv .
+
+# The suite on each supported Python (3.11, 3.12, 3.13), each in its own locked virtualenv.
+nox: $(READY)
+	$(BIN)/nox
+
 clean:
-	rm -rf build
+	rm -rf build dist

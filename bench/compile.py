@@ -19,10 +19,10 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from backends import TARGETS  # noqa: E402 - after making the repository importable
-from compiler.diagnostics import CompileError, Diagnostics, render_all  # noqa: E402
-from compiler.pipeline import PASSES, Stage, Validated, compile_source  # noqa: E402
-from compiler.source import Source  # noqa: E402
+from hindsight.backends import TARGETS  # noqa: E402 - after making the repository importable
+from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all  # noqa: E402
+from hindsight.compiler.pipeline import PASSES, Stage, Validated, compile_source  # noqa: E402
+from hindsight.compiler.source import Source  # noqa: E402
 
 ROWS, COLUMNS = 5, 10
 SENSORS = tuple(f"sensor{i}" for i in range(6))

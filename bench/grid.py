@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import math
 
-from compiler import gr1
-from compiler.gr1 import And, Conjunct, Implies, Next, Not, Or, Provenance, Var, Variable
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import And, Conjunct, Implies, Next, Not, Or, Provenance, Var, Variable
 
 Cell = tuple[int, int]
 

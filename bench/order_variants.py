@@ -54,9 +54,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--first", default="4004", help="live nodes, or xFACTOR of the encoding's")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from backends.slugsin import read_slugsin
-    from backends.solver import capi, encoding, solve
     from bench.grid import grid_spec
+    from hindsight.backends.slugsin import read_slugsin
+    from hindsight.backends.solver import capi, encoding, solve
 
     if args.case.startswith("grid:"):
         _, n, k = args.case.split(":")
@@ -97,7 +97,7 @@ def main(argv: list[str] | None = None) -> int:
         nodes = int(float(first[1:]) * len(bdd)) if first.startswith("x") else int(first)
         lib.Cudd_SetNextReordering(manager, max(nodes, capi.FIRST_REORDERING))
 
-    import backends.solver as solver_package
+    import hindsight.backends.solver as solver_package
 
     solver_package.encode_spec = encode  # type: ignore[attr-defined]
     capi.enable_reordering = enable

@@ -54,7 +54,7 @@ def load_case(case: str) -> Any:
 
         n, goals = rest.split(":")
         return grid_spec(int(n), int(goals), "standard")
-    from backends.slugsin import read_slugsin
+    from hindsight.backends.slugsin import read_slugsin
 
     path = SLUGS / rest
     return read_slugsin(path.read_text(), str(path))
@@ -86,7 +86,7 @@ def measure(tool: str, mode: str, case: str) -> dict[str, Any]:
     """Solve one case with one tool in this process; return the verdict, CPU seconds and details."""
     spec = load_case(case)
     if tool == "ours":
-        from backends.solver import Realizable, solve
+        from hindsight.backends.solver import Realizable, solve
 
         started, wall = time.process_time(), time.perf_counter()
         with perf_window():
@@ -120,8 +120,8 @@ def solve_with_omega(spec: Any) -> bool | None:
     from omega.games import gr1 as omega_gr1
     from omega.symbolic import temporal
 
-    from backends.solver.encoding import primed, translate
-    from compiler import gr1
+    from hindsight.backends.solver.encoding import primed, translate
+    from hindsight.compiler import gr1
 
     if any(any(primed for _, primed in gr1.atoms(c.formula)) for c in spec.env_liveness + spec.sys_liveness):
         return None  # omega's goals are state predicates

@@ -40,13 +40,13 @@ FILES = (
 def child(path: Path) -> dict[str, Any]:
     """Measure one file in this process."""
     sys.path.insert(0, str(ROOT))
-    from backends.slugsin import read_slugsin
-    from backends.solver import describe_goals
-    from backends.solver.encoding import encode_spec
-    from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-    from backends.solver.symbolic_strategy import _goal_names, export, symbolic_roots
-    from backends.symbolic_json import emit_symbolic_json, read_symbolic_json
-    from backends.verifier.symbolic import verify_symbolic
+    from hindsight.backends.slugsin import read_slugsin
+    from hindsight.backends.solver import describe_goals
+    from hindsight.backends.solver.encoding import encode_spec
+    from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
+    from hindsight.backends.solver.symbolic_strategy import _goal_names, export, symbolic_roots
+    from hindsight.backends.symbolic_json import emit_symbolic_json, read_symbolic_json
+    from hindsight.backends.verifier.symbolic import verify_symbolic
 
     spec = read_slugsin(path.read_text(encoding="utf-8"), str(path))
     clock = time.process_time

@@ -11,12 +11,12 @@ from __future__ import annotations
 
 from typing import Any, assert_never
 
-from compiler import files, gr1
-from compiler.diagnostics import Diagnostics
-from compiler.ltlmop.project import compile_project, is_ltlmop_spec, translate_project
-from compiler.pipeline import Compilation
-from compiler.recheck import recheck_passes, validate_stage
-from compiler.source import Source
+from hindsight.compiler import files, gr1
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec, translate_project
+from hindsight.compiler.pipeline import Compilation
+from hindsight.compiler.recheck import recheck_passes, validate_stage
+from hindsight.compiler.source import Source
 
 
 def check_compilation(source: Source, compilation: Compilation) -> list[str]:
@@ -56,7 +56,7 @@ def check_project(source: Source, compilation: Compilation) -> list[str]:
 
 def check_gr1_text(spec: gr1.Spec) -> list[str]:
     """Emit the spec as GR(1) text and read it back: every field must come back equal."""
-    from backends.gr1_text import emit_gr1, read_gr1
+    from hindsight.backends.gr1_text import emit_gr1, read_gr1
 
     text = emit_gr1(spec)
     try:
@@ -72,7 +72,7 @@ def check_gr1_text(spec: gr1.Spec) -> list[str]:
 
 def check_slugsin(spec: gr1.Spec) -> list[str]:
     """Emit the spec as slugsin and read it back: same variables, equivalent conjuncts part by part."""
-    from backends.slugsin import emit_slugsin, read_slugsin
+    from hindsight.backends.slugsin import emit_slugsin, read_slugsin
 
     try:
         again = read_slugsin(emit_slugsin(spec), f"{spec.name}.slugsin")

@@ -23,7 +23,7 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import Any, NamedTuple, TextIO
 
-from compiler.deferred_imports import deferring
+from hindsight.compiler.deferred_imports import deferring
 
 # Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up (session 5)"): inspect
 # (with ast, dis and tokenize), which dataclasses imports to write a signature into the docstring of a
@@ -37,8 +37,8 @@ with deferring(STARTUP_DEFERRED):
     import logging
 
     import hindsight
-    from compiler.files import root_given
     from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
+    from hindsight.compiler.files import root_given
 
 __all__ = ["COMMANDS", "INTERNAL", "OK", "SPEC_ERROR", "USAGE", "Command", "build_parser", "main"]
 
@@ -58,7 +58,9 @@ COMMANDS = (
     Command("synth", "hindsight.synth_command", "synthesize a controller (automaton .json .dot .aut)"),
     Command("verify", "hindsight.verify_command", "check a synthesized automaton against its spec"),
     Command("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
-    Command("studio", "studio.command", "write, check, solve, simulate and play missions in the browser"),
+    Command(
+        "studio", "hindsight.studio.command", "write, check, solve, simulate and play missions in the browser"
+    ),
     Command("import-ltlmop", "hindsight.import_ltlmop_command", "an LTLMoP project as our mission and map"),
     Command("export-ltlmop", "hindsight.export_ltlmop_command", "write a mission as an LTLMoP project"),
 )

@@ -21,10 +21,10 @@ from typing import TYPE_CHECKING, TextIO
 
 if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile; the
     # diagnostics and the staging helpers (tempfile, shutil) only where they are used (start-up)
-    from compiler import files
-    from compiler.diagnostics import Diagnostic
-    from compiler.pipeline import Compilation
-    from compiler.source import Source
+    from hindsight.compiler import files
+    from hindsight.compiler.diagnostics import Diagnostic
+    from hindsight.compiler.pipeline import Compilation
+    from hindsight.compiler.source import Source
 
 OK, SPEC_ERROR, USAGE, INTERNAL = 0, 1, 2, 3
 PIPE_CLOSED = 128 + 13  # what a shell reports for a program ended by SIGPIPE
@@ -42,7 +42,7 @@ class Failure(Exception):
 
 def read_text(path: Path, what: str) -> str:
     """Read a UTF-8 text file within the size cap, or fail with `cannot read WHAT 'PATH': why` (exit 1)."""
-    from compiler import files
+    from hindsight.compiler import files
 
     try:
         return files.read_text(path, limits_of_environment())
@@ -56,7 +56,7 @@ def read_text(path: Path, what: str) -> str:
 
 def limits_of_environment() -> files.ReadLimits:
     """The reading limits in force (compiler/files.py), or fail on a malformed HINDSIGHT_MAX_FILE_MB."""
-    from compiler import files
+    from hindsight.compiler import files
 
     try:
         return files.limits_from_environment()
@@ -75,16 +75,16 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
 
 def read_spec(path: str) -> Source:
     """Read a spec file, or fail with a one-line message."""
-    from compiler.source import Source
+    from hindsight.compiler.source import Source
 
     return Source(path, read_text(Path(path), "spec"))
 
 
 def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
     """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
-    from compiler.diagnostics import CompileError, render_all
-    from compiler.ltlmop.project import compile_project, is_ltlmop_spec
-    from compiler.pipeline import compile_source
+    from hindsight.compiler.diagnostics import CompileError, render_all
+    from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
+    from hindsight.compiler.pipeline import compile_source
 
     # An LTLMoP project (issue 10) is compiled as it is: translated by compiler/ltlmop, then the pipeline.
     compile_ = compile_project if is_ltlmop_spec(source.text) else compile_source
@@ -105,7 +105,7 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
 def report(diagnostics: Sequence[Diagnostic], stream: TextIO) -> None:
     """Write rendered diagnostics (warnings of a successful run) to a stream."""
     if diagnostics:
-        from compiler.diagnostics import render_all
+        from hindsight.compiler.diagnostics import render_all
 
         stream.write(render_all(diagnostics))
 

@@ -28,7 +28,7 @@ from hindsight.common import (
 
 def targets() -> dict[str, tuple[Callable[..., str], str]]:
     """Return the backend table: target name -> (emitter, file suffix)."""
-    from backends import TARGETS
+    from hindsight.backends import TARGETS
 
     return dict(TARGETS)
 
@@ -73,7 +73,7 @@ def _target_list(text: str) -> tuple[str, ...]:
 
 def _pass_name(text: str) -> str:
     """Accept a pass name of the pipeline."""
-    from compiler.pipeline import PASS_NAMES
+    from hindsight.compiler.pipeline import PASS_NAMES
 
     if text not in PASS_NAMES:
         raise argparse.ArgumentTypeError(f"invalid choice: '{text}' (choose from {', '.join(PASS_NAMES)})")

@@ -22,7 +22,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Print the explanation report of a spec (text, or JSON with --json)."""
-    from backends import TARGETS
+    from hindsight.backends import TARGETS
 
     compilation = compile_or_fail(read_spec(args.spec))
     emit, _ = TARGETS["explain-json" if args.json else "explain"]

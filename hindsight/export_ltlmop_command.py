@@ -26,8 +26,8 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Export a mission; write the project's two files atomically into DIR."""
-    from compiler.ltlmop.exporter import export_mission
-    from compiler.ltlmop.units import DEFAULT_SCALE, scale_problem
+    from hindsight.compiler.ltlmop.exporter import export_mission
+    from hindsight.compiler.ltlmop.units import DEFAULT_SCALE, scale_problem
 
     scale = DEFAULT_SCALE if args.scale is None else args.scale
     problem = scale_problem(scale)

@@ -31,11 +31,11 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Import a project; write the mission, the map and the report atomically into DIR."""
-    from compiler.diagnostics import Diagnostics, render_all
-    from compiler.files import read_referenced
-    from compiler.ltlmop.importer import import_project
-    from compiler.ltlmop.project import imported_files, is_ltlmop_spec, map_file_name
-    from compiler.ltlmop.units import scale_problem
+    from hindsight.compiler.diagnostics import Diagnostics, render_all
+    from hindsight.compiler.files import read_referenced
+    from hindsight.compiler.ltlmop.importer import import_project
+    from hindsight.compiler.ltlmop.project import imported_files, is_ltlmop_spec, map_file_name
+    from hindsight.compiler.ltlmop.units import scale_problem
 
     problem = None if args.scale is None else scale_problem(args.scale)
     if problem is not None:
@@ -60,9 +60,9 @@ def run(args: argparse.Namespace) -> int:
     output = Path(args.output) if args.output is not None else Path("build") / stem
     files = imported_files(imported, stem)
     if imported.formulas is not None:  # raw LTL: no sentences to write, so the GR(1) it compiles to
-        from backends.gr1_text import emit_gr1
-        from compiler.diagnostics import CompileError
-        from compiler.ltlmop.project import compile_project
+        from hindsight.backends.gr1_text import emit_gr1
+        from hindsight.compiler.diagnostics import CompileError
+        from hindsight.compiler.ltlmop.project import compile_project
 
         try:  # its warnings are the import's, printed above
             files[f"{stem}.gr1"] = emit_gr1(compile_project(source, scale=args.scale).spec)

@@ -19,16 +19,16 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from compiler import gr1
 from hindsight.common import add_root_option
+from hindsight.compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
-    from backends.automaton import Automaton
-    from backends.solver.limits import Limits
-    from compiler.pipeline import Compilation
-    from runtime.resynthesizer import Resynthesizer
-    from runtime.run import Trace
-    from runtime.scenario import Scenario
+    from hindsight.backends.automaton import Automaton
+    from hindsight.backends.solver.limits import Limits
+    from hindsight.compiler.pipeline import Compilation
+    from hindsight.runtime.resynthesizer import Resynthesizer
+    from hindsight.runtime.run import Trace
+    from hindsight.runtime.scenario import Scenario
 
 OK, STOPPED, USAGE = 0, 1, 2
 
@@ -60,10 +60,10 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight run` on parsed arguments; return the exit code."""
-    from compiler.diagnostics import CompileError
     from hindsight.common import report, staging
+    from hindsight.compiler.diagnostics import CompileError
+    from hindsight.runtime.prepare import open_scenario
     from hindsight.synth_command import limits_of
-    from runtime.prepare import open_scenario
 
     path = Path(args.scenario)
     name = path.name.removesuffix(".yaml").removesuffix(".scenario")
@@ -110,8 +110,8 @@ def _given(args: argparse.Namespace, scenario: Scenario) -> Automaton | int:
 
 def _synthesized(scenario: Scenario, name: str, args: argparse.Namespace) -> Automaton | int:
     """Solve the mission and verify its automaton; an exit code (and the explanation) when unrealizable."""
-    from backends.solver import LimitExceeded
-    from backends.synthesis import Unrealized, synthesize_verified
+    from hindsight.backends.solver import LimitExceeded
+    from hindsight.backends.synthesis import Unrealized, synthesize_verified
     from hindsight.synth_command import LIMIT, limits_of
 
     try:
@@ -145,12 +145,12 @@ def simulate(
     """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code.
 
     `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
-    from backends.automaton_json import emit_automaton_json
-    from backends.gr1_text import emit_gr1
-    from runtime.picture import draw_run, picture_to_json
-    from runtime.resynthesizer import Resynthesizer
-    from runtime.run import run as run_scenario
-    from runtime.run import trace_to_json
+    from hindsight.backends.automaton_json import emit_automaton_json
+    from hindsight.backends.gr1_text import emit_gr1
+    from hindsight.runtime.picture import draw_run, picture_to_json
+    from hindsight.runtime.resynthesizer import Resynthesizer
+    from hindsight.runtime.run import run as run_scenario
+    from hindsight.runtime.run import trace_to_json
 
     compilation = scenario.compilation
     spec = compilation.spec
@@ -186,7 +186,7 @@ def simulate(
         )
         (directory / f"{name}.picture.json").write_text(picture_to_json(drawn), encoding="utf-8")
     if html:  # the Studio's replay as one file (studio/export.py)
-        from studio.export import replay_html
+        from hindsight.studio.export import replay_html
 
         (directory / f"{name}.html").write_text(
             replay_html(scenario, trace, hook.steps, name, automaton), encoding="utf-8"
@@ -197,7 +197,7 @@ def simulate(
 
 def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
     """Verify a given automaton against the scenario's mission; print its problems when it fails."""
-    from backends.verifier.verify import verify
+    from hindsight.backends.verifier.verify import verify
 
     verdict = verify(automaton, scenario.compilation.spec)
     if verdict.ok:
@@ -234,7 +234,7 @@ def _summarize(
             print(f"    {number}. {goal}", file=out)
     if violations:
         print(f"  {violations} environment-assumption violations (see the trace)", file=out)
-    from runtime.progress import goals_met
+    from hindsight.runtime.progress import goals_met
 
     done = [s for s in hook.steps if s.compilation and s.automaton]
     specs = [compilation.spec, *(s.compilation.spec for s in done if s.compilation)]

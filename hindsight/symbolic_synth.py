@@ -13,11 +13,11 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from compiler import gr1
 from hindsight.common import closing_status, staging
+from hindsight.compiler import gr1
 
 if TYPE_CHECKING:
-    from backends.solver.limits import Limits, ProgressCallback
+    from hindsight.backends.solver.limits import Limits, ProgressCallback
 
 REALIZABLE, LIMIT = 0, 4
 SUFFIX = ".symbolic.json"
@@ -38,12 +38,12 @@ def synthesize_symbolic(
     Returns None, having printed and written nothing, when the spec is unrealizable. Past a limit: one
     line on stderr, nothing written, exit code 4 (as `synth_command.synthesize`).
     """
-    from backends.explain import GENERATOR
-    from backends.solver.limits import LimitExceeded
-    from backends.solver.symbolic_strategy import solve_symbolic
-    from backends.symbolic_json import emit_symbolic_json
-    from backends.synthesis import VerificationError
-    from backends.verifier.symbolic import verify_symbolic
+    from hindsight.backends.explain import GENERATOR
+    from hindsight.backends.solver.limits import LimitExceeded
+    from hindsight.backends.solver.symbolic_strategy import solve_symbolic
+    from hindsight.backends.symbolic_json import emit_symbolic_json
+    from hindsight.backends.synthesis import VerificationError
+    from hindsight.backends.verifier.symbolic import verify_symbolic
 
     try:
         with closing_status(progress):

@@ -24,11 +24,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from compiler import gr1
 from hindsight.common import add_root_option, closing_status
+from hindsight.compiler import gr1
 
 if TYPE_CHECKING:
-    from backends.solver.limits import Limits, ProgressCallback
+    from hindsight.backends.solver.limits import Limits, ProgressCallback
 
 REALIZABLE, UNREALIZABLE, USAGE, LIMIT = 0, 1, 2, 4
 # Graphviz's layout time grows steeply with edges and with the automaton's shape: 364 edges took 2.6 s
@@ -122,7 +122,7 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
 
 def limits_of(args: argparse.Namespace) -> Limits | None:
     """Return the solver limits the parsed `--timeout` / `--max-memory` ask for (None: no limit)."""
-    from backends.solver.limits import Limits
+    from hindsight.backends.solver.limits import Limits
 
     timeout, max_memory = getattr(args, "timeout", None), getattr(args, "max_memory", None)
     if timeout is None and max_memory is None:
@@ -145,7 +145,7 @@ def _positive(kind: type[float] | type[int]) -> Callable[[str], float | int]:
 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight synth` on parsed arguments; return the exit code."""
-    from backends.slugsin import SlugsinError, read_slugsin
+    from hindsight.backends.slugsin import SlugsinError, read_slugsin
 
     path = Path(args.file)
     if path.suffix == ".spec":
@@ -153,7 +153,9 @@ def run(args: argparse.Namespace) -> int:
     if path.suffix != ".slugsin":
         print(f"hindsight synth: error: {path}: expected a .slugsin file or a .spec mission", file=sys.stderr)
         return USAGE
-    from compiler import files  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+    from hindsight.compiler import (
+        files,  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+    )
 
     try:
         text = files.read_text(path, files.limits_from_environment())
@@ -191,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _slugsin_semantics(args: argparse.Namespace, text: str, path: Path) -> gr1.Initial | None:
     """The flag's semantics, else the header's (said on stderr), else slugs' standard (None: a conflict)."""
-    from backends.slugsin import declared_semantics
+    from hindsight.backends.slugsin import declared_semantics
 
     flag: gr1.Initial | None = args.semantics
     if args.sys_init_robotics:
@@ -238,7 +240,7 @@ def _synthesize_args(
     show = args.progress if args.progress is not None else sys.stderr.isatty()
     status = None
     if show:
-        from backends.solver.progress import StatusLine
+        from hindsight.backends.solver.progress import StatusLine
 
         status = StatusLine()
     try:
@@ -314,8 +316,8 @@ def synthesize(
     Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
     written, exit code `LIMIT`.
     """
-    from backends.solver.limits import LimitExceeded
-    from backends.synthesis import Unrealized, synthesize_verified
+    from hindsight.backends.solver.limits import LimitExceeded
+    from hindsight.backends.synthesis import Unrealized, synthesize_verified
 
     out = stdout or sys.stdout
     strategy = not only_realizability and out_dir is not None
@@ -338,7 +340,7 @@ def synthesize(
     if isinstance(result, Unrealized):
         print("unrealizable", file=out)
         if counter_strategy is not None:
-            from backends.solver.counterstrategy import write_counter_strategy
+            from hindsight.backends.solver.counterstrategy import write_counter_strategy
 
             write_counter_strategy(spec, counter_strategy)
         if result.explanation is None:
@@ -353,10 +355,10 @@ def synthesize(
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
         return REALIZABLE
-    from backends.automaton_aut import emit_aut
-    from backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
-    from backends.automaton_json import emit_automaton_json, emit_slugs_json
-    from backends.solver.diagnosis import check_assumptions
+    from hindsight.backends.automaton_aut import emit_aut
+    from hindsight.backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
+    from hindsight.backends.automaton_json import emit_automaton_json, emit_slugs_json
+    from hindsight.backends.solver.diagnosis import check_assumptions
 
     # LTLMoP's "trivial automaton" warning: realizable only because the environment cannot keep its word
     for warning in check_assumptions(spec):

@@ -15,9 +15,9 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from backends.automaton import Automaton
-from compiler import gr1
+from hindsight.backends.automaton import Automaton
 from hindsight.common import add_root_option
+from hindsight.compiler import gr1
 
 OK, PROBLEMS, USAGE = 0, 1, 2
 
@@ -54,7 +54,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight verify` on parsed arguments; return the exit code."""
-    from backends.verifier import verify
+    from hindsight.backends.verifier import verify
 
     try:
         spec = load_spec(Path(args.spec))
@@ -89,16 +89,16 @@ def _is_symbolic(path: Path) -> bool:
     """Whether the file is a symbolic strategy (its header says so; docs/automaton.md)."""
     if path.suffix != ".json":
         return False
-    from backends.symbolic_json import is_symbolic_json
+    from hindsight.backends.symbolic_json import is_symbolic_json
 
     return is_symbolic_json(_read(path))
 
 
 def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
     """Check a symbolic strategy (`synth --symbolic`) with the independent symbolic checker."""
-    from backends.automaton_json import AutomatonFormatError
-    from backends.symbolic_json import read_symbolic_json
-    from backends.verifier.symbolic import verify_symbolic
+    from hindsight.backends.automaton_json import AutomatonFormatError
+    from hindsight.backends.symbolic_json import read_symbolic_json
+    from hindsight.backends.verifier.symbolic import verify_symbolic
 
     path = Path(args.automaton)
     text = _read(path)
@@ -140,16 +140,16 @@ def load_spec(path: Path) -> gr1.Spec:
     text = _read(path)
     match path.suffix:
         case ".slugsin":
-            from backends.slugsin import SlugsinError, read_slugsin
+            from hindsight.backends.slugsin import SlugsinError, read_slugsin
 
             try:
                 return read_slugsin(text, str(path))
             except SlugsinError as error:  # rendered with the file's line, as `synth` prints it
                 raise RenderedError(str(error)) from None
         case ".spec":
-            from compiler.diagnostics import CompileError, render_all
-            from compiler.pipeline import compile_source
-            from compiler.source import Source
+            from hindsight.compiler.diagnostics import CompileError, render_all
+            from hindsight.compiler.pipeline import compile_source
+            from hindsight.compiler.source import Source
 
             try:
                 return compile_source(Source(str(path), text)).spec
@@ -168,8 +168,8 @@ def load_automaton(path: Path, spec: gr1.Spec, *, slugs: bool) -> Automaton:
     marks no initial states; as LTLMoP's executor, every state whose values satisfy both initial
     conditions counts as one.
     """
-    from backends.automaton_aut import read_aut
-    from backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
+    from hindsight.backends.automaton_aut import read_aut
+    from hindsight.backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
 
     text = _read(path)
     try:
@@ -190,7 +190,9 @@ def _satisfies_init(automaton: Automaton, values: tuple[bool, ...], spec: gr1.Sp
 
 
 def _read(path: Path) -> str:
-    from compiler import files  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+    from hindsight.compiler import (
+        files,  # a device, a FIFO, a huge file or a binary one: refused (FileProblem)
+    )
 
     try:
         return files.read_text(path, files.limits_from_environment())

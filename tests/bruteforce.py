@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from itertools import product
 from typing import assert_never
 
-from backends.automaton import Automaton, State
-from compiler import gr1
+from hindsight.backends.automaton import Automaton, State
+from hindsight.compiler import gr1
 
 Valuation = tuple[bool, ...]  # inputs then outputs, in declaration order
 

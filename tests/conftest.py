@@ -19,11 +19,11 @@ from typing import Any
 
 import pytest
 
-import backends.solver
-from backends.solver.counterstrategy import extract_counter_strategy
-from backends.verifier.counter import verify_counter
-from backends.verifier.verify import verify
-from compiler import gr1
+from hindsight import backends
+from hindsight.backends.solver.counterstrategy import extract_counter_strategy
+from hindsight.backends.verifier.counter import verify_counter
+from hindsight.backends.verifier.verify import verify
+from hindsight.compiler import gr1
 
 COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 9: at most 10^5 states)
 # (spec, extractor) pairs whose counter-strategy passed or was too large; a test that swaps the

@@ -27,14 +27,14 @@ from typing import Any, Literal
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from backends.automaton_aut import emit_aut, read_aut
-from backends.automaton_json import AutomatonFormatError, emit_automaton_json, read_automaton_json
-from backends.slugsin import SlugsinError, emit_slugsin, read_slugsin
-from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render_all
-from compiler.ltlmop.importer import import_project
-from compiler.pipeline import compile_source
-from compiler.source import Source
-from runtime.scenario import read_scenario
+from hindsight.backends.automaton_aut import emit_aut, read_aut
+from hindsight.backends.automaton_json import AutomatonFormatError, emit_automaton_json, read_automaton_json
+from hindsight.backends.slugsin import SlugsinError, emit_slugsin, read_slugsin
+from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render_all
+from hindsight.compiler.ltlmop.importer import import_project
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
+from hindsight.runtime.scenario import read_scenario
 from tests.golden_update import REPO, spec_paths
 from tests.test_backend_readers_fuzz import PIECES as SLUGSIN_PIECES
 from tests.test_backend_readers_fuzz import mangle
@@ -86,7 +86,7 @@ LTLMOP = [p for p in LTLMOP if "errors" not in p.parts and p.with_suffix(".regio
 
 def _automaton_texts() -> tuple[list[str], list[tuple[str, tuple[str, ...]]]]:
     """Synthesize two small bundled specs once; return their JSON and .aut texts (with the inputs)."""
-    from backends.synthesis import synthesize_verified
+    from hindsight.backends.synthesis import synthesize_verified
 
     jsons, auts = [], []
     for name in ("specs/firefighting.spec", "specs/table-5.1/type2_at_least_once.spec"):
@@ -129,7 +129,7 @@ def _compile(text: str, files: dict[str, str], path: str) -> Outcome:
         _located(error.diagnostics, "compile")
         return "refused"
     _located(compilation.diagnostics, "compile")
-    from backends import TARGETS
+    from hindsight.backends import TARGETS
 
     for target in TEXT_TARGETS:  # the explain targets solve games: that is the solver's fuzzing, not ours
         TARGETS[target][0](compilation.spec)

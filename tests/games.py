@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from hypothesis import strategies as st
 
-from compiler import gr1
+from hindsight.compiler import gr1
 
 Choose = Callable[[int, int], int]  # choose(low, high): an integer in [low, high]
 

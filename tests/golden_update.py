@@ -24,9 +24,9 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from backends.automaton_dot import RENDERER_ENV
-from compiler.pipeline import PASS_NAMES, compile_file
 from hindsight import cli
+from hindsight.backends.automaton_dot import RENDERER_ENV
+from hindsight.compiler.pipeline import PASS_NAMES, compile_file
 
 REPO = Path(__file__).resolve().parent.parent
 SPECS = REPO / "specs"

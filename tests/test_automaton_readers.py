@@ -14,8 +14,8 @@ from typing import Any
 
 import pytest
 
-from backends.automaton_aut import read_aut
-from backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
+from hindsight.backends.automaton_aut import read_aut
+from hindsight.backends.automaton_json import AutomatonFormatError, read_automaton_json, read_slugs_json
 from hindsight.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent

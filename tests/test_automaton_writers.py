@@ -6,19 +6,30 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton import Automaton
-from backends.automaton_aut import emit_aut, read_aut
-from backends.automaton_dot import can_render, emit_automaton_dot, render_dot
-from backends.automaton_json import (
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.automaton_aut import emit_aut, read_aut
+from hindsight.backends.automaton_dot import can_render, emit_automaton_dot, render_dot
+from hindsight.backends.automaton_json import (
     AutomatonFormatError,
     emit_automaton_json,
     emit_slugs_json,
     read_automaton_json,
     read_slugs_json,
 )
-from backends.solver import Realizable, solve
-from compiler import gr1
-from compiler.gr1 import And, Conjunct, Iff, Next, Not, Provenance, RegionEncoding, Sentence, Var, Variable
+from hindsight.backends.solver import Realizable, solve
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import (
+    And,
+    Conjunct,
+    Iff,
+    Next,
+    Not,
+    Provenance,
+    RegionEncoding,
+    Sentence,
+    Var,
+    Variable,
+)
 
 SENTENCE = Provenance("sentence", sentence=0)
 TINY = gr1.Spec(

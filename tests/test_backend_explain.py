@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import json
 
-from backends.explain import describe_provenance, emit_explain, emit_explain_json, explain, memory_variables
-from compiler import gr1
-from compiler.gr1 import TRUE, Conjunct, Implies, Next, Not, Provenance, Var
+from hindsight.backends.explain import (
+    describe_provenance,
+    emit_explain,
+    emit_explain_json,
+    explain,
+    memory_variables,
+)
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import TRUE, Conjunct, Implies, Next, Not, Provenance, Var
 from tests.test_backend_spec import small_spec
 
 MEMORY = "[memory: m_porch: set on entering porch]"
@@ -230,8 +236,8 @@ If you are sensing low_battery then go to loading_dock
 def compiled(text: str) -> gr1.Spec:
     from pathlib import Path
 
-    from compiler.pipeline import compile_source
-    from compiler.source import Source
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
 
     path = Path(__file__).resolve().parent.parent / "specs" / "explain-example.spec"
     return compile_source(Source(str(path), text)).spec

@@ -8,10 +8,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from backends.gr1_text import ReadError, emit_gr1, escape, parse_formula, read_gr1, unescape
-from backends.slugsin import read_slugsin
-from compiler import gr1
-from compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
+from hindsight.backends.gr1_text import ReadError, emit_gr1, escape, parse_formula, read_gr1, unescape
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
 from tests.test_backend_spec import ROOT, small_spec
 
 MEMORY = (

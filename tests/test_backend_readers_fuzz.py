@@ -6,9 +6,9 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from backends.gr1_text import ReadError, emit_gr1, parse_formula, read_gr1
-from backends.slugsin import SlugsinError, emit_slugsin, read_slugsin
-from compiler import gr1
+from hindsight.backends.gr1_text import ReadError, emit_gr1, parse_formula, read_gr1
+from hindsight.backends.slugsin import SlugsinError, emit_slugsin, read_slugsin
+from hindsight.compiler import gr1
 from tests.test_backend_gr1_text import formulas
 from tests.test_backend_spec import ROOT, small_spec
 

@@ -11,9 +11,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from backends.slugsin import SlugsinError, emit_slugsin, prefix, read_slugsin
-from compiler import gr1
-from compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
+from hindsight.backends.slugsin import SlugsinError, emit_slugsin, prefix, read_slugsin
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
 from tests.test_backend_gr1_text import MEMORY, formulas
 from tests.test_backend_spec import ROOT, small_spec
 
@@ -553,11 +553,11 @@ def test_formula_errors_render_with_code_hint_and_caret() -> None:
 
 def _writers_keep(name: str) -> None:
     """Every writer of Hindsight writes `name` and reads it back (or, for DOT, quotes it whole)."""
-    from backends.automaton import Automaton, State
-    from backends.automaton_aut import emit_aut, read_aut
-    from backends.automaton_dot import emit_automaton_dot
-    from backends.automaton_json import emit_automaton_json, read_automaton_json
-    from backends.gr1_text import emit_gr1, read_gr1
+    from hindsight.backends.automaton import Automaton, State
+    from hindsight.backends.automaton_aut import emit_aut, read_aut
+    from hindsight.backends.automaton_dot import emit_automaton_dot
+    from hindsight.backends.automaton_json import emit_automaton_json, read_automaton_json
+    from hindsight.backends.gr1_text import emit_gr1, read_gr1
 
     spec = read_slugsin(f"[INPUT]\n{name}\n[OUTPUT]\nq\n[SYS_TRANS]\n| ! {name} q'\n", "n.slugsin")
     assert [v.name for v in read_gr1(emit_gr1(spec), "n.gr1").variables] == [name, "q"]

@@ -10,9 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from omega.symbolic import bdd as omega_bdd
 
-from backends.slugsin import prefix, read_slugsin
-from compiler import gr1
-from compiler.gr1 import And, Iff, Implies, Next, Not, Or, Var
+from hindsight.backends.slugsin import prefix, read_slugsin
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import And, Iff, Implies, Next, Not, Or, Var
 from tests.test_backend_gr1_text import formulas
 from tests.test_backend_slugsin import BENCH, one_next
 from tests.test_backend_spec import small_spec

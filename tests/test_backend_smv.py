@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from backends.smv import emit_ltl, emit_smv, infix
-from compiler import gr1
-from compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
+from hindsight.backends.smv import emit_ltl, emit_smv, infix
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import FALSE, TRUE, And, Iff, Implies, Next, Not, Or, Var
 from tests.test_backend_spec import small_spec
 
 SMV = """\

@@ -10,10 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from backends import TARGETS
-from compiler import gr1
-from compiler.gr1 import And, Conjunct, Iff, Implies, Next, Not, Or, Provenance, Var
-from compiler.source import Span
+from hindsight.backends import TARGETS
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import And, Conjunct, Iff, Implies, Next, Not, Or, Provenance, Var
+from hindsight.compiler.source import Span
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -135,7 +135,7 @@ def test_emitters_start_with_a_dateless_generator_header(target: str) -> None:
 def test_every_emitter_gives_the_same_bytes_under_another_hash_seed() -> None:
     program = (
         "from tests.test_backend_spec import small_spec\n"
-        "from backends import TARGETS\n"
+        "from hindsight.backends import TARGETS\n"
         "import sys\n"
         "sys.stdout.write(''.join(TARGETS[t][0](small_spec()) for t in sorted(TARGETS)))\n"
     )
@@ -155,7 +155,7 @@ def test_every_emitter_gives_the_same_bytes_under_another_hash_seed() -> None:
 
 
 def test_backends_package_does_not_load_the_bdd_library() -> None:
-    program = "import sys, backends; print('dd' in sys.modules or 'dd.cudd' in sys.modules)"
+    program = "import sys, hindsight.backends; print('dd' in sys.modules or 'dd.cudd' in sys.modules)"
     result = subprocess.run(
         [sys.executable, "-c", program], cwd=ROOT, capture_output=True, text=True, check=True
     )
@@ -170,9 +170,9 @@ BUNDLED = sorted(
 
 @pytest.mark.parametrize("path", BUNDLED, ids=lambda p: str(p.relative_to(ROOT / "specs")))
 def test_every_bundled_spec_emits_every_target_and_reads_back(path: Path) -> None:
-    from backends.gr1_text import read_gr1
-    from backends.slugsin import read_slugsin
-    from compiler.pipeline import compile_file
+    from hindsight.backends.gr1_text import read_gr1
+    from hindsight.backends.slugsin import read_slugsin
+    from hindsight.compiler.pipeline import compile_file
 
     spec = compile_file(path).spec
     texts = {target: emit(spec) for target, (emit, _) in TARGETS.items()}

@@ -9,9 +9,9 @@ import dd
 import dd.autoref  # its BDD is pure Python: the fallback path
 import pytest
 
-from backends.solver import capi
-from backends.solver.encoding import BDD, encode_spec
 from bench.grid import grid_spec
+from hindsight.backends.solver import capi
+from hindsight.backends.solver.encoding import BDD, encode_spec
 
 CHECKED = dd.__version__ in capi._CHECKED_DD_VERSIONS
 

@@ -15,15 +15,15 @@ from pathlib import Path
 import pytest
 from shapely import Point
 
-from backends.automaton import Automaton
-from backends.synthesis import Verified, synthesize_verified
-from compiler import gr1
-from compiler.diagnostics import Diagnostics
-from compiler.source import Source
-from runtime.prepare import open_scenario, prepare_scenario
-from runtime.resynthesizer import Resynthesizer
-from runtime.run import Event, Refusal, Request, Trace, run
-from runtime.scenario import Scenario
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.synthesis import Verified, synthesize_verified
+from hindsight.compiler import gr1
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.source import Source
+from hindsight.runtime.prepare import open_scenario, prepare_scenario
+from hindsight.runtime.resynthesizer import Resynthesizer
+from hindsight.runtime.run import Event, Refusal, Request, Trace, run
+from hindsight.runtime.scenario import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 CLASSROOM = ROOT / "specs" / "thesis" / "listing2_classroom.scenario.yaml"

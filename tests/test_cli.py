@@ -10,13 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from backends import TARGETS
-from compiler import gr1
-from compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
-from compiler.recheck import validate_stage
-from compiler.source import Source, Span
 from hindsight import cli
+from hindsight.backends import TARGETS
 from hindsight.check import _Equivalence, check_compilation
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
+from hindsight.compiler.recheck import validate_stage
+from hindsight.compiler.source import Source, Span
 from tests.golden_update import REPO, in_repo, solver_installed
 
 SPEC = "specs/firefighting.spec"

@@ -14,21 +14,21 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton_aut import read_aut
-from backends.counter_strategy import (
+from hindsight import cli
+from hindsight.backends.automaton_aut import read_aut
+from hindsight.backends.counter_strategy import (
     CounterFormatError,
     CounterStrategy,
     emit_counter_json,
     emit_counter_slugs,
     read_counter_json,
 )
-from backends.slugsin import read_slugsin
-from backends.solver import Realizable, solve
-from backends.solver.counterstrategy import NotUnrealizable, extract_counter_strategy
-from backends.verifier.counter import verify_counter
-from compiler import gr1
-from compiler.gr1 import Conjunct, Next, Not, Provenance, Var, Variable
-from hindsight import cli
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.solver.counterstrategy import NotUnrealizable, extract_counter_strategy
+from hindsight.backends.verifier.counter import verify_counter
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import Conjunct, Next, Not, Provenance, Var, Variable
 from tests import bruteforce
 from tests.games import seeded_specs
 

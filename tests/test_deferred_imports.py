@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.deferred_imports import deferring, is_deferred
+from hindsight.compiler.deferred_imports import deferring, is_deferred
 
 
 @pytest.fixture

@@ -14,18 +14,37 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from backends.diagnosis_report import diagnosis_json, explain_unrealizable, render_diagnosis_text
-from backends.slugsin import read_slugsin
-from backends.solver import Realizable, Unrealizable, solve
-from backends.solver.counterplay import MAX_STEPS, Playout
-from backends.solver.diagnosis import check_assumptions, classify, diagnose
-from backends.solver.diagnosis_core import FURTHER_BUDGET, Unit, ddmin, find_core, hitting_sets, short_formula
-from backends.solver.diagnosis_game import translate_conjuncts
-from backends.solver.encoding import encode_spec, primed
-from compiler import gr1
-from compiler.gr1 import And, Conjunct, Iff, Implies, Next, Not, Provenance, Sentence, Spec, Var, Variable
-from compiler.pipeline import compile_file, compile_source
-from compiler.source import Source
+from hindsight.backends.diagnosis_report import diagnosis_json, explain_unrealizable, render_diagnosis_text
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import Realizable, Unrealizable, solve
+from hindsight.backends.solver.counterplay import MAX_STEPS, Playout
+from hindsight.backends.solver.diagnosis import check_assumptions, classify, diagnose
+from hindsight.backends.solver.diagnosis_core import (
+    FURTHER_BUDGET,
+    Unit,
+    ddmin,
+    find_core,
+    hitting_sets,
+    short_formula,
+)
+from hindsight.backends.solver.diagnosis_game import translate_conjuncts
+from hindsight.backends.solver.encoding import encode_spec, primed
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import (
+    And,
+    Conjunct,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Provenance,
+    Sentence,
+    Spec,
+    Var,
+    Variable,
+)
+from hindsight.compiler.pipeline import compile_file, compile_source
+from hindsight.compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 UNREALIZABLE = ROOT / "specs" / "firefighting_unrealizable.spec"
@@ -410,8 +429,8 @@ def test_one_hot_regions_give_the_same_core_and_a_real_run() -> None:
 
 def test_the_report_is_the_same_under_other_hash_seeds() -> None:
     program = (
-        "from compiler.pipeline import compile_file\n"
-        "from backends.diagnosis_report import explain_unrealizable\n"
+        "from hindsight.compiler.pipeline import compile_file\n"
+        "from hindsight.backends.diagnosis_report import explain_unrealizable\n"
         f"text, data = explain_unrealizable(compile_file({str(UNREALIZABLE)!r}).spec, 'x.spec')\n"
         "print(text + data, end='')\n"
     )

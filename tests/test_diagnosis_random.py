@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from backends.solver import Realizable, solve
-from backends.solver.counterplay import counter_fixpoint
-from backends.solver.diagnosis import diagnose
-from backends.solver.diagnosis_game import (
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.solver.counterplay import counter_fixpoint
+from hindsight.backends.solver.diagnosis import diagnose
+from hindsight.backends.solver.diagnosis_game import (
     epre,
     least_layers,
     lost_starts,
@@ -17,8 +17,8 @@ from backends.solver.diagnosis_game import (
     translate_conjuncts,
     winning_region,
 )
-from backends.solver.fixpoint import Fixpoint, solve_game
-from compiler.gr1 import Spec
+from hindsight.backends.solver.fixpoint import Fixpoint, solve_game
+from hindsight.compiler.gr1 import Spec
 from tests.games import seeded_specs
 from tests.test_diagnosis import check_core, check_run
 

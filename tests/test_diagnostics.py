@@ -1,7 +1,7 @@
 """The one rendering of diagnostics: location, sentence, carets, hint."""
 
-from compiler.diagnostics import Diagnostic, did_you_mean, render
-from compiler.source import Source, Span
+from hindsight.compiler.diagnostics import Diagnostic, did_you_mean, render
+from hindsight.compiler.source import Source, Span
 
 
 def test_render_points_carets_under_the_span() -> None:

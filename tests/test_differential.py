@@ -23,11 +23,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from backends import solver
-from backends.verifier import verify
-from compiler import gr1
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight.backends import solver
+from hindsight.backends.verifier import verify
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 from tests import bruteforce
 from tests.games import Shape, random_formula, random_spec, seeded_choice, specs
 
@@ -236,7 +236,7 @@ def run_game(job: Job) -> Outcome:
 
 
 def _problems(automaton: object, spec: gr1.Spec) -> tuple[str, ...]:
-    from backends.automaton import Automaton
+    from hindsight.backends.automaton import Automaton
 
     if not isinstance(automaton, Automaton):
         return ()

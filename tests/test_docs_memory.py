@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "memory.md"

@@ -10,14 +10,14 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler import gr1, lowered
-from compiler.diagnostics import Diagnostics
-from compiler.gr1 import And, Formula, Iff, Implies, Next, Not, Or, Provenance, Var, Variable
-from compiler.lowered import Conjunct, Spec, Stay
-from compiler.map_reader import load_map
-from compiler.maps import Map, Region, build_map
-from compiler.passes.encode_regions import binary_code, bit_count, encode_regions
-from compiler.source import Source, Span
+from hindsight.compiler import gr1, lowered
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.gr1 import And, Formula, Iff, Implies, Next, Not, Or, Provenance, Var, Variable
+from hindsight.compiler.lowered import Conjunct, Spec, Stay
+from hindsight.compiler.map_reader import load_map
+from hindsight.compiler.maps import Map, Region, build_map
+from hindsight.compiler.passes.encode_regions import binary_code, bit_count, encode_regions
+from hindsight.compiler.source import Source, Span
 
 MAPS = Path(__file__).resolve().parent.parent / "specs" / "maps"
 

@@ -20,10 +20,10 @@ PROGRAM = """
 import sys
 if sys.argv[2] == "no-cudd":
     sys.modules["dd.cudd"] = None  # import dd.cudd now raises ImportError
-from backends.automaton_json import emit_automaton_json
-from backends.solver import Realizable, engine, solve
-from backends.verifier.verify import verify
-from compiler.pipeline import compile_file
+from hindsight.backends.automaton_json import emit_automaton_json
+from hindsight.backends.solver import Realizable, engine, solve
+from hindsight.backends.verifier.verify import verify
+from hindsight.compiler.pipeline import compile_file
 
 spec = compile_file(sys.argv[1]).spec
 result = solve(spec)

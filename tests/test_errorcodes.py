@@ -14,14 +14,13 @@ from pathlib import Path
 
 import pytest
 
-from compiler import errorcodes
-from compiler.diagnostics import CompileError, Diagnostic, Diagnostics
-from compiler.errorcodes import REGISTRY, ErrorCode
-from compiler.pipeline import compile_source
-from compiler.source import Source, Span
+from hindsight.compiler import errorcodes
+from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from hindsight.compiler.errorcodes import REGISTRY, ErrorCode
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source, Span
 
 REPO = Path(__file__).resolve().parent.parent
-PACKAGES = ("compiler", "backends", "runtime", "hindsight", "studio")
 
 
 def written_codes() -> dict[str, str]:
@@ -30,28 +29,27 @@ def written_codes() -> dict[str, str]:
     An f-string code (`f"memory-needs-{kind}"`) is returned as a regular expression, marked by `re:`.
     """
     found: dict[str, str] = {}
-    for package in PACKAGES:
-        for path in sorted((REPO / package).rglob("*.py")):
-            tree = ast.parse(path.read_text(encoding="utf-8"))
-            for node in ast.walk(tree):
-                if not isinstance(node, ast.Call):
-                    continue
-                function = node.func
-                name = function.attr if isinstance(function, ast.Attribute) else getattr(function, "id", "")
-                position = {"error": 0, "warning": 0, "Diagnostic": 1}.get(name)
-                if position is None or len(node.args) <= position:
-                    continue
-                argument = node.args[position]
-                where = f"{path.relative_to(REPO)}:{node.lineno}"
-                if isinstance(argument, ast.Constant) and isinstance(argument.value, str):
-                    if re.fullmatch(r"[a-z][a-z0-9]*(-[a-z0-9]+)+", argument.value):
-                        found[argument.value] = where
-                elif isinstance(argument, ast.JoinedStr):
-                    pattern = "".join(
-                        re.escape(part.value) if isinstance(part, ast.Constant) else "[a-z0-9-]+"
-                        for part in argument.values
-                    )
-                    found[f"re:{pattern}"] = where
+    for path in sorted((REPO / "hindsight").rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Call):
+                continue
+            function = node.func
+            name = function.attr if isinstance(function, ast.Attribute) else getattr(function, "id", "")
+            position = {"error": 0, "warning": 0, "Diagnostic": 1}.get(name)
+            if position is None or len(node.args) <= position:
+                continue
+            argument = node.args[position]
+            where = f"{path.relative_to(REPO)}:{node.lineno}"
+            if isinstance(argument, ast.Constant) and isinstance(argument.value, str):
+                if re.fullmatch(r"[a-z][a-z0-9]*(-[a-z0-9]+)+", argument.value):
+                    found[argument.value] = where
+            elif isinstance(argument, ast.JoinedStr):
+                pattern = "".join(
+                    re.escape(part.value) if isinstance(part, ast.Constant) else "[a-z0-9-]+"
+                    for part in argument.values
+                )
+                found[f"re:{pattern}"] = where
     return found
 
 
@@ -129,7 +127,7 @@ PLAIN = "map: two.map.yaml\nsensors: [found_c]\nactions: [wave]\ndialect: classi
 
 def scenario_codes(directory: Path, text: str) -> set[str]:
     """Load a scenario written into `directory`; return the codes of its diagnostics."""
-    from runtime.prepare import open_scenario
+    from hindsight.runtime.prepare import open_scenario
 
     (directory / "two.map.yaml").write_text(MAP_OF_TWO, encoding="utf-8")
     (directory / "mission.spec").write_text(MISSION, encoding="utf-8")

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from backends.solver import Realizable, solve
-from compiler import gr1
-from compiler.pipeline import compile_source
-from compiler.source import Source
-from runtime.prepare import open_scenario
+from hindsight.backends.solver import Realizable, solve
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
+from hindsight.runtime.prepare import open_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 MAP = (ROOT / "specs" / "maps" / "example1.map.yaml").as_posix()

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.files import FileProblem, ReadLimits, confine, limits_from_environment, read_text
+from hindsight.compiler.files import FileProblem, ReadLimits, confine, limits_from_environment, read_text
 
 
 def test_a_regular_text_file_is_read(tmp_path: Path) -> None:
@@ -108,7 +108,7 @@ def test_a_file_problem_is_an_os_error_with_strerror(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("cap", ["lots", "0", "-2", "nan", "inf", "1e30", "1048576"])
 def test_a_malformed_cap_is_a_limits_error(monkeypatch: pytest.MonkeyPatch, cap: str) -> None:
-    from compiler.files import LimitsError
+    from hindsight.compiler.files import LimitsError
 
     monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", cap)
     with pytest.raises(LimitsError, match="HINDSIGHT_MAX_FILE_MB must be a number of megabytes"):
@@ -118,7 +118,7 @@ def test_a_malformed_cap_is_a_limits_error(monkeypatch: pytest.MonkeyPatch, cap:
 def test_root_given_stops_on_a_malformed_cap_as_a_usage_error(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from compiler.files import root_given
+    from hindsight.compiler.files import root_given
 
     monkeypatch.setenv("HINDSIGHT_MAX_FILE_MB", "many")
     with pytest.raises(SystemExit) as stopped, root_given(None):
@@ -133,7 +133,7 @@ def test_root_given_stops_on_a_malformed_cap_as_a_usage_error(
 def test_read_referenced_keeps_to_the_root_and_the_cap(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    from compiler.files import read_referenced, root_given
+    from hindsight.compiler.files import read_referenced, root_given
 
     inside, outside = tmp_path / "in", tmp_path / "out.yaml"
     inside.mkdir()

@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from compiler import gr1, ir, walk
-from compiler import syntax as s
-from compiler.diagnostics import CompileError, Diagnostics
-from compiler.passes.collect_resynthesis import collect_resynthesis
-from compiler.pipeline import (
+from hindsight.compiler import gr1, ir, walk
+from hindsight.compiler import syntax as s
+from hindsight.compiler.diagnostics import CompileError, Diagnostics
+from hindsight.compiler.passes.collect_resynthesis import collect_resynthesis
+from hindsight.compiler.pipeline import (
     PASSES,
     Checked,
     Desugared,
@@ -25,8 +25,8 @@ from compiler.pipeline import (
     compile_source,
     run_passes,
 )
-from compiler.resynthesis import Discovery, Snapshot, grow_mission, resynthesize_spec
-from compiler.source import Source, Span
+from hindsight.compiler.resynthesis import Discovery, Snapshot, grow_mission, resynthesize_spec
+from hindsight.compiler.source import Source, Span
 from tests.test_resynthesis import DANGER1, example1, thesis_snapshot
 
 ROOT = Path(__file__).resolve().parent.parent

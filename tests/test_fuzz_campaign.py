@@ -97,8 +97,8 @@ _AUT = "State 0 with rank 0 -> <a:0, b:1>\n\tWith successors : {}\n"
     ],
 )
 def test_known_defect_aut_reader(text: str) -> None:
-    from backends.automaton_aut import read_aut
-    from backends.automaton_json import AutomatonFormatError
+    from hindsight.backends.automaton_aut import read_aut
+    from hindsight.backends.automaton_json import AutomatonFormatError
 
     with pytest.raises(AutomatonFormatError):
         read_aut(text, ["a"])
@@ -106,7 +106,7 @@ def test_known_defect_aut_reader(text: str) -> None:
 
 @pytest.mark.parametrize("field", ["goal", "id"])
 def test_known_defect_json_reader_on_an_infinite_number(field: str) -> None:
-    from backends.automaton_json import AutomatonFormatError, read_automaton_json
+    from hindsight.backends.automaton_json import AutomatonFormatError, read_automaton_json
 
     state = {"id": 0, "values": [True], "goal": 0, "successors": [0], field: 1e999}
     data = {"format": "hindsight-automaton", "version": 1, "semantics": "robotics", "inputs": ["a"]}

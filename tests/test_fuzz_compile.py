@@ -16,11 +16,11 @@ from pathlib import Path
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from backends import TARGETS
-from compiler.diagnostics import CompileError, render_all
-from compiler.names import RESERVED
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight.backends import TARGETS
+from hindsight.compiler.diagnostics import CompileError, render_all
+from hindsight.compiler.names import RESERVED
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 from tests.golden_update import REPO, spec_paths
 
 SPECS = [REPO / spec for spec in spec_paths() if "/errors/" not in spec]

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.errorcodes import MISSION_CATEGORIES, REGISTRY
+from hindsight.compiler.errorcodes import MISSION_CATEGORIES, REGISTRY
 from tests import golden_update as golden
 
 SPECS = golden.spec_paths()

@@ -20,10 +20,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from backends.slugsin import prefix
-from compiler import gr1, lowered
-from compiler.gr1 import FALSE, TRUE, And, Const, Formula, Iff, Implies, Next, Not, Or, Var
-from compiler.passes.encode_regions import encode_regions, expand_stay
+from hindsight.backends.slugsin import prefix
+from hindsight.compiler import gr1, lowered
+from hindsight.compiler.gr1 import FALSE, TRUE, And, Const, Formula, Iff, Implies, Next, Not, Or, Var
+from hindsight.compiler.passes.encode_regions import encode_regions, expand_stay
 
 ROOT = Path(__file__).resolve().parent.parent
 A, B, C = Var("a"), Var("b"), Var("c")
@@ -281,8 +281,8 @@ def test_a_spec_without_a_map_keeps_its_formulas_as_they_are() -> None:
 def test_mypy_keeps_stay_out_of_the_final_language(tmp_path: Path) -> None:
     snippet = tmp_path / "uses_languages.py"
     snippet.write_text(
-        "from compiler import gr1, lowered\n"
-        "from compiler.gr1 import And, Var\n"
+        "from hindsight.compiler import gr1, lowered\n"
+        "from hindsight.compiler.gr1 import And, Var\n"
         "up: lowered.Formula = And((Var('a'), Var('b')))\n"
         "fine: gr1.Formula = And((Var('a'), Var('b')))\n"
         "wrong: gr1.Formula = And((Var('a'), lowered.Stay()))\n"

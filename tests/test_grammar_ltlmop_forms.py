@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from compiler import gr1, lowered
-from compiler import syntax as s
-from compiler.diagnostics import CompileError, Diagnostic
-from compiler.locative_regions import locative_regions
-from compiler.pipeline import Compilation, Expanded, compile_source
-from compiler.source import Source
+from hindsight.compiler import gr1, lowered
+from hindsight.compiler import syntax as s
+from hindsight.compiler.diagnostics import CompileError, Diagnostic
+from hindsight.compiler.locative_regions import locative_regions
+from hindsight.compiler.pipeline import Compilation, Expanded, compile_source
+from hindsight.compiler.source import Source
 
 SQUARES = "regions:\n" + "".join(
     f"  - name: {name}\n    points: [[{i}, 0], [{i + 1}, 0], [{i + 1}, 1], [{i}, 1]]\n"
@@ -99,8 +99,8 @@ def test_locative_names_are_deterministic() -> None:
 
 
 def test_near_within_and_between_stay_names_elsewhere() -> None:
-    from compiler.diagnostics import Diagnostics
-    from compiler.parse import parse
+    from hindsight.compiler.diagnostics import Diagnostics
+    from hindsight.compiler.parse import parse
 
     text = "sensors: [near, within, between]\n---\nAlways near or within or between\n"
     diagnostics = Diagnostics()
@@ -125,8 +125,8 @@ def test_a_locative_names_regions(tmp_path: Path, sentence: str, code: str) -> N
 
 
 def test_locative_regions_on_its_own(tmp_path: Path) -> None:
-    from compiler.diagnostics import Diagnostics
-    from compiler.map_reader import load_map
+    from hindsight.compiler.diagnostics import Diagnostics
+    from hindsight.compiler.map_reader import load_map
 
     world = load_map(Source("row.map.yaml", SQUARES), Diagnostics())
     assert world is not None
@@ -267,7 +267,7 @@ LTLMOP_LINES = [
 
 
 def test_the_native_forms_compile_as_the_importers_rewrites_do(tmp_path: Path) -> None:
-    from compiler.ltlmop.sentences import Context, rewrite_line
+    from hindsight.compiler.ltlmop.sentences import Context, rewrite_line
 
     def mission(native: bool) -> list[tuple[str, list[str]]]:
         kinds = {"alarm": "sensor", "new_corner": "sensor", "beep": "action", "flash": "action"}

@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from compiler.diagnostics import Diagnostic, render
-from compiler.source import Source, Span
+from hindsight.compiler.diagnostics import Diagnostic, render
+from hindsight.compiler.source import Source, Span
 
 
 def _rendered(text: str, start: int, end: int) -> str:
@@ -132,7 +132,7 @@ def test_a_chain_within_the_limit_goes_through_every_backend(tmp_path: Path) -> 
 
 
 def test_the_dump_of_a_deep_tree_does_not_recurse() -> None:
-    from compiler import syntax
+    from hindsight.compiler import syntax
 
     node: object = syntax.Name("siren")
     for _ in range(5000):
@@ -157,7 +157,7 @@ def test_a_json_automaton_nested_too_deep_is_refused(tmp_path: Path) -> None:
     spec.write_text("actions: [beep]\n---\nAlways beep.\n", encoding="utf-8")
     result = _hindsight("verify", str(tmp_path / "deep.json"), str(spec))
     assert result.returncode == 2 and "nested more than 50 levels deep" in result.stderr, result.stderr
-    from backends.automaton_json import read_automaton_json
+    from hindsight.backends.automaton_json import read_automaton_json
 
     text = '{"a": "[[[[' + "[" * 80 + '", "format": 1}'  # brackets inside a string do not count
     with pytest.raises(Exception, match="not a hindsight"):
@@ -281,8 +281,8 @@ def test_every_command_refuses_a_malformed_cap_with_exit_2(words: list[str]) -> 
 
 
 def test_compile_check_reads_the_map_within_the_cap(monkeypatch: pytest.MonkeyPatch) -> None:
-    from compiler.pipeline import compile_file
-    from compiler.recheck import recheck_passes
+    from hindsight.compiler.pipeline import compile_file
+    from hindsight.compiler.recheck import recheck_passes
 
     path = REPO / "specs" / "firefighting.spec"
     compilation = compile_file(path)

@@ -17,11 +17,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler import gr1
-from compiler import lowered as lowered_gr1
-from compiler.diagnostics import CompileError, Diagnostic
-from compiler.pipeline import Compilation, compile_source
-from compiler.source import Source
+from hindsight.compiler import gr1
+from hindsight.compiler import lowered as lowered_gr1
+from hindsight.compiler.diagnostics import CompileError, Diagnostic
+from hindsight.compiler.pipeline import Compilation, compile_source
+from hindsight.compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 LANGUAGE_DOC = ROOT / "docs" / "language.md"
@@ -1061,7 +1061,7 @@ def test_binary_encoding_replaces_a_region_by_its_code() -> None:
 
 
 def test_the_firefighting_example_compiles_without_warnings_but_unused() -> None:
-    from compiler.pipeline import compile_file
+    from hindsight.compiler.pipeline import compile_file
 
     compilation = compile_file(ROOT / "specs" / "firefighting.spec")
     assert [d.code for d in compilation.diagnostics if d.code != "unused-name"] == []

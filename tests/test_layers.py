@@ -1,11 +1,12 @@
 """The house's layers: which package may import which, and no circle between modules.
 
-    compiler  <  backends  <  runtime  <  studio  <  hindsight
+    hindsight.compiler  <  hindsight.backends  <  hindsight.runtime  <  hindsight.studio  <  hindsight
 
-A module may import its own package and the packages below it, never one above. Imports inside
-functions count (they are how a circle hides), and so does a module named in a string (a table of
-modules for `importlib.import_module` counts as importing them). `python -m tests.test_layers` prints
-the graph's size: modules, imports, upward imports and circles.
+(the last is the command line: the modules directly in hindsight/). A module may import its own
+package and the packages below it, never one above. Imports inside functions count (they are how a
+circle hides), and so does a module named in a string (a table of modules for
+`importlib.import_module` counts as importing them). `python -m tests.test_layers` prints the graph's
+size: modules, imports, upward imports and circles.
 """
 
 from __future__ import annotations
@@ -15,19 +16,18 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from backends.verifier.scc import strongly_connected_components
+from hindsight.backends.verifier.scc import strongly_connected_components
 
 ROOT = Path(__file__).resolve().parent.parent
-LAYERS = ("compiler", "backends", "runtime", "studio", "hindsight")
+LAYERS = ("hindsight.compiler", "hindsight.backends", "hindsight.runtime", "hindsight.studio", "hindsight")
 
 
 def _modules() -> dict[str, Path]:
     found: dict[str, Path] = {}
-    for package in LAYERS:
-        for path in sorted((ROOT / package).rglob("*.py")):
-            parts = path.relative_to(ROOT).with_suffix("").parts
-            name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
-            found[name] = path
+    for path in sorted((ROOT / "hindsight").rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+        found[name] = path
     return found
 
 
@@ -63,7 +63,7 @@ def import_graph() -> dict[str, set[str]]:
 
 
 def _layer(module: str) -> int:
-    return LAYERS.index(module.split(".")[0])
+    return next(i for i, layer in enumerate(LAYERS) if module == layer or module.startswith(layer + "."))
 
 
 def upward_imports(graph: dict[str, set[str]]) -> list[tuple[str, str]]:

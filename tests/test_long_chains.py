@@ -13,14 +13,14 @@ from pathlib import Path
 
 import pytest
 
-import backends
-from backends.synthesis import Verified, synthesize_verified
-from compiler import syntax as s
-from compiler import walk
-from compiler.diagnostics import CompileError, Diagnostics
-from compiler.parse import MAX_NESTING, parse
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight import backends
+from hindsight.backends.synthesis import Verified, synthesize_verified
+from hindsight.compiler import syntax as s
+from hindsight.compiler import walk
+from hindsight.compiler.diagnostics import CompileError, Diagnostics
+from hindsight.compiler.parse import MAX_NESTING, parse
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 
 HEADER = "sensors: [alarm]\nactions: [siren, beep]\n---\n"
 

@@ -96,9 +96,9 @@ FIXTURES = sorted(p.relative_to(REPO).as_posix() for p in (REPO / "specs" / "ltl
 @pytest.mark.parametrize("spec", [s for s in FIXTURES if "/errors/" not in s])
 def test_compile_check_accepts_every_fixture_as_it_is(spec: str) -> None:
     """compile --check on a project: one translation twice, the passes again, the readers' round trips."""
-    from compiler.ltlmop.project import compile_project
-    from compiler.source import Source
     from hindsight.check import check_compilation
+    from hindsight.compiler.ltlmop.project import compile_project
+    from hindsight.compiler.source import Source
     from tests.golden_update import in_repo
 
     with in_repo():

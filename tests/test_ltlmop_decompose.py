@@ -9,13 +9,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely import Polygon, box
 
-from compiler import map_reader, maps
-from compiler.diagnostics import Diagnostics
-from compiler.ltlmop import codes
-from compiler.ltlmop.decompose import Decomposition, Shape, convex_parts, decompose, is_convex
-from compiler.ltlmop.importer import Imported, import_project
-from compiler.ltlmop.topology import synthetic_plan
-from compiler.source import Source
+from hindsight.compiler import map_reader, maps
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.ltlmop import codes
+from hindsight.compiler.ltlmop.decompose import Decomposition, Shape, convex_parts, decompose, is_convex
+from hindsight.compiler.ltlmop.importer import Imported, import_project
+from hindsight.compiler.ltlmop.topology import synthetic_plan
+from hindsight.compiler.source import Source
 
 FIXTURES = Path(__file__).resolve().parent.parent / "specs" / "ltlmop"
 

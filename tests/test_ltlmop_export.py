@@ -7,12 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from compiler.diagnostics import Diagnostics, render_all
-from compiler.ltlmop.exporter import export_mission
-from compiler.ltlmop.project import imported_files, translate_project
-from compiler.ltlmop.regions_file import read_regions
-from compiler.pipeline import compile_file, compile_source
-from compiler.source import Source
+from hindsight.compiler.diagnostics import Diagnostics, render_all
+from hindsight.compiler.ltlmop.exporter import export_mission
+from hindsight.compiler.ltlmop.project import imported_files, translate_project
+from hindsight.compiler.ltlmop.regions_file import read_regions
+from hindsight.compiler.pipeline import compile_file, compile_source
+from hindsight.compiler.source import Source
 
 REPO = Path(__file__).resolve().parent.parent
 # Every fixture with sentences (a raw LTL project, parser: ltl, has no mission to export).

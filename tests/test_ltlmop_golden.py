@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from compiler.ltlmop.codes import CODES
+from hindsight.compiler.ltlmop.codes import CODES
 from tests.golden_update import run_cli
 
 REPO = Path(__file__).resolve().parent.parent

@@ -7,15 +7,15 @@ from typing import Any
 
 import pytest
 
-import backends.solver
-from backends.slugsin import read_slugsin
-from compiler import gr1
-from compiler.diagnostics import CompileError, Diagnostics, render_all
-from compiler.ltlmop import codes
-from compiler.ltlmop.project import Translation, compile_project, translate_project
-from compiler.ltlmop.sentences import Context, rewrite_line
-from compiler.pipeline import Compilation
-from compiler.source import Source
+from hindsight import backends
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.compiler import gr1
+from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all
+from hindsight.compiler.ltlmop import codes
+from hindsight.compiler.ltlmop.project import Translation, compile_project, translate_project
+from hindsight.compiler.ltlmop.sentences import Context, rewrite_line
+from hindsight.compiler.pipeline import Compilation
+from hindsight.compiler.source import Source
 
 REPO = Path(__file__).resolve().parent.parent
 FIXTURES = REPO / "specs" / "ltlmop"
@@ -274,9 +274,9 @@ def test_rewrites(line: str, expected: str) -> None:
 DETERMINISM = """
 import hashlib, sys
 from pathlib import Path
-from compiler.diagnostics import Diagnostics
-from compiler.ltlmop.importer import import_project
-from compiler.source import Source
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.ltlmop.importer import import_project
+from hindsight.compiler.source import Source
 for path in sorted(Path("specs/ltlmop").glob("*/*.spec")):
     if path.parent.name == "errors":
         continue

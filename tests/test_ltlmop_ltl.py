@@ -8,12 +8,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler import gr1
-from compiler.diagnostics import CompileError, Diagnostics, render_all
-from compiler.ltlmop.ltl_spec import Names, translate_ltl
-from compiler.ltlmop.project import compile_project
-from compiler.ltlmop.sections import Line
-from compiler.source import Source
+from hindsight.compiler import gr1
+from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all
+from hindsight.compiler.ltlmop.ltl_spec import Names, translate_ltl
+from hindsight.compiler.ltlmop.project import compile_project
+from hindsight.compiler.ltlmop.sections import Line
+from hindsight.compiler.source import Source
 from tests.golden_update import run_cli
 
 REPO = Path(__file__).resolve().parent.parent

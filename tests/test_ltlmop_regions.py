@@ -9,12 +9,12 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from compiler.diagnostics import Diagnostics, render_all
-from compiler.ltlmop import codes
-from compiler.ltlmop.regions_file import RegionsFile, read_regions
-from compiler.ltlmop.spec_file import read_project
-from compiler.ltlmop.units import DEFAULT_SCALE, scaled
-from compiler.source import Source
+from hindsight.compiler.diagnostics import Diagnostics, render_all
+from hindsight.compiler.ltlmop import codes
+from hindsight.compiler.ltlmop.regions_file import RegionsFile, read_regions
+from hindsight.compiler.ltlmop.spec_file import read_project
+from hindsight.compiler.ltlmop.units import DEFAULT_SCALE, scaled
+from hindsight.compiler.source import Source
 
 FIXTURES = Path(__file__).resolve().parent.parent / "specs" / "ltlmop"
 

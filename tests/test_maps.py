@@ -12,11 +12,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.diagnostics import Diagnostic, Diagnostics, render
-from compiler.map_reader import load_map
-from compiler.maps import Map, Region, add_region, build_map, code, decode
-from compiler.passes.encode_regions import EncodingKind, region_encoding
-from compiler.source import Source, Span
+from hindsight.compiler.diagnostics import Diagnostic, Diagnostics, render
+from hindsight.compiler.map_reader import load_map
+from hindsight.compiler.maps import Map, Region, add_region, build_map, code, decode
+from hindsight.compiler.passes.encode_regions import EncodingKind, region_encoding
+from hindsight.compiler.source import Source, Span
 
 ROOT = Path(__file__).resolve().parent.parent
 MAPS = ROOT / "specs" / "maps"

@@ -15,10 +15,10 @@ from typing import cast
 
 import pytest
 
-from compiler import gr1
-from compiler.diagnostics import CompileError
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight.compiler import gr1
+from hindsight.compiler.diagnostics import CompileError
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 
 ROOT = Path(__file__).resolve().parent.parent
 HEADER = """map: maps/restaurant.map.yaml

@@ -10,13 +10,13 @@ from pathlib import Path
 import pytest
 from shapely import Point
 
-from backends.solver import Realizable, solve
-from compiler.diagnostics import CompileError, render_all
-from compiler.pipeline import compile_file
-from runtime import motion
-from runtime.prepare import open_scenario
-from runtime.run import run
-from runtime.scenario import load_scenario
+from hindsight.backends.solver import Realizable, solve
+from hindsight.compiler.diagnostics import CompileError, render_all
+from hindsight.compiler.pipeline import compile_file
+from hindsight.runtime import motion
+from hindsight.runtime.prepare import open_scenario
+from hindsight.runtime.run import run
+from hindsight.runtime.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 FIREFIGHTING = (ROOT / "specs" / "firefighting.spec").as_posix()

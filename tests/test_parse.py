@@ -13,12 +13,12 @@ from pathlib import Path
 
 import pytest
 
-from compiler import syntax as s
-from compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
-from compiler.names import RESERVED
-from compiler.parse import parse, split_sentences
-from compiler.pipeline import compile_source
-from compiler.source import Source
+from hindsight.compiler import syntax as s
+from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
+from hindsight.compiler.names import RESERVED
+from hindsight.compiler.parse import parse, split_sentences
+from hindsight.compiler.pipeline import compile_source
+from hindsight.compiler.source import Source
 
 HEADER = "map: house.map.yaml\nsensors: [person, fire]\nactions: [radio]\ndialect: classic\n---\n"
 BODY_LINE = HEADER.count("\n") + 1  # the line number of the first sentence
@@ -512,7 +512,7 @@ def _spec_sentences() -> list[str]:
 
 
 def _parts_of(text: str) -> list[str]:
-    from compiler.parse import _blank_comments
+    from hindsight.compiler.parse import _blank_comments
 
     start = text.index("\n---") + 4
     blanked = _blank_comments(text)
@@ -522,7 +522,7 @@ def _parts_of(text: str) -> list[str]:
 def test_the_tree_keeps_only_the_tokens_the_builder_reads() -> None:
     from lark import Token, Tree
 
-    from compiler.parse import _parser
+    from hindsight.compiler.parse import _parser
 
     kept: set[str] = set()
     for sentence in _spec_sentences():
@@ -540,7 +540,7 @@ def test_the_tree_keeps_only_the_tokens_the_builder_reads() -> None:
 
 
 def test_every_rule_of_the_grammar_has_a_builder() -> None:
-    from compiler.parse import _Build, _parser
+    from hindsight.compiler.parse import _Build, _parser
 
     built = {str(rule.alias or rule.origin.name) for rule in _parser().rules if not rule.options.expand1}
     missing = sorted(name for name in built if not name.startswith("_") and not hasattr(_Build, name))

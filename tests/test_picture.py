@@ -18,12 +18,12 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.text import Text
 from shapely import Polygon
 
-from backends.solver import Realizable, solve
-from runtime import layout
-from runtime.picture import Picture, draw_run, picture_of, picture_to_json, render
-from runtime.prepare import open_scenario
-from runtime.resynthesizer import Resynthesizer
-from runtime.run import run
+from hindsight.backends.solver import Realizable, solve
+from hindsight.runtime import layout
+from hindsight.runtime.picture import Picture, draw_run, picture_of, picture_to_json, render
+from hindsight.runtime.prepare import open_scenario
+from hindsight.runtime.resynthesizer import Resynthesizer
+from hindsight.runtime.run import run
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = sorted(ROOT.glob("specs/**/*.scenario.yaml"))

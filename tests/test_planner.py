@@ -15,11 +15,11 @@ import pytest
 import shapely
 from shapely import LineString, Point, Polygon
 
-from compiler import map_reader, maps
-from compiler.diagnostics import Diagnostics
-from compiler.source import Source
-from runtime import motion, planner
-from runtime.world import ROBOT_RADIUS, World
+from hindsight.compiler import map_reader, maps
+from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.source import Source
+from hindsight.runtime import motion, planner
+from hindsight.runtime.world import ROBOT_RADIUS, World
 
 DT = 0.1
 

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import pytest
 
-import backends.solver
-from backends.slugsin import read_slugsin
-from backends.solver import LimitExceeded, Limits, Progress, Realizable
-from backends.solver.portfolio import SMALL_SPEC, solve_portfolio
+from hindsight import backends
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import LimitExceeded, Limits, Progress, Realizable
+from hindsight.backends.solver.portfolio import SMALL_SPEC, solve_portfolio
 from hindsight.cli import main
 from hindsight.synth_command import LIMIT, USAGE
 from tests.games import seeded_specs
@@ -154,7 +154,7 @@ def test_the_status_line_follows_the_configuration_ahead() -> None:
 
 
 def test_a_memory_bound_holds_for_both_children_together() -> None:
-    from backends.solver.limits import MB, resident_bytes
+    from hindsight.backends.solver.limits import MB, resident_bytes
 
     spec = read_slugsin(exponential_slugsin(24), "big")  # 2^24 nodes: about 600 MB
     bound = resident_bytes() // MB + 2  # each child gets CUDD's floor of 8 MB
@@ -177,7 +177,7 @@ def padded_firefighting(extra: int) -> str:
 def test_a_raced_synthesis_writes_the_same_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from backends.solver import portfolio
+    from hindsight.backends.solver import portfolio
 
     path = tmp_path / "padded.slugsin"
     path.write_text(padded_firefighting(SMALL_SPEC))
@@ -215,7 +215,7 @@ def test_a_chosen_order_and_the_portfolio_contradict(capsys: pytest.CaptureFixtu
 # configuration started at 0.1 s whether or not a processor is idle (the test machine is busy)
 _COMMAND_LINE = """
 import sys
-from backends.solver import portfolio
+from hindsight.backends.solver import portfolio
 portfolio.HEAD_START, portfolio.IDLE_CORES = 0.1, 0.0
 from hindsight.cli import main
 sys.argv = ["hindsight", "synth", sys.argv[1], "--only-realizability", "--portfolio"]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from compiler.pipeline import compile_file
-from compiler.recheck import recheck_passes
+from hindsight.compiler.pipeline import compile_file
+from hindsight.compiler.recheck import recheck_passes
 
 REPO = Path(__file__).resolve().parent.parent
 SPEC = REPO / "specs" / "firefighting.spec"

@@ -11,17 +11,17 @@ from pathlib import Path
 
 import pytest
 
-from backends import TARGETS
-from backends.gr1_text import read_gr1
-from backends.solver import Realizable, solve
-from backends.verifier.verify import verify
-from compiler import gr1, maps
-from compiler.diagnostics import CompileError, Diagnostics, render_all
-from compiler.gr1 import Formula, Implies, Next, Not, Or, Var
-from compiler.passes.encode_regions import region_cubes
-from compiler.passes.validate_gr1 import validate_gr1
-from compiler.pipeline import PASS_NAMES, Compilation, Validated, compile_file, compile_source
-from compiler.resynthesis import (
+from hindsight.backends import TARGETS
+from hindsight.backends.gr1_text import read_gr1
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.verifier.verify import verify
+from hindsight.compiler import gr1, maps
+from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all
+from hindsight.compiler.gr1 import Formula, Implies, Next, Not, Or, Var
+from hindsight.compiler.passes.encode_regions import region_cubes
+from hindsight.compiler.passes.validate_gr1 import validate_gr1
+from hindsight.compiler.pipeline import PASS_NAMES, Compilation, Validated, compile_file, compile_source
+from hindsight.compiler.resynthesis import (
     SNAPSHOT_KINDS,
     Discovery,
     Snapshot,
@@ -30,7 +30,7 @@ from compiler.resynthesis import (
     resynthesize_spec,
     vacuously_met,
 )
-from compiler.source import Source, Span
+from hindsight.compiler.source import Source, Span
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE1 = ROOT / "specs" / "thesis" / "example1_search_and_rescue.spec"
@@ -480,8 +480,8 @@ def test_a_sensor_without_rule_is_a_bug_of_the_caller() -> None:
 # ---------------------------------------------------------------- determinism
 
 SCRIPT = """
-from compiler import gr1
-from compiler.pipeline import compile_file
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import compile_file
 from tests.test_resynthesis import DANGER1, SAFE1, EXAMPLE1, resynthesize_spec, snapshot, thesis_snapshot
 first = resynthesize_spec(compile_file(EXAMPLE1), DANGER1, thesis_snapshot(compile_file(EXAMPLE1)))
 second = resynthesize_spec(first, SAFE1, snapshot(first, "r3", 1, "safe_new_region"))

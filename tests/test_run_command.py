@@ -14,17 +14,17 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton_json import read_automaton_json
-from backends.gr1_text import read_gr1
-from backends.solver import Realizable, solve
-from backends.verifier.verify import verify
-from compiler import maps
-from compiler.resynthesis import Discovery, Snapshot
-from compiler.source import Span
+from hindsight.backends.automaton_json import read_automaton_json
+from hindsight.backends.gr1_text import read_gr1
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.verifier.verify import verify
 from hindsight.cli import main
-from runtime.prepare import open_scenario
-from runtime.resynthesizer import Resynthesizer
-from runtime.run import Refusal, Request, run
+from hindsight.compiler import maps
+from hindsight.compiler.resynthesis import Discovery, Snapshot
+from hindsight.compiler.source import Span
+from hindsight.runtime.prepare import open_scenario
+from hindsight.runtime.resynthesizer import Resynthesizer
+from hindsight.runtime.run import Refusal, Request, run
 
 ROOT = Path(__file__).resolve().parent.parent
 RESCUE = ROOT / "specs" / "search_and_rescue.scenario.yaml"

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton import Automaton
-from backends.solver import Realizable, solve
-from compiler import gr1
-from compiler.pipeline import compile_file
-from runtime.executor import NoMove, initial_state, step
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.solver import Realizable, solve
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import compile_file
+from hindsight.runtime.executor import NoMove, initial_state, step
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -3,11 +3,11 @@ an implication goal passed in a state where neither its condition nor its requir
 
 from __future__ import annotations
 
-from backends.automaton import Automaton, State
-from compiler import gr1, maps
-from compiler.source import Source
-from runtime.progress import Tally, goals_met
-from runtime.run import Event, Trace
+from hindsight.backends.automaton import Automaton, State
+from hindsight.compiler import gr1, maps
+from hindsight.compiler.source import Source
+from hindsight.runtime.progress import Tally, goals_met
+from hindsight.runtime.run import Event, Trace
 
 WORLD = maps.build_map(Source("m", ""), ())
 

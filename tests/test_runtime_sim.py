@@ -14,20 +14,20 @@ import pytest
 import shapely
 from shapely import Point
 
-from backends.automaton import Automaton
-from backends.solver import Realizable, solve
-from compiler import gr1, map_reader, maps
-from compiler.diagnostics import CompileError, Diagnostics, render_all
-from compiler.pipeline import compile_file, compile_source
-from compiler.source import Source, Span
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.solver import Realizable, solve
 from hindsight.cli import main
+from hindsight.compiler import gr1, map_reader, maps
+from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all
+from hindsight.compiler.pipeline import compile_file, compile_source
+from hindsight.compiler.source import Source, Span
 from hindsight.run_progress import RunStatus
-from runtime import motion
-from runtime.picture import draw_run
-from runtime.prepare import open_scenario
-from runtime.run import Request, Trace, run, trace_to_json
-from runtime.scenario import Entering, Scenario, load_scenario
-from runtime.world import World, wall_segments
+from hindsight.runtime import motion
+from hindsight.runtime.picture import draw_run
+from hindsight.runtime.prepare import open_scenario
+from hindsight.runtime.run import Request, Trace, run, trace_to_json
+from hindsight.runtime.scenario import Entering, Scenario, load_scenario
+from hindsight.runtime.world import World, wall_segments
 
 ROOT = Path(__file__).resolve().parent.parent
 RADIUS = 0.2

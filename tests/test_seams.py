@@ -50,8 +50,12 @@ def test_every_subcommand_module_exists_and_has_its_two_functions() -> None:
 
 
 def test_synthesis_goes_through_one_service() -> None:
-    for relative in ("hindsight/synth_command.py", "hindsight/run_command.py", "runtime/resynthesizer.py"):
+    for relative in (
+        "hindsight/synth_command.py",
+        "hindsight/run_command.py",
+        "hindsight/runtime/resynthesizer.py",
+    ):
         names = imported(REPO / relative)
-        assert "backends.synthesis.synthesize_verified" in names, relative
-        assert "backends.solver.solve" not in names, f"{relative} calls the solver itself"
-        assert "backends.diagnosis_report.explain_unrealizable" not in names, relative
+        assert "hindsight.backends.synthesis.synthesize_verified" in names, relative
+        assert "hindsight.backends.solver.solve" not in names, f"{relative} calls the solver itself"
+        assert "hindsight.backends.diagnosis_report.explain_unrealizable" not in names, relative

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton_dot import can_render
+from hindsight.backends.automaton_dot import can_render
 from hindsight.cli import main
 from hindsight.synth_command import LIMIT
 
@@ -188,7 +188,7 @@ def test_a_timeout_stops_the_solve_with_one_line_and_writes_nothing(
 def test_a_memory_limit_stops_the_solve_inside_cudd(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from backends.solver.limits import MB, resident_bytes
+    from hindsight.backends.solver.limits import MB, resident_bytes
 
     spec = tmp_path / "big.slugsin"
     spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB

@@ -10,13 +10,13 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton import Automaton
-from backends.slugsin import read_slugsin
-from backends.solver import Realizable, Unrealizable, solve
-from backends.verifier.verify import verify
 from bench.grid import grid_spec
-from compiler import gr1
-from compiler.gr1 import FALSE, Conjunct, Iff, Implies, Next, Not, Provenance, Var, Variable
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import Realizable, Unrealizable, solve
+from hindsight.backends.verifier.verify import verify
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import FALSE, Conjunct, Iff, Implies, Next, Not, Provenance, Var, Variable
 
 ROOT = Path(__file__).resolve().parent.parent
 SLUGS = ROOT / "bench" / "slugs"
@@ -158,9 +158,9 @@ def test_strategy_does_not_depend_on_reordering_or_recycling() -> None:
 PRINT_STRATEGY = """
 import sys
 from pathlib import Path
-from backends.automaton_json import emit_automaton_json
-from backends.slugsin import read_slugsin
-from backends.solver import solve
+from hindsight.backends.automaton_json import emit_automaton_json
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import solve
 path = Path(sys.argv[1])
 spec = read_slugsin(path.read_text(), str(path))
 print(emit_automaton_json(solve(spec).automaton, spec))

@@ -6,10 +6,10 @@ import io
 
 import pytest
 
-from backends.slugsin import read_slugsin
-from backends.solver import LimitExceeded, Limits, Progress, Realizable, solve
-from backends.solver.progress import StatusLine
 from bench.grid import grid_spec
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import LimitExceeded, Limits, Progress, Realizable, solve
+from hindsight.backends.solver.progress import StatusLine
 from tests.test_solver_cli import exponential_slugsin
 
 

@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from backends.slugsin import read_slugsin
-from backends.solver import solve
-from backends.solver.encoding import encode_spec, primed
-from backends.solver.order import conjunct_supports, support_order
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import solve
+from hindsight.backends.solver.encoding import encode_spec, primed
+from hindsight.backends.solver.order import conjunct_supports, support_order
 from hindsight.cli import main
 
 # a, c, b, d are declared apart from the partners they share conjuncts with

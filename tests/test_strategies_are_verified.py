@@ -6,11 +6,10 @@ import dataclasses
 
 import pytest
 
-import backends.solver
-import backends.synthesis
-from backends.solver import Realizable, Unrealizable
-from compiler import gr1
-from compiler.gr1 import Conjunct, Next, Provenance, Var, Variable
+from hindsight import backends
+from hindsight.backends.solver import Realizable, Unrealizable
+from hindsight.compiler import gr1
+from hindsight.compiler.gr1 import Conjunct, Next, Provenance, Var, Variable
 from tests import test_run_command, test_solver_games, test_thesis_runs
 
 WHY = Provenance("sentence")

@@ -17,13 +17,13 @@ from itertools import product
 
 import pytest
 
-from backends.automaton import Automaton, State
-from backends.solver import Realizable, solve
-from backends.solver import strategy as fast
-from backends.solver.encoding import BDD, Encoding, Function, encode_spec, primed
-from backends.solver.fixpoint import Fixpoint, solve_game
 from bench.grid import grid_spec
-from compiler import gr1
+from hindsight.backends.automaton import Automaton, State
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.solver import strategy as fast
+from hindsight.backends.solver.encoding import BDD, Encoding, Function, encode_spec, primed
+from hindsight.backends.solver.fixpoint import Fixpoint, solve_game
+from hindsight.compiler import gr1
 from tests.games import Shape, seeded_specs
 
 Valuation = tuple[bool, ...]

@@ -66,9 +66,9 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def server(folder: Path) -> Iterator[str]:
     import uvicorn
 
-    from studio.files import Folder
-    from studio.jobs import Jobs
-    from studio.server import create_app
+    from hindsight.studio.files import Folder
+    from hindsight.studio.jobs import Jobs
+    from hindsight.studio.server import create_app
 
     jobs = Jobs(max_running=2, timeout=60)
     app = create_app(Folder.at(folder), TOKEN, jobs)

@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from hindsight.cli import main
-from studio.export import replay_page
+from hindsight.studio.export import replay_page
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIO = ROOT / "specs" / "search_and_rescue.scenario.yaml"

@@ -21,11 +21,11 @@ with warnings.catch_warnings():  # Starlette 1.x suggests httpx2; httpx is what 
     warnings.simplefilter("ignore", DeprecationWarning)
     from starlette.testclient import TestClient
 
-from compiler.diagnostics import CompileError, render
-from compiler.pipeline import compile_file
-from studio.files import MAX_FILE_BYTES, Folder
-from studio.jobs import Jobs
-from studio.server import COOKIE, MAX_BODY, create_app
+from hindsight.compiler.diagnostics import CompileError, render
+from hindsight.compiler.pipeline import compile_file
+from hindsight.studio.files import MAX_FILE_BYTES, Folder
+from hindsight.studio.jobs import Jobs
+from hindsight.studio.server import COOKIE, MAX_BODY, create_app
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"

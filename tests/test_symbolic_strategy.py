@@ -18,17 +18,17 @@ from pathlib import Path
 
 import pytest
 
-from backends.automaton import Automaton
-from backends.automaton_json import AutomatonFormatError
-from backends.slugsin import read_slugsin
-from backends.solver import Realizable, solve
-from backends.solver.encoding import Function, encode_spec, primed
-from backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from backends.solver.symbolic_strategy import export, goal_bits, solve_symbolic, symbolic_roots
-from backends.symbolic_json import SymbolicStrategy, emit_symbolic_json, read_symbolic_json
-from backends.symbolic_step import NoMove, SymbolicController
-from backends.verifier.symbolic import _Checker, verify_symbolic
-from compiler import gr1
+from hindsight.backends.automaton import Automaton
+from hindsight.backends.automaton_json import AutomatonFormatError
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.solver.encoding import Function, encode_spec, primed
+from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
+from hindsight.backends.solver.symbolic_strategy import export, goal_bits, solve_symbolic, symbolic_roots
+from hindsight.backends.symbolic_json import SymbolicStrategy, emit_symbolic_json, read_symbolic_json
+from hindsight.backends.symbolic_step import NoMove, SymbolicController
+from hindsight.backends.verifier.symbolic import _Checker, verify_symbolic
+from hindsight.compiler import gr1
 from tests.games import seeded_specs
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -43,8 +43,8 @@ def _slugsin(path: Path, semantics: gr1.Initial) -> gr1.Spec:
 
 
 def _mission(path: Path) -> gr1.Spec:
-    from compiler.pipeline import compile_source
-    from compiler.source import Source
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
 
     return compile_source(Source(str(path), path.read_text(encoding="utf-8"))).spec
 

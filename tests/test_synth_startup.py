@@ -13,19 +13,19 @@ import subprocess
 import sys
 from pathlib import Path
 
-from backends import gr1_text, slugsin
-from compiler import gr1
+from hindsight.backends import gr1_text, slugsin
+from hindsight.compiler import gr1
 
 ROOT = Path(__file__).resolve().parent.parent
 SMALL = ROOT / "golden" / "firefighting" / "firefighting.slugsin"
 NOT_ON_THE_SYNTH_PATH = (
-    "backends.explain",
-    "backends.gr1_text",
-    "backends.smv",
-    "compiler.diagnostics",
-    "compiler.errorcodes",
-    "compiler.source",
-    "compiler.pipeline",
+    "hindsight.backends.explain",
+    "hindsight.backends.gr1_text",
+    "hindsight.backends.smv",
+    "hindsight.compiler.diagnostics",
+    "hindsight.compiler.errorcodes",
+    "hindsight.compiler.source",
+    "hindsight.compiler.pipeline",
 )
 
 # argparse's default help formatter imports shutil (with bz2 and lzma) for the terminal's width;
@@ -54,7 +54,7 @@ DEFERRED_ON_THE_SYNTH_PATH = (
 _PROBE = """
 import contextlib, io, sys
 from hindsight.cli import main
-from compiler.deferred_imports import is_deferred
+from hindsight.compiler.deferred_imports import is_deferred
 out, err = io.StringIO(), io.StringIO()
 with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
     status = main(["synth", "--only-realizability", sys.argv[1]])
@@ -76,7 +76,7 @@ def test_synth_loads_no_emitter_or_diagnostics() -> None:
     report = json.loads(done.stdout)
     assert (report["status"], report["out"]) == (0, "realizable\n")
     loaded = set(report["modules"])
-    assert "backends.slugsin" in loaded and "backends.solver" in loaded
+    assert "hindsight.backends.slugsin" in loaded and "hindsight.backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
     assert "dd.cudd" in loaded and "logging" in loaded and "dataclasses" in loaded
     assert loaded.isdisjoint(NOT_LOADED_BY_THE_PARSER), sorted(loaded.intersection(NOT_LOADED_BY_THE_PARSER))

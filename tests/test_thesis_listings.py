@@ -5,8 +5,8 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-from compiler import gr1
-from compiler.pipeline import compile_file
+from hindsight.compiler import gr1
+from hindsight.compiler.pipeline import compile_file
 
 ROOT = Path(__file__).resolve().parent.parent
 RENAME = {
@@ -21,8 +21,8 @@ RENAME = {
 def lowered(name: str) -> gr1.Spec:
     """Compile a thesis spec up to lower_to_gr1 (regions still one variable each)."""
     path = ROOT / "specs" / "thesis" / f"{name}.spec"
-    from compiler.pipeline import compile_source
-    from compiler.source import Source
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
 
     return compile_source(Source(str(path), path.read_text()), stop_after="lower_to_gr1").lowered
 
@@ -83,9 +83,9 @@ def test_example1_gives_the_thesis_formulas() -> None:
 
 def run_states(scenario_name: str) -> list[tuple[float, str, tuple[str, ...]]]:
     """Run a thesis scenario; each state entered: time, region, outputs under Listing 4's names."""
-    from backends.solver import Realizable, solve
-    from runtime.prepare import open_scenario
-    from runtime.run import run
+    from hindsight.backends.solver import Realizable, solve
+    from hindsight.runtime.prepare import open_scenario
+    from hindsight.runtime.run import run
 
     scenario = open_scenario(ROOT / "specs" / "thesis" / f"{scenario_name}.scenario.yaml")
     result = solve(scenario.compilation.spec)
@@ -119,7 +119,7 @@ def test_listing4_runs_the_restaurant_scenario_as_listing3_does() -> None:
 def test_a_mission_where_listing3_is_unrealizable_and_listing4_realizable() -> None:
     """The truck pulls in only while the robot is at the dock and then closes it: Listing 4's memo_dock
     is set by the visit before the truck, Listing 3's *5 memory needs one after it, which never comes."""
-    from backends.solver import Realizable, Unrealizable, solve
+    from hindsight.backends.solver import Realizable, Unrealizable, solve
 
     traps = ROOT / "specs" / "traps"
     listing3 = compile_file(traps / "dock_closed_listing3.spec").spec
@@ -131,8 +131,8 @@ def test_a_mission_where_listing3_is_unrealizable_and_listing4_realizable() -> N
     without_star5 = "\n".join(
         line for line in text.splitlines() if not line.startswith("After the first time")
     )
-    from compiler.pipeline import compile_source
-    from compiler.source import Source
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
 
     spec = compile_source(Source(str(traps / "dock_closed_listing3.spec"), without_star5 + "\n")).spec
     assert isinstance(solve(spec), Realizable)

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from backends.solver import Realizable, solve
-from runtime import motion
-from runtime.prepare import open_scenario
-from runtime.run import Event, Trace, run
+from hindsight.backends.solver import Realizable, solve
+from hindsight.runtime import motion
+from hindsight.runtime.prepare import open_scenario
+from hindsight.runtime.run import Event, Trace, run
 
 ROOT = Path(__file__).resolve().parent.parent
 RESTAURANT = ROOT / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"

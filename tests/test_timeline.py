@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from compiler import gr1, maps
-from compiler.source import Source
-from runtime.run import Event, Trace
-from runtime.timeline import timeline_of
+from hindsight.compiler import gr1, maps
+from hindsight.compiler.source import Source
+from hindsight.runtime.run import Event, Trace
+from hindsight.runtime.timeline import timeline_of
 
 
 def _trace(*events: Event) -> Trace:

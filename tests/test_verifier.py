@@ -8,15 +8,15 @@ from pathlib import Path
 
 import pytest
 
-from backends import solver
-from backends.automaton import Automaton, State
-from backends.automaton_json import emit_automaton_json, emit_slugs_json
-from backends.slugsin import emit_slugsin, read_slugsin
-from backends.verifier import verify
-from backends.verifier.scc import strongly_connected_components
-from backends.verifier.valuations import compile_formula, models, partial_evaluate, project
-from compiler import gr1
+from hindsight.backends import solver
+from hindsight.backends.automaton import Automaton, State
+from hindsight.backends.automaton_json import emit_automaton_json, emit_slugs_json
+from hindsight.backends.slugsin import emit_slugsin, read_slugsin
+from hindsight.backends.verifier import verify
+from hindsight.backends.verifier.scc import strongly_connected_components
+from hindsight.backends.verifier.valuations import compile_formula, models, partial_evaluate, project
 from hindsight.cli import main
+from hindsight.compiler import gr1
 from tests import bruteforce
 from tests.games import random_formula, seeded_specs
 
@@ -285,7 +285,7 @@ def test_verify_command_prints_a_malformed_slugsin_as_a_diagnostic(
 
 
 def test_verify_command_locates_a_malformed_aut(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from backends.automaton_aut import emit_aut
+    from hindsight.backends.automaton_aut import emit_aut
 
     solution = bruteforce.solve(FOLLOW_SLUGSIN)
     assert solution.automaton is not None

@@ -1,5 +1,0 @@
-"""The independent strategy verifier: `verify(automaton, spec) -> Verdict`, explicit and BDD-free."""
-
-from backends.verifier.verify import Problem, Verdict, verify
-
-__all__ = ["Problem", "Verdict", "verify"]

@@ -1,0 +1,219 @@
+"""The GR(1) fixpoint of Piterman, Pnueli and Sa'ar (2006) and Bloem et al. (2012), with transition goals.
+
+In: an `Encoding`. Out: the winning set Z and, for each system goal j, its iterates Y[r] and X[r][i]
+(which the strategy reads), or `Lost` once an initial state is lost (realizability-only early exit).
+
+    Z = nu Z. AND_j mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X'))
+
+where J_j (goal j) and A_i (assumption i) hold on a pair (current, next), and
+cpre(T) = forall x'. env_safety -> exists y'. sys_safety & T, as two partitioned and_exists passes.
+Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bounds the new one from
+above and is where the new nu X starts. As exists distributes over |, the system's moves into
+(J_j & Z') | Y' are computed once per Y step and shared by every assumption's X steps, each of which
+then needs only exists y'. sys_safety & !A_i & X' (grids 1.3x faster; docs/solver.md).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import assert_never
+
+from hindsight.backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
+from hindsight.backends.solver.limits import Watch
+from hindsight.compiler import gr1
+
+
+@dataclass(frozen=True, slots=True)
+class GoalIterates:
+    """The iterates of goal j: y[r] is Y after r + 1 steps; x[r][i] is assumption i's nu X at rank r."""
+
+    y: tuple[Function, ...]
+    x: tuple[tuple[Function, ...], ...]
+
+
+@dataclass(frozen=True, slots=True)
+class Statistics:
+    """How much work the fixpoint did."""
+
+    z_iterations: int = 0
+    cpre_calls: int = 0
+
+
+@dataclass(frozen=True, slots=True)
+class Fixpoint:
+    """The winning region Z and, per goal, the iterates a strategy is read from."""
+
+    z: Function
+    goals: tuple[GoalIterates, ...]
+    statistics: Statistics = field(default_factory=Statistics)
+
+
+@dataclass(frozen=True, slots=True)
+class Lost:
+    """The winning set no longer covers the initial states; `z` is the Z iterate that showed it."""
+
+    z: Function
+    statistics: Statistics = field(default_factory=Statistics)
+
+
+class _Counter:
+    """The cpre calls so far, and where the fixpoint is (for the limits and the progress report)."""
+
+    __slots__ = ("calls", "goal", "goals", "watch", "z_iteration")
+
+    def __init__(self, watch: Watch | None, goals: int) -> None:
+        self.calls = 0
+        self.watch = watch
+        self.z_iteration = self.goal = 0
+        self.goals = goals
+
+    def note(self) -> None:
+        """Let the watch see where the fixpoint is (a new Z iteration or goal)."""
+        if self.watch is not None:
+            self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
+
+    def tick(self) -> None:
+        """Count one cpre call (and let the watch check the limits)."""
+        self.calls += 1
+        if self.watch is not None:
+            self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
+
+
+def cpre(encoding: Encoding, target: Function) -> Function:
+    """Return the states from which the system forces a transition into `target` (over current, next)."""
+    return forced(encoding, system_moves(encoding, target))
+
+
+def system_moves(encoding: Encoding, target: Function) -> Function:
+    """Return exists y'. sys_safety & target: the (x, y, x') where some robot move reaches `target`."""
+    return exists_conjunction(encoding.bdd, encoding.sys_safety, target)
+
+
+def forced(encoding: Encoding, moves: Function) -> Function:
+    """Return forall x'. env_safety -> moves: the states where every environment move has an answer."""
+    return ~exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
+
+
+def exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
+    """Return exists primed. relation & u, quantifying each variable as soon as no later part needs it."""
+    if relation.quantify_first:
+        u = bdd.exist(relation.quantify_first, u)
+    for part, names in zip(relation.parts, relation.quantify, strict=True):
+        u = and_exists(u, part, names)
+    return u
+
+
+def solve_game(
+    encoding: Encoding,
+    *,
+    lost: Callable[[Function], bool] | None = None,
+    recycle: bool = True,
+    watch: Watch | None = None,
+) -> Fixpoint | Lost:
+    """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning.
+
+    `watch` (limits.py) is told of every cpre call and raises `LimitExceeded` once a limit is passed.
+    """
+    bdd = encoding.bdd
+    counter = _Counter(watch, len(encoding.sys_liveness))
+    z = bdd.true
+    previous: list[GoalIterates | None] = [None] * len(encoding.sys_liveness)
+    z_iterations = 0
+    while True:
+        z_iterations += 1
+        counter.z_iteration = z_iterations
+        z_old = z
+        goals: list[GoalIterates] = []
+        for j, goal in enumerate(encoding.sys_liveness):
+            counter.goal = j
+            counter.note()
+            iterates = reach_goal(encoding, goal, z, previous[j] if recycle else None, counter)
+            goals.append(iterates)
+            z &= iterates.y[-1]
+            if lost is not None and lost(z):
+                return Lost(z, Statistics(z_iterations, counter.calls))
+        previous = list(goals)
+        if z == z_old:
+            return Fixpoint(z, tuple(goals), Statistics(z_iterations, counter.calls))
+
+
+def reach_goal(
+    encoding: Encoding,
+    goal: Function,
+    z: Function,
+    previous: GoalIterates | None,
+    counter: _Counter,
+) -> GoalIterates:
+    """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates.
+
+    The iteration stops as soon as Y covers Z: the caller keeps only Z & Y, and the strategy never
+    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z').
+    """
+    bdd = encoding.bdd
+    goal_in_z = goal & encoding.prime(z)
+    y = bdd.false
+    ys: list[Function] = []
+    xs: list[tuple[Function, ...]] = []
+    r = 0
+    while True:
+        # the robot's moves into (J_j & Z') | Y', the same for every assumption's X and X step
+        reach_moves = system_moves(encoding, goal_in_z | encoding.prime(y))
+        x_rank: list[Function] = []
+        y_new = y
+        for i, assumption in enumerate(encoding.env_liveness):
+            start = bdd.true if previous is None else previous.x[min(r, len(previous.x) - 1)][i]
+            x = avoid_assumption(encoding, reach_moves, y, ~assumption, start, counter)
+            x_rank.append(x)
+            y_new |= x
+        ys.append(y_new)
+        xs.append(tuple(x_rank))
+        r += 1
+        if y_new == y or z <= y_new:
+            return GoalIterates(tuple(ys), tuple(xs))
+        y = y_new
+
+
+def avoid_assumption(
+    encoding: Encoding,
+    reach_moves: Function,
+    y: Function,
+    not_assumption: Function,
+    start: Function,
+    counter: _Counter,
+) -> Function:
+    """Return nu X. cpre(reach | (!A_i & X')), iterating down from `start` (an upper bound).
+
+    `reach_moves` is exists y'. sys_safety & reach, which does not change while X does: as exists
+    distributes over |, each step needs only exists y'. sys_safety & !A_i & X'. The result contains Y
+    (Y' is inside `reach`), so an iterate inside Y is the result.
+    """
+    if not_assumption == encoding.bdd.false:
+        # A_i is TRUE (no environment goal): nothing to stay in, so X is cpre(reach) in one step (the
+        # loop below would compute the same step a second time to see it stable)
+        counter.tick()
+        x = forced(encoding, reach_moves)
+        return y if x != start and x <= y else x
+    x = start
+    while True:
+        counter.tick()
+        stay_moves = system_moves(encoding, not_assumption & encoding.prime(x))
+        x_new = forced(encoding, reach_moves | stay_moves)
+        if x_new == x:
+            return x
+        if x_new <= y:
+            return y
+        x = x_new
+
+
+def initially_winning(encoding: Encoding, z: Function, semantics: gr1.Initial) -> bool:
+    """Return whether every initial state is winning under robotics or standard semantics."""
+    bdd = encoding.bdd
+    match semantics:
+        case "robotics":
+            return bool((encoding.env_init & encoding.sys_init & ~z) == bdd.false)
+        case "standard":
+            some_output = bdd.exist(encoding.outputs, ~encoding.env_init | (encoding.sys_init & z))
+            return bool(bdd.forall(encoding.inputs, some_output) == bdd.true)
+        case _:
+            assert_never(semantics)

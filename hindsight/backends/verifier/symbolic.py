@@ -1,0 +1,361 @@
+"""The independent checker of symbolic strategies: does a BDD strategy (symbolic_json.py) realize a spec?
+
+In: a `SymbolicStrategy` (the file's data: variables, order, nodes, roots) and the `gr1.Spec`. Out: a
+`Verdict` as the explicit verifier's (verify.py), each problem with a witness valuation. The DAG is
+rebuilt in a fresh BDD manager of this module's own, and the spec's formulas are translated to BDDs
+here, by this module's own translation: nothing is shared with the solver (backends/solver). Checked:
+
+- (a) initial: every `init` state satisfies env_init & sys_init, lies in the invariant, and covers what
+  the initial semantics demands (robotics: every state of env_init & sys_init; standard: every input
+  valuation env_init allows);
+- (b) closure: from every invariant state and every next input env_safety allows, the strategy has a
+  move, exactly one, it satisfies sys_safety, and it stays in the invariant (the goal counter valid);
+- (c) liveness: among the states reachable from `init` in the closed loop, no cycle meets every
+  environment goal infinitely often while missing a system goal j for ever: per j, the Emerson-Lei
+  fixpoint nu Z. AND_i mu Y. pre(E_j & Z & ((A_i & Z') | Y')) on the closed-loop moves E_j that miss
+  goal j is empty. It is computed on the whole invariant first (closed under the moves, so it holds
+  every reachable state); only when it finds a cycle there are the reachable states computed and the
+  check repeated on them, so that only a cycle a run can reach is reported.
+
+`Verdict.reachable_states` and `transitions` count the invariant's states and the closed loop's moves
+from them (the symbolic checks cover all of them); `reachable(closed)` gives the reachable part.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+from hindsight.backends.symbolic_json import SymbolicStrategy
+from hindsight.backends.verifier.verify import Problem, Verdict, check_spec, describe
+from hindsight.compiler import gr1
+
+BDD = Any
+Function = Any
+
+
+def verify_symbolic(strategy: SymbolicStrategy, spec: gr1.Spec) -> Verdict:
+    """Check that every run of the symbolic strategy from its initial states satisfies the spec."""
+    shape = _check_shape(strategy, spec) + check_spec(spec)
+    if shape:
+        return Verdict(tuple(shape))
+    return _Checker(strategy, spec).run()
+
+
+def _check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
+    problems: list[Problem] = []
+    for role, ours, theirs in (
+        ("input", strategy.inputs, spec.inputs),
+        ("output", strategy.outputs, spec.outputs),
+    ):
+        if set(ours) != set(theirs):
+            missing = sorted(set(theirs) - set(ours))
+            extra = sorted(set(ours) - set(theirs))
+            problems.append(
+                Problem("variables", f"{role}s differ from the spec: missing {missing} extra {extra}")
+            )
+    if strategy.semantics != spec.initial:
+        problems.append(
+            Problem(
+                "semantics",
+                f"strategy was built for {strategy.semantics} initial semantics, spec says {spec.initial}",
+            )
+        )
+    goals = max(1, len(spec.sys_liveness))
+    if len(strategy.goals) != goals:
+        problems.append(
+            Problem("goal-number", f"strategy counts {len(strategy.goals)} goals, the spec has {goals}")
+        )
+    return problems
+
+
+def _new_manager() -> BDD:
+    try:
+        from dd import cudd
+
+        return cudd.BDD()
+    except ImportError:  # dd without CUDD
+        from dd import autoref
+
+        return autoref.BDD()
+
+
+def next_name(name: str) -> str:
+    return f"{name}'"
+
+
+class _Checker:
+    def __init__(self, strategy: SymbolicStrategy, spec: gr1.Spec) -> None:
+        self.strategy, self.spec = strategy, spec
+        bdd = self.bdd = _new_manager()
+        for k in strategy.order:
+            bdd.add_var(strategy.variables[k])
+        bdd.configure(reordering=False)
+        roots = _rebuild(bdd, strategy)
+        self.init, self.invariant, self.moves = roots["init"], roots["invariant"], roots["strategy"]
+        self.state_vars = tuple(spec.inputs + spec.outputs + strategy.goal_bits)
+        self.next_vars = tuple(next_name(name) for name in self.state_vars)
+        self.next_outputs = tuple(next_name(name) for name in spec.outputs + strategy.goal_bits)
+        self.to_current = dict(zip(self.next_vars, self.state_vars, strict=True))
+        self.to_next = dict(zip(self.state_vars, self.next_vars, strict=True))
+        memo: dict[tuple[int, bool], Function] = {}
+
+        def part(conjuncts: Sequence[gr1.Conjunct]) -> Function:
+            u = bdd.true
+            for conjunct in conjuncts:
+                u &= translate(bdd, conjunct.formula, memo)
+            return u
+
+        self.env_init, self.sys_init = part(spec.env_init), part(spec.sys_init)
+        self.env_safety, self.sys_safety = part(spec.env_safety), part(spec.sys_safety)
+        self.env_goals = [translate(bdd, c.formula, memo) for c in spec.env_liveness] or [bdd.true]
+        self.sys_goals = [translate(bdd, c.formula, memo) for c in spec.sys_liveness] or [bdd.true]
+        width = len(strategy.goal_bits)
+        self.counter = bdd.false
+        for j in range(len(strategy.goals)):
+            self.counter |= bdd.cube(
+                {b: bool(j >> (width - 1 - k) & 1) for k, b in enumerate(strategy.goal_bits)}
+            )
+
+    def run(self) -> Verdict:
+        bdd = self.bdd
+        problems = [*self.check_initial(), *self.check_closure()]
+        if problems:
+            return Verdict(tuple(problems))
+        closed = self.moves & self.invariant & self.env_safety
+        # the invariant is closed under the moves (checked above) and holds every reachable state, so
+        # no bad cycle in it means none among the reachable states; only a cycle found there needs the
+        # reachable states, to tell one that can happen from one that cannot (the forward image is
+        # what costs: cinderella 14x6's fourth step took 33 s, the whole cycle check 0.2 s)
+        problems += self.check_goal_cycles(closed, self.invariant)
+        if problems:
+            reachable = self.reachable(closed)
+            problems = self.check_goal_cycles(closed & reachable, reachable)
+        states = int(bdd.count(self.invariant, nvars=len(self.state_vars)))
+        transitions = int(bdd.count(closed, nvars=2 * len(self.state_vars)))
+        return Verdict(tuple(problems), states, transitions)
+
+    # ------------------------------------------------------------ (a) initial states
+
+    def check_initial(self) -> list[Problem]:
+        bdd = self.bdd
+        problems = []
+        init = self.init
+        both = self.env_init & self.sys_init
+        bad = init & ~(both & self.invariant)
+        if bad != bdd.false:
+            problems.append(
+                Problem(
+                    "initial-invalid",
+                    f"initial state {self.state(self.witness(bad))} violates env_init & sys_init or lies"
+                    " outside the invariant",
+                )
+            )
+        bits = list(self.strategy.goal_bits)
+        match self.spec.initial:
+            case "robotics":
+                missing = both & ~bdd.exist(bits, init) if bits else both & ~init
+                what = "valuation satisfying env_init & sys_init has no initial state"
+                names: Sequence[str] = self.spec.inputs + self.spec.outputs
+            case "standard":
+                outputs = list(self.spec.outputs) + bits
+                missing = bdd.exist(list(self.spec.outputs), self.env_init) & ~bdd.exist(outputs, init)
+                what = "input valuation allowed by env_init has no initial state"
+                names = self.spec.inputs
+            case _:
+                raise AssertionError(self.spec.initial)
+        if missing != bdd.false:
+            values = self.witness(missing)
+            shown = _show_values({name: values.get(name, False) for name in names})
+            problems.append(Problem("initial-missing", f"{what}: {shown}"))
+        return problems
+
+    # ------------------------------------------------------------ (b) closure
+
+    def check_closure(self) -> list[Problem]:
+        bdd = self.bdd
+        problems = []
+        admissible = self.invariant & self.env_safety  # (state, next inputs) the environment may give
+        moves = self.moves & admissible
+        answered = bdd.exist(list(self.next_outputs), moves)
+        missing = admissible & ~answered
+        if missing != bdd.false:
+            values = self.witness(missing)
+            problems.append(
+                Problem(
+                    "missing-successor",
+                    f"invariant state {self.state(values)} has no move for the admissible next inputs"
+                    f" {self.inputs(values)}",
+                )
+            )
+        unsafe = moves & ~self.sys_safety
+        if unsafe != bdd.false:
+            values = self.witness(unsafe)
+            problems.append(
+                Problem(
+                    "unsafe-transition",
+                    f"move {self.state(values)} -> {self.state(values, primed=True)} violates"
+                    f" sys_safety {_failing(self.spec.sys_safety, values)}",
+                )
+            )
+        leaving = moves & ~bdd.let(self.to_next, self.invariant)
+        if leaving != bdd.false:
+            values = self.witness(leaving)
+            problems.append(
+                Problem(
+                    "leaves-invariant",
+                    f"move {self.state(values)} -> {self.state(values, primed=True)} leaves the"
+                    " invariant (a losing state or an unused goal counter value)",
+                )
+            )
+        several = moves & ~least(bdd, moves, self.next_outputs)
+        if several != bdd.false:
+            values = self.witness(several)
+            problems.append(
+                Problem(
+                    "nondeterministic",
+                    f"state {self.state(values)} has more than one move for the next inputs"
+                    f" {self.inputs(values)}",
+                )
+            )
+        return problems
+
+    # ------------------------------------------------------------ (c) liveness
+
+    def reachable(self, closed: Function) -> Function:
+        bdd = self.bdd
+        reached = frontier = self.init
+        while frontier != bdd.false:
+            image = bdd.let(self.to_current, bdd.exist(list(self.state_vars), frontier & closed))
+            frontier = image & ~reached
+            reached |= frontier
+        return reached
+
+    def check_goal_cycles(self, closed: Function, reachable: Function) -> list[Problem]:
+        bdd = self.bdd
+        problems = []
+        for j, goal in enumerate(self.sys_goals):
+            missing = closed & ~goal
+            z = reachable
+            while True:
+                z_next = bdd.let(self.to_next, z)
+                stay = missing & z
+                new = z
+                for assumption in self.env_goals:
+                    target = assumption & z_next
+                    y = bdd.false
+                    while True:
+                        y_new = bdd.exist(list(self.next_vars), stay & (target | bdd.let(self.to_next, y)))
+                        if y_new == y:
+                            break
+                        y = y_new
+                    new &= y
+                if new == z:
+                    break
+                z = new
+            if z != bdd.false:
+                text = describe(self.spec.sys_liveness[j].formula) if self.spec.sys_liveness else "true"
+                problems.append(
+                    Problem(
+                        "goal-cycle",
+                        f"from the reachable state {self.state(self.witness(z))} a run keeps every env goal"
+                        f" infinitely often but never reaches sys goal {j} ({text})",
+                    )
+                )
+        return problems
+
+    # ------------------------------------------------------------ witnesses
+
+    def witness(self, u: Function) -> dict[str, bool]:
+        """Return one valuation of every state and next variable inside u (CUDD's first)."""
+        values = self.bdd.pick(u, care_vars=set(self.state_vars + self.next_vars) | self.bdd.support(u))
+        assert values is not None, "a witness of an empty set"
+        return {str(name): bool(value) for name, value in values.items()}
+
+    def state(self, values: Mapping[str, bool], primed: bool = False) -> str:
+        """Show a state (inputs, outputs, the goal counter as a number) of a witness, now or next."""
+
+        def value(name: str) -> bool:
+            return values.get(next_name(name) if primed else name, False)
+
+        shown = _show_values({name: value(name) for name in self.spec.inputs + self.spec.outputs})
+        bits = self.strategy.goal_bits
+        goal = sum(value(name) << (len(bits) - 1 - k) for k, name in enumerate(bits))
+        return f"{shown} at goal {goal}"
+
+    def inputs(self, values: Mapping[str, bool]) -> str:
+        return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+
+
+def least(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
+    """Return u keeping, for each valuation of the other variables, the lexicographically least valuation of
+    `names` (0 first): u is deterministic in `names` iff this is u."""
+    projections = [u]
+    for name in reversed(names[1:]):
+        projections.append(bdd.exist([name], projections[-1]))
+    projections.reverse()
+    chosen = bdd.true
+    for name, projection in zip(names, projections, strict=True):
+        p = projection & chosen
+        zero = p & ~bdd.var(name)
+        chosen = p if zero == bdd.false else p & (~bdd.var(name) | ~bdd.exist([name], zero))
+    return chosen
+
+
+def _rebuild(bdd: BDD, strategy: SymbolicStrategy) -> dict[str, Function]:
+    """Return the roots of the file's DAG as BDDs of `bdd` (node k + 2 is `if var then high else low`)."""
+    built: list[Function] = [bdd.false, bdd.true]
+    literals = [bdd.var(name) for name in strategy.variables]
+    for var, low, high in strategy.nodes:
+        built.append(bdd.ite(literals[var], built[high], built[low]))
+    return {name: built[index] for name, index in strategy.roots}
+
+
+def translate(bdd: BDD, formula: gr1.Formula, memo: dict[tuple[int, bool], Function]) -> Function:
+    """Return the BDD of a formula (current variables by name, next values as `name'`): a post-order walk."""
+    for node, primed, operands in gr1.post_order(formula, memo):
+        values = [memo[id(child), child_primed] for child, child_primed in operands]
+        memo[id(node), primed] = _combine(bdd, node, primed, values)
+    return memo[id(formula), False]
+
+
+def _combine(bdd: BDD, node: gr1.Formula, primed: bool, values: list[Function]) -> Function:
+    match node:
+        case gr1.Const(value):
+            return bdd.true if value else bdd.false
+        case gr1.Var(name):
+            return bdd.var(next_name(name) if primed else name)
+        case gr1.Next() | gr1.Not():
+            return values[0] if isinstance(node, gr1.Next) else ~values[0]
+        case gr1.And():
+            result = bdd.true
+            for u in values:
+                result &= u
+            return result
+        case gr1.Or():
+            result = bdd.false
+            for u in values:
+                result |= u
+            return result
+        case gr1.Implies():
+            return ~values[0] | values[1]
+        case gr1.Iff():
+            return bdd.apply("<=>", values[0], values[1])
+        case _:
+            raise AssertionError(node)
+
+
+def _failing(conjuncts: Iterable[gr1.Conjunct], values: Mapping[str, bool]) -> str:
+    """Name the conjuncts false on a witness (current values by name, next ones as `name'`)."""
+    now = {name: value for name, value in values.items() if not name.endswith("'")}
+    after = {name[:-1]: value for name, value in values.items() if name.endswith("'")}
+    false = [
+        f"#{k} {describe(c.formula)}"
+        for k, c in enumerate(conjuncts)
+        if not gr1.evaluate(c.formula, now, after)
+    ]
+    return ", ".join(false) or "(undecided)"
+
+
+def _show_values(values: Mapping[str, bool]) -> str:
+    return "{" + ", ".join(f"{name}={int(value)}" for name, value in values.items()) + "}"
