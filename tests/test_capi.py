@@ -1,4 +1,4 @@
-"""CUDD's reordering settings reach CUDD on the dd version they were checked on, and fall back elsewhere."""
+"""CUDD's settings reach CUDD where the layout self-test passes; elsewhere dd's own calls stand in."""
 
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from bench.grid import grid_spec
 from hindsight.backends.solver import capi
 from hindsight.backends.solver.encoding import BDD, encode_spec
 
-CHECKED = dd.__version__ in capi._CHECKED_DD_VERSIONS
+CHECKED = capi.unavailable_reason() is None
 
 
-@pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
+@pytest.mark.skipif(not CHECKED, reason=f"capi is off: {capi.unavailable_reason()}")
 def test_encoding_reorders_by_sifting_from_the_threshold() -> None:
     encoding = encode_spec(grid_spec(8, 2))
     bdd = encoding.bdd
@@ -30,7 +30,7 @@ def test_encoding_reorders_by_sifting_from_the_threshold() -> None:
     assert method.value == capi.CUDD_REORDER_SIFT
 
 
-@pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
+@pytest.mark.skipif(not CHECKED, reason=f"capi is off: {capi.unavailable_reason()}")
 def test_the_manager_pointer_is_checked_against_the_variable_count() -> None:
     bdd = BDD()
     bdd.declare("a", "b", "c")
@@ -55,7 +55,7 @@ def test_other_managers_fall_back_to_dds_own_setting() -> None:
     assert not capi.tuned(bdd)
 
 
-@pytest.mark.skipif(not CHECKED, reason=f"dd {dd.__version__} is not a version the layout was checked on")
+@pytest.mark.skipif(not CHECKED, reason=f"capi is off: {capi.unavailable_reason()}")
 @pytest.mark.filterwarnings("ignore:Changed in `dd` version 0.5.7")  # statistics()["mem"] is in bytes
 def test_a_bdd_growing_past_the_threshold_is_reordered() -> None:
     """x_i <-> x_{i+16}, pairs far apart in the declared order, needs 2**17 nodes unless reordered."""
@@ -98,3 +98,19 @@ def test_without_the_checked_layout_both_fall_back_to_dd(monkeypatch: pytest.Mon
     capi.enable_reordering(bdd)
     assert bdd.configure()["reordering"] is True
     assert not capi.tuned(bdd)
+
+
+def test_the_self_test_passes_on_the_locked_dd() -> None:
+    """uv.lock pins dd exactly; on that version the direct calls must be in effect."""
+    assert dd.__version__ == "0.6.0"
+    assert capi.unavailable_reason() is None
+    assert capi.self_test(capi._cudd(), BDD) is None
+
+
+@pytest.mark.parametrize("words", [1, -1])
+def test_the_self_test_refuses_a_shifted_layout(monkeypatch: pytest.MonkeyPatch, words: int) -> None:
+    """A manager one word later or earlier (another dd's struct) fails before CUDD is called on it."""
+    lib = capi._cudd()
+    assert lib is not None
+    monkeypatch.setattr(capi, "_MANAGER_OFFSET", capi._MANAGER_OFFSET + words * capi._POINTER)
+    assert capi.self_test(lib, BDD) == "its BDD object has another layout than the one checked"

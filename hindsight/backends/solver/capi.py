@@ -13,16 +13,20 @@
 
 dd's extension module exports CUDD's C symbols; the `DdManager *` is the first field of dd's `BDD`
 object after Cython's vtable pointer, and a `Function` converts to and from its `DdNode *` by
-`int(u)` / `BDD._add_int` (an offset of 2). That layout is private to dd, so it is used only on the dd
-versions it was checked on and when the object has the expected size, after checking that the manager
-found reports as many variables as dd declared; anywhere else both fall back to dd's own calls (the
-same verdicts and strategies at dd's speed). `tuned(bdd)` says which is in effect.
+`int(u)` / `BDD._add_int` (an offset of 2). dd has no supported way to reach the manager, so that
+layout is checked once per process against dd's and CUDD's own answers (`self_test`): the fields
+around the manager must be the objects dd exposes, and the manager must count the variables dd
+declared and give the nodes dd names. Where the check fails (another dd version), or with
+`HINDSIGHT_NO_CAPI=1`, every function here falls back to dd's own calls: the same verdicts and
+strategies at dd's speed, a memory bound through dd's `configure(max_memory=...)`, and a timeout that
+`limits.py` enforces from outside the solving process. `tuned(bdd)` says which is in effect.
 """
 
 from __future__ import annotations
 
 import ctypes
 import functools
+import os
 import time
 from collections.abc import Callable, Mapping
 from typing import Any
@@ -30,10 +34,11 @@ from typing import Any
 FIRST_REORDERING = 4_004  # live nodes before the first reordering at least (CUDD's default)
 GROWTH = 0  # ... and at least this many times the nodes alive when reordering is turned on
 CUDD_REORDER_SIFT = 4  # Cudd_ReorderingType in cudd.h
-_CHECKED_DD_VERSIONS = ("0.6.0",)
+DISABLE_ENV = "HINDSIGHT_NO_CAPI"  # set to 1: use dd's own calls only
 _POINTER = ctypes.sizeof(ctypes.c_void_p)
 _MANAGER_OFFSET = 3 * _POINTER  # after ob_refcnt, ob_type and Cython's __pyx_vtab
 _BDD_BASICSIZE = 7 * _POINTER  # those, the manager and three object fields
+_FIELDS = ("vars", "_index_of_var", "_var_with_index")  # the object fields after the manager, in order
 _NODE_OFFSET = 2  # dd's int(u) is the DdNode pointer plus 2 (0 and 1 name the constants in expressions)
 
 _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
@@ -67,25 +72,74 @@ _TERMINATION = ctypes.CFUNCTYPE(ctypes.c_int, ctypes.c_void_p)
 _callbacks: dict[int, Any] = {}  # manager pointer -> its termination callback (ctypes must keep it alive)
 
 
-@functools.cache
 def _cudd() -> Any:  # the ctypes library, or None
-    """Return CUDD's C functions from dd's extension (imported already by `encoding`), or None."""
-    import dd
+    """Return CUDD's C functions from dd's extension, or None where the layout check fails."""
+    return _checked()[0]
 
+
+def unavailable_reason() -> str | None:
+    """Return why CUDD is reached only through dd's own calls (None: the direct calls are in effect)."""
+    return _checked()[1]
+
+
+@functools.cache
+def _checked() -> tuple[Any, str | None]:
+    """Load CUDD's C functions and run `self_test`: (the library, None) or (None, why not)."""
+    if os.environ.get(DISABLE_ENV, "") not in ("", "0"):
+        return None, f"{DISABLE_ENV} is set"
     try:
         import dd.cudd
     except ImportError:  # dd built without CUDD: the solver runs on dd.autoref (engine.py)
-        return None
-    if dd.__version__ not in _CHECKED_DD_VERSIONS or dd.cudd.BDD.__basicsize__ != _BDD_BASICSIZE:
-        return None
+        return None, "dd was built without CUDD"
+    if dd.cudd.BDD.__basicsize__ < _BDD_BASICSIZE:
+        return None, f"dd {_dd_version()}'s BDD object is smaller than the layout checked"
     try:
         lib = ctypes.CDLL(dd.cudd.__file__)
         for name, (restype, argtypes) in _SIGNATURES.items():
             function = getattr(lib, name)
             function.restype, function.argtypes = restype, argtypes
-    except (OSError, AttributeError):
-        return None
-    return lib
+    except (OSError, AttributeError) as error:
+        return None, f"dd {_dd_version()}'s extension does not export CUDD's functions ({error})"
+    problem = self_test(lib, dd.cudd.BDD)
+    if problem is not None:
+        return None, f"dd {_dd_version()}: {problem}"
+    return lib, None
+
+
+def self_test(lib: Any, bdd_type: Any) -> str | None:
+    """Check the layout on a fresh manager against dd's and CUDD's answers; return what failed, or None.
+
+    Only words inside the object are read before CUDD is called: the type pointer and the three object
+    fields around the manager must be the objects dd gives, so the word between them is the manager.
+    """
+    bdd = bdd_type()
+    bdd.declare("a", "b", "c")
+    word, at = _words(bdd), _MANAGER_OFFSET // _POINTER
+    fields = [id(getattr(bdd, field)) for field in _FIELDS]
+    if word[1] != id(type(bdd)) or word[at + 1 : at + 1 + len(fields)] != fields:
+        return "its BDD object has another layout than the one checked"
+    manager = word[at]
+    if not manager or lib.Cudd_ReadSize(manager) != 3:
+        return "the manager found does not count the variables dd declared"
+    bdd.declare("d")
+    if lib.Cudd_ReadSize(manager) != 4:
+        return "the manager found does not follow dd's declarations"
+    for name in ("a", "b", "c", "d"):
+        if lib.Cudd_bddIthVar(manager, bdd._index_of_var[name]) != int(bdd.var(name)) - _NODE_OFFSET:
+            return "CUDD's variable nodes are not the ones dd names"
+    return None
+
+
+def _words(bdd: Any) -> list[int]:
+    """Return the first pointer-sized words of a dd.cudd.BDD object (0 for NULL)."""
+    count = _BDD_BASICSIZE // _POINTER
+    return [ctypes.c_void_p.from_address(id(bdd) + i * _POINTER).value or 0 for i in range(count)]
+
+
+def _dd_version() -> str:
+    import dd
+
+    return str(getattr(dd, "__version__", "?"))
 
 
 def _manager(bdd: Any) -> int | None:

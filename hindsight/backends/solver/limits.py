@@ -16,6 +16,7 @@ objects, so extraction also compares the process's resident memory with the boun
 from __future__ import annotations
 
 import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -193,7 +194,36 @@ def watched(limits: Limits | None, progress: ProgressCallback | None, body: Call
 
     Raises `LimitExceeded` (and only that of the limits) when a limit stops it, including when CUDD gave
     up an operation at one (dd raises on its NULL, which `Watch.stopped` tells from other errors).
+    Where a timeout cannot reach into CUDD (`capi.unavailable_reason`), the solve runs in a child
+    process that is killed at the deadline (`supervised.py`); the user is told once.
     """
+    if limits is not None and limits.timeout is not None and not _in_supervised_child:
+        reason = capi.unavailable_reason()
+        if reason is not None:
+            from hindsight.backends.solver.supervised import run_supervised
+
+            _notice_once(reason)
+            return run_supervised(limits, progress, body)
+    return run_watched(limits, progress, body)
+
+
+_in_supervised_child = False  # set in the child `supervised.py` forks: it solves in process
+_noticed = False
+
+
+def _notice_once(reason: str) -> None:
+    global _noticed
+    if not _noticed:
+        _noticed = True
+        print(
+            f"hindsight: note: CUDD cannot be interrupted from inside ({reason}); "
+            "the timeout stops the solve from outside, in a child process",
+            file=sys.stderr,
+        )
+
+
+def run_watched(limits: Limits | None, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
+    """Run `body` under a `Watch` in this process (`watched` without the supervisor)."""
     watch = Watch(limits, progress)
     limit: LimitExceeded
     try:
