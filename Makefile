@@ -13,7 +13,7 @@ SCENARIO ?= specs/search_and_rescue.scenario.yaml
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: compile run test test-all golden fuzz bench lint format lock upgrade wheel nox clean
+.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox clean
 
 $(UV): uv.lock
 	$(PYTHON) -m venv --clear $(UVENV)
@@ -67,6 +67,10 @@ upgrade: $(UV)
 wheel: $(READY)
 	rm -rf dist
 	$(BIN)/python -m build --wheel --outdir dist --installer uv .
+
+# The wheel installed in a fresh virtualenv in a temporary folder: --version, compile and studio there.
+wheel-smoke: $(READY)
+	$(BIN)/python tools/wheel_smoke.py --uv $(UV)
 
 # The suite on each supported Python (3.11, 3.12, 3.13), each in its own locked virtualenv.
 nox: $(READY)
