@@ -116,7 +116,7 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
         "--max-memory",
         type=_positive(int),
         metavar="MB",
-        help=f"stop the solve past this much memory (CUDD's limit; exit code {LIMIT}, nothing written)",
+        help=f"stop the solve when the process holds this much memory (exit code {LIMIT}, nothing written)",
     )
 
 

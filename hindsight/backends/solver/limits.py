@@ -4,13 +4,18 @@ In: `Limits` (seconds, MB; None is no limit) and an optional callback taking a `
 Out: a `Watch` that the encoding, the fixpoint and the strategy extraction tick as they go; it calls
 the callback, and raises `LimitExceeded` (which limit, and the last `Progress`) once a limit is passed.
 
-Inside CUDD a single operation can run for minutes, so the limits reach into it too (`capi.py`): the
-memory bound becomes CUDD's own hard limit (`Cudd_SetMaxMemory`), and the timeout a termination
-callback CUDD polls while it allocates nodes and while it reorders; either makes the operation give up
-(dd then raises on the NULL result), and `Watch.stopped` turns that into `LimitExceeded`. Without
-`--max-memory` CUDD still gets a bound (most of the memory available when the solve starts), so that the
-solve stops with a message instead of being killed by the kernel. The explicit strategy lives in Python
-objects, so extraction also compares the process's resident memory with the bound.
+`max_memory` bounds the resident memory of the whole solving process, while it solves: a solve that
+starts above it stops at once, every tick compares the process's resident memory with it, and CUDD
+gets the rest of it (the bound minus what the process holds when the manager is made) as its own hard
+limit (`Cudd_SetMaxMemory`, through dd's `configure`), so that a single CUDD operation cannot pass it
+between two ticks. Without `--max-memory` CUDD still gets a bound (most of the memory available when
+the solve starts), so that the solve stops with a message instead of being killed by the kernel.
+
+Inside CUDD a single operation can run for minutes, so the timeout reaches into it too (`capi.py`): a
+termination callback CUDD polls while it allocates nodes and while it reorders makes the operation give
+up (dd then raises on the NULL result), and `Watch.stopped` turns that into `LimitExceeded`. Where capi
+cannot reach the manager, the solve runs in a child process that `supervised.py` kills at the deadline
+or past the memory bound.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ class Limits:
     """The bounds of one solve: wall-clock seconds and megabytes (None: unbounded)."""
 
     timeout: float | None = None  # wall-clock seconds for the whole solve
-    max_memory: int | None = None  # MB for the whole process (CUDD's tables and the explicit strategy)
+    max_memory: int | None = None  # MB of resident memory for the whole process while it solves
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,10 +72,12 @@ class Progress:
 class LimitExceeded(Exception):
     """The solve passed a limit; nothing was decided. `limit` is "timeout" or "memory"."""
 
-    def __init__(self, limit: Literal["timeout", "memory"], bound: float, progress: Progress) -> None:
+    def __init__(
+        self, limit: Literal["timeout", "memory"], bound: float, progress: Progress, detail: str = ""
+    ) -> None:
         self.limit, self.bound, self.progress = limit, bound, progress
         what = f"the timeout of {bound:g} s" if limit == "timeout" else f"the memory limit of {bound:g} MB"
-        super().__init__(f"stopped at {what}: {progress.describe()}")
+        super().__init__(f"stopped at {what}: {detail or progress.describe()}")
 
 
 ProgressCallback = Callable[[Progress], None]
@@ -97,7 +104,10 @@ class Watch:
         budget = self._cudd_budget()
         if budget is not None:
             capi.set_max_memory(bdd, budget)
-            self.process_bound = budget + resident_bytes()
+            if self.limits.max_memory is not None:
+                self.process_bound = self.limits.max_memory * MB
+            else:
+                self.process_bound = budget + resident_bytes()
         if self.deadline is not None:
             capi.set_deadline(bdd, self.deadline)
 
@@ -136,10 +146,6 @@ class Watch:
             live_nodes=self._watched_nodes(),
         )
         self._check()
-        # the explicit strategy is Python objects, outside CUDD's bound: the same bound on the process
-        if self.process_bound is not None and resident_bytes() > self.process_bound:
-            bound = self.limits.max_memory or round(self.process_bound / MB)
-            raise LimitExceeded("memory", bound, replace(self.snapshot, live_nodes=self._live_nodes()))
 
     def encoding(self) -> None:
         """Note progress while encoding (one conjunct)."""
@@ -152,6 +158,10 @@ class Watch:
         if self.deadline is not None and time.monotonic() > self.deadline:
             assert self.limits.timeout is not None
             raise LimitExceeded("timeout", self.limits.timeout, self.snapshot)
+        # what lives outside CUDD (the encoding's Python objects, the explicit strategy) is bounded here
+        if self.process_bound is not None and resident_bytes() > self.process_bound:
+            bound = self.limits.max_memory or round(self.process_bound / MB)
+            raise LimitExceeded("memory", bound, replace(self.snapshot, live_nodes=self._live_nodes()))
 
     def stopped(self, error: BaseException) -> LimitExceeded | None:
         """Return the limit behind an error from a BDD operation (CUDD gave up), or None if it is not one."""
@@ -163,12 +173,24 @@ class Watch:
         self.snapshot = replace(self.snapshot, elapsed=self._elapsed(), live_nodes=self._live_nodes())
         if cause == "timeout" and self.limits.timeout is not None:
             return LimitExceeded("timeout", self.limits.timeout, self.snapshot)
-        if cause == "memory":
+        if cause == "memory" or (cause is None and self._cudd_gave_up_blind(error)):
             bound = self.limits.max_memory
             if bound is None:
                 bound = round((self._cudd_budget() or 0) / MB)
             return LimitExceeded("memory", bound, self.snapshot)
         return None
+
+    def _cudd_gave_up_blind(self, error: BaseException) -> bool:
+        """Whether a dd error under a memory bound is CUDD's bound, where capi cannot read CUDD's error code.
+
+        dd raises on CUDD's NULL result without saying why; under `max_memory`, with no timeout inside
+        CUDD (there is none without capi), running out of the bound is the one way CUDD gives up."""
+        null = isinstance(error, ValueError) and "NULL" in str(error)  # dd's words for CUDD's NULL result
+        return (
+            self.limits.max_memory is not None
+            and capi.unavailable_reason() is not None
+            and (null or isinstance(error, (RuntimeError, MemoryError)))
+        )
 
     def _elapsed(self) -> float:
         return time.monotonic() - self.started
@@ -194,10 +216,20 @@ def watched(limits: Limits | None, progress: ProgressCallback | None, body: Call
 
     Raises `LimitExceeded` (and only that of the limits) when a limit stops it, including when CUDD gave
     up an operation at one (dd raises on its NULL, which `Watch.stopped` tells from other errors).
-    Where a timeout cannot reach into CUDD (`capi.unavailable_reason`), the solve runs in a child
-    process that is killed at the deadline (`supervised.py`); the user is told once.
+    Where capi cannot reach CUDD's manager (`capi.unavailable_reason`), a bounded solve runs in a child
+    process that is killed at the deadline or past the memory bound (`supervised.py`); the user is
+    told once.
     """
-    if limits is not None and limits.timeout is not None and not _in_supervised_child:
+    if limits is not None and limits.max_memory is not None:
+        held = resident_bytes()
+        if held >= limits.max_memory * MB:
+            detail = f"the process holds {held / MB:.0f} MB before it solves (give --max-memory more)"
+            raise LimitExceeded("memory", limits.max_memory, Progress("encoding", 0.0), detail)
+    if (
+        limits is not None
+        and (limits.timeout is not None or limits.max_memory is not None)
+        and not _in_supervised_child
+    ):
         reason = capi.unavailable_reason()
         if reason is not None:
             from hindsight.backends.solver.supervised import run_supervised
@@ -217,7 +249,7 @@ def _notice_once(reason: str) -> None:
         _noticed = True
         print(
             f"hindsight: note: CUDD cannot be interrupted from inside ({reason}); "
-            "the timeout stops the solve from outside, in a child process",
+            "the limits stop the solve from outside, in a child process",
             file=sys.stderr,
         )
 

@@ -1,0 +1,91 @@
+"""`--max-memory` bounds the whole solving process's resident memory, with and without capi."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from hindsight.backends.solver.limits import (
+    MB,
+    LimitExceeded,
+    Limits,
+    Watch,
+    resident_bytes,
+    run_watched,
+    watched,
+)
+from hindsight.cli import main
+from tests.test_solver_cli import exponential_slugsin
+
+ROOT = Path(__file__).resolve().parent.parent
+LIMIT = 4
+
+
+def test_memory_held_outside_cudd_is_bounded_at_the_ticks() -> None:
+    bound = resident_bytes() // MB + 60
+    held: list[bytearray] = []
+
+    def grow(watch: Watch) -> None:
+        watch.process_bound = bound * MB  # as attach sets it, without a BDD manager
+        for _ in range(400):  # 400 MB if nothing stopped it
+            held.append(bytearray(MB))
+            held[-1][::4096] = b"x" * len(held[-1][::4096])  # touch every page: resident, not reserved
+            watch.encoding()
+
+    with pytest.raises(LimitExceeded) as stopped:
+        run_watched(Limits(max_memory=bound), None, grow)
+    assert stopped.value.limit == "memory"
+    assert len(held) < 75  # stopped within a few ticks of the bound
+    held.clear()
+
+
+def test_a_bound_below_what_the_process_holds_stops_at_once() -> None:
+    with pytest.raises(
+        LimitExceeded, match=r"the memory limit of 1 MB: the process holds \d+ MB before it solves"
+    ):
+        watched(Limits(max_memory=1), None, lambda watch: pytest.fail("the body ran"))
+
+
+def test_synth_reports_a_bound_below_the_start_in_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    spec = tmp_path / "small.slugsin"
+    spec.write_text(exponential_slugsin(3))
+    assert main(["synth", str(spec), "--max-memory", "1", "-o", str(tmp_path / "out")]) == LIMIT
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("hindsight synth: stopped at the memory limit of 1 MB: the process holds ")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("headroom", [12, 80])  # CUDD's own bound gives up first; the process's bound
+def test_without_capi_the_memory_bound_still_stops_the_solve(tmp_path: Path, headroom: int) -> None:
+    spec = tmp_path / "big.slugsin"
+    spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB without a bound
+    env = {**os.environ, "HINDSIGHT_NO_CAPI": "1", "PYTHONPATH": str(ROOT)}
+    probe = [sys.executable, "-c", "import hindsight.cli, resource; print(resource.getrusage(0).ru_maxrss)"]
+    start = int(subprocess.run(probe, capture_output=True, text=True, env=env, check=True).stdout) // 1024
+    bound = start + headroom
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "hindsight",
+            "synth",
+            str(spec),
+            "--only-realizability",
+            "--max-memory",
+            str(bound),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
+    assert done.returncode == LIMIT, done.stderr
+    assert done.stderr.count("hindsight: note: CUDD cannot be interrupted from inside") == 1
+    assert f"stopped at the memory limit of {bound} MB" in done.stderr
+    assert "Traceback" not in done.stderr
