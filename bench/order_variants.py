@@ -1,6 +1,6 @@
 """Measure one variable-order and reordering variant of the solver on one case, in this process.
 
-The table under "Variable order (session 5)" in docs/solver.md was made with this script: one fresh
+The tables of bench/results/variable-order.md were made with this script: one fresh
 process per run, a JSON line per run (verdict, CPU seconds of the solve, Z iterations, cpre calls, live
 nodes, CUDD's count and milliseconds of reorderings). It patches the encoding's initial order and
 `capi.enable_reordering` for the run; the solver itself is unchanged.

@@ -4,8 +4,8 @@ Each file runs in its own subprocess (`--child FILE`), which prints one JSON lin
 sys of the process, `time.process_time`) of the solve (encoding and fixpoint), of the extraction (the
 roots as BDDs, the canonical order, the DAG as data), of writing the JSON text, of reading it back and
 of the independent checker; the roots' BDD sizes (CUDD's nodes, with complemented edges), the file's
-nodes (without) and bytes, and the peak resident set. Prints a table; docs/solver.md, "Symbolic
-strategies (session 5)", has the numbers.
+nodes (without) and bytes, and the peak resident set. Prints a table; bench/results/symbolic-strategies.md
+has the numbers.
 
     .venv/bin/python bench/symbolic.py [FILE.slugsin ...] [--timeout 600]
 

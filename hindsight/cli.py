@@ -25,7 +25,7 @@ from typing import Any, NamedTuple, TextIO
 
 from hindsight.compiler.deferred_imports import deferring
 
-# Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up (session 5)"): inspect
+# Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up"): inspect
 # (with ast, dis and tokenize), which dataclasses imports to write a signature into the docstring of a
 # class that has none (and copy, for asdict and astuple), and traceback (linecache, tokenize,
 # textwrap), which logging imports to format exceptions. A command that needs none of them starts
@@ -75,7 +75,7 @@ class _HelpFormatter(argparse.HelpFormatter):
 
     argparse makes a formatter at every `add_argument` (to check the metavar), and the default one
     takes its width from shutil.get_terminal_size: shutil imports bz2 and lzma with their C libraries,
-    3-5 ms of a verdict's start-up (docs/solver.md, "Start-up (session 5)"). The width is shutil's.
+    3-5 ms of a verdict's start-up (bench/results/startup.md). The width is shutil's.
     """
 
     def __init__(
@@ -254,8 +254,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         sys.stdout = saved
         if real:
             # The process ends next. Its shutdown runs three full garbage collections over every
-            # object the command made, 6% of a small verdict's instructions (docs/solver.md, "Start-up
-            # (session 5)"); frozen, they skip them. Exit handlers still run, and what reference
+            # object the command made, 6% of a small verdict's instructions (bench/results/startup.md);
+            # frozen, they skip them. Exit handlers still run, and what reference
             # counting frees is still freed; only objects kept alive by cycles are left to the OS.
             gc.freeze()
 

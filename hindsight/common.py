@@ -86,7 +86,7 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
     from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
     from hindsight.compiler.pipeline import compile_source
 
-    # An LTLMoP project (issue 10) is compiled as it is: translated by compiler/ltlmop, then the pipeline.
+    # An LTLMoP project is compiled as it is: translated by compiler/ltlmop, then the pipeline.
     compile_ = compile_project if is_ltlmop_spec(source.text) else compile_source
     started = time.perf_counter()
     large = sys.stderr.isatty() and source.text.count("\n") >= LARGE_SPEC_LINES

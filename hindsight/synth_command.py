@@ -392,11 +392,11 @@ def synthesize(
 def portfolio_default() -> bool:
     """Return whether a solve races two configurations unless told: no.
 
-    Measured at 20:19-20:23 UTC on 2026-12-17, quiet 2-core machine, once the support order grouped x
+    Measured on a quiet 2-core machine (bench/results/portfolio.md), once the support order grouped x
     with x' (b35fd00): the race was slower in wall time than one process on 7 of the 8 large bench
     files (moving_obstacle 16x16 0.88 against 0.57 s, cinderella 14x6 2.2 against 1.7 s, geometric mean
     of the ratios to slugs 0.296 against 0.271), the second process's CUDD work slowing the first
-    through the shared caches and memory bus (docs/solver.md, "Portfolio (session 5)").
+    through the shared caches and memory bus (docs/decisions/0016-portfolio-off-by-default.md).
     """
     return False
 

@@ -25,7 +25,7 @@ from hindsight.backends.verifier.counter import verify_counter
 from hindsight.backends.verifier.verify import verify
 from hindsight.compiler import gr1
 
-COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 9: at most 10^5 states)
+COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (at most 10^5 states)
 # (spec, extractor) pairs whose counter-strategy passed or was too large; a test that swaps the
 # extractor (tests/test_strategies_are_verified.py) is checked afresh
 _CHECKED_UNREALIZABLE: set[tuple[gr1.Spec, Any]] = set()

@@ -1,4 +1,4 @@
-"""Issue 12's fuzz campaign: every reader of Hindsight, fed by hypothesis, and a tally of what it tried.
+"""The fuzz campaign: every reader of Hindsight, fed by hypothesis, and a tally of what it tried.
 
 Each `Reader` pairs a hypothesis strategy (mutations of the bundled files, and random text) with a
 check that reads one input the way the command line does. A check returns "read" or "refused"; it

@@ -505,7 +505,7 @@ def test_random_specs_round_trip_up_to_equivalence(pool: list[gr1.Formula]) -> N
     assert_equivalent(spec, read_slugsin(emit_slugsin(spec), "random.slugsin"))
 
 
-# ---------------------------------------------------------------- names (issue 12, defect 6)
+# ---------------------------------------------------------------- names
 
 
 @pytest.mark.parametrize(

@@ -1,4 +1,4 @@
-"""The command line under random flag combinations and odd files or output paths (issue 12's campaign).
+"""The command line under random flag combinations and odd files or output paths (the fuzz campaign).
 
 hypothesis picks a subcommand, a subset of its options with values, input files (a small mission, a
 broken one, binary bytes, an empty file, a directory, a missing path, the mission's own slugsin and

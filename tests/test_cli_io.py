@@ -1,5 +1,5 @@
 """The command line when its surroundings fail: a closed pipe, a full disk, an unwritable or odd path,
-a binary file, a staging folder left behind by a killed run (issue 12, defects 3, 5, 10 and 13).
+a binary file, a staging folder left behind by a killed run.
 
 The command runs in a fresh interpreter, as a user runs it, so that Python's own handling of stdout
 at exit is part of what is tested.

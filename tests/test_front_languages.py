@@ -1,4 +1,4 @@
-"""The front of the compiler as a chain of typed stages (issue 8): the traversal kit of the surface,
+"""The front of the compiler as a chain of typed stages: the traversal kit of the surface,
 expanded and IR languages, the pipeline's chain of stages, the re-synthesis rules' own pass, and
 re-synthesis growing the checked program without reading the spec text again."""
 

@@ -1,4 +1,4 @@
-"""Issue 12's fuzz campaign over every reader and the command line (tests/fuzz_readers.py).
+"""The fuzz campaign over every reader and the command line (tests/fuzz_readers.py).
 
 `make test` runs a quick slice: a few dozen inputs per reader. `make fuzz` (HINDSIGHT_FUZZ=1) runs
 100,000 inputs (`HINDSIGHT_FUZZ_SCALE=0.1` runs a tenth), and prints how many each reader tried and

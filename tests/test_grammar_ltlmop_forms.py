@@ -1,4 +1,4 @@
-"""LTLMoP's forms in our grammar (issue 10): locatives, singular and plural group names, `Add to G` /
+"""LTLMoP's forms in our grammar (docs/ltlmop.md): locatives, singular and plural group names, `Add to G` /
 `remove from G`, `Always do X and do not Y`, and the `kinds: lenient` header setting for imported specs.
 
 Each form is compiled through the pipeline on a map of five unit squares in a row, a b c d e, and the

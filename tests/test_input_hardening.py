@@ -1,4 +1,4 @@
-"""Issue 12's input hardening: hostile or odd files get a short, located error and never a traceback."""
+"""Input hardening: hostile or odd files get a short, located error and never a traceback."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Long `and`/`or` chains work at any length; deep nesting is a located too-deep error (issue 12, defect 4).
+"""Long `and`/`or` chains work at any length; deep nesting is a located too-deep error.
 
 A chain longer than `walk.CHAIN_LIMIT` terms is built as a balanced tree (about log2(n) levels), so
 every later pass and emitter stays shallow; shorter chains keep the left-nested shape the goldens pin.

@@ -1,4 +1,4 @@
-"""The traps of issue 11 section 4 and 6 in the memory grammar, checked by running the memory rules.
+"""The thesis's traps in the memory grammar (docs/memory.md), checked by running the memory rules.
 
 `you have visited all G` and perfect-tense clauses joined by "and" mean that each event has happened,
 at any times; the memory rules are played over a trace of events (every memory value of each step

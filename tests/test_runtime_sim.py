@@ -483,7 +483,7 @@ def test_a_start_the_automaton_does_not_allow_ends_the_run_at_once(tmp_path: Pat
     assert trace.ticks == 0 and trace.poses == ((0.0, 8.0, 1.5),)
 
 
-# ---------------------------------------------------------------- issue 11 and 12: limits, classes, doors
+# ---------------------------------------------------------------- limits, classes, doors
 
 CORRIDOR = """regions:
   - name: r0

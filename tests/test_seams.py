@@ -1,4 +1,4 @@
-"""The top of the house (issue 8, item 5): no hidden circle through hindsight/cli.py, one synthesis service.
+"""The top of the house: no hidden circle through hindsight/cli.py, one synthesis service.
 
 hindsight/cli.py names its subcommand modules in a table (strings that importlib loads); none of them,
 nor hindsight/common.py, imports cli.py back. `synth`, `run` and the re-synthesis during a run solve

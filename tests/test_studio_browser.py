@@ -1,6 +1,6 @@
 """Hindsight Studio in a real browser: Playwright drives Debian's Chromium against a real uvicorn server.
 
-The flows of issue 13: open the Studio; type a typo and see it underlined with its hint; complete a
+The flows: open the Studio; type a typo and see it underlined with its hint; complete a
 name; fix it and synthesize; see the verdict and the automaton; click a region to find its sentences;
 run search and rescue and scrub the replay to a discovery; set a sensor in play mode and see the
 robot's answer; open an unrealizable mission and see its core highlighted; drag a map vertex and see

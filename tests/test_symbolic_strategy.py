@@ -1,4 +1,4 @@
-"""Symbolic strategies (issue 9): extraction, the file, the independent checker, stepping, the CLI.
+"""Symbolic strategies: extraction, the file, the independent checker, stepping, the CLI.
 
 The symbolic strategy (backends/solver/symbolic_strategy.py) must make the same moves as the explicit
 automaton (backends/solver/strategy.py) on every transition of the automaton, the independent checker

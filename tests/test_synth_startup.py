@@ -1,4 +1,4 @@
-"""Start-up of `hindsight synth FILE.slugsin` (issue 9; docs/solver.md, "Start-up").
+"""Start-up of `hindsight synth FILE.slugsin` (docs/solver.md, "Start-up").
 
 Deciding a small .slugsin loads only what reading and solving need: not the text emitters (GR(1)
 text, SMV, explain), not the diagnostics' renderer and error table, which load on an error or for

@@ -1,4 +1,4 @@
-"""runtime/timeline.py: what was true when, from a trace's events (issue 11, Fig. 5.2's timeline strip)."""
+"""runtime/timeline.py: what was true when, from a trace's events (Fig. 5.2's timeline strip)."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 
 In: the names of modules that an import about to run would load but that the program may never use
 (dd.cudd loads dd's pure Python BDDs, its JSON, pickle and expression-parser modules at load and calls
-them only to copy, dump or parse BDDs; docs/solver.md, "Start-up (session 5)"). Out: while the block
+them only to copy, dump or parse BDDs; docs/solver.md, "Start-up"). Out: while the block
 runs, a listed module that is not loaded yet is put into `sys.modules` as a stand-in whose own code
 has not run; the first attribute read on it (`json.dumps`, `from json import dumps`, a submodule's
 import) runs that code, once, and from then on it is the real module, the same object. Reading

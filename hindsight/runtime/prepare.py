@@ -148,7 +148,7 @@ def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None
             data.spec.span,
         )
         return None
-    try:  # an LTLMoP project runs as it is (issue 10)
+    try:  # an LTLMoP project runs as it is (docs/ltlmop.md)
         source = Source(str(path), text)
         compilation = compile_project(source) if is_ltlmop_spec(text) else compile_source(source)
     except CompileError as error:

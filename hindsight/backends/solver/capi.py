@@ -5,7 +5,7 @@
   (docs/solver.md, "Speed"), so we ask for `CUDD_REORDER_SIFT`. The first threshold is CUDD's 4,004 live
   nodes (`FIRST_REORDERING`, `GROWTH`): from the support order (order.py) the first sifting comes right
   after the encoding, and that was as fast or faster on every family than waiting for 10,000 nodes or
-  twice the encoding's (session 3's setting, tuned for the declared order).
+  twice the encoding's (the earlier setting, for the declared order: docs/decisions/0013-plain-sifting.md).
 - **Priming** (`primer`): a predicate over current variables read at the next step is a renaming x -> x'.
   dd's `_swap` (Cudd_bddSwapVariables) rebuilds it on every call; `Cudd_SetVarMap` registers the
   renaming once per manager and `Cudd_bddVarMap` then goes through CUDD's computed table, so the

@@ -21,7 +21,7 @@ from hindsight.compiler.deferred_imports import deferring
 # pure Python BDDs (dd.autoref, dd.bdd), their copying and JSON/shelve files (dd._copy), the expression
 # parser (dd._parser: astutils, ply), pickle, pprint and textwrap, and the subprocess and shlex of
 # dd._utils' Graphviz call. Deferred, each loads on first use (compiler/deferred_imports.py): 20-25 ms
-# of the start-up, and 30 modules fewer (docs/solver.md, "Start-up (session 5)"). dd._abc and
+# of the start-up, and 30 modules fewer (bench/results/startup.md). dd._abc and
 # dd._utils are read at load (the type aliases, BDD()'s memory check) and load as usual.
 DEFERRED = (
     *("dd._copy", "dd._parser", "dd.autoref", "dd.bdd"),

@@ -3,7 +3,7 @@
 In: a `compiler.gr1.Spec` and the options of `backends.solver.solve` (strategy, reorder, limits,
 progress). Out: what `solve` returns (`Realizable` / `Unrealizable`, or `LimitExceeded` raised), from
 whichever configuration answers first. Why: the static variable order decides the solve time, and no
-rule tells the families apart (docs/solver.md, "Portfolio (session 5)"): moving_obstacle 24x24_8 takes
+rule tells the families apart (docs/solver.md, "Portfolio"): moving_obstacle 24x24_8 takes
 12 s in the support order and 4.4 s in the declared order, the cinderella files 1.5-2.4x the other way.
 
 How. The calling process (the coordinator) does no BDD work. It forks configuration A (the default,
