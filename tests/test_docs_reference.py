@@ -1,0 +1,144 @@
+"""The docs are reference, not a journal, and link only into the repository.
+
+Two checks, over the docs (docs/, README.md, the Markdown under bench/) and the comments and docstrings of
+the code (hindsight/, tests/, bench/, tools/):
+
+- no line names a work session, an issue number or a clock time in UTC (`JOURNAL` below): what is, not
+  when or by whom it was done. Reasons go in docs/decisions/, measured tables in bench/results/;
+- every relative link in a Markdown file (text or image, outside code) names a file or folder that
+  exists inside the repository.
+
+`NOT_YET_CHECKED` lists the docs other work is rewriting; the integrator empties it once they are done.
+"""
+
+from __future__ import annotations
+
+import ast
+import io
+import re
+import tokenize
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+JOURNAL = re.compile(
+    r"session [0-9]|[(]session|issue #?[0-9]+|[0-9]{2}:[0-9]{2}(:[0-9]{2})? UTC", re.IGNORECASE
+)
+NOT_YET_CHECKED = frozenset(
+    {"docs/runtime.md", "docs/studio.md", "docs/ltlmop.md", "docs/campaigns.md", "docs/editors.md"}
+)
+CODE_FOLDERS = ("hindsight", "tests", "bench", "tools")
+FENCE = re.compile(r"^ {0,3}(```|~~~)")
+INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1")
+LINK = re.compile(r"!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
+EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:|#)", re.IGNORECASE)
+
+
+def _relative(path: Path) -> str:
+    return path.relative_to(ROOT).as_posix()
+
+
+def markdown_files() -> list[Path]:
+    """Return the Markdown files the checks read: docs/ (with docs/decisions/), README.md, bench/."""
+    files = [
+        ROOT / "README.md",
+        *sorted((ROOT / "docs").rglob("*.md")),
+        *sorted((ROOT / "bench").rglob("*.md")),
+    ]
+    return [path for path in files if path.is_file() and _relative(path) not in NOT_YET_CHECKED]
+
+
+def python_files() -> list[Path]:
+    """Return the Python files whose comments and docstrings are read."""
+    return sorted(path for folder in CODE_FOLDERS for path in (ROOT / folder).rglob("*.py"))
+
+
+def comment_lines(source: str) -> list[tuple[int, str]]:
+    """Return (line, text) for every comment and every line of a module, class or function docstring."""
+    found = [
+        (token.start[0], token.string)
+        for token in tokenize.generate_tokens(io.StringIO(source).readline)
+        if token.type == tokenize.COMMENT
+    ]
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Module | ast.ClassDef | ast.FunctionDef | ast.AsyncFunctionDef) and node.body:
+            first = node.body[0]
+            value = first.value if isinstance(first, ast.Expr) else None
+            if isinstance(value, ast.Constant) and isinstance(value.value, str):
+                found += [
+                    (first.lineno + offset, text) for offset, text in enumerate(value.value.splitlines())
+                ]
+    return found
+
+
+def prose_lines(text: str) -> list[tuple[int, str]]:
+    """Return (line, text) for the lines of a Markdown file outside fenced code, inline code removed."""
+    lines, fenced = [], False
+    for number, line in enumerate(text.splitlines(), 1):
+        if FENCE.match(line):
+            fenced = not fenced
+        elif not fenced:
+            lines.append((number, INLINE_CODE.sub("", line)))
+    return lines
+
+
+def journal_hits() -> list[str]:
+    """Return `path:line: text` for every journal line in the docs and the code's comments."""
+    hits = [
+        f"{_relative(path)}:{number}: {line.strip()}"
+        for path in markdown_files()
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if JOURNAL.search(line)
+    ]
+    for path in python_files():
+        hits += [
+            f"{_relative(path)}:{number}: {line.strip()}"
+            for number, line in comment_lines(path.read_text(encoding="utf-8"))
+            if JOURNAL.search(line)
+        ]
+    return hits
+
+
+def broken_links() -> list[str]:
+    """Return `path:line: target` for every relative link that leaves the repository or names nothing."""
+    broken = []
+    for path in markdown_files():
+        for number, line in prose_lines(path.read_text(encoding="utf-8")):
+            for target in LINK.findall(line):
+                if EXTERNAL.match(target):
+                    continue
+                resolved = (path.parent / target.split("#", 1)[0]).resolve()
+                if not resolved.is_relative_to(ROOT) or not resolved.exists():
+                    broken.append(f"{_relative(path)}:{number}: {target}")
+    return broken
+
+
+def test_no_journal_lines_in_docs_or_comments() -> None:
+    hits = journal_hits()
+    assert not hits, "docs describe what is; move the history out:\n" + "\n".join(hits)
+
+
+def test_every_relative_link_resolves_inside_the_repository() -> None:
+    broken = broken_links()
+    assert not broken, "links that do not resolve to a file of the repository:\n" + "\n".join(broken)
+
+
+@pytest.mark.parametrize(
+    ("source", "expected"),
+    [
+        # the journal's words are split here, so that a plain grep over tests/ finds none in this file
+        ("x = 1  # measured in sess" + "ion 4\n", [1]),
+        ('"""' + "Iss" + "ue 12's campaign." + '"""\n', [1]),
+        ('def f() -> None:\n    """Once.\n\n    at 19:40 ' + 'UTC."""\n', [4]),
+        ('TEXT = "' + "iss" + "ue 12" + '"  # a string in code is behaviour, not a comment\n', []),
+    ],
+)
+def test_the_comment_reader_finds_comments_and_docstrings_only(source: str, expected: list[int]) -> None:
+    assert [number for number, line in comment_lines(source) if JOURNAL.search(line)] == expected
+
+
+def test_the_link_reader_skips_code_and_external_links(tmp_path: Path) -> None:
+    text = "see [a](a.md) and `[b](b.md)`\n```\n[c](c.md)\n```\n[d](https://x.org) [e](#top) ![f](f.png)\n"
+    found = [LINK.findall(line) for _, line in prose_lines(text)]
+    assert [target for targets in found for target in targets] == ["a.md", "https://x.org", "#top", "f.png"]
