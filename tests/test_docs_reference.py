@@ -33,6 +33,11 @@ FENCE = re.compile(r"^ {0,3}(```|~~~)")
 INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1")
 LINK = re.compile(r"!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:|#)", re.IGNORECASE)
+# a section cited by its title: `docs/solver.md, "Portfolio"` in code, `[solver.md](solver.md), "Portfolio"`
+# in the docs
+CODE_CITATION = re.compile(r'(docs/[\w/-]+\.md)[,;:]? *\(?"([A-Z][^"]*)"')
+DOCS_CITATION = re.compile(r'\]\(([\w./-]+\.md)\)[,;:]? *\(?"([A-Z][^"]*)"')
+HEADING = re.compile(r"^#{1,6} +(.+?) *$")
 
 
 def _relative(path: Path) -> str:
@@ -114,6 +119,37 @@ def broken_links() -> list[str]:
     return broken
 
 
+def headings(path: Path) -> list[str]:
+    """Return the headings of a Markdown file, outside fenced code."""
+    return [
+        found.group(1)
+        for _, line in prose_lines(path.read_text(encoding="utf-8"))
+        if (found := HEADING.match(line))
+    ]
+
+
+def _cited(path: Path, title: str) -> bool:
+    """Whether `path` has a heading that starts with `title` (a title may omit a heading's parenthesis)."""
+    return path.is_file() and any(heading.startswith(title) for heading in headings(path))
+
+
+def missing_sections() -> list[str]:
+    """Return `path:line: doc "title"` for each cited title that no heading of the doc starts with."""
+    missing = []
+    for path in python_files():
+        for number, line in comment_lines(path.read_text(encoding="utf-8")):
+            for doc, title in CODE_CITATION.findall(line):
+                if doc not in NOT_YET_CHECKED and not _cited(ROOT / doc, title):
+                    missing.append(f'{_relative(path)}:{number}: {doc} "{title}"')
+    for path in markdown_files():
+        for number, line in prose_lines(path.read_text(encoding="utf-8")):
+            for doc, title in DOCS_CITATION.findall(line):
+                target = (path.parent / doc).resolve()
+                if _relative(target) not in NOT_YET_CHECKED and not _cited(target, title):
+                    missing.append(f'{_relative(path)}:{number}: {doc} "{title}"')
+    return missing
+
+
 def test_no_journal_lines_in_docs_or_comments() -> None:
     hits = journal_hits()
     assert not hits, "docs describe what is; move the history out:\n" + "\n".join(hits)
@@ -142,3 +178,17 @@ def test_the_link_reader_skips_code_and_external_links(tmp_path: Path) -> None:
     text = "see [a](a.md) and `[b](b.md)`\n```\n[c](c.md)\n```\n[d](https://x.org) [e](#top) ![f](f.png)\n"
     found = [LINK.findall(line) for _, line in prose_lines(text)]
     assert [target for targets in found for target in targets] == ["a.md", "https://x.org", "#top", "f.png"]
+
+
+def test_every_cited_section_title_is_a_heading() -> None:
+    missing = missing_sections()
+    assert not missing, "sections cited by a title no heading has:\n" + "\n".join(missing)
+
+
+def test_the_citation_readers_find_titles() -> None:
+    assert CODE_CITATION.findall('# (docs/solver.md, "Start-up"): and docs/cli.md') == [
+        ("docs/solver.md", "Start-up")
+    ]
+    assert DOCS_CITATION.findall('see [automaton.md](automaton.md) ("Symbolic strategies")') == [
+        ("automaton.md", "Symbolic strategies")
+    ]
