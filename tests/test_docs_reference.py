@@ -1,12 +1,15 @@
 """The docs are reference, not a journal, and link only into the repository.
 
-Two checks, over the docs (docs/, README.md, the Markdown under bench/) and the comments and docstrings of
+Checks over the docs (docs/, README.md, the Markdown under bench/) and the comments and docstrings of
 the code (hindsight/, tests/, bench/, tools/):
 
 - no line names a work session, an issue number or a clock time in UTC (`JOURNAL` below): what is, not
   when or by whom it was done. Reasons go in docs/decisions/, measured tables in bench/results/;
 - every relative link in a Markdown file (text or image, outside code) names a file or folder that
-  exists inside the repository.
+  exists inside the repository, and no doc sends its reader to a file outside it (`OUTSIDE`);
+- every section a comment or a doc cites by its title is a heading of that doc;
+- every decision record (docs/decisions/NNNN-title.md) has its Context, Decision, Consequences and
+  figure, and is listed in docs/decisions/README.md.
 
 `NOT_YET_CHECKED` lists the docs other work is rewriting; the integrator empties it once they are done.
 """
@@ -28,7 +31,12 @@ JOURNAL = re.compile(
 NOT_YET_CHECKED = frozenset(
     {"docs/runtime.md", "docs/studio.md", "docs/ltlmop.md", "docs/campaigns.md", "docs/editors.md"}
 )
+# the developers' design notes beside the repository, which a user of Hindsight does not have
+OUTSIDE = re.compile(r"(?:\.\./)+shared/|\b(?:SLUGS|LTLMOP|STYLE)\.md\b")
 CODE_FOLDERS = ("hindsight", "tests", "bench", "tools")
+DECISIONS = ROOT / "docs" / "decisions"
+RECORD_TITLE = re.compile(r"^# ([0-9]{4})[.:] +(.+?) *$")
+RECORD_PARTS = ("Context", "Decision", "Consequences", "The figure")
 FENCE = re.compile(r"^ {0,3}(```|~~~)")
 INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1")
 LINK = re.compile(r"!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
@@ -119,6 +127,16 @@ def broken_links() -> list[str]:
     return broken
 
 
+def outside_references() -> list[str]:
+    """Return `path:line: text` for every line of a doc that names a file outside the repository."""
+    return [
+        f"{_relative(path)}:{number}: {line.strip()}"
+        for path in markdown_files()
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if OUTSIDE.search(line)
+    ]
+
+
 def headings(path: Path) -> list[str]:
     """Return the headings of a Markdown file, outside fenced code."""
     return [
@@ -183,6 +201,53 @@ def test_the_link_reader_skips_code_and_external_links(tmp_path: Path) -> None:
 def test_every_cited_section_title_is_a_heading() -> None:
     missing = missing_sections()
     assert not missing, "sections cited by a title no heading has:\n" + "\n".join(missing)
+
+
+def test_no_doc_sends_its_reader_outside_the_repository() -> None:
+    found = outside_references()
+    assert not found, "say what the doc relies on instead of naming a file outside the repository:\n" + (
+        "\n".join(found)
+    )
+
+
+def decision_records() -> list[Path]:
+    """Return the decision records, docs/decisions/NNNN-title.md, in number order."""
+    return sorted(DECISIONS.glob("[0-9][0-9][0-9][0-9]-*.md"))
+
+
+def test_every_decision_record_has_its_title_and_four_parts() -> None:
+    wrong = []
+    for path in decision_records():
+        lines = path.read_text(encoding="utf-8").splitlines()
+        title = RECORD_TITLE.match(lines[0]) if lines else None
+        if title is None or title.group(1) != path.name[:4]:
+            wrong.append(f"{_relative(path)}:1: the first line is not '# {path.name[:4]}. Title'")
+        found = headings(path)
+        wrong += [
+            f"{_relative(path)}: no section '{part}'"
+            for part in RECORD_PARTS
+            if not any(heading.startswith(part) for heading in found)
+        ]
+    assert not wrong, "\n".join(wrong)
+
+
+def test_every_decision_record_is_listed_in_the_index() -> None:
+    index = DECISIONS / "README.md"
+    listed = {
+        target for _, line in prose_lines(index.read_text(encoding="utf-8")) for target in LINK.findall(line)
+    }
+    missing = []
+    for path in decision_records():
+        if path.name not in listed:
+            title = RECORD_TITLE.match(path.read_text(encoding="utf-8").partition("\n")[0])
+            missing.append(f"| [{path.name[:4]}]({path.name}) | {title.group(2) if title else '...'} |")
+    assert not missing, f"add these rows to {_relative(index)}, in number order:\n" + "\n".join(missing)
+
+
+def test_the_outside_reader_finds_design_notes_only() -> None:
+    assert OUTSIDE.search("(`../shared/design/LTLMOP.md`, sections 1.7)")
+    assert OUTSIDE.search("the semantics, see SLUGS.md")
+    assert not OUTSIDE.search('slugs\' semantics ([solver.md](solver.md), "Semantics"), shared caches')
 
 
 def test_the_citation_readers_find_titles() -> None:

@@ -133,7 +133,7 @@ def test_adjacency_lists_are_sorted_by_name_and_symmetric() -> None:
 
 
 def test_a_thousand_regions_load_and_grid_corners_do_not_count() -> None:
-    side = 32  # how fast: bench/compile.py (speed is measured in benchmarks, not asserted here)
+    side = 32  # how fast: bench/map_load.py (speed is measured in benchmarks, not asserted here)
     text = regions(*(rect(f"c{i}_{j}", i, j, i + 1, j + 1) for i in range(side) for j in range(side)))
     world, items = load(text)
     assert world is not None and errors(items) == []
