@@ -3,11 +3,11 @@
 In: the shared bench directory (`../shared/bench/slugs/`: the files and a README whose table records
 slugs' verdicts and times). Out: a Markdown table on stdout, one row per file: our verdict, our
 whole-process CPU and wall seconds (medians of `--runs` runs), slugs' seconds, the ratio, and the
-issue's target for that row. When `slugs` is on PATH it runs too, alternating with ours (slugs, ours,
+speed target for that row. When `slugs` is on PATH it runs too, alternating with ours (slugs, ours,
 slugs, ...), and its measured median replaces the recorded time; otherwise the recorded time is used
 (measured on another day: compare ratios, not absolute times). The ratio uses our CPU time, which
 a shared machine's load disturbs least (a single-threaded process on an idle machine has wall = CPU).
-With the portfolio (`synth --portfolio`, the default on two cores: docs/solver.md) two processes may
+With the portfolio (`synth --portfolio`, off by default: docs/solver.md, "Portfolio") two processes may
 race, the CPU column counts both and the wall column is what the user waits on a quiet machine:
 `--ratio wall` takes the ratio on wall time instead; `--synth-option=--no-portfolio` measures one
 process.
@@ -107,7 +107,7 @@ def _children_cpu_since_last() -> float:
 
 
 def target(slugs: float, ours: float) -> str:
-    """Return the issue's target for a row and whether it is met."""
+    """Return the speed target for a row and whether it is met."""
     if slugs > 0.5:
         return "ok (<= 1.0x)" if ours <= slugs else "MISS (> 1.0x)"
     if slugs >= 0.1:

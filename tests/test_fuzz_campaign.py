@@ -127,7 +127,7 @@ def summary(pytestconfig: pytest.Config) -> Any:
     yield TALLIES
     if not TALLIES:
         return
-    lines = ["", "fuzz campaign (issue 12): inputs tried per reader"]
+    lines = ["", "fuzz campaign: inputs tried per reader"]
     lines += [
         f"  {name:<18} {tally.tried:>7,}  ({tally.refused:,} refused, {len(tally.problems)} problems)"
         for name, tally in TALLIES.items()

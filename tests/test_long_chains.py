@@ -26,7 +26,7 @@ HEADER = "sensors: [alarm]\nactions: [siren, beep]\n---\n"
 
 
 def _chain_spec(terms: int) -> str:
-    """A safety, a condition and an assumption of `terms` terms each; past 2,000 only the issue's safety."""
+    """A safety, a condition and an assumption of `terms` terms each; past 2,000 only the safety."""
     if terms > 2000:
         return HEADER + f"Always {' or '.join(['siren'] * terms)}\nIf you are sensing alarm then do beep\n"
     return (
