@@ -1,4 +1,4 @@
-# LTLMoP's forms in our grammar (issue 10, docs/language.md "LTLMoP's other forms"): locatives,
+# LTLMoP's forms in our grammar (docs/language.md "LTLMoP's other forms"): locatives,
 # singular and plural group names, Add to / remove from, 'Always do X and do not Y', kinds: lenient.
 map: maps/example1.map.yaml
 sensors: [alarm, new_room]

@@ -1,7 +1,7 @@
 """The docs are reference, not a journal, and link only into the repository.
 
-Checks over the docs (docs/, README.md, the Markdown under bench/) and the comments and docstrings of
-the code (hindsight/, tests/, bench/, tools/):
+Checks over the docs (docs/, README.md, the Markdown under bench/), the comments and docstrings of
+the code (hindsight/, tests/, bench/, tools/) and the bundled examples (specs/):
 
 - no line names a work session, an issue number or a clock time in UTC (`JOURNAL` below): what is, not
   when or by whom it was done. Reasons go in docs/decisions/, measured tables in bench/results/;
@@ -67,6 +67,11 @@ def python_files() -> list[Path]:
     return sorted(path for folder in CODE_FOLDERS for path in (ROOT / folder).rglob("*.py"))
 
 
+def example_files() -> list[Path]:
+    """Return the bundled missions, maps and scenarios (specs/), whose comments users read as examples."""
+    return sorted(path for path in (ROOT / "specs").rglob("*") if path.suffix in {".spec", ".yaml"})
+
+
 def comment_lines(source: str) -> list[tuple[int, str]]:
     """Return (line, text) for every comment and every line of a module, class or function docstring."""
     found = [
@@ -108,6 +113,12 @@ def journal_hits() -> list[str]:
         hits += [
             f"{_relative(path)}:{number}: {line.strip()}"
             for number, line in comment_lines(path.read_text(encoding="utf-8"))
+            if JOURNAL.search(line)
+        ]
+    for path in example_files():
+        hits += [
+            f"{_relative(path)}:{number}: {line.strip()}"
+            for number, line in enumerate(path.read_text(encoding="utf-8", errors="replace").splitlines(), 1)
             if JOURNAL.search(line)
         ]
     return hits
