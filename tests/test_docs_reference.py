@@ -17,6 +17,7 @@ the code (hindsight/, tests/, bench/, tools/) and the bundled examples (specs/):
 from __future__ import annotations
 
 import ast
+import functools
 import io
 import re
 import tokenize
@@ -90,6 +91,26 @@ def comment_lines(source: str) -> list[tuple[int, str]]:
     return found
 
 
+@functools.cache
+def _source(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
+@functools.cache
+def _comments(path: Path) -> tuple[tuple[int, str], ...]:
+    return tuple(comment_lines(_source(path)))
+
+
+def comments_matching(path: Path, pattern: re.Pattern[str]) -> list[tuple[int, str]]:
+    """Return the comment and docstring lines of a Python file that `pattern` finds something in.
+
+    A file whose text has no match anywhere is not parsed: a comment's text is part of the file's.
+    """
+    if not pattern.search(_source(path)):
+        return []
+    return [(number, line) for number, line in _comments(path) if pattern.search(line)]
+
+
 def prose_lines(text: str) -> list[tuple[int, str]]:
     """Return (line, text) for the lines of a Markdown file outside fenced code, inline code removed."""
     lines, fenced = [], False
@@ -111,9 +132,7 @@ def journal_hits() -> list[str]:
     ]
     for path in python_files():
         hits += [
-            f"{_relative(path)}:{number}: {line.strip()}"
-            for number, line in comment_lines(path.read_text(encoding="utf-8"))
-            if JOURNAL.search(line)
+            f"{_relative(path)}:{number}: {line.strip()}" for number, line in comments_matching(path, JOURNAL)
         ]
     for path in example_files():
         hits += [
@@ -166,7 +185,7 @@ def missing_sections() -> list[str]:
     """Return `path:line: doc "title"` for each cited title that no heading of the doc starts with."""
     missing = []
     for path in python_files():
-        for number, line in comment_lines(path.read_text(encoding="utf-8")):
+        for number, line in comments_matching(path, CODE_CITATION):
             for doc, title in CODE_CITATION.findall(line):
                 if doc not in NOT_YET_CHECKED and not _cited(ROOT / doc, title):
                     missing.append(f'{_relative(path)}:{number}: {doc} "{title}"')
