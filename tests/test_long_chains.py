@@ -1,4 +1,4 @@
-"""Long `and`/`or` chains work at any length; deep nesting is a located too-deep error (issue 12, defect 4).
+"""Long `and`/`or` chains work at any length; deep nesting is a located too-deep error.
 
 A chain longer than `walk.CHAIN_LIMIT` terms is built as a balanced tree (about log2(n) levels), so
 every later pass and emitter stays shallow; shorter chains keep the left-nested shape the goldens pin.
@@ -26,7 +26,7 @@ HEADER = "sensors: [alarm]\nactions: [siren, beep]\n---\n"
 
 
 def _chain_spec(terms: int) -> str:
-    """A safety, a condition and an assumption of `terms` terms each; past 2,000 only the issue's safety."""
+    """A safety, a condition and an assumption of `terms` terms each; past 2,000 only the safety."""
     if terms > 2000:
         return HEADER + f"Always {' or '.join(['siren'] * terms)}\nIf you are sensing alarm then do beep\n"
     return (
