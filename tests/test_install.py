@@ -50,3 +50,19 @@ def test_the_bootstrap_requirement_pins_uv_with_hashes() -> None:
     requirement = uvlock.uv_requirement()
     assert requirement.startswith("uv==0.13.15 --hash=sha256:")
     assert requirement.count("--hash=") >= 10
+
+
+def test_every_runtime_dependency_has_its_licence_in_the_docs() -> None:
+    import re
+
+    table = (ROOT / "docs" / "dependencies.md").read_text(encoding="utf-8")
+    rows = {
+        name.strip(): version.strip()
+        for names, version in re.findall(r"^\| ([a-z][^|]*?) \| ([0-9][^|]*?) \|", table, re.MULTILINE)
+        for name in names.split(",")
+    }
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    for requirement in project["project"]["dependencies"]:
+        name = re.split(r"[<>=!~ ]", requirement, maxsplit=1)[0]
+        assert name in rows, f"docs/dependencies.md does not list {name}"
+        assert rows[name] == importlib.metadata.version(name), f"docs/dependencies.md: {name}'s version"
