@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -20,8 +19,8 @@ from hindsight.backends.solver.limits import (
 )
 from hindsight.cli import main
 from tests.test_solver_cli import exponential_slugsin
+from tests.test_supervised_timeout import NO_CAPI, synth_without_capi
 
-ROOT = Path(__file__).resolve().parent.parent
 LIMIT = 4
 
 
@@ -65,26 +64,10 @@ def test_synth_reports_a_bound_below_the_start_in_one_line(
 def test_without_capi_the_memory_bound_still_stops_the_solve(tmp_path: Path, headroom: int) -> None:
     spec = tmp_path / "big.slugsin"
     spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB without a bound
-    env = {**os.environ, "HINDSIGHT_NO_CAPI": "1", "PYTHONPATH": str(ROOT)}
     probe = [sys.executable, "-c", "import hindsight.cli, resource; print(resource.getrusage(0).ru_maxrss)"]
-    start = int(subprocess.run(probe, capture_output=True, text=True, env=env, check=True).stdout) // 1024
+    start = int(subprocess.run(probe, capture_output=True, text=True, env=NO_CAPI, check=True).stdout) // 1024
     bound = start + headroom
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hindsight",
-            "synth",
-            str(spec),
-            "--only-realizability",
-            "--max-memory",
-            str(bound),
-        ],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=300,
-    )
+    done = synth_without_capi(str(spec), "--only-realizability", "--max-memory", str(bound))
     assert done.returncode == LIMIT, done.stderr
     assert done.stderr.count("hindsight: note: CUDD cannot be interrupted from inside") == 1
     assert f"stopped at the memory limit of {bound} MB" in done.stderr

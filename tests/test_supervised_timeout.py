@@ -63,28 +63,20 @@ def test_errors_in_the_child_reach_the_caller() -> None:
         run_supervised(Limits(timeout=30), None, lambda watch: 1 // 0)
 
 
+NO_CAPI = {**os.environ, "HINDSIGHT_NO_CAPI": "1", "PYTHONPATH": str(ROOT)}
+
+
+def synth_without_capi(*args: str) -> subprocess.CompletedProcess[str]:
+    """`python -m hindsight synth ARGS` in a process whose capi layout check fails."""
+    command = [sys.executable, "-m", "hindsight", "synth", *args]
+    return subprocess.run(command, capture_output=True, text=True, env=NO_CAPI, timeout=300)
+
+
 def test_synth_stops_a_long_solve_with_exit_4_without_capi(tmp_path: Path) -> None:
     spec = tmp_path / "grid.slugsin"
     spec.write_text(emit_slugsin(grid_spec(20, 4, "standard")), encoding="utf-8")
-    env = {**os.environ, "HINDSIGHT_NO_CAPI": "1", "PYTHONPATH": str(ROOT)}
     started = time.monotonic()
-    done = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "hindsight",
-            "synth",
-            str(spec),
-            "--timeout",
-            "2",
-            "-o",
-            str(tmp_path / "out"),
-        ],
-        capture_output=True,
-        text=True,
-        env=env,
-        timeout=120,
-    )
+    done = synth_without_capi(str(spec), "--timeout", "2", "-o", str(tmp_path / "out"))
     took = time.monotonic() - started
     assert done.returncode == 4, done.stderr
     assert "CUDD cannot be interrupted from inside (HINDSIGHT_NO_CAPI is set)" in done.stderr
