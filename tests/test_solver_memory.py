@@ -15,8 +15,8 @@ from hindsight.backends.solver.limits import (
     Watch,
     resident_bytes,
     run_watched,
-    watched,
 )
+from hindsight.backends.solver.supervised import watched
 from hindsight.cli import main
 from tests.test_solver_cli import exponential_slugsin
 from tests.test_supervised_timeout import NO_CAPI, synth_without_capi

@@ -17,8 +17,7 @@ import pytest
 from bench.grid import grid_spec
 from hindsight.backends.slugsin import emit_slugsin
 from hindsight.backends.solver import Limits, Realizable, solve
-from hindsight.backends.solver import limits as limits_module
-from hindsight.backends.solver.limits import LimitExceeded
+from hindsight.backends.solver.limits import LimitExceeded, run_watched
 from hindsight.backends.solver.supervised import GRACE, run_supervised
 from hindsight.backends.verifier import verify
 
@@ -29,7 +28,7 @@ def test_a_supervised_solve_returns_the_same_verified_strategy() -> None:
     spec = grid_spec(4, 2, "standard")
     inside = solve(spec)
     outside = run_supervised(
-        Limits(timeout=60), None, lambda watch: limits_module.run_watched(None, None, lambda _: solve(spec))
+        Limits(timeout=60), None, lambda watch: run_watched(None, None, lambda _: solve(spec))
     )
     assert isinstance(inside, Realizable) and isinstance(outside, Realizable)
     assert outside.automaton is not None and inside.automaton is not None

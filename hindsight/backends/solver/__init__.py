@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, assert_never
 
 from hindsight.backends.solver.encoding import Function, encode_spec
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from hindsight.backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch, watched
+from hindsight.backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch
+from hindsight.backends.solver.supervised import watched
 from hindsight.compiler import gr1
 
 if TYPE_CHECKING:  # the automaton classes load with the strategy, not at start-up

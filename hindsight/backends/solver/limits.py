@@ -21,7 +21,6 @@ or past the memory bound.
 from __future__ import annotations
 
 import os
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -211,51 +210,8 @@ class Watch:
 T = TypeVar("T")
 
 
-def watched(limits: Limits | None, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
-    """Run a solve's `body` under a `Watch` of `limits` and `progress`; return what it returns.
-
-    Raises `LimitExceeded` (and only that of the limits) when a limit stops it, including when CUDD gave
-    up an operation at one (dd raises on its NULL, which `Watch.stopped` tells from other errors).
-    Where capi cannot reach CUDD's manager (`capi.unavailable_reason`), a bounded solve runs in a child
-    process that is killed at the deadline or past the memory bound (`supervised.py`); the user is
-    told once.
-    """
-    if limits is not None and limits.max_memory is not None:
-        held = resident_bytes()
-        if held >= limits.max_memory * MB:
-            detail = f"the process holds {held / MB:.0f} MB before it solves (give --max-memory more)"
-            raise LimitExceeded("memory", limits.max_memory, Progress("encoding", 0.0), detail)
-    if (
-        limits is not None
-        and (limits.timeout is not None or limits.max_memory is not None)
-        and not _in_supervised_child
-    ):
-        reason = capi.unavailable_reason()
-        if reason is not None:
-            from hindsight.backends.solver.supervised import run_supervised
-
-            _notice_once(reason)
-            return run_supervised(limits, progress, body)
-    return run_watched(limits, progress, body)
-
-
-_in_supervised_child = False  # set in the child `supervised.py` forks: it solves in process
-_noticed = False
-
-
-def _notice_once(reason: str) -> None:
-    global _noticed
-    if not _noticed:
-        _noticed = True
-        print(
-            f"hindsight: note: CUDD cannot be interrupted from inside ({reason}); "
-            "the limits stop the solve from outside, in a child process",
-            file=sys.stderr,
-        )
-
-
 def run_watched(limits: Limits | None, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
-    """Run `body` under a `Watch` in this process (`watched` without the supervisor)."""
+    """Run `body` under a `Watch` in this process (`supervised.watched` decides where a solve runs)."""
     watch = Watch(limits, progress)
     limit: LimitExceeded
     try:

@@ -1,15 +1,17 @@
-"""A solve in a child process that is killed at its limits: the timeout where CUDD cannot be reached.
+"""Where a solve runs: in this process, or in a child process that is killed at its limits.
 
-In: a solve's `body` and its `Limits`. Out: what the body returns, or `LimitExceeded`.
+In: a solve's `body`, its `Limits` and a progress callback. Out: what the body returns, or
+`LimitExceeded`.
 
-Where capi's layout check fails (another dd version), nothing can interrupt CUDD inside one long
-operation: the solve checks its clock only between operations. Then `limits.watched` runs the solve
-here. The child is forked, so the body and its spec are not copied or pickled; it runs the body under
-its own `Watch` (which stops it between operations, as in process) and sends the result back. The
-parent watches the clock and the child's resident memory: past the deadline plus `GRACE`, or past the
-memory bound, it kills the child and raises `LimitExceeded` with the last progress the child sent.
-Progress callbacks run in the child (a status line still reaches the terminal), throttled copies of
-the snapshots reach the parent.
+`watched` runs a solve in process (`limits.run_watched`), where capi reaches CUDD's manager. Where
+capi's layout check fails (another dd version), nothing can interrupt CUDD inside one long operation:
+the solve checks its clock only between operations. Then a bounded solve runs in a child instead
+(`run_supervised`). The child is forked, so the body and its spec are not copied or pickled; it
+runs the body under its own `Watch` (which stops it between operations, as in process) and sends the
+result back. The parent watches the clock and the child's resident memory: past the deadline plus
+`GRACE`, or past the memory bound, it kills the child and raises `LimitExceeded` with the last
+progress the child sent. Progress callbacks run in the child (a status line still reaches the
+terminal), throttled copies of the snapshots reach the parent.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from dataclasses import replace
 from multiprocessing.connection import Connection
 from typing import Any, TypeVar, cast
 
-from hindsight.backends.solver import limits as limits_module
+from hindsight.backends.solver import capi
 from hindsight.backends.solver.limits import (
     MB,
     LimitExceeded,
@@ -31,14 +33,57 @@ from hindsight.backends.solver.limits import (
     Progress,
     ProgressCallback,
     Watch,
+    resident_bytes,
     run_watched,
 )
+
+T = TypeVar("T")
+
+
+def watched(limits: Limits | None, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
+    """Run a solve's `body` under a `Watch` of `limits` and `progress`; return what it returns.
+
+    Raises `LimitExceeded` (and only that of the limits) when a limit stops it, including when CUDD gave
+    up an operation at one (dd raises on its NULL, which `Watch.stopped` tells from other errors).
+    Where capi cannot reach CUDD's manager (`capi.unavailable_reason`), a bounded solve runs in a child
+    process that is killed at the deadline or past the memory bound (`run_supervised`); the user is
+    told once.
+    """
+    if limits is not None and limits.max_memory is not None:
+        held = resident_bytes()
+        if held >= limits.max_memory * MB:
+            detail = f"the process holds {held / MB:.0f} MB before it solves (give --max-memory more)"
+            raise LimitExceeded("memory", limits.max_memory, Progress("encoding", 0.0), detail)
+    if (
+        limits is not None
+        and (limits.timeout is not None or limits.max_memory is not None)
+        and not _in_supervised_child
+    ):
+        reason = capi.unavailable_reason()
+        if reason is not None:
+            _notice_once(reason)
+            return run_supervised(limits, progress, body)
+    return run_watched(limits, progress, body)
+
+
+_in_supervised_child = False  # set in the child `run_supervised` forks: it solves in process
+_noticed = False
+
+
+def _notice_once(reason: str) -> None:
+    global _noticed
+    if not _noticed:
+        _noticed = True
+        print(
+            f"hindsight: note: CUDD cannot be interrupted from inside ({reason}); "
+            "the limits stop the solve from outside, in a child process",
+            file=sys.stderr,
+        )
+
 
 GRACE = 0.5  # seconds past the deadline the child has to stop by itself before it is killed
 POLL = 0.05  # seconds between two looks at the child
 PROGRESS_EVERY = 0.1  # seconds between two progress snapshots sent to the parent
-
-T = TypeVar("T")
 
 
 def run_supervised(limits: Limits, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
@@ -82,7 +127,8 @@ def _child(
     sender: Connection, limits: Limits, progress: ProgressCallback | None, body: Callable[[Watch], Any]
 ) -> None:
     """The child's side: run the body, send ("result", value), ("limit", ...) or ("error", ...)."""
-    limits_module._in_supervised_child = True
+    global _in_supervised_child
+    _in_supervised_child = True
     sent = [0.0]
 
     def report(snapshot: Progress) -> None:

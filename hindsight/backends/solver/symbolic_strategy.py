@@ -22,8 +22,9 @@ from dataclasses import dataclass
 
 from hindsight.backends.solver.encoding import BDD, Encoding, Function, encode_spec, primed
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from hindsight.backends.solver.limits import Limits, ProgressCallback, Watch, watched
+from hindsight.backends.solver.limits import Limits, ProgressCallback, Watch
 from hindsight.backends.solver.strategy import prefer, prefer_zero
+from hindsight.backends.solver.supervised import watched
 from hindsight.backends.symbolic_json import FALSE_NODE, TRUE_NODE, SymbolicStrategy
 from hindsight.compiler import gr1
 
