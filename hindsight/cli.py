@@ -61,6 +61,7 @@ COMMANDS = (
     Command(
         "studio", "hindsight.studio.command", "write, check, solve, simulate and play missions in the browser"
     ),
+    Command("lsp", "hindsight.lsp.command", "the language server (LSP over stdio) for editors"),
     Command("import-ltlmop", "hindsight.import_ltlmop_command", "an LTLMoP project as our mission and map"),
     Command("export-ltlmop", "hindsight.export_ltlmop_command", "write a mission as an LTLMoP project"),
 )

@@ -1,0 +1,1 @@
+"""`hindsight lsp`: the Language Server Protocol over stdio, answering from `hindsight.analysis`."""
