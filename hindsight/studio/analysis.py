@@ -1,8 +1,8 @@
 """What the editor shows while the user types: diagnostics, names to complete, explanations, the map.
 
-In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data, computed by
-the project's own compiler (`compiler.pipeline.compile_source`, with a map reader confined to the
-folder), explanation report (`backends.explain.explain`) and map reader (`compiler.maps.load_map`).
+In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data. Diagnostics,
+completion names and the map come from `hindsight.analysis`, the analysis `hindsight lsp` answers
+from (with a map reader confined to the folder); the explanation from `backends.explain.explain`.
 Diagnostics carry the same message, code, hint and rendering as the command line's, with offsets into
 the text for the underline.
 """
@@ -15,21 +15,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from hindsight.analysis.document import analyze_map, analyze_spec
+from hindsight.analysis.queries import completion_names, keywords
 from hindsight.compiler import maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
-from hindsight.compiler.names import RESERVED
 from hindsight.compiler.pipeline import Compilation, compile_source
 from hindsight.compiler.source import Source
 from hindsight.studio.files import FileRefused, Folder
-
-try:  # the map reader is moving out of compiler/maps.py
-    from hindsight.compiler.map_reader import load_map
-except ImportError:  # pragma: no cover - the older layout
-    from hindsight.compiler.maps import load_map  # type: ignore[attr-defined,no-redef]
-
-_GROUP = re.compile(r"^\s*group\s+([A-Za-z_]\w*)\s+(?:is|are)\b", re.IGNORECASE | re.MULTILINE)
-_HEADER_LIST = re.compile(r"^(sensors|actions|customs)\s*:\s*\[([^\]\n]*)\]", re.MULTILINE)
-_HEADER_MAP = re.compile(r"^map\s*:\s*(\S+)", re.MULTILINE)
 
 
 def confined_reader(folder: Folder) -> Any:
@@ -83,22 +75,21 @@ def diagnostic_data(diagnostic: Diagnostic, path: str) -> dict[str, Any]:
 
 def check_mission(folder: Folder, path: str, text: str) -> dict[str, Any]:
     """Return the diagnostics, completion names and (when it compiles) explanation of a mission."""
-    compilation, diagnostics = compile_text(folder, path, text)
+    analysis = analyze_spec(path, text, confined_reader(folder))
+    compilation = analysis.compilation
     result: dict[str, Any] = {
         "ok": compilation is not None,
-        "diagnostics": [diagnostic_data(d, path) for d in diagnostics],
-        "names": names_of(folder, path, text, compilation),
-        "keywords": sorted(RESERVED),
+        "diagnostics": [diagnostic_data(d, path) for d in analysis.diagnostics],
+        "names": completion_names(analysis),
+        "keywords": keywords(),
+        "map": map_data(analysis.world),
     }
     if compilation is not None:
         from hindsight.backends.explain import explain
 
         result["explain"] = explain(compilation.spec)
         result["sentences"] = sentence_places(compilation, Source(path, text))
-        result["map"] = map_data(compilation.unit.world)
         result["groups"] = [[name, list(members)] for name, members in compilation.spec.groups]
-    else:
-        result["map"] = map_of_text(folder, path, text)
     return result
 
 
@@ -129,53 +120,14 @@ def sentence_places(compilation: Compilation, source: Source) -> list[dict[str, 
     return places
 
 
-def names_of(folder: Folder, path: str, text: str, compilation: Compilation | None) -> dict[str, list[str]]:
-    """Return the names to complete: regions, groups, sensors, actions (the header's, even with errors)."""
-    declared: dict[str, list[str]] = {"sensors": [], "actions": [], "customs": []}
-    header = text.split("\n---", 1)[0]
-    for kind, items in _HEADER_LIST.findall(header):
-        declared[kind] = [w.strip() for w in items.split(",") if re.fullmatch(r"[A-Za-z_]\w*", w.strip())]
-    groups = sorted(set(_GROUP.findall(text)))
-    regions: list[str] = []
-    if compilation is not None and compilation.unit.world is not None:
-        regions = list(compilation.unit.world.names)
-    else:
-        world = _header_map(folder, path, header)
-        regions = list(world.names) if world is not None else []
-    return {
-        "regions": regions,
-        "groups": groups,
-        "sensors": declared["sensors"],
-        "actions": declared["actions"] + declared["customs"],
-    }
-
-
-def _header_map(folder: Folder, path: str, header: str) -> maps.Map | None:
-    found = _HEADER_MAP.search(header)
-    if found is None:
-        return None
-    relative = (Path(path).parent / found.group(1)).as_posix()
-    try:
-        text = folder.read(relative, kind="map")
-    except FileRefused:
-        return None
-    return load_map(Source(relative, text), Diagnostics())
-
-
-def map_of_text(folder: Folder, path: str, text: str) -> dict[str, Any] | None:
-    """Return the map a mission's header names, drawn even while its sentences have errors."""
-    world = _header_map(folder, path, text.split("\n---", 1)[0])
-    return map_data(world) if world is not None else None
-
-
 def check_map(path: str, text: str) -> dict[str, Any]:
     """Return a map file's diagnostics (the map reader's) and, when it loads, its drawing data."""
-    diagnostics = Diagnostics()
-    world = load_map(Source(path, text), diagnostics)
+    analysis = analyze_map(path, text)
+    world = analysis.world
     return {
-        "ok": world is not None and not diagnostics.has_errors,
-        "diagnostics": [diagnostic_data(d, path) for d in diagnostics.items],
-        "map": map_data(world) if world is not None else None,
+        "ok": world is not None and not any(d.severity == "error" for d in analysis.diagnostics),
+        "diagnostics": [diagnostic_data(d, path) for d in analysis.diagnostics],
+        "map": map_data(world),
     }
 
 
