@@ -1,8 +1,9 @@
 """What the editor shows while the user types: diagnostics, names to complete, explanations, the map.
 
-In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data. Diagnostics,
-completion names and the map come from `hindsight.analysis`, the analysis `hindsight lsp` answers
-from (with a map reader confined to the folder); the explanation from `backends.explain.explain`.
+In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data. The
+compilation, diagnostics, completion names, sentences and the map come from `hindsight.analysis`, the
+analysis `hindsight lsp` answers from (with a map reader confined to the folder), so the two editors
+show the same; the explanation comes from `backends.explain.explain`.
 Diagnostics carry the same message, code, hint and rendering as the command line's, with offsets into
 the text for the underline.
 """
@@ -15,11 +16,11 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from hindsight.analysis.document import analyze_map, analyze_spec
+from hindsight.analysis.document import SentencePlace, analyze_map, analyze_spec
 from hindsight.analysis.queries import completion_names, keywords
 from hindsight.compiler import maps
-from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
-from hindsight.compiler.pipeline import Compilation, compile_source
+from hindsight.compiler.diagnostics import Diagnostic, render
+from hindsight.compiler.pipeline import Compilation
 from hindsight.compiler.source import Source
 from hindsight.studio.files import FileRefused, Folder
 
@@ -40,16 +41,9 @@ def confined_reader(folder: Folder) -> Any:
 
 
 def compile_text(folder: Folder, path: str, text: str) -> tuple[Compilation | None, tuple[Diagnostic, ...]]:
-    """Compile a mission's text as if it were the file `path` (relative to the folder)."""
-    try:
-        compilation = compile_source(Source(path, text), confined_reader(folder))
-    except CompileError as error:
-        return None, error.diagnostics
-    except RecursionError:
-        return None, (
-            Diagnostic("error", "too-deep", "the sentence nests too deeply to compile", None, None),
-        )
-    return compilation, compilation.diagnostics
+    """Compile a mission's text as if it were the file `path` (relative to the folder), as the check does."""
+    analysis = analyze_spec(path, text, confined_reader(folder))
+    return analysis.compilation, analysis.diagnostics
 
 
 def diagnostic_data(diagnostic: Diagnostic, path: str) -> dict[str, Any]:
@@ -88,23 +82,21 @@ def check_mission(folder: Folder, path: str, text: str) -> dict[str, Any]:
         from hindsight.backends.explain import explain
 
         result["explain"] = explain(compilation.spec)
-        result["sentences"] = sentence_places(compilation, Source(path, text))
+        result["sentences"] = sentence_places(compilation, analysis.sentences)
         result["groups"] = [[name, list(members)] for name, members in compilation.spec.groups]
     return result
 
 
-def sentence_places(compilation: Compilation, source: Source) -> list[dict[str, Any]]:
+def sentence_places(compilation: Compilation, sentences: tuple[SentencePlace, ...]) -> list[dict[str, Any]]:
     """Return each sentence's offsets in the text, with the names it mentions (for map clicks)."""
-    from hindsight.compiler.parse import parse
-
-    syntax = parse(source, Diagnostics())  # the parser is pure and fast; its spans are the offsets
     regions_known = set(compilation.unit.regions)
     words = {v.name for v in compilation.spec.variables} | regions_known
     groups = dict(compilation.spec.groups)
     places: list[dict[str, Any]] = []
-    for sentence in syntax.sentences:
-        text = source.text[sentence.span.start : sentence.span.end]
-        mentioned = set(re.findall(r"[A-Za-z_]\w*", text))
+    for sentence in sentences:
+        if sentence.index is None:
+            continue
+        mentioned = set(re.findall(r"[A-Za-z_]\w*", sentence.text))
         regions = mentioned & regions_known
         for group in mentioned & set(groups):
             regions |= set(groups[group])
