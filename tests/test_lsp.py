@@ -17,7 +17,7 @@ from lsprotocol import types
 from pygls.uris import from_fs_path
 from pytest_lsp import ClientServerConfig, LanguageClient, client_capabilities
 
-from hindsight.analysis.queries import gr1_lines
+from hindsight.analysis.queries import gr1_lines, sentence_lines
 from hindsight.compiler.pipeline import compile_file
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
@@ -175,17 +175,32 @@ async def test_definition_of_a_region_lands_on_its_polygon(client: LanguageClien
     assert group.uri == uri(group_path) and group.range.start == at(group_text, "Rooms")
 
 
-async def test_hover_shows_a_sentences_gr1_and_a_name(client: LanguageClient, folder: Path) -> None:
+async def test_hover_shows_what_a_sentence_means_its_gr1_and_a_name(
+    client: LanguageClient, folder: Path
+) -> None:
     path, text = mission(folder, "hover")
     await open_document(client, path, text)
-    sentence = await client.text_document_hover_async(
-        types.HoverParams(types.TextDocumentIdentifier(uri(path)), at(text, "Do radio if and only if", 1))
-    )
-    assert sentence is not None and isinstance(sentence.contents, types.MarkupContent)
     compilation = compile_file(path)
-    [index] = [s.index for s in compilation.spec.sentences if s.text.startswith("Do radio if and only if")]
-    assert sentence.contents.value.split("\n")[1:] == gr1_lines(compilation.spec, index)
-    assert "person' <-> radio'" in sentence.contents.value
+
+    async def hover(needle: str, within: int) -> str:
+        found = await client.text_document_hover_async(
+            types.HoverParams(types.TextDocumentIdentifier(uri(path)), at(text, needle, within))
+        )
+        assert found is not None and isinstance(found.contents, types.MarkupContent)
+        return found.contents.value
+
+    def index(start: str) -> int:
+        [found] = [s.index for s in compilation.spec.sentences if s.text.startswith(start)]
+        return found
+
+    radio = await hover("Do radio if and only if", 1)
+    assert radio.split("\n")[1:] == sentence_lines(compilation, index("Do radio if and only if"))
+    assert "*sys safety*: what the robot keeps true at every step\n```\nperson' <-> radio'\n```" in radio
+    deck = await hover("Visit deck", 1)
+    assert deck.startswith("**Visit deck**\n\n*sys liveness*: what the robot makes true again and again")
+    assert "\ndeck\n" in deck  # the goal as written: the region is a proposition
+    encoded = [line for line in gr1_lines(compilation.spec, index("Visit deck")) if line]
+    assert "\n".join(encoded) in deck and "bit0" in encoded[-1]  # then as the solver reads it
     name = await client.text_document_hover_async(
         types.HoverParams(types.TextDocumentIdentifier(uri(path)), at(text, "Go to kitchen", 7))
     )
@@ -216,3 +231,17 @@ async def test_a_broken_map_gets_the_map_readers_diagnostics(client: LanguageCli
     [diagnostic] = await open_document(client, path, text)
     assert diagnostic.code == "too-few-points"
     assert diagnostic.range.start.line == 2
+
+
+async def test_a_scenario_gets_the_checks_of_run(client: LanguageClient, folder: Path) -> None:
+    shutil.copy(SPECS / "firefighting.scenario.yaml", folder / "firefighting.scenario.yaml")
+    path = folder / "firefighting.scenario.yaml"
+    text = path.read_text(encoding="utf-8").replace("start: porch", "start: cellar")
+    [diagnostic] = await open_document(client, path, text)
+    assert diagnostic.severity == types.DiagnosticSeverity.Error
+    assert diagnostic.range == types.Range(at(text, "cellar"), at(text, "cellar", len("cellar")))
+    result = await client.text_document_completion_async(
+        types.CompletionParams(types.TextDocumentIdentifier(uri(path)), at(text, "cellar"))
+    )
+    assert isinstance(result, types.CompletionList)
+    assert {"porch", "kitchen", "person"} <= {item.label for item in result.items}

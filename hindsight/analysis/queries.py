@@ -2,7 +2,8 @@
 
 In: an `Analysis` (analysis.document) and offsets into its text. Out: plain frozen values, free of
 any protocol: `hindsight lsp` turns them into LSP messages, Studio into JSON. A hover over a sentence
-shows the GR(1) it became, as `hindsight explain` lists it; over a name, its declaration.
+shows what it means (its conjuncts part by part, regions as written) and the GR(1) it became, as
+`hindsight explain` lists it; over a name, its declaration.
 """
 
 from __future__ import annotations
@@ -16,13 +17,23 @@ from hindsight.analysis.templates import templates_for
 from hindsight.compiler import gr1
 from hindsight.compiler.diagnostics import Diagnostic
 from hindsight.compiler.header import CHOICES, HEADER_KEYS
+from hindsight.compiler.lowered import show as lowered_show
 from hindsight.compiler.names import RESERVED
+from hindsight.compiler.pipeline import Compilation, Lowered
 from hindsight.compiler.source import Span
 
 _WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _DID_YOU_MEAN = re.compile(r"did you mean '([^']+)'\?")
 _FIXABLE = re.compile(r"[A-Za-z0-9_./-]+")  # a fix replaces one word or path, never a phrase
 _PART_TITLES = {part: part.replace("_", " ") for part in gr1.PARTS}
+_PART_MEANINGS = {
+    "env_init": "the environment's start (an assumption)",
+    "env_safety": "what the environment keeps true at every step (an assumption)",
+    "env_liveness": "what the environment makes true again and again (an assumption)",
+    "sys_init": "the robot's start",
+    "sys_safety": "what the robot keeps true at every step",
+    "sys_liveness": "what the robot makes true again and again (a goal)",
+}
 
 CompletionKind = Literal[
     "region", "group", "sensor", "action", "custom", "obstacle", "keyword", "setting", "template"
@@ -145,7 +156,7 @@ def _declaration_at(analysis: Analysis, offset: int) -> Declaration | None:
 
 
 def hover(analysis: Analysis, offset: int) -> Hover | None:
-    """Return what the offset points at: a name's declaration, or the sentence and the GR(1) it became."""
+    """Return what the offset points at: a name's declaration, or what the sentence means and its GR(1)."""
     found = word_at(analysis.source.text, offset)
     declaration = _declaration_at(analysis, offset)
     if found is not None and declaration is not None:
@@ -158,13 +169,55 @@ def hover(analysis: Analysis, offset: int) -> Hover | None:
         lines.append("")
         lines.append("(the mission does not compile yet: its GR(1) is shown once it does)")
     else:
-        lines.extend(gr1_lines(analysis.compilation.spec, sentence.index))
+        lines.extend(sentence_lines(analysis.compilation, sentence.index))
     return Hover("\n".join(lines), sentence.span)
 
 
 def sentence_at(analysis: Analysis, offset: int) -> SentencePlace | None:
     """Return the sentence the offset is in."""
     return next((p for p in analysis.sentences if p.span.start <= offset <= p.span.end), None)
+
+
+def sentence_lines(compilation: Compilation, index: int) -> list[str]:
+    """Return a sentence's hover below its text: what it means, part by part, then the GR(1) it became.
+
+    The meaning is the sentence's conjuncts before regions are encoded (a region is a proposition
+    there, as written), each part said in words, with the compiler's notes (memories, groups); the
+    GR(1) is the encoded spec the solver reads, as `hindsight explain` lists it, when it differs.
+    """
+    lowered = next((stage.spec for stage in compilation.stages if isinstance(stage, Lowered)), None)
+    encoded = gr1_lines(compilation.spec, index)
+    if lowered is None:
+        return encoded
+    meaning: list[str] = []
+    plain: list[str] = []
+    for part in gr1.PARTS:
+        conjuncts = [c for c in lowered.part(part) if c.provenance.sentence == index]
+        if not conjuncts:
+            continue
+        meaning.extend(["", f"*{_PART_TITLES[part]}*: {_PART_MEANINGS[part]}", "```"])
+        for conjunct in conjuncts:
+            shown = lowered_show(conjunct.formula)
+            meaning.append(shown + _note(conjunct.provenance))
+        meaning.append("```")
+        plain.append(f"{_PART_TITLES[part]}:")
+        plain.extend(f"    {lowered_show(c.formula)}" for c in conjuncts)
+    if not meaning:
+        return encoded
+    if plain == [line for line in encoded if line]:
+        return meaning  # no region to encode: the GR(1) is the meaning as written
+    return (
+        [*meaning, "", "The GR(1) it became, regions encoded (as `hindsight explain` lists it):", "```"]
+        + [line for line in encoded if line]
+        + ["```"]
+    )
+
+
+def _note(provenance: gr1.Provenance) -> str:
+    """Return the compiler's note on a conjunct as a comment ('' for a plain sentence conjunct)."""
+    note = " ".join(provenance.note.split())
+    origin = "" if provenance.origin == "sentence" else f"{provenance.origin}: "
+    return f"    # {origin}{note}" if note or origin else ""
 
 
 def gr1_lines(spec: gr1.Spec, index: int) -> list[str]:
