@@ -1,6 +1,7 @@
 """`hindsight lsp` driven by the editors' own clients over stdio: the VS Code extension's client
-(editors/vscode/client.js, under Node.js) and Neovim's built-in client (headless). Each skips, with
-the reason, when its program is not installed.
+(editors/vscode/client.js, under Node.js), Neovim's built-in client (headless) and Emacs's eglot
+(batch, with editors/emacs/hindsight.el). Each skips, with the reason, when its program is not
+installed.
 """
 
 from __future__ import annotations
@@ -142,3 +143,70 @@ def test_neovims_client(tmp_path: Path) -> None:
     map_path = tmp_path / "maps" / "firefighting.map.yaml"
     assert definition["uri"] == uri(map_path)
     assert map_path.read_text(encoding="utf-8").split("\n")[definition["line"]] == "  - name: kitchen"
+
+
+EMACS = r"""
+(load (expand-file-name "editors/emacs/hindsight.el" hindsight-root))
+(find-file hindsight-mission)
+(run-hooks 'post-command-hook)  ; eglot-ensure connects after a command, which batch Emacs never runs
+(let ((deadline (+ (float-time) 60)))
+  (while (and (< (float-time) deadline) (null (flymake-diagnostics)))
+    (accept-process-output nil 0.1)))
+(let ((found nil))
+  (dolist (d (flymake-diagnostics (point-min) (point-max)))
+    (push (format "diagnostic %d %d %d"
+                  (1- (line-number-at-pos (flymake-diagnostic-beg d)))
+                  (save-excursion (goto-char (flymake-diagnostic-beg d)) (current-column))
+                  (save-excursion (goto-char (flymake-diagnostic-end d)) (current-column)))
+          found))
+  (goto-char (point-min))
+  (search-forward "Go to kitchen")
+  (backward-char 3)
+  (dolist (item (xref-backend-definitions 'eglot (xref-backend-identifier-at-point 'eglot)))
+    (let ((location (xref-item-location item)))
+      (push (format "definition %s %d" (xref-location-group location) (xref-location-line location))
+            found)))
+  (with-temp-file hindsight-out (insert (mapconcat #'identity (nreverse found) "
+"))))
+(kill-emacs 0)
+"""
+
+
+def _eglot() -> bool:
+    if shutil.which("emacs") is None:
+        return False
+    found = subprocess.run(
+        ["emacs", "--batch", "--eval", '(princ (if (require \'eglot nil t) "yes" "no"))'],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    return found.stdout.strip().endswith("yes")
+
+
+@pytest.mark.skipif(not _eglot(), reason="Emacs with eglot (Emacs 29, or elpa-eglot) is not installed")
+def test_emacs_eglot(tmp_path: Path) -> None:
+    path, text, line = mission(tmp_path)
+    path.write_text(text.replace("Visit deck", "Visit dek"), encoding="utf-8")
+    (tmp_path / ".git").mkdir()  # the project eglot finds
+    command = " ".join(json.dumps(word) for word in SERVER)
+    settings = (
+        f"(setq hindsight-root {json.dumps(str(ROOT))} hindsight-mission {json.dumps(str(path))}\n"
+        f"      hindsight-out {json.dumps(str(tmp_path / 'out.txt'))})\n"
+        f"(setq hindsight-lsp-command (list {command}))\n"
+    )
+    (tmp_path / "check.el").write_text(settings + EMACS, encoding="utf-8")
+    done = subprocess.run(
+        ["emacs", "--batch", "-l", str(tmp_path / "check.el")],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
+    assert done.returncode == 0, done.stderr
+    found = (tmp_path / "out.txt").read_text(encoding="utf-8").split("\n")
+    map_path = tmp_path / "maps" / "firefighting.map.yaml"
+    lines = map_path.read_text(encoding="utf-8").split("\n")
+    [definition] = [f.split() for f in found if f.startswith("definition ")]
+    assert definition[1] == str(map_path) and lines[int(definition[2]) - 1] == "  - name: kitchen"
+    assert [f for f in found if f.startswith("diagnostic ")] == [f"diagnostic {line} 6 9"]
