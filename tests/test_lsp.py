@@ -245,3 +245,30 @@ async def test_a_scenario_gets_the_checks_of_run(client: LanguageClient, folder:
     )
     assert isinstance(result, types.CompletionList)
     assert {"porch", "kitchen", "person"} <= {item.label for item in result.items}
+
+
+async def test_a_burst_of_changes_ends_with_the_last_ones_diagnostics(
+    client: LanguageClient, folder: Path
+) -> None:
+    path, text = mission(folder, "burst")
+    await open_document(client, path, text)
+    start = at(text, "Visit deck", len("Visit "))
+    typed = ["d", "de", "dec", "deck", "deckx", "deck", "dec", "de", "dek"]  # typing, then a typo
+    written = "deck"
+    for version, word in enumerate(typed, 2):
+        end = types.Position(start.line, start.character + len(written))
+        client.text_document_did_change(
+            types.DidChangeTextDocumentParams(
+                types.VersionedTextDocumentIdentifier(version=version, uri=uri(path)),
+                [types.TextDocumentContentChangePartial(range=types.Range(start, end), text=word)],
+            )
+        )
+        written = word
+    last = len(typed) + 1
+    while True:  # every publication before the last version's may be skipped, none may be wrong
+        params = await client.protocol.wait_for_notification_async(PUBLISHED)
+        if params.uri == uri(path) and params.version == last:
+            break
+    [diagnostic] = params.diagnostics
+    assert diagnostic.message == "unknown name 'dek'\nhint: did you mean 'deck'?"
+    assert diagnostic.range == types.Range(start, types.Position(start.line, start.character + 3))

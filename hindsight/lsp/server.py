@@ -5,11 +5,14 @@ diagnostics published on open, change and save of a spec, map or scenario (the c
 code, range and hint; a problem in another file, such as a spec's map, is shown at the line that
 names that file, with the other file's place as related information), and answers to completion,
 hover, definition, code action and document symbol requests. Open documents are read from the
-editor, not the disk, when a spec names them (an edited map is checked before it is saved).
+editor, not the disk, when a spec names them (an edited map is checked before it is saved). A changed
+document is analysed in a worker thread, so the server keeps reading while it compiles, and a burst of
+changes is analysed once at its latest text.
 """
 
 from __future__ import annotations
 
+import asyncio
 import os
 from pathlib import Path
 
@@ -51,6 +54,8 @@ class HindsightServer(LanguageServer):
     def __init__(self) -> None:
         super().__init__("hindsight", hindsight.__version__)
         self._analyses: dict[str, tuple[str, Analysis]] = {}  # uri -> (the text analysed, its analysis)
+        self._running: set[str] = set()  # documents being analysed off the event loop
+        self._stale: set[str] = set()  # ... and changed again meanwhile
 
     @property
     def encoding(self) -> str:
@@ -78,6 +83,34 @@ class HindsightServer(LanguageServer):
 
     def forget(self, uri: str) -> None:
         self._analyses.pop(uri, None)
+
+    async def refresh(self, uri: str) -> None:
+        """Analyse a changed document in a worker thread, then publish its diagnostics and its dependents'.
+
+        Changes that arrive while it is analysed are coalesced: it is analysed once more, at its latest
+        text, and only that is published (a burst of keystrokes costs two analyses, not one each).
+        """
+        if uri in self._running:
+            self._stale.add(uri)
+            return
+        self._running.add(uri)
+        try:
+            while True:
+                self._stale.discard(uri)
+                if uri not in self.workspace.text_documents:
+                    return  # closed meanwhile
+                await asyncio.to_thread(self.analysis, uri)
+                if uri not in self._stale:
+                    break
+            if uri not in self.workspace.text_documents:
+                self.forget(uri)  # closed while it was analysed: its diagnostics are cleared
+                return
+            self.publish(uri)
+            for other in self.dependents(uri):
+                self.forget(other)
+                self.publish(other)
+        finally:
+            self._running.discard(uri)
 
     def publish(self, uri: str) -> None:
         """Publish the diagnostics of an open document."""
@@ -141,24 +174,18 @@ def build_server() -> HindsightServer:
     """Return the language server with every feature registered."""
     server = HindsightServer()
 
-    def changed(uri: str) -> None:
-        server.publish(uri)
-        for other in server.dependents(uri):
-            server.forget(other)
-            server.publish(other)
-
     @server.feature(types.TEXT_DOCUMENT_DID_OPEN)
-    def did_open(ls: HindsightServer, params: types.DidOpenTextDocumentParams) -> None:
-        changed(params.text_document.uri)
+    async def did_open(ls: HindsightServer, params: types.DidOpenTextDocumentParams) -> None:
+        await server.refresh(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CHANGE)
-    def did_change(ls: HindsightServer, params: types.DidChangeTextDocumentParams) -> None:
-        changed(params.text_document.uri)
+    async def did_change(ls: HindsightServer, params: types.DidChangeTextDocumentParams) -> None:
+        await server.refresh(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
-    def did_save(ls: HindsightServer, params: types.DidSaveTextDocumentParams) -> None:
+    async def did_save(ls: HindsightServer, params: types.DidSaveTextDocumentParams) -> None:
         server.forget(params.text_document.uri)  # a scenario reads its spec from the disk
-        changed(params.text_document.uri)
+        await server.refresh(params.text_document.uri)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: HindsightServer, params: types.DidCloseTextDocumentParams) -> None:
