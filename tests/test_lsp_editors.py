@@ -210,3 +210,20 @@ def test_emacs_eglot(tmp_path: Path) -> None:
     [definition] = [f.split() for f in found if f.startswith("definition ")]
     assert definition[1] == str(map_path) and lines[int(definition[2]) - 1] == "  - name: kitchen"
     assert [f for f in found if f.startswith("diagnostic ")] == [f"diagnostic {line} 6 9"]
+
+
+def test_shutdown_and_exit_end_the_server_cleanly() -> None:
+    def frame(message: dict[str, object]) -> bytes:
+        body = json.dumps({"jsonrpc": "2.0", **message}).encode()
+        return b"Content-Length: %d\r\n\r\n" % len(body) + body
+
+    messages: list[dict[str, object]] = [
+        {"id": 1, "method": "initialize", "params": {"capabilities": {}}},
+        {"method": "initialized", "params": {}},
+        {"id": 2, "method": "shutdown"},
+        {"method": "exit"},
+    ]
+    done = subprocess.run(SERVER, input=b"".join(map(frame, messages)), capture_output=True, timeout=120)
+    assert (done.returncode, done.stderr) == (0, b"")
+    answers = done.stdout.split(b"Content-Length: ")[1:]
+    assert len(answers) == 2 and b'"name":"hindsight"' in answers[0].replace(b" ", b"")

@@ -1,13 +1,14 @@
 """`hindsight lsp`: the language server over stdio, for VS Code, Neovim, Emacs and any LSP client.
 
 In: LSP messages on stdin. Out: LSP messages on stdout (and nothing else there: anything printed
-while it serves goes to stderr). Runs until the client sends exit or closes stdin. docs/editors.md
-shows each editor's set-up.
+while it serves goes to stderr). Runs until the client sends exit or closes stdin; the exit code is
+0. docs/editors.md shows each editor's set-up.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import BinaryIO, cast
 
@@ -27,7 +28,11 @@ def run(args: argparse.Namespace) -> int:
     from hindsight.lsp.server import build_server
 
     stdin = sys.stdin.buffer
-    stdout = cast(BinaryIO, sys.__stdout__.buffer)  # type: ignore[union-attr]  # the real stdout
+    real = sys.__stdout__
+    assert real is not None
+    real.flush()
+    # pygls closes the stream it wrote to at exit: give it its own descriptor of stdout.
+    stdout = cast(BinaryIO, os.fdopen(os.dup(real.fileno()), "wb"))
     saved = sys.stdout
     sys.stdout = sys.stderr  # a stray print must not corrupt the protocol stream
     try:
