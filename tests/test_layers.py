@@ -1,8 +1,10 @@
 """The house's layers: which package may import which, and no circle between modules.
 
-    hindsight.compiler  <  hindsight.backends  <  hindsight.runtime  <  hindsight.studio  <  hindsight
+    hindsight.compiler  <  hindsight.backends  <  hindsight.runtime  <  hindsight.analysis
+        <  hindsight.studio  <  hindsight
 
-(the last is the command line: the modules directly in hindsight/). A module may import its own
+(`analysis` is what both editors show, Studio's and the language server's; the last is the command
+line: the modules directly in hindsight/, and `hindsight.lsp`). A module may import its own
 package and the packages below it, never one above. Imports inside functions count (they are how a
 circle hides), and so does a module named in a string (a table of modules for
 `importlib.import_module` counts as importing them). `python -m tests.test_layers` prints the graph's
@@ -19,7 +21,14 @@ from pathlib import Path
 from hindsight.backends.verifier.scc import strongly_connected_components
 
 ROOT = Path(__file__).resolve().parent.parent
-LAYERS = ("hindsight.compiler", "hindsight.backends", "hindsight.runtime", "hindsight.studio", "hindsight")
+LAYERS = (
+    "hindsight.compiler",
+    "hindsight.backends",
+    "hindsight.runtime",
+    "hindsight.analysis",
+    "hindsight.studio",
+    "hindsight",
+)
 
 
 def _modules() -> dict[str, Path]:
