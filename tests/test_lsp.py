@@ -6,9 +6,10 @@ or map, so the tests do not depend on each other's edits.
 
 from __future__ import annotations
 
+import asyncio
 import shutil
 import sys
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from pathlib import Path
 
 import pytest
@@ -272,3 +273,52 @@ async def test_a_burst_of_changes_ends_with_the_last_ones_diagnostics(
     [diagnostic] = params.diagnostics
     assert diagnostic.message == "unknown name 'dek'\nhint: did you mean 'deck'?"
     assert diagnostic.range == types.Range(start, types.Position(start.line, start.character + 3))
+
+
+async def test_an_open_map_is_read_from_the_editor_and_its_specs_follow(
+    client: LanguageClient, folder: Path
+) -> None:
+    map_path = folder / "maps" / "edited.map.yaml"
+    shutil.copy(folder / "maps" / "firefighting.map.yaml", map_path)
+    path, text = mission(folder, "follows")
+    text = text.replace("maps/firefighting.map.yaml", "maps/edited.map.yaml")
+    opened = await open_document(client, path, text)
+    assert not [d for d in opened if d.severity == types.DiagnosticSeverity.Error]
+
+    async def both(send: Callable[[], None]) -> dict[str, list[types.Diagnostic]]:
+        """Send a notification about the map; return what is published next for the map and the spec."""
+        for key in (uri(map_path), uri(path)):
+            client.diagnostics.pop(key, None)  # pytest-lsp's client keeps the last publication per file
+        send()
+        for _ in range(3000):
+            if uri(map_path) in client.diagnostics and uri(path) in client.diagnostics:
+                return {key: list(client.diagnostics[key]) for key in (uri(map_path), uri(path))}
+            await asyncio.sleep(0.02)
+        raise AssertionError("the map's and the spec's diagnostics were not both published within 60 s")
+
+    map_text = map_path.read_text(encoding="utf-8")
+    item = types.TextDocumentItem(uri(map_path), "yaml", 1, map_text)
+    await both(lambda: client.text_document_did_open(types.DidOpenTextDocumentParams(item)))
+    # break the map in the editor, unsaved: the spec is checked again against the editor's text
+    broken = map_text.replace("[[0, 0], [4, 0], [4, 3], [0, 3]]", "[[0, 0], [4, 0]]")  # the porch
+    line = map_text.split("\n").index("    points: [[0, 0], [4, 0], [4, 3], [0, 3]]")
+    changed = types.DidChangeTextDocumentParams(
+        types.VersionedTextDocumentIdentifier(version=2, uri=uri(map_path)),
+        [types.TextDocumentContentChangeWholeDocument(text=broken)],
+    )
+    published = await both(lambda: client.text_document_did_change(changed))
+    [in_map] = published[uri(map_path)]
+    assert in_map.code == "too-few-points" and in_map.range.start.line == line
+    [in_spec] = published[uri(path)]
+    assert in_spec.code == "too-few-points"
+    named = "maps/edited.map.yaml"
+    assert in_spec.range == types.Range(at(text, named), at(text, named, len(named)))
+    assert in_spec.message.startswith(f"{named}:{line + 1}:")
+    assert in_spec.related_information is not None
+    [related] = in_spec.related_information
+    assert related.location.uri == uri(map_path) and related.location.range.start.line == line
+    # closing the map without saving it: the spec is checked against the file on disk again
+    closed = types.DidCloseTextDocumentParams(types.TextDocumentIdentifier(uri(map_path)))
+    cleared = await both(lambda: client.text_document_did_close(closed))
+    assert cleared[uri(map_path)] == []
+    assert not [d for d in cleared[uri(path)] if d.severity == types.DiagnosticSeverity.Error]

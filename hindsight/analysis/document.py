@@ -11,7 +11,7 @@ Offsets are code-point offsets into the text, as the compiler's spans are.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Literal
 
@@ -84,6 +84,7 @@ class Analysis:
     world: maps.Map | None = None
     compilation: Compilation | None = None
     anchor: Span = NOWHERE  # where diagnostics about other files (a spec's map) are shown
+    reads: tuple[str, ...] = ()  # the files the analysis read (a spec's map, even one that failed)
 
     def declared(self, name: str) -> Declaration | None:
         """Return the declaration of a name (the first, when a name is declared twice)."""
@@ -120,9 +121,15 @@ def read_confined(path: Path) -> str:
 def analyze_spec(path: str, text: str, read: ReadFile | None = None) -> Analysis:
     """Compile a spec's text; keep its parse (names, map) even when a later pass reports errors."""
     source = Source(path, text)
-    reader = read if read is not None else read_confined
+    reads: list[str] = []
+    given = read if read is not None else read_confined
+
+    def reader(file: Path) -> str:
+        reads.append(str(file))
+        return given(file)
+
     if is_ltlmop_spec(text):
-        return _analyze_project(source, reader)
+        return replace(_analyze_project(source, reader), reads=tuple(reads))
     diagnostics = Diagnostics()
     parsed: Parsed | None = None
     compilation = None
@@ -155,6 +162,7 @@ def analyze_spec(path: str, text: str, read: ReadFile | None = None) -> Analysis
         world=world,
         compilation=compilation,
         anchor=anchor,
+        reads=tuple(reads),
     )
 
 

@@ -160,8 +160,7 @@ class HindsightServer(LanguageServer):
         path = to_fs_path(uri)
         found = []
         for other, (_, analysis) in list(self._analyses.items()):
-            world = analysis.world
-            if other != uri and world is not None and path and _same_file(world.source.path, path):
+            if other != uri and path and any(_same_file(read, path) for read in analysis.reads):
                 found.append(other)
         return found
 
@@ -190,8 +189,12 @@ def build_server() -> HindsightServer:
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: HindsightServer, params: types.DidCloseTextDocumentParams) -> None:
         uri = params.text_document.uri
+        readers = server.dependents(uri)  # the specs that read its text from the editor: now the disk
         server.forget(uri)
         server.text_document_publish_diagnostics(types.PublishDiagnosticsParams(uri=uri, diagnostics=[]))
+        for other in readers:
+            server.forget(other)
+            server.publish(other)
 
     @server.feature(types.TEXT_DOCUMENT_COMPLETION, types.CompletionOptions())
     def completion(ls: HindsightServer, params: types.CompletionParams) -> types.CompletionList | None:
