@@ -12,11 +12,17 @@ import os
 import sys
 from typing import BinaryIO, cast
 
+DESCRIPTION = (
+    "Serve the Language Server Protocol over stdin and stdout, for VS Code, Neovim, Emacs and any LSP "
+    "client: diagnostics, hover, completion, go to definition, quick fixes and the outline of missions, "
+    "maps and scenarios (docs/editors.md)."
+)
+
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `lsp` subcommand."""
     parser = subparsers.add_parser(
-        "lsp", help="the language server (LSP over stdio) for editors", description=__doc__.split("\n")[0]
+        "lsp", help="the language server (LSP over stdio) for editors", description=DESCRIPTION
     )
     parser.add_argument(
         "--stdio", action="store_true", help="speak over stdin and stdout (the default and only transport)"
