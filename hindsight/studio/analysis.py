@@ -1,8 +1,9 @@
 """What the editor shows while the user types: diagnostics, names to complete, explanations, the map.
 
-In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data, computed by
-the project's own compiler (`compiler.pipeline.compile_source`, with a map reader confined to the
-folder), explanation report (`backends.explain.explain`) and map reader (`compiler.maps.load_map`).
+In: a mission's text and its path inside the Studio's folder. Out: plain JSON-ready data. The
+compilation, diagnostics, completion names, sentences and the map come from `hindsight.analysis`, the
+analysis `hindsight lsp` answers from (with a map reader confined to the folder), so the two editors
+show the same; the explanation comes from `backends.explain.explain`.
 Diagnostics carry the same message, code, hint and rendering as the command line's, with offsets into
 the text for the underline.
 """
@@ -15,21 +16,13 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from hindsight.analysis.document import SentencePlace, analyze_map, analyze_spec
+from hindsight.analysis.queries import completion_names, keywords
 from hindsight.compiler import maps
-from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
-from hindsight.compiler.names import RESERVED
-from hindsight.compiler.pipeline import Compilation, compile_source
+from hindsight.compiler.diagnostics import Diagnostic, render
+from hindsight.compiler.pipeline import Compilation
 from hindsight.compiler.source import Source
 from hindsight.studio.files import FileRefused, Folder
-
-try:  # the map reader is moving out of compiler/maps.py
-    from hindsight.compiler.map_reader import load_map
-except ImportError:  # pragma: no cover - the older layout
-    from hindsight.compiler.maps import load_map  # type: ignore[attr-defined,no-redef]
-
-_GROUP = re.compile(r"^\s*group\s+([A-Za-z_]\w*)\s+(?:is|are)\b", re.IGNORECASE | re.MULTILINE)
-_HEADER_LIST = re.compile(r"^(sensors|actions|customs)\s*:\s*\[([^\]\n]*)\]", re.MULTILINE)
-_HEADER_MAP = re.compile(r"^map\s*:\s*(\S+)", re.MULTILINE)
 
 
 def confined_reader(folder: Folder) -> Any:
@@ -48,16 +41,9 @@ def confined_reader(folder: Folder) -> Any:
 
 
 def compile_text(folder: Folder, path: str, text: str) -> tuple[Compilation | None, tuple[Diagnostic, ...]]:
-    """Compile a mission's text as if it were the file `path` (relative to the folder)."""
-    try:
-        compilation = compile_source(Source(path, text), confined_reader(folder))
-    except CompileError as error:
-        return None, error.diagnostics
-    except RecursionError:
-        return None, (
-            Diagnostic("error", "too-deep", "the sentence nests too deeply to compile", None, None),
-        )
-    return compilation, compilation.diagnostics
+    """Compile a mission's text as if it were the file `path` (relative to the folder), as the check does."""
+    analysis = analyze_spec(path, text, confined_reader(folder))
+    return analysis.compilation, analysis.diagnostics
 
 
 def diagnostic_data(diagnostic: Diagnostic, path: str) -> dict[str, Any]:
@@ -83,37 +69,34 @@ def diagnostic_data(diagnostic: Diagnostic, path: str) -> dict[str, Any]:
 
 def check_mission(folder: Folder, path: str, text: str) -> dict[str, Any]:
     """Return the diagnostics, completion names and (when it compiles) explanation of a mission."""
-    compilation, diagnostics = compile_text(folder, path, text)
+    analysis = analyze_spec(path, text, confined_reader(folder))
+    compilation = analysis.compilation
     result: dict[str, Any] = {
         "ok": compilation is not None,
-        "diagnostics": [diagnostic_data(d, path) for d in diagnostics],
-        "names": names_of(folder, path, text, compilation),
-        "keywords": sorted(RESERVED),
+        "diagnostics": [diagnostic_data(d, path) for d in analysis.diagnostics],
+        "names": completion_names(analysis),
+        "keywords": keywords(),
+        "map": map_data(analysis.world),
     }
     if compilation is not None:
         from hindsight.backends.explain import explain
 
         result["explain"] = explain(compilation.spec)
-        result["sentences"] = sentence_places(compilation, Source(path, text))
-        result["map"] = map_data(compilation.unit.world)
+        result["sentences"] = sentence_places(compilation, analysis.sentences)
         result["groups"] = [[name, list(members)] for name, members in compilation.spec.groups]
-    else:
-        result["map"] = map_of_text(folder, path, text)
     return result
 
 
-def sentence_places(compilation: Compilation, source: Source) -> list[dict[str, Any]]:
+def sentence_places(compilation: Compilation, sentences: tuple[SentencePlace, ...]) -> list[dict[str, Any]]:
     """Return each sentence's offsets in the text, with the names it mentions (for map clicks)."""
-    from hindsight.compiler.parse import parse
-
-    syntax = parse(source, Diagnostics())  # the parser is pure and fast; its spans are the offsets
     regions_known = set(compilation.unit.regions)
     words = {v.name for v in compilation.spec.variables} | regions_known
     groups = dict(compilation.spec.groups)
     places: list[dict[str, Any]] = []
-    for sentence in syntax.sentences:
-        text = source.text[sentence.span.start : sentence.span.end]
-        mentioned = set(re.findall(r"[A-Za-z_]\w*", text))
+    for sentence in sentences:
+        if sentence.index is None:
+            continue
+        mentioned = set(re.findall(r"[A-Za-z_]\w*", sentence.text))
         regions = mentioned & regions_known
         for group in mentioned & set(groups):
             regions |= set(groups[group])
@@ -129,53 +112,14 @@ def sentence_places(compilation: Compilation, source: Source) -> list[dict[str, 
     return places
 
 
-def names_of(folder: Folder, path: str, text: str, compilation: Compilation | None) -> dict[str, list[str]]:
-    """Return the names to complete: regions, groups, sensors, actions (the header's, even with errors)."""
-    declared: dict[str, list[str]] = {"sensors": [], "actions": [], "customs": []}
-    header = text.split("\n---", 1)[0]
-    for kind, items in _HEADER_LIST.findall(header):
-        declared[kind] = [w.strip() for w in items.split(",") if re.fullmatch(r"[A-Za-z_]\w*", w.strip())]
-    groups = sorted(set(_GROUP.findall(text)))
-    regions: list[str] = []
-    if compilation is not None and compilation.unit.world is not None:
-        regions = list(compilation.unit.world.names)
-    else:
-        world = _header_map(folder, path, header)
-        regions = list(world.names) if world is not None else []
-    return {
-        "regions": regions,
-        "groups": groups,
-        "sensors": declared["sensors"],
-        "actions": declared["actions"] + declared["customs"],
-    }
-
-
-def _header_map(folder: Folder, path: str, header: str) -> maps.Map | None:
-    found = _HEADER_MAP.search(header)
-    if found is None:
-        return None
-    relative = (Path(path).parent / found.group(1)).as_posix()
-    try:
-        text = folder.read(relative, kind="map")
-    except FileRefused:
-        return None
-    return load_map(Source(relative, text), Diagnostics())
-
-
-def map_of_text(folder: Folder, path: str, text: str) -> dict[str, Any] | None:
-    """Return the map a mission's header names, drawn even while its sentences have errors."""
-    world = _header_map(folder, path, text.split("\n---", 1)[0])
-    return map_data(world) if world is not None else None
-
-
 def check_map(path: str, text: str) -> dict[str, Any]:
     """Return a map file's diagnostics (the map reader's) and, when it loads, its drawing data."""
-    diagnostics = Diagnostics()
-    world = load_map(Source(path, text), diagnostics)
+    analysis = analyze_map(path, text)
+    world = analysis.world
     return {
-        "ok": world is not None and not diagnostics.has_errors,
-        "diagnostics": [diagnostic_data(d, path) for d in diagnostics.items],
-        "map": map_data(world) if world is not None else None,
+        "ok": world is not None and not any(d.severity == "error" for d in analysis.diagnostics),
+        "diagnostics": [diagnostic_data(d, path) for d in analysis.diagnostics],
+        "map": map_data(world),
     }
 
 
