@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from hindsight.compiler.diagnostics import Diagnostics, render_all
+from hindsight.compiler.gr1 import Conjunct, Const, Not
 from hindsight.compiler.ltlmop.exporter import export_mission
 from hindsight.compiler.ltlmop.project import imported_files, translate_project
 from hindsight.compiler.ltlmop.regions_file import read_regions
@@ -42,6 +43,23 @@ def without_comments(text: str) -> list[str]:
     return [line for line in text.splitlines() if line.strip() and not line.lstrip().startswith("#")]
 
 
+def formulas(conjuncts: tuple[Conjunct, ...]) -> list[object]:
+    """Return the formulas of conjuncts that say something (`not false` is left out, as on export)."""
+    return [c.formula for c in conjuncts if c.formula not in (Const(True), Not(Const(False)))]
+
+
+def without_obstacles(lines: list[str]) -> list[str]:
+    """Return a map's lines without its obstacles: the export leaves them out (the regions exclude them)."""
+    kept: list[str] = []
+    skipping = False
+    for line in lines:
+        if not line.startswith(" "):
+            skipping = line.startswith("obstacles:")
+        if not skipping:
+            kept.append(line)
+    return kept
+
+
 @pytest.mark.parametrize("name", PROJECTS)
 def test_import_export_import_gives_the_same_mission(name: str, tmp_path: Path) -> None:
     first = import_into(REPO / "specs" / "ltlmop" / name / f"{name}.spec", tmp_path / "first")
@@ -52,10 +70,13 @@ def test_import_export_import_gives_the_same_mission(name: str, tmp_path: Path) 
     (project / f"{name}.spec").write_text(exported.spec, encoding="utf-8")
     (project / f"{name}.regions").write_text(exported.regions, encoding="utf-8")
     second = import_into(project / f"{name}.spec", tmp_path / "second")
-    assert without_comments(second[f"{name}.spec"]) == without_comments(first[f"{name}.spec"])
-    assert without_comments(second[f"{name}.map.yaml"]) == without_comments(first[f"{name}.map.yaml"])
+    # 'Always not false' (an obstacle's sentence) says nothing and LTLMoP cannot read it: a comment
+    said = [line for line in without_comments(first[f"{name}.spec"]) if line != "Always not false"]
+    assert without_comments(second[f"{name}.spec"]) == said
+    first_map = without_obstacles(without_comments(first[f"{name}.map.yaml"]))
+    assert without_comments(second[f"{name}.map.yaml"]) == first_map
     again = compile_file(tmp_path / "second" / f"{name}.spec")
-    assert again.spec.part("sys_safety") == compilation.spec.part("sys_safety")
+    assert formulas(again.spec.part("sys_safety")) == formulas(compilation.spec.part("sys_safety"))
 
 
 def test_every_fixture_with_sentences_takes_the_round_trip() -> None:
@@ -69,8 +90,12 @@ def test_the_exported_regions_are_ltlmop_json_with_transitions(tmp_path: Path) -
     diagnostics = Diagnostics()
     regions = read_regions(Source("firefighting.regions", exported.regions), diagnostics)
     assert regions is not None and not diagnostics.items
-    assert regions.layout == "json" and regions.names[0] == "boundary"
-    assert [name for name, _ in regions.obstacles] == ["fireplace"]
+    # decompose: False, so LTLMoP takes every region in the file for a place: no boundary, no obstacles
+    assert regions.layout == "json" and "boundary" not in regions.names and "fireplace" not in regions.names
+    world = compilation.unit.world
+    assert world is not None and list(regions.names) == [r.name for r in world.regions]
+    assert not regions.obstacles
+    assert any("obstacles are not exported (fireplace)" in note for note in exported.notes)
     pairs = {frozenset((t.first, t.second)) for t in regions.transitions}
     assert frozenset(("living", "kitchen")) in pairs and frozenset(("living", "deck")) not in pairs
     assert "======== SETTINGS ========" in exported.spec and "decompose: False" in exported.spec

@@ -2,9 +2,11 @@
 
 In: a compiled mission (`Compilation`: its header, sentences and map). Out: an `Exported` with the
 `.spec` text (SETTINGS with every proposition enabled, `decompose: False` since our regions never
-overlap, the encoding; SPECIFICATION with the sentences), the `.regions` text (JSON layout, pixels at
-DEFAULT_SCALE with y flipped, obstacles listed, Transitions with the shared faces), and notes on what
-LTLMoP cannot read. Importing the result gives the same mission.
+overlap, the encoding, the JTLV synthesizer; SPECIFICATION with the sentences), the `.regions` text
+(JSON layout, pixels at DEFAULT_SCALE with y flipped, Transitions with the shared faces), and notes on
+what LTLMoP cannot read. Without decomposition LTLMoP takes every region of the file for a place the
+robot may be, so the file has the map's regions alone: no boundary and no obstacles (a note names the
+obstacles left out). Importing the result gives the same mission.
 """
 
 from __future__ import annotations
@@ -64,15 +66,22 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
             notes.append(
                 f"LTLMoP's structured English has no such sentence (kept as written): {sentence.text}"
             )
-    sentences = _spec_lines(source.text)
-    regions_text = _regions_text(world, scale) if world is not None else _regions_text(None, scale)
+    sentences = [_for_ltlmop(line, notes) for line in _spec_lines(source.text)]
+    if world is not None and world.obstacles:
+        names = ", ".join(dict.fromkeys(o.name for o in world.obstacles))
+        notes.append(
+            f"obstacles are not exported ({names}): without decomposition LTLMoP would take them for "
+            "regions the robot may enter; the regions already leave their area out"
+        )
+    regions_text = _regions_text(world, scale)
     options = {
         "convexify": "False",
         "decompose": "False",
         "fastslow": "True" if header.fastslow else "False",
         "parser": "structured",
         "symbolic": "False",
-        "synthesizer": "slugs",
+        # JTLV: LTLMoP's default, the only synthesizer it runs with fastslow, symbolic or its analysis.
+        "synthesizer": "jtlv",
         "use_region_bit_encoding": "True" if header.encoding == "binary" else "False",
     }
     lines = [
@@ -119,6 +128,21 @@ def _spec_lines(text: str) -> list[str]:
     return lines
 
 
+_ALWAYS_TRUE = re.compile(
+    r"^\s*always\s+(?:not\s+\(?\s*false\s*\)?|\(?\s*true\s*\)?)\s*\.?\s*$", re.IGNORECASE
+)
+
+
+def _for_ltlmop(line: str, notes: list[str]) -> str:
+    """Return a sentence as LTLMoP reads it: `Always not false` (an obstacle's or an empty region's
+    word after an import) says nothing, and LTLMoP has no `false` there, so it becomes a comment."""
+    body, _, comment = line.partition("#")
+    if not _ALWAYS_TRUE.match(body):
+        return line
+    notes.append(f"'{body.strip()}' always holds and LTLMoP cannot read it: exported as a comment")
+    return f"# {body.strip()} (always holds){'  # ' + comment.strip() if comment.strip() else ''}"
+
+
 def _pixels(point: tuple[float, float], top: float, scale: float) -> list[float]:
     x, y = point
     return [_clean(x / scale), _clean((top - y) / scale)]
@@ -130,29 +154,20 @@ def _clean(value: float) -> float:
 
 
 def _regions_text(world: maps.Map | None, scale: float) -> str:
-    shapes = [] if world is None else [*world.regions, *world.obstacles]
+    shapes = [] if world is None else list(world.regions)
+    # y is flipped about the highest point: the lowest pixel row is the map's lowest point, so importing
+    # at the same scale gives the coordinates back exactly when the map starts at y = 0.
     top = max((y for shape in shapes for _, y in shape.points), default=0.0)
-    # A boundary from y = 0 keeps the pixel extent, so importing at the same scale gives y back exactly.
-    bottom = min((y for shape in shapes for _, y in shape.points), default=0.0)
-    left = min((x for shape in shapes for x, _ in shape.points), default=0.0)
-    right = max((x for shape in shapes for x, _ in shape.points), default=0.0)
     entries = []
-    outline = (
-        (min(0.0, left), min(0.0, bottom)),
-        (right, min(0.0, bottom)),
-        (right, top),
-        (min(0.0, left), top),
-    )
-    for index, (name, points) in enumerate(
-        [("boundary", outline), *((shape.name, shape.points) for shape in shapes)]
-    ):
+    # colours from the second on, as when the boundary came first (it kept the first)
+    for index, (name, points) in enumerate(((shape.name, shape.points) for shape in shapes), start=1):
         pixels = [_pixels(point, top, scale) for point in points]
         x0 = min(p[0] for p in pixels)
         y0 = min(p[1] for p in pixels)
         entries.append(
             {
                 "name": name,
-                "color": list(_COLOURS[index % len(_COLOURS)]) if index else [255, 255, 255],
+                "color": list(_COLOURS[index % len(_COLOURS)]),
                 "type": "poly",
                 "position": [x0, y0],
                 "size": [_clean(max(p[0] for p in pixels) - x0), _clean(max(p[1] for p in pixels) - y0)],
@@ -171,7 +186,6 @@ def _regions_text(world: maps.Map | None, scale: float) -> str:
         "CalibrationPoints: # Vertices to use for map calibration: (vertex_region_name, vertex_index)",
         "",
         "Obstacles: # Names of regions to treat as obstacles",
-        *(o.name for o in (world.obstacles if world is not None else ())),
         "",
         "Regions: # Stored as JSON string",
         json.dumps(entries, indent=4),

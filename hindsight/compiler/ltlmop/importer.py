@@ -88,21 +88,22 @@ def import_project(
     notes: list[str] = []
     transform = _transform(project, regions, read, scale, notes)
     renames = _renames(project, regions)
+    outputs = _output_renames(project, regions, renames)
     locatives = _collect_locatives(project) if parser == "structured" else []
     decomposition = _decompose(project, regions, transform, locatives, renames, diagnostics, notes)
     if decomposition is None:
         return None
-    context = _context(project, regions, decomposition, renames)
+    context = _context(project, regions, decomposition, renames, outputs)
     if parser == "ltl":
         return _import_ltl(project, regions, transform, decomposition, context, map_name, diagnostics)
     rewrites = [(line, rewrite_line(line.text, context)) for line in project.spec]
-    customs = [c.name for c in project.customs] + [
+    customs = [outputs.get(c.name, c.name) for c in project.customs] + [
         f"_{verb}_{group}" for group in sorted(context.edited_groups) for verb in ("add_to", "remove_from")
     ]
     customs = [c for c in customs if any(re.search(rf"\b{re.escape(c)}\b", r.text) for _, r in rewrites)] or [
         c.name for c in project.customs
     ]
-    header = _header(project, map_name, renames, customs)
+    header = _header(project, map_name, renames, customs, outputs)
     mission = _mission(project, header, rewrites)
     aligned = _aligned(project, header, rewrites)
     units = "topology only: synthetic geometry in metres" if regions.topology_only else transform.description
@@ -229,6 +230,26 @@ def _renames(project: Project, regions: RegionsFile) -> dict[str, str]:
     return renames
 
 
+def _output_renames(project: Project, regions: RegionsFile, renames: dict[str, str]) -> dict[str, str]:
+    """Name apart an action or custom declared with a sensor's name (CKBot's `None`, both a sensor and an
+    action): LTLMoP keeps them apart as `e.None` and `s.None`; the output gets `<name>_action` (or
+    `_custom`) and the sensor keeps its name."""
+    sensors = {renames.get(p.name, p.name) for p in project.sensors}
+    taken = sensors | {renames.get(n, n) for n in (*regions.names, *(p.name for p in project.actions))}
+    taken |= {renames.get(p.name, p.name) for p in project.customs}
+    outputs: dict[str, str] = {}
+    for kind, props in (("action", project.actions), ("custom", project.customs)):
+        for prop in props:
+            name = renames.get(prop.name, prop.name)
+            if name in sensors and prop.name not in outputs:
+                fixed = f"{name}_{kind}"
+                while fixed in taken:
+                    fixed += "_"
+                outputs[prop.name] = fixed
+                taken.add(fixed)
+    return outputs
+
+
 def _collect_locatives(project: Project) -> list[tuple[Span, Locative]]:
     found: list[tuple[Span, Locative]] = []
     seen: set[str] = set()
@@ -265,7 +286,9 @@ def _decompose(
         adjacency_notes(regions, shapes, diagnostics, notes)
     users = [s for s in shapes if s.name.lower() != "boundary" and s.name not in obstacle_names]
     obstacles = [s for s in shapes if s.name in obstacle_names]
-    extra = build_locatives(locatives, users, boundary, transform, project.source, diagnostics, notes)
+    extra = build_locatives(
+        locatives, users, boundary, transform, project.source, diagnostics, notes, obstacles=obstacles
+    )
     if extra is None:
         return None
     wanted = project.flag("decompose") and not regions.topology_only
@@ -286,7 +309,11 @@ def _decompose(
 
 
 def _context(
-    project: Project, regions: RegionsFile, decomposition: Decomposition, renames: dict[str, str]
+    project: Project,
+    regions: RegionsFile,
+    decomposition: Decomposition,
+    renames: dict[str, str],
+    outputs: dict[str, str],
 ) -> Context:
     kinds: dict[str, str] = {}
     for kind, props in (
@@ -295,7 +322,10 @@ def _context(
         ("custom", project.customs),
     ):
         for prop in props:
-            kinds[renames.get(prop.name, prop.name)] = kind
+            if kind == "sensor" or prop.name not in outputs:
+                kinds[renames.get(prop.name, prop.name)] = kind
+            else:
+                kinds[outputs[prop.name]] = kind
     obstacle_names = {renames.get(name, name) for name, _ in regions.obstacles}
     words: dict[str, str] = {}
     pieces_of: dict[str, tuple[str, ...]] = {}
@@ -316,20 +346,24 @@ def _context(
     # Our grammar reads LTLMoP's wrong-kind phrases (kinds: lenient, in the header), singular group
     # names, Add to / remove from and 'Always do X and do Y': those sentences pass through as written,
     # so no singular names are needed.
-    return Context(kinds, renames, words, pieces_of, {}, lenient_kinds=True, native_forms=True)
+    return Context(
+        kinds, renames, words, pieces_of, {}, lenient_kinds=True, native_forms=True, output_renames=outputs
+    )
 
 
 # ---------------------------------------------------------------- texts
 
 
-def _header(project: Project, map_name: str, renames: dict[str, str], customs: list[str]) -> dict[str, str]:
+def _header(
+    project: Project, map_name: str, renames: dict[str, str], customs: list[str], outputs: dict[str, str]
+) -> dict[str, str]:
     def names(items: list[str]) -> str:
         return "[" + ", ".join(renames.get(n, n) for n in items) + "]"
 
     return {
         "map": map_name,
         "sensors": names([p.name for p in project.sensors if p.enabled]),
-        "actions": names([p.name for p in project.actions if p.enabled]),
+        "actions": names([outputs.get(p.name, p.name) for p in project.actions if p.enabled]),
         "customs": names(customs),
         "dialect": "classic",
         "initial": "robotics",

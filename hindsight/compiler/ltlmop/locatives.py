@@ -1,9 +1,10 @@
 """Locative regions (`near A`, `within D of A`, `between A and B`) built with shapely, for the overlay.
 
-In: the locatives the sentences use, the user regions in metres, the boundary and the pixel transform
-(LTLMoP's distances are in map units, pixels). Out: one `Shape` per locative: `near A` and `within D of
-A` are A grown by the distance (A included), `between A and B` is the convex hull of both minus both;
-each is clipped to the boundary. An unknown region is a located error in the .spec.
+In: the locatives the sentences use, the user regions and the obstacles in metres (a locative may name
+an obstacle, as in LTLMoP), the boundary and the pixel transform (LTLMoP's distances are in map units,
+pixels). Out: one `Shape` per locative: `near A` and `within D of A` are A grown by the distance (A
+included), `between A and B` is the convex hull of both minus both; each is clipped to the boundary. An
+unknown region is a located error in the .spec.
 """
 
 from __future__ import annotations
@@ -30,9 +31,13 @@ def build_locatives(
     source: Source,
     diagnostics: Diagnostics,
     notes: list[str],
+    obstacles: Sequence[Shape] = (),
 ) -> list[Shape] | None:
-    """Return the locative regions in metres, or None when one names an unknown region."""
-    by_name = {shape.name: shape for shape in users}
+    """Return the locative regions in metres, or None when one names an unknown region.
+
+    A locative may name an obstacle (`between Tree and Wall`), as in LTLMoP: its shape is the obstacle's,
+    and the overlay subtracts the obstacles from the region it makes."""
+    by_name = {shape.name: shape for shape in (*obstacles, *users)}
     shapes: list[Shape] = []
     failed = False
     for span, locative in locatives:

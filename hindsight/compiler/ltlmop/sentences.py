@@ -70,6 +70,9 @@ class Context:
     # `remove from G` and `Always do X and do Y`. Both off: every such form is rewritten, as before.
     lenient_kinds: bool = False
     native_forms: bool = False
+    # An action or custom declared with a sensor's name -> the name it gets; in a sentence the name
+    # after an output's phrase (`do`, `activating`, `activated`, `is set on`...) is the output.
+    output_renames: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, slots=True)
@@ -121,8 +124,27 @@ def rewrite_line(line: str, context: Context) -> Rewrite:
         text = _plurals(text, context, notes)
     if not context.lenient_kinds:
         text = _kinds(text, context, notes)
+    text = _outputs(text, context, notes)
     text = _names(text, context, notes)
     return Rewrite(line, text, comment.strip() if hash_ else "", tuple(notes))
+
+
+_OUTPUT_PHRASE = (
+    r"\b((?:do|activating|activated|activate)\s+(?:not\s+)?){name}\b"
+    r"|\b{name}(?=\s+is\s+(?:set|toggled)\b)"
+)
+
+
+def _outputs(text: str, context: Context, notes: list[str]) -> str:
+    for name, renamed in context.output_renames.items():
+        pattern = re.compile(_OUTPUT_PHRASE.format(name=re.escape(name)), re.IGNORECASE)
+
+        def replace(match: re.Match[str], renamed: str = renamed, name: str = name) -> str:
+            notes.append(f"{name} here is the output, named {renamed} (a sensor is named {name} too)")
+            return f"{match[1] or ''}{renamed}"
+
+        text = pattern.sub(replace, text)
+    return text
 
 
 def _locatives(text: str, notes: list[str]) -> str:

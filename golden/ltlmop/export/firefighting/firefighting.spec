@@ -17,7 +17,7 @@ decompose: False
 fastslow: False
 parser: structured
 symbolic: False
-synthesizer: slugs
+synthesizer: jtlv
 use_region_bit_encoding: True
 
 Customs: # List of custom propositions

@@ -1,0 +1,101 @@
+"""LTLMoP projects as users wrote them, that the import once refused or got wrong.
+
+Each project is written here, small: a locative naming an obstacle, a sensor and an action of the same
+name, a map at 1 m per pixel, a mission that does not compile, names that clash with generated ones.
+The same projects opened in real LTLMoP are in test_ltlmop_reference.py.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hindsight.backends import solver
+from hindsight.compiler.ltlmop.project import compile_project
+from hindsight.compiler.pipeline import Compilation
+from hindsight.compiler.source import Source
+
+
+def project_text(
+    sentences: str,
+    *,
+    sensors: str = "alarm, 1",
+    actions: str = "beep, 1",
+    customs: str = "",
+    region_file: str = "yard.regions",
+) -> str:
+    """Return an LTLMoP .spec with the given propositions and sentences (decompose and convexify on)."""
+    return (
+        "======== SETTINGS ========\n\nActions:\n"
+        f"{actions}\n\nCompileOptions:\nconvexify: True\ndecompose: True\nparser: structured\n"
+        "synthesizer: jtlv\nfastslow: False\nsymbolic: False\nuse_region_bit_encoding: True\n\n"
+        f"Customs:\n{customs}\n\nRegionFile:\n{region_file}\n\nSensors:\n{sensors}\n\n"
+        f"======== SPECIFICATION ========\n\nSpec:\n{sentences}"
+    )
+
+
+# A yard 400 x 200 pixels: hall on the left, store on the right, a pillar (an obstacle) between them.
+YARD = """Background:
+None
+
+Obstacles:
+pillar
+
+Regions:
+boundary\trect\t0\t0\t400\t200\t255\t255\t255
+hall\trect\t0\t0\t100\t200\t255\t0\t0
+pillar\trect\t180\t80\t40\t40\t0\t0\t255
+store\trect\t300\t0\t100\t200\t0\t255\t0
+
+Transitions:
+"""
+
+
+def write_project(directory: Path, spec: str, regions: str = YARD, stem: str = "yard") -> Path:
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / f"{stem}.spec").write_text(spec, encoding="utf-8")
+    (directory / f"{stem}.regions").write_text(regions, encoding="utf-8")
+    return directory / f"{stem}.spec"
+
+
+def compile_ltlmop(spec: Path) -> Compilation:
+    source = Source(str(spec), spec.read_text(encoding="utf-8"))
+    return compile_project(source, lambda p: Path(p).read_text(encoding="utf-8"))
+
+
+def verdict(compilation: Compilation) -> str:
+    result = solver.solve(compilation.spec, strategy=False)
+    return "realizable" if isinstance(result, solver.Realizable) else "unrealizable"
+
+
+def test_a_locative_may_name_an_obstacle(tmp_path: Path) -> None:
+    spec = write_project(
+        tmp_path,
+        project_text("Robot starts in hall\nVisit between pillar and store\nVisit hall\n"),
+    )
+    compilation = compile_ltlmop(spec)
+    world = compilation.unit.world
+    assert world is not None
+    # the region between the pillar and the store: left of the store, right of the pillar, no pillar
+    between = [r for r in world.regions if "between" in r.name]
+    assert between and all(
+        not r.polygon.intersects(o.polygon.buffer(-1e-6)) for r in between for o in world.obstacles
+    )
+    assert verdict(compilation) == "realizable"
+
+
+def test_a_sensor_and_an_action_of_the_same_name_are_kept_apart(tmp_path: Path) -> None:
+    # CKBot declares None as a sensor and as an action; LTLMoP keeps them apart (e.None and s.None)
+    spec = write_project(
+        tmp_path,
+        project_text(
+            "Robot starts in hall with false\nVisit store\nVisit hall\n"
+            "Do None if and only if you are sensing None\n",
+            sensors="None, 1",
+            actions="None, 1\nbeep, 1",
+        ),
+    )
+    compilation = compile_ltlmop(spec)
+    inputs = set(compilation.spec.inputs)
+    outputs = set(compilation.spec.outputs)
+    assert "None" in inputs and "None_action" in outputs and "None" not in outputs
+    assert verdict(compilation) == "realizable"

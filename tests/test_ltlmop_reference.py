@@ -1,0 +1,194 @@
+"""Against real LTLMoP: exported projects and imported ones get the verdict LTLMoP's compiler and JTLV give.
+
+The reference is `ltlmop-verdict PROJECT.spec` (../shared/tools/ltlmop-reference beside the checkout, or
+$HINDSIGHT_LTLMOP_VERDICT): LTLMoP's own compiler and JTLV, run by pyenv's Python 2.7 and Java. The
+tests skip, saying why, where it cannot run. Each project here is small (a few regions: 2-4 s a
+verdict); the sweep over every fixture and mission is bench/ltlmop_round_trip.py.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from hindsight.backends import solver
+from hindsight.compiler.ltlmop.exporter import export_mission
+from hindsight.compiler.ltlmop.project import compile_project
+from hindsight.compiler.pipeline import Compilation, compile_file
+from hindsight.compiler.source import Source
+from tests.test_ltlmop_faults import compile_ltlmop, project_text, verdict, write_project
+
+REPO = Path(__file__).resolve().parent.parent
+DEFAULT_TOOL = REPO.parent / "shared" / "tools" / "ltlmop-reference" / "ltlmop-verdict"
+
+
+def tool() -> Path:
+    override = os.environ.get("HINDSIGHT_LTLMOP_VERDICT")
+    return Path(override) if override else DEFAULT_TOOL
+
+
+def why_not_runnable() -> str | None:
+    """Return why ltlmop-verdict cannot run here, or None when it can."""
+    if not tool().is_file():
+        return f"no ltlmop-verdict at {tool()} (set HINDSIGHT_LTLMOP_VERDICT)"
+    python = Path(
+        os.environ.get("LTLMOP_PY2", Path.home() / ".pyenv" / "versions" / "2.7.18" / "bin" / "python")
+    )
+    if not os.access(python, os.X_OK):
+        return f"ltlmop-verdict needs Python 2.7 at {python} (set LTLMOP_PY2)"
+    if shutil.which("java") is None or shutil.which("javac") is None:
+        return "ltlmop-verdict needs Java (java and javac on PATH) for JTLV"
+    return None
+
+
+needs_ltlmop = pytest.mark.skipif(why_not_runnable() is not None, reason=str(why_not_runnable()))
+
+
+def ltlmop_verdict(spec: Path) -> str:
+    done = subprocess.run([str(tool()), str(spec)], capture_output=True, text=True, timeout=300, check=False)
+    found = re.findall(r"^VERDICT (\S+)", done.stdout, re.MULTILINE)
+    assert found, (
+        f"ltlmop-verdict gave no verdict (exit {done.returncode}):\n"
+        f"{done.stdout[-2000:]}{done.stderr[-2000:]}"
+    )
+    return str(found[-1])
+
+
+def our_verdict(compilation: Compilation) -> str:
+    result = solver.solve(compilation.spec, strategy=False)
+    return "realizable" if isinstance(result, solver.Realizable) else "unrealizable"
+
+
+def exported_project(compilation: Compilation, stem: str, directory: Path) -> Path:
+    exported = export_mission(compilation, stem)
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / f"{stem}.spec").write_text(exported.spec, encoding="utf-8")
+    (directory / f"{stem}.regions").write_text(exported.regions, encoding="utf-8")
+    return directory / f"{stem}.spec"
+
+
+# Two rooms joined by a hall, a pillar in the hall, the map from y = 1 (so the export's old bounding
+# boundary had free space below the rooms). No start region: the robot may start in any region.
+MAP = """regions:
+  - name: west
+    points: [[0, 1], [3, 1], [3, 4], [0, 4]]
+  - name: hall
+    points: [[3, 1], [7, 1], [7, 4], [3, 4]]
+  - name: east
+    points: [[7, 1], [10, 1], [10, 4], [7, 4]]
+obstacles:
+  - name: pillar
+    points: [[4.5, 2], [5.5, 2], [5.5, 3], [4.5, 3]]
+"""
+
+
+def mission(directory: Path, header: str, sentences: str) -> Path:
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / "rooms.map.yaml").write_text(MAP, encoding="utf-8")
+    spec = directory / "rooms.spec"
+    spec.write_text(f"map: rooms.map.yaml\n{header}dialect: classic\n---\n{sentences}", encoding="utf-8")
+    return spec
+
+
+@needs_ltlmop
+def test_an_export_with_obstacles_and_no_start_region_keeps_its_verdict(tmp_path: Path) -> None:
+    # The robot may start anywhere: LTLMoP took the old export's boundary and obstacle for regions
+    # (decompose: False) with no way out, so it said unrealizable where we say realizable.
+    spec = mission(tmp_path / "m", "actions: [beep]\n", "Robot starts with false\nVisit west\nVisit east\n")
+    compilation = compile_file(spec)
+    project = exported_project(compilation, "rooms", tmp_path / "export")
+    text = (tmp_path / "export" / "rooms.regions").read_text(encoding="utf-8")
+    assert '"boundary"' not in text and '"pillar"' not in text
+    assert our_verdict(compilation) == "realizable"
+    assert ltlmop_verdict(project) == "realizable"
+
+
+@needs_ltlmop
+def test_a_fastslow_export_asks_for_jtlv_and_keeps_its_verdict(tmp_path: Path) -> None:
+    spec = mission(
+        tmp_path / "m",
+        "sensors: [alarm]\nactions: [beep]\nfastslow: true\n",
+        "Robot starts in west with false\nVisit east\nVisit west\n"
+        "Do beep if and only if you are sensing alarm\n",
+    )
+    compilation = compile_file(spec)
+    project = exported_project(compilation, "rooms", tmp_path / "export")
+    settings = project.read_text(encoding="utf-8")
+    # LTLMoP refuses slugs with fastslow ("Slugs does not currently support fast/slow")
+    assert "fastslow: True" in settings and "synthesizer: jtlv" in settings
+    assert our_verdict(compilation) == ltlmop_verdict(project) == "realizable"
+
+
+LOCATIVE_OBSTACLE_SPEC = """======== SETTINGS ========
+
+Actions:
+beep, 1
+
+CompileOptions:
+convexify: True
+decompose: True
+parser: structured
+synthesizer: jtlv
+fastslow: False
+symbolic: False
+use_region_bit_encoding: True
+
+Customs:
+
+RegionFile:
+yard.regions
+
+Sensors:
+alarm, 1
+
+======== SPECIFICATION ========
+
+Spec:
+Robot starts in hall
+Visit between pillar and store
+Visit hall
+Do beep if and only if you are sensing alarm
+"""
+LOCATIVE_OBSTACLE_REGIONS = """Background:
+None
+
+Obstacles:
+pillar
+
+Regions:
+boundary\trect\t0\t0\t400\t200\t255\t255\t255
+hall\trect\t0\t0\t100\t200\t255\t0\t0
+pillar\trect\t180\t80\t40\t40\t0\t0\t255
+store\trect\t300\t0\t100\t200\t0\t255\t0
+
+Transitions:
+"""
+
+
+@needs_ltlmop
+def test_a_locative_may_name_an_obstacle_as_in_ltlmop(tmp_path: Path) -> None:
+    (tmp_path / "yard.spec").write_text(LOCATIVE_OBSTACLE_SPEC, encoding="utf-8")
+    (tmp_path / "yard.regions").write_text(LOCATIVE_OBSTACLE_REGIONS, encoding="utf-8")
+    source = Source(str(tmp_path / "yard.spec"), LOCATIVE_OBSTACLE_SPEC)
+    compilation = compile_project(source, lambda p: Path(p).read_text(encoding="utf-8"))
+    assert our_verdict(compilation) == ltlmop_verdict(tmp_path / "yard.spec") == "realizable"
+
+
+@needs_ltlmop
+def test_a_sensor_and_an_action_of_the_same_name_as_in_ltlmop(tmp_path: Path) -> None:
+    # CKBot: None is a sensor and an action, the sentences do not name it (LTLMoP cannot read it there)
+    spec = write_project(
+        tmp_path,
+        project_text(
+            "Robot starts in hall with false\nVisit store\nVisit hall\n"
+            "Do beep if and only if you are in store\n",
+            sensors="None, 1",
+            actions="None, 1\nbeep, 1",
+        ),
+    )
+    assert verdict(compile_ltlmop(spec)) == ltlmop_verdict(spec) == "realizable"
