@@ -3,8 +3,9 @@
 In: an LTLMoP .spec (its RegionFile and config beside it) and an optional `--scale` (metres per pixel).
 Out: DIR/<name>.spec, DIR/<name>.map.yaml and DIR/<name>.import.txt, written all at once; a summary on
 stdout, warnings on stderr. A raw LTL project (`parser: ltl`) has no sentences: DIR/<name>.gr1, the GR(1)
-its formulas compile to, takes the mission's place. The logic is compiler/ltlmop (importer,
-decomposition, report).
+its formulas compile to, takes the mission's place. The mission is compiled before anything is written:
+one that would not compile is refused (exit 1) with its errors on the lines of the LTLMoP project, and
+nothing is written. The logic is compiler/ltlmop (importer, decomposition, report).
 """
 
 from __future__ import annotations
@@ -12,8 +13,13 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hindsight.common import OK, USAGE, Failure, read_spec, report, staging
+
+if TYPE_CHECKING:
+    from hindsight.compiler.ltlmop.importer import Imported
+    from hindsight.compiler.source import Source
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -68,6 +74,8 @@ def run(args: argparse.Namespace) -> int:
             files[f"{stem}.gr1"] = emit_gr1(compile_project(source, scale=args.scale).spec)
         except CompileError as error:
             raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
+    else:
+        _check_mission(source, imported, output / f"{stem}.spec", args.scale)
     with staging(output) as stage:
         for name, text in files.items():
             (stage / name).write_text(text, encoding="utf-8")
@@ -75,3 +83,34 @@ def run(args: argparse.Namespace) -> int:
     pieces = len(imported.decomposition.pieces)
     sys.stdout.write(f"{args.project}: {summary}; {pieces} map regions -> {output}/{', '.join(files)}\n")
     return OK
+
+
+def _check_mission(source: Source, imported: Imported, path: Path, scale: float | None) -> None:
+    """Fail unless the imported mission compiles as written beside its map.
+
+    The errors are shown on the lines of the LTLMoP project (the project compiled in place, whose
+    sentences sit on their own lines); where only the written mission fails, on the mission's lines."""
+    from hindsight.compiler.diagnostics import CompileError, render_all
+    from hindsight.compiler.files import read_referenced
+    from hindsight.compiler.ltlmop.project import compile_project
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
+
+    map_path = path.parent / imported.map_name
+
+    def read(name: Path) -> str:
+        return imported.map_text if name == map_path else read_referenced(name)
+
+    try:
+        compile_source(Source(str(path), imported.mission), read)
+    except CompileError as error:
+        try:
+            compile_project(source, scale=scale)
+            shown = error.diagnostics
+        except CompileError as in_place:
+            shown = in_place.diagnostics
+        raise Failure(
+            render_all(shown).rstrip("\n")
+            + f"\nhindsight import-ltlmop: error: the imported mission would not compile; nothing written "
+            f"to {path.parent}"
+        ) from None

@@ -13,6 +13,7 @@ from hindsight.backends import solver
 from hindsight.compiler.ltlmop.project import compile_project
 from hindsight.compiler.pipeline import Compilation
 from hindsight.compiler.source import Source
+from tests.golden_update import run_cli
 
 
 def project_text(
@@ -99,3 +100,47 @@ def test_a_sensor_and_an_action_of_the_same_name_are_kept_apart(tmp_path: Path) 
     outputs = set(compilation.spec.outputs)
     assert "None" in inputs and "None_action" in outputs and "None" not in outputs
     assert verdict(compilation) == "realizable"
+
+
+def test_an_action_named_resynthesize_is_renamed_and_compile_check_agrees(tmp_path: Path) -> None:
+    # `resynthesize` is the name of our generated special action: declared by the user as well, it was
+    # emitted twice in .slugsin and .smv (compile --check: exit 3)
+    spec = write_project(
+        tmp_path / "p",
+        project_text(
+            "Robot starts in hall with false\nVisit store\nVisit hall\n"
+            "Do resynthesize if and only if you are sensing alarm\n",
+            actions="resynthesize, 1",
+        ),
+    )
+    code, _, stderr = run_cli(
+        "compile", "--check", str(spec), "-o", str(tmp_path / "out"), "--emit", "slugsin"
+    )
+    assert code == 0, stderr
+    slugsin = (tmp_path / "out" / "yard.slugsin").read_text(encoding="utf-8")
+    assert slugsin.split("[OUTPUT]")[1].split("[")[0].split().count("resynthesize_") == 1
+    assert "resynthesize\n" not in slugsin
+    code, _, stderr = run_cli("import-ltlmop", str(spec), "-o", str(tmp_path / "imported"))
+    assert code == 0, stderr
+    report = (tmp_path / "imported" / "yard.import.txt").read_text(encoding="utf-8")
+    assert "resynthesize -> resynthesize_" in report
+
+
+def test_an_import_whose_mission_would_not_compile_exits_1_and_writes_nothing(tmp_path: Path) -> None:
+    spec = write_project(
+        tmp_path / "p",
+        project_text(
+            "Robot starts in hall\nVisit store\nIf you are sensing alarm then stay put in the corner\n"
+        ),
+    )
+    output = tmp_path / "imported"
+    code, stdout, stderr = run_cli("import-ltlmop", str(spec), "-o", str(output))
+    assert code == 1 and not output.exists() and not stdout
+    # located on the line of the LTLMoP project the user wrote
+    assert f"{spec}:" in stderr and "[syntax-error]" in stderr and "would not compile" in stderr
+    line = (
+        spec.read_text(encoding="utf-8")
+        .splitlines()
+        .index("If you are sensing alarm then stay put in the corner")
+    )
+    assert f"{spec}:{line + 1}:" in stderr

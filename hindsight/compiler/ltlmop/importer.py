@@ -34,7 +34,7 @@ from hindsight.compiler.ltlmop.units import (
     from_old_calibration,
     scaled,
 )
-from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
+from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED, RESYNTHESIZE
 from hindsight.compiler.source import Source, Span
 
 ReadFile = Callable[[Path], str]
@@ -212,7 +212,10 @@ def _numbers(text: str) -> tuple[float, ...]:
 
 
 def _renames(project: Project, regions: RegionsFile) -> dict[str, str]:
-    """Give each name our language refuses (a keyword, bitN, not an identifier) a name it takes."""
+    """Give each name our language refuses (a keyword, bitN, not an identifier) a name it takes.
+
+    `resynthesize` is refused too: it is the name of our special action (the one `re-synthesize` makes),
+    which the compiler generates; LTLMoP's `resynthesize` is a plain action (its handler decides)."""
     names = [p.name for p in (*project.sensors, *project.actions, *project.customs)] + list(regions.names)
     renames: dict[str, str] = {}
     taken = set(names)
@@ -220,7 +223,7 @@ def _renames(project: Project, regions: RegionsFile) -> dict[str, str]:
         fixed = re.sub(r"\W", "_", name)
         if not NAME_PATTERN.match(fixed):
             fixed = f"_{fixed}"
-        if fixed.lower() in RESERVED or BIT_PATTERN.match(fixed):
+        if fixed.lower() in RESERVED or BIT_PATTERN.match(fixed) or fixed.lower() == RESYNTHESIZE:
             fixed = f"{fixed}_"
         while fixed != name and fixed in taken:
             fixed += "_"
