@@ -144,3 +144,30 @@ def test_an_import_whose_mission_would_not_compile_exits_1_and_writes_nothing(tm
         .index("If you are sensing alarm then stay put in the corner")
     )
     assert f"{spec}:{line + 1}:" in stderr
+
+
+# At 1 m per pixel: a triangle with long slanted edges in a 1000 x 700 m boundary. The overlay's
+# micrometre grid put a corner of the free space beside the triangle's edge, not on it: slivers of
+# about 8e-6 m² that the map reader took for overlaps.
+LARGE = """Background:
+None
+
+Obstacles:
+
+Regions:
+boundary\trect\t0\t0\t1000\t700\t255\t255\t255
+hall\tpoly\t436\t472\t138\t113\t255\t0\t0\t0\t113\t65\t0\t138\t111
+store\trect\t503\t100\t150\t300\t0\t255\t0
+
+Transitions:
+"""
+
+
+def test_a_map_at_one_metre_per_pixel_decomposes_into_pieces_that_do_not_overlap(tmp_path: Path) -> None:
+    spec = write_project(
+        tmp_path / "p", project_text("Robot starts in hall\nVisit store\nVisit hall\n"), LARGE
+    )
+    code, _, stderr = run_cli("import-ltlmop", str(spec), "-o", str(tmp_path / "out"), "--scale", "1")
+    assert code == 0, stderr
+    code, _, stderr = run_cli("compile", str(tmp_path / "out" / "yard.spec"), "-o", str(tmp_path / "c"))
+    assert code == 0 and "overlap" not in stderr, stderr

@@ -194,6 +194,7 @@ def decompose(
     if convexify:
         kept = _convexify(kept, notes)
     kept.sort(key=lambda item: _piece_order(item[0], order))
+    kept = _apart(kept)
     named = _name_pieces(kept, [shape.name for shape in regions])
     mapping = tuple(
         (name, tuple(piece.name for piece in named if name in piece.covers))
@@ -208,6 +209,42 @@ def decompose(
     )
     obstacle_pieces = tuple((o.name, part) for o in obstacles for part in _parts(o.geometry))
     return Decomposition(tuple(named), obstacle_pieces, mapping, tuple(notes))
+
+
+def _apart(pieces: list[tuple[tuple[str, ...], Polygon]]) -> list[tuple[tuple[str, ...], Polygon]]:
+    """Return the pieces with their shared edges node for node: each snapped to its neighbours' corners.
+
+    On the micrometre grid a corner of one piece can sit up to half a grid step beside the edge of its
+    neighbour (the overlay does not always split an edge at a node that rounding moved off it). On a
+    large map (1 m per pixel) the sliver between them along a long edge has an area of about 1e-5 m²,
+    which the map reader takes for an overlap. Snapping puts that corner into the neighbour's edge
+    (GEOS inserts a reference vertex into a segment within the tolerance); a piece that snapping would
+    make invalid is kept as it was. Only pieces that share area are snapped: the others' edges stay as
+    the overlay made them."""
+    if len(pieces) < 2:
+        return pieces
+    polygons = [polygon for _, polygon in pieces]
+    tree = shapely.STRtree(polygons)
+    result: list[tuple[tuple[str, ...], Polygon]] = []
+    for index, (cover, polygon) in enumerate(pieces):
+        near = [
+            polygons[j]
+            for j in tree.query(polygon, predicate="intersects")
+            if j != index and _shared_area(polygon, polygons[j]) > 0
+        ]
+        if near:
+            corners = shapely.MultiPoint([c for other in near for c in other.exterior.coords[:-1]])
+            snapped = shapely.snap(polygon, corners, GRID)
+            if isinstance(snapped, Polygon) and snapped.is_valid and not snapped.is_empty:
+                polygon = snapped
+        result.append((cover, polygon))
+    return result
+
+
+def _shared_area(first: Polygon, second: Polygon) -> float:
+    """The area two pieces share, exactly; both ways round, since the floating-point overlay can find a
+    sliver one way and not the other."""
+    return float(max(shapely.intersection(first, second).area, shapely.intersection(second, first).area))
 
 
 def _piece_order(cover: tuple[str, ...], order: dict[str, int]) -> tuple[int, int, tuple[int, ...]]:

@@ -8,6 +8,7 @@ The pipeline runs unchanged on it, so diagnostics point at the lines the user wr
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -206,19 +207,41 @@ def relocate(diagnostics: tuple[Diagnostic, ...], translation: Translation) -> t
 
 
 def _map_diagnostic(item: Diagnostic, translation: Translation) -> Diagnostic:
-    """Point a warning about a piece of the decomposed map (which is in no file) at its region."""
+    """Point a diagnostic about a piece of the decomposed map (which is in no file) at its region.
+
+    A piece lies in user regions (its first one with a line is the place) or in none (the free space:
+    the boundary's line). A hint naming another piece's line in the map gets that piece's region line."""
     imported = translation.imported
     if item.source is None or item.span is None:
         return item
     name = item.source.text[item.span.start : item.span.end]
-    piece = next((p for p in imported.decomposition.pieces if p.name == name), None)
-    spans = {r.name: r.span for r in imported.regions.regions}
-    region = next((spans[c] for c in piece.covers if c in spans), None) if piece is not None else None
-    if region is None:
-        first = imported.regions.regions[0].span if imported.regions.regions else Span(0, 1)
-        region = first
+    regions = imported.regions
     message = f"{item.message} (a piece of the map Hindsight made from this file)"
-    return replace(item, source=imported.regions.source, span=region, message=message)
+    hint = item.hint
+    if hint:
+
+        def line_of(found: re.Match[str]) -> str:
+            line = regions.source.line_col(_span_of(found[1], translation).start)[0]
+            return f"'{found[1]}' is a piece of the region on line {line}"
+
+        hint = re.sub(r"'([^']+)' is on line \d+(?: of [^;]*)?", line_of, hint)
+    return replace(item, source=regions.source, span=_span_of(name, translation), message=message, hint=hint)
+
+
+def _span_of(piece_name: str, translation: Translation) -> Span:
+    """Return the span in the .regions file of the region a piece of the decomposed map comes from."""
+    imported = translation.imported
+    regions = imported.regions.regions
+    spans = {r.name: r.span for r in regions}
+    piece = next((p for p in imported.decomposition.pieces if p.name == piece_name), None)
+    covers = piece.covers if piece is not None else ()
+    # a renamed region (a keyword...) has its new name in the covers: the boundary's line then
+    found = next((spans[c] for c in covers if c in spans), None)
+    if found is None:
+        found = next((r.span for r in regions if r.name.lower() == "boundary"), None)
+    if found is None:
+        found = regions[0].span if regions else Span(0, 1)
+    return found
 
 
 def original_offset(source: Source, line: int) -> int:
