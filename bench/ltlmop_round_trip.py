@@ -1,26 +1,30 @@
-"""Exports against real LTLMoP: does the project `export-ltlmop` writes keep our verdict in LTLMoP?
+"""LTLMoP both ways against real LTLMoP: imports get LTLMoP's verdict, exports keep ours in LTLMoP.
 
 In: LTLMoP projects (every fixture under specs/ltlmop with sentences, and with `--examples DIR` every
-`.spec` below DIR, e.g. LTLMoP's own src/examples), and Hindsight missions (every mission under specs/
-that compiles and that LTLMoP's structured English can say, i.e. the export has no notes). An LTLMoP
-project is imported first (as `import-ltlmop` does) and its mission exported; a mission is exported.
-Each export is opened by `ltlmop-verdict` (LTLMoP's own compiler and JTLV), and its verdict compared
-with Hindsight's on the same mission.
+structured-English `.spec` below DIR, e.g. LTLMoP's own src/examples) and Hindsight missions (every
+mission under specs/ that compiles and that LTLMoP's structured English can say: the export has no
+notes). An LTLMoP project is opened by `ltlmop-verdict` as it is (LTLMoP's verdict), imported as
+`import-ltlmop` does and solved (ours), and its mission exported and opened in LTLMoP again. A mission
+is solved, exported and opened in LTLMoP.
 
-Out: a table, one row a project: our verdict, LTLMoP's on the export, whether they agree, how many of
-the user's region names the export keeps and how many sentences it rewrites; the totals; written to
-`--output` (bench/results/ltlmop-round-trip.md) with the command line. Exits 1 when a verdict differs.
+Out: a table, one row a project: ours, LTLMoP's on the original, LTLMoP's on the export, whether the
+export keeps our verdict, how many of the user's region names the export keeps and how many sentences
+it rewrites; the totals: how many projects get a verdict from us, how many the expected one (LTLMoP's
+where it gives one, else the name's: unreal / unsynth / unsat in it means unrealizable), how many
+exports keep our verdict. An export whose LTLMoP verdict differs from ours but equals LTLMoP's on the
+original is counted apart: the difference is the import's (docs/ltlmop.md, Verdicts), not the export's.
+Written to `--output` (bench/results/ltlmop-round-trip.md) with the command line. Exits 1 when an
+export's verdict differs from ours and from LTLMoP's on the original.
 
 The tool: $HINDSIGHT_LTLMOP_VERDICT, else ../shared/tools/ltlmop-reference/ltlmop-verdict beside the
-checkout. Each verdict runs with a time limit (`--timeout`, 300 s): LTLMoP's decomposition is 2^n.
+checkout (compiler/ltlmop/reference.py). Each verdict runs with a time limit (`--timeout`, 300 s):
+LTLMoP's decomposition is 2^n.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
 import re
-import subprocess
 import sys
 import tempfile
 import time
@@ -33,21 +37,24 @@ if str(ROOT) not in sys.path:
 
 from hindsight.backends import solver  # noqa: E402 - after making the repository importable
 from hindsight.compiler.diagnostics import CompileError, Diagnostics  # noqa: E402
+from hindsight.compiler.ltlmop import reference  # noqa: E402
 from hindsight.compiler.ltlmop.exporter import export_mission  # noqa: E402
-from hindsight.compiler.ltlmop.project import imported_files, translate_project  # noqa: E402
+from hindsight.compiler.ltlmop.project import compile_project, imported_files, translate_project  # noqa: E402
 from hindsight.compiler.ltlmop.regions_file import read_regions  # noqa: E402
 from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec, read_project  # noqa: E402
 from hindsight.compiler.pipeline import Compilation, compile_file  # noqa: E402
 from hindsight.compiler.source import Source  # noqa: E402
 
-DEFAULT_TOOL = ROOT.parent / "shared" / "tools" / "ltlmop-reference" / "ltlmop-verdict"
+SOLVED = ("realizable", "unrealizable")
 
 
 @dataclass(frozen=True, slots=True)
 class Row:
     name: str
-    ours: str
-    theirs: str
+    ours: str  # realizable / unrealizable, or why there is none: no-import, compile-failed, skipped
+    original: str  # LTLMoP's verdict on the LTLMoP project; "-" for a mission
+    theirs: str  # LTLMoP's verdict on the export; "-" when nothing was exported
+    expected: str  # LTLMoP's verdict where it gives one, else the name's; "-" for a mission
     names_kept: int
     names_total: int
     rewritten: int
@@ -55,26 +62,24 @@ class Row:
     seconds: float
 
     @property
+    def exported(self) -> bool:
+        return self.theirs != "-"
+
+    @property
     def kept(self) -> bool:
-        return self.ours == self.theirs
+        return self.exported and self.ours == self.theirs
+
+    @property
+    def as_original(self) -> bool:
+        """LTLMoP reads the export as it reads the original, which is not as we read it."""
+        return self.exported and not self.kept and self.theirs == self.original
 
 
-def tool() -> Path:
-    """Return the ltlmop-verdict script: the environment's override, else the one beside the checkout."""
-    override = os.environ.get("HINDSIGHT_LTLMOP_VERDICT")
-    return Path(override) if override else DEFAULT_TOOL
-
-
-def ltlmop_verdict(spec: Path, timeout: float) -> str:
-    """Return LTLMoP's verdict on a project: realizable, unrealizable, compile-failed, exception, timeout."""
-    try:
-        done = subprocess.run(
-            [str(tool()), str(spec)], capture_output=True, text=True, timeout=timeout, check=False
-        )
-    except subprocess.TimeoutExpired:
-        return "timeout"
-    found = re.findall(r"^VERDICT (\S+)", done.stdout, re.MULTILINE)
-    return found[-1] if found else f"no-verdict (exit {done.returncode})"
+def expected_verdict(spec: Path, original: str) -> str:
+    """LTLMoP's verdict where it gives one; else its test set's rule: unreal/unsynth/unsat fail."""
+    if original in SOLVED:
+        return original
+    return "unrealizable" if re.search(r"unreal|unsynth|unsat", spec.name, re.IGNORECASE) else "realizable"
 
 
 def our_verdict(compilation: Compilation) -> str:
@@ -123,8 +128,22 @@ def import_mission(spec: Path, into: Path) -> Path | None:
     return into / f"{spec.stem}.spec"
 
 
-def sweep_one(name: str, mission: Path, original: Path | None, work: Path, timeout: float) -> Row | None:
-    """Export a compiled mission, open it in LTLMoP and compare; None when it is not LTLMoP's to say."""
+def our_verdict_on_project(spec: Path) -> tuple[str, Compilation | None]:
+    """Return our verdict on an LTLMoP project compiled in place, and the compilation."""
+    try:
+        compilation = compile_project(Source(str(spec), spec.read_text(encoding="utf-8")))
+    except CompileError:
+        return "compile-failed", None
+    except (OSError, UnicodeDecodeError):
+        return "no-import", None
+    return our_verdict(compilation), compilation
+
+
+def export_row(
+    name: str, mission: Path, original: Path | None, work: Path, timeout: float
+) -> tuple[str, str, int, int, int, int, float] | None:
+    """Export a mission and open it in LTLMoP: (ours, LTLMoP's, names kept, names, rewritten, sentences,
+    seconds); None when it is not LTLMoP's to say (a compile error, or a sentence LTLMoP has not)."""
     try:
         compilation = compile_file(mission)
     except (CompileError, OSError):
@@ -133,12 +152,12 @@ def sweep_one(name: str, mission: Path, original: Path | None, work: Path, timeo
     if original is None and exported.notes:
         return None  # a sentence LTLMoP's structured English does not have
     ours = our_verdict(compilation)
-    project = work / "export" / name.replace("/", "_")
+    project = work / "export" / re.sub(r"\W", "_", name)
     project.mkdir(parents=True)
     (project / f"{mission.stem}.spec").write_text(exported.spec, encoding="utf-8")
     (project / f"{mission.stem}.regions").write_text(exported.regions, encoding="utf-8")
     started = time.monotonic()
-    theirs = ltlmop_verdict(project / f"{mission.stem}.spec", timeout)
+    theirs = reference.verdict(project / f"{mission.stem}.spec", timeout)
     seconds = time.monotonic() - started
     written = sentences_of(exported.spec, str(project / f"{mission.stem}.spec"))
     exported_regions = read_regions(Source("x.regions", exported.regions), Diagnostics())
@@ -147,13 +166,41 @@ def sweep_one(name: str, mission: Path, original: Path | None, work: Path, timeo
         users = user_region_names(original)
         before = sentences_of(original.read_text(encoding="utf-8"), str(original))
     else:
-        users = [region.name for region in compilation.unit.world.regions] if compilation.unit.world else []
+        world = compilation.unit.world
+        users = [region.name for region in world.regions] if world is not None else []
         before = written
     rewritten = sum(1 for a, b in zip(before, written, strict=False) if a != b) + abs(
         len(before) - len(written)
     )
     kept = sum(1 for n in users if n in exported_names)
-    return Row(name, ours, theirs, kept, len(users), rewritten, len(before), seconds)
+    return ours, theirs, kept, len(users), rewritten, len(before), seconds
+
+
+def project_row(name: str, spec: Path, work: Path, index: int, timeout: float) -> Row:
+    """An LTLMoP project: LTLMoP's verdict, ours on the import, and the export's round trip."""
+    original = reference.verdict(spec, timeout)
+    ours, _ = our_verdict_on_project(spec)
+    expected = expected_verdict(spec, original)
+    mission = import_mission(spec, work / "import" / str(index)) if ours in SOLVED else None
+    found = export_row(name, mission, spec, work, timeout) if mission is not None else None
+    if found is None:
+        return Row(name, ours, original, "-", expected, 0, 0, 0, 0, 0.0)
+    _, theirs, kept, users, rewritten, sentences, seconds = found
+    return Row(name, ours, original, theirs, expected, kept, users, rewritten, sentences, seconds)
+
+
+def mission_row(name: str, spec: Path, work: Path, timeout: float) -> Row | None:
+    found = export_row(name, spec, None, work, timeout)
+    if found is None:
+        return None
+    ours, theirs, kept, users, rewritten, sentences, seconds = found
+    return Row(name, ours, "-", theirs, "-", kept, users, rewritten, sentences, seconds)
+
+
+def is_structured(text: str) -> bool:
+    """An LTLMoP project in structured English: its parser option is absent or `structured`."""
+    found = re.search(r"^parser:[ \t]*(\S+)", text, re.MULTILINE)
+    return is_ltlmop_spec(text) and (found is None or found[1] == "structured")
 
 
 def candidates(examples: list[Path]) -> list[tuple[str, Path, bool]]:
@@ -169,8 +216,7 @@ def candidates(examples: list[Path]) -> list[tuple[str, Path, bool]]:
         found.append((f"mission {spec.relative_to(ROOT / 'specs')}", spec, False))
     for folder in examples:
         for spec in sorted(folder.rglob("*.spec")):
-            text = spec.read_text(encoding="utf-8", errors="replace")
-            if is_ltlmop_spec(text):
+            if is_structured(spec.read_text(encoding="utf-8", errors="replace")):
                 found.append((f"example {spec.relative_to(folder)}", spec, True))
     return found
 
@@ -182,8 +228,9 @@ def main() -> int:
     parser.add_argument("--timeout", type=float, default=300.0, metavar="S")
     parser.add_argument("--output", type=Path, default=ROOT / "bench" / "results" / "ltlmop-round-trip.md")
     args = parser.parse_args()
-    if not tool().exists():
-        sys.stderr.write(f"ltlmop_round_trip: no ltlmop-verdict at {tool()} (set HINDSIGHT_LTLMOP_VERDICT)\n")
+    problem = reference.why_not_runnable()
+    if problem is not None:
+        sys.stderr.write(f"ltlmop_round_trip: {problem}\n")
         return 2
     rows: list[Row] = []
     skipped: list[str] = []
@@ -192,50 +239,67 @@ def main() -> int:
         todo = [c for c in candidates(args.examples) if args.only is None or re.search(args.only, c[0])]
         for index, (name, spec, is_project) in enumerate(todo, 1):
             sys.stderr.write(f"[{index}/{len(todo)}] {name}\n")
-            mission = import_mission(spec, work / "import" / str(index)) if is_project else spec
-            row = (
-                sweep_one(name, mission, spec if is_project else None, work, args.timeout)
-                if mission
-                else None
-            )
+            row = project_row(name, spec, work, index, args.timeout) if is_project else None
+            if not is_project:
+                row = mission_row(name, spec, work, args.timeout)
             if row is None:
                 skipped.append(name)
                 continue
             rows.append(row)
-            sys.stderr.write(f"    ours {row.ours}, LTLMoP {row.theirs} ({row.seconds:.1f} s)\n")
-    text = table(rows, skipped, " ".join(["python", "bench/ltlmop_round_trip.py", *sys.argv[1:]]))
+            sys.stderr.write(
+                f"    ours {row.ours}, LTLMoP {row.original} on the original, {row.theirs} on the export\n"
+            )
+    command = " ".join(["python", "bench/ltlmop_round_trip.py", *sys.argv[1:]])
+    text = table(rows, skipped, command)
     args.output.parent.mkdir(parents=True, exist_ok=True)
     args.output.write_text(text, encoding="utf-8")
     sys.stdout.write(text)
-    return 0 if all(row.kept for row in rows) else 1
+    return 0 if all(row.kept or row.as_original for row in rows if row.exported) else 1
 
 
 def table(rows: list[Row], skipped: list[str], command: str) -> str:
-    kept = sum(row.kept for row in rows)
     lines = [
-        "# Exports opened in real LTLMoP",
+        "# LTLMoP both ways, against real LTLMoP",
         "",
-        f"Command: `{command}` (LTLMoP's verdicts by `ltlmop-verdict`, its compiler and JTLV).",
+        f"Command: `{command}` (LTLMoP's verdicts by `ltlmop-verdict`: its own compiler and JTLV).",
         "",
-        "| project | ours | LTLMoP on the export | same | region names kept | sentences rewritten | s |",
-        "|---|---|---|---|---|---|---|",
+        "| project | ours | LTLMoP on the original | expected | LTLMoP on the export | export keeps ours "
+        "| region names kept | sentences rewritten | s |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
+        same = (
+            "-" if not row.exported else "yes" if row.kept else "as original" if row.as_original else "**no**"
+        )
         lines.append(
-            f"| {row.name} | {row.ours} | {row.theirs} | {'yes' if row.kept else '**no**'} | "
+            f"| {row.name} | {row.ours} | {row.original} | {row.expected} | {row.theirs} | {same} | "
             f"{row.names_kept}/{row.names_total} | {row.rewritten}/{row.sentences} | {row.seconds:.1f} |"
         )
-    names = sum(r.names_kept for r in rows), sum(r.names_total for r in rows)
-    rewritten = sum(r.rewritten for r in rows), sum(r.sentences for r in rows)
-    lines += [
-        "",
-        f"**{kept} of {len(rows)}** exports keep their verdict in LTLMoP. Region names kept: "
-        f"{names[0]} of {names[1]}; sentences rewritten: {rewritten[0]} of {rewritten[1]}.",
-    ]
+    lines.append("")
+    for kind in ("fixture", "example"):
+        projects = [r for r in rows if r.name.startswith(kind)]
+        if projects:
+            verdicts = sum(r.ours in SOLVED for r in projects)
+            right = sum(r.ours == r.expected for r in projects)
+            lines.append(
+                f"- {kind}s (LTLMoP projects imported): {len(projects)}; **{verdicts}** get a verdict from "
+                f"us, **{right}** the expected one."
+            )
+    exported = [r for r in rows if r.exported]
+    kept = sum(r.kept for r in exported)
+    apart = sum(r.as_original for r in exported)
+    names = sum(r.names_kept for r in exported), sum(r.names_total for r in exported)
+    rewritten = sum(r.rewritten for r in exported), sum(r.sentences for r in exported)
+    lines.append(
+        f"- exports opened in LTLMoP: {len(exported)}; **{kept}** keep our verdict, {apart} get LTLMoP's "
+        f"verdict on the original (which differs from ours), {len(exported) - kept - apart} neither. "
+        f"Region names kept: {names[0]} of {names[1]}; sentences rewritten: {rewritten[0]} of "
+        f"{rewritten[1]}."
+    )
     if skipped:
         lines += [
             "",
-            "Not exported (no mission to export, a compile error, or sentences LTLMoP cannot say): "
+            "Missions not exported (a compile error, or sentences LTLMoP's structured English has not): "
             + ", ".join(skipped)
             + ".",
         ]

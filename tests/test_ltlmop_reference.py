@@ -1,62 +1,35 @@
 """Against real LTLMoP: exported projects and imported ones get the verdict LTLMoP's compiler and JTLV give.
 
 The reference is `ltlmop-verdict PROJECT.spec` (../shared/tools/ltlmop-reference beside the checkout, or
-$HINDSIGHT_LTLMOP_VERDICT): LTLMoP's own compiler and JTLV, run by pyenv's Python 2.7 and Java. The
-tests skip, saying why, where it cannot run. Each project here is small (a few regions: 2-4 s a
-verdict); the sweep over every fixture and mission is bench/ltlmop_round_trip.py.
+$HINDSIGHT_LTLMOP_VERDICT), found and run by compiler/ltlmop/reference.py: LTLMoP's own compiler and
+JTLV, run by pyenv's Python 2.7 and Java. The tests skip, saying why, where it cannot run. Each
+project here is small (a few regions: 2-4 s a verdict); the sweep over every fixture and mission is
+bench/ltlmop_round_trip.py (make ltlmop-sweep).
 """
 
 from __future__ import annotations
 
-import os
-import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
 
 from hindsight.backends import solver
+from hindsight.compiler.ltlmop import reference
 from hindsight.compiler.ltlmop.exporter import export_mission
 from hindsight.compiler.ltlmop.project import compile_project
 from hindsight.compiler.pipeline import Compilation, compile_file
 from hindsight.compiler.source import Source
 from tests.test_ltlmop_faults import compile_ltlmop, project_text, verdict, write_project
 
-REPO = Path(__file__).resolve().parent.parent
-DEFAULT_TOOL = REPO.parent / "shared" / "tools" / "ltlmop-reference" / "ltlmop-verdict"
-
-
-def tool() -> Path:
-    override = os.environ.get("HINDSIGHT_LTLMOP_VERDICT")
-    return Path(override) if override else DEFAULT_TOOL
-
-
-def why_not_runnable() -> str | None:
-    """Return why ltlmop-verdict cannot run here, or None when it can."""
-    if not tool().is_file():
-        return f"no ltlmop-verdict at {tool()} (set HINDSIGHT_LTLMOP_VERDICT)"
-    python = Path(
-        os.environ.get("LTLMOP_PY2", Path.home() / ".pyenv" / "versions" / "2.7.18" / "bin" / "python")
-    )
-    if not os.access(python, os.X_OK):
-        return f"ltlmop-verdict needs Python 2.7 at {python} (set LTLMOP_PY2)"
-    if shutil.which("java") is None or shutil.which("javac") is None:
-        return "ltlmop-verdict needs Java (java and javac on PATH) for JTLV"
-    return None
-
-
-needs_ltlmop = pytest.mark.skipif(why_not_runnable() is not None, reason=str(why_not_runnable()))
+needs_ltlmop = pytest.mark.skipif(
+    reference.why_not_runnable() is not None, reason=str(reference.why_not_runnable())
+)
 
 
 def ltlmop_verdict(spec: Path) -> str:
-    done = subprocess.run([str(tool()), str(spec)], capture_output=True, text=True, timeout=300, check=False)
-    found = re.findall(r"^VERDICT (\S+)", done.stdout, re.MULTILINE)
-    assert found, (
-        f"ltlmop-verdict gave no verdict (exit {done.returncode}):\n"
-        f"{done.stdout[-2000:]}{done.stderr[-2000:]}"
-    )
-    return str(found[-1])
+    found = reference.verdict(spec)
+    assert found in reference.VERDICTS, f"ltlmop-verdict gave no verdict on {spec}: {found}"
+    return found
 
 
 def our_verdict(compilation: Compilation) -> str:
