@@ -171,3 +171,50 @@ def test_a_map_at_one_metre_per_pixel_decomposes_into_pieces_that_do_not_overlap
     assert code == 0, stderr
     code, _, stderr = run_cli("compile", str(tmp_path / "out" / "yard.spec"), "-o", str(tmp_path / "c"))
     assert code == 0 and "overlap" not in stderr, stderr
+
+
+# An L-shaped hall: convexify cuts it into two pieces, which the export makes whole again.
+L_SHAPED = """Background:
+None
+
+Obstacles:
+
+Regions:
+boundary\trect\t0\t0\t400\t200\t255\t255\t255
+hall\tpoly\t0\t0\t200\t200\t255\t0\t0\t0\t0\t100\t0\t100\t100\t200\t100\t200\t200\t0\t200
+store\trect\t300\t0\t100\t200\t0\t255\t0
+
+Transitions:
+"""
+L_SENTENCES = (
+    "Robot starts in hall with false\nVisit store\nVisit hall\nDo beep if and only if you are in hall\n"
+)
+
+
+def exported_l_shape(tmp_path: Path) -> tuple[Path, Path]:
+    """Import the L-shaped project, export its mission; return the original and the export's .spec."""
+    spec = write_project(tmp_path / "p", project_text(L_SENTENCES), L_SHAPED)
+    code, _, stderr = run_cli("import-ltlmop", str(spec), "-o", str(tmp_path / "imported"))
+    assert code == 0, stderr
+    code, _, stderr = run_cli(
+        "export-ltlmop", str(tmp_path / "imported" / "yard.spec"), "-o", str(tmp_path / "exported")
+    )
+    assert code == 0, stderr
+    return spec, tmp_path / "exported" / "yard.spec"
+
+
+def test_a_region_cut_for_convexify_is_exported_whole_under_its_name(tmp_path: Path) -> None:
+    _, exported = exported_l_shape(tmp_path)
+    mission = (tmp_path / "imported" / "yard.spec").read_text(encoding="utf-8")
+    assert "(hall_only_1 or hall_only_2)" in mission  # the import names the pieces
+    text = exported.read_text(encoding="utf-8")
+    assert text.split("Spec: # Specification in structured English\n")[1] == L_SENTENCES
+    regions = (tmp_path / "exported" / "yard.regions").read_text(encoding="utf-8")
+    assert '"name": "hall"' in regions and "hall_only" not in regions
+    # hall is whole: its neighbours are the neighbours of its pieces
+    transitions = regions.split("Transitions:")[1].splitlines()[1:]
+    assert {line.split("\t")[0] for line in transitions} >= {"hall"}
+    again = compile_ltlmop(exported)
+    world = again.unit.world
+    assert world is not None and "hall" in world.names
+    assert verdict(again) == verdict(compile_ltlmop(tmp_path / "p" / "yard.spec")) == "realizable"

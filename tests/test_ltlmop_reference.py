@@ -19,7 +19,7 @@ from hindsight.compiler.ltlmop.exporter import export_mission
 from hindsight.compiler.ltlmop.project import compile_project
 from hindsight.compiler.pipeline import Compilation, compile_file
 from hindsight.compiler.source import Source
-from tests.test_ltlmop_faults import compile_ltlmop, project_text, verdict, write_project
+from tests.test_ltlmop_faults import compile_ltlmop, exported_l_shape, project_text, verdict, write_project
 
 needs_ltlmop = pytest.mark.skipif(
     reference.why_not_runnable() is not None, reason=str(reference.why_not_runnable())
@@ -165,3 +165,9 @@ def test_a_sensor_and_an_action_of_the_same_name_as_in_ltlmop(tmp_path: Path) ->
         ),
     )
     assert verdict(compile_ltlmop(spec)) == ltlmop_verdict(spec) == "realizable"
+
+
+@needs_ltlmop
+def test_an_export_keeps_a_region_cut_for_convexify_whole_and_its_verdict(tmp_path: Path) -> None:
+    original, exported = exported_l_shape(tmp_path)
+    assert ltlmop_verdict(original) == ltlmop_verdict(exported) == verdict(compile_ltlmop(original))

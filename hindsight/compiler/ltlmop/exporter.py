@@ -19,9 +19,11 @@ from pathlib import Path
 
 import shapely
 from shapely import Polygon
+from shapely.geometry.polygon import orient
 
 from hindsight.compiler import maps
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.ltlmop.decompose import GRID
 from hindsight.compiler.ltlmop.units import DEFAULT_SCALE
 from hindsight.compiler.parse import parse
 from hindsight.compiler.pipeline import Compilation
@@ -67,13 +69,15 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
                 f"LTLMoP's structured English has no such sentence (kept as written): {sentence.text}"
             )
     sentences = [_for_ltlmop(line, notes) for line in _spec_lines(source.text)]
+    places = _places(world, sentences) if world is not None else []
+    sentences = [_with_region_names(line, places) for line in sentences]
     if world is not None and world.obstacles:
         names = ", ".join(dict.fromkeys(o.name for o in world.obstacles))
         notes.append(
             f"obstacles are not exported ({names}): without decomposition LTLMoP would take them for "
             "regions the robot may enter; the regions already leave their area out"
         )
-    regions_text = _regions_text(world, scale)
+    regions_text = _regions_text(world, places, scale)
     options = {
         "convexify": "False",
         "decompose": "False",
@@ -153,20 +157,95 @@ def _clean(value: float) -> float:
     return int(rounded) if rounded == int(rounded) else rounded
 
 
-def _regions_text(world: maps.Map | None, scale: float) -> str:
-    shapes = [] if world is None else list(world.regions)
+@dataclass(frozen=True, slots=True)
+class _Place:
+    """A region of the export: one of the map's, or the pieces an import made of one user region, whole
+    again under the user's name."""
+
+    name: str
+    polygon: Polygon
+    members: tuple[str, ...]  # the map regions it is made of
+
+
+_PIECES_COMMENT = re.compile(r"^# ([A-Za-z_]\w*) = ([A-Za-z_]\w*(?:, [A-Za-z_]\w*)*)[ \t]*$", re.MULTILINE)
+
+
+def _places(world: maps.Map, sentences: list[str]) -> list[_Place]:
+    """Return the export's regions: the map's, with the pieces of a user region made whole again.
+
+    A map that `import-ltlmop` wrote lists, in comments, the pieces it cut each user region into (where
+    regions overlapped, for convexify or around a hole). LTLMoP without decomposition takes any simple
+    polygon, so a region whose pieces are its own alone (no other region's), whose sentences name them
+    only all together, and whose pieces join into one polygon without holes goes out whole under the
+    user's name. Every other region goes out as the map has it."""
+    names = set(world.names)
+    groups = [
+        (found[1], tuple(found[2].split(", ")))
+        for found in _PIECES_COMMENT.finditer(world.source.text)
+        if world.source.text.startswith("# Made by hindsight import-ltlmop")
+    ]
+    owners: dict[str, int] = {}
+    for _, pieces in groups:
+        for piece in pieces:
+            owners[piece] = owners.get(piece, 0) + 1
+    whole: dict[str, tuple[str, tuple[str, ...]]] = {}
+    for name, pieces in groups:
+        if name == "others" or name in names or not set(pieces) <= names:
+            continue
+        if any(owners[piece] > 1 for piece in pieces):
+            continue  # a piece of two regions (an overlap): LTLMoP would need the decomposition
+        restored = [_with_region_names(line, [_Place(name, Polygon(), pieces)]) for line in sentences]
+        if any(re.search(rf"\b(?:{'|'.join(map(re.escape, pieces))})\b", line) for line in restored):
+            continue  # a sentence names one piece alone
+        union = shapely.union_all([world.regions[world.index(p)].polygon for p in pieces], grid_size=GRID)
+        if isinstance(union, Polygon) and not union.interiors:
+            for piece in pieces:
+                whole[piece] = (name, pieces)
+            whole[name] = (name, pieces)
+    places: list[_Place] = []
+    done: set[str] = set()
+    for region in world.regions:
+        if region.name not in whole:
+            places.append(_Place(region.name, region.polygon, (region.name,)))
+            continue
+        name, pieces = whole[region.name]
+        if name not in done:
+            done.add(name)
+            polygons = [world.regions[world.index(p)].polygon for p in pieces]
+            union = shapely.union_all(polygons, grid_size=GRID)
+            assert isinstance(union, Polygon)
+            places.append(_Place(name, orient(union), pieces))
+    return places
+
+
+def _with_region_names(line: str, places: list[_Place]) -> str:
+    """Return a sentence with each whole region's pieces written as its name: the disjunction the
+    import wrote, `(p1 or p2)`, the list in a Group sentence, `p1, p2`, or the one piece's name."""
+    for place in places:
+        if place.members == (place.name,):
+            continue
+        pieces = place.members
+        line = line.replace("(" + " or ".join(pieces) + ")", place.name)
+        line = re.sub(rf"\b{re.escape(', '.join(pieces))}\b", place.name, line)
+        if len(pieces) == 1:
+            line = re.sub(rf"\b{re.escape(pieces[0])}\b", place.name, line)
+    return line
+
+
+def _regions_text(world: maps.Map | None, places: list[_Place], scale: float) -> str:
+    shapes = places
     # y is flipped about the highest point: the lowest pixel row is the map's lowest point, so importing
     # at the same scale gives the coordinates back exactly when the map starts at y = 0.
-    top = max((y for shape in shapes for _, y in shape.points), default=0.0)
+    top = max((y for place in shapes for _, y in place.polygon.exterior.coords), default=0.0)
     entries = []
     # colours from the second on, as when the boundary came first (it kept the first)
-    for index, (name, points) in enumerate(((shape.name, shape.points) for shape in shapes), start=1):
-        pixels = [_pixels(point, top, scale) for point in points]
+    for index, place in enumerate(shapes, start=1):
+        pixels = [_pixels(point, top, scale) for point in list(place.polygon.exterior.coords)[:-1]]
         x0 = min(p[0] for p in pixels)
         y0 = min(p[1] for p in pixels)
         entries.append(
             {
-                "name": name,
+                "name": place.name,
                 "color": list(_COLOURS[index % len(_COLOURS)]),
                 "type": "poly",
                 "position": [x0, y0],
@@ -194,11 +273,16 @@ def _regions_text(world: maps.Map | None, scale: float) -> str:
         "face1_x2, face1_y2, face2_x1, ...)",
     ]
     if world is not None:
+        place_of = {member: i for i, place in enumerate(places) for member in place.members}
+        pairs: list[tuple[int, int]] = []  # in the map's order: each region, then its neighbours
         for region, neighbours in zip(world.regions, world.adjacency, strict=True):
             for other in neighbours:
-                if world.index(other) > world.index(region.name):
-                    faces = _faces(region.polygon, world.regions[world.index(other)].polygon, top, scale)
-                    lines.append("\t".join([region.name, other, *(str(v) for v in faces)]))
+                first, second = place_of[region.name], place_of[other]
+                if first < second and (first, second) not in pairs:
+                    pairs.append((first, second))
+        for first, second in sorted(pairs, key=lambda pair: pair[0]):
+            faces = _faces(places[first].polygon, places[second].polygon, top, scale)
+            lines.append("\t".join([places[first].name, places[second].name, *(str(v) for v in faces)]))
     return "\n".join(lines) + "\n"
 
 
