@@ -121,4 +121,12 @@ def topology_only_shapes(
         "topology-only map (no polygons): each region gets synthetic geometry, a disc with a strip to each "
         "neighbour, so that the regions that share an edge are exactly the Transitions"
     )
+    faceless = sum(1 for t in regions.transitions if not t.faces)
+    if faceless:
+        notes.append(
+            f"{faceless} of the {len(regions.transitions)} Transitions list no faces: Hindsight takes each "
+            "for a shared edge, but LTLMoP reads a line without faces as no transition (its robot then "
+            "cannot move between those regions, and its verdict can differ); give each line a face to "
+            "have LTLMoP agree"
+        )
     return [Shape(name, plan[name], spans[name]) for name in names]
