@@ -149,8 +149,8 @@ def export_row(
     except (CompileError, OSError):
         return None
     exported = export_mission(compilation, mission.stem)
-    if original is None and exported.notes:
-        return None  # a sentence LTLMoP's structured English does not have
+    if original is None and not exported.same_meaning:
+        return None  # a sentence LTLMoP's structured English does not have, or the memory dialect
     ours = our_verdict(compilation)
     project = work / "export" / re.sub(r"\W", "_", name)
     project.mkdir(parents=True)

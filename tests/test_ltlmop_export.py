@@ -113,3 +113,13 @@ def test_the_memory_dialect_is_flagged_on_export() -> None:
     notes = export_mission(compilation, "x").notes
     assert any("memory dialect" in note for note in notes)
     assert any("After each time" in note for note in notes)
+
+
+def test_a_goal_goes_out_with_bare_names_as_ltlmop_reads_it() -> None:
+    # LTLMoP's 'Infinitely often' takes a bare condition: 'you were in living' there is a compile error
+    compilation = compile_file(REPO / "specs" / "firefighting.spec")
+    exported = export_mission(compilation, "firefighting")
+    assert "Infinitely often (living or kitchen)\n" in exported.spec
+    assert "you were in living" not in exported.spec
+    assert any("LTLMoP's goals take bare names" in note for note in exported.notes)
+    assert exported.same_meaning

@@ -21,6 +21,7 @@ from hindsight.compiler.pipeline import Compilation, compile_file
 from hindsight.compiler.source import Source
 from tests.test_ltlmop_faults import compile_ltlmop, exported_l_shape, project_text, verdict, write_project
 
+REPO = Path(__file__).resolve().parent.parent
 needs_ltlmop = pytest.mark.skipif(
     reference.why_not_runnable() is not None, reason=str(reference.why_not_runnable())
 )
@@ -171,3 +172,10 @@ def test_a_sensor_and_an_action_of_the_same_name_as_in_ltlmop(tmp_path: Path) ->
 def test_an_export_keeps_a_region_cut_for_convexify_whole_and_its_verdict(tmp_path: Path) -> None:
     original, exported = exported_l_shape(tmp_path)
     assert ltlmop_verdict(original) == ltlmop_verdict(exported) == verdict(compile_ltlmop(original))
+
+
+@needs_ltlmop
+@pytest.mark.parametrize("name", ["firefighting", "firefighting_unrealizable"])
+def test_the_bundled_firefighting_missions_keep_their_verdicts_in_ltlmop(name: str, tmp_path: Path) -> None:
+    compilation = compile_file(REPO / "specs" / f"{name}.spec")
+    assert ltlmop_verdict(exported_project(compilation, name, tmp_path)) == our_verdict(compilation)

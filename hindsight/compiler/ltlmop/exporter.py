@@ -49,6 +49,8 @@ class Exported:
     spec: str
     regions: str
     notes: tuple[str, ...]
+    # every sentence means in LTLMoP what it means here (no sentence LTLMoP lacks, the classic dialect)
+    same_meaning: bool = True
 
 
 def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_SCALE) -> Exported:
@@ -117,7 +119,10 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
         "Spec: # Specification in structured English",
         *sentences,
     ]
-    return Exported("\n".join(lines) + "\n", regions_text, tuple(notes))
+    same_meaning = header.dialect == "classic" and not any(
+        _NOT_IN_LTLMOP.search(sentence.text) for sentence in syntax.sentences
+    )
+    return Exported("\n".join(lines) + "\n", regions_text, tuple(notes), same_meaning)
 
 
 def _spec_lines(text: str) -> list[str]:
@@ -137,10 +142,27 @@ _ALWAYS_TRUE = re.compile(
 )
 
 
+_INFINITELY_OFTEN = re.compile(r"^\s*infinitely\s+often\b", re.IGNORECASE)
+# a tense phrase before a name: LTLMoP's `Infinitely often` takes the bare condition
+_PHRASE = re.compile(
+    r"\b(?:you|the\s+robot|it)\s+(?:(?:were|are|was|is)\s+(not\s+)?(?:in|sensing|activating)"
+    r"|(did\s+not\s+)(?:sense|activate)|(?:sensed|activated))\s+",
+    re.IGNORECASE,
+)
+
+
 def _for_ltlmop(line: str, notes: list[str]) -> str:
-    """Return a sentence as LTLMoP reads it: `Always not false` (an obstacle's or an empty region's
-    word after an import) says nothing, and LTLMoP has no `false` there, so it becomes a comment."""
+    """Return a sentence as LTLMoP reads it.
+
+    `Always not false` (an obstacle's or an empty region's word after an import) says nothing, and
+    LTLMoP has no `false` there, so it becomes a comment. `Infinitely often` takes a bare condition in
+    LTLMoP (`Infinitely often living or kitchen`): a goal has no tense, so the phrases `you were in`,
+    `you are sensing`... are left out, and `not` kept."""
     body, _, comment = line.partition("#")
+    if _INFINITELY_OFTEN.match(body) and _PHRASE.search(body):
+        bare = _PHRASE.sub(lambda found: "not " if found[1] or found[2] else "", body).rstrip()
+        notes.append(f"'{body.strip()}' is exported as '{bare.strip()}': LTLMoP's goals take bare names")
+        return f"{bare}  # {comment.strip()}" if comment.strip() else bare
     if not _ALWAYS_TRUE.match(body):
         return line
     notes.append(f"'{body.strip()}' always holds and LTLMoP cannot read it: exported as a comment")

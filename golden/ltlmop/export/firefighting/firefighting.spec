@@ -67,4 +67,4 @@ Infinitely often do not radio
 If you are not activating carrying_item then visit bedroom
 If you are activating carrying_item then go to porch and stay there
 If you sensed person then go to hallway
-Infinitely often (you were in living or you were in kitchen)
+Infinitely often (living or kitchen)
