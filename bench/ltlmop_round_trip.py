@@ -285,6 +285,18 @@ def table(rows: list[Row], skipped: list[str], command: str) -> str:
                 f"- {kind}s (LTLMoP projects imported): {len(projects)}; **{verdicts}** get a verdict from "
                 f"us, **{right}** the expected one."
             )
+    if not any(r.name.startswith("example") for r in rows):
+        lines.append(
+            "- examples: none (no `--examples DIR`, or no structured LTLMoP project below it; LTLMoP's "
+            "`src/examples` are not part of ../shared/tools/ltlmop-reference)."
+        )
+    differ = [r for r in rows if r.ours in SOLVED and r.expected in SOLVED and r.ours != r.expected]
+    if differ:
+        lines.append(
+            "- ours differs from the expected verdict: "
+            + ", ".join(f"{r.name} (ours {r.ours}, expected {r.expected})" for r in differ)
+            + " (docs/ltlmop.md, Verdicts, says why for each fixture)."
+        )
     exported = [r for r in rows if r.exported]
     kept = sum(r.kept for r in exported)
     apart = sum(r.as_original for r in exported)
