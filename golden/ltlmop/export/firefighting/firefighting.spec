@@ -17,7 +17,7 @@ decompose: False
 fastslow: False
 parser: structured
 symbolic: False
-synthesizer: slugs
+synthesizer: jtlv
 use_region_bit_encoding: True
 
 Customs: # List of custom propositions
@@ -67,4 +67,4 @@ Infinitely often do not radio
 If you are not activating carrying_item then visit bedroom
 If you are activating carrying_item then go to porch and stay there
 If you sensed person then go to hallway
-Infinitely often (you were in living or you were in kitchen)
+Infinitely often (living or kitchen)
