@@ -22,14 +22,16 @@ with warnings.catch_warnings():  # Starlette 1.x suggests httpx2; httpx is what 
     from starlette.testclient import TestClient
 
 from hindsight.compiler.diagnostics import CompileError, render
+from hindsight.compiler.files import limits_from_environment
 from hindsight.compiler.pipeline import compile_file
-from hindsight.studio.files import MAX_FILE_BYTES, Folder
+from hindsight.studio.files import Folder
 from hindsight.studio.jobs import Jobs
-from hindsight.studio.server import COOKIE, MAX_BODY, create_app
+from hindsight.studio.server import MAX_BODY, STALE, cookie_name, create_app
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"
 LOCAL = "http://127.0.0.1"  # the Studio answers to localhost names only
+MAX_FILE_BYTES = limits_from_environment().max_bytes  # the cap of every command, and of the Studio
 
 
 @pytest.fixture(scope="module")
@@ -96,7 +98,7 @@ def test_every_endpoint_needs_the_token(client: TestClient, method: str, url: st
     assert bare.request(method, url, json=body).status_code == 403
     wrong = TestClient(client.app, base_url=LOCAL, headers={"x-studio-token": TOKEN + "x"})
     assert wrong.request(method, url, json=body).status_code == 403
-    bad_cookie = TestClient(client.app, base_url=LOCAL, cookies={COOKIE: "nope"})
+    bad_cookie = TestClient(client.app, base_url=LOCAL, cookies={cookie_name(TOKEN): "nope"})
     assert bad_cookie.request(method, url, json=body).status_code == 403
 
 
@@ -200,8 +202,8 @@ def test_bodies_are_capped_and_checked(client: TestClient) -> None:
     )
     assert client.post("/api/check", json={"path": 3, "text": "x"}).status_code == 400
     assert client.post("/api/check", json={"path": "firefighting.spec", "text": None}).status_code == 400
-    big_text = "#" * (MAX_FILE_BYTES + 1)
-    assert client.put("/api/file", json={"path": "firefighting.spec", "text": big_text}).status_code == 400
+    # a file past the cap cannot be read (test_bad_paths_are_refused_when_read) nor, over the body cap, sent
+    assert MAX_BODY < MAX_FILE_BYTES
 
 
 def test_static_files_stay_in_the_static_folder(client: TestClient) -> None:
@@ -248,8 +250,9 @@ def test_a_map_outside_the_folder_is_not_read(client: TestClient, folder: Path) 
     text = "map: ../outside.map.yaml\nsensors: []\nactions: []\n---\nVisit a\n"
     result = client.post("/api/check", json={"path": "sneaky.spec", "text": text}).json()
     assert not result["ok"]
-    assert result["diagnostics"][0]["code"] == "map-not-found"
-    assert "outside" in result["diagnostics"][0]["message"]
+    assert result["diagnostics"][0]["code"] == "path-outside-root"
+    assert "outside the Studio's folder" in result["diagnostics"][0]["message"]
+    assert str(folder.parent) not in json.dumps(result)
 
 
 def test_check_of_a_map_uses_the_map_reader(client: TestClient) -> None:
@@ -420,7 +423,9 @@ def test_a_refused_resynthesis_comes_with_its_full_explanation(client: TestClien
 def test_simulate_refuses_a_spec_outside_the_folder(client: TestClient, folder: Path) -> None:
     text = "spec: ../outside.spec\nstart: a\nduration: 5\n"
     view = wait(client, client.post("/api/simulate", json={"path": "x.scenario.yaml", "text": text}).json())
-    assert view["status"] == "failed" and "outside" in view["error"]
+    assert view["status"] == "done" and view["result"]["kind"] == "error", view
+    [diagnostic] = view["result"]["diagnostics"]
+    assert diagnostic["code"] == "path-outside-root" and "Visit x" not in json.dumps(view)
     for body in [{"path": "../x.scenario.yaml"}, {"path": "x.spec"}, {"path": "x.scenario.yaml", "text": 5}]:
         assert client.post("/api/simulate", json=body).status_code == 400
 
@@ -477,3 +482,181 @@ def test_hindsight_studio_refuses_a_missing_folder(tmp_path: Path) -> None:
     from hindsight.cli import main
 
     assert main(["studio", str(tmp_path / "nowhere"), "--no-browser"]) == 2
+
+
+# ---------------------------------------------------------------- one confinement
+
+
+@pytest.mark.parametrize(
+    "spelling", ['"map": ../outside.map.yaml', "{map: ../outside.map.yaml}", "map : ../outside.map.yaml"]
+)
+def test_every_spelling_of_a_map_outside_the_folder_is_refused(
+    client: TestClient, folder: Path, spelling: str
+) -> None:
+    """The header reader accepts each spelling; the Studio's runs and checks read through compiler.files
+    with the folder as the root, so none of them reaches the map outside."""
+    (folder.parent / "outside.map.yaml").write_text(
+        "# OUTSIDE-MAP\nregions:\n  - name: a\n    points: [[0,0],[1,0],[1,1]]\n", encoding="utf-8"
+    )
+    mission = f"{spelling}\n---\nRobot starts in a\nVisit a\n"
+    (folder / "spelled.spec").write_text(mission, encoding="utf-8")
+    checked = client.post("/api/check", json={"path": "spelled.spec", "text": mission}).json()
+    assert [d["code"] for d in checked["diagnostics"]] == ["path-outside-root"], checked["diagnostics"]
+    synthesized = wait(
+        client, client.post("/api/synthesize", json={"path": "spelled.spec", "text": mission}).json()
+    )
+    assert synthesized["result"]["kind"] == "error", synthesized
+    assert [d["code"] for d in synthesized["result"]["diagnostics"]] == ["path-outside-root"]
+    scenario = "spec: spelled.spec\nstart: a\nduration: 5\n"
+    ran = wait(
+        client, client.post("/api/simulate", json={"path": "s.scenario.yaml", "text": scenario}).json()
+    )
+    assert ran["status"] == "done" and ran["result"]["kind"] == "error", ran
+    assert "path-outside-root" in {d["code"] for d in ran["result"]["diagnostics"]}
+    for view in (checked, synthesized, ran):
+        assert "OUTSIDE-MAP" not in json.dumps(view) and str(folder.parent) not in json.dumps(view)
+
+
+# ---------------------------------------------------------------- cross-origin and sessions
+
+
+MUTATING = [
+    ("PUT", "/api/file", {"path": "victim.spec", "text": "hacked"}),
+    ("POST", "/api/files/new", {"path": "victim-new.spec"}),
+    ("POST", "/api/files/rename", {"path": "victim.spec", "to": "victim-renamed.spec"}),
+    ("POST", "/api/files/delete", {"path": "victim.spec"}),
+    ("POST", "/api/check", {"path": "victim.spec", "text": ""}),
+    ("POST", "/api/synthesize", {"path": "victim.spec", "text": ""}),
+    ("POST", "/api/simulate", {"path": "firefighting.scenario.yaml"}),
+    ("DELETE", "/api/jobs/0", None),
+    ("POST", "/api/play", {"job": "0", "sensors": {}}),
+    ("POST", "/api/counterplay", {"job": "0"}),
+]
+VICTIM = "map: maps/firefighting.map.yaml\n---\nVisit deck\n"
+
+
+@pytest.mark.parametrize(("method", "url", "body"), MUTATING)
+@pytest.mark.parametrize(
+    "headers",
+    [
+        {"origin": "http://127.0.0.1:9"},  # a page on another port of the same host: same site
+        {"origin": "null"},  # a sandboxed frame or a file:// page
+        {"sec-fetch-site": "same-site"},
+        {"sec-fetch-site": "cross-site", "origin": LOCAL},
+    ],
+)
+def test_a_change_from_another_page_is_refused(
+    client: TestClient, folder: Path, jobs: Jobs, method: str, url: str, body: Any, headers: dict[str, str]
+) -> None:
+    (folder / "victim.spec").write_text(VICTIM, encoding="utf-8")
+    running = len([j for j in jobs._jobs.values()])
+    response = client.request(method, url, json=body, headers=headers)
+    assert response.status_code == 403, response.text
+    assert "only the Studio's own page" in response.json()["error"]
+    assert (folder / "victim.spec").read_text(encoding="utf-8") == VICTIM
+    assert not (folder / "victim-new.spec").exists() and not (folder / "victim-renamed.spec").exists()
+    assert len(jobs._jobs) == running
+
+
+@pytest.mark.parametrize(("method", "url", "body"), [m for m in MUTATING if m[2] is not None])
+@pytest.mark.parametrize("content_type", ["text/plain; application/json", "text/plain", "application/jsonx"])
+def test_only_exactly_json_is_taken(
+    client: TestClient, folder: Path, method: str, url: str, body: Any, content_type: str
+) -> None:
+    """A simple (unpreflighted) cross-origin request can only send text/plain and forms: refused."""
+    (folder / "victim.spec").write_text(VICTIM, encoding="utf-8")
+    response = client.request(method, url, content=json.dumps(body), headers={"content-type": content_type})
+    assert response.status_code == 415, response.text
+    assert (folder / "victim.spec").read_text(encoding="utf-8") == VICTIM
+
+
+def test_the_own_page_may_change_things(client: TestClient, folder: Path) -> None:
+    (folder / "victim.spec").write_text(VICTIM, encoding="utf-8")
+    own = {
+        "origin": LOCAL,
+        "sec-fetch-site": "same-origin",
+        "content-type": "application/json; charset=utf-8",
+    }
+    body = json.dumps({"path": "victim.spec", "text": VICTIM + "Visit porch\n"})
+    assert client.put("/api/file", content=body, headers=own).status_code == 200
+    assert (folder / "victim.spec").read_text(encoding="utf-8").endswith("Visit porch\n")
+
+
+def test_each_studio_has_its_own_cookie_and_an_old_tab_is_told_in_words(folder: Path, jobs: Jobs) -> None:
+    """Two Studios on one host (cookies ignore ports) keep their sessions; a restarted one explains."""
+    first = TestClient(create_app(Folder.at(folder), "first-token-000", jobs), base_url=LOCAL)
+    second = TestClient(create_app(Folder.at(folder), "second-token-11", jobs), base_url=LOCAL)
+    assert cookie_name("first-token-000") != cookie_name("second-token-11")
+    first.get("/?token=first-token-000", follow_redirects=False)
+    second.get("/?token=second-token-11", follow_redirects=False)
+    assert first.get("/api/files").status_code == 200 and second.get("/api/files").status_code == 200
+    # the first Studio restarts (a new token): the tab still holds the old instance's cookie
+    restarted = TestClient(create_app(Folder.at(folder), "third-token-222", jobs), base_url=LOCAL)
+    restarted.cookies = first.cookies
+    refused = restarted.get("/api/files")
+    assert refused.status_code == 403 and refused.json() == {"error": STALE, "session": "ended"}
+    assert "restarted" in STALE and "`hindsight studio` printed" in STALE
+    page = restarted.get("/")
+    assert page.status_code == 403 and page.text == STALE
+    assert "token" in anonymous(restarted).get("/api/files").json()["error"]
+
+
+# ---------------------------------------------------------------- new, save as, rename, delete
+
+
+def test_new_files_start_from_templates_that_read_clean(client: TestClient, folder: Path) -> None:
+    from hindsight.compiler.diagnostics import Diagnostics
+    from hindsight.compiler.map_reader import load_map
+    from hindsight.compiler.source import Source
+    from hindsight.runtime.prepare import prepare_scenario
+
+    made = client.post("/api/files/new", json={"path": "fresh.spec"})
+    assert made.status_code == 200, made.text
+    assert (folder / "fresh.spec").read_text(encoding="utf-8") == made.json()["text"]
+    assert "\nmap: " in made.json()["text"]  # the nearest map of the folder
+    compile_file(folder / "fresh.spec")  # compiles: raises CompileError otherwise
+    assert client.post("/api/files/new", json={"path": "fresh.spec"}).status_code == 409
+    mapped = client.post("/api/files/new", json={"path": "maps/fresh.map.yaml"}).json()
+    diagnostics = Diagnostics()
+    assert load_map(Source("fresh.map.yaml", mapped["text"]), diagnostics) is not None
+    assert not diagnostics.items
+    scenario = client.post("/api/files/new", json={"path": "fresh.scenario.yaml", "mission": "fresh.spec"})
+    text = scenario.json()["text"]
+    assert "spec: fresh.spec" in text
+    diagnostics = Diagnostics()
+    assert prepare_scenario(Source(str(folder / "fresh.scenario.yaml"), text), diagnostics) is not None
+    assert not diagnostics.has_errors, diagnostics.items
+    for body in [{"path": "../out.spec"}, {"path": "x.txt"}, {"path": "nowhere/x.spec"}]:
+        assert client.post("/api/files/new", json=body).status_code == 400, body
+    listed = client.get("/api/files").json()["files"]
+    assert "fresh.spec" in listed["spec"] and "maps/fresh.map.yaml" in listed["map"]
+
+
+def test_save_as_rename_and_delete_stay_in_the_folder(client: TestClient, folder: Path) -> None:
+    (folder / "draft.spec").write_text(VICTIM, encoding="utf-8")
+    as_new = client.put("/api/file", json={"path": "draft2.spec", "text": VICTIM, "exclusive": True})
+    assert as_new.status_code == 200 and (folder / "draft2.spec").read_text(encoding="utf-8") == VICTIM
+    again = client.put("/api/file", json={"path": "draft2.spec", "text": "other", "exclusive": True})
+    assert again.status_code == 409 and again.json()["exists"] is True
+    assert (folder / "draft2.spec").read_text(encoding="utf-8") == VICTIM
+    # rename: same kind, never over a file, never out of the folder or through a link
+    assert (
+        client.post("/api/files/rename", json={"path": "draft2.spec", "to": "draft.spec"}).status_code == 409
+    )
+    for target in ["../draft3.spec", "draft3.map.yaml", "/tmp/draft3.spec", "nowhere/draft3.spec"]:
+        refused = client.post("/api/files/rename", json={"path": "draft2.spec", "to": target})
+        assert refused.status_code == 400, target
+    assert client.post("/api/files/rename", json={"path": "escape.spec", "to": "e2.spec"}).status_code == 400
+    moved = client.post("/api/files/rename", json={"path": "draft2.spec", "to": "draft3.spec"})
+    assert moved.status_code == 200
+    assert (
+        not (folder / "draft2.spec").exists()
+        and (folder / "draft3.spec").read_text(encoding="utf-8") == VICTIM
+    )
+    # delete: a file of the kinds, inside, not a link (the link's target outside stays)
+    for path in ["escape.spec", "secret.txt", "../outside.spec", "maps", "missing.spec"]:
+        assert client.post("/api/files/delete", json={"path": path}).status_code == 400, path
+    assert (folder.parent / "outside.spec").exists() and (folder / "escape.spec").is_symlink()
+    assert client.post("/api/files/delete", json={"path": "draft3.spec"}).status_code == 200
+    assert not (folder / "draft3.spec").exists()
+    assert "draft3.spec" not in client.get("/api/files").json()["files"]["spec"]

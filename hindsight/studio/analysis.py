@@ -33,18 +33,8 @@ _HEADER_MAP = re.compile(r"^map\s*:\s*(\S+)", re.MULTILINE)
 
 
 def confined_reader(folder: Folder) -> Any:
-    """Return the pipeline's file reader for maps, refusing paths outside the folder."""
-
-    def read(path: Path) -> str:
-        resolved = (folder.root / path).resolve() if not path.is_absolute() else path.resolve()
-        if not folder.contains(resolved):
-            raise PermissionError(13, "the map is outside the Studio's folder")
-        try:
-            return folder.read_path(resolved)
-        except FileRefused as refused:
-            raise OSError(2, str(refused)) from None
-
-    return read
+    """Return the pipeline's file reader for maps: `compiler.files` with the folder as the root."""
+    return folder.read_referenced
 
 
 def compile_text(folder: Folder, path: str, text: str) -> tuple[Compilation | None, tuple[Diagnostic, ...]]:
@@ -202,11 +192,14 @@ def map_data(world: maps.Map | None) -> dict[str, Any] | None:
 
 
 def relative_diagnostics(diagnostics: tuple[Diagnostic, ...], folder: Folder) -> tuple[Diagnostic, ...]:
-    """Return diagnostics whose absolute source paths are rewritten relative to the folder."""
+    """Return diagnostics whose absolute source paths (and the folder's path in their messages) are
+    rewritten relative to the folder."""
     rewritten = []
+    prefix = f"{folder.root}/"
     for diagnostic in diagnostics:
         source = diagnostic.source
         if source is not None and Path(source.path).is_absolute() and folder.contains(Path(source.path)):
             source = Source(folder.relative(Path(source.path)), source.text)
-        rewritten.append(replace(diagnostic, source=source))
+        message = diagnostic.message.replace(prefix, "").replace(str(folder.root), "the Studio's folder")
+        rewritten.append(replace(diagnostic, source=source, message=message))
     return tuple(rewritten)

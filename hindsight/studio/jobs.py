@@ -1,7 +1,9 @@
 """Long work in worker processes: started, watched, timed out and cancelled from the server.
 
-In: a task name of `studio.work.TASKS` and its arguments. Out: a `Job` whose status the page polls:
-running (with the task's progress), done (its result), failed (a message), timed out or cancelled.
+In: a task name of `studio.work.TASKS` and its arguments, the first of which is the Studio's folder:
+the task runs with `compiler.files`' root set to it, so every file it reads is confined there.
+Out: a `Job` whose status the page polls: running (with the task's progress), done (its result),
+failed (a message), timed out or cancelled.
 Each job is one process from a fork server that has the solver imported already; its address space is
 capped (`max_memory`), and it is killed at the timeout or on cancel. At most `max_running` run at once;
 more are refused, so a page cannot start solves without end.
@@ -179,6 +181,7 @@ def _child(send: Connection, task: str, args: tuple[Any, ...], timeout: float, m
     space = (max_memory + 1024) << 20  # headroom over the solver's own bound for Python and dot
     with contextlib.suppress(ValueError, OSError):  # a lower hard limit is already in place
         resource.setrlimit(resource.RLIMIT_AS, (space, space))
+    from hindsight.compiler.files import root_given
     from hindsight.studio.files import FileRefused
     from hindsight.studio.work import TASKS
 
@@ -187,7 +190,8 @@ def _child(send: Connection, task: str, args: tuple[Any, ...], timeout: float, m
 
     try:
         limits = {"timeout": timeout, "max_memory": max_memory}
-        send.send(("done", TASKS[task](*args, limits, report)))
+        with root_given(args[0]):  # every file the task reads goes through compiler.files, in the folder
+            send.send(("done", TASKS[task](*args, limits, report)))
     except FileRefused as refused:
         send.send(("failed", str(refused)))
     except MemoryError:

@@ -17,12 +17,10 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from hindsight.compiler.diagnostics import Diagnostics
 from hindsight.compiler.source import Source
 from hindsight.studio.analysis import compile_text, diagnostic_data, relative_diagnostics
-from hindsight.studio.files import FileRefused, Folder
+from hindsight.studio.files import Folder
 
 Report = Callable[[float, str], None]
 Budget = dict[str, Any]  # "timeout" (seconds) and "max_memory" (MB) for the solver's limits
@@ -223,7 +221,6 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     if text is None:
         text = folder.read(path, kind="scenario")
     report(0.05, "checking the scenario")
-    confine_scenario(folder, where, text)
     diagnostics = Diagnostics()
     scenario = prepare_scenario(Source(str(where), text), diagnostics)
     if scenario is None or diagnostics.has_errors:
@@ -247,29 +244,6 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     report(0.9, "preparing the replay")
     data = replay_data(scenario, trace, hook.steps, name=Path(path).name, automaton=result.automaton)
     return {"kind": "run", "replay": relative_to(data, str(folder.root))}
-
-
-def confine_scenario(folder: Folder, where: Path, text: str) -> None:
-    """Refuse a scenario whose spec, or that spec's map, lies outside the folder (before reading them)."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError:
-        return  # the scenario reader reports it, with its position
-    if not isinstance(data, dict) or not isinstance(data.get("spec"), str):
-        return
-    spec_path = (where.parent / data["spec"]).resolve()
-    if not folder.contains(spec_path):
-        raise FileRefused(f"the scenario's spec '{data['spec'][:80]}' is outside the Studio's folder")
-    try:
-        spec_text = folder.read_path(spec_path)
-    except FileRefused:
-        return  # reported by the scenario reader as spec-not-found
-    header = spec_text.split("\n---", 1)[0]
-    for line in header.splitlines():
-        if line.startswith("map:"):
-            target = line[4:].split("#", 1)[0].strip().strip("'\"")
-            if target and not folder.contains(spec_path.parent / target):
-                raise FileRefused(f"the spec's map '{target[:80]}' is outside the Studio's folder")
 
 
 TASKS: dict[str, Callable[..., dict[str, Any]]] = {"synthesize": synthesize, "simulate": simulate}
