@@ -1,4 +1,8 @@
-"""Hindsight Studio in a real browser: Playwright drives Debian's Chromium against a real uvicorn server.
+"""Hindsight Studio in a real browser: Playwright drives Debian's Chromium against `hindsight studio`.
+
+The server is the real command in its own process (uvicorn, its token read from what it prints), so
+the Studio answers with the latency its users feel: the test process's solver wrapper (which verifies
+every strategy and counter-strategy, tests/conftest.py) stays with the solver's own tests.
 
 The flows of issue 13: open the Studio; type a typo and see it underlined with its hint; complete a
 name; fix it and synthesize; see the verdict and the automaton; click a region to find its sentences;
@@ -12,10 +16,11 @@ they are kept when the test fails, or always with HINDSIGHT_STUDIO_SCREENSHOTS=D
 from __future__ import annotations
 
 import contextlib
+import os
 import re
 import shutil
-import socket
-import threading
+import subprocess
+import sys
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -29,12 +34,11 @@ from tests.test_runtime_sim import DEAD_END
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or "/usr/bin/chromium"
 ROOT = Path(__file__).resolve().parent.parent
 SHOTS = ROOT / "build" / "studio-screenshots"
-TOKEN = "browser-test-token-42"
 
 try:
     from playwright.sync_api import Browser, Page, expect, sync_playwright
 except ImportError:  # pragma: no cover - the test extra installs it
-    sync_playwright = None
+    sync_playwright = None  # type: ignore[assignment]
 
 pytestmark = pytest.mark.skipif(
     sync_playwright is None or not Path(CHROMIUM).exists(),
@@ -62,29 +66,66 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return root
 
 
+class Studio:
+    """`hindsight studio FOLDER --no-browser` in its own process: its base URL and its session token."""
+
+    def __init__(self, folder: Path, port: int = 0) -> None:
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "hindsight", "studio", str(folder), "--port", str(port), "--no-browser"],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        )
+        assert self.process.stdout is not None
+        printed = []
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            line = self.process.stdout.readline()
+            printed.append(line)
+            found = re.search(r"(http://127\.0\.0\.1:(\d+))/\?token=(\S+)", line)
+            if found:
+                self.base, self.port, self.token = found.group(1), int(found.group(2)), found.group(3)
+                break
+            if not line and self.process.poll() is not None:
+                break
+        else:
+            self.process.kill()
+        assert hasattr(self, "token"), f"hindsight studio did not print its URL: {''.join(printed)!r}"
+        self._ready()
+
+    def _ready(self) -> None:
+        import urllib.error
+        import urllib.request
+
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            try:
+                urllib.request.urlopen(f"{self.base}/static/app.js", timeout=2)  # refused: 403 without token
+            except urllib.error.HTTPError:
+                return
+            except OSError:
+                time.sleep(0.05)
+        raise AssertionError("hindsight studio does not answer")
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.process.stdout is not None:
+            self.process.stdout.close()
+
+
 @pytest.fixture(scope="module")
-def server(folder: Path) -> Iterator[str]:
-    import uvicorn
-
-    from hindsight.studio.files import Folder
-    from hindsight.studio.jobs import Jobs
-    from hindsight.studio.server import create_app
-
-    jobs = Jobs(max_running=2, timeout=60)
-    app = create_app(Folder.at(folder), TOKEN, jobs)
-    listener = socket.socket()
-    listener.bind(("127.0.0.1", 0))
-    port = listener.getsockname()[1]
-    instance = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="on"))
-    thread = threading.Thread(target=instance.run, kwargs={"sockets": [listener]}, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 10
-    while not instance.started and time.monotonic() < deadline:
-        time.sleep(0.02)
-    yield f"http://127.0.0.1:{port}"
-    instance.should_exit = True
-    thread.join(timeout=5)
-    jobs.shutdown()
+def server(folder: Path) -> Iterator[Studio]:
+    studio = Studio(folder)
+    yield studio
+    studio.stop()
 
 
 @pytest.fixture(scope="module")
@@ -97,12 +138,13 @@ def browser() -> Iterator[Browser]:
 
 
 @pytest.fixture
-def page(browser: Browser, server: str) -> Iterator[Page]:
+def page(browser: Browser, server: Studio) -> Iterator[Page]:
     context = browser.new_context(viewport={"width": 1360, "height": 860})
     opened = context.new_page()
     errors: list[str] = []
     opened.on("pageerror", lambda error: errors.append(str(error)))
-    opened.base_url = server  # type: ignore[attr-defined]
+    opened.base_url = server.base  # type: ignore[attr-defined]
+    opened.token = server.token  # type: ignore[attr-defined]
     yield opened
     context.close()
     assert not errors, f"the page raised: {errors}"
@@ -136,9 +178,9 @@ def screenshots(page: Page, name: str) -> Iterator[Callable[[str], None]]:
 
 
 def open_studio(page: Page, mission: str) -> None:
-    base = page.base_url  # type: ignore[attr-defined]
-    page.goto(f"{base}/?token={TOKEN}#open={mission}")
-    expect(page.locator("#status")).to_contain_text(f"opened {mission}")
+    base, token = page.base_url, page.token  # type: ignore[attr-defined]
+    page.goto(f"{base}/?token={token}#open={mission}")
+    expect(page.locator("#status")).to_contain_text(f"opened {mission}", timeout=30_000)
     # the live check compiles the mission: allow for a loaded machine (2 cores shared by test suites)
     expect(page.locator("#problems")).not_to_be_empty(timeout=30_000)
 
@@ -468,3 +510,156 @@ def test_without_graphviz_the_page_draws_the_automaton_itself(page: Page) -> Non
         expect(boxes.first).to_be_attached()
         assert boxes.count() == len(page.evaluate("HS.app.synth.result.automaton.states"))
         shot("drawn")
+
+
+# ---------------------------------------------------------------- files, unsaved edits, sessions
+
+
+class Dialogs:
+    """Answers the page's prompts and confirmations in order, and records what each one asked."""
+
+    def __init__(self, page: Page) -> None:
+        self.answers: list[str | bool] = []
+        self.asked: list[tuple[str, str]] = []
+        page.on("dialog", self._answer)
+
+    def _answer(self, dialog: Any) -> None:
+        self.asked.append((dialog.type, dialog.message))
+        answer = self.answers.pop(0) if self.answers else False
+        if answer is False:
+            dialog.dismiss()
+        elif answer is True:
+            dialog.accept()
+        else:
+            dialog.accept(answer)
+
+
+def test_a_new_mission_is_created_edited_saved_renamed_and_deleted(page: Page, folder: Path) -> None:
+    dialogs = Dialogs(page)
+    with screenshots(page, "files") as shot:
+        open_studio(page, "patrol.spec")
+        dialogs.answers = ["daily.spec"]
+        page.locator("#file-new").click()
+        expect(page.locator("#status")).to_contain_text("made daily.spec from a template")
+        expect(page.locator("#file")).to_have_value("daily.spec")
+        expect(page.locator("#problems")).to_contain_text("no problems")  # the template compiles
+        made = (folder / "daily.spec").read_text(encoding="utf-8")
+        expect(page.locator("textarea.source")).to_have_value(made)
+        # edit: the file is marked unsaved until it is saved
+        place_caret(page, len(made))
+        page.keyboard.type("Visit r2\n")
+        expect(page.locator("#dirty")).to_be_visible()
+        expect(page.locator("#file option[value='daily.spec']")).to_contain_text("unsaved")
+        shot("edited")
+        page.locator("#save").click()
+        expect(page.locator("#status")).to_contain_text("saved daily.spec")
+        expect(page.locator("#dirty")).to_be_hidden()
+        assert (folder / "daily.spec").read_text(encoding="utf-8") == made + "Visit r2\n"
+        # rename: the file moves, the editor and the list follow
+        dialogs.answers = ["daily-renamed.spec"]
+        page.locator("#file-rename").click()
+        expect(page.locator("#status")).to_contain_text("renamed daily.spec to daily-renamed.spec")
+        expect(page.locator("#file")).to_have_value("daily-renamed.spec")
+        assert not (folder / "daily.spec").exists()
+        assert (folder / "daily-renamed.spec").read_text(encoding="utf-8") == made + "Visit r2\n"
+        expect(page.locator("#file option[value='daily.spec']")).to_have_count(0)
+        # a rename out of the folder is refused with the server's words
+        dialogs.answers = ["../escaped.spec"]
+        page.locator("#file-rename").click()
+        expect(page.locator("#status.error")).to_contain_text("not renamed: ")
+        assert not (folder.parent / "escaped.spec").exists()
+        shot("renamed")
+        # delete asks first; dismissed, nothing happens; accepted, the file is gone
+        dialogs.answers = [False]
+        page.locator("#file-delete").click()
+        expect(page.locator("#file")).to_have_value("daily-renamed.spec")
+        assert (folder / "daily-renamed.spec").exists()
+        dialogs.answers = [True]
+        page.locator("#file-delete").click()
+        expect(page.locator("#status")).to_contain_text("deleted daily-renamed.spec")
+        assert not (folder / "daily-renamed.spec").exists()
+        expect(page.locator("#file option[value='daily-renamed.spec']")).to_have_count(0)
+        assert [kind for kind, _ in dialogs.asked] == ["prompt", "prompt", "prompt", "confirm", "confirm"]
+        # a file made on disk shows up in the list without a reload
+        (folder / "from-disk.spec").write_text(PATROL, encoding="utf-8")
+        expect(page.locator("#file option[value='from-disk.spec']")).to_have_count(1, timeout=10_000)
+        shot("deleted")
+
+
+def test_leaving_with_unsaved_edits_asks_first(page: Page) -> None:
+    dialogs = Dialogs(page)
+    with screenshots(page, "unsaved") as shot:
+        open_studio(page, "patrol.spec")
+        place_caret(page, len(PATROL))
+        page.keyboard.type("Visit r2\n")
+        expect(page.locator("#dirty")).to_be_visible()
+        # switching files asks; declined, the editor, the dropdown and the edits stay
+        dialogs.answers = [False]
+        page.locator("#file").select_option("edit.spec")
+        expect(page.locator("#file")).to_have_value("patrol.spec")
+        assert dialogs.asked[-1][0] == "confirm" and "patrol.spec has unsaved edits" in dialogs.asked[-1][1]
+        expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")
+        shot("kept")
+        # closing the tab asks too (the browser's own beforeunload question)
+        dialogs.answers = [False]
+        with page.expect_event("dialog") as asked:
+            page.close(run_before_unload=True)
+        assert asked.value.type == "beforeunload"
+        assert [kind for kind, _ in dialogs.asked] == ["confirm", "beforeunload"]
+        page.wait_for_timeout(200)
+        assert not page.is_closed()  # stayed: the edits are still there
+        expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")
+
+
+def test_a_failed_open_leaves_the_open_file_as_it_was(page: Page, folder: Path) -> None:
+    (folder / "broken.spec").write_bytes(b"map: x\n---\nVisit \xff\n")  # not UTF-8: the server refuses it
+    open_studio(page, "patrol.spec")
+    page.locator("#file").select_option("broken.spec")
+    expect(page.locator("#status.error")).to_contain_text("could not open broken.spec")
+    expect(page.locator("#status")).to_contain_text("not UTF-8 text")
+    expect(page.locator("#status")).to_contain_text("still editing patrol.spec")
+    expect(page.locator("#file")).to_have_value("patrol.spec")
+    place_caret(page, len(PATROL))
+    page.keyboard.type("# kept\n")
+    page.locator("#save").click()
+    expect(page.locator("#status")).to_contain_text("saved patrol.spec")
+    assert (folder / "broken.spec").read_bytes() == b"map: x\n---\nVisit \xff\n"
+    assert (folder / "patrol.spec").read_text(encoding="utf-8").endswith("# kept\n")
+    (folder / "patrol.spec").write_text(PATROL, encoding="utf-8")
+
+
+def test_a_restarted_studio_tells_an_old_tab_in_words(browser: Browser, folder: Path) -> None:
+    first = Studio(folder)
+    context = browser.new_context(viewport={"width": 1360, "height": 860})
+    page = context.new_page()
+    try:
+        with screenshots(page, "restarted") as shot:
+            page.goto(f"{first.base}/?token={first.token}#open=patrol.spec")
+            expect(page.locator("#status")).to_contain_text("opened patrol.spec", timeout=30_000)
+            expect(page.locator("#session")).to_be_hidden()
+            place_caret(page, len(PATROL))
+            page.keyboard.type("Visit r2\n")
+            first.stop()  # stopped: the page says the Studio does not answer
+            expect(page.locator("#session")).to_contain_text("not answering", timeout=15_000)
+            again = Studio(folder, port=first.port)  # restarted on the same port, with a new token
+            try:
+                page.locator("#save").click()
+                banner = page.locator("#session")
+                expect(banner).to_contain_text("stopped or restarted", timeout=15_000)
+                expect(banner).to_contain_text(
+                    "open the URL (with its token) that `hindsight studio` printed"
+                )
+                expect(page.locator("#status")).to_contain_text("not saved: This tab belongs to a Studio")
+                assert "HTTP" not in banner.inner_text() and "403" not in banner.inner_text()
+                expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")  # still there
+                shot("told")
+                # reconnecting with the new URL works; the file was never written by the old tab
+                page.goto(f"{again.base}/?token={again.token}#open=patrol.spec")
+                expect(page.locator("#status")).to_contain_text("opened patrol.spec", timeout=30_000)
+                expect(page.locator("#session")).to_be_hidden()
+                assert (folder / "patrol.spec").read_text(encoding="utf-8") == PATROL
+            finally:
+                again.stop()
+    finally:
+        context.close()
+        first.stop()

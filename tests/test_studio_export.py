@@ -54,7 +54,7 @@ def test_the_page_is_self_contained_and_holds_the_run(written: Path) -> None:
     data = data_of(page)
     trace = json.loads((written.parent / "search_and_rescue.trace.json").read_text(encoding="utf-8"))
     assert data["trace"] == trace
-    assert [h["name"] for h in data["hidden"]] == ["danger1", "safe1"]  # type: ignore[attr-defined,index]
+    assert [h["name"] for h in data["hidden"]] == ["danger1", "safe1"]  # type: ignore[attr-defined]
     summary: dict[str, object] = data["summary"]  # type: ignore[assignment]
     goals: list[dict[str, object]] = summary["goals"]  # type: ignore[assignment]
     assert goals and all(set(goal) == {"text", "met", "vacuous"} for goal in goals)

@@ -660,3 +660,30 @@ def test_save_as_rename_and_delete_stay_in_the_folder(client: TestClient, folder
     assert client.post("/api/files/delete", json={"path": "draft3.spec"}).status_code == 200
     assert not (folder / "draft3.spec").exists()
     assert "draft3.spec" not in client.get("/api/files").json()["files"]["spec"]
+
+
+# ---------------------------------------------------------------- the scenario menu and the export
+
+
+def test_the_listing_names_the_mission_each_scenario_runs(client: TestClient) -> None:
+    runs = client.get("/api/files").json()["runs"]
+    assert runs["search_and_rescue.scenario.yaml"] == "search_and_rescue.spec"
+    assert runs["thesis/listing2_classroom.scenario.yaml"] == "thesis/listing2_classroom.spec"
+
+
+def test_the_export_is_the_file_hindsight_run_html_writes(
+    client: TestClient, folder: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from hindsight.cli import main
+    from tests.test_studio_export import short_scenario
+
+    short = short_scenario(tmp_path).read_text(encoding="utf-8")
+    (folder / "short.scenario.yaml").write_text(short, encoding="utf-8")
+    view = wait(client, client.post("/api/simulate", json={"path": "short.scenario.yaml"}).json(), 120)
+    assert view["status"] == "done" and view["result"]["kind"] == "run", view.get("error")
+    exported = view["result"]["html"]
+    assert exported["name"] == "short.html"
+    out = tmp_path / "out"
+    monkeypatch.chdir(folder)  # run in the folder, as its user would: paths as the Studio names them
+    assert main(["run", "short.scenario.yaml", "-o", str(out), "--no-picture", "--html"]) == 0
+    assert exported["text"] == (out / "short.html").read_text(encoding="utf-8")

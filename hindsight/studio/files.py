@@ -11,6 +11,7 @@ refusal is a `FileRefused` with a message for the user; nothing here raises on b
 from __future__ import annotations
 
 import os
+import posixpath
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -176,6 +177,25 @@ class Folder:
                     if name.endswith(suffix) and len(found[kind]) < MAX_LISTED and self.contains(path):
                         found[kind].append(self.relative(path))
         return {kind: sorted(paths) for kind, paths in found.items()}
+
+    def missions_of(self, scenarios: list[str]) -> dict[str, str | None]:
+        """Return, for each scenario, the mission (`spec:`) it runs as a folder path, or None when it names
+        none that can be read here (the scenario reader reports why when it runs)."""
+        import yaml
+
+        runs: dict[str, str | None] = {}
+        for scenario in scenarios[:MAX_LISTED]:
+            try:
+                data = yaml.safe_load(self.read(scenario, kind="scenario"))
+            except (FileRefused, yaml.YAMLError):
+                data = None
+            spec = data.get("spec") if isinstance(data, dict) else None
+            if isinstance(spec, str):
+                joined = posixpath.normpath(posixpath.join(posixpath.dirname(scenario), spec))
+                runs[scenario] = joined if not joined.startswith("../") else None
+            else:
+                runs[scenario] = None
+        return runs
 
     def _own_file(self, relative: str, kind: str) -> Path:
         """Return a regular file of the folder named directly (a symbolic link is left alone)."""

@@ -240,7 +240,9 @@ async def static(request: Request) -> Response:
 
 async def list_files(request: Request) -> Any:
     folder = _state(request).folder
-    return {"root": folder.root.name, "files": await run_in_threadpool(folder.listing)}
+    listed = await run_in_threadpool(folder.listing)
+    runs = await run_in_threadpool(folder.missions_of, listed["scenario"])
+    return {"root": folder.root.name, "files": listed, "runs": runs}
 
 
 async def read_file(request: Request) -> Any:

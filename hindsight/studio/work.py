@@ -168,22 +168,23 @@ def _region_decoder() -> Callable[..., str | None]:
 
 def pictures(automaton: Any, spec: Any) -> dict[str, Any]:
     """Return the region-level picture and the automaton as SVG text, or why one is missing."""
-    from hindsight.backends.automaton_dot import can_render, emit_automaton_dot, emit_region_dot
+    from hindsight.backends.automaton_dot import emit_automaton_dot, emit_region_dot, renderer
 
-    if not can_render():
+    program = renderer()
+    if program is None:
         return {"note": "Graphviz's dot is not installed: no region-level picture and no automaton picture"}
     out: dict[str, Any] = {}
     notes = []
     regions = emit_region_dot(automaton, spec)
     if regions is not None:
-        out["regions"] = _svg(regions)
+        out["regions"], problem = _svg(program, regions)
         if out["regions"] is None:
-            notes.append(f"the region picture took over {DOT_SECONDS:g} s to lay out")
+            notes.append(f"the region picture {problem}")
     transitions = sum(len(s.successors) for s in automaton.states)
     if transitions <= RENDER_LIMIT:
-        out["automaton"] = _svg(emit_automaton_dot(automaton, spec))
+        out["automaton"], problem = _svg(program, emit_automaton_dot(automaton, spec))
         if out["automaton"] is None:
-            notes.append(f"the automaton took over {DOT_SECONDS:g} s to lay out")
+            notes.append(f"the automaton {problem}")
     else:
         notes.append(
             f"{len(automaton.states)} states, {transitions} transitions: too many to draw here"
@@ -194,15 +195,22 @@ def pictures(automaton: Any, spec: Any) -> dict[str, Any]:
     return out
 
 
-def _svg(dot: str) -> str | None:
-    """Lay out DOT source with Graphviz's `dot` as SVG; None when it takes longer than DOT_SECONDS."""
+def _svg(program: str, dot: str) -> tuple[str | None, str]:
+    """Lay out DOT source as SVG with the renderer `automaton_dot.renderer()` found; (None, what went
+    wrong) when it fails or takes longer than DOT_SECONDS."""
     try:
         done = subprocess.run(
-            ["dot", "-Tsvg"], input=dot.encode("utf-8"), capture_output=True, timeout=DOT_SECONDS, check=True
+            [program, "-Tsvg"],
+            input=dot.encode("utf-8"),
+            capture_output=True,
+            timeout=DOT_SECONDS,
+            check=True,
         )
-    except (subprocess.TimeoutExpired, subprocess.CalledProcessError, OSError):
-        return None
-    return done.stdout.decode("utf-8")
+    except subprocess.TimeoutExpired:
+        return None, f"took over {DOT_SECONDS:g} s to lay out"
+    except (subprocess.CalledProcessError, OSError) as error:
+        return None, f"could not be laid out ({Path(program).name}: {error})"
+    return done.stdout.decode("utf-8", "replace"), ""
 
 
 # ---------------------------------------------------------------- simulation
@@ -214,6 +222,7 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     from hindsight.runtime.prepare import prepare_scenario
     from hindsight.runtime.resynthesizer import Resynthesizer
     from hindsight.runtime.run import run
+    from hindsight.studio.export import replay_page
     from hindsight.studio.replay import relative_to, replay_data
 
     folder = Folder.at(root)
@@ -243,7 +252,14 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
     trace = run(scenario, result.automaton, spec, resynthesize=hook)
     report(0.9, "preparing the replay")
     data = replay_data(scenario, trace, hook.steps, name=Path(path).name, automaton=result.automaton)
-    return {"kind": "run", "replay": relative_to(data, str(folder.root))}
+    # the Export button's file: what `hindsight run --html` writes as NAME.html for this run
+    name = Path(path).name.removesuffix(".yaml").removesuffix(".scenario")
+    exported = {**data, "name": name, "groups": [[g, list(m)] for g, m in spec.groups]}
+    return {
+        "kind": "run",
+        "replay": relative_to(data, str(folder.root)),
+        "html": {"name": f"{name}.html", "text": replay_page(relative_to(exported, str(folder.root)))},
+    }
 
 
 TASKS: dict[str, Callable[..., dict[str, Any]]] = {"synthesize": synthesize, "simulate": simulate}

@@ -6,19 +6,47 @@
 var HS = window.HS || (window.HS = {});
 
 (function () {
-  var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null };
+  var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null, runs: {}, listed: "", session: "" };
   HS.app = app;
   var $ = function (id) { return document.getElementById(id); };
+  var UNREACHABLE = "The Studio is not answering: it has stopped, or it was restarted on another port. " +
+    "Start `hindsight studio` again if it is not running, and open the URL (with its token) that it prints; " +
+    "unsaved edits in this tab are still here to copy.";
 
+  // Every call to the server: a refusal becomes an Error with the server's own message (never a bare
+  // status), an ended session (a restarted Studio) and an unreachable server are said in the banner.
   function call(method, url, body) {
     var init = { method: method, credentials: "same-origin", headers: {} };
     if (body !== undefined) { init.headers["Content-Type"] = "application/json"; init.body = JSON.stringify(body); }
-    return fetch(url, init).then(function (response) {
-      return response.json().catch(function () { return { error: "HTTP " + response.status }; }).then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
+    return fetch(url, init).then(null, function () {
+      session("unreachable", UNREACHABLE);
+      throw new Error(UNREACHABLE);
+    }).then(function (response) {
+      return response.text().then(function (raw) {
+        var data = null;
+        try { data = JSON.parse(raw); } catch (ignored) { data = null; }
+        if (!response.ok) {
+          var message = (data && data.error) || raw.trim().slice(0, 400) ||
+            ("the Studio answered " + response.status + " " + response.statusText + " without a message");
+          if (data && data.session === "ended") session("ended", message);
+          var error = new Error(message);
+          error.status = response.status; error.data = data;
+          throw error;
+        }
+        if (app.session === "unreachable") session("", "");
+        if (data === null) throw new Error("the Studio's answer to " + url.split("?")[0] + " is not JSON: " + raw.slice(0, 200));
         return data;
       });
     });
+  }
+  HS.call = call;
+
+  function session(state, message) {
+    if (app.session === "ended" && state !== "ended") return;  // a new token is needed: nothing else helps
+    app.session = state;
+    var node = $("session");
+    node.textContent = message;
+    node.classList.toggle("hidden", !state);
   }
   function status(text, isError) {
     var node = $("status");
@@ -47,7 +75,8 @@ var HS = window.HS || (window.HS = {});
   var timer = null;
   var editor = new HS.Editor($("editor-host"), {
     change: function () {
-      $("save").disabled = editor.value() === app.saved;
+      markDirty();
+      markStale();
       window.clearTimeout(timer);
       timer = window.setTimeout(check, 300);
     },
@@ -56,50 +85,212 @@ var HS = window.HS || (window.HS = {});
   });
   HS.editor = editor;
 
+  var KINDS = [["spec", "Missions", ".spec"], ["map", "Maps", ".map.yaml"], ["scenario", "Scenarios", ".scenario.yaml"]];
+  function kindOf(path) {
+    for (var i = 0; i < KINDS.length; i++) if (path.slice(-KINDS[i][2].length) === KINDS[i][2]) return KINDS[i][0];
+    return null;
+  }
+  function allFiles() { return app.files ? app.files.spec.concat(app.files.map, app.files.scenario) : []; }
+
+  // The folder's files, asked for again every few seconds and on focus: a change on disk shows up.
   function loadFiles() {
     return call("GET", "/api/files").then(function (data) {
-      app.files = data.files;
-      var select = clear($("file"));
-      [["spec", "Missions"], ["map", "Maps"], ["scenario", "Scenarios"]].forEach(function (pair) {
-        var group = HS.el("optgroup", { label: pair[1] }, select);
-        data.files[pair[0]].forEach(function (path) { HS.el("option", { value: path }, group, path); });
-      });
-      var scenarios = clear($("scenario"));
-      data.files.scenario.forEach(function (path) { HS.el("option", { value: path }, scenarios, path); });
+      var listed = JSON.stringify([data.files, data.runs]);
+      var gone = app.path && allFiles().indexOf(app.path) >= 0 && data.files[app.kind].indexOf(app.path) < 0;
+      app.files = data.files; app.runs = data.runs || {};
+      if (listed !== app.listed) { app.listed = listed; fillFiles(); fillScenarios(); }
+      if (gone) status(app.path + " is no longer in the folder (deleted or renamed outside the Studio); Save writes it again", true);
       return data;
     });
   }
+  HS.loadFiles = loadFiles;
 
+  function fillFiles() {
+    var select = clear($("file"));
+    KINDS.forEach(function (kind) {
+      var group = HS.el("optgroup", { label: kind[1] }, select);
+      app.files[kind[0]].forEach(function (path) { HS.el("option", { value: path }, group, path); });
+    });
+    if (app.path && allFiles().indexOf(app.path) < 0) {  // the file in the editor stays named, on disk or not
+      HS.el("option", { value: app.path }, HS.el("optgroup", { label: "Not on disk" }, select), app.path);
+    }
+    select.value = app.path || "";
+    markDirty();
+  }
+
+  // The scenario menu follows the mission: the scenarios that run it come first, the first one chosen.
+  function fillScenarios() {
+    var select = $("scenario"), before = select.value;
+    if (!app.files) return;
+    var mission = app.kind === "spec" ? app.path : null, mine = [], others = [];
+    app.files.scenario.forEach(function (path) { (mission && app.runs[path] === mission ? mine : others).push(path); });
+    clear(select);
+    if (mission) {
+      var group = HS.el("optgroup", { label: "runs " + mission }, select);
+      mine.forEach(function (path) { HS.el("option", { value: path }, group, path); });
+      if (!mine.length) HS.el("option", { value: "", disabled: "disabled" }, group, "(none: make one below, or New)");
+    }
+    var rest = HS.el("optgroup", { label: mission ? "other scenarios" : "scenarios" }, select);
+    others.forEach(function (path) { HS.el("option", { value: path }, rest, path); });
+    if (app.kind === "scenario") select.value = app.path;
+    else if (mine.length) select.value = mine.indexOf(before) >= 0 ? before : mine[0];
+    else if (allFiles().indexOf(before) >= 0) select.value = before;
+  }
+
+  function dirty() { return app.path !== null && editor.value() !== app.saved; }
+  HS.dirty = dirty;
+  function markDirty() {
+    var unsaved = dirty();
+    $("save").disabled = !unsaved || !app.path;
+    $("dirty").classList.toggle("hidden", !unsaved);
+    document.body.classList.toggle("unsaved", unsaved);
+    Array.prototype.forEach.call($("file").options, function (option) {
+      option.textContent = option.value + (unsaved && option.value === app.path ? "  \u25cf unsaved" : "");
+    });
+    document.title = (unsaved ? "\u25cf " : "") + (app.path ? app.path + " - " : "") + "Hindsight Studio";
+  }
+  // Before unsaved edits would be lost: true when there are none or the user agrees to lose them.
+  function mayLeave(doing) {
+    if (!dirty()) return true;
+    return window.confirm(app.path + " has unsaved edits. " + doing + " and lose them?");
+  }
+  window.addEventListener("beforeunload", function (event) {
+    if (!dirty()) return;
+    event.preventDefault();
+    event.returnValue = "";  // the browser asks, in its own words, whether to leave
+  });
+
+  // An open is all or nothing: until the file has been read, the editor, the dropdown and Save stay on
+  // the file that was open.
   function open(path) {
     return call("GET", "/api/file?path=" + encodeURIComponent(path)).then(function (data) {
-      app.path = data.path; app.kind = data.kind; app.saved = data.text; app.synth = null;
-      $("file").value = data.path;
+      app.path = data.path; app.kind = data.kind; app.saved = data.text; app.synth = null; app.check = null;
       editor.setValue(data.text);
-      $("save").disabled = true;
-      clear($("synth-result")); clear($("verdict")); clear($("play")); clear($("explain"));
+      fillFiles();
+      fillScenarios();
+      clear($("synth-result")); clear($("verdict")); clear($("explain")); clear($("replay")); clear($("sim-status"));
       $("verdict").className = "verdict";
+      $("export").disabled = true; app.exported = null;
+      HS.setupPlay();
+      markStale();
       status("opened " + data.path);
-      if (data.kind === "scenario") $("scenario").value = data.path;
-      if (data.kind === "spec" && app.files) {  // the scenario of the same name, if there is one
-        var stem = data.path.replace(/\.spec$/, "");
-        if (app.files.scenario.indexOf(stem + ".scenario.yaml") >= 0) $("scenario").value = stem + ".scenario.yaml";
-      }
-      return check();
-    }).catch(function (error) { status(error.message, true); });
+      return true;
+    }, function (error) {
+      $("file").value = app.path || "";
+      status("could not open " + path + ": " + error.message + (app.path ? " (still editing " + app.path + ")" : ""), true);
+      return false;
+    }).then(function (opened) { if (opened) return check(); });
   }
   HS.open = open;
-  $("file").addEventListener("change", function () { open($("file").value); });
+  $("file").addEventListener("change", function () {
+    var wanted = $("file").value;
+    if (wanted === app.path) return;
+    if (!mayLeave("Open " + wanted)) { $("file").value = app.path || ""; return; }
+    open(wanted);
+  });
 
   function save() {
     if (!app.path) return;
-    var text = editor.value();
-    call("PUT", "/api/file", { path: app.path, text: text }).then(function () {
-      app.saved = text;
-      $("save").disabled = true;
-      status("saved " + app.path);
-    }).catch(function (error) { status(error.message, true); });
+    var text = editor.value(), path = app.path;
+    call("PUT", "/api/file", { path: path, text: text }).then(function () {
+      if (app.path === path) app.saved = text;
+      markDirty();
+      status("saved " + path);
+      return loadFiles();
+    }).catch(function (error) { status("not saved: " + error.message, true); });
   }
   $("save").addEventListener("click", save);
+
+  // ---------------------------------------------------------------- new, save as, rename, delete
+
+  function folderOf(path) { return path && path.indexOf("/") >= 0 ? path.slice(0, path.lastIndexOf("/") + 1) : ""; }
+  function freeName(folder, stem, suffix) {
+    var taken = allFiles();
+    for (var k = 1; ; k++) {
+      var name = folder + stem + (k > 1 ? "-" + k : "") + suffix;
+      if (taken.indexOf(name) < 0) return name;
+    }
+  }
+  function askName(question, suggestion) {
+    var name = window.prompt(question, suggestion);
+    return name === null ? null : name.trim() || null;
+  }
+  function suffixOf(kind) { return KINDS.filter(function (k) { return k[0] === kind; })[0][2]; }
+
+  function newFile() {
+    var path = askName("A new file in the folder: its name ends in .spec (a mission), .map.yaml (a map) or " +
+      ".scenario.yaml (a scenario). It starts from a template that reads without errors.", freeName(folderOf(app.path), "new-mission", ".spec"));
+    if (!path) return;
+    if (!kindOf(path)) { status("not made: the name must end in .spec, .map.yaml or .scenario.yaml", true); return; }
+    if (!mayLeave("Open the new file " + path)) return;
+    var mission = app.kind === "spec" ? app.path : null;
+    call("POST", "/api/files/new", { path: path, mission: mission }).then(function () {
+      return loadFiles().then(function () { return open(path); });
+    }).then(function () { if (app.path === path) status("made " + path + " from a template"); })
+      .catch(function (error) { status("not made: " + error.message, true); });
+  }
+
+  function saveAs() {
+    if (!app.path) return;
+    var path = askName("Save as: a new name in the folder (ending in " + suffixOf(app.kind) + ")",
+      freeName(folderOf(app.path), app.path.split("/").pop().slice(0, -suffixOf(app.kind).length) + "-copy", suffixOf(app.kind)));
+    if (!path) return;
+    if (kindOf(path) !== app.kind) { status("not saved: a " + app.kind + " keeps its ending " + suffixOf(app.kind), true); return; }
+    var text = editor.value();
+    call("PUT", "/api/file", { path: path, text: text, exclusive: true }).then(function () {
+      app.path = path; app.saved = text;
+      status("saved as " + path);
+      return loadFiles().then(function () { fillFiles(); fillScenarios(); });
+    }).catch(function (error) { status("not saved: " + error.message, true); });
+  }
+
+  function rename() {
+    if (!app.path) return;
+    var from = app.path, to = askName("Rename " + from + " to (ending in " + suffixOf(app.kind) + ")", from);
+    if (!to || to === from) return;
+    call("POST", "/api/files/rename", { path: from, to: to }).then(function () {
+      if (app.path === from) app.path = to;  // unsaved edits stay in the editor, for the new name
+      status("renamed " + from + " to " + to);
+      return loadFiles().then(function () { fillFiles(); fillScenarios(); });
+    }).catch(function (error) { status("not renamed: " + error.message, true); });
+  }
+
+  function remove() {
+    if (!app.path) return;
+    var path = app.path;
+    if (!window.confirm("Delete " + path + " from the folder? This cannot be undone" + (dirty() ? ", and its unsaved edits are lost too." : "."))) return;
+    call("POST", "/api/files/delete", { path: path }).then(function () {
+      app.path = null; app.kind = null; app.saved = ""; app.synth = null;
+      editor.setValue("");
+      editor.setDiagnostics([]); showProblems([]);
+      return loadFiles().then(function (data) {
+        fillFiles();
+        var next = data.files.spec[0];
+        return next ? open(next) : null;
+      });
+    }).then(function () { status("deleted " + path); })
+      .catch(function (error) { status("not deleted: " + error.message, true); });
+  }
+
+  $("file-new").addEventListener("click", newFile);
+  $("file-save-as").addEventListener("click", saveAs);
+  $("file-rename").addEventListener("click", rename);
+  $("file-delete").addEventListener("click", remove);
+  window.setInterval(function () {
+    if (document.visibilityState === "visible" && app.session !== "ended") loadFiles().catch(function () {});
+  }, 3000);
+  window.addEventListener("focus", function () { if (app.session !== "ended") loadFiles().catch(function () {}); });
+
+  // ---------------------------------------------------------------- stale results
+
+  // After an edit, the verdict, the strategy and the Play controller are of another text: marked so.
+  function markStale() {
+    var synth = app.synth;
+    var stale = !!synth && (synth.path !== app.path || synth.text !== editor.value());
+    ["verdict", "synth-result", "play"].forEach(function (id) { $(id).classList.toggle("stale", stale); });
+    Array.prototype.forEach.call(document.querySelectorAll(".stale-note"), function (note) { note.classList.toggle("hidden", !stale); });
+  }
+  HS.markStale = markStale;
 
   // ---------------------------------------------------------------- live checks
 
@@ -224,7 +415,7 @@ var HS = window.HS || (window.HS = {});
   var running = null;
   $("synthesize").addEventListener("click", synthesize);
   $("cancel").addEventListener("click", function () {
-    if (running) call("DELETE", "/api/jobs/" + running.id).catch(function () {});
+    if (running) call("DELETE", "/api/jobs/" + running.id).catch(function (error) { status("not cancelled: " + error.message, true); });
   });
 
   function synthesize() {
@@ -234,19 +425,22 @@ var HS = window.HS || (window.HS = {});
     clear($("synth-result"));
     editor.markLines("core", []);
     $("synthesize").disabled = true; $("cancel").disabled = false;
-    call("POST", "/api/synthesize", { path: app.path, text: editor.value() }).then(function (job) {
+    var asked = { path: app.path, text: editor.value() };
+    app.synth = null; markStale();
+    call("POST", "/api/synthesize", asked).then(function (job) {
       running = job;
       return poll(job, function (view) {
         $("progress-bar").style.width = (100 * view.progress).toFixed(0) + "%";
         $("stage").textContent = view.stage + " " + view.elapsed.toFixed(1) + " s";
       });
-    }).then(function (view) { showSynthesis(view); }).catch(function (error) {
+    }).then(function (view) { showSynthesis(view, asked); }).catch(function (error) {
       verdict.className = "verdict failed"; verdict.textContent = error.message;
     }).then(function () { running = null; $("synthesize").disabled = false; $("cancel").disabled = true; });
   }
   HS.synthesize = synthesize;
 
-  function showSynthesis(view) {
+  function showSynthesis(view, asked) {
+    if (asked.path !== app.path) return;  // another file was opened meanwhile
     var verdict = $("verdict"), box = clear($("synth-result"));
     if (view.status !== "done") {
       verdict.className = "verdict failed";
@@ -266,10 +460,11 @@ var HS = window.HS || (window.HS = {});
     }
     verdict.className = "verdict " + result.kind;
     verdict.textContent = result.kind + " (solved in " + result.seconds.toFixed(2) + " s; " + view.elapsed.toFixed(1) + " s in all)";
-    app.synth = { job: view.id, result: result };
+    app.synth = { job: view.id, result: result, path: asked.path, text: asked.text };
     if (result.kind === "realizable") showRealizable(result, box);
     else showUnrealizable(result, box);
     HS.setupPlay();
+    markStale();
   }
 
   function picture(svgText, box, label) {
@@ -428,6 +623,7 @@ var HS = window.HS || (window.HS = {});
     note.textContent = "running..." + (unsaved ? " (the run uses the saved mission: your unsaved changes are not in it)" : "");
     clear($("replay"));
     $("run").disabled = true;
+    $("export").disabled = true; app.exported = null;
     call("POST", "/api/simulate", body).then(function (job) {
       return poll(job, function (view) { note.textContent = view.stage + " " + view.elapsed.toFixed(1) + " s"; });
     }).then(function (view) {
@@ -444,9 +640,20 @@ var HS = window.HS || (window.HS = {});
         (unsaved ? " (from the saved mission, not your unsaved changes)" : "");
       result.replay.groups = groupsOf();
       HS.replay = new HS.Replay($("replay"), result.replay);
+      app.exported = result.html || null;
+      $("export").disabled = !app.exported;
     }).catch(function (error) { note.textContent = error.message; }).then(function () { $("run").disabled = false; });
   }
   HS.simulate = simulate;
+
+  // The run as one HTML file, the bytes `hindsight run --html` writes for it, downloaded by the browser.
+  $("export").addEventListener("click", function () {
+    if (!app.exported) return;
+    var link = HS.el("a", { href: URL.createObjectURL(new Blob([app.exported.text], { type: "text/html" })), download: app.exported.name }, document.body);
+    link.click();
+    document.body.removeChild(link);
+    status("exported " + app.exported.name + " (a replay that plays without a server)");
+  });
 
   // ---------------------------------------------------------------- start
 

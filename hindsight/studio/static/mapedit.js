@@ -8,15 +8,7 @@ var HS = window.HS || (window.HS = {});
 (function () {
   var $ = function (id) { return document.getElementById(id); };
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
-  function send(method, url, body) {
-    return fetch(url, { method: method, credentials: "same-origin", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body) }).then(function (response) {
-      return response.json().then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
-        return data;
-      });
-    });
-  }
+  function send(method, url, body) { return HS.call(method, url, body); }
 
   var editor = { active: false, map: null, path: null, view: null, selected: null, timer: null };
   HS.mapEditor = editor;

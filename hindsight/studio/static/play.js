@@ -7,15 +7,7 @@ var HS = window.HS || (window.HS = {});
 (function () {
   var $ = function (id) { return document.getElementById(id); };
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
-  function post(url, body) {
-    return fetch(url, { method: "POST", credentials: "same-origin", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body) }).then(function (response) {
-      return response.json().then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
-        return data;
-      });
-    });
-  }
+  function post(url, body) { return HS.call("POST", url, body); }
 
   var play = { state: null, view: null, step: 0 };
   HS.play = play;
@@ -113,15 +105,7 @@ var HS = window.HS || (window.HS = {});
 (function () {
   var $ = function (id) { return document.getElementById(id); };
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
-  function post(body) {
-    return fetch("/api/counterplay", { method: "POST", credentials: "same-origin", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body) }).then(function (response) {
-      return response.json().then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
-        return data;
-      });
-    });
-  }
+  function post(body) { return HS.call("POST", "/api/counterplay", body); }
 
   var mopsy = { job: null, view: null, box: null, step: 0 };
   HS.mopsy = mopsy;
