@@ -687,3 +687,25 @@ def test_the_export_is_the_file_hindsight_run_html_writes(
     monkeypatch.chdir(folder)  # run in the folder, as its user would: paths as the Studio names them
     assert main(["run", "short.scenario.yaml", "-o", str(out), "--no-picture", "--html"]) == 0
     assert exported["text"] == (out / "short.html").read_text(encoding="utf-8")
+
+
+def test_a_refused_play_names_the_sentence_the_sensors_break(client: TestClient, folder: Path) -> None:
+    text = (folder / "firefighting.spec").read_text(encoding="utf-8")
+    view = wait(
+        client, client.post("/api/synthesize", json={"path": "firefighting.spec", "text": text}).json()
+    )
+    assert view["status"] == "done" and view["result"]["kind"] == "realizable", view.get("error")
+    job = view["id"]
+    # at the start: "Environment starts with false" (line 12) forbids a sensor that is on
+    start = client.post("/api/play", json={"job": job, "sensors": {"fire": True}}).json()
+    assert not start["moved"]
+    assert {"line": 12, "text": "Environment starts with false"}.items() <= start["because"][0].items()
+    begun = client.post("/api/play", json={"job": job, "sensors": {}}).json()
+    assert begun["moved"], begun
+    both = {"fire": True, "hazardous_item": True}
+    refused = client.post("/api/play", json={"job": job, "state": begun["state"], "sensors": both}).json()
+    assert not refused["moved"]
+    assert [(r["line"], r["text"]) for r in refused["because"]] == [
+        (17, "Always not (fire and hazardous_item)"),
+        (20, "If you are sensing fire then sense not hazardous_item"),
+    ]

@@ -95,7 +95,7 @@ def why_not(counter: dict[str, Any], spec: gr1.Spec, state: int, region: str) ->
     forbidding = [c for c in rules if partial_evaluate(c.formula, now, after) is False]
     if not forbidding:
         forbidding = _smallest_breach(spec, rules, now, after)
-    return {"region": region, "allowed": not forbidding, "because": [_rule(spec, c) for c in forbidding]}
+    return {"region": region, "allowed": not forbidding, "because": [rule_words(spec, c) for c in forbidding]}
 
 
 def _smallest_breach(
@@ -114,7 +114,8 @@ def _smallest_breach(
     return best or []
 
 
-def _rule(spec: gr1.Spec, conjunct: gr1.Conjunct) -> dict[str, Any]:
+def rule_words(spec: gr1.Spec, conjunct: gr1.Conjunct) -> dict[str, Any]:
+    """Return a conjunct as the user wrote it: the sentence's line and text, or what made it."""
     why = conjunct.provenance
     sentence = (
         next((s for s in spec.sentences if s.index == why.sentence), None)

@@ -3,8 +3,9 @@
 In: a synthesized automaton (Hindsight's JSON, as a synthesis job returned it), a state number and the
 sensor values the user chose. Out: the state the robot moves to, chosen by the runtime's executor
 (`runtime.executor`, exactly as `hindsight run` chooses), described by region, goal and true outputs;
-or, when no successor agrees with the sensors, the executor's reason (an environment assumption the
-user just broke) and the sensor values that are allowed instead.
+or, when no successor agrees with the sensors, the executor's reason, the sentences the chosen sensors
+break (`broken_rules`: the environment assumptions, or at the start the initial conditions, that are
+false on them, as mopsy names a forbidden move) and the sensor values that are allowed instead.
 """
 
 from __future__ import annotations
@@ -14,6 +15,8 @@ from typing import Any
 
 from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.automaton_json import AutomatonFormatError, read_automaton_json
+from hindsight.backends.verifier.valuations import partial_evaluate
+from hindsight.compiler import gr1
 
 
 class PlayRefused(Exception):
@@ -97,3 +100,29 @@ def play_step(data: dict[str, Any], state: int, sensors: dict[str, bool]) -> dic
             **{k: v for k, v in describe(data, automaton, current).items() if k == "state"},
         }
     return {"moved": True, **describe(data, automaton, chosen), "allowed": _allowed(automaton, chosen)}
+
+
+def broken_rules(
+    spec: gr1.Spec, data: dict[str, Any], state: int | None, sensors: dict[str, bool], region: Any = None
+) -> list[dict[str, Any]]:
+    """Return the sentences a refused play breaks: from a state, the environment's safety assumptions
+    false on the move to these sensors; at the start (`state` None), the initial conditions false on
+    them and the start region. Each as `mopsy.rule_words` gives it (line, text, origin)."""
+    from hindsight.studio.mopsy import rule_words
+
+    automaton = _automaton(data)
+    readings: dict[str, bool] = _checked_sensors(automaton, sensors)
+    if state is None:
+        regions = data.get("regions") or {}
+        names = list(regions.get("names", ()))
+        if isinstance(region, str) and region in names:
+            code = regions["codes"][names.index(region)]
+            readings |= {bit: bool(value) for bit, value in zip(regions["bits"], code, strict=True)}
+        rules = (*spec.env_init, *spec.sys_init)
+        broken = [c for c in rules if partial_evaluate(c.formula, readings, {}) is False]
+    else:
+        if not 0 <= state < len(automaton.states):
+            raise PlayRefused("no such state")
+        now = automaton.valuation(automaton.states[state])
+        broken = [c for c in spec.env_safety if partial_evaluate(c.formula, now, readings) is False]
+    return [rule_words(spec, c) for c in broken]

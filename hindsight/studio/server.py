@@ -38,7 +38,7 @@ from hindsight.studio.analysis import check_map, check_mission, compile_text
 from hindsight.studio.files import FileExists, FileRefused, Folder, kind_of
 from hindsight.studio.jobs import Job, Jobs
 from hindsight.studio.mopsy import MopsyRefused, position, why_not
-from hindsight.studio.play import PlayRefused, play_start, play_step
+from hindsight.studio.play import PlayRefused, broken_rules, play_start, play_step
 
 COOKIE_PREFIX = "hindsight_studio_"  # + a digest of the instance's token: one cookie per instance
 MAX_BODY = 2_000_000  # bytes; a mission is a few kilobytes, the cap only stops abuse
@@ -343,19 +343,20 @@ async def play(request: Request) -> Any:
     if not isinstance(sensors, dict) or not all(isinstance(v, bool) for v in sensors.values()):
         raise Refused(400, "'sensors' must map sensor names to true or false")
     state = data.get("state")
-    if state is None:
-        return play_start(automaton, sensors, data.get("region"))
-    if not isinstance(state, int) or isinstance(state, bool):
+    if state is not None and (not isinstance(state, int) or isinstance(state, bool)):
         raise Refused(400, "'state' must be a state number")
-    return play_step(automaton, state, sensors)
+    if state is None:
+        answer = play_start(automaton, sensors, data.get("region"))
+    else:
+        answer = play_step(automaton, state, sensors)
+    if not answer["moved"]:  # name the sentences the user's sensors break, as mopsy does
+        spec = await _spec_of(_state(request), found)
+        answer["because"] = broken_rules(spec, automaton, state, sensors, data.get("region"))
+    return answer
 
 
-async def counterplay(request: Request) -> Any:
-    data = await body_json(request)
-    studio = _state(request)
-    found = studio.jobs.get(text_field(data, "job"))
-    if found is None or found.result is None or not found.result.get("counter"):
-        raise Refused(404, "no counter-strategy with that id: synthesize an unrealizable mission first")
+async def _spec_of(studio: StudioState, found: Job) -> Any:
+    """Return the compiled spec of a synthesis job's mission (a few kept, the oldest dropped)."""
     compiled = studio.compiled
     if found.id not in compiled:
         _, path, text = found.args
@@ -365,7 +366,16 @@ async def counterplay(request: Request) -> Any:
         while len(compiled) >= 4:
             compiled.pop(next(iter(compiled)))
         compiled[found.id] = compilation.spec
-    counter, spec = found.result["counter"], compiled[found.id]
+    return compiled[found.id]
+
+
+async def counterplay(request: Request) -> Any:
+    data = await body_json(request)
+    studio = _state(request)
+    found = studio.jobs.get(text_field(data, "job"))
+    if found is None or found.result is None or not found.result.get("counter"):
+        raise Refused(404, "no counter-strategy with that id: synthesize an unrealizable mission first")
+    counter, spec = found.result["counter"], await _spec_of(studio, found)
     state = data.get("state")
     if state is None:
         if not counter["initial"]:

@@ -70,7 +70,8 @@ HS.MapView = function (container, map, options) {
   });
   // region names keep a readable size on a large map (the SVG is scaled down to fit its box)
   this.ui = Math.max(1, (width + 2 * margin) * this.scale / 900);  // how much bigger marks and lines are drawn
-  this.root.style.setProperty("--label-size", Math.max(15, (width + 2 * margin) * this.scale / 50).toFixed(1) + "px");
+  this.labelSize = Math.max(15, (width + 2 * margin) * this.scale / 50);
+  this.root.style.setProperty("--label-size", this.labelSize.toFixed(1) + "px");
   this.root.style.setProperty("--ui", this.ui.toFixed(3));
   container.appendChild(this.root);
   var defs = HS.svg("defs", {}, this.root);
@@ -111,7 +112,7 @@ HS.MapView.prototype.groupColour = function (name) {
 };
 
 HS.MapView.prototype.draw = function () {
-  var self = this, map = this.map;
+  var self = this, map = this.map, labels = [];
   this.clear();
   this.regionNodes = {};
   (this.options.hidden || []).forEach(function (region) {
@@ -132,10 +133,12 @@ HS.MapView.prototype.draw = function () {
     var title = HS.svg("title", {}, node);
     title.textContent = region.name;
     self.regionNodes[region.name] = node;
-    var c = HS.centroid(region.points);
-    var label = HS.svg("text", { x: self.x(c[0]), y: self.y(c[1]), class: "label" }, self.layers.labels);
+    var label = HS.svg("text", { class: "label" }, self.layers.labels);
+    label.dataset.region = region.name;
     label.textContent = region.name;
+    labels.push([region, label]);
   });
+  this.placeLabels(labels);
   (map.doors || []).forEach(function (door) {
     var a = door.points[0], b = door.points[1];
     // a door: the middle of the shared edge, at most 1 m wide
@@ -153,6 +156,85 @@ HS.MapView.prototype.draw = function () {
     var title = HS.svg("title", {}, node);
     title.textContent = obstacle.name;
   });
+};
+
+// Whether a point lies inside a polygon (even-odd), and its distance to the polygon's edges.
+HS.inside = function (point, polygon) {
+  var x = point[0], y = point[1], inside = false;
+  for (var i = 0, j = polygon.length - 1; i < polygon.length; j = i++) {
+    var a = polygon[i], b = polygon[j];
+    if ((a[1] > y) !== (b[1] > y) && x < (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) + a[0]) inside = !inside;
+  }
+  return inside;
+};
+HS.edgeDistance = function (point, polygon) {
+  var best = Infinity;
+  for (var i = 0, j = polygon.length - 1; i < polygon.length; j = i++) {
+    var a = polygon[j], b = polygon[i], dx = b[0] - a[0], dy = b[1] - a[1], n = dx * dx + dy * dy;
+    var f = n ? Math.max(0, Math.min(1, ((point[0] - a[0]) * dx + (point[1] - a[1]) * dy) / n)) : 0;
+    best = Math.min(best, Math.hypot(point[0] - a[0] - f * dx, point[1] - a[1] - f * dy));
+  }
+  return best;
+};
+
+// Where a region's name goes: its centroid when that is well inside, else the inside point farthest
+// from its edges on a grid (a thin or bent room of an imported LTLMoP map has its centroid outside).
+HS.labelPoint = function (points) {
+  var c = HS.centroid(points);
+  var xs = points.map(function (p) { return p[0]; }), ys = points.map(function (p) { return p[1]; });
+  var x0 = Math.min.apply(null, xs), x1 = Math.max.apply(null, xs), y0 = Math.min.apply(null, ys), y1 = Math.max.apply(null, ys);
+  var wide = Math.min(x1 - x0, y1 - y0);
+  if (HS.inside(c, points) && HS.edgeDistance(c, points) >= 0.25 * wide) return c;
+  var best = c, clearance = HS.inside(c, points) ? HS.edgeDistance(c, points) : -1;
+  for (var i = 0; i <= 16; i++) {
+    for (var j = 0; j <= 16; j++) {
+      var p = [x0 + (x1 - x0) * (i + 0.5) / 17, y0 + (y1 - y0) * (j + 0.5) / 17];
+      if (!HS.inside(p, points)) continue;
+      var d = HS.edgeDistance(p, points);
+      if (d > clearance) { best = p; clearance = d; }
+    }
+  }
+  return best;
+};
+
+// Region names placed so that they stay readable and never overlap: each at its label point, made
+// smaller (down to 60 %) to fit its room, moved up or down when another name is there, and left to the
+// region's tooltip when there is no room at all. Sizes are estimated from the text (no layout needed,
+// so a map drawn in a hidden tab is placed the same).
+HS.MapView.prototype.placeLabels = function (labels) {
+  var self = this, base = this.labelSize, placed = [];
+  function box(x, y, size, text) {
+    var w = 0.6 * size * text.length, h = 1.2 * size;
+    return [x - w / 2, y - h / 2, x + w / 2, y + h / 2];
+  }
+  function free(b) {
+    return placed.every(function (o) { return b[2] <= o[0] || b[0] >= o[2] || b[3] <= o[1] || b[1] >= o[3]; });
+  }
+  function area(points) {
+    var sum = 0;
+    for (var i = 0; i < points.length; i++) { var p = points[i], q = points[(i + 1) % points.length]; sum += p[0] * q[1] - q[0] * p[1]; }
+    return Math.abs(sum) / 2;
+  }
+  labels.slice().sort(function (a, b) { return area(b[0].points) - area(a[0].points) || (a[0].name < b[0].name ? -1 : 1); })
+    .forEach(function (pair) {
+      var region = pair[0], label = pair[1], name = region.name, at = HS.labelPoint(region.points);
+      var xs = region.points.map(function (p) { return self.x(p[0]); }), roomWide = Math.max.apply(null, xs) - Math.min.apply(null, xs);
+      var size = Math.max(0.6 * base, Math.min(base, 1.1 * roomWide / (0.6 * name.length)));
+      var x = self.x(at[0]), y = self.y(at[1]), chosen = null;
+      [size, 0.6 * base].some(function (s) {
+        var h = 1.2 * s;
+        return [0, -1, 1, -2, 2].some(function (k) {
+          var b = box(x, y + k * h, s, name);
+          if (free(b)) { chosen = [s, y + k * h, b]; return true; }
+          return false;
+        });
+      });
+      if (!chosen) { label.classList.add("label-crowded"); return; }  // the region's tooltip still names it
+      label.setAttribute("x", x.toFixed(1));
+      label.setAttribute("y", chosen[1].toFixed(1));
+      if (chosen[0] < base) label.style.fontSize = chosen[0].toFixed(1) + "px";
+      placed.push(chosen[2]);
+    });
 };
 
 HS.MapView.prototype.highlight = function (names, className) {

@@ -66,6 +66,14 @@ var HS = window.HS || (window.HS = {});
     if (!answer.moved) {
       node.className = "answer refused";
       HS.el("div", {}, node, "No move: " + answer.reason);
+      if (answer.because && answer.because.length) {  // the sentences these sensors break, in the user's words
+        HS.el("div", { class: "play-because-head" }, node, "These sensors break:");
+        var list = HS.el("ul", { class: "play-because" }, node);
+        answer.because.forEach(function (rule) {
+          HS.el("li", {}, list, (rule.line ? "line " + rule.line + ": " : "") + rule.text);
+          if (rule.line) HS.editor.markLines("mention", [rule.line]);
+        });
+      }
       if (answer.allowed) HS.el("div", {}, node, "allowed next: " + answer.allowed.map(function (a) { return a.length ? a.join("+") : "(none true)"; }).join(" | "));
       return;
     }

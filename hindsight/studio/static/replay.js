@@ -59,6 +59,7 @@ HS.Replay = function (container, data) {
   this.speed = 4;
   var self = this;
   var events = data.trace.events;
+  this.track = HS.track(data.trace.poses, events);
   this.reveals = {};
   this.opened = {};
   events.forEach(function (e) {
@@ -94,6 +95,15 @@ HS.Replay = function (container, data) {
     if (s === self.speed) option.selected = true;
   });
   speed.addEventListener("change", function () { self.speed = Number(speed.value); });
+  // step a tick either way, or jump to the event before or after (the events the list shows)
+  this.dt = data.trace.dt || 0.1;
+  [["prev-event", "\u23ee", "previous event", function () { self.jump(-1); }],
+    ["step-back", "\u25c0", "back one step", function () { self.step(-1); }],
+    ["step", "\u25b6", "forward one step", function () { self.step(1); }],
+    ["next-event", "\u23ed", "next event", function () { self.jump(1); }]].forEach(function (button) {
+    var node = HS.el("button", { type: "button", class: "replay-" + button[0], title: button[2], "aria-label": button[2] }, controls, button[1]);
+    node.addEventListener("click", function () { if (self.playing) self.toggle(); button[3](); });
+  });
   this.playButton.addEventListener("click", function () { self.toggle(); });
   this.slider.addEventListener("input", function () { self.seek(Number(self.slider.value)); });
 
@@ -142,13 +152,13 @@ HS.Replay.prototype.drawDoors = function () {
 
 // Each memory proposition: a line of its own colour and dashes beside the path while it is true.
 HS.Replay.prototype.drawMemorySpans = function () {
-  var self = this, view = this.view, poses = this.data.trace.poses;
+  var self = this, view = this.view;
   (this.data.timeline || []).forEach(function (row) {
     if (row.group !== "memories") return;
     var k = self.memoryStyle[row.name], style = HS.MEMORY_STYLES[k % HS.MEMORY_STYLES.length];
     row.intervals.forEach(function (span) {
       var points = [self.poseAt(span[0])];
-      poses.forEach(function (p) { if (p[0] > span[0] && p[0] < span[1]) points.push([p[1], p[2]]); });
+      self.track.forEach(function (p) { if (p[0] > span[0] && p[0] < span[1]) points.push([p[1], p[2]]); });
       points.push(self.poseAt(span[1]));
       var screen = HS.beside(points.map(function (p) { return [view.x(p[0]), view.y(p[1])]; }), 6 * view.ui * (k + 1));
       if (screen.length < 2) return;
@@ -184,7 +194,7 @@ HS.beside = function (points, offset) {
 };
 
 HS.Replay.prototype.drawPath = function () {
-  var poses = this.data.trace.poses, view = this.view, duration = this.duration || 1;
+  var poses = this.track, view = this.view, duration = this.duration || 1;
   for (var i = 1; i < poses.length; i++) {
     var a = poses[i - 1], b = poses[i];
     var line = HS.svg("line", { x1: view.x(a[1]), y1: view.y(a[2]), x2: view.x(b[1]), y2: view.y(b[2]), class: "path" },
@@ -231,8 +241,31 @@ HS.Replay.prototype.drawLegend = function (box) {
   }
 };
 
+// The robot's track: the sampled poses with every event's own position put in at its time, so the dot
+// stands where the event (an arrival, a discovery) happened, the place the Now panel names.
+HS.track = function (poses, events) {
+  var byTime = {};
+  poses.forEach(function (p) { byTime[p[0].toFixed(6)] = p; });
+  events.forEach(function (e) {
+    if (typeof e.x === "number" && typeof e.y === "number") byTime[e.t.toFixed(6)] = [e.t, e.x, e.y];
+  });
+  return Object.keys(byTime).map(function (key) { return byTime[key]; }).sort(function (a, b) { return a[0] - b[0]; });
+};
+
+HS.Replay.prototype.step = function (direction) {
+  var ticks = Math.round(this.t / this.dt) + direction;
+  this.seek(Math.round(ticks * this.dt * 1000) / 1000);
+};
+
+HS.Replay.prototype.jump = function (direction) {
+  var self = this, times = this.items.map(function (pair) { return pair[0].t; });
+  var later = times.filter(function (t) { return t > self.t + 1e-9; }), earlier = times.filter(function (t) { return t < self.t - 1e-9; });
+  if (direction > 0) this.seek(later.length ? later[0] : this.duration);
+  else this.seek(earlier.length ? earlier[earlier.length - 1] : 0);
+};
+
 HS.Replay.prototype.poseAt = function (t) {
-  var poses = this.data.trace.poses;
+  var poses = this.track;
   if (!poses.length) return [0, 0];
   var lo = 0, hi = poses.length - 1;
   if (t <= poses[0][0]) return [poses[0][1], poses[0][2]];
