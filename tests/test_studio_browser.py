@@ -63,6 +63,10 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
     (root / "patrol.spec").write_text(PATROL, encoding="utf-8")
     shutil.copy(root / "maps" / "example1.map.yaml", root / "maps" / "edit.map.yaml")
     (root / "edit.spec").write_text(PATROL.replace("example1", "edit"), encoding="utf-8")
+    shutil.copy(root / "maps" / "example1.map.yaml", root / "maps" / "draw.map.yaml")
+    (root / "draw.spec").write_text(PATROL.replace("example1", "draw"), encoding="utf-8")
+    ltlmop = ROOT / "golden" / "ltlmop" / "two_customer_waiter" / "two_customer_waiter.map.yaml"
+    shutil.copy(ltlmop, root / "maps" / "waiter.map.yaml")
     return root
 
 
@@ -586,18 +590,19 @@ def test_a_new_mission_is_created_edited_saved_renamed_and_deleted(page: Page, f
         shot("deleted")
 
 
-def test_leaving_with_unsaved_edits_asks_first(page: Page) -> None:
+def test_leaving_with_unsaved_edits_asks_first(page: Page, folder: Path) -> None:
+    (folder / "unsaved.spec").write_text(PATROL, encoding="utf-8")
     dialogs = Dialogs(page)
     with screenshots(page, "unsaved") as shot:
-        open_studio(page, "patrol.spec")
+        open_studio(page, "unsaved.spec")
         place_caret(page, len(PATROL))
         page.keyboard.type("Visit r2\n")
         expect(page.locator("#dirty")).to_be_visible()
         # switching files asks; declined, the editor, the dropdown and the edits stay
         dialogs.answers = [False]
         page.locator("#file").select_option("edit.spec")
-        expect(page.locator("#file")).to_have_value("patrol.spec")
-        assert dialogs.asked[-1][0] == "confirm" and "patrol.spec has unsaved edits" in dialogs.asked[-1][1]
+        expect(page.locator("#file")).to_have_value("unsaved.spec")
+        assert dialogs.asked[-1][0] == "confirm" and "unsaved.spec has unsaved edits" in dialogs.asked[-1][1]
         expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")
         shot("kept")
         # closing the tab asks too (the browser's own beforeunload question)
@@ -613,29 +618,30 @@ def test_leaving_with_unsaved_edits_asks_first(page: Page) -> None:
 
 def test_a_failed_open_leaves_the_open_file_as_it_was(page: Page, folder: Path) -> None:
     (folder / "broken.spec").write_bytes(b"map: x\n---\nVisit \xff\n")  # not UTF-8: the server refuses it
-    open_studio(page, "patrol.spec")
+    (folder / "opened.spec").write_text(PATROL, encoding="utf-8")
+    open_studio(page, "opened.spec")
     page.locator("#file").select_option("broken.spec")
     expect(page.locator("#status.error")).to_contain_text("could not open broken.spec")
     expect(page.locator("#status")).to_contain_text("not UTF-8 text")
-    expect(page.locator("#status")).to_contain_text("still editing patrol.spec")
-    expect(page.locator("#file")).to_have_value("patrol.spec")
+    expect(page.locator("#status")).to_contain_text("still editing opened.spec")
+    expect(page.locator("#file")).to_have_value("opened.spec")
     place_caret(page, len(PATROL))
     page.keyboard.type("# kept\n")
     page.locator("#save").click()
-    expect(page.locator("#status")).to_contain_text("saved patrol.spec")
+    expect(page.locator("#status")).to_contain_text("saved opened.spec")
     assert (folder / "broken.spec").read_bytes() == b"map: x\n---\nVisit \xff\n"
-    assert (folder / "patrol.spec").read_text(encoding="utf-8").endswith("# kept\n")
-    (folder / "patrol.spec").write_text(PATROL, encoding="utf-8")
+    assert (folder / "opened.spec").read_text(encoding="utf-8") == PATROL + "# kept\n"
 
 
 def test_a_restarted_studio_tells_an_old_tab_in_words(browser: Browser, folder: Path) -> None:
+    (folder / "restart.spec").write_text(PATROL, encoding="utf-8")
     first = Studio(folder)
     context = browser.new_context(viewport={"width": 1360, "height": 860})
     page = context.new_page()
     try:
         with screenshots(page, "restarted") as shot:
-            page.goto(f"{first.base}/?token={first.token}#open=patrol.spec")
-            expect(page.locator("#status")).to_contain_text("opened patrol.spec", timeout=30_000)
+            page.goto(f"{first.base}/?token={first.token}#open=restart.spec")
+            expect(page.locator("#status")).to_contain_text("opened restart.spec", timeout=30_000)
             expect(page.locator("#session")).to_be_hidden()
             place_caret(page, len(PATROL))
             page.keyboard.type("Visit r2\n")
@@ -654,12 +660,92 @@ def test_a_restarted_studio_tells_an_old_tab_in_words(browser: Browser, folder: 
                 expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")  # still there
                 shot("told")
                 # reconnecting with the new URL works; the file was never written by the old tab
-                page.goto(f"{again.base}/?token={again.token}#open=patrol.spec")
-                expect(page.locator("#status")).to_contain_text("opened patrol.spec", timeout=30_000)
+                page.goto(f"{again.base}/?token={again.token}#open=restart.spec")
+                expect(page.locator("#status")).to_contain_text("opened restart.spec", timeout=30_000)
                 expect(page.locator("#session")).to_be_hidden()
-                assert (folder / "patrol.spec").read_text(encoding="utf-8") == PATROL
+                assert (folder / "restart.spec").read_text(encoding="utf-8") == PATROL
             finally:
                 again.stop()
     finally:
         context.close()
         first.stop()
+
+
+def to_screen(page: Page, x: float, y: float) -> tuple[float, float]:
+    """The page coordinates of a map point (metres) in the map editor's view."""
+    point = page.evaluate(
+        """([x, y]) => { const view = HS.mapEditor.view, svg = view.root, p = svg.createSVGPoint();
+        p.x = view.x(x); p.y = view.y(y); const q = p.matrixTransform(svg.getScreenCTM());
+        return [q.x, q.y]; }""",
+        [x, y],
+    )
+    return float(point[0]), float(point[1])
+
+
+PNG_1x1 = bytes.fromhex(
+    "89504e470d0a1a0a0000000d4948445200000001000000010806000000"
+    "1f15c4890000000d49444154789c6360f8cfc0000003010100c9fe92ef0000000049454e44ae426082"
+)
+
+
+def test_the_region_editor_draws_deletes_and_shows_a_floor_plan(page: Page, folder: Path) -> None:
+    with screenshots(page, "regions") as shot:
+        open_studio(page, "draw.spec")
+        page.locator(".tab[data-tab=map]").click()
+        page.locator("#map-edit").click()
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        # delete r3, then draw a room in its place corner by corner
+        page.locator("#map .region[data-region=r3]").click(position={"x": 10, "y": 10})
+        page.locator("#map-delete").click()
+        expect(page.locator("#map-note")).to_contain_text("deleted r3")
+        expect(page.locator("#map .region[data-region=r3]")).to_have_count(0)
+        page.locator("#map-draw").click()
+        for x, y in [(0, 5), (4, 5), (4, 8)]:
+            page.mouse.click(*to_screen(page, x, y))
+        page.mouse.dblclick(*to_screen(page, 0, 8))
+        expect(page.locator("#map-note")).to_contain_text("added room1 (4 corners)")
+        expect(page.locator("#map .region[data-region=room1]")).to_have_count(1)
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        shot("drawn")
+        # a room drawn over another one: the map reader says so
+        page.locator("#map-draw").click()
+        for x, y in [(1, 1), (5, 1), (5, 2)]:
+            page.mouse.click(*to_screen(page, x, y))
+        page.keyboard.press("Enter")
+        expect(page.locator("#map-problems")).to_contain_text("overlapping-regions")
+        expect(page.locator("#map .region.picked[data-region=room2]")).to_have_count(1)  # the new room
+        page.locator("#map-delete").click()
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        # a floor plan under the map, at its scale
+        image = folder.parent / "plan.png"
+        image.write_bytes(PNG_1x1)
+        page.locator("#map-image-scale").fill("0.25")  # one pixel is 4 m
+        page.locator("#map-image").set_input_files(str(image))
+        expect(page.locator("#map-note")).to_contain_text("background: 4.00 m by 4.00 m")
+        expect(page.locator("#map image.map-image")).to_have_count(1)
+        shot("plan")
+        page.locator("#map-save").click()
+        expect(page.locator("#map-note")).to_contain_text("saved maps/draw.map.yaml")
+        saved = (folder / "maps" / "draw.map.yaml").read_text(encoding="utf-8")
+        assert "name: room1" in saved and "name: r3" not in saved and "room2" not in saved
+
+
+def test_region_names_on_an_imported_ltlmop_map_do_not_overlap(page: Page) -> None:
+    with screenshots(page, "labels") as shot:
+        open_studio(page, "maps/waiter.map.yaml")
+        page.locator(".tab[data-tab=map]").click()
+        labels = page.locator("#map text.label:not(.label-crowded)")
+        expect(labels.first).to_be_visible()
+        boxes = [b for b in (labels.nth(k).bounding_box() for k in range(labels.count())) if b is not None]
+        assert len(boxes) >= 10, "most rooms keep their names"
+        for i, a in enumerate(boxes):
+            assert a["height"] >= 8, "a name stays readable"
+            for b in boxes[i + 1 :]:
+                apart = (
+                    a["x"] + a["width"] <= b["x"] + 0.5
+                    or b["x"] + b["width"] <= a["x"] + 0.5
+                    or a["y"] + a["height"] <= b["y"] + 0.5
+                    or b["y"] + b["height"] <= a["y"] + 0.5
+                )
+                assert apart, (a, b)
+        shot("labels")

@@ -57,6 +57,7 @@ HS.MapView = function (container, map, options) {
   map.regions.concat(map.obstacles || [], options.hidden || []).forEach(function (r) {
     all = all.concat(r.points);
   });
+  if (options.extent) all = all.concat(options.extent);  // corners the view must show (the map editor's room)
   var xs = all.map(function (p) { return p[0]; }), ys = all.map(function (p) { return p[1]; });
   this.minX = Math.min.apply(null, xs); this.maxX = Math.max.apply(null, xs);
   this.minY = Math.min.apply(null, ys); this.maxY = Math.max.apply(null, ys);

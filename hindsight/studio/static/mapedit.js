@@ -1,6 +1,8 @@
 // Hindsight Studio: a plain map editor. Drag a region's vertices, add a region (a square you then
-// shape), rename one, and save the map as YAML; every edit is checked by the map reader's diagnostics
-// (POST /api/check on the map file). Needs map.js and app.js.
+// shape) or draw one corner by corner, rename or delete one, show a floor plan under the map at a
+// scale (pixels per metre, its top-left corner at the map's top-left), and save the map as YAML;
+// every edit is checked by the map reader's diagnostics (POST /api/check on the map file).
+// Needs map.js and app.js.
 "use strict";
 
 var HS = window.HS || (window.HS = {});
@@ -10,7 +12,8 @@ var HS = window.HS || (window.HS = {});
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
   function send(method, url, body) { return HS.call(method, url, body); }
 
-  var editor = { active: false, map: null, path: null, view: null, selected: null, timer: null };
+  var editor = { active: false, map: null, path: null, view: null, selected: null, timer: null, drawing: null,
+    image: null, imageSize: null };
   HS.mapEditor = editor;
 
   function round(v) { return Math.round(v * 20) / 20; } // 5 cm grid
@@ -40,6 +43,13 @@ var HS = window.HS || (window.HS = {});
     editor.path = map.path;
     editor.map = JSON.parse(JSON.stringify(map));
     editor.selected = null;
+    // the editor's view keeps the map's extent and a metre or two around it, so a deleted room leaves
+    // its space to draw in and a new room fits beside the map
+    var xs = [], ys = [];
+    map.regions.forEach(function (r) { r.points.forEach(function (p) { xs.push(p[0]); ys.push(p[1]); }); });
+    if (!xs.length) { xs = [0, 4]; ys = [0, 4]; }
+    var pad = Math.max(1, 0.1 * Math.max(Math.max.apply(null, xs) - Math.min.apply(null, xs), Math.max.apply(null, ys) - Math.min.apply(null, ys)));
+    editor.extent = [[Math.min.apply(null, xs) - pad, Math.min.apply(null, ys) - pad], [Math.max.apply(null, xs) + pad, Math.max.apply(null, ys) + pad]];
     $("map-edit").classList.add("hidden");
     $("map-edit-tools").classList.remove("hidden");
     $("map-note").textContent = "editing " + map.path + ": drag the white vertices; click a region to select it";
@@ -49,6 +59,7 @@ var HS = window.HS || (window.HS = {});
 
   function stop() {
     editor.active = false;
+    endDrawing(false);
     $("map-edit").classList.remove("hidden");
     $("map-edit-tools").classList.add("hidden");
     $("map-note").textContent = "Click a region to find the sentences that mention it.";
@@ -58,15 +69,112 @@ var HS = window.HS || (window.HS = {});
 
   function redraw() {
     var host = clear($("map"));
-    var view = new HS.MapView(host, editor.map, {});
+    var view = new HS.MapView(host, editor.map, { extent: editor.extent });
     editor.view = view;
-    view.onRegionClick(function (name) { editor.selected = name; view.highlight([name]); drawVertices(); });
+    view.onRegionClick(function (name) {
+      if (editor.drawing) return;
+      editor.selected = name; view.highlight([name]); drawVertices();
+    });
     if (editor.selected) view.highlight([editor.selected]);
+    drawBackground();
+    view.root.addEventListener("click", function (event) { if (editor.drawing) corner(event); });
+    view.root.addEventListener("dblclick", function (event) { if (editor.drawing) { event.preventDefault(); endDrawing(true); } });
     drawVertices();
+    drawCorners();
+  }
+
+  function worldAt(event) {
+    var svg = editor.view.root, point = svg.createSVGPoint();
+    point.x = event.clientX; point.y = event.clientY;
+    var local = point.matrixTransform(svg.getScreenCTM().inverse());
+    var world = editor.view.world(local.x, local.y);
+    return [round(world[0]), round(world[1])];
+  }
+
+  // ---------------------------------------------------------------- drawing a region corner by corner
+
+  function draw() {
+    editor.drawing = [];
+    editor.selected = null;
+    $("map-draw").classList.add("hidden");
+    $("map-draw-done").classList.remove("hidden");
+    $("map-note").textContent = "drawing a region: click each corner on the map; double-click, Finish or Enter closes it, Escape cancels";
+    redraw();
+  }
+
+  function corner(event) {
+    var p = worldAt(event), last = editor.drawing[editor.drawing.length - 1];
+    if (last && last[0] === p[0] && last[1] === p[1]) return;  // the two clicks of a double-click
+    editor.drawing.push(p);
+    drawCorners();
+  }
+
+  function drawCorners() {
+    if (!editor.drawing || !editor.view) return;
+    var view = editor.view, layer = view.layers.edit;
+    Array.prototype.forEach.call(layer.querySelectorAll(".drawing"), function (node) { layer.removeChild(node); });
+    if (editor.drawing.length > 1) {
+      HS.svg("polyline", { points: view.pointsAttr(editor.drawing), class: "drawing drawing-line" }, layer);
+    }
+    editor.drawing.forEach(function (p) { HS.svg("circle", { cx: view.x(p[0]), cy: view.y(p[1]), r: 5, class: "drawing drawing-corner" }, layer); });
+  }
+
+  function endDrawing(keep) {
+    var points = editor.drawing;
+    editor.drawing = null;
+    $("map-draw").classList.remove("hidden");
+    $("map-draw-done").classList.add("hidden");
+    if (!keep || !points) { if (editor.active) redraw(); return; }
+    if (points.length < 3) { $("map-note").textContent = "a region needs three corners at least: nothing added"; redraw(); return; }
+    var name = freeName("room");
+    editor.map.regions.push({ name: name, points: points });
+    editor.selected = name;
+    $("map-note").textContent = "added " + name + " (" + points.length + " corners): Rename names it";
+    redraw();
+    validate();
+  }
+
+  function removeRegion() {
+    if (!editor.selected) { $("map-note").textContent = "select a region first (click it)"; return; }
+    var name = editor.selected;
+    editor.map.regions = editor.map.regions.filter(function (r) { return r.name !== name; });
+    editor.selected = null;
+    $("map-note").textContent = "deleted " + name + " (Save map writes it; a mission that names it will say so)";
+    redraw();
+    validate();
+  }
+
+  // ---------------------------------------------------------------- a floor plan under the map
+
+  function pickImage() {
+    var file = $("map-image").files[0];
+    if (!file) return;
+    if (editor.image) URL.revokeObjectURL(editor.image);
+    editor.image = URL.createObjectURL(file);
+    var probe = new Image();
+    probe.onload = function () { editor.imageSize = [probe.naturalWidth, probe.naturalHeight]; drawBackground(); };
+    probe.onerror = function () { $("map-note").textContent = file.name + " is not an image the browser can show"; };
+    probe.src = editor.image;
+  }
+
+  function drawBackground() {
+    var view = editor.view;
+    if (!view || !editor.image || !editor.imageSize) return;
+    var old = view.root.querySelector(".map-image");
+    if (old) old.parentNode.removeChild(old);
+    var perMetre = Number($("map-image-scale").value);
+    if (!(perMetre > 0)) { $("map-note").textContent = "pixels per metre must be a number above 0"; return; }
+    var width = editor.imageSize[0] / perMetre, height = editor.imageSize[1] / perMetre;  // metres
+    var image = HS.svg("image", { x: view.x(view.minX), y: view.y(view.maxY), width: width * view.scale, height: height * view.scale,
+      preserveAspectRatio: "none", class: "map-image" });
+    image.setAttribute("href", editor.image);
+    view.root.insertBefore(image, view.layers.hidden);
+    $("map-note").textContent = "background: " + width.toFixed(2) + " m by " + height.toFixed(2) + " m at " + perMetre + " pixels per metre";
   }
 
   function drawVertices() {
     var view = editor.view, layer = clear(view.layers.edit);
+    if (editor.drawing) return;  // while drawing, a click is a corner, never a vertex to drag
     editor.map.regions.forEach(function (region) {
       if (editor.selected && region.name !== editor.selected) return;
       region.points.forEach(function (p, k) {
@@ -151,5 +259,15 @@ var HS = window.HS || (window.HS = {});
   $("map-done").addEventListener("click", stop);
   $("map-add").addEventListener("click", add);
   $("map-rename").addEventListener("click", rename);
+  $("map-draw").addEventListener("click", draw);
+  $("map-draw-done").addEventListener("click", function () { endDrawing(true); });
+  $("map-delete").addEventListener("click", removeRegion);
+  $("map-image").addEventListener("change", pickImage);
+  $("map-image-scale").addEventListener("change", drawBackground);
+  document.addEventListener("keydown", function (event) {
+    if (!editor.drawing) return;
+    if (event.key === "Enter") { event.preventDefault(); endDrawing(true); }
+    if (event.key === "Escape") { event.preventDefault(); endDrawing(false); }
+  });
   $("map-save").addEventListener("click", save);
 })();
