@@ -288,6 +288,39 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
         expect(page.locator(".now-state")).to_contain_text("automaton state")
         expect(page.locator(".timeline .tl-bar.tl-sensors").first).to_be_attached()
         shot("scrubbed")
+        # step and next event: one tick on, then to the next event the list shows
+        page.locator(".replay-step").click()
+        assert float(page.locator(".time-slider").input_value()) == pytest.approx(5.1)
+        page.locator(".replay-next-event").click()
+        after = float(page.locator(".time-slider").input_value())
+        assert after > 5.1 and page.locator(".event.current").count() >= 1
+        page.locator(".replay-step-back").click()
+        assert float(page.locator(".time-slider").input_value()) == pytest.approx(after - 0.1, abs=0.051)
+        # at every state change, the Now panel names the region the dot is in: where it arrived, or
+        # where it is while it heads for the state's region (a sensor moved the automaton on)
+        disagree = page.evaluate(
+            """() => { const r = HS.replay, out = [], regions = {};
+            r.data.map.regions.concat(r.data.hidden || []).forEach((g) => { regions[g.name] = g.points; });
+            r.data.trace.events.filter((e) => e.kind === "state").forEach((e) => {
+              r.seek(e.t);
+              const at = r.view.world(Number(r.robot.getAttribute("cx")), Number(r.robot.getAttribute("cy")));
+              const bound = e.detail.region, now = r.now.querySelector(".now-state").textContent;
+              const arrived = HS.inside(at, regions[bound]) || HS.edgeDistance(at, regions[bound]) < 0.05;
+              const here = Object.keys(regions).filter((name) => HS.inside(at, regions[name]))[0];
+              const named = arrived ? now.indexOf("region " + bound) >= 0
+                : now.indexOf("heading for " + bound + " from " + here) >= 0;
+              if (!named) out.push([e.t, bound, here, at, now]);
+            });
+            return out; }"""
+        )
+        assert disagree == []
+        # the run as one HTML file, the one `hindsight run --html` writes
+        with page.expect_download() as download:
+            page.locator("#export").click()
+        assert download.value.suggested_filename == "search_and_rescue.html"
+        exported = Path(download.value.path()).read_text(encoding="utf-8")
+        assert exported.startswith("<!doctype html>") and 'id="replay-data"' in exported
+        assert exported == page.evaluate("HS.app.exported.text")
 
 
 def run_scenario(page: Page, mission: str, scenario: str) -> None:
@@ -423,6 +456,20 @@ def test_play_mode_the_robot_answers_a_sensor(page: Page) -> None:
         expect(page.locator(".play-log tbody tr")).to_have_count(2)
         expect(page.locator("#play .region.robot-here")).to_have_count(1)
         shot("answered")
+        # an edit makes the verdict, the strategy and the controller out of date
+        expect(page.locator("#panel-play .stale-note")).to_be_hidden()
+        place_caret(page, 0)
+        page.keyboard.type("# changed\n")
+        expect(page.locator("#panel-play .stale-note")).to_be_visible()
+        expect(page.locator("#play.stale")).to_have_count(1)
+        page.locator(".tab[data-tab=synth]").click()
+        expect(page.locator("#panel-synth .stale-note")).to_contain_text("Out of date")
+        expect(page.locator("#verdict.stale")).to_have_count(1)
+        # the text as it was synthesized again: the result is current again
+        page.locator("textarea.source").evaluate(
+            "(area) => { area.value = HS.app.synth.text; area.dispatchEvent(new Event('input')); }"
+        )
+        expect(page.locator("#verdict.stale")).to_have_count(0)
 
 
 def test_an_unrealizable_mission_has_its_core_highlighted(page: Page) -> None:

@@ -322,9 +322,10 @@ HS.Replay.prototype.seek = function (t) {
   this.items.forEach(function (pair) { pair[1].classList.toggle("current", !!last && pair[0].t === last.t); });
   var now = this.now;
   while (now.firstChild) now.removeChild(now.firstChild);
-  if (state) {
-    HS.el("div", { class: "now-state" }, now, "automaton state " + state.detail.state + ", region " +
-      state.detail.region + ", goal " + state.detail.goal);
+  if (state) {  // the state's region is where the robot is bound; until it arrives, it is elsewhere
+    var bound = state.detail.region, here = this.near(pose, bound) ? bound : this.regionAt(pose);
+    HS.el("div", { class: "now-state" }, now, "automaton state " + state.detail.state + ", " +
+      (here === null || here === bound ? "region " + bound : "heading for " + bound + " from " + here) + ", goal " + state.detail.goal);
     var goal = this.goalsAt(state.t)[state.detail.goal];
     if (goal) HS.el("div", { class: "now-goal" }, now, "pursuing: " + goal);
     HS.el("div", { class: "now-outputs" }, now, "true: " + (state.detail.outputs.length ? state.detail.outputs.join(", ") : "-"));
@@ -345,6 +346,26 @@ HS.Replay.prototype.seek = function (t) {
     var x = this.timeX(this.t);
     this.cursor.setAttribute("x1", x); this.cursor.setAttribute("x2", x);
   }
+};
+
+// Whether a point is in a region or on its edge (an arrival is at the edge, within 5 cm).
+HS.Replay.prototype.near = function (point, name) {
+  var regions = this.data.map.regions.concat(this.data.hidden || []);
+  for (var i = 0; i < regions.length; i++) {
+    if (regions[i].name === name) return HS.inside(point, regions[i].points) || HS.edgeDistance(point, regions[i].points) < 0.05;
+  }
+  return false;
+};
+
+// The region the robot is in at a point: a known one, or a hidden one once revealed; null on a wall.
+HS.Replay.prototype.regionAt = function (point) {
+  var self = this, found = null;
+  this.data.map.regions.forEach(function (r) { if (found === null && HS.inside(point, r.points)) found = r.name; });
+  (this.data.hidden || []).forEach(function (r) {
+    var at = self.reveals[r.name];
+    if (found === null && at !== undefined && self.t >= at && HS.inside(point, r.points)) found = r.name;
+  });
+  return found;
 };
 
 // The goals in force at time t: the first mission's, then each successful re-synthesis's (goal order
