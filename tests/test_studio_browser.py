@@ -4,11 +4,11 @@ The server is the real command in its own process (uvicorn, its token read from 
 the Studio answers with the latency its users feel: the test process's solver wrapper (which verifies
 every strategy and counter-strategy, tests/conftest.py) stays with the solver's own tests.
 
-The flows of issue 13: open the Studio; type a typo and see it underlined with its hint; complete a
-name; fix it and synthesize; see the verdict and the automaton; click a region to find its sentences;
-run search and rescue and scrub the replay to a discovery; set a sensor in play mode and see the
-robot's answer; open an unrealizable mission and see its core highlighted; drag a map vertex and see
-the map reader's verdict. Each test takes screenshots as it goes (build/studio-screenshots/<test>/);
+The flows: open the Studio; type a typo and see it underlined with its hint; complete a name; fix it
+and synthesize; click a region to find its sentences; run and scrub, step and export replays; play
+against the controller and the counter-strategy; edit and draw maps; make, save, rename and delete
+files; leave with unsaved edits; open a file the server refuses; outlive a Studio restart.
+Each test takes screenshots as it goes (build/studio-screenshots/<test>/);
 they are kept when the test fails, or always with HINDSIGHT_STUDIO_SCREENSHOTS=DIR. Without Chromium
 (or Playwright) every test here is skipped, saying so.
 """
