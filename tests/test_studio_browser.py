@@ -271,7 +271,11 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
     with screenshots(page, "replay") as shot:
         open_studio(page, "search_and_rescue.spec")
         page.locator(".tab[data-tab=simulate]").click()
-        page.locator("#scenario").select_option("search_and_rescue.scenario.yaml")
+        # the scenario menu follows the mission: its own scenario is chosen, listed first
+        expect(page.locator("#scenario")).to_have_value("search_and_rescue.scenario.yaml")
+        expect(page.locator("#scenario optgroup").first).to_have_attribute(
+            "label", "runs search_and_rescue.spec"
+        )
         page.locator("#run").click()
         expect(page.locator(".replay .time-slider")).to_be_visible(timeout=45_000)
         shot("loaded")

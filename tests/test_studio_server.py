@@ -67,7 +67,7 @@ def anonymous(client: TestClient) -> TestClient:
 def wait(client: TestClient, job: dict[str, Any], limit: float = 60) -> dict[str, Any]:
     deadline = time.monotonic() + limit
     while True:
-        view = client.get(f"/api/jobs/{job['id']}").json()
+        view: dict[str, Any] = client.get(f"/api/jobs/{job['id']}").json()
         if view["status"] != "running" or time.monotonic() > deadline:
             return view
         time.sleep(0.05)
@@ -400,7 +400,9 @@ def test_simulate_search_and_rescue_gives_a_replay(client: TestClient) -> None:
 def test_a_refused_resynthesis_comes_with_its_full_explanation(client: TestClient, folder: Path) -> None:
     """The new room lies beyond r2, which the robot must avoid: the replay says why in full, naming the
     mission as the Studio does (relative to its folder)."""
-    from tests.test_studio_browser import ATTIC, DEAD_END, DEAD_END_MAP
+    from tests.test_runtime_sim import CORRIDOR as DEAD_END_MAP
+    from tests.test_runtime_sim import DEAD_END
+    from tests.test_studio_browser import ATTIC
 
     (folder / "corridor.map.yaml").write_text(DEAD_END_MAP, encoding="utf-8")
     (folder / "dead_end.spec").write_text(DEAD_END, encoding="utf-8")
