@@ -51,6 +51,7 @@ var HS = window.HS || (window.HS = {});
   function status(text, isError) {
     var node = $("status");
     node.textContent = text;
+    node.title = text;  // the whole sentence, when the bar has room for its start only
     node.classList.toggle("error", !!isError);
   }
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
