@@ -800,3 +800,10 @@ def test_region_names_on_an_imported_ltlmop_map_do_not_overlap(page: Page) -> No
                 )
                 assert apart, (a, b)
         shot("labels")
+        # on a small map every room keeps its name, at a size a reader can take in
+        page.locator("#file").select_option("maps/example1.map.yaml")
+        expect(page.locator("#status")).to_contain_text("opened maps/example1.map.yaml")
+        small = page.locator("#map text.label")
+        expect(small).to_have_count(4)
+        expect(page.locator("#map text.label-crowded")).to_have_count(0)
+        assert all((small.nth(k).bounding_box() or {"height": 0})["height"] >= 12 for k in range(4))
