@@ -1,10 +1,14 @@
-"""Hindsight Studio in a real browser: Playwright drives Debian's Chromium against a real uvicorn server.
+"""Hindsight Studio in a real browser: Playwright drives Debian's Chromium against `hindsight studio`.
 
-The flows: open the Studio; type a typo and see it underlined with its hint; complete a
-name; fix it and synthesize; see the verdict and the automaton; click a region to find its sentences;
-run search and rescue and scrub the replay to a discovery; set a sensor in play mode and see the
-robot's answer; open an unrealizable mission and see its core highlighted; drag a map vertex and see
-the map reader's verdict. Each test takes screenshots as it goes (build/studio-screenshots/<test>/);
+The server is the real command in its own process (uvicorn, its token read from what it prints), so
+the Studio answers with the latency its users feel: the test process's solver wrapper (which verifies
+every strategy and counter-strategy, tests/conftest.py) stays with the solver's own tests.
+
+The flows: open the Studio; type a typo and see it underlined with its hint; complete a name; fix it
+and synthesize; click a region to find its sentences; run and scrub, step and export replays; play
+against the controller and the counter-strategy; edit and draw maps; make, save, rename and delete
+files; leave with unsaved edits; open a file the server refuses; outlive a Studio restart.
+Each test takes screenshots as it goes (build/studio-screenshots/<test>/);
 they are kept when the test fails, or always with HINDSIGHT_STUDIO_SCREENSHOTS=DIR. Without Chromium
 (or Playwright) every test here is skipped, saying so.
 """
@@ -12,10 +16,11 @@ they are kept when the test fails, or always with HINDSIGHT_STUDIO_SCREENSHOTS=D
 from __future__ import annotations
 
 import contextlib
+import os
 import re
 import shutil
-import socket
-import threading
+import subprocess
+import sys
 import time
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -29,12 +34,11 @@ from tests.test_runtime_sim import DEAD_END
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or "/usr/bin/chromium"
 ROOT = Path(__file__).resolve().parent.parent
 SHOTS = ROOT / "build" / "studio-screenshots"
-TOKEN = "browser-test-token-42"
 
 try:
     from playwright.sync_api import Browser, Page, expect, sync_playwright
 except ImportError:  # pragma: no cover - the test extra installs it
-    sync_playwright = None
+    sync_playwright = None  # type: ignore[assignment]
 
 pytestmark = pytest.mark.skipif(
     sync_playwright is None or not Path(CHROMIUM).exists(),
@@ -59,32 +63,73 @@ def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
     (root / "patrol.spec").write_text(PATROL, encoding="utf-8")
     shutil.copy(root / "maps" / "example1.map.yaml", root / "maps" / "edit.map.yaml")
     (root / "edit.spec").write_text(PATROL.replace("example1", "edit"), encoding="utf-8")
+    shutil.copy(root / "maps" / "example1.map.yaml", root / "maps" / "draw.map.yaml")
+    (root / "draw.spec").write_text(PATROL.replace("example1", "draw"), encoding="utf-8")
+    ltlmop = ROOT / "golden" / "ltlmop" / "two_customer_waiter" / "two_customer_waiter.map.yaml"
+    shutil.copy(ltlmop, root / "maps" / "waiter.map.yaml")
     return root
 
 
+class Studio:
+    """`hindsight studio FOLDER --no-browser` in its own process: its base URL and its session token."""
+
+    def __init__(self, folder: Path, port: int = 0) -> None:
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", "hindsight", "studio", str(folder), "--port", str(port), "--no-browser"],
+            cwd=ROOT,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        )
+        assert self.process.stdout is not None
+        printed = []
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            line = self.process.stdout.readline()
+            printed.append(line)
+            found = re.search(r"(http://127\.0\.0\.1:(\d+))/\?token=(\S+)", line)
+            if found:
+                self.base, self.port, self.token = found.group(1), int(found.group(2)), found.group(3)
+                break
+            if not line and self.process.poll() is not None:
+                break
+        else:
+            self.process.kill()
+        assert hasattr(self, "token"), f"hindsight studio did not print its URL: {''.join(printed)!r}"
+        self._ready()
+
+    def _ready(self) -> None:
+        import urllib.error
+        import urllib.request
+
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            try:
+                urllib.request.urlopen(f"{self.base}/static/app.js", timeout=2)  # refused: 403 without token
+            except urllib.error.HTTPError:
+                return
+            except OSError:
+                time.sleep(0.05)
+        raise AssertionError("hindsight studio does not answer")
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        if self.process.stdout is not None:
+            self.process.stdout.close()
+
+
 @pytest.fixture(scope="module")
-def server(folder: Path) -> Iterator[str]:
-    import uvicorn
-
-    from hindsight.studio.files import Folder
-    from hindsight.studio.jobs import Jobs
-    from hindsight.studio.server import create_app
-
-    jobs = Jobs(max_running=2, timeout=60)
-    app = create_app(Folder.at(folder), TOKEN, jobs)
-    listener = socket.socket()
-    listener.bind(("127.0.0.1", 0))
-    port = listener.getsockname()[1]
-    instance = uvicorn.Server(uvicorn.Config(app, log_level="warning", lifespan="on"))
-    thread = threading.Thread(target=instance.run, kwargs={"sockets": [listener]}, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 10
-    while not instance.started and time.monotonic() < deadline:
-        time.sleep(0.02)
-    yield f"http://127.0.0.1:{port}"
-    instance.should_exit = True
-    thread.join(timeout=5)
-    jobs.shutdown()
+def server(folder: Path) -> Iterator[Studio]:
+    studio = Studio(folder)
+    yield studio
+    studio.stop()
 
 
 @pytest.fixture(scope="module")
@@ -97,12 +142,13 @@ def browser() -> Iterator[Browser]:
 
 
 @pytest.fixture
-def page(browser: Browser, server: str) -> Iterator[Page]:
+def page(browser: Browser, server: Studio) -> Iterator[Page]:
     context = browser.new_context(viewport={"width": 1360, "height": 860})
     opened = context.new_page()
     errors: list[str] = []
     opened.on("pageerror", lambda error: errors.append(str(error)))
-    opened.base_url = server  # type: ignore[attr-defined]
+    opened.base_url = server.base  # type: ignore[attr-defined]
+    opened.token = server.token  # type: ignore[attr-defined]
     yield opened
     context.close()
     assert not errors, f"the page raised: {errors}"
@@ -136,9 +182,9 @@ def screenshots(page: Page, name: str) -> Iterator[Callable[[str], None]]:
 
 
 def open_studio(page: Page, mission: str) -> None:
-    base = page.base_url  # type: ignore[attr-defined]
-    page.goto(f"{base}/?token={TOKEN}#open={mission}")
-    expect(page.locator("#status")).to_contain_text(f"opened {mission}")
+    base, token = page.base_url, page.token  # type: ignore[attr-defined]
+    page.goto(f"{base}/?token={token}#open={mission}")
+    expect(page.locator("#status")).to_contain_text(f"opened {mission}", timeout=30_000)
     # the live check compiles the mission: allow for a loaded machine (2 cores shared by test suites)
     expect(page.locator("#problems")).not_to_be_empty(timeout=30_000)
 
@@ -225,7 +271,11 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
     with screenshots(page, "replay") as shot:
         open_studio(page, "search_and_rescue.spec")
         page.locator(".tab[data-tab=simulate]").click()
-        page.locator("#scenario").select_option("search_and_rescue.scenario.yaml")
+        # the scenario menu follows the mission: its own scenario is chosen, listed first
+        expect(page.locator("#scenario")).to_have_value("search_and_rescue.scenario.yaml")
+        expect(page.locator("#scenario optgroup").first).to_have_attribute(
+            "label", "runs search_and_rescue.spec"
+        )
         page.locator("#run").click()
         expect(page.locator(".replay .time-slider")).to_be_visible(timeout=45_000)
         shot("loaded")
@@ -242,6 +292,39 @@ def test_search_and_rescue_replay_scrubbed_to_a_discovery(page: Page) -> None:
         expect(page.locator(".now-state")).to_contain_text("automaton state")
         expect(page.locator(".timeline .tl-bar.tl-sensors").first).to_be_attached()
         shot("scrubbed")
+        # step and next event: one tick on, then to the next event the list shows
+        page.locator(".replay-step").click()
+        assert float(page.locator(".time-slider").input_value()) == pytest.approx(5.1)
+        page.locator(".replay-next-event").click()
+        after = float(page.locator(".time-slider").input_value())
+        assert after > 5.1 and page.locator(".event.current").count() >= 1
+        page.locator(".replay-step-back").click()
+        assert float(page.locator(".time-slider").input_value()) == pytest.approx(after - 0.1, abs=0.051)
+        # at every state change, the Now panel names the region the dot is in: where it arrived, or
+        # where it is while it heads for the state's region (a sensor moved the automaton on)
+        disagree = page.evaluate(
+            """() => { const r = HS.replay, out = [], regions = {};
+            r.data.map.regions.concat(r.data.hidden || []).forEach((g) => { regions[g.name] = g.points; });
+            r.data.trace.events.filter((e) => e.kind === "state").forEach((e) => {
+              r.seek(e.t);
+              const at = r.view.world(Number(r.robot.getAttribute("cx")), Number(r.robot.getAttribute("cy")));
+              const bound = e.detail.region, now = r.now.querySelector(".now-state").textContent;
+              const arrived = HS.inside(at, regions[bound]) || HS.edgeDistance(at, regions[bound]) < 0.05;
+              const here = Object.keys(regions).filter((name) => HS.inside(at, regions[name]))[0];
+              const named = arrived ? now.indexOf("region " + bound) >= 0
+                : now.indexOf("heading for " + bound + " from " + here) >= 0;
+              if (!named) out.push([e.t, bound, here, at, now]);
+            });
+            return out; }"""
+        )
+        assert disagree == []
+        # the run as one HTML file, the one `hindsight run --html` writes
+        with page.expect_download() as download:
+            page.locator("#export").click()
+        assert download.value.suggested_filename == "search_and_rescue.html"
+        exported = Path(download.value.path()).read_text(encoding="utf-8")
+        assert exported.startswith("<!doctype html>") and 'id="replay-data"' in exported
+        assert exported == page.evaluate("HS.app.exported.text")
 
 
 def run_scenario(page: Page, mission: str, scenario: str) -> None:
@@ -377,6 +460,20 @@ def test_play_mode_the_robot_answers_a_sensor(page: Page) -> None:
         expect(page.locator(".play-log tbody tr")).to_have_count(2)
         expect(page.locator("#play .region.robot-here")).to_have_count(1)
         shot("answered")
+        # an edit makes the verdict, the strategy and the controller out of date
+        expect(page.locator("#panel-play .stale-note")).to_be_hidden()
+        place_caret(page, 0)
+        page.keyboard.type("# changed\n")
+        expect(page.locator("#panel-play .stale-note")).to_be_visible()
+        expect(page.locator("#play.stale")).to_have_count(1)
+        page.locator(".tab[data-tab=synth]").click()
+        expect(page.locator("#panel-synth .stale-note")).to_contain_text("Out of date")
+        expect(page.locator("#verdict.stale")).to_have_count(1)
+        # the text as it was synthesized again: the result is current again
+        page.locator("textarea.source").evaluate(
+            "(area) => { area.value = HS.app.synth.text; area.dispatchEvent(new Event('input')); }"
+        )
+        expect(page.locator("#verdict.stale")).to_have_count(0)
 
 
 def test_an_unrealizable_mission_has_its_core_highlighted(page: Page) -> None:
@@ -468,3 +565,245 @@ def test_without_graphviz_the_page_draws_the_automaton_itself(page: Page) -> Non
         expect(boxes.first).to_be_attached()
         assert boxes.count() == len(page.evaluate("HS.app.synth.result.automaton.states"))
         shot("drawn")
+
+
+# ---------------------------------------------------------------- files, unsaved edits, sessions
+
+
+class Dialogs:
+    """Answers the page's prompts and confirmations in order, and records what each one asked."""
+
+    def __init__(self, page: Page) -> None:
+        self.answers: list[str | bool] = []
+        self.asked: list[tuple[str, str]] = []
+        page.on("dialog", self._answer)
+
+    def _answer(self, dialog: Any) -> None:
+        self.asked.append((dialog.type, dialog.message))
+        answer = self.answers.pop(0) if self.answers else False
+        if answer is False:
+            dialog.dismiss()
+        elif answer is True:
+            dialog.accept()
+        else:
+            dialog.accept(answer)
+
+
+def test_a_new_mission_is_created_edited_saved_renamed_and_deleted(page: Page, folder: Path) -> None:
+    dialogs = Dialogs(page)
+    with screenshots(page, "files") as shot:
+        open_studio(page, "patrol.spec")
+        dialogs.answers = ["daily.spec"]
+        page.locator("#file-new").click()
+        expect(page.locator("#status")).to_contain_text("made daily.spec from a template")
+        expect(page.locator("#file")).to_have_value("daily.spec")
+        expect(page.locator("#problems")).to_contain_text("no problems")  # the template compiles
+        made = (folder / "daily.spec").read_text(encoding="utf-8")
+        expect(page.locator("textarea.source")).to_have_value(made)
+        # edit: the file is marked unsaved until it is saved
+        place_caret(page, len(made))
+        page.keyboard.type("Visit r2\n")
+        expect(page.locator("#dirty")).to_be_visible()
+        expect(page.locator("#file option[value='daily.spec']")).to_contain_text("unsaved")
+        shot("edited")
+        page.locator("#save").click()
+        expect(page.locator("#status")).to_contain_text("saved daily.spec")
+        expect(page.locator("#dirty")).to_be_hidden()
+        assert (folder / "daily.spec").read_text(encoding="utf-8") == made + "Visit r2\n"
+        # rename: the file moves, the editor and the list follow
+        dialogs.answers = ["daily-renamed.spec"]
+        page.locator("#file-rename").click()
+        expect(page.locator("#status")).to_contain_text("renamed daily.spec to daily-renamed.spec")
+        expect(page.locator("#file")).to_have_value("daily-renamed.spec")
+        assert not (folder / "daily.spec").exists()
+        assert (folder / "daily-renamed.spec").read_text(encoding="utf-8") == made + "Visit r2\n"
+        expect(page.locator("#file option[value='daily.spec']")).to_have_count(0)
+        # a rename out of the folder is refused with the server's words
+        dialogs.answers = ["../escaped.spec"]
+        page.locator("#file-rename").click()
+        expect(page.locator("#status.error")).to_contain_text("not renamed: ")
+        assert not (folder.parent / "escaped.spec").exists()
+        shot("renamed")
+        # delete asks first; dismissed, nothing happens; accepted, the file is gone
+        dialogs.answers = [False]
+        page.locator("#file-delete").click()
+        expect(page.locator("#file")).to_have_value("daily-renamed.spec")
+        assert (folder / "daily-renamed.spec").exists()
+        dialogs.answers = [True]
+        page.locator("#file-delete").click()
+        expect(page.locator("#status")).to_contain_text("deleted daily-renamed.spec")
+        assert not (folder / "daily-renamed.spec").exists()
+        expect(page.locator("#file option[value='daily-renamed.spec']")).to_have_count(0)
+        assert [kind for kind, _ in dialogs.asked] == ["prompt", "prompt", "prompt", "confirm", "confirm"]
+        # a file made on disk shows up in the list without a reload
+        (folder / "from-disk.spec").write_text(PATROL, encoding="utf-8")
+        expect(page.locator("#file option[value='from-disk.spec']")).to_have_count(1, timeout=10_000)
+        shot("deleted")
+
+
+def test_leaving_with_unsaved_edits_asks_first(page: Page, folder: Path) -> None:
+    (folder / "unsaved.spec").write_text(PATROL, encoding="utf-8")
+    dialogs = Dialogs(page)
+    with screenshots(page, "unsaved") as shot:
+        open_studio(page, "unsaved.spec")
+        place_caret(page, len(PATROL))
+        page.keyboard.type("Visit r2\n")
+        expect(page.locator("#dirty")).to_be_visible()
+        # switching files asks; declined, the editor, the dropdown and the edits stay
+        dialogs.answers = [False]
+        page.locator("#file").select_option("edit.spec")
+        expect(page.locator("#file")).to_have_value("unsaved.spec")
+        assert dialogs.asked[-1][0] == "confirm" and "unsaved.spec has unsaved edits" in dialogs.asked[-1][1]
+        expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")
+        shot("kept")
+        # closing the tab asks too (the browser's own beforeunload question)
+        dialogs.answers = [False]
+        with page.expect_event("dialog") as asked:
+            page.close(run_before_unload=True)
+        assert asked.value.type == "beforeunload"
+        assert [kind for kind, _ in dialogs.asked] == ["confirm", "beforeunload"]
+        page.wait_for_timeout(200)
+        assert not page.is_closed()  # stayed: the edits are still there
+        expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")
+
+
+def test_a_failed_open_leaves_the_open_file_as_it_was(page: Page, folder: Path) -> None:
+    (folder / "broken.spec").write_bytes(b"map: x\n---\nVisit \xff\n")  # not UTF-8: the server refuses it
+    (folder / "opened.spec").write_text(PATROL, encoding="utf-8")
+    open_studio(page, "opened.spec")
+    page.locator("#file").select_option("broken.spec")
+    expect(page.locator("#status.error")).to_contain_text("could not open broken.spec")
+    expect(page.locator("#status")).to_contain_text("not UTF-8 text")
+    expect(page.locator("#status")).to_contain_text("still editing opened.spec")
+    expect(page.locator("#file")).to_have_value("opened.spec")
+    place_caret(page, len(PATROL))
+    page.keyboard.type("# kept\n")
+    page.locator("#save").click()
+    expect(page.locator("#status")).to_contain_text("saved opened.spec")
+    assert (folder / "broken.spec").read_bytes() == b"map: x\n---\nVisit \xff\n"
+    assert (folder / "opened.spec").read_text(encoding="utf-8") == PATROL + "# kept\n"
+
+
+def test_a_restarted_studio_tells_an_old_tab_in_words(browser: Browser, folder: Path) -> None:
+    (folder / "restart.spec").write_text(PATROL, encoding="utf-8")
+    first = Studio(folder)
+    context = browser.new_context(viewport={"width": 1360, "height": 860})
+    page = context.new_page()
+    try:
+        with screenshots(page, "restarted") as shot:
+            page.goto(f"{first.base}/?token={first.token}#open=restart.spec")
+            expect(page.locator("#status")).to_contain_text("opened restart.spec", timeout=30_000)
+            expect(page.locator("#session")).to_be_hidden()
+            place_caret(page, len(PATROL))
+            page.keyboard.type("Visit r2\n")
+            first.stop()  # stopped: the page says the Studio does not answer
+            expect(page.locator("#session")).to_contain_text("not answering", timeout=15_000)
+            again = Studio(folder, port=first.port)  # restarted on the same port, with a new token
+            try:
+                page.locator("#save").click()
+                banner = page.locator("#session")
+                expect(banner).to_contain_text("stopped or restarted", timeout=15_000)
+                expect(banner).to_contain_text(
+                    "open the URL (with its token) that `hindsight studio` printed"
+                )
+                expect(page.locator("#status")).to_contain_text("not saved: This tab belongs to a Studio")
+                assert "HTTP" not in banner.inner_text() and "403" not in banner.inner_text()
+                expect(page.locator("textarea.source")).to_have_value(PATROL + "Visit r2\n")  # still there
+                shot("told")
+                # reconnecting with the new URL works; the file was never written by the old tab
+                page.goto(f"{again.base}/?token={again.token}#open=restart.spec")
+                expect(page.locator("#status")).to_contain_text("opened restart.spec", timeout=30_000)
+                expect(page.locator("#session")).to_be_hidden()
+                assert (folder / "restart.spec").read_text(encoding="utf-8") == PATROL
+            finally:
+                again.stop()
+    finally:
+        context.close()
+        first.stop()
+
+
+def to_screen(page: Page, x: float, y: float) -> tuple[float, float]:
+    """The page coordinates of a map point (metres) in the map editor's view."""
+    point = page.evaluate(
+        """([x, y]) => { const view = HS.mapEditor.view, svg = view.root, p = svg.createSVGPoint();
+        p.x = view.x(x); p.y = view.y(y); const q = p.matrixTransform(svg.getScreenCTM());
+        return [q.x, q.y]; }""",
+        [x, y],
+    )
+    return float(point[0]), float(point[1])
+
+
+PNG_1x1 = bytes.fromhex(
+    "89504e470d0a1a0a0000000d4948445200000001000000010806000000"
+    "1f15c4890000000d49444154789c6360f8cfc0000003010100c9fe92ef0000000049454e44ae426082"
+)
+
+
+def test_the_region_editor_draws_deletes_and_shows_a_floor_plan(page: Page, folder: Path) -> None:
+    with screenshots(page, "regions") as shot:
+        open_studio(page, "draw.spec")
+        page.locator(".tab[data-tab=map]").click()
+        page.locator("#map-edit").click()
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        # delete r3, then draw a room in its place corner by corner
+        page.locator("#map .region[data-region=r3]").click(position={"x": 10, "y": 10})
+        page.locator("#map-delete").click()
+        expect(page.locator("#map-note")).to_contain_text("deleted r3")
+        expect(page.locator("#map .region[data-region=r3]")).to_have_count(0)
+        page.locator("#map-draw").click()
+        for x, y in [(0, 5), (4, 5), (4, 8)]:
+            page.mouse.click(*to_screen(page, x, y))
+        page.mouse.dblclick(*to_screen(page, 0, 8))
+        expect(page.locator("#map-note")).to_contain_text("added room1 (4 corners)")
+        expect(page.locator("#map .region[data-region=room1]")).to_have_count(1)
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        shot("drawn")
+        # a room drawn over another one: the map reader says so
+        page.locator("#map-draw").click()
+        for x, y in [(1, 1), (5, 1), (5, 2)]:
+            page.mouse.click(*to_screen(page, x, y))
+        page.keyboard.press("Enter")
+        expect(page.locator("#map-problems")).to_contain_text("overlapping-regions")
+        expect(page.locator("#map .region.picked[data-region=room2]")).to_have_count(1)  # the new room
+        page.locator("#map-delete").click()
+        expect(page.locator("#map-problems")).to_contain_text("without problems")
+        # a floor plan under the map, at its scale
+        image = folder.parent / "plan.png"
+        image.write_bytes(PNG_1x1)
+        page.locator("#map-image-scale").fill("0.25")  # one pixel is 4 m
+        page.locator("#map-image").set_input_files(str(image))
+        expect(page.locator("#map-note")).to_contain_text("background: 4.00 m by 4.00 m")
+        expect(page.locator("#map image.map-image")).to_have_count(1)
+        shot("plan")
+        page.locator("#map-save").click()
+        expect(page.locator("#map-note")).to_contain_text("saved maps/draw.map.yaml")
+        saved = (folder / "maps" / "draw.map.yaml").read_text(encoding="utf-8")
+        assert "name: room1" in saved and "name: r3" not in saved and "room2" not in saved
+
+
+def test_region_names_on_an_imported_ltlmop_map_do_not_overlap(page: Page) -> None:
+    with screenshots(page, "labels") as shot:
+        open_studio(page, "maps/waiter.map.yaml")
+        page.locator(".tab[data-tab=map]").click()
+        labels = page.locator("#map text.label:not(.label-crowded)")
+        expect(labels.first).to_be_visible()
+        boxes = [b for b in (labels.nth(k).bounding_box() for k in range(labels.count())) if b is not None]
+        assert len(boxes) >= 10, "most rooms keep their names"
+        for i, a in enumerate(boxes):
+            assert a["height"] >= 8, "a name stays readable"
+            for b in boxes[i + 1 :]:
+                apart = (
+                    a["x"] + a["width"] <= b["x"] + 0.5
+                    or b["x"] + b["width"] <= a["x"] + 0.5
+                    or a["y"] + a["height"] <= b["y"] + 0.5
+                    or b["y"] + b["height"] <= a["y"] + 0.5
+                )
+                assert apart, (a, b)
+        shot("labels")
+        # on a small map every room keeps its name, at a size a reader can take in
+        page.locator("#file").select_option("maps/example1.map.yaml")
+        expect(page.locator("#status")).to_contain_text("opened maps/example1.map.yaml")
+        small = page.locator("#map text.label")
+        expect(small).to_have_count(4)
+        expect(page.locator("#map text.label-crowded")).to_have_count(0)
+        assert all((small.nth(k).bounding_box() or {"height": 0})["height"] >= 12 for k in range(4))

@@ -7,15 +7,7 @@ var HS = window.HS || (window.HS = {});
 (function () {
   var $ = function (id) { return document.getElementById(id); };
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
-  function post(url, body) {
-    return fetch(url, { method: "POST", credentials: "same-origin", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body) }).then(function (response) {
-      return response.json().then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
-        return data;
-      });
-    });
-  }
+  function post(url, body) { return HS.call("POST", url, body); }
 
   var play = { state: null, view: null, step: 0 };
   HS.play = play;
@@ -74,6 +66,14 @@ var HS = window.HS || (window.HS = {});
     if (!answer.moved) {
       node.className = "answer refused";
       HS.el("div", {}, node, "No move: " + answer.reason);
+      if (answer.because && answer.because.length) {  // the sentences these sensors break, in the user's words
+        HS.el("div", { class: "play-because-head" }, node, "These sensors break:");
+        var list = HS.el("ul", { class: "play-because" }, node);
+        answer.because.forEach(function (rule) {
+          HS.el("li", {}, list, (rule.line ? "line " + rule.line + ": " : "") + rule.text);
+          if (rule.line) HS.editor.markLines("mention", [rule.line]);
+        });
+      }
       if (answer.allowed) HS.el("div", {}, node, "allowed next: " + answer.allowed.map(function (a) { return a.length ? a.join("+") : "(none true)"; }).join(" | "));
       return;
     }
@@ -113,15 +113,7 @@ var HS = window.HS || (window.HS = {});
 (function () {
   var $ = function (id) { return document.getElementById(id); };
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
-  function post(body) {
-    return fetch("/api/counterplay", { method: "POST", credentials: "same-origin", headers: { "Content-Type": "application/json" },
-      body: JSON.stringify(body) }).then(function (response) {
-      return response.json().then(function (data) {
-        if (!response.ok) throw new Error(data.error || ("HTTP " + response.status));
-        return data;
-      });
-    });
-  }
+  function post(body) { return HS.call("POST", "/api/counterplay", body); }
 
   var mopsy = { job: null, view: null, box: null, step: 0 };
   HS.mopsy = mopsy;
