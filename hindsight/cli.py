@@ -58,6 +58,7 @@ COMMANDS = (
     Command("synth", "hindsight.synth_command", "synthesize a controller (automaton .json .dot .aut)"),
     Command("verify", "hindsight.verify_command", "check a synthesized automaton against its spec"),
     Command("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
+    Command("campaign", "hindsight.campaign_command", "thousands of randomized runs of a mission, on Dask"),
     Command(
         "studio", "hindsight.studio.command", "write, check, solve, simulate and play missions in the browser"
     ),

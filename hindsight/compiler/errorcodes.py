@@ -26,6 +26,7 @@ Category = Literal[
     "limit",  # input beyond what Hindsight reads (nesting depth)
     "slugsin",  # a .slugsin file given to synth or verify (backends/slugsin.py)
     "scenario",  # a scenario of `hindsight run` (runtime/scenario.py)
+    "campaign",  # a campaign of `hindsight campaign` (campaign/campaign_file.py)
     "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py)
     "internal",  # a bug in Hindsight, never the user's input
 ]
@@ -165,6 +166,14 @@ NO_RESYNTHESIS = _code(
     "no-resynthesis", "(warning) no sentence re-synthesizes on a hidden region's sensor", "scenario"
 )
 COARSE_STEP = _code("coarse-step", "(warning) speed x dt above 0.25 m", "scenario")
+
+# ---------------------------------------------------------------- campaigns (hindsight campaign)
+
+CAMPAIGN_NOT_FOUND = _code("campaign-not-found", "the campaign file cannot be read", "campaign")
+CAMPAIGN_SYNTAX = _code("campaign-syntax", "the campaign file is not valid YAML", "campaign")
+CAMPAIGN_SCHEMA = _code(
+    "campaign-schema", "a campaign key unknown, repeated, missing, of the wrong type or range", "campaign"
+)
 
 # ---------------------------------------------------------------- bugs of Hindsight
 

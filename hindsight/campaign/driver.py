@@ -1,0 +1,244 @@
+"""Running a campaign on Dask: the checked campaign in, every run's row out, written as runs finish.
+
+Every run is one task on `dask.distributed`: an embedded `LocalCluster` (one single-threaded worker
+process per core, or `workers`) unless a scheduler's address is given. The tasks go out in a window a
+few times the cluster's threads wide, so a campaign of 100,000 runs never holds 100,000 futures. A
+task's key names the campaign and the run, and a row is taken once per run: a worker that dies has
+its tasks run again elsewhere by the scheduler, and a result that arrives twice counts once. Rows are
+written to the output folder every few seconds (`table.write_part`); a run already in the folder is
+skipped, so the same command resumes a stopped campaign. `DIR/campaign.json` records which campaign
+the folder holds.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import os
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+from hindsight.campaign import table
+from hindsight.campaign.campaign_file import Campaign
+from hindsight.campaign.missions import Mission
+from hindsight.campaign.sampling import draw
+from hindsight.campaign.worker import Row, Task, error_row, execute
+
+STATE = "campaign.json"
+FLUSH_SECONDS = 2.0  # finished rows are written at least this often
+FLUSH_ROWS = 500
+
+
+class Mismatch(Exception):
+    """The output folder holds the runs of another campaign."""
+
+
+@dataclass(frozen=True, slots=True)
+class Finished:
+    """A campaign's rows (every run, in table order), how many were found done, how it went."""
+
+    table: object  # pyarrow.Table of every run
+    rows: tuple[Row, ...]
+    skipped: int
+    ran: int
+    seconds: float  # wall time of the runs done now
+    threads: int  # the cluster's worker threads at the start
+
+
+def tasks(campaign: Campaign, missions: Sequence[Mission], runs: int | None = None) -> list[Task]:
+    """Return every run of the campaign, scenario by scenario, each drawn from the campaign's seed."""
+    count = campaign.runs if runs is None else runs
+    found = []
+    for mission in missions:
+        scenario = mission.scenario
+        for number in range(count):
+            params = draw(campaign, mission.name, number, scenario.duration, mission.initial)
+            found.append(Task(mission.path, mission.digest, params))
+    return found
+
+
+def identity(campaign: Campaign, missions: Sequence[Mission]) -> str:
+    """Return a digest of what the campaign's runs depend on (not how many there are)."""
+    described = {
+        "seed": campaign.seed,
+        "duration": campaign.duration,
+        "start": [s.text for s in campaign.start],
+        "speed": campaign.speed,
+        "noise": campaign.noise,
+        "sensors": [[p.sensor.text, p.rate, p.count, p.hold, p.within, p.keep] for p in campaign.sensors],
+        "hidden": [
+            [h.name.text, h.opens_at, [[r.text for r in c] for c in h.seen_from or ()]]
+            for h in campaign.hidden
+        ],
+        "missions": [[m.name, m.digest] for m in missions],
+    }
+    return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()
+
+
+def claim(output: Path, digest: str) -> None:
+    """Make the output folder this campaign's, or raise Mismatch when it holds another's runs."""
+    state = output / STATE
+    if state.is_file():
+        try:
+            written = json.loads(state.read_text(encoding="utf-8")).get("campaign")
+        except (ValueError, AttributeError):
+            written = None
+        if written != digest:
+            raise Mismatch(
+                f"{output} holds the runs of another campaign (or of this one before its file or a"
+                " scenario changed)"
+            )
+        return
+    if (output / table.RESULTS).exists() or (output / table.PARTS).exists():
+        raise Mismatch(f"{output} holds runs of a campaign it does not name ({STATE} is missing)")
+    output.mkdir(parents=True, exist_ok=True)
+    temporary = output / f".{STATE}.{os.getpid()}.tmp"
+    temporary.write_text(
+        json.dumps({"format": "hindsight-campaign-state", "version": 1, "campaign": digest}) + "\n",
+        encoding="utf-8",
+    )
+    os.replace(temporary, state)
+
+
+def run_campaign(
+    campaign: Campaign,
+    missions: Sequence[Mission],
+    output: Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    runs: int | None = None,
+    progress: bool = False,
+    stderr: TextIO,
+    on_row: Callable[[int], None] | None = None,
+) -> Finished:
+    """Run every run of the campaign not yet in `output`; return every row. Raises Mismatch.
+
+    `on_row(n)` is called after the n-th row of this call arrives (the tests kill a worker there)."""
+    all_tasks = tasks(campaign, missions, runs)
+    digest = identity(campaign, missions)
+    claim(output, digest)
+    wanted = {task.params.key for task in all_tasks}
+    done = {key: row for key, row in table.read_done(output).items() if key in wanted}
+    todo = [task for task in all_tasks if task.params.key not in done]
+    if done:
+        print(f"resuming: {len(done)} of {len(all_tasks)} runs already done, skipped", file=stderr)
+    began = time.perf_counter()
+    threads = 0
+    if todo:
+        threads = _run_tasks(
+            todo, done, output, digest, workers, scheduler, progress, stderr, on_row, len(all_tasks)
+        )
+    seconds = time.perf_counter() - began
+    rows = [done[task.params.key] for task in all_tasks]
+    written = table.write_results(output, rows, [m.name for m in missions])
+    ordered = tuple(written.to_pylist())
+    return Finished(written, ordered, len(all_tasks) - len(todo), len(todo), seconds, threads)
+
+
+def _local_cluster(workers: int) -> object:
+    """Start the embedded cluster: single-threaded worker processes, forked where the system can fork.
+
+    A forked worker starts with the modules this process has loaded (the runtime, the solver): 1.1 s
+    against 16 s for two spawned workers that import them again, on the loaded 2-core machine
+    (docs/decisions/0081-local-cluster-forks.md)."""
+    import multiprocessing
+
+    import dask
+    from distributed import LocalCluster
+
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    with dask.config.set({"distributed.worker.multiprocessing-method": method}):
+        return LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,
+        )
+
+
+def _run_tasks(
+    todo: Sequence[Task],
+    done: dict[str, Row],
+    output: Path,
+    digest: str,
+    workers: int | None,
+    scheduler: str | None,
+    progress: bool,
+    stderr: TextIO,
+    on_row: Callable[[int], None] | None,
+    total: int,
+) -> int:
+    """Send the tasks to the cluster, keep each run's first row in `done`; return the cluster's threads."""
+    from distributed import Client, as_completed
+    from tqdm import tqdm
+
+    cluster = None
+    if scheduler is not None:
+        client = Client(scheduler, timeout="20s")
+    else:
+        cluster = _local_cluster(workers or os.cpu_count() or 1)
+        client = Client(cluster)
+    bar = tqdm(
+        total=total,
+        initial=total - len(todo),
+        unit="run",
+        disable=not progress,
+        file=stderr,
+        dynamic_ncols=True,
+    )
+    failures = sum(not row["ok"] for row in done.values())
+    buffer: list[Row] = []
+    number = table.next_part(output)
+    flushed = time.monotonic()
+    try:
+        threads = sum(client.nthreads().values())
+        window = max(8, 4 * threads)
+        by_key: dict[str, Task] = {}
+        queue: Iterator[Task] = iter(todo)
+        stream = as_completed()
+
+        def submit(count: int) -> None:
+            for task in (next(queue, None) for _ in range(count)):
+                if task is None:
+                    return
+                key = f"hindsight-run-{digest[:16]}-{task.params.scenario}-{task.params.run}"
+                by_key[key] = task
+                stream.add(client.submit(execute, task, key=key, pure=False, retries=0))
+
+        submit(window)
+        arrived = 0
+        for future in stream:
+            task = by_key.pop(future.key, None)
+            if task is None or task.params.key in done:  # a result already taken: never counted twice
+                continue
+            try:
+                row = future.result()
+            except Exception as error:  # the cluster gave up on the task (a worker died on it repeatedly)
+                row = error_row(task.params, f"{type(error).__name__}: {error}", 0.0)
+            future.release()
+            done[task.params.key] = row
+            buffer.append(row)
+            failures += not row["ok"]
+            arrived += 1
+            bar.update(1)
+            bar.set_postfix(failed=failures, refresh=False)
+            if len(buffer) >= FLUSH_ROWS or time.monotonic() - flushed >= FLUSH_SECONDS:
+                table.write_part(output, buffer, number)
+                number, buffer, flushed = number + 1, [], time.monotonic()
+            if on_row is not None:
+                on_row(arrived)
+            submit(1)
+        return threads
+    finally:
+        if buffer:  # what finished is kept, also when the campaign was stopped
+            table.write_part(output, buffer, number)
+        bar.close()
+        client.close()
+        if cluster is not None:
+            cluster.close()
