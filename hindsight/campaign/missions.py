@@ -73,6 +73,15 @@ def load(campaign: Campaign, diagnostics: Diagnostics) -> tuple[Mission, ...] | 
             )
             continue
         names[name] = written
+        if not path.is_file():  # said here, pointing at the name in the campaign
+            diagnostics.error(
+                "scenario-not-found",
+                f"cannot read scenario '{written.text}': no such file",
+                campaign.source,
+                written.span,
+                f"a scenario's path is relative to the campaign's folder ({path.parent})",
+            )
+            continue
         try:
             scenario = open_scenario(path)
         except CompileError as error:
@@ -98,7 +107,8 @@ def _check(campaign: Campaign, mission: Mission, diagnostics: Diagnostics) -> No
     def unknown(name: Named, kind: str, known: Sequence[str]) -> None:
         if name.text in known:
             return
-        hint = did_you_mean(name.text, known) or f"its {kind}s are {', '.join(known) or 'none'}"
+        listed = f"its {kind}s are {', '.join(known)}" if known else f"it has no {kind}s"
+        hint = did_you_mean(name.text, known) or listed
         diagnostics.error(
             "unknown-name",
             f"scenario '{mission.name}' has no {kind} '{name.text}'",

@@ -1,8 +1,9 @@
 """What a run came to: its trace and the missions it ran in, the figures of its row out.
 
-`summarize` is the one place that reads the runtime's summaries (`runtime.progress.goals_met` and the
-goal texts of the `hindsight run` summary) and the trace's events, so that a change in how the
-runtime counts goals changes the campaign's counts with it and nothing else here.
+`summarize` is the one place that reads the runtime's tallies (`runtime.progress.goals_met`) and the
+trace's events, so that a change in how the runtime counts goals changes the campaign's counts with it
+and nothing else here. A goal is named as the `hindsight run` summary names it: its sentence, with
+the quantifier member it stands for.
 """
 
 from __future__ import annotations
@@ -41,8 +42,9 @@ class Outcome:
 
 def summarize(trace: Trace, specs: Sequence[gr1.Spec], automata: Sequence[Automaton]) -> Outcome:
     """Return the run's figures; `specs[k]`/`automata[k]` are those its k-th re-synthesis made (0: first)."""
-    from hindsight.run_command import _goal_texts as describe
     from hindsight.runtime.progress import goals_met
+
+    describe = goal_texts
 
     tallies = goals_met(trace, specs, describe, automata)
     goals = []
@@ -67,3 +69,13 @@ def summarize(trace: Trace, specs: Sequence[gr1.Spec], automata: Sequence[Automa
         discoveries=kinds.count("discovery"),
         end=trace.end,
     )
+
+
+def goal_texts(spec: gr1.Spec) -> list[str]:
+    """Return each system goal of a spec as its sentence, with the quantifier member it stands for."""
+    texts = []
+    for conjunct in spec.sys_liveness:
+        why = conjunct.provenance
+        sentence = spec.sentences[why.sentence].text if why.sentence is not None else gr1.describe(why)
+        texts.append(f"{sentence} ({why.note})" if why.note else sentence)
+    return texts
