@@ -18,7 +18,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-import pyarrow.parquet as pq
+import pyarrow.parquet as pq  # type: ignore[import-untyped]
 import pytest
 
 from hindsight.campaign import driver, missions, table
@@ -186,7 +186,8 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
     row = next(r for r in finished.rows if r["run"] == worst["run"])
     alone = open_scenario(replay)  # the run alone, from its file
     spec = alone.compilation.spec
-    automaton = synthesize_verified(spec, source_path=alone.compilation.unit.source.path).automaton
+    solved = synthesize_verified(spec, source_path=alone.compilation.unit.source.path)
+    automaton = getattr(solved, "automaton", None)
     assert automaton is not None
     hook = Resynthesizer(alone.compilation, alone.source)
     trace = run(alone, automaton, spec, resynthesize=hook)

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from hindsight.campaign import missions
-from hindsight.campaign.campaign_file import read_campaign
+from hindsight.campaign.campaign_file import Campaign, read_campaign
 from hindsight.campaign.driver import tasks
 from hindsight.campaign.sampling import draw
 from hindsight.compiler.diagnostics import Diagnostics, render_all
@@ -130,7 +130,7 @@ def test_the_command_reports_a_wrong_campaign_without_a_traceback(tmp_path: Path
     assert "Traceback" not in done.stderr and not (tmp_path / "out").exists()
 
 
-def _campaign(text: str) -> tuple[object, tuple[missions.Mission, ...]]:
+def _campaign(text: str) -> tuple[Campaign, tuple[missions.Mission, ...]]:
     diagnostics = Diagnostics()
     campaign = read_campaign(Source("t.campaign.yaml", text), diagnostics)
     assert campaign is not None
@@ -150,9 +150,9 @@ VARIED = (
 def test_a_run_is_drawn_from_the_seed_the_scenario_and_its_number_alone() -> None:
     campaign, found = _campaign(VARIED)
     mission = found[0]
-    every = tasks(campaign, found)  # type: ignore[arg-type]
+    every = tasks(campaign, found)
     assert [t.params.run for t in every] == list(range(50))
-    again = draw(campaign, mission.name, 31, mission.scenario.duration, mission.initial)  # type: ignore[arg-type]
+    again = draw(campaign, mission.name, 31, mission.scenario.duration, mission.initial)
     assert again == every[31].params  # alone, out of order: the same run
     assert len({t.params for t in every}) == 50  # and the runs differ
     for task in every:
@@ -162,8 +162,8 @@ def test_a_run_is_drawn_from_the_seed_the_scenario_and_its_number_alone() -> Non
         assert all(10 <= p.at < 170 for p in params.pulses if p.sensor == "hazardous")
         assert sum(p.sensor == "assignment" for p in params.pulses) == 2
         assert params.hidden[0].seen_from in (("hall1",), ("hall2",))
-    other = dataclasses.replace(campaign, seed=8)  # type: ignore[type-var]
-    assert tasks(other, found)[31].params != every[31].params  # type: ignore[arg-type]
+    other = dataclasses.replace(campaign, seed=8)
+    assert tasks(other, found)[31].params != every[31].params
 
 
 def test_a_replay_scenario_is_the_run(tmp_path: Path) -> None:
@@ -172,7 +172,7 @@ def test_a_replay_scenario_is_the_run(tmp_path: Path) -> None:
 
     campaign, found = _campaign(VARIED)
     mission = found[0]
-    params = tasks(campaign, found)[12].params  # type: ignore[arg-type]
+    params = tasks(campaign, found)[12].params
     folder = tmp_path / "replay"
     folder.mkdir()
     path = folder / missions.replay_name(params)

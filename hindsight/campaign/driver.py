@@ -20,7 +20,7 @@ import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TextIO
+from typing import Any, TextIO
 
 from hindsight.campaign import table
 from hindsight.campaign.campaign_file import Campaign
@@ -140,7 +140,7 @@ def run_campaign(
     return Finished(written, ordered, len(all_tasks) - len(todo), len(todo), seconds, threads)
 
 
-def _local_cluster(workers: int) -> object:
+def _local_cluster(workers: int) -> Any:
     """Start the embedded cluster: single-threaded worker processes, forked where the system can fork.
 
     A forked worker starts with the modules this process has loaded (the runtime, the solver): 1.1 s
@@ -153,7 +153,7 @@ def _local_cluster(workers: int) -> object:
 
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
     with dask.config.set({"distributed.worker.multiprocessing-method": method}):
-        return LocalCluster(
+        return LocalCluster(  # type: ignore[no-untyped-call]
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
@@ -176,14 +176,14 @@ def _run_tasks(
 ) -> int:
     """Send the tasks to the cluster, keep each run's first row in `done`; return the cluster's threads."""
     from distributed import Client, as_completed
-    from tqdm import tqdm
+    from tqdm import tqdm  # type: ignore[import-untyped]
 
     cluster = None
     if scheduler is not None:
-        client = Client(scheduler, timeout="20s")
+        client = Client(scheduler, timeout="20s")  # type: ignore[no-untyped-call]
     else:
         cluster = _local_cluster(workers or os.cpu_count() or 1)
-        client = Client(cluster)
+        client = Client(cluster)  # type: ignore[no-untyped-call]
     bar = tqdm(
         total=total,
         initial=total - len(todo),
@@ -197,11 +197,11 @@ def _run_tasks(
     number = table.next_part(output)
     flushed = time.monotonic()
     try:
-        threads = sum(client.nthreads().values())
+        threads = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
         window = max(8, 4 * threads)
         by_key: dict[str, Task] = {}
         queue: Iterator[Task] = iter(todo)
-        stream = as_completed()
+        stream = as_completed()  # type: ignore[no-untyped-call]
 
         def submit(count: int) -> None:
             for task in (next(queue, None) for _ in range(count)):
@@ -209,7 +209,7 @@ def _run_tasks(
                     return
                 key = f"hindsight-run-{digest[:16]}-{task.params.scenario}-{task.params.run}"
                 by_key[key] = task
-                stream.add(client.submit(execute, task, key=key, pure=False, retries=0))
+                stream.add(client.submit(execute, task, key=key, pure=False, retries=0))  # type: ignore[no-untyped-call]
 
         submit(window)
         arrived = 0
@@ -239,6 +239,6 @@ def _run_tasks(
         if buffer:  # what finished is kept, also when the campaign was stopped
             table.write_part(output, buffer, number)
         bar.close()
-        client.close()
+        client.close()  # type: ignore[no-untyped-call]
         if cluster is not None:
             cluster.close()

@@ -16,8 +16,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-import pyarrow as pa
-import pyarrow.parquet as pq
+import pyarrow as pa  # type: ignore[import-untyped]
+import pyarrow.parquet as pq  # type: ignore[import-untyped]
 
 Row = dict[str, Any]
 RESULTS = "results.parquet"
@@ -111,7 +111,8 @@ def write_results(directory: Path, rows: Iterable[Row], order: Sequence[str]) ->
 
 
 def deterministic_bytes(table: pa.Table) -> bytes:
-    """Return the table without its measured (`wall_`) columns, as parquet bytes."""
+    """Return the table without its measured (`wall_`) columns, as parquet bytes (in the campaign's
+    schema: a table read back from parquet names its list items `element`, one built here `item`)."""
     buffer = io.BytesIO()
-    pq.write_table(table.drop_columns(list(WALL)), buffer)
+    pq.write_table(table.cast(SCHEMA).drop_columns(list(WALL)), buffer)
     return buffer.getvalue()
