@@ -2,7 +2,8 @@
 
 Every run is one task on `dask.distributed`: an embedded `LocalCluster` (one single-threaded worker
 process per core, or `workers`) unless a scheduler's address is given. The tasks go out in a window a
-few times the cluster's threads wide, so a campaign of 100,000 runs never holds 100,000 futures. A
+few times the cluster's threads wide (counted again as rows are written, so workers that join are
+used), so a campaign of 100,000 runs never holds 100,000 futures. A
 task's key names the campaign and the run, and a row is taken once per run: a worker that dies has
 its tasks run again elsewhere by the scheduler, and a result that arrives twice counts once. Rows are
 written to the output folder every few seconds (`table.write_part`); a run already in the folder is
@@ -204,7 +205,7 @@ def _run_tasks(
         stream = as_completed()  # type: ignore[no-untyped-call]
 
         def submit(count: int) -> None:
-            for task in (next(queue, None) for _ in range(count)):
+            for task in (next(queue, None) for _ in range(max(0, count))):
                 if task is None:
                     return
                 key = f"hindsight-run-{digest[:16]}-{task.params.scenario}-{task.params.run}"
@@ -216,6 +217,7 @@ def _run_tasks(
         for future in stream:
             task = by_key.pop(future.key, None)
             if task is None or task.params.key in done:  # a result already taken: never counted twice
+                submit(window - len(by_key))
                 continue
             try:
                 row = future.result()
@@ -231,9 +233,11 @@ def _run_tasks(
             if len(buffer) >= FLUSH_ROWS or time.monotonic() - flushed >= FLUSH_SECONDS:
                 table.write_part(output, buffer, number)
                 number, buffer, flushed = number + 1, [], time.monotonic()
+                now = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
+                window = max(8, 4 * now)  # workers that joined (or left) since
             if on_row is not None:
                 on_row(arrived)
-            submit(1)
+            submit(window - len(by_key))
         return threads
     finally:
         if buffer:  # what finished is kept, also when the campaign was stopped
