@@ -148,7 +148,7 @@ def _print_summary(shown: dict[str, object], output: Path) -> None:
     rate = f", {wall['runs_per_second']:.2f} runs/s" if wall["runs_per_second"] else ""
     print(
         f"{shown['runs']} runs: {shown['ok']} ok, {shown['failed']} failed ({shown['errors']} errors);"
-        f" {wall['runs_done']} run now in {wall['seconds']:.1f} s{rate}, {wall['skipped']} found done"
+        f" {wall['runs_done']} done now in {wall['seconds']:.1f} s{rate}, {wall['skipped']} found done before"
     )
     for scenario in shown["scenarios"]:  # type: ignore[attr-defined]
         print(f"  {scenario['name']}: {scenario['ok']} of {scenario['runs']} ok")

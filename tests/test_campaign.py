@@ -10,6 +10,7 @@ tests/test_campaign_cluster.py.
 from __future__ import annotations
 
 import dataclasses
+import html
 import io
 import json
 import subprocess
@@ -112,7 +113,7 @@ def test_the_same_command_again_resumes(
     before = table.deterministic_bytes(pq.read_table(out / "results.parquet"))
     again = hindsight("campaign", str(small), "-o", str(out), "--workers", "2")
     assert "resuming: 6 of 6 runs already done, skipped" in again.stderr
-    assert "0 run now" in again.stdout
+    assert "0 done now" in again.stdout and "6 found done before" in again.stdout
     assert table.deterministic_bytes(pq.read_table(out / "results.parquet")) == before
     other = small.with_name("other.campaign.yaml")  # another campaign: the folder is refused
     other.write_text(SMALL.replace("seed: 3", "seed: 4"), encoding="utf-8")
@@ -179,7 +180,7 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
     (scenario,) = summary["scenarios"]
     assert scenario["goals"] and all(0 <= g["success_rate"] <= 1 for g in scenario["goals"])
     page = report_html(shown)
-    assert page.count("<svg") >= 2 and all(g["goal"][:40] in page for g in scenario["goals"])
+    assert page.count("<svg") >= 2 and all(html.escape(g["goal"]) in page for g in scenario["goals"])
     worst = shown["worst"][0]
     replay = Path(worst["replay"].removeprefix("hindsight run "))
     assert replay.is_file()

@@ -52,14 +52,26 @@ class Finished:
 
 def tasks(campaign: Campaign, missions: Sequence[Mission], runs: int | None = None) -> list[Task]:
     """Return every run of the campaign, scenario by scenario, each drawn from the campaign's seed."""
+    return list(_drawn(campaign, missions, runs, set()))
+
+
+def _keys(campaign: Campaign, missions: Sequence[Mission], runs: int | None) -> list[str]:
+    """Return every run's key (`SCENARIO/k`), in table order, without drawing the runs."""
     count = campaign.runs if runs is None else runs
-    found = []
+    return [f"{mission.name}/{number}" for mission in missions for number in range(count)]
+
+
+def _drawn(
+    campaign: Campaign, missions: Sequence[Mission], runs: int | None, skip: set[str] | dict[str, Row]
+) -> Iterator[Task]:
+    """Yield the runs not in `skip`, drawn one at a time (a long campaign is never held drawn)."""
+    count = campaign.runs if runs is None else runs
     for mission in missions:
-        scenario = mission.scenario
         for number in range(count):
-            params = draw(campaign, mission.name, number, scenario.duration, mission.initial)
-            found.append(Task(mission.path, mission.digest, params))
-    return found
+            if f"{mission.name}/{number}" in skip:
+                continue
+            params = draw(campaign, mission.name, number, mission.scenario.duration, mission.initial)
+            yield Task(mission.path, mission.digest, params)
 
 
 def identity(campaign: Campaign, missions: Sequence[Mission]) -> str:
@@ -120,25 +132,26 @@ def run_campaign(
     """Run every run of the campaign not yet in `output`; return every row. Raises Mismatch.
 
     `on_row(n)` is called after the n-th row of this call arrives (the tests kill a worker there)."""
-    all_tasks = tasks(campaign, missions, runs)
+    keys = _keys(campaign, missions, runs)
     digest = identity(campaign, missions)
     claim(output, digest)
-    wanted = {task.params.key for task in all_tasks}
+    wanted = set(keys)
     done = {key: row for key, row in table.read_done(output).items() if key in wanted}
-    todo = [task for task in all_tasks if task.params.key not in done]
+    skipped = len(done)
     if done:
-        print(f"resuming: {len(done)} of {len(all_tasks)} runs already done, skipped", file=stderr)
+        print(f"resuming: {len(done)} of {len(keys)} runs already done, skipped", file=stderr)
     began = time.perf_counter()
     threads = 0
-    if todo:
+    if skipped < len(keys):
+        todo = _drawn(campaign, missions, runs, dict(done))
         threads = _run_tasks(
-            todo, done, output, digest, workers, scheduler, progress, stderr, on_row, len(all_tasks)
+            todo, done, output, digest, workers, scheduler, progress, stderr, on_row, len(keys), skipped
         )
     seconds = time.perf_counter() - began
-    rows = [done[task.params.key] for task in all_tasks]
+    rows = [done[key] for key in keys]
     written = table.write_results(output, rows, [m.name for m in missions])
     ordered = tuple(written.to_pylist())
-    return Finished(written, ordered, len(all_tasks) - len(todo), len(todo), seconds, threads)
+    return Finished(written, ordered, skipped, len(keys) - skipped, seconds, threads)
 
 
 def _local_cluster(workers: int) -> Any:
@@ -158,13 +171,13 @@ def _local_cluster(workers: int) -> Any:
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # none is served without bokeh; any free port, never a warning
             silence_logs=logging.CRITICAL,
         )
 
 
 def _run_tasks(
-    todo: Sequence[Task],
+    todo: Iterator[Task],
     done: dict[str, Row],
     output: Path,
     digest: str,
@@ -174,6 +187,7 @@ def _run_tasks(
     stderr: TextIO,
     on_row: Callable[[int], None] | None,
     total: int,
+    skipped: int,
 ) -> int:
     """Send the tasks to the cluster, keep each run's first row in `done`; return the cluster's threads."""
     from distributed import Client, as_completed
@@ -187,7 +201,7 @@ def _run_tasks(
         client = Client(cluster)  # type: ignore[no-untyped-call]
     bar = tqdm(
         total=total,
-        initial=total - len(todo),
+        initial=skipped,
         unit="run",
         disable=not progress,
         file=stderr,
@@ -201,7 +215,7 @@ def _run_tasks(
         threads = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
         window = max(8, 4 * threads)
         by_key: dict[str, Task] = {}
-        queue: Iterator[Task] = iter(todo)
+        queue = todo
         stream = as_completed()  # type: ignore[no-untyped-call]
 
         def submit(count: int) -> None:

@@ -35,8 +35,9 @@ class Worst:
 
 def badness(row: Row) -> tuple[Any, ...]:
     """Order runs from worst: an error, stuck, violations, a refused re-synthesis, an early end, the
-    goals never met, then the latest first times."""
-    never = sum(goal["met"] == 0 for goal in row["goals"])
+    goals never met (not even vacuously), those met only vacuously, then the latest first times."""
+    never = sum(goal["met"] == 0 and goal["vacuous"] == 0 for goal in row["goals"])
+    vacuous = sum(goal["met"] == 0 and goal["vacuous"] > 0 for goal in row["goals"])
     late = sum(goal["first_s"] or 0.0 for goal in row["goals"])
     return (
         row["error"] is not None,
@@ -45,6 +46,7 @@ def badness(row: Row) -> tuple[Any, ...]:
         row["refused"],
         row["end"] != "duration",
         never,
+        vacuous,
         late,
         -row["run"],
     )
@@ -63,9 +65,12 @@ def why(row: Row) -> str:
         parts.append("re-synthesis refused")
     if row["end"] != "duration" and not row["stuck"]:
         parts.append(f"ended by {row['end']}")
-    never = [goal["goal"] for goal in row["goals"] if goal["met"] == 0]
+    never = [goal["goal"] for goal in row["goals"] if goal["met"] == 0 and goal["vacuous"] == 0]
     if never:
         parts.append("never met: " + "; ".join(never))
+    vacuous = [goal["goal"] for goal in row["goals"] if goal["met"] == 0 and goal["vacuous"] > 0]
+    if vacuous:
+        parts.append("met only vacuously: " + "; ".join(vacuous))
     return ", ".join(parts) or "every goal met; the latest first times"
 
 
@@ -189,6 +194,7 @@ def figures(
             "skipped": skipped,
             "threads": threads,
             "runs_per_second": round(done_now / seconds, 3) if seconds > 0 and done_now else None,
+            "mean_run_s": round(sum(r["wall_time_s"] for r in rows) / len(rows), 3) if rows else None,
         },
     }
 
@@ -254,7 +260,8 @@ def report_html(figures: dict[str, Any]) -> str:
         ("ok", figures["ok"], "good"),
         ("failed", figures["failed"], "bad" if figures["failed"] else "good"),
         ("errors", figures["errors"], "bad" if figures["errors"] else "good"),
-        ("runs / s", rate, ""),
+        ("runs / s (this call)", rate, ""),
+        ("wall s / run", f"{wall['mean_run_s']:.2f}" if wall["mean_run_s"] is not None else "-", ""),
         ("worker threads", wall["threads"] or "-", ""),
     ]
     parts = [
@@ -263,7 +270,8 @@ def report_html(figures: dict[str, Any]) -> str:
         f"<h1>Campaign <code>{e(figures['campaign'])}</code></h1>",
         f"<div class='note'>{figures['runs']} runs; a run is ok when it lasted its duration without an"
         " environment-assumption violation, without getting stuck and without an error."
-        f" {wall['runs_done']} run now in {wall['seconds']:.1f} s, {wall['skipped']} found done.</div>",
+        f" {wall['runs_done']} done now in {wall['seconds']:.1f} s,"
+        f" {wall['skipped']} found done before.</div>",
         "<div class='head'>",
         *(f"<div class='card {c}'><b>{e(str(v))}</b>{e(k)}</div>" for k, v, c in cards),
         "</div>",
@@ -271,12 +279,12 @@ def report_html(figures: dict[str, Any]) -> str:
     for scenario in figures["scenarios"]:
         parts += _scenario_section(scenario)
     parts.append(
-        "<h2>Worst runs</h2><table><tr><th>run</th><th>seed</th><th>what</th><th>replay alone</th></tr>"
+        "<h2>Worst runs</h2><table><tr><th>run</th><th>seed</th><th>what, and its replay alone</th></tr>"
     )
     for worst in figures["worst"]:
         parts.append(
             f"<tr><td>{e(worst['scenario'])} #{worst['run']}</td><td>{worst['seed']}</td>"
-            f"<td>{e(worst['why'])}</td><td><code>{e(worst['replay'])}</code></td></tr>"
+            f"<td>{e(worst['why'])}<br><code>{e(worst['replay'])}</code></td></tr>"
         )
     parts.append("</table></body></html>\n")
     return "\n".join(parts)
@@ -301,7 +309,19 @@ def _scenario_section(scenario: dict[str, Any]) -> list[str]:
 
 
 def _label(text: str, width: int = 58) -> str:
-    return html.escape(text if len(text) <= width else text[: width - 1] + "…")
+    """Return a goal's text cut to `width`, keeping the quantifier member that tells goals apart, with
+    the whole text as its tooltip."""
+    return f"<title>{html.escape(text)}</title>{_cut(text, width)}"
+
+
+def _cut(text: str, width: int) -> str:
+    if len(text) <= width:
+        return html.escape(text)
+    head, member = (
+        (text[: text.rindex(" (")], text[text.rindex(" (") :]) if text.endswith(")") else (text, "")
+    )
+    room = max(12, width - len(member) - 1)
+    return html.escape(head[:room] + "…" + member[: width - room - 1])
 
 
 def _success_chart(goals: list[dict[str, Any]]) -> str:
