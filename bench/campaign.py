@@ -2,6 +2,10 @@
 per task. Prints a markdown table; bench/results/campaigns.md records the figures.
 
     .venv/bin/python bench/campaign.py [--campaign specs/restaurant.campaign.yaml] [--runs 24] [--noop 1000]
+    .venv/bin/python bench/campaign.py --cpu [--runs 3]
+
+`--cpu`: for each bundled campaign, the CPU seconds of its mission's one synthesis and of a run (its
+first runs, in this process): what a worker spends, whatever the machine's load.
 
 - `in-process`: the campaign's runs one after another in this process, no Dask (the peer).
 - `1 worker`, `2 workers`: the same runs on an embedded LocalCluster (`hindsight.campaign.driver`), each
@@ -77,12 +81,33 @@ def overhead(tasks: int) -> tuple[float, float]:
         cluster.close()
 
 
+def cpu_table(runs: int) -> None:
+    print("| campaign | synthesis CPU s | CPU s per run |")
+    print("|---|---|---|")
+    for path in sorted((ROOT / "specs").glob("*.campaign.yaml")):
+        campaign = open_campaign(path)
+        found = missions.load(campaign, Diagnostics())
+        assert found is not None
+        tasks = driver.tasks(campaign, found, runs)
+        began = time.process_time()
+        worker._mission(tasks[0])
+        synthesis = time.process_time() - began
+        began = time.process_time()
+        for task in tasks:
+            worker.execute(task)
+        print(f"| {path.name} | {synthesis:.2f} | {(time.process_time() - began) / runs:.2f} |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--campaign", default=str(ROOT / "specs" / "restaurant.campaign.yaml"))
     parser.add_argument("--runs", type=int, default=24)
     parser.add_argument("--noop", type=int, default=1000)
+    parser.add_argument("--cpu", action="store_true", help="CPU seconds per run of each bundled campaign")
     args = parser.parse_args()
+    if args.cpu:
+        cpu_table(args.runs)
+        return
     campaign = open_campaign(args.campaign)
     found = missions.load(campaign, Diagnostics())
     assert found is not None

@@ -64,6 +64,9 @@ def run(args: argparse.Namespace) -> int:
             "hindsight campaign: error: --workers is for the local cluster, not --scheduler", file=sys.stderr
         )
         return USAGE
+    if args.scheduler is not None and (problem := _bad_address(args.scheduler)) is not None:
+        print(f"hindsight campaign: error: --scheduler {args.scheduler!r}: {problem}", file=sys.stderr)
+        return USAGE
     path = Path(args.campaign)
     name = path.name.removesuffix(".yaml").removesuffix(".campaign")
     output = Path(args.output) if args.output else Path("build") / name
@@ -118,6 +121,19 @@ def run(args: argparse.Namespace) -> int:
     _write(output / "report.html", report_html(shown))
     _print_summary(shown, output)
     return OK if shown["failed"] == 0 else FAILED
+
+
+def _bad_address(address: str) -> str | None:
+    """Return why a scheduler address cannot be one (Dask's own parser), or None."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        protocol, location = parse_address(address)
+        if protocol in ("tcp", "tls"):
+            parse_host_port(location, 8786)
+    except ValueError as error:
+        return f"{error} (write tcp://HOST:PORT)"
+    return None
 
 
 def _unrealizable(missions: tuple[object, ...]) -> str | None:

@@ -160,9 +160,9 @@ def test_a_run_that_raises_is_an_error_row_and_the_campaign_goes_on(small: Path,
     assert "error: " in report_html(shown)
 
 
-@pytest.mark.parametrize("name", ["restaurant", "example1", "classroom"])
+@pytest.mark.parametrize(("name", "runs"), [("restaurant", 2), ("example1", 2), ("classroom", 1)])
 def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
-    name: str, cluster: str, tmp_path: Path
+    name: str, runs: int, cluster: str, tmp_path: Path
 ) -> None:
     from hindsight.backends.synthesis import synthesize_verified
     from hindsight.campaign.outcome import summarize
@@ -172,11 +172,11 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
 
     path = REPO / "specs" / f"{name}.campaign.yaml"
     campaign, found = load(path)
-    finished = driver.run_campaign(campaign, found, tmp_path, scheduler=cluster, runs=2, stderr=io.StringIO())
+    finished = driver.run_campaign(campaign, found, tmp_path, scheduler=cluster, runs=runs, stderr=io.StringIO())
     replaced = tuple(p.sensor.text for p in campaign.sensors if not p.keep)
     shown = figures(finished.rows, found, replaced, tmp_path, str(path), seconds=1.0, threads=1, skipped=0)
     summary = json.loads(summary_json(shown))
-    assert summary["runs"] == 2 and summary["errors"] == 0
+    assert summary["runs"] == runs and summary["errors"] == 0
     (scenario,) = summary["scenarios"]
     assert scenario["goals"] and all(0 <= g["success_rate"] <= 1 for g in scenario["goals"])
     page = report_html(shown)

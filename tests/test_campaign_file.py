@@ -184,3 +184,19 @@ def test_a_replay_scenario_is_the_run(tmp_path: Path) -> None:
     assert ran.events != mission.scenario.events and ran.hidden != mission.scenario.hidden
     spec = yaml.safe_load(path.read_text(encoding="utf-8"))["spec"]
     assert (folder / spec).resolve() == REPO / "specs/thesis/listing2_classroom.spec"
+
+
+@pytest.mark.parametrize(
+    ("options", "expected"),
+    [
+        (["--scheduler", "http//x::"], "error: --scheduler 'http//x::': invalid address"),
+        (["--scheduler", "tcp://127.0.0.1:8786", "--workers", "2"], "--workers is for the local cluster"),
+    ],
+)
+def test_a_wrong_option_is_a_usage_error(
+    options: list[str], expected: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from hindsight import cli
+
+    assert cli.main(["campaign", str(REPO / "specs" / "restaurant.campaign.yaml"), *options]) == 2
+    assert expected in capsys.readouterr().err
