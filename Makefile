@@ -49,6 +49,8 @@ fuzz: $(READY)
 bench: $(READY)
 	$(BIN)/python bench/compile.py
 	$(BIN)/python bench/solver.py
+	$(BIN)/python bench/campaign.py
+	HINDSIGHT_SLOW=1 $(BIN)/python -m pytest -p no:xdist -q tests/test_campaign_cluster.py
 
 lint: $(READY)
 	$(BIN)/ruff check .

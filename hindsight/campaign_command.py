@@ -13,9 +13,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hindsight.common import add_root_option
+
+if TYPE_CHECKING:  # Dask, pyarrow and the runtime load only when a campaign starts
+    from hindsight.campaign.missions import Mission
 
 OK, FAILED, USAGE = 0, 1, 2
 
@@ -136,19 +141,19 @@ def _bad_address(address: str) -> str | None:
     return None
 
 
-def _unrealizable(missions: tuple[object, ...]) -> str | None:
+def _unrealizable(missions: Sequence[Mission]) -> str | None:
     """Return the name of the first mission that has no controller (checked before any run goes out)."""
     from hindsight.backends.synthesis import Unrealized, synthesize_verified
 
     for mission in missions:
-        scenario = mission.scenario  # type: ignore[attr-defined]
+        scenario = mission.scenario
         result = synthesize_verified(
             scenario.compilation.spec, source_path=scenario.compilation.unit.source.path
         )
         if isinstance(result, Unrealized):
             if result.explanation is not None:
                 sys.stderr.write(result.explanation.text)
-            return str(mission.name)  # type: ignore[attr-defined]
+            return mission.name
     return None
 
 
