@@ -174,7 +174,9 @@ def _print_summary(shown: dict[str, object], output: Path) -> None:
     for scenario in shown["scenarios"]:  # type: ignore[attr-defined]
         print(f"  {scenario['name']}: {scenario['ok']} of {scenario['runs']} ok")
         for goal in scenario["goals"]:
-            print(f"    {100 * goal['success_rate']:5.1f}% met  {goal['goal']}")
+            vacuous = goal["vacuous_only_runs"]
+            only = f" ({vacuous} runs only vacuously)" if vacuous else ""
+            print(f"    {100 * goal['success_rate']:5.1f}% met  {goal['goal']}{only}")
     worst = shown["worst"]
     assert isinstance(worst, list)
     if worst:

@@ -1,11 +1,13 @@
 """Running a campaign on Dask: the checked campaign in, every run's row out, written as runs finish.
 
-Every run is one task on `dask.distributed`: an embedded `LocalCluster` (one single-threaded worker
-process per core, or `workers`) unless a scheduler's address is given. The tasks go out in a window a
-few times the cluster's threads wide (counted again as rows are written, so workers that join are
-used), so a campaign of 100,000 runs never holds 100,000 futures. A
-task's key names the campaign and the run, and a row is taken once per run: a worker that dies has
-its tasks run again elsewhere by the scheduler, and a result that arrives twice counts once. Rows are
+The runs are tasks on `dask.distributed`: an embedded `LocalCluster` (one single-threaded worker
+process per core, or `workers`) unless a scheduler's address is given. A task carries one run at
+first, then as many consecutive runs as last about `TASK_SECONDS` (from the wall times of the rows so
+far), so that short runs do not leave the workers waiting on the scheduler. The tasks go out in a
+window a few times the cluster's threads wide (counted again as rows are written, so workers that
+join are used), so a campaign of 100,000 runs never holds 100,000 futures. A task's key names the
+campaign and its runs, and a row is taken once per run: a worker that dies has its tasks run again
+elsewhere by the scheduler, and a row that arrives twice counts once. Rows are
 written to the output folder every few seconds (`table.write_part`); a run already in the folder is
 skipped, so the same command resumes a stopped campaign. `DIR/campaign.json` records which campaign
 the folder holds.
@@ -20,6 +22,7 @@ import os
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
+from itertools import islice
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -27,11 +30,13 @@ from hindsight.campaign import table
 from hindsight.campaign.campaign_file import Campaign
 from hindsight.campaign.missions import Mission
 from hindsight.campaign.sampling import draw
-from hindsight.campaign.worker import Row, Task, error_row, execute
+from hindsight.campaign.worker import Row, Task, error_row, execute_all
 
 STATE = "campaign.json"
 FLUSH_SECONDS = 2.0  # finished rows are written at least this often
 FLUSH_ROWS = 500
+TASK_SECONDS = 1.0  # a task carries as many runs as last about this long (measured as rows come)
+MAX_PER_TASK = 64
 
 
 class Mismatch(Exception):
@@ -176,6 +181,15 @@ def _local_cluster(workers: int) -> Any:
         )
 
 
+def _per_task(walls: Sequence[float]) -> int:
+    """Return how many runs a task should carry so that it lasts about TASK_SECONDS (runs much shorter
+    than the scheduler's round trip would otherwise leave the workers waiting on it)."""
+    if not walls:
+        return 1
+    mean = sum(walls) / len(walls)
+    return max(1, min(MAX_PER_TASK, int(TASK_SECONDS / mean))) if mean > 0 else MAX_PER_TASK
+
+
 def _run_tasks(
     todo: Iterator[Task],
     done: dict[str, Row],
@@ -214,44 +228,48 @@ def _run_tasks(
     try:
         threads = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
         window = max(8, 4 * threads)
-        by_key: dict[str, Task] = {}
-        queue = todo
+        per_task = 1  # runs a task carries: grows so that a task lasts about TASK_SECONDS
+        walls: list[float] = []
+        by_key: dict[str, tuple[Task, ...]] = {}
         stream = as_completed()  # type: ignore[no-untyped-call]
 
-        def submit(count: int) -> None:
-            for task in (next(queue, None) for _ in range(max(0, count))):
-                if task is None:
+        def submit() -> None:
+            while len(by_key) < window:
+                batch = tuple(islice(todo, per_task))
+                if not batch:
                     return
-                key = f"hindsight-run-{digest[:16]}-{task.params.scenario}-{task.params.run}"
-                by_key[key] = task
-                stream.add(client.submit(execute, task, key=key, pure=False, retries=0))  # type: ignore[no-untyped-call]
+                first = batch[0].params
+                key = f"hindsight-runs-{digest[:16]}-{first.scenario}-{first.run}-{len(batch)}"
+                by_key[key] = batch
+                stream.add(client.submit(execute_all, batch, key=key, pure=False, retries=0))  # type: ignore[no-untyped-call]
 
-        submit(window)
+        submit()
         arrived = 0
         for future in stream:
-            task = by_key.pop(future.key, None)
-            if task is None or task.params.key in done:  # a result already taken: never counted twice
-                submit(window - len(by_key))
-                continue
+            batch = by_key.pop(future.key, ())
             try:
-                row = future.result()
+                rows = future.result()
             except Exception as error:  # the cluster gave up on the task (a worker died on it repeatedly)
-                row = error_row(task.params, f"{type(error).__name__}: {error}", 0.0)
+                rows = [error_row(t.params, f"{type(error).__name__}: {error}", 0.0) for t in batch]
             future.release()
-            done[task.params.key] = row
-            buffer.append(row)
-            failures += not row["ok"]
-            arrived += 1
-            bar.update(1)
-            bar.set_postfix(failed=failures, refresh=False)
+            for task, row in zip(batch, rows, strict=True):
+                if task.params.key in done:  # a result already taken: never counted twice
+                    continue
+                done[task.params.key] = row
+                buffer.append(row)
+                walls.append(row["wall_time_s"])
+                failures += not row["ok"]
+                arrived += 1
+                bar.update(1)
+                bar.set_postfix(failed=failures, refresh=False)
+                if on_row is not None:
+                    on_row(arrived)
             if len(buffer) >= FLUSH_ROWS or time.monotonic() - flushed >= FLUSH_SECONDS:
                 table.write_part(output, buffer, number)
                 number, buffer, flushed = number + 1, [], time.monotonic()
-                now = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
-                window = max(8, 4 * now)  # workers that joined (or left) since
-            if on_row is not None:
-                on_row(arrived)
-            submit(window - len(by_key))
+                window = max(8, 4 * sum(client.nthreads().values()))  # type: ignore[no-untyped-call]
+                per_task = _per_task(walls)
+            submit()
         return threads
     finally:
         if buffer:  # what finished is kept, also when the campaign was stopped

@@ -41,6 +41,11 @@ _MISSIONS: dict[tuple[str, str], _Ready | str] = {}  # (path, digest) -> mission
 _LOCK = threading.Lock()
 
 
+def execute_all(tasks: tuple[Task, ...]) -> list[Row]:
+    """Run the tasks of one Dask task one after another; return their rows, in order."""
+    return [execute(task) for task in tasks]
+
+
 def execute(task: Task) -> Row:
     """Run one task; return its row (an error row when the run raised)."""
     with _LOCK:
