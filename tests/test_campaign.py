@@ -172,7 +172,9 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
 
     path = REPO / "specs" / f"{name}.campaign.yaml"
     campaign, found = load(path)
-    finished = driver.run_campaign(campaign, found, tmp_path, scheduler=cluster, runs=runs, stderr=io.StringIO())
+    finished = driver.run_campaign(
+        campaign, found, tmp_path, scheduler=cluster, runs=runs, stderr=io.StringIO()
+    )
     replaced = tuple(p.sensor.text for p in campaign.sensors if not p.keep)
     shown = figures(finished.rows, found, replaced, tmp_path, str(path), seconds=1.0, threads=1, skipped=0)
     summary = json.loads(summary_json(shown))
