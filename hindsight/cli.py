@@ -12,38 +12,26 @@ from __future__ import annotations
 
 import argparse
 import errno
-import gc
 import importlib
-import importlib.util
 import io
+import logging
 import os
 import signal
 import sys
 from collections.abc import Sequence
+from dataclasses import dataclass
 from types import ModuleType
-from typing import Any, NamedTuple, TextIO
+from typing import TextIO
 
-from hindsight.compiler.deferred_imports import deferring
-
-# Loaded on first use (compiler/deferred_imports.py; docs/solver.md, "Start-up (session 5)"): inspect
-# (with ast, dis and tokenize), which dataclasses imports to write a signature into the docstring of a
-# class that has none (and copy, for asdict and astuple), and traceback (linecache, tokenize,
-# textwrap), which logging imports to format exceptions. A command that needs none of them starts
-# 10-15 ms sooner. dataclasses and logging are imported here, before any module of ours needs them,
-# so that the deferral holds whichever module comes first.
-STARTUP_DEFERRED = ("inspect", "traceback", "copy")
-with deferring(STARTUP_DEFERRED):
-    import dataclasses  # noqa: F401 (imported under the deferral)
-    import logging
-
-    import hindsight
-    from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
-    from hindsight.compiler.files import root_given
+import hindsight
+from hindsight.common import INTERNAL, OK, PIPE_CLOSED, REPORT, SPEC_ERROR, USAGE, Failure
+from hindsight.compiler.files import root_given
 
 __all__ = ["COMMANDS", "INTERNAL", "OK", "SPEC_ERROR", "USAGE", "Command", "build_parser", "main"]
 
 
-class Command(NamedTuple):  # a named tuple: created in 0.2 ms at start-up, a dataclass in 0.9 ms
+@dataclass(frozen=True, slots=True)
+class Command:
     """A subcommand: its name, the module that adds its parser and runs it, and its line in `--help`."""
 
     name: str
@@ -64,50 +52,9 @@ COMMANDS = (
     Command("import-ltlmop", "hindsight.import_ltlmop_command", "an LTLMoP project as our mission and map"),
     Command("export-ltlmop", "hindsight.export_ltlmop_command", "write a mission as an LTLMoP project"),
 )
-PLUGINS = COMMANDS  # the name tests/golden_update.py looks the solver up by
 
 
 # ---------------------------------------------------------------- parser
-
-
-class _HelpFormatter(argparse.HelpFormatter):
-    """argparse's help layout, at the terminal's width read without importing shutil.
-
-    argparse makes a formatter at every `add_argument` (to check the metavar), and the default one
-    takes its width from shutil.get_terminal_size: shutil imports bz2 and lzma with their C libraries,
-    3-5 ms of a verdict's start-up (docs/solver.md, "Start-up (session 5)"). The width is shutil's.
-    """
-
-    def __init__(
-        self, prog: str, indent_increment: int = 2, max_help_position: int = 24, width: int | None = None
-    ) -> None:
-        super().__init__(
-            prog, indent_increment, max_help_position, _columns() - 2 if width is None else width
-        )
-
-
-def _columns() -> int:
-    """The terminal width as shutil.get_terminal_size gives it: $COLUMNS, else stdout's terminal, else 80."""
-    try:
-        columns = int(os.environ["COLUMNS"])
-    except (KeyError, ValueError):
-        columns = 0
-    if columns > 0:
-        return columns
-    try:
-        columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
-    except (AttributeError, ValueError, OSError):
-        columns = 0
-    return columns or 80
-
-
-class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose help formatter is `_HelpFormatter` unless told; its subparsers are too."""
-
-    def __init__(
-        self, *args: Any, formatter_class: type[argparse.HelpFormatter] = _HelpFormatter, **kwargs: Any
-    ):
-        super().__init__(*args, formatter_class=formatter_class, **kwargs)
 
 
 def build_parser(command: str | None = None, *, others: bool = True) -> argparse.ArgumentParser:
@@ -117,7 +64,7 @@ def build_parser(command: str | None = None, *, others: bool = True) -> argparse
     `others` is false and `command` is one: `hindsight synth ...` shows only synth's usage, so it
     skips seven parsers and the search for their modules (start-up, docs/solver.md).
     """
-    parser = _Parser(
+    parser = argparse.ArgumentParser(
         prog="hindsight",
         description="Compile structured-English robot missions to GR(1), synthesize and check controllers.",
     )
@@ -129,24 +76,14 @@ def build_parser(command: str | None = None, *, others: bool = True) -> argparse
             module = command_module(entry)
             module.add_parser(subparsers)
             subparsers.choices[entry.name].set_defaults(run=module.run)
-        elif (chosen is None or others) and plugin_available(entry):
+        elif chosen is None or others:
             # Listed in the help only; its real options are added when it is the command.
             subparsers.add_parser(entry.name, help=entry.summary, add_help=False)
     return parser
 
 
-def plugin_available(entry: Command) -> bool:
-    """Tell whether a subcommand's module is installed."""
-    try:
-        return importlib.util.find_spec(entry.module) is not None
-    except ImportError:
-        return False
-
-
 def command_module(entry: Command) -> ModuleType:
-    """Import a subcommand's module, or fail with a usage error when it is not installed."""
-    if not plugin_available(entry):
-        raise Failure(f"hindsight: error: '{entry.name}' is not available in this installation", USAGE)
+    """Import a subcommand's module."""
     return importlib.import_module(entry.module)
 
 
@@ -252,12 +189,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _stdout_status(guard, _run(words), real)
     finally:
         sys.stdout = saved
-        if real:
-            # The process ends next. Its shutdown runs three full garbage collections over every
-            # object the command made, 6% of a small verdict's instructions (docs/solver.md, "Start-up
-            # (session 5)"); frozen, they skip them. Exit handlers still run, and what reference
-            # counting frees is still freed; only objects kept alive by cycles are left to the OS.
-            gc.freeze()
 
 
 def _run(words: list[str]) -> int:

@@ -83,11 +83,14 @@ def read_spec(path: str) -> Source:
 def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
     """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
     from hindsight.compiler.diagnostics import CompileError, render_all
-    from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
+    from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
     from hindsight.compiler.pipeline import compile_source
 
-    # An LTLMoP project (issue 10) is compiled as it is: translated by compiler/ltlmop, then the pipeline.
-    compile_ = compile_project if is_ltlmop_spec(source.text) else compile_source
+    compile_ = compile_source
+    if is_ltlmop_spec(source.text):  # translated by compiler/ltlmop, then the pipeline
+        from hindsight.compiler.ltlmop.project import compile_project
+
+        compile_ = compile_project
     started = time.perf_counter()
     large = sys.stderr.isatty() and source.text.count("\n") >= LARGE_SPEC_LINES
     if large:  # some seconds of silence otherwise (20,000 sentences take about 14 s)

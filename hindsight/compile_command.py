@@ -9,7 +9,6 @@ against itself first (a disagreement is exit 3); with `--synth` also the automat
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -24,6 +23,7 @@ from hindsight.common import (
     read_spec,
     staging,
 )
+from hindsight.synth_command import add_limit_options
 
 
 def targets() -> dict[str, tuple[Callable[..., str], str]]:
@@ -54,10 +54,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     parser.add_argument("--check", action="store_true", help="also check every pass and re-read the outputs")
     parser.add_argument("--synth", action="store_true", help="also synthesize the controller and draw it")
-    if importlib.util.find_spec("hindsight.synth_command") is not None:
-        from hindsight.synth_command import add_limit_options
-
-        add_limit_options(parser)  # --timeout, --max-memory for --synth
+    add_limit_options(parser)  # --timeout, --max-memory for --synth
 
 
 def _target_list(text: str) -> tuple[str, ...]:
@@ -97,8 +94,6 @@ def run(args: argparse.Namespace) -> int:
     stem = Path(args.spec).stem
     output = Path(args.output) if args.output is not None else Path("build") / stem
     table = targets()
-    if args.synth and importlib.util.find_spec("hindsight.synth_command") is None:
-        raise Failure("hindsight: error: --synth needs the solver (hindsight.synth_command), not installed")
     status = OK
     with staging(output) as stage:
         for target in args.emit:

@@ -14,6 +14,7 @@
 
 from __future__ import annotations
 
+import functools
 import os
 from typing import Any
 
@@ -31,6 +32,7 @@ COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (issue 
 _CHECKED_UNREALIZABLE: set[tuple[gr1.Spec, Any]] = set()
 
 
+@functools.wraps(backends.solver.solve)  # its name, docstring and signature stay the solver's
 def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
     result = _solve_and_verify.__wrapped_solve__(spec, **options)  # type: ignore[attr-defined]
     if isinstance(result, backends.solver.Realizable) and result.automaton is not None:

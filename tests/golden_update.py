@@ -127,12 +127,6 @@ def no_pictures() -> Iterator[None]:
             os.environ[RENDERER_ENV] = renderer
 
 
-def solver_installed() -> bool:
-    """Tell whether `hindsight compile --synth` can run here."""
-    synth = next(plugin for plugin in cli.PLUGINS if plugin.name == "synth")
-    return cli.plugin_available(synth)
-
-
 def expected_error(spec: str) -> str:
     """Return the golden text of an error spec: `exit: N`, then the stderr of `hindsight compile`."""
     with tempfile.TemporaryDirectory() as directory:
@@ -148,8 +142,7 @@ def expected_files(spec: str) -> dict[str, str]:
     assert tuple(name for name, _ in compilation.dumps) == PASS_NAMES
     with tempfile.TemporaryDirectory() as directory:
         output = Path(directory) / "out"
-        synth = ("--synth",) if solver_installed() else ()
-        code, stdout, stderr = run_cli("compile", spec, "-o", str(output), *synth)
+        code, stdout, stderr = run_cli("compile", spec, "-o", str(output), "--synth")
         unrealizable = code == cli.SPEC_ERROR and stdout.startswith("unrealizable")
         assert code == cli.OK or unrealizable, f"{spec} does not compile (exit {code}):\n{stderr}"
         for path in sorted(output.rglob("*")):

@@ -17,7 +17,7 @@ from hindsight.compiler import gr1
 from hindsight.compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
 from hindsight.compiler.recheck import validate_stage
 from hindsight.compiler.source import Source, Span
-from tests.golden_update import REPO, in_repo, solver_installed
+from tests.golden_update import REPO, in_repo
 
 SPEC = "specs/firefighting.spec"
 BROKEN = "specs/errors/syntax-error.spec"
@@ -222,7 +222,6 @@ def test_help_lists_the_commands(capsys: pytest.CaptureFixture[str]) -> None:
     assert "compile" in out and "explain" in out
 
 
-@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
 def test_synth_writes_the_automaton_and_its_picture(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -238,7 +237,6 @@ def test_synth_writes_the_automaton_and_its_picture(
     assert automaton["states"], "a realizable spec has a strategy with states"
 
 
-@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
 def test_synth_subcommand_is_wired_in(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, stdout, _ = run(capsys, "synth", "bench/slugs/unrealizable1.slugsin", "-o", str(tmp_path))
     assert (code, stdout) == (cli.SPEC_ERROR, "unrealizable\n")

@@ -18,7 +18,7 @@ import pytest
 
 from hindsight import cli
 from hindsight.common import LARGE_SPEC_LINES, PIPE_CLOSED, remove_stale_stages
-from tests.golden_update import REPO, in_repo, solver_installed
+from tests.golden_update import REPO, in_repo
 
 SPEC = "specs/firefighting.spec"
 
@@ -47,7 +47,6 @@ def closed_pipe() -> int:
 # ---------------------------------------------------------------- defect 3: a closed pipe
 
 
-@pytest.mark.skipif(not solver_installed(), reason="needs the solver")
 @pytest.mark.parametrize("command", [("compile", SPEC, "--synth", "-o"), ("synth", SPEC, "-o")])
 def test_a_closed_stdout_costs_no_file(command: tuple[str, ...], tmp_path: Path) -> None:
     out = tmp_path / "out"
@@ -207,7 +206,6 @@ def test_every_subcommand_is_in_docs_cli_md() -> None:
     assert not missing, f"docs/cli.md's command list lacks: {missing}"
 
 
-@pytest.mark.skipif(not solver_installed(), reason="needs the solver")
 def test_synth_into_a_path_that_is_a_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     # found by tests/test_cli_fuzz.py: synth makes its -o directory itself, and met the file
     taken = tmp_path / "taken"

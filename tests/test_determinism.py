@@ -12,7 +12,7 @@ import pytest
 from tests import golden_update as golden
 
 SPECS = golden.spec_paths()
-SYNTH = ("--synth",) if golden.solver_installed() else ()
+SYNTH = ("--synth",)
 # One process compiles every bundled spec through the command line (with --synth when the solver is
 # installed), each into its own directory, and saves the exit code and stderr beside the files.
 SCRIPT = """

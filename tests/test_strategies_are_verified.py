@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import inspect
 
 import pytest
 
@@ -17,7 +18,8 @@ WHY = Provenance("sentence")
 
 def test_every_importer_gets_the_verifying_solve() -> None:
     wrapper = backends.solver.solve
-    assert wrapper.__name__ == "_solve_and_verify"
+    assert wrapper.__code__.co_name == "_solve_and_verify" and wrapper.__wrapped__.__name__ == "solve"
+    assert inspect.signature(wrapper) == inspect.signature(wrapper.__wrapped__)  # its keywords are solve's
     for module in (backends.synthesis, test_solver_games, test_run_command, test_thesis_runs):
         assert module.solve is wrapper, module.__name__
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 import re
 from collections import Counter
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple, assert_never
+from typing import TYPE_CHECKING, assert_never
 
 from hindsight.compiler import gr1
 
@@ -264,9 +265,8 @@ class SlugsinError(Exception):
         )
 
 
-# The reader's own records are named tuples: a dataclass costs 0.9 ms to create at import (its methods
-# are compiled then), a named tuple 0.2 ms, and reading a verdict's file is on the start-up path.
-class _Line(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class _Line:
     """A formula's line of the file: its number, its text and its tokens."""
 
     number: int
@@ -274,7 +274,8 @@ class _Line(NamedTuple):
     tokens: tuple[str, ...]
 
 
-class _Scope(NamedTuple):
+@dataclass(frozen=True, slots=True)
+class _Scope:
     """Which variables a section may read now and at the next step, and how to say so."""
 
     now: frozenset[str]

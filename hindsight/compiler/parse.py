@@ -7,7 +7,9 @@ three errors in one run. (Past 400 lines: the tree builder has one small method 
 
 from __future__ import annotations
 
+import os
 import re
+import sys
 import unicodedata
 from dataclasses import dataclass
 from functools import cache
@@ -49,8 +51,35 @@ SENTENCE_WORDS = (
 def _parser() -> lark.Lark:
     grammar = resources.files("hindsight.compiler").joinpath("grammar.lark").read_text(encoding="utf-8")
     return lark.Lark(
-        grammar, parser="lalr", lexer="basic", propagate_positions=True, maybe_placeholders=False
+        grammar,
+        parser="lalr",
+        lexer="basic",
+        propagate_positions=True,
+        maybe_placeholders=False,
+        cache=grammar_cache(),
     )
+
+
+def grammar_cache() -> str | bool:
+    """Where lark keeps its LALR tables between runs: a file in the user's cache directory, else nowhere.
+
+    lark checks the grammar's hash on loading and rebuilds a stale or torn file. It unpickles the file,
+    so the directory must be the user's own and writable by no one else.
+    """
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if not os.path.isabs(base):  # no home directory
+        return False
+    directory = os.path.join(base, "hindsight")
+    try:
+        os.makedirs(directory, mode=0o700, exist_ok=True)
+        status = os.stat(directory)
+    except OSError:
+        return False
+    owner = os.getuid() if hasattr(os, "getuid") else status.st_uid
+    if status.st_uid != owner or status.st_mode & 0o022:
+        return False
+    version = f"lark{lark.__version__}-py{sys.version_info.major}.{sys.version_info.minor}"
+    return os.path.join(directory, f"grammar-{version}.cache")
 
 
 def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:

@@ -17,7 +17,7 @@ from shapely import Polygon
 
 from hindsight.compiler import files, gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostics, did_you_mean
-from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
+from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
 from hindsight.compiler.map_reader import check_region_name
 from hindsight.compiler.pipeline import Checked, Compilation, compile_source
 from hindsight.compiler.source import Source
@@ -148,9 +148,14 @@ def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None
             data.spec.span,
         )
         return None
-    try:  # an LTLMoP project runs as it is (issue 10)
+    try:
         source = Source(str(path), text)
-        compilation = compile_project(source) if is_ltlmop_spec(text) else compile_source(source)
+        if is_ltlmop_spec(text):  # an LTLMoP project runs as it is
+            from hindsight.compiler.ltlmop.project import compile_project
+
+            compilation = compile_project(source)
+        else:
+            compilation = compile_source(source)
     except CompileError as error:
         diagnostics.extend(error.diagnostics)
         return None

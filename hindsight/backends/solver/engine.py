@@ -15,33 +15,13 @@ import sys
 from collections.abc import Collection, Iterable, Sequence
 from typing import TYPE_CHECKING, Any, Literal, TypeAlias
 
-from hindsight.compiler.deferred_imports import deferring
-
-# What dd.cudd imports at load and calls only to copy, dump, load or parse BDDs, or to draw them: dd's
-# pure Python BDDs (dd.autoref, dd.bdd), their copying and JSON/shelve files (dd._copy), the expression
-# parser (dd._parser: astutils, ply), pickle, pprint and textwrap, and the subprocess and shlex of
-# dd._utils' Graphviz call. Deferred, each loads on first use (compiler/deferred_imports.py): 20-25 ms
-# of the start-up, and 30 modules fewer (docs/solver.md, "Start-up (session 5)"). dd._abc and
-# dd._utils are read at load (the type aliases, BDD()'s memory check) and load as usual.
-DEFERRED = (
-    *("dd._copy", "dd._parser", "dd.autoref", "dd.bdd"),
-    *("pickle", "pprint", "textwrap", "subprocess", "shlex"),
-)
-
 
 def _import_cudd() -> Any | None:
-    """Import dd.cudd, hiding networkx (dd imports it for graph exports we never use: 0.1-0.2 s)."""
-    hidden = "networkx" not in sys.modules
-    if hidden:
-        sys.modules["networkx"] = None  # type: ignore[assignment]
+    """Import dd.cudd, or return None when dd was built without CUDD."""
     try:
-        with deferring(DEFERRED):
-            import dd.cudd
+        import dd.cudd
     except ImportError:
         return None
-    finally:
-        if hidden:
-            del sys.modules["networkx"]
     return dd.cudd
 
 

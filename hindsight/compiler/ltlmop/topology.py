@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-import networkx
 import shapely
 from shapely import LineString, Point, Polygon
 
@@ -25,6 +24,8 @@ Coordinate = tuple[float, float]
 
 def synthetic_plan(names: Sequence[str], pairs: Sequence[tuple[str, str]]) -> dict[str, Polygon] | None:
     """Return a polygon per region realizing exactly the adjacency `pairs`, or None if not planar."""
+    import networkx  # only topology-only LTLMoP maps need it, and it takes 0.1-0.2 s to import
+
     # networkx works on integer nodes: with names its sets would follow the string hash seed, and the
     # drawing (so the written map) would change from run to run.
     number = {name: i for i, name in enumerate(names)}
