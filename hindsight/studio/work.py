@@ -2,14 +2,13 @@
 
 In: the folder's root, a path inside it and (for a mission) the editor's text, plus a `report(fraction,
 text)` callback for the progress bar. Out: plain JSON-ready data for the page. The calls are the
-project's own: the pipeline, `backends.solver.solve` (its `progress`/`limits` keywords when the solver
-has them), the independent verifier, `backends.diagnosis_report` for an unrealizable mission, Graphviz
-through `backends.automaton_dot`, and the runtime (`runtime.run`, `runtime.resynthesizer`) for a run.
+project's own: the pipeline, `backends.solver.solve` (with its `progress` and `limits`), the
+independent verifier, `backends.diagnosis_report` for an unrealizable mission, Graphviz through
+`backends.automaton_dot`, and the runtime (`runtime.run`, `runtime.resynthesizer`) for a run.
 """
 
 from __future__ import annotations
 
-import inspect
 import json
 import subprocess
 import time
@@ -35,6 +34,7 @@ COUNTER_STATES = 20_000  # a counter-strategy larger than this is not offered fo
 
 def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) -> dict[str, Any]:
     """Compile and solve a mission; the verdict, the time, and the verified automaton or the explanation."""
+    from hindsight.backends.solver.limits import LimitExceeded
     from hindsight.backends.synthesis import Verified, synthesize_verified
 
     folder = Folder.at(root)
@@ -47,9 +47,7 @@ def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) 
     started = time.perf_counter()
     try:
         result = synthesize_verified(spec, source_path=path, **_solver_options(limits, report))
-    except Exception as error:
-        if type(error).__name__ != "LimitExceeded":
-            raise
+    except LimitExceeded as error:
         return {"kind": "limit", "message": str(error)}
     solved = time.perf_counter() - started  # with the diagnosis of an unrealizable mission
     if not isinstance(result, Verified) or result.automaton is None:
@@ -77,18 +75,11 @@ def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) 
 
 
 def _solver_options(limits: Budget, report: Report) -> dict[str, Any]:
-    """Return the solver's `progress` and `limits` keywords (those its signature takes)."""
-    from hindsight.backends.solver import solve
+    """Return the solver's `progress` and `limits` keywords."""
+    from hindsight.backends.solver.limits import Limits
 
-    parameters = inspect.signature(solve).parameters
-    options: dict[str, Any] = {}
-    if "progress" in parameters:
-        options["progress"] = _progress_adapter(report)
-    if "limits" in parameters:
-        from hindsight.backends.solver.limits import Limits
-
-        options["limits"] = Limits(timeout=limits.get("timeout"), max_memory=limits.get("max_memory"))
-    return options
+    bounds = Limits(timeout=limits.get("timeout"), max_memory=limits.get("max_memory"))
+    return {"progress": _progress_adapter(report), "limits": bounds}
 
 
 def _progress_adapter(report: Report) -> Callable[[Any], None]:
@@ -212,6 +203,7 @@ def _svg(dot: str) -> str | None:
 
 def simulate(root: str, path: str, text: str | None, limits: Budget, report: Report) -> dict[str, Any]:
     """Run a scenario (the file at `path`, or `text` as if it were that file); the replay's data."""
+    from hindsight.backends.solver.limits import LimitExceeded
     from hindsight.backends.synthesis import Verified, synthesize_verified
     from hindsight.runtime.prepare import prepare_scenario
     from hindsight.runtime.resynthesizer import Resynthesizer
@@ -235,9 +227,7 @@ def simulate(root: str, path: str, text: str | None, limits: Budget, report: Rep
         result = synthesize_verified(
             spec, explain=False, **_solver_options(limits, lambda fraction, stage: report(0.2, stage))
         )
-    except Exception as error:
-        if type(error).__name__ != "LimitExceeded":
-            raise
+    except LimitExceeded as error:
         return {"kind": "limit", "message": str(error)}
     if not isinstance(result, Verified) or result.automaton is None:
         return {"kind": "unrealizable", "message": "the mission is unrealizable: nothing to run"}
