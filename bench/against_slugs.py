@@ -7,10 +7,7 @@ issue's target for that row. When `slugs` is on PATH it runs too, alternating wi
 slugs, ...), and its measured median replaces the recorded time; otherwise the recorded time is used
 (measured on another day: compare ratios, not absolute times). The ratio uses our CPU time, which
 a shared machine's load disturbs least (a single-threaded process on an idle machine has wall = CPU).
-With the portfolio (`synth --portfolio`, the default on two cores: docs/solver.md) two processes may
-race, the CPU column counts both and the wall column is what the user waits on a quiet machine:
-`--ratio wall` takes the ratio on wall time instead; `--synth-option=--no-portfolio` measures one
-process.
+`--ratio wall` takes the ratio on wall time instead.
 
     .venv/bin/python bench/against_slugs.py [--runs 3] [--timeout 600] [--max-slugs 300]
         [--ratio cpu|wall] [--synth-option OPTION ...] [FILE ...]
@@ -129,13 +126,13 @@ def main() -> None:
         action="append",
         default=[],
         metavar="OPTION",
-        help="pass OPTION to `hindsight synth` (repeatable), e.g. --synth-option=--no-portfolio",
+        help="pass OPTION to `hindsight synth` (repeatable), e.g. --synth-option=--declared-order",
     )
     parser.add_argument(
         "--ratio",
         choices=("cpu", "wall"),
         default="cpu",
-        help="our time in the ratio: CPU seconds (default) or wall seconds (the portfolio's two processes)",
+        help="our time in the ratio: CPU seconds (default) or wall seconds",
     )
     args = parser.parse_args()
     rows = [r for r in recorded_times(args.dir / "README.md") if not args.files or r.name in args.files]

@@ -9,10 +9,7 @@ verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the
 realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
 says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
 default when stderr is a terminal) shows a status line once the solve takes more than 2 s.
-`--portfolio` (off by default: measured slower than one process once x and x' were grouped; docs/solver.md)
-races the support order and the declared order in two processes (`backends.solver.portfolio`); the
-first verdict wins and the output is the same. Exit
-code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
+Exit code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
 
 from __future__ import annotations
@@ -68,13 +65,6 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "--declared-order",
         action="store_true",
         help="start from the variables' declared order instead of the support order (docs/solver.md)",
-    )
-    parser.add_argument(
-        "--portfolio",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="race the support order and the declared order in two processes; the first verdict wins"
-        " (default: off; needs two cores; docs/solver.md)",
     )
     add_limit_options(parser)
     parser.add_argument(
@@ -221,7 +211,6 @@ def _synthesize_args(
 ) -> int:
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
-    portfolio = args.portfolio
     if getattr(args, "symbolic", False) and (not args.output or args.only_realizability):
         print(
             "hindsight synth: error: --symbolic writes a strategy: it needs -o DIR"
@@ -229,14 +218,6 @@ def _synthesize_args(
             file=sys.stderr,
         )
         return USAGE
-    if portfolio and args.declared_order:
-        print(
-            "hindsight synth: error: --declared-order chooses one configuration; --portfolio races two",
-            file=sys.stderr,
-        )
-        return USAGE
-    if portfolio is None:  # a configuration the user chose is not raced
-        portfolio = not (args.declared_order or args.no_reorder) and portfolio_default()
     show = args.progress if args.progress is not None else sys.stderr.isatty()
     status = None
     if show:
@@ -264,7 +245,6 @@ def _synthesize_args(
             json_slugs=args.json_slugs,
             reorder=not args.no_reorder,
             static_order=not args.declared_order,
-            portfolio=portfolio,
             source_path=source_path,
             explain=explain,
             limits=limits_of(args),
@@ -300,7 +280,6 @@ def synthesize(
     json_slugs: bool = False,
     reorder: bool = True,
     static_order: bool = True,
-    portfolio: bool = False,
     stdout: TextIO | None = None,
     source_path: str | None = None,
     explain: bool = True,
@@ -310,8 +289,7 @@ def synthesize(
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code.
 
-    With `counter_strategy`, an unrealizable spec's counter-strategy is written there. With `portfolio`,
-    the support order and the declared order race in two processes (`static_order` is then moot).
+    With `counter_strategy`, an unrealizable spec's counter-strategy is written there.
 
     Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
     written, exit code `LIMIT`.
@@ -321,7 +299,6 @@ def synthesize(
 
     out = stdout or sys.stdout
     strategy = not only_realizability and out_dir is not None
-    order = {"portfolio": True} if portfolio else {"static_order": static_order}
     try:
         with closing_status(progress):
             result = synthesize_verified(
@@ -332,7 +309,7 @@ def synthesize(
                 source_path=source_path,
                 limits=limits,
                 progress=progress,
-                **order,
+                static_order=static_order,
             )
     except LimitExceeded as stopped:
         print(f"hindsight synth: {stopped}", file=sys.stderr)
@@ -389,22 +366,8 @@ def synthesize(
     return REALIZABLE
 
 
-def portfolio_default() -> bool:
-    """Return whether a solve races two configurations unless told: no.
-
-    Measured at 20:19-20:23 UTC on 2026-12-17, quiet 2-core machine, once the support order grouped x
-    with x' (b35fd00): the race was slower in wall time than one process on 7 of the 8 large bench
-    files (moving_obstacle 16x16 0.88 against 0.57 s, cinderella 14x6 2.2 against 1.7 s, geometric mean
-    of the ratios to slugs 0.296 against 0.271), the second process's CUDD work slowing the first
-    through the shared caches and memory bus (docs/solver.md, "Portfolio (session 5)").
-    """
-    return False
-
-
 def synthesize_to(
     spec: gr1.Spec, directory: Path, source_path: str | None = None, *, limits: Limits | None = None
 ) -> int:
-    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path).
-
-    The portfolio as `synth`'s default decides (a mission of at most 20 variables is solved in-process)."""
-    return synthesize(spec, directory, source_path=source_path, limits=limits, portfolio=portfolio_default())
+    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path)."""
+    return synthesize(spec, directory, source_path=source_path, limits=limits)

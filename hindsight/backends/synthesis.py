@@ -57,21 +57,13 @@ def synthesize_verified(
     strategy: bool = True,
     explain: bool = True,
     source_path: str | None = None,
-    portfolio: bool = False,
     **solver_options: Any,
 ) -> Synthesis:
     """Solve a spec; verify its automaton, or explain why it is unrealizable (with `explain`).
 
-    `solver_options` go to `backends.solver.solve` unchanged (`reorder=`, and whatever limits it takes).
-    With `portfolio`, two configurations race in two processes (`backends.solver.portfolio`); the
-    explanation and the verification run here, after the race.
+    `solver_options` go to `backends.solver.solve` unchanged (`reorder=`, `limits=`, `progress=`).
     """
-    if portfolio:
-        from hindsight.backends.solver.portfolio import solve_portfolio
-
-        result = solve_portfolio(spec, strategy=strategy, **solver_options)
-    else:
-        result = solve(spec, strategy=strategy, **solver_options)
+    result = solve(spec, strategy=strategy, **solver_options)
     if not isinstance(result, Realizable):
         explanation = None
         if explain:

@@ -97,8 +97,7 @@ def encode_spec(
     group that sifting moves as one block (`Cudd_MakeTreeNode`; within the block the two may swap):
     from the support order, moving_obstacle 24x24_8glitches' fixpoint went from 16-25 to 6.5-7.8 CPU
     seconds with no family materially worse, while from the declared order it went from 4.3-6.4 to 9.4
-    (docs/solver.md, "Variable order (session 5)"); the declared order stays slugs' plain setting, the
-    portfolio's other configuration.
+    (docs/solver.md, "Variable order (session 5)"); the declared order stays slugs' plain setting.
     """
     bdd = engine.new_manager(len(spec.variables))
     bdd.configure(reordering=False)
