@@ -1,4 +1,4 @@
-"""Issue 12's fuzz campaign over every reader and the command line (tests/fuzz_readers.py).
+"""The fuzz campaign over every reader and the command line (tests/fuzz_readers.py).
 
 `make test` runs a quick slice: a few dozen inputs per reader. `make fuzz` (HINDSIGHT_FUZZ=1) runs
 100,000 inputs (`HINDSIGHT_FUZZ_SCALE=0.1` runs a tenth), and prints how many each reader tried and
@@ -127,7 +127,7 @@ def summary(pytestconfig: pytest.Config) -> Any:
     yield TALLIES
     if not TALLIES:
         return
-    lines = ["", "fuzz campaign (issue 12): inputs tried per reader"]
+    lines = ["", "fuzz campaign: inputs tried per reader"]
     lines += [
         f"  {name:<18} {tally.tried:>7,}  ({tally.refused:,} refused, {len(tally.problems)} problems)"
         for name, tally in TALLIES.items()
