@@ -208,7 +208,7 @@ class _Checker:
                     " invariant (a losing state or an unused goal counter value)",
                 )
             )
-        several = moves & ~least(bdd, moves, self.next_outputs)
+        several = ambiguous(bdd, moves, self.next_outputs)
         if several != bdd.false:
             values = self.witness(several)
             problems.append(
@@ -287,19 +287,18 @@ class _Checker:
         return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
 
 
-def least(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
-    """Return u keeping, for each valuation of the other variables, the lexicographically least valuation of
-    `names` (0 first): u is deterministic in `names` iff this is u."""
-    projections = [u]
-    for name in reversed(names[1:]):
-        projections.append(bdd.exist([name], projections[-1]))
-    projections.reverse()
-    chosen = bdd.true
-    for name, projection in zip(names, projections, strict=True):
-        p = projection & chosen
-        zero = p & ~bdd.var(name)
-        chosen = p if zero == bdd.false else p & (~bdd.var(name) | ~bdd.exist([name], zero))
-    return chosen
+def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
+    """Return the part of u where the other variables allow more than one valuation of `names`.
+
+    Two valuations differ in some name n; so there are two iff, for some n, u holds with n and with
+    not n (each with some valuation of the rest of `names`): empty iff u is deterministic in `names`."""
+    quantified = list(names)
+    several = bdd.false
+    for name in names:
+        with_it = bdd.exist(quantified, u & bdd.var(name))
+        without_it = bdd.exist(quantified, u & ~bdd.var(name))
+        several |= with_it & without_it
+    return u & several
 
 
 def _rebuild(bdd: BDD, strategy: SymbolicStrategy) -> dict[str, Function]:
