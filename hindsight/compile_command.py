@@ -1,17 +1,19 @@
 """`hindsight compile SPEC`: compile a mission and write every emitted file, all at once.
 
-In: a .spec file and the targets to emit (`backends.TARGETS`). Out: one file per target in DIR
-(default `build/<spec name>`), moved into place only when everything was written; with `--dump-after
-PASS` the program after that pass on stdout and nothing written; with `--check` the compiler checked
-against itself first (a disagreement is exit 3); with `--synth` also the automaton files.
+In: a .spec file and the targets to emit (`backends.TARGETS` and `backends.REPORTS`). Out: one file
+per target in DIR (default `build/<spec name>`), moved into place only when everything was written;
+with `--dump-after PASS` the program after that pass on stdout and nothing written; with `--check` the
+compiler checked against itself first (a disagreement is exit 3); with `--synth` also the automaton
+files. `--timeout` and `--max-memory` bound the reports' analysis and the solve.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Callable
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hindsight.common import (
     INTERNAL,
@@ -23,14 +25,18 @@ from hindsight.common import (
     read_spec,
     staging,
 )
-from hindsight.synth_command import add_limit_options
+from hindsight.synth_command import add_limit_options, limits_of
+
+if TYPE_CHECKING:
+    from hindsight.backends.solver.limits import Limits
+    from hindsight.compiler import gr1
 
 
-def targets() -> dict[str, tuple[Callable[..., str], str]]:
-    """Return the backend table: target name -> (emitter, file suffix)."""
-    from hindsight.backends import TARGETS
+def targets() -> dict[str, str]:
+    """Return every target's name and file suffix: the text targets, then the reports."""
+    from hindsight.backends import REPORTS, TARGETS
 
-    return dict(TARGETS)
+    return {name: suffix for table in (TARGETS, REPORTS) for name, (_, suffix) in table.items()}
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -93,14 +99,12 @@ def run(args: argparse.Namespace) -> int:
             raise Failure("\n".join([*lines, f"hindsight: this is a bug in Hindsight; {REPORT}"]), INTERNAL)
     stem = Path(args.spec).stem
     output = Path(args.output) if args.output is not None else Path("build") / stem
-    table = targets()
     status = OK
     with staging(output) as stage:
-        for target in args.emit:
-            emit, suffix = table[target]
-            (stage / f"{stem}{suffix}").write_text(emit(compilation.spec), encoding="utf-8")
+        for name, text in emitted(compilation.spec, args.emit, limits_of(args)).items():
+            (stage / f"{stem}{name}").write_text(text, encoding="utf-8")
         if args.synth:
-            from hindsight.synth_command import LIMIT, limits_of, synthesize_to
+            from hindsight.synth_command import LIMIT, synthesize_to
 
             status = synthesize_to(
                 compilation.spec, stage, compilation.unit.source.path, limits=limits_of(args)
@@ -108,3 +112,21 @@ def run(args: argparse.Namespace) -> int:
             if status == LIMIT:  # the solve was stopped: no output at all rather than some of it
                 raise Failure("hindsight compile: nothing written", LIMIT)
     return status
+
+
+def emitted(spec: gr1.Spec, chosen: Sequence[str], limits: Limits | None = None) -> dict[str, str]:
+    """Return each chosen target's text by its file suffix; the reports' analysis runs once, within limits."""
+    from hindsight.backends import REPORTS, TARGETS
+    from hindsight.backends.vacuity import find_vacuous_goals
+
+    reports = [name for name in chosen if name in REPORTS]
+    vacuous = find_vacuous_goals(spec, limits) if reports else ()
+    texts = {}
+    for name in chosen:
+        if name in REPORTS:
+            report, suffix = REPORTS[name]
+            texts[suffix] = report(spec, vacuous)
+        else:
+            emit, suffix = TARGETS[name]
+            texts[suffix] = emit(spec)
+    return texts

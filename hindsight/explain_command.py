@@ -22,9 +22,10 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Print the explanation report of a spec (text, or JSON with --json)."""
-    from hindsight.backends import TARGETS
+    from hindsight.backends import REPORTS
+    from hindsight.backends.vacuity import find_vacuous_goals
 
     compilation = compile_or_fail(read_spec(args.spec))
-    emit, _ = TARGETS["explain-json" if args.json else "explain"]
-    sys.stdout.write(emit(compilation.spec))
+    report, _ = REPORTS["explain-json" if args.json else "explain"]
+    sys.stdout.write(report(compilation.spec, find_vacuous_goals(compilation.spec)))
     return OK

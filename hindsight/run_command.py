@@ -145,7 +145,7 @@ def simulate(
     """Run a verified automaton on the scenario with re-synthesis, write the files; return the exit code.
 
     `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
-    from hindsight.backends.automaton_json import emit_automaton_json
+    from hindsight.backends.controller_files import write_controller
     from hindsight.backends.gr1_text import emit_gr1
     from hindsight.runtime.picture import draw_run, picture_to_json
     from hindsight.runtime.resynthesizer import Resynthesizer
@@ -166,15 +166,13 @@ def simulate(
         if status is not None:
             status.close()
     (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
-    (directory / f"{name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
+    write_controller(automaton, spec, directory / name, json_only=True)
     done = [step for step in hook.steps if step.automaton is not None]
     for k, step in enumerate(done, start=1):
         assert step.compilation is not None and step.automaton is not None
         stem = f"{name}.step{k}"
         (directory / f"{stem}.gr1").write_text(emit_gr1(step.compilation.spec), encoding="utf-8")
-        (directory / f"{stem}.json").write_text(
-            emit_automaton_json(step.automaton, step.compilation.spec), encoding="utf-8"
-        )
+        write_controller(step.automaton, step.compilation.spec, directory / stem, json_only=True)
     if picture:  # the PNG, and what it shows as data (NAME.picture.json, pinned by the goldens)
         drawn = draw_run(
             scenario.world,

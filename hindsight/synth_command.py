@@ -28,10 +28,6 @@ if TYPE_CHECKING:
     from hindsight.backends.solver.limits import Limits, ProgressCallback
 
 REALIZABLE, UNREALIZABLE, USAGE, LIMIT = 0, 1, 2, 4
-# Graphviz's layout time grows steeply with edges and with the automaton's shape: 364 edges took 2.6 s
-# on a thesis spec, but search_and_rescue's 424 took 2-3 minutes and 872 edges take longer still.
-# Above this many transitions only the .dot file is written (and the command says how to draw it).
-RENDER_LIMIT = 150
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -332,37 +328,18 @@ def synthesize(
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
         return REALIZABLE
-    from hindsight.backends.automaton_aut import emit_aut
-    from hindsight.backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
-    from hindsight.backends.automaton_json import emit_automaton_json, emit_slugs_json
+    from hindsight.backends.controller_files import write_controller
     from hindsight.backends.solver.diagnosis import check_assumptions
 
     # LTLMoP's "trivial automaton" warning: realizable only because the environment cannot keep its word
     for warning in check_assumptions(spec):
         print(f"hindsight synth: warning: {warning.message} [{warning.kind}]", file=sys.stderr)
-    automaton = result.automaton
     out_dir.mkdir(parents=True, exist_ok=True)
-    stem = out_dir / (spec.name or "strategy")
-    stem.with_suffix(".json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
-    if json_slugs:
-        stem.with_suffix(".slugs.json").write_text(emit_slugs_json(automaton), encoding="utf-8")
-    stem.with_suffix(".aut").write_text(emit_aut(automaton), encoding="utf-8")
-    dot = emit_automaton_dot(automaton, spec)
-    stem.with_suffix(".dot").write_text(dot, encoding="utf-8")
-    regions = emit_region_dot(automaton, spec)
-    if regions is not None:
-        summary = stem.with_name(f"{stem.name}-regions")
-        summary.with_suffix(".dot").write_text(regions, encoding="utf-8")
-        render_dot(regions, summary)
-    transitions = sum(len(state.successors) for state in automaton.states)
-    if transitions <= RENDER_LIMIT:
-        render_dot(dot, stem)
-    else:
-        print(
-            f"hindsight synth: {len(automaton.states)} states, {transitions} transitions: too many to draw; "
-            f"`dot -Tsvg {stem.with_suffix('.dot').name}` draws it (slowly)",
-            file=sys.stderr,
-        )
+    undrawn = write_controller(
+        result.automaton, spec, out_dir / (spec.name or "strategy"), slugs_json=json_slugs
+    )
+    if undrawn is not None:
+        print(f"hindsight synth: {undrawn}", file=sys.stderr)
     return REALIZABLE
 
 

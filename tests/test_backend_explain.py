@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from typing import Any
 
 from hindsight.backends.explain import (
     describe_provenance,
@@ -11,6 +12,8 @@ from hindsight.backends.explain import (
     explain,
     memory_variables,
 )
+from hindsight.backends.solver.limits import Limits
+from hindsight.backends.vacuity import find_vacuous_goals
 from hindsight.compiler import gr1
 from hindsight.compiler.gr1 import TRUE, Conjunct, Implies, Next, Not, Provenance, Var
 from tests.test_backend_spec import small_spec
@@ -243,19 +246,26 @@ def compiled(text: str) -> gr1.Spec:
     return compile_source(Source(str(path), text)).spec
 
 
+def explained(text: str) -> dict[str, object]:
+    """Return the explanation of a mission with the vacuous goals the analysis finds, as compile gives it."""
+    spec = compiled(text)
+    return explain(spec, find_vacuous_goals(spec))
+
+
 def test_a_goal_whose_sensor_condition_the_environment_can_keep_false_is_flagged() -> None:
-    report = explain(compiled(LOW_BATTERY))
+    report: dict[str, Any] = explained(LOW_BATTERY)
     (warning,) = report["warnings"]
     assert (warning["goal"], warning["sentence"], warning["line"]) == (1, 3, 7)
     assert "'low_battery' is false" in warning["message"]
     assert "After each time you have sensed low_battery, go to loading_dock" in warning["hint"]
-    text = emit_explain(compiled(LOW_BATTERY))
+    spec = compiled(LOW_BATTERY)
+    text = emit_explain(spec, find_vacuous_goals(spec))
     assert "warning: s3 (line 7): goal 1 is met whenever 'low_battery' is false" in text
     assert "  hint: to send the robot each time it happens" in text
 
 
 def test_a_condition_the_environment_must_make_true_again_is_not_flagged() -> None:
-    assert "warnings" not in explain(compiled(LOW_BATTERY + "Infinitely often sense low_battery\n"))
+    assert "warnings" not in explained(LOW_BATTERY + "Infinitely often sense low_battery\n")
 
 
 def test_a_condition_the_robot_decides_and_the_memory_forms_are_not_flagged() -> None:
@@ -263,11 +273,19 @@ def test_a_condition_the_robot_decides_and_the_memory_forms_are_not_flagged() ->
     robot += (
         "If you are activating beep then visit kitchen\nDo beep if and only if you are sensing low_battery\n"
     )
-    report = explain(compiled(robot))
+    report: dict[str, Any] = explained(robot)
     assert [w["goal"] for w in report["warnings"]] == [1]  # the sensor goal, not the action goal
     memory = LOW_BATTERY.replace("dialect: classic", "dialect: memory").replace(
         "If you are sensing low_battery then go to loading_dock",
         "After each time you have sensed low_battery, go to loading_dock\n"
         "While you are sensing low_battery then visit kitchen",
     )
-    assert "warnings" not in explain(compiled(memory))
+    assert "warnings" not in explained(memory)
+
+
+def test_the_emitter_solves_nothing_and_the_analysis_keeps_its_limits() -> None:
+    spec = compiled(LOW_BATTERY)
+    assert "warnings" not in explain(spec)  # no analysis given: no warning, and no game solved
+    assert [found.goal for found in find_vacuous_goals(spec)] == [1]
+    # a game stopped by its limit leaves its goal undecided: no warning rather than a wrong one
+    assert find_vacuous_goals(spec, Limits(timeout=0.0)) == ()

@@ -11,7 +11,8 @@ from pathlib import Path
 import pytest
 
 from hindsight import cli
-from hindsight.backends import TARGETS
+from hindsight.backends import REPORTS, TARGETS
+from hindsight.backends.vacuity import find_vacuous_goals
 from hindsight.check import _Equivalence, check_compilation
 from hindsight.compiler import gr1
 from hindsight.compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
@@ -39,10 +40,14 @@ def test_compile_writes_one_file_per_target(capsys: pytest.CaptureFixture[str], 
     out = tmp_path / "out"
     code, stdout, stderr = run(capsys, "compile", SPEC, "-o", str(out))
     assert (code, stdout, stderr) == (0, "", "")
-    assert sorted(snapshot(out)) == sorted(f"firefighting{suffix}" for _, suffix in TARGETS.values())
+    suffixes = [suffix for table in (TARGETS, REPORTS) for _, suffix in table.values()]
+    assert sorted(snapshot(out)) == sorted(f"firefighting{suffix}" for suffix in suffixes)
     spec = compile_file(REPO / SPEC).spec
+    vacuous = find_vacuous_goals(spec)
     for emit, suffix in TARGETS.values():
         assert (out / f"firefighting{suffix}").read_text(encoding="utf-8") == emit(spec)
+    for report, suffix in REPORTS.values():
+        assert (out / f"firefighting{suffix}").read_text(encoding="utf-8") == report(spec, vacuous)
     assert [p.name for p in tmp_path.iterdir()] == ["out"], "no staging directory is left behind"
 
 

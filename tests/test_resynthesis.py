@@ -12,8 +12,10 @@ from pathlib import Path
 import pytest
 
 from hindsight.backends import TARGETS
+from hindsight.backends.explain import emit_explain
 from hindsight.backends.gr1_text import read_gr1
 from hindsight.backends.solver import Realizable, solve
+from hindsight.backends.vacuity import find_vacuous_goals
 from hindsight.backends.verifier.verify import verify
 from hindsight.compiler import gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostics, render_all
@@ -513,7 +515,7 @@ def test_every_backend_writes_the_result_and_its_gr1_text_reads_back() -> None:
     spec = resynthesize_spec(example1(), DANGER1, thesis_snapshot(example1())).spec
     texts = {name: emit(spec) for name, (emit, _) in TARGETS.items()}
     assert "resynthesis: dangerous_new_region = false (reset)" in texts["gr1"]
-    assert "resynthesis" in texts["explain"]
+    assert "resynthesis" in emit_explain(spec, find_vacuous_goals(spec))
     again = read_gr1(texts["gr1"], "example1.gr1")
     for part in gr1.PARTS:
         assert [c.formula for c in again.part(part)] == [c.formula for c in spec.part(part)]

@@ -2,9 +2,9 @@
 
 Each source sentence is listed with the GR(1) conjuncts it produced, grouped by part; then the
 conjuncts no sentence produced (topology, encoding, ...) grouped by origin; then the system goals
-in goal order with the sentence of each; then warnings: a conditional goal `[]<>(C -> R)` whose
-condition C (over sensors) the environment can keep false for ever, which the robot then meets without
-doing anything (decided by the solver on the game where the robot must make C true infinitely often).
+in goal order with the sentence of each; then a warning for each vacuous goal the analysis found
+(`backends/vacuity.py`: a conditional goal whose sensor condition the environment can keep false for
+ever). The emitter is pure: it solves nothing.
 `describe_provenance` is the one-line provenance comment that the other text backends write beside
 each conjunct.
 """
@@ -13,9 +13,10 @@ from __future__ import annotations
 
 import json
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
+from hindsight.backends.vacuity import MEMORY_KINDS, VacuousGoal
 from hindsight.compiler import gr1
 
 GENERATOR = "hindsight 0.1.0"
@@ -28,10 +29,6 @@ PART_TITLES: dict[gr1.Part, str] = {
     "sys_safety": "sys safety",
     "sys_liveness": "sys liveness",
 }
-
-
-# Memory propositions of the robot and, for assumptions over sensor events, of the environment.
-_MEMORY_KINDS = frozenset({"memory", "env_memory"})
 
 
 def one_line(text: str) -> str:
@@ -82,7 +79,7 @@ def _memory_variables(spec: gr1.Spec, located: list[Located]) -> tuple[str, ...]
     return tuple(
         variable.name
         for variable in spec.variables
-        if variable.kind in _MEMORY_KINDS
+        if variable.kind in MEMORY_KINDS
         and any(re.search(rf"(?<![\w@.]){re.escape(variable.name)}(?![\w@.])", note) for note in notes)
     )
 
@@ -90,8 +87,8 @@ def _memory_variables(spec: gr1.Spec, located: list[Located]) -> tuple[str, ...]
 # ---------------------------------------------------------------- the report as data
 
 
-def explain(spec: gr1.Spec) -> dict[str, Any]:
-    """Return the explanation as plain data; both renderings print exactly this."""
+def explain(spec: gr1.Spec, vacuous: Sequence[VacuousGoal] = ()) -> dict[str, Any]:
+    """Return the explanation as plain data, warning of the `vacuous` goals; both renderings print this."""
     known = {sentence.index for sentence in spec.sentences}
     grouped = _by_sentence(spec)
     sentences = [
@@ -139,7 +136,7 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
         "other": others,
         "goals": goals,
     }
-    warnings = vacuous_goals(spec)
+    warnings = _warnings(spec, vacuous)
     if warnings:  # only then, so that a report without warnings keeps its shape
         report["warnings"] = warnings
     return report
@@ -148,51 +145,26 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
 # ---------------------------------------------------------------- goals the environment can void
 
 
-def vacuous_goals(spec: gr1.Spec) -> list[dict[str, Any]]:
-    """Return a warning for each goal `C -> R` whose sensor condition C the environment can keep false."""
-    sensors = {v.name for v in spec.variables if v.kind == "sensor"}
-    memories = {v.name for v in spec.variables if v.kind in _MEMORY_KINDS}
+def _warnings(spec: gr1.Spec, vacuous: Sequence[VacuousGoal]) -> list[dict[str, Any]]:
+    """Return a warning for each vacuous goal, with its sentence and a rewording."""
     by_index = {sentence.index: sentence for sentence in spec.sentences}
     warnings: list[dict[str, Any]] = []
-    for number, conjunct in enumerate(spec.sys_liveness):
-        formula = conjunct.formula
-        if not isinstance(formula, gr1.Implies):
-            continue
-        condition = formula.left
-        atoms = set(gr1.atoms(condition))
-        if not atoms or any(primed or name not in sensors for name, primed in atoms):
-            continue
-        if any(name in memories for name, _ in gr1.atoms(formula.right)):
-            continue  # `While C then R` and the "only once" forms: a memory of R met while C, as meant
-        if not _environment_can_keep_false(spec, condition):
-            continue
-        sentence = (
-            by_index.get(conjunct.provenance.sentence) if conjunct.provenance.sentence is not None else None
-        )
-        shown = gr1.show(condition)
+    for found in vacuous:
+        provenance = spec.sys_liveness[found.goal].provenance
+        sentence = by_index.get(provenance.sentence) if provenance.sentence is not None else None
+        shown = gr1.show(found.condition)
         warnings.append(
             {
-                "goal": number,
+                "goal": found.goal,
                 "sentence": sentence.index + 1 if sentence else None,
                 "line": sentence.line if sentence else None,
                 "text": sentence.text if sentence else None,
-                "message": f"goal {number} is met whenever '{shown}' is false, and the environment can keep "
-                "it false for ever: then the robot never has to do anything for it",
+                "message": f"goal {found.goal} is met whenever '{shown}' is false, and the environment can "
+                "keep it false for ever: then the robot never has to do anything for it",
                 "hint": _after_form(sentence.text if sentence else None),
             }
         )
     return warnings
-
-
-def _environment_can_keep_false(spec: gr1.Spec, condition: gr1.Formula) -> bool:
-    """Tell whether even a robot bound by nothing cannot make `condition` true infinitely often."""
-    from dataclasses import replace
-
-    from hindsight.backends.solver import Unrealizable, solve
-
-    why = gr1.Provenance("sentence", note="the condition, infinitely often")
-    game = replace(spec, sys_init=(), sys_safety=(), sys_liveness=(gr1.Conjunct(condition, why),))
-    return isinstance(solve(game, strategy=False), Unrealizable)
 
 
 # The classic condition's present tense, and the perfect tense of the memory dialect's "after each time".
@@ -248,14 +220,14 @@ def _parts(located: list[Located]) -> list[dict[str, Any]]:
 # ---------------------------------------------------------------- renderings
 
 
-def emit_explain_json(spec: gr1.Spec) -> str:
+def emit_explain_json(spec: gr1.Spec, vacuous: Sequence[VacuousGoal] = ()) -> str:
     """Return the explanation as JSON with sorted keys."""
-    return json.dumps(explain(spec), sort_keys=True, indent=2, ensure_ascii=False) + "\n"
+    return json.dumps(explain(spec, vacuous), sort_keys=True, indent=2, ensure_ascii=False) + "\n"
 
 
-def emit_explain(spec: gr1.Spec) -> str:
-    """Return the explanation as text: sentences, other conjuncts by origin, goals."""
-    report = explain(spec)
+def emit_explain(spec: gr1.Spec, vacuous: Sequence[VacuousGoal] = ()) -> str:
+    """Return the explanation as text: sentences, other conjuncts by origin, goals, warnings."""
+    report = explain(spec, vacuous)
     lines = [f"# generated by {report['generator']}", f"initial: {spec.initial}", ""]
     for sentence in report["sentences"]:
         lines.append(f"s{sentence['number']} (line {sentence['line']}): {one_line(sentence['text'])}")

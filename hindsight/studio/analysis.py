@@ -27,6 +27,8 @@ try:  # the map reader is moving out of compiler/maps.py
 except ImportError:  # pragma: no cover - the older layout
     from hindsight.compiler.maps import load_map  # type: ignore[attr-defined,no-redef]
 
+# each vacuity game of a checked mission gets this long (the check runs in the server, as the user types)
+EXPLAIN_SECONDS = 2.0
 _GROUP = re.compile(r"^\s*group\s+([A-Za-z_]\w*)\s+(?:is|are)\b", re.IGNORECASE | re.MULTILINE)
 _HEADER_LIST = re.compile(r"^(sensors|actions|customs)\s*:\s*\[([^\]\n]*)\]", re.MULTILINE)
 _HEADER_MAP = re.compile(r"^map\s*:\s*(\S+)", re.MULTILINE)
@@ -92,8 +94,11 @@ def check_mission(folder: Folder, path: str, text: str) -> dict[str, Any]:
     }
     if compilation is not None:
         from hindsight.backends.explain import explain
+        from hindsight.backends.solver.limits import Limits
+        from hindsight.backends.vacuity import find_vacuous_goals
 
-        result["explain"] = explain(compilation.spec)
+        vacuous = find_vacuous_goals(compilation.spec, Limits(timeout=EXPLAIN_SECONDS))
+        result["explain"] = explain(compilation.spec, vacuous)
         result["sentences"] = sentence_places(compilation, Source(path, text))
         result["map"] = map_data(compilation.unit.world)
         result["groups"] = [[name, list(members)] for name, members in compilation.spec.groups]

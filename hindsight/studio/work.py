@@ -25,9 +25,8 @@ from hindsight.studio.files import FileRefused, Folder
 
 Report = Callable[[float, str], None]
 Budget = dict[str, Any]  # "timeout" (seconds) and "max_memory" (MB) for the solver's limits
-# Graphviz took over 100 s on search_and_rescue's 424 transitions on a loaded 2-core machine, so the page
-# draws the full automaton only when small, and gives `dot` a time limit.
-RENDER_LIMIT = 150
+# The page draws the full automaton only when small (controller_files.RENDER_LIMIT), and gives `dot` a
+# time limit.
 DOT_SECONDS = 20.0
 COUNTER_STATES = 20_000  # a counter-strategy larger than this is not offered for play
 
@@ -162,6 +161,7 @@ def _region_decoder() -> Callable[..., str | None]:
 def pictures(automaton: Any, spec: Any) -> dict[str, Any]:
     """Return the region-level picture and the automaton as SVG text, or why one is missing."""
     from hindsight.backends.automaton_dot import can_render, emit_automaton_dot, emit_region_dot
+    from hindsight.backends.controller_files import drawable, transition_count
 
     if not can_render():
         return {"note": "Graphviz's dot is not installed: no region-level picture and no automaton picture"}
@@ -172,15 +172,14 @@ def pictures(automaton: Any, spec: Any) -> dict[str, Any]:
         out["regions"] = _svg(regions)
         if out["regions"] is None:
             notes.append(f"the region picture took over {DOT_SECONDS:g} s to lay out")
-    transitions = sum(len(s.successors) for s in automaton.states)
-    if transitions <= RENDER_LIMIT:
+    if drawable(automaton):
         out["automaton"] = _svg(emit_automaton_dot(automaton, spec))
         if out["automaton"] is None:
             notes.append(f"the automaton took over {DOT_SECONDS:g} s to lay out")
     else:
         notes.append(
-            f"{len(automaton.states)} states, {transitions} transitions: too many to draw here"
-            " (`hindsight synth` writes the .dot; the lists below hold every state)"
+            f"{len(automaton.states)} states, {transition_count(automaton)} transitions: too many to draw"
+            " here (`hindsight synth` writes the .dot; the lists below hold every state)"
         )
     if notes:
         out["note"] = "; ".join(notes)
