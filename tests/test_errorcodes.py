@@ -24,7 +24,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def written_codes() -> dict[str, str]:
-    """Return each code literal passed to `.error`, `.warning` or `Diagnostic(...)`, with where it is.
+    """Return each code string passed to `.error`, `.warning` or `Diagnostic(...)`, with where it is.
 
     An f-string code (`f"memory-needs-{kind}"`) is returned as a regular expression, marked by `re:`.
     """
@@ -53,15 +53,14 @@ def written_codes() -> dict[str, str]:
     return found
 
 
-def test_every_code_written_in_the_source_is_registered() -> None:
+def test_codes_are_the_registry_constants_and_every_pattern_is_registered() -> None:
     written = written_codes()
-    assert {"unknown-name", "scenario-schema", "re:memory\\-needs\\-[a-z0-9-]+"} <= set(written)
+    assert "re:memory\\-needs\\-[a-z0-9-]+" in written
+    bare = [f"{where}: {code}" for code, where in sorted(written.items()) if not code.startswith("re:")]
+    assert not bare, f"codes written as strings, not compiler/errorcodes.py's constants: {bare}"
     missing = []
     for code, where in sorted(written.items()):
-        if code.startswith("re:"):
-            if not any(re.fullmatch(code[3:], registered) for registered in REGISTRY):
-                missing.append(f"{where}: {code}")
-        elif code not in REGISTRY:
+        if not any(re.fullmatch(code[3:], registered) for registered in REGISTRY):
             missing.append(f"{where}: {code}")
     assert not missing, f"codes missing from compiler/errorcodes.py: {missing}"
 

@@ -13,6 +13,15 @@ import yaml
 
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import (
+    BAD_NAME,
+    BAD_SETTING,
+    DUPLICATE_SETTING,
+    HEADER_SCHEMA,
+    HEADER_SYNTAX,
+    RESERVED_NAME,
+    UNKNOWN_SETTING,
+)
 from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import YamlReader, node_span, read_boolean
@@ -52,7 +61,7 @@ def _unclosed_bracket(error: yaml.YAMLError) -> int | None:
 
 def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
     """Read the header, the text before `end` (the `---` line); report each problem; defaults stand in."""
-    reader = YamlReader(source, diagnostics, "header-schema", end)
+    reader = YamlReader(source, diagnostics, HEADER_SCHEMA.code, end)
     try:
         node = reader.compose()
     except yaml.YAMLError as error:
@@ -64,13 +73,13 @@ def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
             bracket = source.text[opened]
             closing = "]" if bracket == "[" else "}"
             reader.error(
-                "header-syntax",
+                HEADER_SYNTAX,
                 f"the header is not valid YAML: this '{bracket}' is never closed",
                 Span(opened, opened + 1),
                 f"close it with '{closing}' on the same line, e.g. 'sensors: [person, fire]'",
             )
             return s.Header(None, (), (), ())
-        reader.error("header-syntax", f"the header is not valid YAML: {problem}", Span(offset, offset + 1))
+        reader.error(HEADER_SYNTAX, f"the header is not valid YAML: {problem}", Span(offset, offset + 1))
         return s.Header(None, (), (), ())
     if node is None:
         return s.Header(None, (), (), ())
@@ -82,14 +91,14 @@ def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
         key = key_node.value
         if key not in HEADER_KEYS:
             reader.error(
-                "unknown-setting",
+                UNKNOWN_SETTING,
                 f"unknown header setting '{key}'",
                 node_span(key_node),
                 did_you_mean(str(key), HEADER_KEYS) or f"the settings are {', '.join(HEADER_KEYS)}",
             )
             continue
         if key in values:
-            reader.error("duplicate-setting", f"'{key}' is set twice", node_span(key_node))
+            reader.error(DUPLICATE_SETTING, f"'{key}' is set twice", node_span(key_node))
             continue
         values[key] = _header_value(reader, key, value_node)
     map_path = values.get("map")
@@ -118,7 +127,7 @@ def _header_value(reader: YamlReader, key: str, node: yaml.Node) -> Any:
     if key == "fastslow":  # LTLMoP's compile option: synthesize for immediate actions
         flag = read_boolean(node)
         if flag is None:
-            reader.error("bad-setting", "'fastslow' must be true or false", span)
+            reader.error(BAD_SETTING, "'fastslow' must be true or false", span)
             return False
         return flag
     if key in CHOICES:
@@ -126,7 +135,7 @@ def _header_value(reader: YamlReader, key: str, node: yaml.Node) -> Any:
         if not isinstance(node, yaml.ScalarNode) or node.value not in choices:
             value = node.value if isinstance(node, yaml.ScalarNode) else "?"
             reader.error(
-                "bad-setting",
+                BAD_SETTING,
                 f"'{key}' must be one of {', '.join(choices)}",
                 span,
                 did_you_mean(str(value), choices),
@@ -153,21 +162,21 @@ def _header_value(reader: YamlReader, key: str, node: yaml.Node) -> Any:
         name = str(item.value)
         if not NAME_PATTERN.match(name):
             reader.error(
-                "bad-name",
+                BAD_NAME,
                 f"'{name}' is not a valid name",
                 item_span,
                 "names are letters, digits and '_', starting with a letter or '_'",
             )
         elif BIT_PATTERN.match(name):
             reader.error(
-                "reserved-name",
+                RESERVED_NAME,
                 f"'{name}' is the name of a region bit",
                 item_span,
                 "binary region encoding names its variables bit0, bit1, ...; choose another name",
             )
         elif name.lower() in RESERVED:
             reader.error(
-                "reserved-name",
+                RESERVED_NAME,
                 f"'{name}' is a word of the language and cannot name a proposition",
                 item_span,
             )

@@ -18,6 +18,18 @@ import yaml
 from shapely import Polygon
 
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import (
+    BAD_REGION_NAME,
+    DUPLICATE_REGION,
+    EMPTY_MAP,
+    ISOLATED_REGION,
+    MAP_SCHEMA,
+    MAP_SYNTAX,
+    OVERLAPPING_REGIONS,
+    SELF_INTERSECTING_REGION,
+    TOO_DEEP,
+    TOO_FEW_POINTS,
+)
 from hindsight.compiler.maps import (
     GRID_SIZE,
     MIN_OVERLAP_AREA,
@@ -53,13 +65,13 @@ def add_checked_region(world: Map, region: Region, source: Source, diagnostics: 
     reported there: a name that is not an identifier, is reserved or is taken, a polygon that is not
     simple, an overlap with a known region. Returns None when one of them was an error.
     """
-    report = YamlReader(source, diagnostics, "map-schema")
+    report = YamlReader(source, diagnostics, MAP_SCHEMA.code)
     check_region_name(report, "region", region.name, region.span)
     known = {known.name: known for known in (*world.regions, *world.obstacles)}
     if region.name in known:
         line = world.source.line_col(known[region.name].span.start)[0]
         report.error(
-            "duplicate-region",
+            DUPLICATE_REGION,
             f"the map already has a region or obstacle '{region.name}'",
             region.span,
             f"'{region.name}' is on line {line} of {world.source.path}; give the new region another name",
@@ -72,7 +84,7 @@ def add_checked_region(world: Map, region: Region, source: Source, diagnostics: 
             if area > MIN_OVERLAP_AREA:
                 line = world.source.line_col(other.span.start)[0]
                 report.error(
-                    "overlapping-regions",
+                    OVERLAPPING_REGIONS,
                     f"regions '{other.name}' and '{region.name}' overlap ({_number_text(round(area, 3))} m²)",
                     region.span,
                     f"'{other.name}' is on line {line} of {world.source.path}; "
@@ -99,7 +111,7 @@ class _Entry:
 
 def load_map(source: Source, diagnostics: Diagnostics) -> Map | None:
     """Read a map file; report every problem to `diagnostics`; return None when one was an error."""
-    report = YamlReader(source, diagnostics, "map-schema")
+    report = YamlReader(source, diagnostics, MAP_SCHEMA.code)
     root = _compose(source, report)
     if root is None:
         return None
@@ -127,7 +139,7 @@ def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
         deep = _too_deep(source.text)
         if deep is not None:  # YAML's composer recurses: measure the nesting first, without recursion
             report.error(
-                "too-deep",
+                TOO_DEEP,
                 f"the map nests more than {MAX_MAP_NESTING} levels deep",
                 Span(deep, deep + 1),
                 "a map is 'regions:' with '- name: NAME' and 'points: [[x, y], ...]' items (4 levels)",
@@ -136,14 +148,14 @@ def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
         root = report.compose(fast=True)
     except yaml.YAMLError as error:
         report.error(
-            "map-syntax",
+            MAP_SYNTAX,
             f"the map is not valid YAML: {_yaml_problem(error, report)}",
             Span(error_offset(error), error_offset(error) + 1),
             "a map is YAML: 'regions:' followed by '- name: NAME' and 'points: [[x, y], ...]' items",
         )
         return None
     if root is None:
-        report.error("empty-map", "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
+        report.error(EMPTY_MAP, "the map file is empty", Span(0, 1), "list the regions under 'regions:'")
     return root
 
 
@@ -187,7 +199,7 @@ def _read_root(root: yaml.Node, report: YamlReader) -> list[_Entry]:
     """Read the top-level mapping: the regions list and the optional obstacles list."""
     if not isinstance(root, yaml.MappingNode):
         report.error(
-            "map-schema",
+            MAP_SCHEMA,
             "a map is a mapping with a 'regions' list",
             node_span(root),
             "start the file with 'regions:'",
@@ -198,7 +210,7 @@ def _read_root(root: yaml.Node, report: YamlReader) -> list[_Entry]:
     if "regions" not in keys:
         if not has_misspelt_key(root, "regions"):
             report.error(
-                "map-schema",
+                MAP_SCHEMA,
                 "the map has no 'regions' list",
                 node_span(root.value[0][0]) if root.value else node_span(root),
                 "list the regions under 'regions:'",
@@ -207,7 +219,7 @@ def _read_root(root: yaml.Node, report: YamlReader) -> list[_Entry]:
         regions = _read_list(keys["regions"], "region", report)
         if is_empty(keys["regions"], yaml.SequenceNode):
             report.error(
-                "empty-map",
+                EMPTY_MAP,
                 "the map has no regions",
                 node_span(keys["regions"]),
                 "a map needs at least one region: '- name: NAME' with 'points: [[x, y], ...]'",
@@ -224,7 +236,7 @@ def _read_list(node: yaml.Node, kind: Literal["region", "obstacle"], report: Yam
         return []
     if not isinstance(node, yaml.SequenceNode):
         report.error(
-            "map-schema",
+            MAP_SCHEMA,
             f"'{kind}s' must be a list of {kind}s",
             node_span(node),
             f"write each {kind} as an item '- name: NAME' with 'points: [[x, y], ...]'",
@@ -238,7 +250,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: Ya
     """Read one '- name: ..., points: ...' item, or report why it cannot be read."""
     if not isinstance(node, yaml.MappingNode):
         report.error(
-            "map-schema",
+            MAP_SCHEMA,
             f"a {kind} must be a mapping with 'name' and 'points'",
             node_span(node),
             f"write the {kind} as '- name: NAME' with 'points: [[x, y], ...]' on the next line",
@@ -251,12 +263,12 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: Ya
     if name_node is None:
         if not has_misspelt_key(node, "name"):
             report.error(
-                "map-schema",
+                MAP_SCHEMA,
                 f"{where} has no 'name'",
                 node_span(node.value[0][0]) if node.value else node_span(node),
             )
     elif not isinstance(name_node, yaml.ScalarNode) or not name_node.value:
-        report.error("map-schema", f"{where} needs a name, a single word", node_span(name_node))
+        report.error(MAP_SCHEMA, f"{where} needs a name, a single word", node_span(name_node))
     else:
         name = str(name_node.value)
     shown = f"{kind} '{name}'" if name else where
@@ -264,7 +276,7 @@ def _read_entry(node: yaml.Node, kind: Literal["region", "obstacle"], report: Ya
     if points_node is None:
         if not has_misspelt_key(node, "points"):
             report.error(
-                "map-schema",
+                MAP_SCHEMA,
                 f"{shown} has no 'points'",
                 node_span(name_node) if name_node is not None else node_span(node),
                 "add 'points: [[x, y], ...]', the corners in order around the boundary",
@@ -280,7 +292,7 @@ def _read_points(node: yaml.Node, shown: str, report: YamlReader) -> tuple[Point
     """Read '[[x, y], ...]'; report each malformed point."""
     if not isinstance(node, yaml.SequenceNode):
         report.error(
-            "map-schema",
+            MAP_SCHEMA,
             f"the points of {shown} must be a list of [x, y] pairs",
             node_span(node),
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
@@ -291,14 +303,14 @@ def _read_points(node: yaml.Node, shown: str, report: YamlReader) -> tuple[Point
         point = read_point(item)
         if point is None:
             report.error(
-                "map-schema",
+                MAP_SCHEMA,
                 f"a point of {shown} is not a pair of finite numbers",
                 node_span(item),
                 "write each point as [x, y] in metres, for example [2.5, 0]",
             )
         elif max(abs(point[0]), abs(point[1])) > MAX_COORDINATE:  # geometry loses its precision there
             report.error(
-                "map-schema",
+                MAP_SCHEMA,
                 f"a point of {shown} lies outside the map's range (|x|, |y| <= {MAX_COORDINATE:,.0f} m)",
                 node_span(item),
                 "coordinates are metres from the map's origin (docs/maps.md)",
@@ -319,7 +331,7 @@ def _check_names(entries: Iterable[_Entry], report: YamlReader) -> None:
         if entry.name in first:
             earlier = first[entry.name]
             report.error(
-                "duplicate-region",
+                DUPLICATE_REGION,
                 f"{entry.kind} '{entry.name}' is defined twice",
                 entry.name_span,
                 f"the first '{entry.name}' is the {earlier.kind} on line {report.line(earlier.name_span)}; "
@@ -334,7 +346,7 @@ def check_region_name(report: YamlReader, kind: str, name: str, span: Span) -> b
     problem = name_problem(name)
     if problem is not None:
         report.error(
-            "bad-region-name",
+            BAD_REGION_NAME,
             f"{kind} name '{name}' {problem}",
             span,
             "a name is a letter or '_' followed by letters, digits or '_', and not a keyword",
@@ -349,7 +361,7 @@ def _check_geometry(entry: _Entry, report: YamlReader) -> Polygon | None:
     distinct = _distinct_corners(entry.points)
     if len(distinct) < 3:
         report.error(
-            "too-few-points",
+            TOO_FEW_POINTS,
             f"{entry.kind} '{entry.name}' has {_count(len(distinct), 'distinct point')}, "
             "a polygon needs at least 3",
             entry.points_span,
@@ -368,7 +380,7 @@ def _check_geometry(entry: _Entry, report: YamlReader) -> Polygon | None:
     else:
         message = f"{entry.kind} '{entry.name}' is not a simple polygon ({reason})"
     report.error(
-        "self-intersecting-region",
+        SELF_INTERSECTING_REGION,
         message,
         entry.points_span,
         "list the corners in order around the boundary (clockwise or counter-clockwise), without crossings",
@@ -425,7 +437,7 @@ def _check_overlaps(checked: Sequence[tuple[_Entry, Polygon]], report: YamlReade
         if area > MIN_OVERLAP_AREA:
             first, second = checked[i][0], checked[j][0]
             report.error(
-                "overlapping-regions",
+                OVERLAPPING_REGIONS,
                 f"regions '{first.name}' and '{second.name}' overlap ({_number_text(round(area, 3))} m²)",
                 second.name_span,
                 f"'{first.name}' is on line {report.line(first.name_span)}; "
@@ -440,7 +452,7 @@ def _warn_isolated(world: Map, report: YamlReader) -> None:
     for region, neighbours in zip(world.regions, world.adjacency, strict=True):
         if not neighbours:
             report.warning(
-                "isolated-region",
+                ISOLATED_REGION,
                 f"region '{region.name}' shares no edge with another region",
                 region.span,
                 "the robot can neither reach nor leave it (a corner touch is not adjacency)",

@@ -22,6 +22,7 @@ from lark import Token, Transformer_NonRecursive, v_args
 from hindsight.compiler import syntax as s
 from hindsight.compiler import walk
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import MISSING_SEPARATOR, SYNTAX_ERROR, TOO_DEEP
 from hindsight.compiler.header import read_header
 from hindsight.compiler.names import RESERVED, RESYNTHESIZE
 from hindsight.compiler.source import Source, Span
@@ -87,7 +88,7 @@ def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:
     separator = re.search(r"^---[ \t]*$", source.text, re.MULTILINE)
     if separator is None:
         diagnostics.error(
-            "missing-separator",
+            MISSING_SEPARATOR,
             "a spec needs a YAML header, a line '---', then its sentences",
             source,
             Span(0, min(len(source.text), 1)),
@@ -146,7 +147,7 @@ def _parse_sentences(source: Source, body_start: int, diagnostics: Diagnostics) 
         depth = max((walk.depth(expr) for expr in walk.body_exprs(body)), default=0)
         if depth > MAX_NESTING:
             diagnostics.error(
-                "too-deep",
+                TOO_DEEP,
                 f"this sentence nests {depth} levels deep; Hindsight reads at most {MAX_NESTING}",
                 source,
                 Span(chunk.start, end),
@@ -212,7 +213,7 @@ def _report_syntax_error(
         first, hint = misspelt
         start = len(text) - len(text.lstrip())
         span = Span(base + start, base + start + len(first))
-        diagnostics.error("syntax-error", f"a sentence cannot start with '{first}'", source, span, hint)
+        diagnostics.error(SYNTAX_ERROR, f"a sentence cannot start with '{first}'", source, span, hint)
         return
     offered = getattr(error, "expected", None) or getattr(error, "allowed", None) or ()
     expected = sorted(offered, key=lambda name: name.lstrip("_"))
@@ -223,9 +224,9 @@ def _report_syntax_error(
     if "a name" in words and found.lower() in RESERVED:  # `Group All is ...`: a word of the language
         free = f"{found}_places" if text.lstrip().lower().startswith("group") else f"{found}_1"
         message = f"'{found}' is a reserved word of the language and cannot be a name"
-        diagnostics.error("syntax-error", message, source, span, f"choose another name, e.g. '{free}'")
+        diagnostics.error(SYNTAX_ERROR, message, source, span, f"choose another name, e.g. '{free}'")
         return
-    diagnostics.error("syntax-error", message, source, span, _hint(text, position))
+    diagnostics.error(SYNTAX_ERROR, message, source, span, _hint(text, position))
 
 
 def _shown_word(word: str) -> str:

@@ -24,6 +24,7 @@ from typing import Any, Generic, NamedTuple, TypeAlias, TypeVar
 from hindsight.compiler import expanded, files, gr1, ir, lowered, map_reader, maps
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from hindsight.compiler.errorcodes import EMPTY_MISSION, FILE_TOO_LARGE, MAP_NOT_FOUND, PATH_OUTSIDE_ROOT
 from hindsight.compiler.parse import parse
 from hindsight.compiler.passes.check_names import check_names
 from hindsight.compiler.passes.collect_resynthesis import collect_resynthesis
@@ -114,7 +115,7 @@ def _warn_empty_mission(source: Source, diagnostics: Diagnostics) -> None:
     separator = re.search(r"^---[ \t]*$", source.text, flags=re.MULTILINE)
     start = separator.start() if separator is not None else 0
     diagnostics.warning(
-        "empty-mission",
+        EMPTY_MISSION,
         "the mission has no sentences: it asks nothing of the robot, so any controller realizes it",
         source,
         Span(start, start + 3),
@@ -311,7 +312,7 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
         return None
     except OSError as error:
         diagnostics.error(
-            "map-not-found",
+            MAP_NOT_FOUND,
             f"cannot read map '{declared.name}': {error.strerror or error}",
             spec.source,
             declared.span,
@@ -322,9 +323,9 @@ def _load_map(spec: s.Spec, diagnostics: Diagnostics, read: ReadFile) -> maps.Ma
 
 
 def _problem_hint(problem: files.FileProblem) -> str:
-    if problem.code == "path-outside-root":
+    if problem.code == PATH_OUTSIDE_ROOT.code:
         return "the files a spec refers to must lie inside the folder given by --root or HINDSIGHT_ROOT"
-    if problem.code == "file-too-large":
+    if problem.code == FILE_TOO_LARGE.code:
         return f"a map is a small YAML file; {files.MAX_FILE_ENV} raises the cap"
     return "a map is a YAML file (.map.yaml); see docs/maps.md"
 

@@ -23,6 +23,7 @@ from typing import assert_never
 from hindsight.compiler import gr1, map_reader, maps
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import CompileError, Diagnostics
+from hindsight.compiler.errorcodes import DUPLICATE_NAME, ISOLATED_REGION
 from hindsight.compiler.names import RESYNTHESIZE
 from hindsight.compiler.passes.encode_regions import region_cubes
 from hindsight.compiler.pipeline import (
@@ -179,7 +180,7 @@ def _grow_map(
     taken.update({name: "group" for name, _ in spec.groups})
     if region.name in taken:
         diagnostics.error(
-            "duplicate-name",
+            DUPLICATE_NAME,
             f"the new region '{region.name}' has the name of the {taken[region.name]} '{region.name}'",
             source,
             region.span,
@@ -190,7 +191,7 @@ def _grow_map(
         return None
     if not grown.neighbours(region.name):
         diagnostics.error(
-            "isolated-region",
+            ISOLATED_REGION,
             f"the new region '{region.name}' shares no edge with a known region",
             source,
             region.span,

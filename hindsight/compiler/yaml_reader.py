@@ -15,6 +15,7 @@ import yaml
 from yaml.constructor import SafeConstructor
 
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import ErrorCode
 from hindsight.compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -50,11 +51,13 @@ class YamlReader:
                 pass
         return yaml.compose(self.source.text[: self.end], Loader=yaml.SafeLoader)
 
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def error(self, code: ErrorCode | str, message: str, span: Span, hint: str | None = None) -> None:
         self.errors += 1
         self.diagnostics.error(code, message, self.source, span, hint)
 
-    def warning(self, code: str, message: str, span: Span | None, hint: str | None = None) -> None:
+    def warning(
+        self, code: ErrorCode | str, message: str, span: Span | None, hint: str | None = None
+    ) -> None:
         self.diagnostics.warning(code, message, self.source, span, hint)
 
     def schema(self, message: str, span: Span, hint: str | None = None) -> None:

@@ -17,6 +17,17 @@ from shapely import Polygon
 
 from hindsight.compiler import files, gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import (
+    DUPLICATE_REGION,
+    HIDDEN_UNREACHABLE,
+    NO_RESYNTHESIS,
+    OVERLAPPING_REGIONS,
+    SCENARIO_SCHEMA,
+    SELF_INTERSECTING_REGION,
+    SPEC_NOT_FOUND,
+    TOO_FEW_POINTS,
+    UNKNOWN_NAME,
+)
 from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
 from hindsight.compiler.map_reader import check_region_name
 from hindsight.compiler.pipeline import Checked, Compilation, compile_source
@@ -67,11 +78,11 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
     compilation = _compile(data, diagnostics)
     if compilation is None:
         return None
-    check = _Check(data.source, diagnostics, "scenario-schema")
+    check = _Check(data.source, diagnostics, SCENARIO_SCHEMA.code)
     world = compilation.unit.world
     if world is None:
         check.error(
-            "scenario-schema",
+            SCENARIO_SCHEMA,
             "the scenario's spec has no map, so there is nowhere to drive",
             data.spec.span,
             "give the spec a 'map:' in its header",
@@ -131,7 +142,7 @@ def _compile(data: ScenarioFile, diagnostics: Diagnostics) -> Compilation | None
     path = data.spec_path
     if not path.is_file():
         diagnostics.error(
-            "spec-not-found",
+            SPEC_NOT_FOUND,
             f"cannot read spec '{data.spec.text}'",
             data.source,
             data.spec.span,
@@ -172,7 +183,7 @@ class _Check(YamlReader):
     def unknown(self, name: Named, kind: str, known: Sequence[str]) -> None:
         listed = ", ".join(known) if known else "none"
         self.error(
-            "unknown-name",
+            UNKNOWN_NAME,
             f"unknown {kind} '{name.text}'",
             name.span,
             did_you_mean(name.text, known) or f"the {kind}s of the spec are: {listed}",
@@ -192,7 +203,7 @@ def _sensor_fits(check: _Check, name: Named, sensors: Sequence[str], driven: dic
     """Report a name that is no sensor of the spec, or a sensor a hidden region drives."""
     if name.text in driven:
         check.error(
-            "scenario-schema",
+            SCENARIO_SCHEMA,
             f"sensor '{name.text}' {driven[name.text]} and cannot be scripted",
             name.span,
             "a new-region sensor is true from when its region is seen until the robot re-synthesizes",
@@ -256,7 +267,7 @@ def _sensor_of(
     if not classes:
         if not classes_written:  # written but wrong: reported already
             check.error(
-                "scenario-schema",
+                SCENARIO_SCHEMA,
                 f"hidden region '{entry.region.name}' has no 'sensor' and the scenario no 'size_classes'",
                 entry.region.span,
                 "add 'sensor: SENSOR', or 'size_classes:' that classify discovered regions by area",
@@ -266,7 +277,7 @@ def _sensor_of(
     if sensor is None:
         largest = max(c.up_to for c in classes if c.up_to is not None)
         check.error(
-            "scenario-schema",
+            SCENARIO_SCHEMA,
             f"hidden region '{entry.region.name}' ({area:g} m²) is larger than every size class"
             f" (the largest goes up to {largest:g} m²)",
             entry.points_span,
@@ -299,14 +310,14 @@ def _check_hidden(
         )
         if not adjacency[index]:
             check.error(
-                "hidden-unreachable",
+                HIDDEN_UNREACHABLE,
                 f"hidden region '{entry.region.name}' shares no edge with the map or another hidden region",
                 entry.points_span,
                 "a discovered region must open onto the known map: share an edge with a region",
             )
         elif not seen_from:
             check.error(
-                "hidden-unreachable",
+                HIDDEN_UNREACHABLE,
                 f"hidden region '{entry.region.name}' touches no known region, so it is never seen",
                 entry.points_span,
                 "add 'seen_from: [REGION, ...]', the known regions it is seen from",
@@ -339,7 +350,7 @@ def _check_hidden_names(check: _Check, entries: list[HiddenEntry], world: maps.M
         if check_region_name(check, "hidden region", name, entry.region.span):
             if name in seen:
                 check.error(
-                    "duplicate-region",
+                    DUPLICATE_REGION,
                     f"hidden region '{name}' has the name of a region already there",
                     entry.region.span,
                     "a discovered region needs a name of its own",
@@ -357,7 +368,7 @@ def _check_hidden_shape(
     name = entry.region.name
     polygon = Polygon(entry.region.points)
     if len(set(entry.region.points)) < 3 or not polygon.is_valid or polygon.area <= 0:
-        code = "too-few-points" if len(set(entry.region.points)) < 3 else "self-intersecting-region"
+        code = TOO_FEW_POINTS.code if len(set(entry.region.points)) < 3 else SELF_INTERSECTING_REGION.code
         check.error(
             code,
             f"hidden region '{name}' is not a simple polygon ({shapely.is_valid_reason(polygon)})",
@@ -370,7 +381,7 @@ def _check_hidden_shape(
         area = maps.overlap_area(polygon, other.polygon)
         if area > maps.MIN_OVERLAP_AREA:
             check.error(
-                "overlapping-regions",
+                OVERLAPPING_REGIONS,
                 f"hidden region '{name}' overlaps '{other.name}' ({round(area, 3)} m²)",
                 entry.points_span,
                 "a hidden region lies beyond the map: it may share edges with regions but not area",
@@ -384,7 +395,7 @@ def _warn_unused_discoveries(check: _Check, hidden: Sequence[HiddenRegion], spec
     for region in hidden:
         if region.sensor not in rules:
             check.diagnostics.warning(
-                "no-resynthesis",
+                NO_RESYNTHESIS,
                 f"no sentence of the spec re-synthesizes on '{region.sensor}', "
                 f"so hidden region '{region.region.name}' is never added",
                 check.source,

@@ -21,6 +21,7 @@ import yaml
 
 from hindsight.compiler import files, gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from hindsight.compiler.errorcodes import COARSE_STEP, SCENARIO_NOT_FOUND, SCENARIO_SCHEMA, SCENARIO_SYNTAX
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import (
     YamlReader,
@@ -250,7 +251,7 @@ def read_scenario_text(path: str | Path, diagnostics: Diagnostics) -> Source | N
     except (OSError, UnicodeDecodeError) as error:
         reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
         diagnostics.error(
-            "scenario-not-found", f"cannot read scenario '{Path(path)}': {reason or error}", None, None
+            SCENARIO_NOT_FOUND, f"cannot read scenario '{Path(path)}': {reason or error}", None, None
         )
         return None
 
@@ -261,7 +262,7 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
     Returns what could be read (a part that is wrong is left out, after its diagnostic), so that
     the spec can still be compiled and the rest checked; None when no spec is named.
     """
-    reader = _Reader(source, diagnostics, "scenario-schema")
+    reader = _Reader(source, diagnostics, SCENARIO_SCHEMA.code)
     root = _compose(reader)
     if root is None:
         return None
@@ -401,12 +402,10 @@ def _compose(reader: _Reader) -> yaml.MappingNode | None:
     except yaml.MarkedYAMLError as error:
         offset = error_offset(error)
         problem = error.problem or error.context or "unreadable YAML"
-        reader.error(
-            "scenario-syntax", f"the scenario is not valid YAML: {problem}", Span(offset, offset + 1)
-        )
+        reader.error(SCENARIO_SYNTAX, f"the scenario is not valid YAML: {problem}", Span(offset, offset + 1))
         return None
     except yaml.YAMLError as error:
-        reader.error("scenario-syntax", f"the scenario is not valid YAML: {error}", Span(0, 1))
+        reader.error(SCENARIO_SYNTAX, f"the scenario is not valid YAML: {error}", Span(0, 1))
         return None
     if not isinstance(root, yaml.MappingNode):
         reader.schema(
@@ -459,7 +458,7 @@ def _read_numbers(reader: _Reader, keys: dict[str, yaml.Node]) -> dict[str, floa
     if good and stride > MAX_STRIDE:
         where = keys.get("speed") or keys.get("dt")
         reader.warning(
-            "coarse-step",
+            COARSE_STEP,
             f"the robot moves {stride:g} m in one timestep",
             node_span(where) if where is not None else None,
             f"keep speed × dt under {MAX_STRIDE:g} m, or the robot may jump past where it should stop",

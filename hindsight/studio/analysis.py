@@ -17,6 +17,7 @@ from typing import Any
 
 from hindsight.compiler import maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
+from hindsight.compiler.errorcodes import TOO_DEEP
 from hindsight.compiler.names import RESERVED
 from hindsight.compiler.pipeline import Compilation, compile_source
 from hindsight.compiler.source import Source
@@ -57,7 +58,7 @@ def compile_text(folder: Folder, path: str, text: str) -> tuple[Compilation | No
         return None, error.diagnostics
     except RecursionError:
         return None, (
-            Diagnostic("error", "too-deep", "the sentence nests too deeply to compile", None, None),
+            Diagnostic("error", TOO_DEEP.code, "the sentence nests too deeply to compile", None, None),
         )
     return compilation, compilation.diagnostics
 

@@ -13,6 +13,7 @@ from typing import Literal
 from hindsight.compiler import syntax as s
 from hindsight.compiler import walk
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import DUPLICATE_NAME, UNKNOWN_NAME, UNUSED_NAME, WRONG_KIND
 from hindsight.compiler.names import RESYNTHESIZE
 from hindsight.compiler.source import Source
 
@@ -85,7 +86,7 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
         if declared.name in seen:
             duplicated.add(declared.name)
             diagnostics.error(
-                "duplicate-name",
+                DUPLICATE_NAME,
                 f"'{declared.name}' is already {_article(KIND_WORDS[seen[declared.name]])}",
                 source,
                 declared.span,
@@ -100,7 +101,7 @@ def check_names(spec: s.Spec, regions: tuple[str, ...], diagnostics: Diagnostics
     for declared, kind in _header_names(spec.header):
         if declared.name not in used and declared.name not in duplicated:
             diagnostics.warning(
-                "unused-name",
+                UNUSED_NAME,
                 f"{KIND_WORDS[kind]} '{declared.name}' is declared but no sentence uses it",
                 source,
                 declared.span,
@@ -163,7 +164,7 @@ def _check_sentence(
                 _check_name(member, any_kind, "", table, source, diagnostics, used)
             if table.kind(name.name) != "group":
                 diagnostics.error(
-                    "duplicate-name",
+                    DUPLICATE_NAME,
                     f"group '{name.name}' has the name of {_article(KIND_WORDS[table.kinds[name.name]])}",
                     source,
                     name.span,
@@ -250,7 +251,7 @@ def _check_name(
         candidates = [n for n, k in table.kinds.items() if allowed is None or k in allowed]
         hint = did_you_mean(name.name, candidates) or did_you_mean(name.name, table.kinds)
         diagnostics.error(
-            "unknown-name",
+            UNKNOWN_NAME,
             f"unknown name '{name.name}'",
             source,
             name.span,
@@ -263,7 +264,7 @@ def _check_name(
         close = did_you_mean(name.name, candidates)
         if phrase and lenient:  # LTLMoP never checked a phrase's kind; its tense still applies
             diagnostics.warning(
-                "wrong-kind",
+                WRONG_KIND,
                 f"'{name.name}' is {_article(KIND_WORDS[kind])}; {what}: read as the {KIND_WORDS[kind]} "
                 "it is, in the phrase's tense (kinds: lenient)",
                 source,
@@ -274,7 +275,7 @@ def _check_name(
             )
             return
         diagnostics.error(
-            "wrong-kind",
+            WRONG_KIND,
             f"'{name.name}' is {_article(KIND_WORDS[kind])}; {what}",
             source,
             name.span,

@@ -13,6 +13,7 @@ from __future__ import annotations
 from hindsight.compiler import gr1, ir, walk
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import ADD_TO_NEEDS_SENSOR
 from hindsight.compiler.names import RESYNTHESIZE
 
 
@@ -57,7 +58,7 @@ def _rule(
         return gr1.Resynthesis(found[0], groups[0].group.name if groups else None)
     if groups:
         diagnostics.error(
-            "add-to-needs-sensor",
+            ADD_TO_NEEDS_SENSOR,
             "'add to' needs a condition naming the sensor that finds the new region",
             spec.source,
             groups[0].span,

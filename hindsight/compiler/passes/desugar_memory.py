@@ -21,6 +21,7 @@ from hindsight.compiler import expanded as x
 from hindsight.compiler import ir, walk
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import MEMORY_NEEDS_PROPOSITION, PERFECT_TENSE_MISPLACED
 from hindsight.compiler.source import Span
 
 Side = Literal["env", "sys"]
@@ -119,7 +120,7 @@ def _desugar_memory_sentence(
 
     if target is None:
         diagnostics.error(
-            "memory-needs-proposition",
+            MEMORY_NEEDS_PROPOSITION,
             "a memory sentence remembers whether a requirement was met; 'stay there' is not one",
             spec.source,
             req.span,
@@ -383,7 +384,7 @@ def _without_perfect(expr: x.Expr, where: str, spec: x.Spec, diagnostics: Diagno
 
     def misplaced(perfect: s.Perfect[x.Expr]) -> ir.Expr:
         diagnostics.error(
-            "perfect-tense-misplaced",
+            PERFECT_TENSE_MISPLACED,
             f"perfect tense ('you have ...') has no meaning in {where}",
             spec.source,
             perfect.span,

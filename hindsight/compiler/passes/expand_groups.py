@@ -22,6 +22,7 @@ from hindsight.compiler import expanded as x
 from hindsight.compiler import maps, walk
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import EMPTY_GROUP, EMPTY_LOCATIVE
 from hindsight.compiler.locative_regions import locative_regions
 from hindsight.compiler.passes.check_names import group_named
 from hindsight.compiler.source import Span
@@ -59,7 +60,7 @@ def _reached_regions(
                 if not regions:
                     words = " and ".join(n.name for n in node.regions)
                     diagnostics.error(
-                        "empty-locative",
+                        EMPTY_LOCATIVE,
                         f"'{_said(node, spec)}' reaches no region of the map"
                         + (" (the spec names no map)" if world is None else ""),
                         spec.source,
@@ -104,7 +105,7 @@ def _expand_sentence(
     for quantified, _ in found:
         if not groups.get(group_of(quantified)):
             diagnostics.error(
-                "empty-group",
+                EMPTY_GROUP,
                 f"'{quantified.quantifier} {quantified.group.name}' ranges over a group with no members",
                 spec.source,
                 quantified.span,

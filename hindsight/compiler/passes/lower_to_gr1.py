@@ -16,6 +16,16 @@ from typing import Literal, Protocol, assert_never
 from hindsight.compiler import gr1, ir, lowered, walk
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import (
+    EDGE_IN_ENV,
+    EDGE_OUTSIDE_SAFETY,
+    ENV_READS_ROBOT_NOW,
+    IFF_STAY,
+    INVALID_GR1,
+    MIXED_SAFETY,
+    REGIONS_AT_ONCE,
+    WRONG_KIND,
+)
 from hindsight.compiler.names import RESYNTHESIZE
 from hindsight.compiler.passes.check_names import Kind, NameTable
 from hindsight.compiler.passes.collect_resynthesis import resynthesizes
@@ -143,7 +153,7 @@ def _report_regions_at_once(
                 continue
             reported.add(why.sentence)
             diagnostics.warning(
-                "regions-at-once",
+                REGIONS_AT_ONCE,
                 f"'{pair[0]} and {pair[1]}' can never hold: the robot is in one region at a time",
                 source,
                 why.span,
@@ -176,7 +186,7 @@ def _report_stay_without_map(spec: lowered.Spec, source: Source, diagnostics: Di
         for conjunct in spec.part(part):
             if lowered.has_stay(conjunct.formula):
                 diagnostics.error(
-                    "invalid-gr1",
+                    INVALID_GR1,
                     f"{part}: 'stay there' was not expanded in '{lowered.show(conjunct.formula)}'",
                     source,
                     conjunct.provenance.span,
@@ -332,7 +342,7 @@ def _lower_conditional(
             if connective == "iff":
                 ctx = context("safety", "sys")
                 ctx.diagnostics.error(
-                    "iff-stay",
+                    IFF_STAY,
                     "'go to ... and stay there' cannot be the requirement of 'if and only if'",
                     ctx.source,
                     req.span,
@@ -345,7 +355,7 @@ def _lower_conditional(
             if sensors:
                 ctx = context("liveness", "sys")
                 ctx.diagnostics.error(
-                    "wrong-kind",
+                    WRONG_KIND,
                     f"'{sensors[0].name}' is a sensor; 'go to ... and stay there' takes regions and actions",
                     ctx.source,
                     sensors[0].span,
@@ -386,7 +396,7 @@ def _check_env_requirement(expr: ir.Expr, ctx: _Context) -> None:
     for name in walk.names(expr):
         if ctx.table.kind(name.name) in ROBOT_KINDS:
             ctx.diagnostics.error(
-                "mixed-safety",
+                MIXED_SAFETY,
                 f"'{name.name}' is a robot proposition in a requirement about sensors",
                 ctx.source,
                 name.span,
@@ -425,7 +435,7 @@ def _expr(expr: ir.Expr, ctx: _Context, default_next: bool) -> lowered.Formula:
         case s.Edge(edge, name):
             if ctx.mode != "safety":
                 ctx.diagnostics.error(
-                    "edge-outside-safety",
+                    EDGE_OUTSIDE_SAFETY,
                     f"'{edge} of' compares two steps and can only be used in a safety",
                     ctx.source,
                     expr.span,
@@ -434,7 +444,7 @@ def _expr(expr: ir.Expr, ctx: _Context, default_next: bool) -> lowered.Formula:
                 return gr1.FALSE
             if ctx.side == "env" and ctx.table.kind(name.name) in ROBOT_KINDS:
                 ctx.diagnostics.error(
-                    "edge-in-env",
+                    EDGE_IN_ENV,
                     f"an environment assumption cannot use the next value of robot proposition '{name.name}'",
                     ctx.source,
                     expr.span,
@@ -467,7 +477,7 @@ def _atom(name: str, next_step: bool, span: Span, ctx: _Context) -> lowered.Form
         return var
     if ctx.side == "env" and ctx.table.kind(name) in ROBOT_KINDS:
         ctx.diagnostics.warning(
-            "env-reads-robot-now",
+            ENV_READS_ROBOT_NOW,
             f"an environment assumption reads robot proposition '{name}' at the current step",
             ctx.source,
             span,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from hindsight.compiler import gr1
 from hindsight.compiler.diagnostics import Diagnostics
+from hindsight.compiler.errorcodes import INVALID_GR1
 from hindsight.compiler.source import Source
 
 
@@ -40,7 +41,7 @@ def validate_gr1(spec: gr1.Spec, source: Source, diagnostics: Diagnostics) -> gr
         for conjunct in spec.part(part):
             for problem in fragment_problems(spec, part, conjunct):
                 diagnostics.error(
-                    "invalid-gr1",
+                    INVALID_GR1,
                     f"{part}: {problem} in '{gr1.show(conjunct.formula)}'",
                     source,
                     conjunct.provenance.span,
