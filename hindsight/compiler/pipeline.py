@@ -19,7 +19,7 @@ import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, Generic, NamedTuple, TypeAlias, TypeVar
+from typing import Any, Generic, NamedTuple, TypeAlias, TypeVar, assert_never
 
 from hindsight.compiler import expanded, files, gr1, ir, lowered, map_reader, maps
 from hindsight.compiler import syntax as s
@@ -207,7 +207,7 @@ def dump_stage(stage: Stage) -> str:
             return lowered.dump(spec)
         case Encoded(_, spec) | Validated(_, spec):
             return gr1.dump(spec)
-    raise AssertionError(f"unexpected stage {stage!r}")
+    assert_never(stage)
 
 
 def run_passes(

@@ -10,7 +10,7 @@ rest to `map_children`, and mypy checks that what the pass removes is gone from 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
-from typing import TypeVar, overload
+from typing import TypeVar, assert_never, overload
 
 from hindsight.compiler import syntax as s
 from hindsight.compiler.source import Span
@@ -180,7 +180,7 @@ def map_children(expr: object, rewrite: Callable[[A], B]) -> object:
             return s.Iff(rewrite(left), rewrite(right), expr.span)
         case s.Name() | s.Bool() | s.Edge() | s.Quantified() | s.AddTo() | s.GroupEdit() | s.Locative():
             return expr
-    raise AssertionError(f"unexpected expression {expr!r}")
+    raise AssertionError(f"unexpected expression {expr!r}")  # `object`: the overloads are generic
 
 
 def names(expr: s.Expr) -> list[s.Name]:
@@ -212,7 +212,7 @@ def req_expr(req: s.ReqOf[A]) -> A | None:
             return expr
         case s.StayThere():
             return None
-    raise AssertionError(f"unexpected requirement {req!r}")
+    assert_never(req)
 
 
 @overload
@@ -234,7 +234,7 @@ def map_req(req: object, rewrite: Callable[[A], B]) -> object:
             return s.GoToAndStay(rewrite(expr), req.span)
         case s.StayThere():
             return req
-    raise AssertionError(f"unexpected requirement {req!r}")
+    raise AssertionError(f"unexpected requirement {req!r}")  # `object`: the overloads are generic
 
 
 @overload
@@ -289,7 +289,7 @@ def map_body(body: object, cond: Callable[[A], B], req: Callable[[A], B]) -> obj
             return s.Memory(form, condition, requirement, _maybe(until, cond), body.span)
         case s.GroupDef():
             return body
-    raise AssertionError(f"unexpected sentence {body!r}")
+    raise AssertionError(f"unexpected sentence {body!r}")  # `object`: the overloads are generic
 
 
 def _maybe(expr: A | None, rewrite: Callable[[A], B]) -> B | None:
@@ -319,5 +319,5 @@ def body_exprs(body: s.Body) -> list[s.Expr]:
         case s.GroupDef(name, members):
             found = [name, *members]
         case _:
-            raise AssertionError(f"unexpected sentence {body!r}")
+            assert_never(body)
     return [expr for expr in found if expr is not None]

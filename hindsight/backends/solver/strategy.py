@@ -21,7 +21,7 @@ from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from itertools import product
 from operator import itemgetter
-from typing import TypeVar
+from typing import TypeVar, assert_never
 
 from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.solver import capi, engine
@@ -127,7 +127,7 @@ def _initial_valuations(encoding: Encoding, z: Function, semantics: gr1.Initial)
             # for each input valuation the environment may start in, one winning output valuation
             chosen = prefer_zero(bdd, encoding.env_init & encoding.sys_init & z, encoding.outputs)
         case _:
-            raise AssertionError(semantics)
+            assert_never(semantics)
     return sorted(_valuations(bdd, chosen, encoding.variables))
 
 

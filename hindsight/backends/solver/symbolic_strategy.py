@@ -19,6 +19,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import assert_never
 
 from hindsight.backends.solver.encoding import BDD, Encoding, Function, encode_spec, primed
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
@@ -109,7 +110,7 @@ def symbolic_roots(
         case "standard":
             init = prefer_zero(bdd, encoding.env_init & encoding.sys_init & z, encoding.outputs)
         case _:
-            raise AssertionError(semantics)
+            assert_never(semantics)
     init &= counter[0]
     return {"init": init, "invariant": invariant, "strategy": strategy}
 

@@ -24,7 +24,7 @@ from them (the symbolic checks cover all of them); `reachable(closed)` gives the
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+from typing import Any, assert_never
 
 from hindsight.backends.symbolic_json import SymbolicStrategy
 from hindsight.backends.verifier.verify import Problem, Verdict, check_spec, describe
@@ -163,7 +163,7 @@ class _Checker:
                 what = "input valuation allowed by env_init has no initial state"
                 names = self.spec.inputs
             case _:
-                raise AssertionError(self.spec.initial)
+                assert_never(self.spec.initial)
         if missing != bdd.false:
             values = self.witness(missing)
             shown = _show_values({name: values.get(name, False) for name in names})
@@ -341,7 +341,7 @@ def _combine(bdd: BDD, node: gr1.Formula, primed: bool, values: list[Function]) 
         case gr1.Iff():
             return bdd.apply("<=>", values[0], values[1])
         case _:
-            raise AssertionError(node)
+            assert_never(node)
 
 
 def _failing(conjuncts: Iterable[gr1.Conjunct], values: Mapping[str, bool]) -> str:
