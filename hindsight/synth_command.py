@@ -9,10 +9,7 @@ verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the
 realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
 says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
 default when stderr is a terminal) shows a status line once the solve takes more than 2 s.
-`--portfolio` (off by default: measured slower than one process once x and x' were grouped; docs/solver.md)
-races the support order and the declared order in two processes (`backends.solver.portfolio`); the
-first verdict wins and the output is the same. Exit
-code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
+Exit code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
 
 from __future__ import annotations
@@ -31,10 +28,6 @@ if TYPE_CHECKING:
     from hindsight.backends.solver.limits import Limits, ProgressCallback
 
 REALIZABLE, UNREALIZABLE, USAGE, LIMIT = 0, 1, 2, 4
-# Graphviz's layout time grows steeply with edges and with the automaton's shape: 364 edges took 2.6 s
-# on a thesis spec, but search_and_rescue's 424 took 2-3 minutes and 872 edges take longer still.
-# Above this many transitions only the .dot file is written (and the command says how to draw it).
-RENDER_LIMIT = 150
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -68,13 +61,6 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "--declared-order",
         action="store_true",
         help="start from the variables' declared order instead of the support order (docs/solver.md)",
-    )
-    parser.add_argument(
-        "--portfolio",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="race the support order and the declared order in two processes; the first verdict wins"
-        " (default: off; needs two cores; docs/solver.md)",
     )
     add_limit_options(parser)
     parser.add_argument(
@@ -221,7 +207,6 @@ def _synthesize_args(
 ) -> int:
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
-    portfolio = args.portfolio
     if getattr(args, "symbolic", False) and (not args.output or args.only_realizability):
         print(
             "hindsight synth: error: --symbolic writes a strategy: it needs -o DIR"
@@ -229,14 +214,6 @@ def _synthesize_args(
             file=sys.stderr,
         )
         return USAGE
-    if portfolio and args.declared_order:
-        print(
-            "hindsight synth: error: --declared-order chooses one configuration; --portfolio races two",
-            file=sys.stderr,
-        )
-        return USAGE
-    if portfolio is None:  # a configuration the user chose is not raced
-        portfolio = not (args.declared_order or args.no_reorder) and portfolio_default()
     show = args.progress if args.progress is not None else sys.stderr.isatty()
     status = None
     if show:
@@ -264,7 +241,6 @@ def _synthesize_args(
             json_slugs=args.json_slugs,
             reorder=not args.no_reorder,
             static_order=not args.declared_order,
-            portfolio=portfolio,
             source_path=source_path,
             explain=explain,
             limits=limits_of(args),
@@ -300,7 +276,6 @@ def synthesize(
     json_slugs: bool = False,
     reorder: bool = True,
     static_order: bool = True,
-    portfolio: bool = False,
     stdout: TextIO | None = None,
     source_path: str | None = None,
     explain: bool = True,
@@ -310,8 +285,7 @@ def synthesize(
 ) -> int:
     """Solve a spec, print the verdict, write the automaton files into `out_dir`; return the exit code.
 
-    With `counter_strategy`, an unrealizable spec's counter-strategy is written there. With `portfolio`,
-    the support order and the declared order race in two processes (`static_order` is then moot).
+    With `counter_strategy`, an unrealizable spec's counter-strategy is written there.
 
     Past a limit: one line on stderr (which limit, how far the solve got), nothing on stdout, nothing
     written, exit code `LIMIT`.
@@ -321,7 +295,6 @@ def synthesize(
 
     out = stdout or sys.stdout
     strategy = not only_realizability and out_dir is not None
-    order = {"portfolio": True} if portfolio else {"static_order": static_order}
     try:
         with closing_status(progress):
             result = synthesize_verified(
@@ -332,7 +305,7 @@ def synthesize(
                 source_path=source_path,
                 limits=limits,
                 progress=progress,
-                **order,
+                static_order=static_order,
             )
     except LimitExceeded as stopped:
         print(f"hindsight synth: {stopped}", file=sys.stderr)
@@ -355,56 +328,23 @@ def synthesize(
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
         return REALIZABLE
-    from hindsight.backends.automaton_aut import emit_aut
-    from hindsight.backends.automaton_dot import emit_automaton_dot, emit_region_dot, render_dot
-    from hindsight.backends.automaton_json import emit_automaton_json, emit_slugs_json
+    from hindsight.backends.controller_files import write_controller
     from hindsight.backends.solver.diagnosis import check_assumptions
 
     # LTLMoP's "trivial automaton" warning: realizable only because the environment cannot keep its word
     for warning in check_assumptions(spec):
         print(f"hindsight synth: warning: {warning.message} [{warning.kind}]", file=sys.stderr)
-    automaton = result.automaton
     out_dir.mkdir(parents=True, exist_ok=True)
-    stem = out_dir / (spec.name or "strategy")
-    stem.with_suffix(".json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
-    if json_slugs:
-        stem.with_suffix(".slugs.json").write_text(emit_slugs_json(automaton), encoding="utf-8")
-    stem.with_suffix(".aut").write_text(emit_aut(automaton), encoding="utf-8")
-    dot = emit_automaton_dot(automaton, spec)
-    stem.with_suffix(".dot").write_text(dot, encoding="utf-8")
-    regions = emit_region_dot(automaton, spec)
-    if regions is not None:
-        summary = stem.with_name(f"{stem.name}-regions")
-        summary.with_suffix(".dot").write_text(regions, encoding="utf-8")
-        render_dot(regions, summary)
-    transitions = sum(len(state.successors) for state in automaton.states)
-    if transitions <= RENDER_LIMIT:
-        render_dot(dot, stem)
-    else:
-        print(
-            f"hindsight synth: {len(automaton.states)} states, {transitions} transitions: too many to draw; "
-            f"`dot -Tsvg {stem.with_suffix('.dot').name}` draws it (slowly)",
-            file=sys.stderr,
-        )
+    undrawn = write_controller(
+        result.automaton, spec, out_dir / (spec.name or "strategy"), slugs_json=json_slugs
+    )
+    if undrawn is not None:
+        print(f"hindsight synth: {undrawn}", file=sys.stderr)
     return REALIZABLE
-
-
-def portfolio_default() -> bool:
-    """Return whether a solve races two configurations unless told: no.
-
-    Measured on a quiet 2-core machine (bench/results/portfolio.md), once the support order grouped x
-    with x' (b35fd00): the race was slower in wall time than one process on 7 of the 8 large bench
-    files (moving_obstacle 16x16 0.88 against 0.57 s, cinderella 14x6 2.2 against 1.7 s, geometric mean
-    of the ratios to slugs 0.296 against 0.271), the second process's CUDD work slowing the first
-    through the shared caches and memory bus (docs/decisions/0016-portfolio-off-by-default.md).
-    """
-    return False
 
 
 def synthesize_to(
     spec: gr1.Spec, directory: Path, source_path: str | None = None, *, limits: Limits | None = None
 ) -> int:
-    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path).
-
-    The portfolio as `synth`'s default decides (a mission of at most 20 variables is solved in-process)."""
-    return synthesize(spec, directory, source_path=source_path, limits=limits, portfolio=portfolio_default())
+    """Solve a compiled spec and write its automaton files into `directory` (the `compile --synth` path)."""
+    return synthesize(spec, directory, source_path=source_path, limits=limits)

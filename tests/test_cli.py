@@ -11,13 +11,14 @@ from pathlib import Path
 import pytest
 
 from hindsight import cli
-from hindsight.backends import TARGETS
+from hindsight.backends import REPORTS, TARGETS
+from hindsight.backends.vacuity import find_vacuous_goals
 from hindsight.check import _Equivalence, check_compilation
 from hindsight.compiler import gr1
 from hindsight.compiler.pipeline import PASS_NAMES, Unit, Validated, compile_file
 from hindsight.compiler.recheck import validate_stage
 from hindsight.compiler.source import Source, Span
-from tests.golden_update import REPO, in_repo, solver_installed
+from tests.golden_update import REPO, in_repo
 
 SPEC = "specs/firefighting.spec"
 BROKEN = "specs/errors/syntax-error.spec"
@@ -39,10 +40,14 @@ def test_compile_writes_one_file_per_target(capsys: pytest.CaptureFixture[str], 
     out = tmp_path / "out"
     code, stdout, stderr = run(capsys, "compile", SPEC, "-o", str(out))
     assert (code, stdout, stderr) == (0, "", "")
-    assert sorted(snapshot(out)) == sorted(f"firefighting{suffix}" for _, suffix in TARGETS.values())
+    suffixes = [suffix for table in (TARGETS, REPORTS) for _, suffix in table.values()]
+    assert sorted(snapshot(out)) == sorted(f"firefighting{suffix}" for suffix in suffixes)
     spec = compile_file(REPO / SPEC).spec
+    vacuous = find_vacuous_goals(spec)
     for emit, suffix in TARGETS.values():
         assert (out / f"firefighting{suffix}").read_text(encoding="utf-8") == emit(spec)
+    for report, suffix in REPORTS.values():
+        assert (out / f"firefighting{suffix}").read_text(encoding="utf-8") == report(spec, vacuous)
     assert [p.name for p in tmp_path.iterdir()] == ["out"], "no staging directory is left behind"
 
 
@@ -222,7 +227,6 @@ def test_help_lists_the_commands(capsys: pytest.CaptureFixture[str]) -> None:
     assert "compile" in out and "explain" in out
 
 
-@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
 def test_synth_writes_the_automaton_and_its_picture(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -238,7 +242,6 @@ def test_synth_writes_the_automaton_and_its_picture(
     assert automaton["states"], "a realizable spec has a strategy with states"
 
 
-@pytest.mark.skipif(not solver_installed(), reason="the solver (hindsight.synth_command) is not installed")
 def test_synth_subcommand_is_wired_in(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     code, stdout, _ = run(capsys, "synth", "bench/slugs/unrealizable1.slugsin", "-o", str(tmp_path))
     assert (code, stdout) == (cli.SPEC_ERROR, "unrealizable\n")

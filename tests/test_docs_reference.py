@@ -42,8 +42,8 @@ FENCE = re.compile(r"^ {0,3}(```|~~~)")
 INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1")
 LINK = re.compile(r"!?\[[^\]]*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:|#)", re.IGNORECASE)
-# a section cited by its title: `docs/solver.md, "Portfolio"` in code, `[solver.md](solver.md), "Portfolio"`
-# in the docs
+# a section cited by its title: `docs/solver.md, "Variable order"` in code, `[solver.md](solver.md),
+# "Variable order"` in the docs
 CODE_CITATION = re.compile(r'(docs/[\w/-]+\.md)[,;:]? *\(?"([A-Z][^"]*)"')
 DOCS_CITATION = re.compile(r'\]\(([\w./-]+\.md)\)[,;:]? *\(?"([A-Z][^"]*)"')
 HEADING = re.compile(r"^#{1,6} +(.+?) *$")

@@ -7,7 +7,9 @@ three errors in one run. (Past 400 lines: the tree builder has one small method 
 
 from __future__ import annotations
 
+import os
 import re
+import sys
 import unicodedata
 from dataclasses import dataclass
 from functools import cache
@@ -20,6 +22,7 @@ from lark import Token, Transformer_NonRecursive, v_args
 from hindsight.compiler import syntax as s
 from hindsight.compiler import walk
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import MISSING_SEPARATOR, SYNTAX_ERROR, TOO_DEEP
 from hindsight.compiler.header import read_header
 from hindsight.compiler.names import RESERVED, RESYNTHESIZE
 from hindsight.compiler.source import Source, Span
@@ -49,8 +52,35 @@ SENTENCE_WORDS = (
 def _parser() -> lark.Lark:
     grammar = resources.files("hindsight.compiler").joinpath("grammar.lark").read_text(encoding="utf-8")
     return lark.Lark(
-        grammar, parser="lalr", lexer="basic", propagate_positions=True, maybe_placeholders=False
+        grammar,
+        parser="lalr",
+        lexer="basic",
+        propagate_positions=True,
+        maybe_placeholders=False,
+        cache=grammar_cache(),
     )
+
+
+def grammar_cache() -> str | bool:
+    """Where lark keeps its LALR tables between runs: a file in the user's cache directory, else nowhere.
+
+    lark checks the grammar's hash on loading and rebuilds a stale or torn file. It unpickles the file,
+    so the directory must be the user's own and writable by no one else.
+    """
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if not os.path.isabs(base):  # no home directory
+        return False
+    directory = os.path.join(base, "hindsight")
+    try:
+        os.makedirs(directory, mode=0o700, exist_ok=True)
+        status = os.stat(directory)
+    except OSError:
+        return False
+    owner = os.getuid() if hasattr(os, "getuid") else status.st_uid
+    if status.st_uid != owner or status.st_mode & 0o022:
+        return False
+    version = f"lark{lark.__version__}-py{sys.version_info.major}.{sys.version_info.minor}"
+    return os.path.join(directory, f"grammar-{version}.cache")
 
 
 def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:
@@ -58,7 +88,7 @@ def parse(source: Source, diagnostics: Diagnostics) -> s.Spec:
     separator = re.search(r"^---[ \t]*$", source.text, re.MULTILINE)
     if separator is None:
         diagnostics.error(
-            "missing-separator",
+            MISSING_SEPARATOR,
             "a spec needs a YAML header, a line '---', then its sentences",
             source,
             Span(0, min(len(source.text), 1)),
@@ -117,7 +147,7 @@ def _parse_sentences(source: Source, body_start: int, diagnostics: Diagnostics) 
         depth = max((walk.depth(expr) for expr in walk.body_exprs(body)), default=0)
         if depth > MAX_NESTING:
             diagnostics.error(
-                "too-deep",
+                TOO_DEEP,
                 f"this sentence nests {depth} levels deep; Hindsight reads at most {MAX_NESTING}",
                 source,
                 Span(chunk.start, end),
@@ -183,7 +213,7 @@ def _report_syntax_error(
         first, hint = misspelt
         start = len(text) - len(text.lstrip())
         span = Span(base + start, base + start + len(first))
-        diagnostics.error("syntax-error", f"a sentence cannot start with '{first}'", source, span, hint)
+        diagnostics.error(SYNTAX_ERROR, f"a sentence cannot start with '{first}'", source, span, hint)
         return
     offered = getattr(error, "expected", None) or getattr(error, "allowed", None) or ()
     expected = sorted(offered, key=lambda name: name.lstrip("_"))
@@ -194,9 +224,9 @@ def _report_syntax_error(
     if "a name" in words and found.lower() in RESERVED:  # `Group All is ...`: a word of the language
         free = f"{found}_places" if text.lstrip().lower().startswith("group") else f"{found}_1"
         message = f"'{found}' is a reserved word of the language and cannot be a name"
-        diagnostics.error("syntax-error", message, source, span, f"choose another name, e.g. '{free}'")
+        diagnostics.error(SYNTAX_ERROR, message, source, span, f"choose another name, e.g. '{free}'")
         return
-    diagnostics.error("syntax-error", message, source, span, _hint(text, position))
+    diagnostics.error(SYNTAX_ERROR, message, source, span, _hint(text, position))
 
 
 def _shown_word(word: str) -> str:

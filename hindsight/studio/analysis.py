@@ -24,6 +24,9 @@ from hindsight.compiler.pipeline import Compilation
 from hindsight.compiler.source import Source
 from hindsight.studio.files import FileRefused, Folder
 
+# each vacuity game of a checked mission gets this long (the check runs in the server, as the user types)
+EXPLAIN_SECONDS = 2.0
+
 
 def confined_reader(folder: Folder) -> Any:
     """Return the pipeline's file reader for maps: `compiler.files` with the folder as the root."""
@@ -70,8 +73,11 @@ def check_mission(folder: Folder, path: str, text: str) -> dict[str, Any]:
     }
     if compilation is not None:
         from hindsight.backends.explain import explain
+        from hindsight.backends.solver.limits import Limits
+        from hindsight.backends.vacuity import find_vacuous_goals
 
-        result["explain"] = explain(compilation.spec)
+        vacuous = find_vacuous_goals(compilation.spec, Limits(timeout=EXPLAIN_SECONDS))
+        result["explain"] = explain(compilation.spec, vacuous)
         result["sentences"] = sentence_places(compilation, analysis.sentences)
         result["groups"] = [[name, list(members)] for name, members in compilation.spec.groups]
     return result
