@@ -22,7 +22,7 @@ from hindsight.compiler import maps
 from hindsight.compiler.diagnostics import Diagnostic, render
 from hindsight.compiler.pipeline import Compilation
 from hindsight.compiler.source import Source
-from hindsight.studio.files import FileRefused, Folder
+from hindsight.studio.files import Folder
 
 # each vacuity game of a checked mission gets this long (the check runs in the server, as the user types)
 EXPLAIN_SECONDS = 2.0
