@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO, Literal
 
+from hindsight.compiler.source import normalized
+
 DEFAULT_MAX_MB = 16
 MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"
 ROOT_ENV = "HINDSIGHT_ROOT"
@@ -141,7 +143,10 @@ def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined:
 
 
 def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> str:
-    """Read a file as UTF-8 text (see `read_bytes`); a file that is not text gets `file-not-text`."""
+    """Read a file as UTF-8 text (see `read_bytes`); a file that is not text gets `file-not-text`.
+
+    The text comes back `normalized`: LF line ends (from CRLF or a lone CR), no byte-order mark.
+    """
     data = read_bytes(path, limits, confined=confined)
     try:
         text = data.decode("utf-8")
@@ -154,7 +159,7 @@ def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: 
     nul = text.find("\0")
     if nul >= 0:
         raise FileProblem("file-not-text", path, f"'{path}' is not text (a NUL byte at offset {nul})")
-    return text
+    return normalized(text)
 
 
 def read_referenced(path: Path) -> str:

@@ -1,9 +1,27 @@
-"""Source texts and spans: offsets into a file, turned into line and column only when printed."""
+"""Source texts and spans: offsets into a file, turned into line and column only when printed.
+
+Every text is read with `\n` line ends: `normalized` turns Windows (CRLF) and old Mac (lone CR) line
+ends into `\n` and drops a leading UTF-8 byte-order mark, once, where a file is decoded
+(compiler/files.py) and where a `Source` is made from text that came another way (Studio's editor).
+Offsets, lines and columns are those of the normalized text: the same line and column an editor shows,
+since a CR only ever ends a line.
+"""
 
 from __future__ import annotations
 
 import bisect
 from dataclasses import dataclass, field
+
+BOM = "\ufeff"
+
+
+def normalized(text: str) -> str:
+    """Return `text` with CRLF and lone CR line ends as LF, and without a leading byte-order mark."""
+    if text.startswith(BOM):
+        text = text[1:]
+    if "\r" in text:
+        text = text.replace("\r\n", "\n").replace("\r", "\n")
+    return text
 
 
 @dataclass(frozen=True, slots=True)
@@ -20,13 +38,18 @@ class Span:
 
 @dataclass(frozen=True, slots=True)
 class Source:
-    """A named text (a spec or map file) with a line index for printing positions."""
+    """A named text (a spec or map file) with a line index for printing positions.
+
+    The text is kept `normalized` (LF line ends, no byte-order mark), whoever made the Source.
+    """
 
     path: str
     text: str
     _line_starts: tuple[int, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        if self.text.startswith(BOM) or "\r" in self.text:
+            object.__setattr__(self, "text", normalized(self.text))
         starts = [0]
         starts.extend(i + 1 for i, char in enumerate(self.text) if char == "\n")
         object.__setattr__(self, "_line_starts", tuple(starts))
