@@ -70,7 +70,7 @@ def test_a_scale_that_is_not_a_sensible_number_is_a_usage_error(
     spec = PROJECT if command == "import-ltlmop" else "specs/thesis/listing2_classroom.spec"
     code, _, stderr = run_cli(command, spec, "-o", str(tmp_path / "out"), "--scale", scale)
     assert code == 2, stderr
-    assert "--scale must be a number of metres per pixel above 0 and at most 100" in stderr
+    assert "--scale must be a number of metres per pixel from 1e-06 to 100" in stderr
     assert not (tmp_path / "out").exists()
 
 

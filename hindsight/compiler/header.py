@@ -53,6 +53,8 @@ def _unclosed_bracket(error: yaml.YAMLError) -> int | None:
 def read_header(source: Source, end: int, diagnostics: Diagnostics) -> s.Header:
     """Read the header, the text before `end` (the `---` line); report each problem; defaults stand in."""
     reader = YamlReader(source, diagnostics, "header-schema", end)
+    if reader.too_deep("the header", "the header is 'key: value' lines, e.g. 'sensors: [person, fire]'"):
+        return s.Header(None, (), (), ())
     try:
         node = reader.compose()
     except yaml.YAMLError as error:

@@ -65,6 +65,14 @@ def add_checked_region(world: Map, region: Region, source: Source, diagnostics: 
             f"'{region.name}' is on line {line} of {world.source.path}; give the new region another name",
         )
     entry = _Entry("region", region.name, region.span, region.points, region.span)
+    if any(not in_range(point) for point in region.points):
+        report.error(
+            "map-schema",
+            f"a point of region '{region.name}' lies outside the map's range {RANGE_TEXT}",
+            region.span,
+            "coordinates are metres from the map's origin (docs/maps.md)",
+        )
+        return None
     polygon = _check_geometry(entry, report)
     if polygon is not None:
         for other in world.regions:
@@ -123,16 +131,11 @@ def _region(entry: _Entry) -> Region:
 
 def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
     """Compose the YAML text into a node tree; report map-syntax or empty-map when there is none."""
+    if report.too_deep(
+        "the map", "a map is 'regions:' with '- name: NAME' and 'points: [[x, y], ...]' items (4 levels)"
+    ):
+        return None
     try:
-        deep = _too_deep(source.text)
-        if deep is not None:  # YAML's composer recurses: measure the nesting first, without recursion
-            report.error(
-                "too-deep",
-                f"the map nests more than {MAX_MAP_NESTING} levels deep",
-                Span(deep, deep + 1),
-                "a map is 'regions:' with '- name: NAME' and 'points: [[x, y], ...]' items (4 levels)",
-            )
-            return None
         root = report.compose(fast=True)
     except yaml.YAMLError as error:
         report.error(
@@ -148,26 +151,12 @@ def _compose(source: Source, report: YamlReader) -> yaml.Node | None:
 
 
 MAX_COORDINATE = 1e6  # metres; past it shapely's adjacency tests lose their precision (docs/maps.md)
-MAX_MAP_NESTING = 50  # YAML collections inside one another; a map needs 4
+RANGE_TEXT = f"(|x|, |y| <= {MAX_COORDINATE:,.0f} m)"
 
 
-def _too_deep(text: str) -> int | None:
-    """The offset where the YAML's collections nest past MAX_MAP_NESTING, or None (scanned, not composed)."""
-    opening: tuple[type[yaml.Token], ...] = (yaml.FlowSequenceStartToken, yaml.FlowMappingStartToken)
-    opening += (yaml.BlockSequenceStartToken, yaml.BlockMappingStartToken)
-    closing = (yaml.FlowSequenceEndToken, yaml.FlowMappingEndToken, yaml.BlockEndToken)
-    depth = 0
-    try:
-        for token in yaml.scan(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader)):
-            if isinstance(token, opening):
-                depth += 1
-                if depth > MAX_MAP_NESTING:
-                    return int(token.start_mark.index)
-            elif isinstance(token, closing):
-                depth -= 1
-    except yaml.YAMLError as error:  # libyaml's own cap (1,000 levels) may stop the scan first
-        return error_offset(error) if "nesting depth" in str(error) else None  # else: composing reports it
-    return None
+def in_range(point: Point) -> bool:
+    """Tell whether a point's coordinates are finite and within MAX_COORDINATE metres of the origin."""
+    return max(abs(point[0]), abs(point[1])) <= MAX_COORDINATE  # false for nan too
 
 
 def _yaml_problem(error: yaml.YAMLError, report: YamlReader) -> str:
@@ -296,10 +285,10 @@ def _read_points(node: yaml.Node, shown: str, report: YamlReader) -> tuple[Point
                 node_span(item),
                 "write each point as [x, y] in metres, for example [2.5, 0]",
             )
-        elif max(abs(point[0]), abs(point[1])) > MAX_COORDINATE:  # geometry loses its precision there
+        elif not in_range(point):  # geometry loses its precision there
             report.error(
                 "map-schema",
-                f"a point of {shown} lies outside the map's range (|x|, |y| <= {MAX_COORDINATE:,.0f} m)",
+                f"a point of {shown} lies outside the map's range {RANGE_TEXT}",
                 node_span(item),
                 "coordinates are metres from the map's origin (docs/maps.md)",
             )

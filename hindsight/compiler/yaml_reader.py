@@ -15,6 +15,7 @@ import yaml
 from yaml.constructor import SafeConstructor
 
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.nesting import MAX_NESTING, yaml_too_deep
 from hindsight.compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -49,6 +50,16 @@ class YamlReader:
             except yaml.YAMLError:
                 pass
         return yaml.compose(self.source.text[: self.end], Loader=yaml.SafeLoader)
+
+    def too_deep(self, what: str, hint: str) -> bool:
+        """Report `too-deep` when the text nests past MAX_NESTING levels (YAML's composer recurses)."""
+        deep = yaml_too_deep(self.source.text[: self.end])
+        if deep is None:
+            return False
+        self.error(
+            "too-deep", f"{what} nests more than {MAX_NESTING} levels deep", Span(deep, deep + 1), hint
+        )
+        return True
 
     def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
         self.errors += 1
@@ -91,22 +102,25 @@ def scalar(node: yaml.Node) -> str | None:
 
 
 def read_number(node: yaml.Node) -> float | None:
-    """Return the value of a finite number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
+    """Return the value of a finite number scalar, including plain 1e3 (which YAML 1.1 reads as text).
+
+    None for anything else: text, a list, nan, inf, and an integer too large for a float (400 digits).
+    """
     if not isinstance(node, yaml.ScalarNode):
         return None
     value: float
-    match node.tag:
-        case "tag:yaml.org,2002:int":
-            value = float(_CONSTRUCTOR.construct_yaml_int(node))
-        case "tag:yaml.org,2002:float":
-            value = float(_CONSTRUCTOR.construct_yaml_float(node))
-        case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
-            try:
+    try:
+        match node.tag:
+            case "tag:yaml.org,2002:int":
+                value = float(_CONSTRUCTOR.construct_yaml_int(node))
+            case "tag:yaml.org,2002:float":
+                value = float(_CONSTRUCTOR.construct_yaml_float(node))
+            case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
                 value = float(node.value)
-            except ValueError:
+            case _:
                 return None
-        case _:
-            return None
+    except (ValueError, OverflowError):  # not a number; or an integer of more digits than a float holds
+        return None  # (OverflowError) or than int() reads (ValueError, sys.get_int_max_str_digits)
     return value if math.isfinite(value) else None
 
 

@@ -21,6 +21,7 @@ import yaml
 
 from hindsight.compiler import files, gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from hindsight.compiler.map_reader import RANGE_TEXT, in_range
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import (
     YamlReader,
@@ -396,6 +397,10 @@ _REQUIRED_HINTS = {
 
 def _compose(reader: _Reader) -> yaml.MappingNode | None:
     """Compose the scenario; report scenario-syntax, or scenario-schema unless it is a mapping."""
+    if reader.too_deep(
+        "the scenario", "a scenario is 'key: value' lines; events and hidden regions are lists"
+    ):
+        return None
     try:
         root = reader.compose()
     except yaml.MarkedYAMLError as error:
@@ -633,7 +638,15 @@ def _read_points(reader: _Reader, node: yaml.Node, name: Named | None) -> tuple[
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
         )
         return None
-    return tuple(point for point in points if point is not None)
+    kept = tuple(point for point in points if point is not None)
+    if not all(in_range(point) for point in kept):
+        reader.schema(
+            f"a point of {shown} lies outside the map's range {RANGE_TEXT}",
+            node_span(node),
+            "coordinates are metres from the map's origin, as in the map file",
+        )
+        return None
+    return kept
 
 
 def _read_names(reader: _Reader, node: yaml.Node) -> tuple[Named, ...] | None:

@@ -25,6 +25,7 @@ from starlette.responses import JSONResponse, PlainTextResponse, RedirectRespons
 from starlette.routing import Route
 from starlette.types import ASGIApp, Receive, Scope, Send
 
+from hindsight.compiler.nesting import MAX_NESTING, json_too_deep
 from hindsight.studio.analysis import check_map, check_mission, compile_text
 from hindsight.studio.files import KINDS, FileRefused, Folder
 from hindsight.studio.jobs import Job, Jobs
@@ -125,8 +126,14 @@ async def body_json(request: Request) -> dict[str, Any]:
             raise Refused(413, f"the request body is larger than {MAX_BODY} bytes")
         chunks.append(chunk)
     try:
-        data = json.loads(b"".join(chunks))
-    except (UnicodeDecodeError, json.JSONDecodeError):
+        text = b"".join(chunks).decode("utf-8")
+        deep = json_too_deep(text)
+        if deep is not None:  # json.loads recurses: measured first, without recursion
+            raise Refused(
+                400, f"the request body nests more than {MAX_NESTING} levels deep (at character {deep})"
+            )
+        data = json.loads(text)
+    except ValueError:  # not UTF-8, not JSON, or a number of more digits than int() reads
         raise Refused(400, "the request body is not JSON") from None
     if not isinstance(data, dict):
         raise Refused(400, "the request body must be a JSON object")

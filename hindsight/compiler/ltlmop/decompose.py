@@ -24,7 +24,7 @@ from shapely.ops import split
 from hindsight.compiler.diagnostics import Diagnostics
 from hindsight.compiler.ltlmop import codes
 from hindsight.compiler.ltlmop.regions_file import RegionsFile, RegionShape
-from hindsight.compiler.ltlmop.units import PixelTransform
+from hindsight.compiler.ltlmop.units import MAX_METRES, PixelTransform
 from hindsight.compiler.source import Span
 
 OTHERS = "others"
@@ -68,16 +68,41 @@ class Decomposition:
 
 def to_shapes(
     regions: RegionsFile, transform: PixelTransform, diagnostics: Diagnostics, notes: list[str]
-) -> list[Shape]:
-    """Convert every region with points to metres; repair invalid polygons, saying what changed."""
+) -> list[Shape] | None:
+    """Convert every region with points to metres; repair invalid polygons, saying what changed.
+
+    None when a region lies outside the map's range in metres (an error each, at the region).
+    """
     shapes: list[Shape] = []
+    outside = False
     for region in regions.regions:
         if len(region.points) == 0:
+            continue
+        if not _in_range(region, transform, regions, diagnostics):
+            outside = True
             continue
         shape = _shape(region, transform, regions, diagnostics, notes)
         if shape is not None:
             shapes.append(shape)
-    return shapes
+    return None if outside else shapes
+
+
+def _in_range(
+    region: RegionShape, transform: PixelTransform, regions: RegionsFile, diagnostics: Diagnostics
+) -> bool:
+    """Tell whether the region's points in metres lie within the map's range; report it when not."""
+    points = [transform.apply(p) for p in (*region.points, *(p for hole in region.holes for p in hole))]
+    if all(max(abs(x), abs(y)) <= MAX_METRES for x, y in points):  # false for nan and inf too
+        return True
+    diagnostics.error(
+        codes.REGIONS_SCHEMA,
+        f"region '{region.name}' lies outside the map's range (|x|, |y| <= {MAX_METRES:,.0f} m)"
+        f" at {transform.description}",
+        regions.source,
+        region.span,
+        "a smaller --scale, or coordinates nearer the drawing's origin, bring it into range",
+    )
+    return False
 
 
 def _shape(

@@ -261,6 +261,8 @@ def _decompose(
         boundary = None
     else:
         shapes = to_shapes(regions, transform, diagnostics, notes)
+        if shapes is None:  # a region outside the map's range (reported)
+            return None
         boundary = next((s for s in shapes if s.name.lower() == "boundary"), None)
         adjacency_notes(regions, shapes, diagnostics, notes)
     users = [s for s in shapes if s.name.lower() != "boundary" and s.name not in obstacle_names]

@@ -17,6 +17,8 @@ from typing import Literal
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
 from hindsight.compiler.ltlmop import codes
 from hindsight.compiler.ltlmop.sections import Line, Section, read_sections
+from hindsight.compiler.ltlmop.units import MAX_PIXEL
+from hindsight.compiler.nesting import MAX_NESTING, json_too_deep
 from hindsight.compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -133,6 +135,15 @@ def read_regions(source: Source, diagnostics: Diagnostics) -> RegionsFile | None
 
 def _read_json_regions(section: Section, report: _Report) -> list[RegionShape]:
     text, offset = section.raw(report.source)
+    deep = json_too_deep(text)
+    if deep is not None:  # json.loads recurses: measured first, without recursion
+        report.error(
+            "too-deep",
+            f"the Regions section nests more than {MAX_NESTING} levels deep",
+            Span(offset + deep, offset + deep + 1),
+            "a region's points are [[x, y], ...] and its holeList [[[x, y], ...], ...] (4 levels)",
+        )
+        return []
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
@@ -141,6 +152,14 @@ def _read_json_regions(section: Section, report: _Report) -> list[RegionShape]:
             f"the Regions section is not valid JSON: {error.msg}",
             Span(offset + error.pos, offset + error.pos + 1),
             "newer .regions files hold a JSON list of objects with name, type, position, size, points",
+        )
+        return []
+    except ValueError as error:  # a number of more digits than int() reads
+        report.error(
+            codes.REGIONS_SYNTAX,
+            f"the Regions section holds a number of too many digits ({error})",
+            Span(offset, offset + 1),
+            f"coordinates are numbers of pixels, |x|, |y| <= {MAX_PIXEL:g}",
         )
         return []
     if not isinstance(data, list):
@@ -195,7 +214,7 @@ def _json_region(item: object, index: int, span: Span, report: _Report) -> Regio
     if position is None or size is None:
         report.error(
             codes.REGIONS_SCHEMA,
-            f"{where} has a position or size that is not a pair of numbers",
+            f"{where} has a position or size that is not a pair of numbers of at most {MAX_PIXEL:g} pixels",
             span,
             'write "position": [x, y] and "size": [w, h] in pixels',
         )
@@ -207,7 +226,7 @@ def _json_region(item: object, index: int, span: Span, report: _Report) -> Regio
         if points_or_none is None:
             report.error(
                 codes.REGIONS_SCHEMA,
-                f"the points of {where} are not a list of [x, y] number pairs",
+                f"the points of {where} are not a list of [x, y] pairs of at most {MAX_PIXEL:g} pixels",
                 span,
                 'write "points": [[x1, y1], [x2, y2], ...], relative to "position"',
             )
@@ -235,10 +254,18 @@ def _json_region(item: object, index: int, span: Span, report: _Report) -> Regio
 
 
 def _number(value: object) -> float | None:
+    """A JSON number within the pixel range (finite, |value| <= MAX_PIXEL), else None."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         return None
+    if isinstance(value, int) and abs(value) > MAX_PIXEL:  # float() of a 400-digit int overflows
+        return None
     number = float(value)
-    return number if math.isfinite(number) else None
+    return number if in_pixel_range(number) else None
+
+
+def in_pixel_range(number: float) -> bool:
+    """Tell whether a pixel coordinate is finite and at most MAX_PIXEL from 0 (false for nan)."""
+    return abs(number) <= MAX_PIXEL
 
 
 def _pair(value: object) -> Point | None:
@@ -304,12 +331,20 @@ def _read_tab_region(line: Line, report: _Report) -> RegionShape | None:
             number = float(value)
         except ValueError:
             number = math.nan
-        if not math.isfinite(number):
+        if math.isnan(number):
             report.error(
                 codes.REGIONS_SYNTAX,
                 f"'{value}' in region '{name}' is not a number",
                 span,
                 "positions, sizes, colours and points are numbers separated by tabs",
+            )
+            return None
+        if not in_pixel_range(number):
+            report.error(
+                codes.REGIONS_SCHEMA,
+                f"'{value}' in region '{name}' is outside the range of a drawing (|x|, |y| <= {MAX_PIXEL:g})",
+                span,
+                "positions, sizes and points are pixels of LTLMoP's region editor",
             )
             return None
         numbers.append(number)
@@ -394,13 +429,19 @@ def _read_transitions(section: Section | None, names: list[str], report: _Report
         numbers: list[float] = []
         for value, span in fields[2:]:
             try:
-                numbers.append(float(value))
+                number = float(value)
             except ValueError:
+                number = math.nan
+            if not in_pixel_range(number):
                 report.error(
-                    codes.REGIONS_SYNTAX, f"'{value}' is not a number", span, "faces are x1 y1 x2 y2"
+                    codes.REGIONS_SYNTAX,
+                    f"'{value}' is not a number of at most {MAX_PIXEL:g} pixels",
+                    span,
+                    "faces are x1 y1 x2 y2",
                 )
                 known = False
                 break
+            numbers.append(number)
         if known and len(numbers) % 4:
             report.error(
                 codes.REGIONS_SYNTAX,

@@ -16,12 +16,21 @@ Point = tuple[float, float]
 DEFAULT_SCALE = 0.01  # metres per pixel: LTLMoP's editor draws rooms of 100-400 px, so rooms of 1-4 m
 DIGITS = 6  # metres are rounded to micrometres, so written maps are byte-stable
 MAX_SCALE = 100.0  # metres per pixel accepted from --scale: beyond it a drawing is a continent
+MIN_SCALE = 1e-6  # metres per pixel: finer than the micrometres a written map keeps (DIGITS)
+MAX_METRES = 1e6  # the map's range, as map files have it (compiler/map_reader.py, MAX_COORDINATE)
+MAX_PIXEL = MAX_METRES / MIN_SCALE  # |x|, |y| a .regions file may give: the map's range at MIN_SCALE
 
 
 def scale_problem(scale: float) -> str | None:
-    """Return why a --scale value cannot be used (None when it can): a finite number in (0, MAX_SCALE]."""
-    if not 0 < scale <= MAX_SCALE:  # also false for nan
-        return f"--scale must be a number of metres per pixel above 0 and at most {MAX_SCALE:g}"
+    """Return why a --scale value cannot be used (None when it can): a number in [MIN_SCALE, MAX_SCALE].
+
+    Both bounds hold on import and on export: a map exported at a scale below MIN_SCALE would have
+    pixels beyond MAX_PIXEL, and one imported at it would lose its shape to the micrometre rounding.
+    """
+    if not MIN_SCALE <= scale <= MAX_SCALE:  # also false for nan
+        return (
+            f"--scale must be a number of metres per pixel from {MIN_SCALE:g} to {MAX_SCALE:g}, not {scale:g}"
+        )
     return None
 
 
