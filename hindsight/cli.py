@@ -199,6 +199,50 @@ class _GuardedStdout(io.TextIOBase):
                 self.error = error
 
 
+class _ClosedStream(io.TextIOBase):
+    """What stands for stdout or stderr when the process started with that descriptor closed
+    (`hindsight ... >&-`): Python then gives None, and every print would be an AttributeError.
+    Writing fails as a closed descriptor does (EBADF); for stderr the failure is dropped."""
+
+    def __init__(self, raises: bool) -> None:
+        super().__init__()
+        self.raises = raises
+
+    @property
+    def encoding(self) -> str:  # type: ignore[override]
+        return "utf-8"
+
+    def writable(self) -> bool:
+        return True
+
+    def isatty(self) -> bool:
+        return False
+
+    def fileno(self) -> int:
+        raise OSError(errno.EBADF, "the stream was closed when hindsight started")
+
+    def write(self, text: str) -> int:
+        if self.raises:
+            raise OSError(errno.EBADF, "it was closed when hindsight started")
+        return len(text)
+
+
+def _reserve_closed_descriptors() -> None:
+    """Hold descriptors 1 and 2 open on /dev/null when they started closed, so that no file this
+    process opens later becomes its stdout or stderr (and a child's, such as dot's)."""
+    for descriptor in (1, 2):
+        try:
+            os.fstat(descriptor)
+        except OSError:
+            try:
+                spare = os.open(os.devnull, os.O_WRONLY)
+                if spare != descriptor:
+                    os.dup2(spare, descriptor)
+                    os.close(spare)
+            except OSError:
+                pass
+
+
 def _stdout_status(guard: _GuardedStdout, status: int, real: bool) -> int:
     """Flush stdout; return the exit code, saying so when stdout could not take the report."""
     guard.flush()
@@ -245,13 +289,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     quiet_libraries()
     if real:  # let `kill` clean up like Ctrl-C
         signal.signal(signal.SIGTERM, _interrupt)
-    saved = sys.stdout
-    guard = _GuardedStdout(saved)
+    saved, saved_stderr = sys.stdout, sys.stderr
+    if saved is None or saved_stderr is None:  # started with a closed descriptor
+        if real:
+            _reserve_closed_descriptors()
+        if saved_stderr is None:
+            sys.stderr = _ClosedStream(raises=False)
+    guard = _GuardedStdout(saved if saved is not None else _ClosedStream(raises=True))
     sys.stdout = guard
     try:
         return _stdout_status(guard, _run(words), real)
     finally:
-        sys.stdout = saved
+        sys.stdout, sys.stderr = saved, saved_stderr
         if real:
             # The process ends next. Its shutdown runs three full garbage collections over every
             # object the command made, 6% of a small verdict's instructions (docs/solver.md, "Start-up

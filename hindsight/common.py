@@ -14,7 +14,7 @@ import os
 import re
 import sys
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -71,6 +71,52 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="read the files a spec or scenario refers to only from inside DIR (default: $HINDSIGHT_ROOT)",
     )
+
+
+# The numeric options of every command are read by these, so each is checked once and alike.
+MAX_TIMEOUT = 366 * 24 * 3600.0  # seconds: a year; beyond it a timer is no limit
+MAX_MEMORY_MB = 1 << 24  # 16 TiB: CUDD's byte count must fit its unsigned long
+
+
+def positive_option(kind: type[float] | type[int], unit: str, most: float) -> Callable[[str], float | int]:
+    """argparse's type of a numeric option: a `kind` above 0 and at most `most` (nan and inf refused)."""
+
+    def parse(text: str) -> float | int:
+        wanted = f"expected a positive number of {unit}, at most {most:,.0f}, got {text!r}"
+        try:
+            value = kind(text)
+        except (ValueError, OverflowError):
+            raise argparse.ArgumentTypeError(wanted) from None
+        if not 0 < value <= most:  # false for nan; inf is above `most`
+            raise argparse.ArgumentTypeError(wanted)
+        return value
+
+    parse.__name__ = kind.__name__
+    return parse
+
+
+timeout_option = positive_option(float, "seconds", MAX_TIMEOUT)
+memory_option = positive_option(int, "megabytes", MAX_MEMORY_MB)
+
+
+def output_folder(text: str) -> str:
+    """argparse's type of `-o DIR`: a folder name, not empty (`-o ''` would write into the working folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("expected a folder to write into, not an empty name")
+    return text
+
+
+def default_output(path: str | Path, stem: str, suffix: str = "") -> Path:
+    """The default output folder of a command given the file `path`: build/<stem><suffix>.
+
+    A stem that names no folder of its own (a spec named '...spec' has the stem '..', a scenario
+    named '.scenario.yaml' none) gives way to the file's whole name, so the output stays inside build/.
+    """
+    if stem in ("", ".", ".."):
+        stem = Path(path).name
+    if stem in ("", ".", ".."):
+        stem = "output"
+    return Path("build") / f"{stem}{suffix}"
 
 
 def read_spec(path: str) -> Source:
@@ -148,10 +194,41 @@ def staging(output: Path) -> Iterator[Path]:
     except OSError as error:
         raise _cannot_write(output, error) from None
     try:
-        yield stage
+        try:
+            yield stage
+        except OSError as error:  # a full disk, a quota, a read-only file system: name the file
+            target = _written_file(error, stage, output)
+            if target is None:
+                raise
+            raise _cannot_write(target, error, "; nothing was written") from None
         _move_into_place(stage, output)
     finally:
         shutil.rmtree(stage, ignore_errors=True)
+
+
+# The errors of a write that stop a command, whichever file it was writing.
+_WRITE_ERRORS = frozenset({errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EIO})
+
+
+def _written_file(error: OSError, stage: Path, output: Path) -> Path | None:
+    """The output file a failed write was for (its place in `output`), `output` itself when the error
+    does not say which; None when the error is not about writing the output (reading a file)."""
+    if error.filename is not None:
+        written = Path(os.fsdecode(error.filename))
+        if written.is_relative_to(stage):
+            return output / written.relative_to(stage)
+        return None
+    return output if error.errno in _WRITE_ERRORS else None
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write a UTF-8 text file; a failure names it (a full disk's ENOSPC names no file by itself)."""
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as error:
+        if error.filename is None:
+            error.filename = str(path)
+        raise
 
 
 def _move_into_place(stage: Path, output: Path) -> None:
@@ -173,8 +250,8 @@ def _move_into_place(stage: Path, output: Path) -> None:
         raise _cannot_write(output, error) from None
 
 
-def _cannot_write(output: Path, error: OSError) -> Failure:
-    return Failure(f"hindsight: error: cannot write '{output}': {error.strerror or error}")
+def _cannot_write(output: Path, error: OSError, after: str = "") -> Failure:
+    return Failure(f"hindsight: error: cannot write '{output}': {error.strerror or error}{after}")
 
 
 def remove_stale_stages(output: Path, stream: TextIO) -> list[Path]:

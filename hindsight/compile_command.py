@@ -21,8 +21,11 @@ from hindsight.common import (
     Failure,
     add_root_option,
     compile_or_fail,
+    default_output,
+    output_folder,
     read_spec,
     staging,
+    write_text,
 )
 
 
@@ -38,7 +41,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser = subparsers.add_parser("compile", help="compile a spec and write every emitted file")
     add_root_option(parser)
     parser.add_argument("spec", metavar="SPEC", help="the mission, a .spec file")
-    parser.add_argument("-o", "--output", metavar="DIR", help="output directory (default: build/<spec name>)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        type=output_folder,
+        help="output directory (default: build/<spec name>)",
+    )
     parser.add_argument(
         "--emit",
         metavar="TARGETS",
@@ -95,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
             lines = [f"hindsight: internal error: --check found a disagreement: {p}" for p in problems]
             raise Failure("\n".join([*lines, f"hindsight: this is a bug in Hindsight; {REPORT}"]), INTERNAL)
     stem = Path(args.spec).stem
-    output = Path(args.output) if args.output is not None else Path("build") / stem
+    output = Path(args.output) if args.output is not None else default_output(args.spec, stem)
     table = targets()
     if args.synth and importlib.util.find_spec("hindsight.synth_command") is None:
         raise Failure("hindsight: error: --synth needs the solver (hindsight.synth_command), not installed")
@@ -103,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     with staging(output) as stage:
         for target in args.emit:
             emit, suffix = table[target]
-            (stage / f"{stem}{suffix}").write_text(emit(compilation.spec), encoding="utf-8")
+            write_text(stage / f"{stem}{suffix}", emit(compilation.spec))
         if args.synth:
             from hindsight.synth_command import LIMIT, limits_of, synthesize_to
 

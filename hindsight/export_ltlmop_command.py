@@ -11,7 +11,17 @@ import argparse
 import sys
 from pathlib import Path
 
-from hindsight.common import OK, USAGE, Failure, compile_or_fail, read_spec, staging
+from hindsight.common import (
+    OK,
+    USAGE,
+    Failure,
+    compile_or_fail,
+    default_output,
+    output_folder,
+    read_spec,
+    staging,
+    write_text,
+)
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -19,7 +29,11 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser = subparsers.add_parser("export-ltlmop", help="write a mission as an LTLMoP project")
     parser.add_argument("spec", metavar="MISSION.spec", help="the mission")
     parser.add_argument(
-        "-o", "--output", metavar="DIR", help="output directory (default: build/<name>-ltlmop)"
+        "-o",
+        "--output",
+        metavar="DIR",
+        type=output_folder,
+        help="output directory (default: build/<name>-ltlmop)",
     )
     parser.add_argument("--scale", type=float, metavar="M", help="metres per pixel (default 0.01)")
 
@@ -35,12 +49,12 @@ def run(args: argparse.Namespace) -> int:
         raise Failure(f"hindsight export-ltlmop: error: {problem}", USAGE)
     compilation = compile_or_fail(read_spec(args.spec))
     stem = Path(args.spec).stem
-    output = Path(args.output) if args.output is not None else Path("build") / f"{stem}-ltlmop"
+    output = Path(args.output) if args.output is not None else default_output(args.spec, stem, "-ltlmop")
     exported = export_mission(compilation, stem, scale)
     for note in exported.notes:
         sys.stderr.write(f"hindsight: note: {note}\n")
     with staging(output) as stage:
-        (stage / f"{stem}.spec").write_text(exported.spec, encoding="utf-8")
-        (stage / f"{stem}.regions").write_text(exported.regions, encoding="utf-8")
+        write_text(stage / f"{stem}.spec", exported.spec)
+        write_text(stage / f"{stem}.regions", exported.regions)
     sys.stdout.write(f"{args.spec} -> {output}/{stem}.spec, {stem}.regions\n")
     return OK

@@ -13,14 +13,26 @@ import argparse
 import sys
 from pathlib import Path
 
-from hindsight.common import OK, USAGE, Failure, read_spec, report, staging
+from hindsight.common import (
+    OK,
+    USAGE,
+    Failure,
+    default_output,
+    output_folder,
+    read_spec,
+    report,
+    staging,
+    write_text,
+)
 
 
 def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     """Add the `import-ltlmop` subcommand and its options."""
     parser = subparsers.add_parser("import-ltlmop", help="turn an LTLMoP project into our mission and map")
     parser.add_argument("project", metavar="PROJECT.spec", help="the LTLMoP project file")
-    parser.add_argument("-o", "--output", metavar="DIR", help="output directory (default: build/<name>)")
+    parser.add_argument(
+        "-o", "--output", metavar="DIR", type=output_folder, help="output directory (default: build/<name>)"
+    )
     parser.add_argument(
         "--scale",
         type=float,
@@ -57,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
         raise Failure(render_all(diagnostics.items).rstrip("\n"))
     report(diagnostics.items, sys.stderr)
     stem = Path(args.project).stem
-    output = Path(args.output) if args.output is not None else Path("build") / stem
+    output = Path(args.output) if args.output is not None else default_output(args.project, stem)
     files = imported_files(imported, stem)
     if imported.formulas is not None:  # raw LTL: no sentences to write, so the GR(1) it compiles to
         from hindsight.backends.gr1_text import emit_gr1
@@ -70,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
             raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
     with staging(output) as stage:
         for name, text in files.items():
-            (stage / name).write_text(text, encoding="utf-8")
+            write_text(stage / name, text)
     summary = imported.report.rstrip("\n").rsplit("\n", 1)[-1]
     pieces = len(imported.decomposition.pieces)
     sys.stdout.write(f"{args.project}: {summary}; {pieces} map regions -> {output}/{', '.join(files)}\n")

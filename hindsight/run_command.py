@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import add_root_option
+from hindsight.common import add_root_option, output_folder, write_text
 from hindsight.compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
@@ -40,7 +40,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     add_root_option(parser)
     parser.add_argument("scenario", metavar="SCENARIO", help="the run to simulate, a .scenario.yaml file")
-    parser.add_argument("-o", "--output", metavar="DIR", help="write the files into DIR")
+    parser.add_argument("-o", "--output", metavar="DIR", type=output_folder, help="write the files into DIR")
     parser.add_argument("--no-picture", action="store_true", help="do not draw the run")
     parser.add_argument("--html", action="store_true", help="also write NAME.html, a self-contained replay")
     parser.add_argument(
@@ -60,14 +60,14 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 def run(args: argparse.Namespace) -> int:
     """Run `hindsight run` on parsed arguments; return the exit code."""
-    from hindsight.common import report, staging
+    from hindsight.common import default_output, report, staging
     from hindsight.compiler.diagnostics import CompileError
     from hindsight.runtime.prepare import open_scenario
     from hindsight.synth_command import limits_of
 
     path = Path(args.scenario)
     name = path.name.removesuffix(".yaml").removesuffix(".scenario")
-    output = Path(args.output) if args.output else Path("build") / name
+    output = Path(args.output) if args.output is not None else default_output(path, name)
 
     try:
         scenario = open_scenario(path)
@@ -165,16 +165,14 @@ def simulate(
     finally:
         if status is not None:
             status.close()
-    (directory / f"{name}.trace.json").write_text(trace_to_json(trace), encoding="utf-8")
-    (directory / f"{name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
+    write_text(directory / f"{name}.trace.json", trace_to_json(trace))
+    write_text(directory / f"{name}.json", emit_automaton_json(automaton, spec))
     done = [step for step in hook.steps if step.automaton is not None]
     for k, step in enumerate(done, start=1):
         assert step.compilation is not None and step.automaton is not None
         stem = f"{name}.step{k}"
-        (directory / f"{stem}.gr1").write_text(emit_gr1(step.compilation.spec), encoding="utf-8")
-        (directory / f"{stem}.json").write_text(
-            emit_automaton_json(step.automaton, step.compilation.spec), encoding="utf-8"
-        )
+        write_text(directory / f"{stem}.gr1", emit_gr1(step.compilation.spec))
+        write_text(directory / f"{stem}.json", emit_automaton_json(step.automaton, step.compilation.spec))
     if picture:  # the PNG, and what it shows as data (NAME.picture.json, pinned by the goldens)
         drawn = draw_run(
             scenario.world,
@@ -184,13 +182,11 @@ def simulate(
             variables=spec.variables,
             sensors=scenario.sensors,
         )
-        (directory / f"{name}.picture.json").write_text(picture_to_json(drawn), encoding="utf-8")
+        write_text(directory / f"{name}.picture.json", picture_to_json(drawn))
     if html:  # the Studio's replay as one file (studio/export.py)
         from hindsight.studio.export import replay_html
 
-        (directory / f"{name}.html").write_text(
-            replay_html(scenario, trace, hook.steps, name, automaton), encoding="utf-8"
-        )
+        write_text(directory / f"{name}.html", replay_html(scenario, trace, hook.steps, name, automaton))
     _summarize(name, compilation, automaton, trace, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
 

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import closing_status, staging
+from hindsight.common import closing_status, staging, write_text
 from hindsight.compiler import gr1
 
 if TYPE_CHECKING:
@@ -60,6 +60,6 @@ def synthesize_symbolic(
         raise VerificationError(f"the solver's symbolic strategy fails verification: {verdict.problems[:3]}")
     text = emit_symbolic_json(strategy, GENERATOR)
     with staging(out_dir) as stage:  # written whole or not at all, as the automaton files are
-        (stage / f"{spec.name or 'strategy'}{SUFFIX}").write_text(text, encoding="utf-8")
+        write_text(stage / f"{spec.name or 'strategy'}{SUFFIX}", text)
     print("realizable", file=stdout or sys.stdout)
     return REALIZABLE

@@ -20,11 +20,17 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import add_root_option, closing_status
+from hindsight.common import (
+    add_root_option,
+    closing_status,
+    memory_option,
+    output_folder,
+    timeout_option,
+    write_text,
+)
 from hindsight.compiler import gr1
 
 if TYPE_CHECKING:
@@ -44,7 +50,9 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "file", metavar="FILE", help="a GR(1) spec in slugs' format (.slugsin) or a mission (.spec)"
     )
-    parser.add_argument("-o", "--output", metavar="DIR", help="write the automaton files into DIR")
+    parser.add_argument(
+        "-o", "--output", metavar="DIR", type=output_folder, help="write the automaton files into DIR"
+    )
     parser.add_argument(
         "--only-realizability", action="store_true", help="decide realizability only (no automaton)"
     )
@@ -108,13 +116,13 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
     """Add `--timeout SECONDS` and `--max-memory MB` (also for `compile --synth` and `run`)."""
     parser.add_argument(
         "--timeout",
-        type=_positive(float),
+        type=timeout_option,
         metavar="SECONDS",
         help=f"stop the solve after this many seconds (exit code {LIMIT}, nothing written)",
     )
     parser.add_argument(
         "--max-memory",
-        type=_positive(int),
+        type=memory_option,
         metavar="MB",
         help=f"stop the solve past this much memory (CUDD's limit; exit code {LIMIT}, nothing written)",
     )
@@ -128,19 +136,6 @@ def limits_of(args: argparse.Namespace) -> Limits | None:
     if timeout is None and max_memory is None:
         return None
     return Limits(timeout=timeout, max_memory=max_memory)
-
-
-def _positive(kind: type[float] | type[int]) -> Callable[[str], float | int]:
-    def parse(text: str) -> float | int:
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
-        if not value > 0:
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
-        return value
-
-    return parse
 
 
 def run(args: argparse.Namespace) -> int:
@@ -350,7 +345,7 @@ def synthesize(
         if out_dir is not None:
             out_dir.mkdir(parents=True, exist_ok=True)
             diagnosis = out_dir / f"{spec.name or 'strategy'}.diagnosis.json"
-            diagnosis.write_text(result.explanation.json, encoding="utf-8")
+            write_text(diagnosis, result.explanation.json)
         return UNREALIZABLE
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:
@@ -366,16 +361,16 @@ def synthesize(
     automaton = result.automaton
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = out_dir / (spec.name or "strategy")
-    stem.with_suffix(".json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
+    write_text(stem.with_suffix(".json"), emit_automaton_json(automaton, spec))
     if json_slugs:
-        stem.with_suffix(".slugs.json").write_text(emit_slugs_json(automaton), encoding="utf-8")
-    stem.with_suffix(".aut").write_text(emit_aut(automaton), encoding="utf-8")
+        write_text(stem.with_suffix(".slugs.json"), emit_slugs_json(automaton))
+    write_text(stem.with_suffix(".aut"), emit_aut(automaton))
     dot = emit_automaton_dot(automaton, spec)
-    stem.with_suffix(".dot").write_text(dot, encoding="utf-8")
+    write_text(stem.with_suffix(".dot"), dot)
     regions = emit_region_dot(automaton, spec)
     if regions is not None:
         summary = stem.with_name(f"{stem.name}-regions")
-        summary.with_suffix(".dot").write_text(regions, encoding="utf-8")
+        write_text(summary.with_suffix(".dot"), regions)
         render_dot(regions, summary)
     transitions = sum(len(state.successors) for state in automaton.states)
     if transitions <= RENDER_LIMIT:

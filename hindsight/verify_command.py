@@ -175,6 +175,10 @@ def load_automaton(path: Path, spec: gr1.Spec, *, slugs: bool) -> Automaton:
     try:
         if path.suffix == ".aut":
             automaton = read_aut(text, spec.inputs)
+            if not automaton.states:  # an empty file, or only blank and warning lines
+                raise UsageError(
+                    f"{path}:1:1: the file holds no automaton: no line 'State N with rank J -> <...>'"
+                )
             starts = tuple(s.id for s in automaton.states if _satisfies_init(automaton, s.values, spec))
             return dataclasses.replace(automaton, initial=starts)
         return read_slugs_json(text, spec.inputs) if slugs else read_automaton_json(text)

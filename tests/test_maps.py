@@ -420,7 +420,6 @@ def test_collinear_points_enclose_no_area() -> None:
     ("text", "message", "under"),
     [
         ("regions: 3\n", "'regions' must be a list of regions", "3"),
-        ("- name: a\n", "a map is a mapping with a 'regions' list", "- name: a"),
         ("region:\n" + rect("a", 0, 0, 1, 1), "unknown key 'region' in the map", "region"),
         ("obstacles: []\n", "the map has no 'regions' list", "obstacles"),
         ("regions:\n  - porch\n", "a region must be a mapping with 'name' and 'points'", "porch"),

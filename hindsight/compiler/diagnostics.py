@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from hindsight.compiler.errorcodes import ErrorCode, lookup
-from hindsight.compiler.source import Source, Span
+from hindsight.compiler.source import Source, Span, printable
 
 Severity = Literal["error", "warning"]
 
@@ -27,6 +27,7 @@ class Diagnostic:
     source: Source | None
     span: Span | None
     hint: str | None = None
+    quote: bool = True  # False: the line is not shown (a file that is not what it should be)
 
     def __post_init__(self) -> None:
         lookup(self.code)  # only registered codes reach a user
@@ -51,9 +52,12 @@ class Diagnostics:
         source: Source | None,
         span: Span | None,
         hint: str | None = None,
+        *,
+        quote: bool = True,
     ) -> None:
-        """Record an error."""
-        self._items.append(Diagnostic("error", lookup(code).code, message, source, span, hint))
+        """Record an error (`quote`: show the source line under it; False for a file that is not what
+        it should be, such as a map that is /etc/shadow, which is then named but never printed)."""
+        self._items.append(Diagnostic("error", lookup(code).code, message, source, span, hint, quote))
 
     def warning(
         self,
@@ -102,17 +106,23 @@ def offset_of(source: Source, line: int, column: int) -> int:
 
 
 def render(diagnostic: Diagnostic) -> str:
-    """Render a diagnostic as `path:line:col: severity: message [code]`, the line, carets, hint."""
+    """Render a diagnostic as `path:line:col: severity: message [code]`, the line, carets, hint.
+
+    The message, hint and path are `printable`: control characters escaped, quoted input cut short.
+    """
     source, span = diagnostic.source, diagnostic.span
-    head = f"{diagnostic.severity}: {diagnostic.message} [{diagnostic.code}]"
+    head = f"{diagnostic.severity}: {printable(diagnostic.message)} [{diagnostic.code}]"
     lines: list[str] = []
     if source is None:
         lines.append(f"hindsight: {head}")
     elif span is None:
-        lines.append(f"{source.path}: {head}")
+        lines.append(f"{printable(source.path)}: {head}")
+    elif not diagnostic.quote:
+        line, col = source.line_col(span.start)
+        lines.append(f"{printable(source.path)}:{line}:{col}: {head}")
     else:
         line, col = source.line_col(span.start)
-        lines.append(f"{source.path}:{line}:{col}: {head}")
+        lines.append(f"{printable(source.path)}:{line}:{col}: {head}")
         end_line, end_col = source.line_col(max(span.start, span.end - 1))
         # only the first line of a span is shown: a file that is not what it should be (a map that is
         # /etc/passwd) is never printed beyond its first offending line
@@ -122,7 +132,7 @@ def render(diagnostic: Diagnostic) -> str:
         lines.append(f"  {line:>4} | {shown}")
         lines.append(f"       | {' ' * (first - 1)}{'^' * width}")
     if diagnostic.hint:
-        lines.append(f"  hint: {diagnostic.hint}")
+        lines.append(f"  hint: {printable(diagnostic.hint)}")
     return "\n".join(lines)
 
 

@@ -103,19 +103,29 @@ def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
     if root is None:
         root = _GIVEN_ROOT.get()
     chosen = root if root is not None else (os.environ.get(ROOT_ENV) or None)
-    return ReadLimits(max_bytes, Path(chosen).resolve() if chosen is not None else None)
+    return ReadLimits(max_bytes, resolved(chosen) if chosen is not None else None)
+
+
+def resolved(path: str | Path) -> Path:
+    """Return the absolute path with its links resolved, as far as they go.
+
+    os.path.realpath, not Path.resolve: the latter raises RuntimeError on a loop of symbolic links
+    (Python 3.11, 3.12). A loop is left as it is, so that opening the file says why it cannot be
+    read (ELOOP: too many levels of symbolic links), as for any other unreadable file.
+    """
+    return Path(os.path.realpath(path))
 
 
 def confine(path: str | Path, root: Path | None) -> Path:
     """Return `path` with its links resolved; refuse it when it lies outside `root` (when one is set)."""
-    resolved = Path(path).resolve()
-    if root is not None and not resolved.is_relative_to(root.resolve()):
+    target = resolved(path)
+    if root is not None and not target.is_relative_to(resolved(root)):
         raise FileProblem(
             "path-outside-root",
             path,
             f"'{path}' is outside the folder files may be read from ({root})",
         )
-    return resolved
+    return target
 
 
 def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> bytes:

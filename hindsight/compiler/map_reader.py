@@ -156,7 +156,7 @@ RANGE_TEXT = f"(|x|, |y| <= {MAX_COORDINATE:,.0f} m)"
 
 def in_range(point: Point) -> bool:
     """Tell whether a point's coordinates are finite and within MAX_COORDINATE metres of the origin."""
-    return max(abs(point[0]), abs(point[1])) <= MAX_COORDINATE  # false for nan too
+    return abs(point[0]) <= MAX_COORDINATE and abs(point[1]) <= MAX_COORDINATE  # false for nan too
 
 
 def _yaml_problem(error: yaml.YAMLError, report: YamlReader) -> str:
@@ -174,12 +174,16 @@ def _yaml_problem(error: yaml.YAMLError, report: YamlReader) -> str:
 
 def _read_root(root: yaml.Node, report: YamlReader) -> list[_Entry]:
     """Read the top-level mapping: the regions list and the optional obstacles list."""
-    if not isinstance(root, yaml.MappingNode):
-        report.error(
+    if not isinstance(root, yaml.MappingNode) or report.knows_no_key(root, _ROOT_KEYS):
+        what = "a list" if isinstance(root, yaml.SequenceNode) else "text"
+        why = f"its top level is {what}, not a mapping with a 'regions' list"
+        if isinstance(root, yaml.MappingNode):
+            why = "none of its keys is 'regions' or 'obstacles'"
+        report.not_this_kind(
             "map-schema",
-            "a map is a mapping with a 'regions' list",
-            node_span(root),
-            "start the file with 'regions:'",
+            "a map",
+            why,
+            "a map file starts with 'regions:', then '- name: NAME' and 'points: [[x, y], ...]' items",
         )
         return []
     keys = report.keys(root, _ROOT_KEYS, "the map")

@@ -61,9 +61,21 @@ class YamlReader:
         )
         return True
 
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def error(
+        self, code: str, message: str, span: Span, hint: str | None = None, *, quote: bool = True
+    ) -> None:
         self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
+        self.diagnostics.error(code, message, self.source, span, hint, quote=quote)
+
+    def not_this_kind(self, code: str, kind: str, why: str, hint: str) -> None:
+        """Refuse the whole file once, at its start, without printing any of its lines: it is not a
+        `kind` at all (a map that is /etc/shadow), and its lines are not the user's to be shown."""
+        self.error(code, f"the file is not {kind}: {why}", Span(0, 1), hint, quote=False)
+
+    def knows_no_key(self, node: yaml.MappingNode, allowed: tuple[str, ...]) -> bool:
+        """Tell whether a mapping has none of the `allowed` keys, nor one close to them: not this kind."""
+        written = [word for key, _ in node.value if (word := scalar(key)) is not None]
+        return not any(word in allowed or did_you_mean(word, allowed) for word in written)
 
     def warning(self, code: str, message: str, span: Span | None, hint: str | None = None) -> None:
         self.diagnostics.warning(code, message, self.source, span, hint)

@@ -413,12 +413,15 @@ def _compose(reader: _Reader) -> yaml.MappingNode | None:
     except yaml.YAMLError as error:
         reader.error("scenario-syntax", f"the scenario is not valid YAML: {error}", Span(0, 1))
         return None
-    if not isinstance(root, yaml.MappingNode):
-        reader.schema(
-            "a scenario is a mapping with 'spec', 'start' and 'duration'",
-            node_span(root) if root is not None else Span(0, 1),
-            "start the file with 'spec: PATH'",
-        )
+    if root is None:
+        reader.schema("the scenario file is empty", Span(0, 1), "start the file with 'spec: PATH'")
+        return None
+    if not isinstance(root, yaml.MappingNode) or reader.knows_no_key(root, _KEYS):
+        what = "a list" if isinstance(root, yaml.SequenceNode) else "text"
+        why = f"its top level is {what}, not a mapping with 'spec', 'start' and 'duration'"
+        if isinstance(root, yaml.MappingNode):
+            why = "none of its keys is a scenario's ('spec', 'start', 'duration', ...)"
+        reader.not_this_kind("scenario-schema", "a scenario", why, "start the file with 'spec: PATH'")
         return None
     return root
 

@@ -13,6 +13,8 @@ import sys
 import threading
 import webbrowser
 
+from hindsight.common import memory_option, timeout_option
+
 HOST = "127.0.0.1"  # never another interface: the token is the only guard on the files
 
 
@@ -28,11 +30,19 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         "--port", type=_port, default=8765, help="the port on 127.0.0.1 (default 8765; 0 picks a free one)"
     )
     parser.add_argument("--no-browser", action="store_true", help="print the URL only, do not open a browser")
-    parser.add_argument(
-        "--timeout", type=float, default=120.0, metavar="SECONDS", help="stop a solve or run after this long"
+    parser.add_argument(  # numeric options are read as every command reads them (hindsight/common.py)
+        "--timeout",
+        type=timeout_option,
+        default=120.0,
+        metavar="SECONDS",
+        help="stop a solve or run after this long",
     )
     parser.add_argument(
-        "--max-memory", type=int, default=4096, metavar="MB", help="the memory a solve or run may use"
+        "--max-memory",
+        type=memory_option,
+        default=4096,
+        metavar="MB",
+        help="the memory a solve or run may use",
     )
 
 

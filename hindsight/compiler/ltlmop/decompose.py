@@ -92,7 +92,7 @@ def _in_range(
 ) -> bool:
     """Tell whether the region's points in metres lie within the map's range; report it when not."""
     points = [transform.apply(p) for p in (*region.points, *(p for hole in region.holes for p in hole))]
-    if all(max(abs(x), abs(y)) <= MAX_METRES for x, y in points):  # false for nan and inf too
+    if all(abs(x) <= MAX_METRES and abs(y) <= MAX_METRES for x, y in points):  # false for nan and inf
         return True
     diagnostics.error(
         codes.REGIONS_SCHEMA,

@@ -74,9 +74,11 @@ class _Report:
     def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
         self.source, self.diagnostics, self.errors = source, diagnostics, 0
 
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def error(
+        self, code: str, message: str, span: Span, hint: str | None = None, *, quote: bool = True
+    ) -> None:
         self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
+        self.diagnostics.error(code, message, self.source, span, hint, quote=quote)
 
     def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
         self.diagnostics.warning(code, message, self.source, span, hint)
@@ -96,12 +98,13 @@ def read_regions(source: Source, diagnostics: Diagnostics) -> RegionsFile | None
                 close or f"the sections are {', '.join(h + ':' for h in KNOWN_HEADERS)}",
             )
     regions_section = sections.get("Regions")
-    if regions_section is None:
+    if regions_section is None:  # not a .regions file at all: named, never printed
         report.error(
             codes.REGIONS_SYNTAX,
-            "the file has no 'Regions:' section",
+            "the file is not an LTLMoP .regions file: it has no 'Regions:' section",
             Span(0, min(1, len(source.text))),
             "list the regions under a line 'Regions:' (JSON, or one tab-separated line each)",
+            quote=False,
         )
         return None
     json_layout = bool(regions_section.lines) and regions_section.lines[0].text.lstrip().startswith("[")
