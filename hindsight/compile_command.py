@@ -22,8 +22,11 @@ from hindsight.common import (
     Failure,
     add_root_option,
     compile_or_fail,
+    default_output,
+    output_folder,
     read_spec,
     staging,
+    write_text,
 )
 from hindsight.synth_command import add_limit_options, limits_of
 
@@ -44,7 +47,13 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser = subparsers.add_parser("compile", help="compile a spec and write every emitted file")
     add_root_option(parser)
     parser.add_argument("spec", metavar="SPEC", help="the mission, a .spec file")
-    parser.add_argument("-o", "--output", metavar="DIR", help="output directory (default: build/<spec name>)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="DIR",
+        type=output_folder,
+        help="output directory (default: build/<spec name>)",
+    )
     parser.add_argument(
         "--emit",
         metavar="TARGETS",
@@ -98,11 +107,11 @@ def run(args: argparse.Namespace) -> int:
             lines = [f"hindsight: internal error: --check found a disagreement: {p}" for p in problems]
             raise Failure("\n".join([*lines, f"hindsight: this is a bug in Hindsight; {REPORT}"]), INTERNAL)
     stem = Path(args.spec).stem
-    output = Path(args.output) if args.output is not None else Path("build") / stem
+    output = Path(args.output) if args.output is not None else default_output(args.spec, stem)
     status = OK
     with staging(output) as stage:
         for name, text in emitted(compilation.spec, args.emit, limits_of(args)).items():
-            (stage / f"{stem}{name}").write_text(text, encoding="utf-8")
+            write_text(stage / f"{stem}{name}", text)
         if args.synth:
             from hindsight.synth_command import LIMIT, synthesize_to
 

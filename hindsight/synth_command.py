@@ -17,11 +17,17 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
-from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import add_root_option, closing_status
+from hindsight.common import (
+    add_root_option,
+    closing_status,
+    memory_option,
+    output_folder,
+    timeout_option,
+    write_text,
+)
 from hindsight.compiler import gr1
 
 if TYPE_CHECKING:
@@ -37,7 +43,9 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "file", metavar="FILE", help="a GR(1) spec in slugs' format (.slugsin) or a mission (.spec)"
     )
-    parser.add_argument("-o", "--output", metavar="DIR", help="write the automaton files into DIR")
+    parser.add_argument(
+        "-o", "--output", metavar="DIR", type=output_folder, help="write the automaton files into DIR"
+    )
     parser.add_argument(
         "--only-realizability", action="store_true", help="decide realizability only (no automaton)"
     )
@@ -94,13 +102,13 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
     """Add `--timeout SECONDS` and `--max-memory MB` (also for `compile --synth` and `run`)."""
     parser.add_argument(
         "--timeout",
-        type=_positive(float),
+        type=timeout_option,
         metavar="SECONDS",
         help=f"stop the solve after this many seconds (exit code {LIMIT}, nothing written)",
     )
     parser.add_argument(
         "--max-memory",
-        type=_positive(int),
+        type=memory_option,
         metavar="MB",
         help=f"stop the solve when the process holds this much memory (exit code {LIMIT}, nothing written)",
     )
@@ -114,19 +122,6 @@ def limits_of(args: argparse.Namespace) -> Limits | None:
     if timeout is None and max_memory is None:
         return None
     return Limits(timeout=timeout, max_memory=max_memory)
-
-
-def _positive(kind: type[float] | type[int]) -> Callable[[str], float | int]:
-    def parse(text: str) -> float | int:
-        try:
-            value = kind(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
-        if not value > 0:
-            raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
-        return value
-
-    return parse
 
 
 def run(args: argparse.Namespace) -> int:
@@ -323,7 +318,7 @@ def synthesize(
         if out_dir is not None:
             out_dir.mkdir(parents=True, exist_ok=True)
             diagnosis = out_dir / f"{spec.name or 'strategy'}.diagnosis.json"
-            diagnosis.write_text(result.explanation.json, encoding="utf-8")
+            write_text(diagnosis, result.explanation.json)
         return UNREALIZABLE
     print("realizable", file=out)
     if result.automaton is None or out_dir is None:

@@ -18,6 +18,7 @@ from typing import Literal
 from hindsight.compiler import files, maps
 from hindsight.compiler import syntax as s
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
+from hindsight.compiler.errorcodes import TOO_DEEP
 from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
 from hindsight.compiler.map_reader import load_map
 from hindsight.compiler.parse import split_sentences
@@ -146,7 +147,7 @@ def analyze_spec(path: str, text: str, read: ReadFile | None = None) -> Analysis
     except CompileError:
         pass
     except RecursionError:
-        diagnostics.error("too-deep", "the sentence nests too deeply to compile", None, None)
+        diagnostics.error(TOO_DEEP, "the sentence nests too deeply to compile", None, None)
     separator = _SEPARATOR.search(text)
     header = Span(0, separator.start()) if separator is not None else None
     spec = parsed.syntax if parsed is not None else None

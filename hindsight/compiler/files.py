@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO, Literal
 
+from hindsight.compiler.source import normalized
+
 DEFAULT_MAX_MB = 16
 MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"
 ROOT_ENV = "HINDSIGHT_ROOT"
@@ -101,19 +103,29 @@ def limits_from_environment(root: str | Path | None = None) -> ReadLimits:
     if root is None:
         root = _GIVEN_ROOT.get()
     chosen = root if root is not None else (os.environ.get(ROOT_ENV) or None)
-    return ReadLimits(max_bytes, Path(chosen).resolve() if chosen is not None else None)
+    return ReadLimits(max_bytes, resolved(chosen) if chosen is not None else None)
+
+
+def resolved(path: str | Path) -> Path:
+    """Return the absolute path with its links resolved, as far as they go.
+
+    os.path.realpath, not Path.resolve: the latter raises RuntimeError on a loop of symbolic links
+    (Python 3.11, 3.12). A loop is left as it is, so that opening the file says why it cannot be
+    read (ELOOP: too many levels of symbolic links), as for any other unreadable file.
+    """
+    return Path(os.path.realpath(path))
 
 
 def confine(path: str | Path, root: Path | None) -> Path:
     """Return `path` with its links resolved; refuse it when it lies outside `root` (when one is set)."""
-    resolved = Path(path).resolve()
-    if root is not None and not resolved.is_relative_to(root.resolve()):
+    target = resolved(path)
+    if root is not None and not target.is_relative_to(resolved(root)):
         raise FileProblem(
             "path-outside-root",
             path,
             f"'{path}' is outside the folder files may be read from ({root})",
         )
-    return resolved
+    return target
 
 
 def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> bytes:
@@ -141,7 +153,10 @@ def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined:
 
 
 def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> str:
-    """Read a file as UTF-8 text (see `read_bytes`); a file that is not text gets `file-not-text`."""
+    """Read a file as UTF-8 text (see `read_bytes`); a file that is not text gets `file-not-text`.
+
+    The text comes back `normalized`: LF line ends (from CRLF or a lone CR), no byte-order mark.
+    """
     data = read_bytes(path, limits, confined=confined)
     try:
         text = data.decode("utf-8")
@@ -154,7 +169,7 @@ def read_text(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: 
     nul = text.find("\0")
     if nul >= 0:
         raise FileProblem("file-not-text", path, f"'{path}' is not text (a NUL byte at offset {nul})")
-    return text
+    return normalized(text)
 
 
 def read_referenced(path: Path) -> str:

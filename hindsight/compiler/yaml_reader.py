@@ -15,7 +15,8 @@ import yaml
 from yaml.constructor import SafeConstructor
 
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
-from hindsight.compiler.errorcodes import ErrorCode
+from hindsight.compiler.errorcodes import TOO_DEEP, ErrorCode
+from hindsight.compiler.nesting import MAX_NESTING, yaml_too_deep
 from hindsight.compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -51,9 +52,29 @@ class YamlReader:
                 pass
         return yaml.compose(self.source.text[: self.end], Loader=yaml.SafeLoader)
 
-    def error(self, code: ErrorCode | str, message: str, span: Span, hint: str | None = None) -> None:
+    def too_deep(self, what: str, hint: str) -> bool:
+        """Report `too-deep` when the text nests past MAX_NESTING levels (YAML's composer recurses)."""
+        deep = yaml_too_deep(self.source.text[: self.end])
+        if deep is None:
+            return False
+        self.error(TOO_DEEP, f"{what} nests more than {MAX_NESTING} levels deep", Span(deep, deep + 1), hint)
+        return True
+
+    def error(
+        self, code: ErrorCode | str, message: str, span: Span, hint: str | None = None, *, quote: bool = True
+    ) -> None:
         self.errors += 1
-        self.diagnostics.error(code, message, self.source, span, hint)
+        self.diagnostics.error(code, message, self.source, span, hint, quote=quote)
+
+    def not_this_kind(self, code: ErrorCode | str, kind: str, why: str, hint: str) -> None:
+        """Refuse the whole file once, at its start, without printing any of its lines: it is not a
+        `kind` at all (a map that is /etc/shadow), and its lines are not the user's to be shown."""
+        self.error(code, f"the file is not {kind}: {why}", Span(0, 1), hint, quote=False)
+
+    def knows_no_key(self, node: yaml.MappingNode, allowed: tuple[str, ...]) -> bool:
+        """Tell whether a mapping has none of the `allowed` keys, nor one close to them: not this kind."""
+        written = [word for key, _ in node.value if (word := scalar(key)) is not None]
+        return not any(word in allowed or did_you_mean(word, allowed) for word in written)
 
     def warning(
         self, code: ErrorCode | str, message: str, span: Span | None, hint: str | None = None
@@ -94,22 +115,25 @@ def scalar(node: yaml.Node) -> str | None:
 
 
 def read_number(node: yaml.Node) -> float | None:
-    """Return the value of a finite number scalar, including plain 1e3 (which YAML 1.1 reads as text)."""
+    """Return the value of a finite number scalar, including plain 1e3 (which YAML 1.1 reads as text).
+
+    None for anything else: text, a list, nan, inf, and an integer too large for a float (400 digits).
+    """
     if not isinstance(node, yaml.ScalarNode):
         return None
     value: float
-    match node.tag:
-        case "tag:yaml.org,2002:int":
-            value = float(_CONSTRUCTOR.construct_yaml_int(node))
-        case "tag:yaml.org,2002:float":
-            value = float(_CONSTRUCTOR.construct_yaml_float(node))
-        case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
-            try:
+    try:
+        match node.tag:
+            case "tag:yaml.org,2002:int":
+                value = float(_CONSTRUCTOR.construct_yaml_int(node))
+            case "tag:yaml.org,2002:float":
+                value = float(_CONSTRUCTOR.construct_yaml_float(node))
+            case "tag:yaml.org,2002:str" if not node.style:  # plain, not quoted
                 value = float(node.value)
-            except ValueError:
+            case _:
                 return None
-        case _:
-            return None
+    except (ValueError, OverflowError):  # not a number; or an integer of more digits than a float holds
+        return None  # (OverflowError) or than int() reads (ValueError, sys.get_int_max_str_digits)
     return value if math.isfinite(value) else None
 
 

@@ -22,6 +22,7 @@ import yaml
 from hindsight.compiler import files, gr1, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from hindsight.compiler.errorcodes import COARSE_STEP, SCENARIO_NOT_FOUND, SCENARIO_SCHEMA, SCENARIO_SYNTAX
+from hindsight.compiler.map_reader import RANGE_TEXT, in_range
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import (
     YamlReader,
@@ -397,6 +398,10 @@ _REQUIRED_HINTS = {
 
 def _compose(reader: _Reader) -> yaml.MappingNode | None:
     """Compose the scenario; report scenario-syntax, or scenario-schema unless it is a mapping."""
+    if reader.too_deep(
+        "the scenario", "a scenario is 'key: value' lines; events and hidden regions are lists"
+    ):
+        return None
     try:
         root = reader.compose()
     except yaml.MarkedYAMLError as error:
@@ -407,12 +412,15 @@ def _compose(reader: _Reader) -> yaml.MappingNode | None:
     except yaml.YAMLError as error:
         reader.error(SCENARIO_SYNTAX, f"the scenario is not valid YAML: {error}", Span(0, 1))
         return None
-    if not isinstance(root, yaml.MappingNode):
-        reader.schema(
-            "a scenario is a mapping with 'spec', 'start' and 'duration'",
-            node_span(root) if root is not None else Span(0, 1),
-            "start the file with 'spec: PATH'",
-        )
+    if root is None:
+        reader.schema("the scenario file is empty", Span(0, 1), "start the file with 'spec: PATH'")
+        return None
+    if not isinstance(root, yaml.MappingNode) or reader.knows_no_key(root, _KEYS):
+        what = "a list" if isinstance(root, yaml.SequenceNode) else "text"
+        why = f"its top level is {what}, not a mapping with 'spec', 'start' and 'duration'"
+        if isinstance(root, yaml.MappingNode):
+            why = "none of its keys is a scenario's ('spec', 'start', 'duration', ...)"
+        reader.not_this_kind(SCENARIO_SCHEMA, "a scenario", why, "start the file with 'spec: PATH'")
         return None
     return root
 
@@ -632,7 +640,15 @@ def _read_points(reader: _Reader, node: yaml.Node, name: Named | None) -> tuple[
             "write the points as [[x1, y1], [x2, y2], ...] in metres",
         )
         return None
-    return tuple(point for point in points if point is not None)
+    kept = tuple(point for point in points if point is not None)
+    if not all(in_range(point) for point in kept):
+        reader.schema(
+            f"a point of {shown} lies outside the map's range {RANGE_TEXT}",
+            node_span(node),
+            "coordinates are metres from the map's origin, as in the map file",
+        )
+        return None
+    return kept
 
 
 def _read_names(reader: _Reader, node: yaml.Node) -> tuple[Named, ...] | None:
