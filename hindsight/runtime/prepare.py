@@ -37,6 +37,7 @@ from hindsight.runtime.scenario import (
     read_scenario,
     read_scenario_text,
 )
+from hindsight.runtime.sensing import tracked_sensors
 
 
 def open_scenario(path: str | Path) -> Scenario:
@@ -95,6 +96,7 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         if _event_fits(check, event, sensors, driven, regions)
     )
     _warn_unused_discoveries(check, hidden, spec)
+    latched = _check_latching(check, data, spec, driven)
     numbers = data.numbers
     if check.errors or start is None or numbers is None:
         return None
@@ -115,6 +117,34 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         actions=data.actions or ("immediate" if _fastslow(compilation) else "on-arrival"),
         size_classes=classes,
         arrival=data.arrival,
+        latched=latched,
+    )
+
+
+def _check_latching(
+    check: _Check, data: ScenarioFile, spec: gr1.Spec, driven: dict[str, str]
+) -> frozenset[str]:
+    """Return the latched sensors: those a memory sentence tracks, then as the scenario declares."""
+    sensors = [v.name for v in spec.variables if v.kind == "sensor"]
+    declared: dict[str, str] = {}
+    for key, names in (("latched", data.latched), ("level", data.level)):
+        for name in names:
+            if not _sensor_fits(check, name, sensors, driven):
+                continue
+            if name.text in declared:
+                check.error(
+                    "scenario-schema",
+                    f"sensor '{name.text}' is declared {declared[name.text]} and {key}"
+                    if declared[name.text] != key
+                    else f"sensor '{name.text}' is declared {key} twice",
+                    name.span,
+                    "a sensor is either latched (a pulse reaches the next step) or level (read as it is)",
+                )
+                continue
+            declared[name.text] = key
+    tracked = tracked_sensors(spec) - set(driven)
+    return frozenset(
+        name for name in sensors if declared.get(name, "latched" if name in tracked else "level") == "latched"
     )
 
 

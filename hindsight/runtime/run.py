@@ -34,6 +34,7 @@ from hindsight.runtime.world import World
 EventKind = Literal[
     "state",  # the robot is in a new automaton state (the first one too)
     "sensor",  # a sensor changed
+    "held",  # a latched sensor went off before a step read it: it reads true until the next step
     "door",  # the door to a hidden region opened: it can be seen and entered from now on
     "discovery",  # the new-region sensor reports a hidden region; its sensor is true until re-synthesis
     "actions",  # immediate actions: the chosen successor's actions took effect before the robot arrived
@@ -132,6 +133,8 @@ class _Run:
     heading: tuple[str, str, float] | None = None  # (from region, to region, since when)
     events: list[Event] = field(default_factory=list)
     met: set[GoalKey] = field(default_factory=set)  # goals met at least once, not only vacuously
+    latched: frozenset[str] = frozenset()  # sensors whose rises reach the next step (docs/runtime.md)
+    owed: set[str] = field(default_factory=set)  # latched sensors that rose and no step has read yet
 
 
 EPSILON = 1e-9
@@ -151,7 +154,16 @@ def run(
     start = motion.start_point(scenario.world.regions[scenario.world.index(scenario.start)])
     closed = [h.region.name for h in scenario.hidden if h.opens_at is not None and h.opens_at > 0]
     world = World(scenario.world, [h.region for h in scenario.hidden], start, closed=closed)
-    loop = _Run(spec, automaton, world, dict(scenario.sensors), place=scenario.start, settled=scenario.start)
+    loop = _Run(
+        spec,
+        automaton,
+        world,
+        dict(scenario.sensors),
+        place=scenario.start,
+        settled=scenario.start,
+        latched=scenario.latched,
+    )
+    loop.owed = {name for name, value in scenario.sensors if value and name in scenario.latched}
     rng = random.Random(scenario.seed)
     every = max(1, round(scenario.sample / scenario.dt))
     ticks = round(scenario.duration / scenario.dt)
@@ -230,6 +242,22 @@ def _sense(loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float]) 
     for name, value in loop.readings.items():
         if before.get(name) != value:
             _log(loop, t, "sensor", pose, {"sensor": name, "value": value, "cause": causes.get(name, "")})
+            if name in loop.latched and value:
+                loop.owed.add(name)
+            elif name in loop.owed:
+                _log(loop, t, "held", pose, {"sensor": name})
+
+
+def _given(loop: _Run) -> dict[str, bool]:
+    """Return the readings a step is given: the sensors as they are, a latched rise no step has read
+    yet as true."""
+    return {**loop.readings, **dict.fromkeys(loop.owed, True)}
+
+
+def _read_by(loop: _Run, state: State) -> None:
+    """A step into `state` was taken: the latched rises it read are delivered."""
+    values = loop.automaton.valuation(state)
+    loop.owed = {name for name in loop.owed if not values.get(name, False)}
 
 
 def _report(loop: _Run, t: float, pose: tuple[float, float]) -> None:
@@ -317,11 +345,14 @@ def _decide(
     loop: _Run, scenario: Scenario, t: float, pose: tuple[float, float], resynthesize: Resynthesize | None
 ) -> tuple[float, float] | str:
     """Take one discrete decision; return the velocity to drive with, or why the run stops."""
-    readings = _with_env_memories(loop.spec, loop.automaton, loop.state, loop.readings)
+    readings = _with_env_memories(loop.spec, loop.automaton, loop.state, _given(loop))
     if loop.state is None:
         return _begin(loop, t, pose, readings, scenario.start)
     current = loop.state
     target = step(loop.automaton, current, readings)
+    if isinstance(target, NoMove) and loop.owed:  # no successor reads the latched rise now: a later one may
+        readings = _with_env_memories(loop.spec, loop.automaton, current, loop.readings)
+        target = step(loop.automaton, current, readings)
     if isinstance(target, NoMove):
         key = (current.id, tuple(sorted(readings.items())))
         if loop.violation != key:
@@ -346,6 +377,7 @@ def _decide(
     # arrived: the successor's outputs apply now (LTLMoP without fast-slow), re-synthesize among them
     _passed(loop, current, target)
     loop.state = target
+    _read_by(loop, target)
     if target.id != current.id:
         _log_state(loop, t, pose)
     if loop.pending and _asks_resynthesis(loop.spec, loop.automaton, target):
@@ -382,6 +414,7 @@ def _begin(
         _log(loop, t, "no-initial-state", pose, {"region": start, "reason": found.reason})
         return "no initial state"
     loop.state = found
+    _read_by(loop, found)
     _log_state(loop, t, pose)
     return (0.0, 0.0)
 
@@ -405,7 +438,7 @@ def _resynthesize(
         outputs={
             name: values[name] and name not in resets for name in loop.automaton.outputs if name not in bits
         },
-        sensors={**loop.readings, hidden.sensor: False},
+        sensors={**_given(loop), hidden.sensor: False},
         goal=loop.state.goal,
         unmet=frozenset(j for j, key in enumerate(goal_keys(loop.spec)) if key not in loop.met),
     )
@@ -427,7 +460,7 @@ def _resynthesize(
     loop.readings[hidden.sensor] = False
     _log(loop, t, "sensor", pose, {"sensor": hidden.sensor, "value": False, "cause": "resynthesis"})
     _log(loop, t, "resynthesis", pose, {**detail, "states": len(loop.automaton.states)})
-    readings = _with_env_memories(loop.spec, loop.automaton, None, loop.readings)
+    readings = _with_env_memories(loop.spec, loop.automaton, None, _given(loop))
     location = {**readings, **region_bits(loop.spec, region)}
     outputs = {k: v for k, v in snapshot.outputs.items() if k in loop.automaton.variables}
     found = initial_state(loop.automaton, {**location, **outputs})
@@ -437,6 +470,7 @@ def _resynthesize(
         _log(loop, t, "no-initial-state", pose, {"region": region, "reason": found.reason})
         return "no initial state"
     loop.state = found
+    _read_by(loop, found)
     _log_state(loop, t, pose)
     return (0.0, 0.0)
 

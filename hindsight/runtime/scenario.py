@@ -130,6 +130,7 @@ class Scenario:
     actions: Actions = "on-arrival"  # when a successor's actions take effect (LTLMoP's fast-slow)
     size_classes: tuple[SizeClass, ...] = ()  # how the new-region sensor classifies by size
     arrival: motion.Arrival = motion.POINT  # where a robot sent to a region counts as arrived
+    latched: frozenset[str] = frozenset()  # sensors whose pulses between two steps reach the next step
 
     @property
     def spec(self) -> gr1.Spec:
@@ -194,6 +195,8 @@ class ScenarioFile:
     size_classes: tuple[tuple[Named, float | None], ...] = ()  # (sensor, up_to m²), in file order
     size_classes_span: Span | None = None
     arrival: motion.Arrival = motion.POINT  # 'arrival:' (point, crossing or {depth: METRES})
+    latched: tuple[Named, ...] = ()  # 'latched:', sensors declared latched
+    level: tuple[Named, ...] = ()  # 'level:', sensors declared level-triggered
 
     @property
     def spec_path(self) -> Path:
@@ -220,6 +223,8 @@ _KEYS = (
     "hidden",
     "size_classes",
     "arrival",
+    "latched",
+    "level",
 )
 _REQUIRED = ("spec", "start", "duration")
 _EVENT_KEYS = ("sensor", "value", "at", "on_entering", "on_leaving", "on_arriving", "for", "once", "after")
@@ -307,6 +312,8 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
         size_classes=_read_size_classes(reader, classes_node),
         size_classes_span=node_span(classes_node) if classes_node is not None else None,
         arrival=_read_arrival(reader, keys.get("arrival")),
+        latched=_read_sensor_list(reader, keys.get("latched"), "latched"),
+        level=_read_sensor_list(reader, keys.get("level"), "level"),
     )
 
 
@@ -634,6 +641,18 @@ def _read_points(reader: _Reader, node: yaml.Node, name: Named | None) -> tuple[
         )
         return None
     return tuple(point for point in points if point is not None)
+
+
+def _read_sensor_list(reader: _Reader, node: yaml.Node | None, key: str) -> tuple[Named, ...]:
+    """Read 'latched:' or 'level:', a list of sensor names."""
+    if node is None or is_empty(node):
+        return ()
+    hint = f"write '{key}: [SENSOR, ...]'"
+    if not isinstance(node, yaml.SequenceNode):
+        reader.schema(f"'{key}' must be a list of sensor names", node_span(node), hint)
+        return ()
+    found = (reader.named(item, f"a sensor in '{key}'", hint) for item in node.value)
+    return tuple(name for name in found if name is not None)
 
 
 def _read_names(reader: _Reader, node: yaml.Node) -> tuple[Named, ...] | None:
