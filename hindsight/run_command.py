@@ -16,8 +16,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import sys
+from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from hindsight.common import add_root_option
 from hindsight.compiler import gr1
@@ -25,9 +26,7 @@ from hindsight.compiler import gr1
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
     from hindsight.backends.automaton import Automaton
     from hindsight.backends.solver.limits import Limits
-    from hindsight.compiler.pipeline import Compilation
     from hindsight.runtime.resynthesizer import Resynthesizer
-    from hindsight.runtime.run import Trace
     from hindsight.runtime.scenario import Scenario
 
 OK, STOPPED, USAGE = 0, 1, 2
@@ -191,7 +190,14 @@ def simulate(
         (directory / f"{name}.html").write_text(
             replay_html(scenario, trace, hook.steps, name, automaton), encoding="utf-8"
         )
-    _summarize(name, compilation, automaton, trace, hook, stdout)
+    from hindsight.runtime.progress import summary, summary_to_json
+
+    done = [s for s in hook.steps if s.compilation is not None and s.automaton is not None]
+    specs = [spec, *(s.compilation.spec for s in done if s.compilation is not None)]
+    automata = [automaton, *(s.automaton for s in done if s.automaton is not None)]
+    data = summary(trace, specs, _goal_texts, automata)  # what Studio shows too (studio/replay.py)
+    (directory / f"{name}.summary.json").write_text(summary_to_json(data), encoding="utf-8")
+    _summarize(name, data, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
 
 
@@ -212,15 +218,13 @@ def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
     return False
 
 
-def _summarize(
-    name: str, compilation: Compilation, automaton: Automaton, trace: Trace, hook: Resynthesizer, out: TextIO
-) -> None:
-    """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended."""
-    states = sum(event.kind == "state" for event in trace.events)
-    violations = sum(event.kind == "violation" for event in trace.events)
-    seconds = trace.ticks * trace.dt
+def _summarize(name: str, data: Mapping[str, Any], hook: Resynthesizer, out: TextIO) -> None:
+    """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended,
+    and how often each goal was met (the run's summary data, `runtime.progress.summary`)."""
     print(
-        f"{name}: {seconds:g} simulated s, {states} automaton states entered, ended by {trace.end}", file=out
+        f"{name}: {data['seconds']:g} simulated s, {data['states']} automaton states entered,"
+        f" ended by {data['end']}",
+        file=out,
     )
     for step in hook.steps:
         head = f"  {step.time:g} s: found {step.region} ({step.sensor})"
@@ -232,19 +236,14 @@ def _summarize(
         print(f"{head}: re-synthesized, {len(step.automaton.states)} states; the goals now:", file=out)
         for number, goal in enumerate(_goal_texts(step.compilation.spec)):
             print(f"    {number}. {goal}", file=out)
-    if violations:
-        print(f"  {violations} environment-assumption violations (see the trace)", file=out)
-    from hindsight.runtime.progress import goals_met
-
-    done = [s for s in hook.steps if s.compilation and s.automaton]
-    specs = [compilation.spec, *(s.compilation.spec for s in done if s.compilation)]
-    automata = [automaton, *(s.automaton for s in done if s.automaton)]
+    if data["violations"]:
+        print(f"  {data['violations']} environment-assumption violations (see the trace)", file=out)
     print("  goals met (times):", file=out)
-    for tally in goals_met(trace, specs, _goal_texts, automata):
-        times = f"    {tally.met:4d}" if tally.met else "   never"
+    for goal in data["goals"]:
+        times = f"    {goal['met']:4d}" if goal["met"] else "   never"
         # an `If C then visit R` met while C was false asked nothing of the robot
-        vacuous = f" (and {tally.vacuous} vacuously: its condition was false)" if tally.vacuous else ""
-        print(f"{times}  {tally.text}{vacuous}", file=out)
+        vacuous = f" (and {goal['vacuous']} vacuously: its condition was false)" if goal["vacuous"] else ""
+        print(f"{times}  {goal['text']}{vacuous}", file=out)
 
 
 def _goal_texts(spec: gr1.Spec) -> list[str]:

@@ -1,21 +1,30 @@
-"""How often a run met each of its goals: a trace and the specs it ran in, per-goal counts out.
+"""How often a run met each of its goals: a trace and the specs it ran in, per-goal counts and the
+run's summary (as `hindsight run` prints it, writes it as `NAME.summary.json`, and Studio shows it) out.
 
-A state event carries the goal the automaton pursues next (the thesis's gamma_r). When it changes from
-j to k, goals j, j+1, ..., k-1 (cyclically) were met on that step, in the state the robot left: the
-strategy advances past every goal that holds at once. A re-synthesis starts a new spec with its own
-goal order, so goals are told apart by their text (sentence and quantifier member), which survives the
-reordering. Given the automata the run executed, a goal `C -> R` met in a state where neither C nor R
-holds is counted as vacuous, not as met (the classic `If C then visit R` is met whenever C is false).
+A goal is met when the robot enters a state where it holds, whether the robot then waits there or
+passes through: each entry into such a state from one where the goal did not so hold counts once. A
+goal `C -> R` is met where R holds and C holds there or held in the state the robot came from (a
+memory in C resets as the robot arrives); where C is false and was false, the goal holds vacuously (the
+classic `If C then visit R` holds whenever C is false, and a robot passing through R asked nothing),
+and such entries are counted apart. A re-synthesis starts a new spec with
+its own goal order, so goals are told apart by their text (sentence and quantifier member), which
+survives the reordering, and a goal that held before the re-synthesis and still holds after it is not
+met anew. The values of a state come from the automaton that ran it; without the automata, from the
+state event (its region and true outputs) and the sensor events before it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, Literal
 
 from hindsight.backends.automaton import Automaton
-from hindsight.compiler import gr1
-from hindsight.runtime.run import Trace
+from hindsight.compiler import gr1, maps
+from hindsight.runtime.run import Event, Trace
+
+SUMMARY_VERSION = 1
+Holds = Literal["met", "vacuous", "no"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -38,46 +47,96 @@ def goals_met(
     `specs[0]` is the spec the run started with and `specs[k]` the one its k-th re-synthesis made;
     `automata[k]`, when given, is the automaton that ran `specs[k]` (the state events name its states).
     """
-    met: dict[str, int] = {}
-    vacuous: dict[str, int] = {}
+    counts: dict[str, dict[Holds, int]] = {}
     for spec in specs:
         for text in describe(spec):
-            met.setdefault(text, 0)
-            vacuous.setdefault(text, 0)
-    segment, previous, left = 0, None, None
+            counts.setdefault(text, {"met": 0, "vacuous": 0, "no": 0})
+    holding: dict[str, Holds] = {}  # each goal's standing in the state the robot is in
+    asked: dict[str, bool] = {}  # whether an implication goal's condition held in that state
+    sensors: dict[str, bool] = {}
+    segment = 0
     for event in trace.events:
         if event.kind == "resynthesis":
-            segment, previous, left = segment + 1, None, None
-            continue
-        if event.kind != "state" or segment >= len(specs):
-            continue
-        goal = int(event.detail["goal"])  # type: ignore[arg-type]
-        texts = describe(specs[segment])
-        if previous is not None and goal != previous and texts:
-            values = _values(automata, segment, left)
-            j = previous
-            while j != goal:
-                counts = vacuous if _vacuous(specs[segment].sys_liveness[j].formula, values) else met
-                counts[texts[j]] += 1
-                j = (j + 1) % len(texts)
-        previous = goal
-        state = event.detail.get("state")
-        left = state if isinstance(state, int) else None
+            segment += 1
+        elif event.kind == "sensor":
+            sensors[str(event.detail["sensor"])] = bool(event.detail["value"])
+        elif event.kind == "state" and segment < len(specs):
+            spec = specs[segment]
+            values = _values(automata, segment, event) or _from_event(spec, event, sensors)
+            for text, goal in zip(describe(spec), spec.sys_liveness, strict=True):
+                now, condition = _holds(goal.formula, values, asked.get(text, False))
+                if now != holding.get(text, "no"):
+                    counts[text][now] += 1
+                holding[text], asked[text] = now, condition
     last = describe(specs[-1]) if specs else []
-    ordered = [Tally(text, met[text], vacuous[text]) for text in last]
-    return ordered + [Tally(text, n, vacuous[text]) for text, n in met.items() if text not in last]
+    others = [text for text in counts if text not in last]
+    return [Tally(text, counts[text]["met"], counts[text]["vacuous"]) for text in (*last, *others)]
 
 
-def _values(automata: Sequence[Automaton], segment: int, state: int | None) -> dict[str, bool] | None:
-    if segment >= len(automata) or state is None or not 0 <= state < len(automata[segment].states):
+def summary(
+    trace: Trace,
+    specs: Sequence[gr1.Spec],
+    describe: Callable[[gr1.Spec], list[str]],
+    automata: Sequence[Automaton] = (),
+) -> dict[str, Any]:
+    """Return the run's summary as data: how it ended, the states entered, the broken assumptions and
+    each goal's tally (the numbers `hindsight run` prints and Studio shows)."""
+    return {
+        "end": trace.end,
+        "seconds": round(trace.ticks * trace.dt, 3),
+        "states": sum(event.kind == "state" for event in trace.events),
+        "violations": sum(event.kind == "violation" for event in trace.events),
+        "goals": [
+            {"text": t.text, "met": t.met, "vacuous": t.vacuous}
+            for t in goals_met(trace, specs, describe, automata)
+        ],
+    }
+
+
+def summary_to_json(data: Mapping[str, Any]) -> str:
+    """Return the summary as `NAME.summary.json`: sorted keys, a goal a line."""
+    import json
+
+    goals = [json.dumps(goal, sort_keys=True) for goal in data["goals"]]
+    head = {key: value for key, value in data.items() if key != "goals"}
+    lines = ["{", '  "format": "hindsight-run-summary",', '  "goals": [']
+    lines += [f"    {goal}," for goal in goals[:-1]] + [f"    {goal}" for goal in goals[-1:]]
+    lines.append("  ],")
+    lines += [f"  {json.dumps(key)}: {json.dumps(value)}," for key, value in sorted(head.items())]
+    lines.append(f'  "version": {SUMMARY_VERSION}')
+    return "\n".join([*lines, "}"]) + "\n"
+
+
+def _values(automata: Sequence[Automaton], segment: int, event: Event) -> dict[str, bool] | None:
+    state = event.detail.get("state")
+    if segment >= len(automata) or not isinstance(state, int) or isinstance(state, bool):
         return None
     automaton = automata[segment]
+    if not 0 <= state < len(automaton.states):
+        return None
     return automaton.valuation(automaton.states[state])
 
 
-def _vacuous(goal: gr1.Formula, values: dict[str, bool] | None) -> bool:
-    """Tell whether an implication goal held only because its condition was false in that state (a
-    state that meets its requirement meets it, also once the memory in its condition has reset)."""
-    if values is None or not isinstance(goal, gr1.Implies):
-        return False
-    return not gr1.evaluate(goal.left, values, values) and not gr1.evaluate(goal.right, values, values)
+def _from_event(spec: gr1.Spec, event: Event, sensors: Mapping[str, bool]) -> dict[str, bool]:
+    """Return a state's values as its event tells them: the region's bits, the true outputs, the
+    sensors as last changed (every other variable false)."""
+    values = dict.fromkeys((v.name for v in spec.variables), False)
+    values.update(sensors)
+    outputs = event.detail.get("outputs", ())
+    values.update(dict.fromkeys(outputs if isinstance(outputs, tuple) else (), True))
+    region = event.detail.get("region")
+    if spec.regions is not None and isinstance(region, str) and region in spec.regions.regions:
+        values.update(maps.code(spec.regions, region))
+    return values
+
+
+def _holds(goal: gr1.Formula, values: Mapping[str, bool], asked_before: bool) -> tuple[Holds, bool]:
+    """Tell whether a goal holds in a state, and whether only vacuously; and whether its condition
+    holds there. An implication goal is met where its requirement holds and its condition holds or held
+    in the state before; it holds vacuously where its condition is false and was false."""
+    if not isinstance(goal, gr1.Implies):
+        return ("met" if gr1.evaluate(goal, values, values) else "no"), False
+    condition = gr1.evaluate(goal.left, values, values)
+    if gr1.evaluate(goal.right, values, values):
+        return ("met" if condition or asked_before else "vacuous"), condition
+    return ("no" if condition else "vacuous"), condition

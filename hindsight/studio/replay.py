@@ -105,19 +105,14 @@ def goal_texts(spec: Any) -> list[str]:
 
 
 def summary(trace: Any, spec: Any, steps: Sequence[Any], automaton: Any = None) -> dict[str, Any]:
-    """Return how often the run met each goal (`runtime.progress.goals_met`): met, and met vacuously."""
-    from hindsight.runtime.progress import goals_met
+    """Return how often the run met each goal: `runtime.progress.summary`, the data `hindsight run`
+    prints and writes as `NAME.summary.json`, and whether the automata told the vacuous visits apart."""
+    from hindsight.runtime.progress import summary as run_summary
 
     done = [s for s in steps if s.compilation is not None and s.automaton is not None]
     specs = [spec, *(s.compilation.spec for s in done)]
     automata = [automaton, *(s.automaton for s in done)] if automaton is not None else []
-    tallies = goals_met(trace, specs, goal_texts, automata)
-    return {
-        "states": sum(event.kind == "state" for event in trace.events),
-        "violations": sum(event.kind == "violation" for event in trace.events),
-        "vacuous_known": automaton is not None,
-        "goals": [{"text": t.text, "met": t.met, "vacuous": t.vacuous} for t in tallies],
-    }
+    return {**run_summary(trace, specs, goal_texts, automata), "vacuous_known": automaton is not None}
 
 
 def memory_changes(line: Any) -> list[dict[str, Any]]:
