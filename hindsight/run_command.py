@@ -146,7 +146,7 @@ def simulate(
     `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
     from hindsight.backends.automaton_json import emit_automaton_json
     from hindsight.backends.gr1_text import emit_gr1
-    from hindsight.runtime.picture import draw_run, picture_to_json
+    from hindsight.runtime.picture import actions_along, draw_run, picture_to_json
     from hindsight.runtime.resynthesizer import Resynthesizer
     from hindsight.runtime.run import run as run_scenario
     from hindsight.runtime.run import trace_to_json
@@ -182,6 +182,7 @@ def simulate(
             directory / f"{name}.png",
             variables=spec.variables,
             sensors=scenario.sensors,
+            along=actions_along(spec),
         )
         (directory / f"{name}.picture.json").write_text(picture_to_json(drawn), encoding="utf-8")
     if html:  # the Studio's replay as one file (studio/export.py)

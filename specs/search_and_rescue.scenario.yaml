@@ -1,5 +1,6 @@
 # Thesis Example 1 (Sections 3.1 and 4.2): search and rescue in a partly known building.
-# The robot patrols the dangerous rooms r2, r3 and, while it guides a person, goes to a safe room.
+# The robot patrols the dangerous rooms r2, r3; a person found in r3 at 30 s is guided to the safe room
+# safe1 and stays sensed there until 38 s.
 # Entering the corridor r2 it sees a dangerous room danger1 beyond the map's east wall; later, in r3,
 # a safe room safe1 to the north. Each discovery makes it re-synthesize (Algorithm 2): the room joins
 # the map and its group, the goals are reordered depth-first (Algorithm 3), and it goes on.

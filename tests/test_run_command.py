@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import contextlib
 import io
+import itertools
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -37,6 +39,7 @@ FILES = {
     "search_and_rescue.step1.json",
     "search_and_rescue.step2.gr1",
     "search_and_rescue.step2.json",
+    "search_and_rescue.summary.json",
 }
 
 
@@ -47,6 +50,34 @@ def rescue_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[int, str, Path
     with contextlib.redirect_stdout(stdout):
         code = main(["run", str(RESCUE), "-o", str(out)])
     return code, stdout.getvalue(), out
+
+
+def test_example1_guides_the_person_it_finds_to_a_safe_room(rescue_run: tuple[int, str, Path]) -> None:
+    """The flagship demo: the person sensed at 30 s is guided to a safe room. guide rises with the
+    person, the robot drives to safe1 with it on (no waiting at a doorway for the person to go away),
+    guide stays on there while the person is sensed; the summary counts the Safe goal met, and the
+    picture draws guide along the path into safe1."""
+    code, stdout, out = rescue_run
+    assert code == 0
+    events = json.loads((out / "search_and_rescue.trace.json").read_text())["events"]
+    seen = next(e["t"] for e in events if e["kind"] == "sensor" and e["detail"]["sensor"] == "person")
+    guiding = [e for e in events if e["kind"] == "state" and "guide" in e["detail"]["outputs"]]
+    assert guiding and guiding[0]["t"] == seen
+    safe = next(e for e in guiding if e["detail"]["region"] in ("r0", "r1", "safe1"))
+    assert safe["t"] - seen < 6.0, "the robot drives the person to safety at once"
+    poses = json.loads((out / "search_and_rescue.trace.json").read_text())["poses"]
+    moving = [p for p in poses if seen + 1.0 <= p[0] <= safe["t"]]
+    assert all(math.dist(a[1:], b[1:]) > 0.2 for a, b in itertools.pairwise(moving)), "it never stands still"
+    summary = json.loads((out / "search_and_rescue.summary.json").read_text())
+    met = {goal["text"]: goal["met"] for goal in summary["goals"]}
+    assert met["If you are activating guide then visit any Safe"] >= 1
+    assert any(
+        line.startswith("       1  If you are activating guide then visit any Safe")
+        for line in stdout.splitlines()
+    )
+    picture = json.loads((out / "search_and_rescue.picture.json").read_text())
+    spans = [span for span in picture["spans"] if span.get("action") == "guide"]
+    assert len(spans) == 1 and spans[0]["to"][1] > 8.0, "drawn along the path into safe1 (y > 8)"
 
 
 def test_the_run_writes_every_file_and_summarizes(rescue_run: tuple[int, str, Path]) -> None:

@@ -7,7 +7,9 @@ spec's variables (which outputs are memories and actions) and the sensors' initi
 filled and named, obstacles hatched, hidden regions dashed until the trace reveals them; the path is
 coloured by time; each memory proposition is a line of its own style beside the path while it is true
 (with a legend), and each point where memories are set or reset is labelled with their names and the
-time. Labels are placed by `runtime.layout` so that no two overlap. Under the map, a strip shows the
+time. An action a goal's condition names (`If you are activating guide then visit any Safe`) is a solid
+line on the other side of the path while it is on: where the robot went while doing it.
+Labels are placed by `runtime.layout` so that no two overlap. Under the map, a strip shows the
 sensors, actions and memories over time. A matplotlib `Figure` without pyplot, drawn with the Agg
 canvas; the figure's geometry is computed here, so label boxes are known in metres before drawing.
 """
@@ -50,6 +52,8 @@ REGION_FONT, SMALL_REGION_FONT, EVENT_FONT = 9.0, 7.0, 7.0  # points
 PAD = 2.0  # points of padding round a label's text (its white box)
 GAPS = (4.0, 12.0, 24.0, 38.0, 56.0, 78.0)  # points from an anchor to its label's box, tried in turn
 RAIL = 2.6  # points between the path and each memory's line beside it
+ACTION_RAIL = 3.4  # points between the path and each drawn action's line, on its other side
+ACTION_COLOURS = ("#2ca02c", "#006d2c", "#74c476", "#31a354")
 WRAP = 34  # characters: an event label's lines are wrapped at this length
 
 REGION_COLOURS = ("#dbe9f6", "#e3f1dc", "#fbe8d3", "#efe0f3", "#f7f3cf", "#d9f0ee", "#f6dede", "#e6e6e6")
@@ -91,13 +95,15 @@ class PlacedLabel:
 
 @dataclass(frozen=True, slots=True)
 class MemorySpan:
-    """A memory proposition true from t0 to t1: its line beside the path (metres) and its style."""
+    """A memory proposition (or an action drawn along the path) true from t0 to t1: its line beside the
+    path (metres) and its style."""
 
     memory: str
     style: int
     t0: float
     t1: float
     points: tuple[Vector, ...]
+    group: Literal["memory", "action"] = "memory"
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,9 +141,10 @@ def draw_run(
     *,
     variables: Sequence[gr1.Variable] = (),
     sensors: Sequence[tuple[str, bool]] | None = None,
+    along: Sequence[str] = (),
 ) -> Picture:
     """Lay the run out, draw it into a PNG file and return what was drawn."""
-    picture = picture_of(world, hidden, trace, variables=variables, sensors=sensors)
+    picture = picture_of(world, hidden, trace, variables=variables, sensors=sensors, along=along)
     render(picture).savefig(path)
     return picture
 
@@ -149,14 +156,20 @@ def picture_of(
     *,
     variables: Sequence[gr1.Variable] = (),
     sensors: Sequence[tuple[str, bool]] | None = None,
+    along: Sequence[str] = (),
 ) -> Picture:
-    """Return what the picture of a run shows: the labels placed, the memory spans, the timeline."""
+    """Return what the picture of a run shows: the labels placed, the memory spans, the timeline.
+
+    `along` names the actions drawn along the path while they are on (those a goal's condition names,
+    `actions_along`)."""
     timeline = timeline_of(trace, variables, dict(sensors) if sensors is not None else None)
     rows = len(timeline.rows) + 1  # and the time colour strip
-    entries = _legend_entries(world, hidden, trace, timeline)
+    actions = tuple(row.name for row in timeline.rows if row.group == "action" and row.name in along)
+    entries = _legend_entries(world, hidden, trace, timeline, actions)
     geometry = _geometry(world, hidden, rows, entries)
     styles = {name: k % len(MEMORY_STYLES) for k, name in enumerate(timeline.memories)}
     spans = tuple(_spans(trace, timeline, styles, geometry.scale))
+    spans += tuple(_action_spans(trace, timeline, actions, geometry.scale))
     changes = _labelled_changes(timeline)
     labels = _labels(world, hidden, trace, changes, geometry)
     title = f"{Path(world.source.path).name}: {trace.ticks * trace.dt:g} simulated s, ended by {trace.end}"
@@ -210,6 +223,31 @@ def _spans(trace: Trace, timeline: Timeline, styles: Mapping[str, int], scale: f
             if len(points) >= 2:
                 spans.append(MemorySpan(name, styles[name], t0, t1, points))
     return spans
+
+
+def _action_spans(trace: Trace, timeline: Timeline, actions: Sequence[str], scale: float) -> list[MemorySpan]:
+    """Return each drawn action's true intervals as lines on the path's right, action k at (k + 1)
+    ACTION_RAIL points."""
+    path = _timed_path(trace)
+    spans = []
+    for k, name in enumerate(actions):
+        offset = -(k + 1) * ACTION_RAIL / scale
+        for t0, t1 in timeline.row(name).intervals:
+            piece = [point for point in path if t0 - 1e-9 <= point[0] <= t1 + 1e-9]
+            points = _beside([(x, y) for _, x, y in piece], offset)
+            if len(points) >= 2:
+                spans.append(MemorySpan(name, k % len(ACTION_COLOURS), t0, t1, points, "action"))
+    return spans
+
+
+def actions_along(spec: gr1.Spec) -> tuple[str, ...]:
+    """Return the actions a goal's condition names (`C` of a goal `C -> R`), in the spec's order: where
+    the robot goes while they are on is what those goals ask."""
+    named: set[str] = set()
+    for goal in spec.sys_liveness:
+        if isinstance(goal.formula, gr1.Implies):
+            named |= {name for name, _ in gr1.atoms(goal.formula.left)}
+    return tuple(v.name for v in spec.variables if v.kind == "action" and v.name in named)
 
 
 def _timed_path(trace: Trace) -> list[tuple[float, float, float]]:
@@ -350,6 +388,7 @@ def render(picture: Picture) -> Figure:
     _map(axes, picture)
     handles: list[Artist] = [*_trajectory(axes, picture.trace)]
     handles += _memory_lines(axes, picture)
+    handles += _action_lines(axes, picture)
     handles += _events(axes, picture.trace.events)
     handles += _change_points(axes, picture)
     for label in picture.labels:
@@ -447,14 +486,27 @@ def _trajectory(axes: Axes, trace: Trace) -> list[Line2D]:
 def _memory_lines(axes: Axes, picture: Picture) -> list[Line2D]:
     handles = []
     for name in picture.timeline.memories:
-        style = next((s.style for s in picture.spans if s.memory == name), None)
+        style = next((s.style for s in picture.spans if s.memory == name and s.group == "memory"), None)
         if style is None:
             continue
         colour, dashes = MEMORY_STYLES[style]
-        for span in (s for s in picture.spans if s.memory == name):
+        for span in (s for s in picture.spans if s.memory == name and s.group == "memory"):
             xs, ys = zip(*span.points, strict=True)
             axes.plot(xs, ys, color=colour, linewidth=1.1, dashes=dashes, zorder=2.5, solid_capstyle="butt")
         handles.append(Line2D([], [], color=colour, linewidth=1.1, dashes=dashes, label=f"{name} true"))
+    return handles
+
+
+def _action_lines(axes: Axes, picture: Picture) -> list[Line2D]:
+    handles = []
+    drawn = dict.fromkeys(s.memory for s in picture.spans if s.group == "action")
+    for name in drawn:
+        spans = [s for s in picture.spans if s.memory == name and s.group == "action"]
+        colour = ACTION_COLOURS[spans[0].style]
+        for span in spans:
+            xs, ys = zip(*span.points, strict=True)
+            axes.plot(xs, ys, color=colour, linewidth=2.2, zorder=2.6, solid_capstyle="butt")
+        handles.append(Line2D([], [], color=colour, linewidth=2.2, label=f"doing {name}"))
     return handles
 
 
@@ -521,7 +573,7 @@ def _timeline(axes: Axes, picture: Picture) -> None:
     rows = list(reversed(timeline.rows))
     for y, row in enumerate(rows):
         if row.group == "memory":
-            style = next((s.style for s in picture.spans if s.memory == row.name), 0)
+            style = next((s.style for s in picture.spans if s.memory == row.name and s.group == "memory"), 0)
             colour = MEMORY_STYLES[style][0]
         else:
             colour = GROUP_COLOURS[row.group]
@@ -550,10 +602,13 @@ def _timeline(axes: Axes, picture: Picture) -> None:
     axes.set_axisbelow(True)
 
 
-def _legend_entries(world: maps.Map, hidden: Sequence[HiddenRegion], trace: Trace, timeline: Timeline) -> int:
+def _legend_entries(
+    world: maps.Map, hidden: Sequence[HiddenRegion], trace: Trace, timeline: Timeline, actions: Sequence[str]
+) -> int:
     """Return how many entries the legend will have (for the figure's height)."""
     kinds = {e.kind for e in trace.events}
     count = 3 + sum(kind in kinds for kind in MARKERS)
+    count += sum(1 for name in actions if timeline.row(name).intervals)
     count += sum(1 for row in timeline.rows if row.group == "memory" and row.intervals)
     count += 3 if timeline.memories else 1
     return count + bool(world.obstacles) + bool(hidden)
@@ -587,7 +642,7 @@ def picture_to_json(picture: Picture) -> str:
     spans = [
         json.dumps(
             {
-                "memory": span.memory,
+                span.group: span.memory,
                 "style": span.style,
                 "t0": round3(span.t0),
                 "t1": round3(span.t1),
