@@ -1,7 +1,8 @@
 """`hindsight verify AUTOMATON SPEC`: check a synthesized automaton against its GR(1) spec.
 
 In: an automaton in Hindsight's JSON (slugs' JSON with `--slugs-json`; `.aut` text by its suffix; a
-symbolic strategy of `synth --symbolic`, told by its header, is checked by backends/verifier/symbolic.py) and
+symbolic strategy of `synth --symbolic`, told by its header, is checked by backends/verifier/symbolic.py;
+a counter-strategy of `synth --counter-strategy`, told by its header too, by backends/verifier/counter.py) and
 the spec it claims to realize, a .slugsin file or a .spec mission (compiled by the pipeline). Out: `ok`
 and what was checked, or every problem the verifier found (states, variables, the broken conjunct) on
 stdout. Exit code 0 ok, 1 problems, 2 usage (missing or malformed files).
@@ -60,6 +61,8 @@ def run(args: argparse.Namespace) -> int:
         spec = load_spec(Path(args.spec))
         if not args.slugs_json and _is_symbolic(Path(args.automaton)):
             return _verify_symbolic(args, spec)
+        if not args.slugs_json and _is_counter(Path(args.automaton)):
+            return _verify_counter(args, spec)
         automaton = load_automaton(Path(args.automaton), spec, slugs=args.slugs_json)
     except RenderedError as error:
         print(error, file=sys.stderr)
@@ -120,6 +123,51 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
         return OK
     return _report_problems(
         verdict.problems, args.max_problems, f"the strategy does not realize {spec.name or args.spec}"
+    )
+
+
+def _is_counter(path: Path) -> bool:
+    """Whether the file is a counter-strategy (`"format": "hindsight-counter-strategy"` in its header)."""
+    if path.suffix != ".json":
+        return False
+    import json
+
+    from hindsight.backends.counter_strategy import FORMAT
+
+    try:
+        data = json.loads(_read(path))
+    except ValueError:
+        return False  # not JSON: the automaton reader says so, located
+    return isinstance(data, dict) and data.get("format") == FORMAT
+
+
+def _verify_counter(args: argparse.Namespace, spec: gr1.Spec) -> int:
+    """Check a counter-strategy (`synth --counter-strategy`) with `verify_counter`: every play from its
+    starts keeps the environment's assumptions and breaks a robot goal, or leaves the robot no move."""
+    from hindsight.backends.counter_strategy import CounterFormatError, read_counter_json
+    from hindsight.backends.verifier.counter import verify_counter
+
+    path = Path(args.automaton)
+    try:
+        strategy = read_counter_json(_read(path))
+    except CounterFormatError as error:
+        print(f"hindsight verify: error: {path}: not a counter-strategy: {error}", file=sys.stderr)
+        return USAGE
+    semantics = args.semantics or (
+        strategy.semantics if Path(args.spec).suffix == ".slugsin" else spec.initial
+    )
+    spec = dataclasses.replace(spec, initial=semantics)
+    strategy = dataclasses.replace(strategy, semantics=semantics)
+    verdict = verify_counter(strategy, spec)
+    if verdict.ok:
+        print(
+            f"ok: counter-strategy, {len(strategy.initial)} initial states, {verdict.reachable_states}"
+            f" reachable states and {verdict.transitions} transitions: the environment wins against every"
+            f" robot for {spec.name or args.spec} ({semantics} semantics)"
+        )
+        return OK
+    return _report_problems(
+        verdict.problems, args.max_problems, f"the counter-strategy does not defeat {spec.name or args.spec}"
     )
 
 
