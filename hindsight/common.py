@@ -14,7 +14,7 @@ import os
 import re
 import sys
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
@@ -80,8 +80,13 @@ def read_spec(path: str) -> Source:
     return Source(path, read_text(Path(path), "spec"))
 
 
-def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
-    """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
+def compile_or_fail(
+    source: Source,
+    stop_after: str | None = None,
+    more: Callable[[Compilation], Sequence[Diagnostic]] | None = None,
+) -> Compilation:
+    """Compile a source; render warnings to stderr (and those `more` finds in a Hindsight mission), or
+    every diagnostic and fail on an error."""
     from hindsight.compiler.diagnostics import CompileError, render_all
     from hindsight.compiler.ltlmop.project import compile_project, is_ltlmop_spec
     from hindsight.compiler.pipeline import compile_source
@@ -98,7 +103,8 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
         raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
     if large:
         print(f"hindsight: compiled in {time.perf_counter() - started:.1f} s", file=sys.stderr)
-    report(compilation.diagnostics, sys.stderr)
+    extra = more(compilation) if more is not None and compile_ is compile_source else ()
+    report((*compilation.diagnostics, *extra), sys.stderr)
     return compilation
 
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hindsight.common import (
     INTERNAL,
@@ -24,6 +25,10 @@ from hindsight.common import (
     read_spec,
     staging,
 )
+
+if TYPE_CHECKING:
+    from hindsight.compiler.diagnostics import Diagnostic
+    from hindsight.compiler.pipeline import Compilation
 
 
 def targets() -> dict[str, tuple[Callable[..., str], str]]:
@@ -80,10 +85,31 @@ def _pass_name(text: str) -> str:
     return text
 
 
+# Goals met by doing nothing are found by solving a game per conditional goal: only for missions of at
+# most this many variables (every bundled one), so that a large mission compiles without solving.
+VACUITY_VARIABLES = 40
+
+
+def _vacuity(compilation: Compilation) -> Sequence[Diagnostic]:
+    """Return the warnings of goals met by doing nothing and sentences that ask nothing (`vacuous-goal`,
+    `asks-nothing`; backends/explain.py), when the solver is installed and the mission is small."""
+    if len(compilation.spec.variables) > VACUITY_VARIABLES:
+        return ()
+    if importlib.util.find_spec("hindsight.synth_command") is None:
+        return ()
+    from hindsight.backends.explain import vacuity_diagnostics
+
+    # a sentence that needs two regions at once already has its warning (regions-at-once)
+    told = {d.span for d in compilation.diagnostics if d.code == "regions-at-once"}
+    found = vacuity_diagnostics(compilation.spec, compilation.unit.source)
+    return [d for d in found if not (d.code == "asks-nothing" and d.span in told)]
+
+
 def run(args: argparse.Namespace) -> int:
     """Compile a spec; write its emitted files (and the automaton with --synth) atomically into DIR."""
     source = read_spec(args.spec)
-    compilation = compile_or_fail(source, stop_after=args.dump_after)
+    more = _vacuity if args.dump_after is None else None
+    compilation = compile_or_fail(source, stop_after=args.dump_after, more=more)
     if args.dump_after is not None:
         sys.stdout.write(dict(compilation.dumps)[args.dump_after])
         return OK

@@ -66,6 +66,13 @@ EXPECTED = "\n".join(
         "  0: !bit0 & bit1    <- s3 (line 7): Visit hall.",
         "  1: m_porch -> !bit0 & !bit1    <- s4 (line 8): After you have been in porch, go to kitchen.",
         "",
+        # the robot need never enter the porch, so the goal never sends it to the kitchen
+        "warning: s4 (line 8): goal 1 is met whenever 'm_porch' is false, and the robot can meet all its"
+        " goals without ever meeting this one's requirement, keeping the condition false or waiting until it"
+        " is: then the robot never has to do anything for it",
+        "  hint: nothing makes the robot set 'm_porch': it need never do what sets it; make that a goal of"
+        " its own, or drop the condition",
+        "",
     ]
 )
 

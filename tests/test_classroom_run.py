@@ -1,7 +1,7 @@
 """Thesis Section 4.3.3 (Listing 2) in simulation: the classroom assistant's run, step by step.
 
 The scenario (specs/thesis/listing2_classroom.scenario.yaml) lets the new-region sensor classify each
-discovered room by its area (up to 12 m² an office, larger a classroom), opens a door at 60 s and
+discovered room by its area (up to 12 m² an office, larger a classroom), opens a door at 66 s and
 hands over and takes back the assignment where the thesis says (on arriving in new2 and new4). Each
 test checks one step of the story, in order, on the trace of one run with immediate actions (LTLMoP's
 fast-slow mode).

@@ -31,6 +31,12 @@ def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     return code, out, err
 
 
+def only_vacuity(stderr: str) -> bool:
+    """Tell whether stderr holds nothing but the bundled spec's goals met by doing nothing (vacuous-goal)."""
+    heads = [line for line in stderr.splitlines() if ": warning: " in line or ": error: " in line]
+    return all(line.endswith("[vacuous-goal]") for line in heads) and "error" not in stderr
+
+
 def snapshot(directory: Path) -> dict[str, bytes]:
     return {p.relative_to(directory).as_posix(): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
 
@@ -38,7 +44,7 @@ def snapshot(directory: Path) -> dict[str, bytes]:
 def test_compile_writes_one_file_per_target(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     out = tmp_path / "out"
     code, stdout, stderr = run(capsys, "compile", SPEC, "-o", str(out))
-    assert (code, stdout, stderr) == (0, "", "")
+    assert (code, stdout, only_vacuity(stderr)) == (0, "", True)
     assert sorted(snapshot(out)) == sorted(f"firefighting{suffix}" for _, suffix in TARGETS.values())
     spec = compile_file(REPO / SPEC).spec
     for emit, suffix in TARGETS.values():
@@ -171,7 +177,8 @@ def test_explain_of_a_broken_spec_fails_like_compile(capsys: pytest.CaptureFixtu
 
 
 def test_check_accepts_the_bundled_spec(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    assert run(capsys, "compile", SPEC, "-o", str(tmp_path), "--check") == (0, "", "")
+    code, stdout, stderr = run(capsys, "compile", SPEC, "-o", str(tmp_path), "--check")
+    assert (code, stdout, only_vacuity(stderr)) == (0, "", True)
     with in_repo():
         source = Source(SPEC, Path(SPEC).read_text(encoding="utf-8"))
         assert check_compilation(source, compile_file(SPEC)) == []
@@ -205,7 +212,7 @@ def test_python_dash_m_and_the_console_script_agree(tmp_path: Path) -> None:
         text=True,
         check=False,
     )
-    assert (first.returncode, first.stderr) == (0, "")
+    assert (first.returncode, only_vacuity(first.stderr)) == (0, True)
     if script.exists():
         second = subprocess.run(
             [str(script), "compile", SPEC, "-o", str(tmp_path / "script")], cwd=REPO, check=False

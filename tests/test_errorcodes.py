@@ -110,6 +110,7 @@ SCENARIO_EXAMPLES: dict[str, str] = {
     "hidden:\n  - {name: c, points: [[50, 50], [52, 50], [52, 52], [50, 52]], sensor: found_c}\n",
     "no-resynthesis": "spec: plain.spec\nstart: a\nduration: 1\n" + HIDDEN,
     "coarse-step": "spec: mission.spec\nstart: a\nduration: 1\ndt: 0.1\nspeed: 10\n",
+    "immediate-actions": "spec: greet.spec\nstart: a\nduration: 1\nactions: immediate\n",
 }
 
 MISSION = """map: two.map.yaml
@@ -123,6 +124,9 @@ Visit a
 Visit b
 """
 PLAIN = "map: two.map.yaml\nsensors: [found_c]\nactions: [wave]\ndialect: classic\n---\nVisit a\nVisit b\n"
+GREET = PLAIN.replace("sensors: [found_c]\nactions: [wave]", "actions: [greet]") + (
+    "Do greet if and only if you are in b\n"
+)
 
 
 def scenario_codes(directory: Path, text: str) -> set[str]:
@@ -132,6 +136,7 @@ def scenario_codes(directory: Path, text: str) -> set[str]:
     (directory / "two.map.yaml").write_text(MAP_OF_TWO, encoding="utf-8")
     (directory / "mission.spec").write_text(MISSION, encoding="utf-8")
     (directory / "plain.spec").write_text(PLAIN, encoding="utf-8")
+    (directory / "greet.spec").write_text(GREET, encoding="utf-8")
     path = directory / "x.scenario.yaml"
     if text:
         path.write_text(text, encoding="utf-8")

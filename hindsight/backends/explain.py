@@ -4,7 +4,13 @@ Each source sentence is listed with the GR(1) conjuncts it produced, grouped by 
 conjuncts no sentence produced (topology, encoding, ...) grouped by origin; then the system goals
 in goal order with the sentence of each; then warnings: a conditional goal `[]<>(C -> R)` whose
 condition C (over sensors) the environment can keep false for ever, which the robot then meets without
-doing anything (decided by the solver on the game where the robot must make C true infinitely often).
+doing anything (decided by the solver on the game where the robot must make C true infinitely often),
+or whose condition names the robot's own propositions (actions, memories, `resynthesize`) and which
+never makes the robot meet R: the robot still wins with the goal replaced by `[]<>!C` and R forbidden
+where C holds or held a step before (`C -> !R'` and `!(C' & R')` added to its safety), by keeping C false
+or waiting for it to become false.
+`vacuity_diagnostics` gives these, and each sentence that is always true and so asks nothing
+(`Always not (you are in r2 and you are in r3)`), as located warnings for `hindsight compile`.
 `describe_provenance` is the one-line provenance comment that the other text backends write beside
 each conjunct.
 """
@@ -149,7 +155,9 @@ def explain(spec: gr1.Spec) -> dict[str, Any]:
 
 
 def vacuous_goals(spec: gr1.Spec) -> list[dict[str, Any]]:
-    """Return a warning for each goal `C -> R` whose sensor condition C the environment can keep false."""
+    """Return a warning for each goal `C -> R` met by doing nothing: C (without memories) that the
+    environment can keep false for ever whatever the robot does, or C over the robot's propositions,
+    where the robot wins without ever meeting R (`_met_without`)."""
     sensors = {v.name for v in spec.variables if v.kind == "sensor"}
     memories = {v.name for v in spec.variables if v.kind in _MEMORY_KINDS}
     by_index = {sentence.index: sentence for sentence in spec.sentences}
@@ -160,28 +168,168 @@ def vacuous_goals(spec: gr1.Spec) -> list[dict[str, Any]]:
             continue
         condition = formula.left
         atoms = set(gr1.atoms(condition))
-        if not atoms or any(primed or name not in sensors for name, primed in atoms):
+        if not atoms or any(primed for _, primed in atoms):
             continue
         if any(name in memories for name, _ in gr1.atoms(formula.right)):
             continue  # `While C then R` and the "only once" forms: a memory of R met while C, as meant
-        if not _environment_can_keep_false(spec, condition):
+        by_environment = not any(name in memories for name, _ in atoms) and _environment_can_keep_false(
+            spec, condition
+        )
+        robots = [name for name, _ in atoms if name not in sensors]
+        asked = robots and not robots_in_regions(spec, robots)  # where the robot is: not its doing
+        if not by_environment and not (asked and _met_without(spec, number, condition, formula.right)):
             continue
         sentence = (
             by_index.get(conjunct.provenance.sentence) if conjunct.provenance.sentence is not None else None
         )
         shown = gr1.show(condition)
+        who = (
+            "the environment can keep it false for ever"
+            if by_environment
+            else "the robot can meet all its goals without ever meeting this one's requirement, keeping "
+            "the condition false or waiting until it is"
+        )
         warnings.append(
             {
                 "goal": number,
                 "sentence": sentence.index + 1 if sentence else None,
                 "line": sentence.line if sentence else None,
                 "text": sentence.text if sentence else None,
-                "message": f"goal {number} is met whenever '{shown}' is false, and the environment can keep "
-                "it false for ever: then the robot never has to do anything for it",
-                "hint": _after_form(sentence.text if sentence else None),
+                "message": f"goal {number} is met whenever '{shown}' is false, and {who}: then the robot "
+                "never has to do anything for it",
+                "hint": _after_form(sentence.text if sentence else None)
+                if by_environment
+                else _robot_hint(spec, condition),
             }
         )
     return warnings
+
+
+def robots_in_regions(spec: gr1.Spec, names: list[str]) -> bool:
+    """Tell whether any of the names is a region bit (a condition on where the robot is)."""
+    return spec.regions is not None and any(name in spec.regions.bits for name in names)
+
+
+def _met_without(spec: gr1.Spec, number: int, condition: gr1.Formula, requirement: gr1.Formula) -> bool:
+    """Tell whether the robot wins the spec with goal `number` (`condition -> requirement`) replaced by
+    `[]<>!condition`, never entering `requirement` where `condition` holds or held the step before: the
+    goal never needs it (a memory in the condition that resets on arrival still counts as asked)."""
+    from dataclasses import replace
+
+    from hindsight.backends.solver import Realizable, solve
+
+    why = gr1.Provenance("sentence", note="the goal met without its requirement")
+    goals = list(spec.sys_liveness)
+    goals[number] = gr1.Conjunct(gr1.Not(condition), why)
+    after = gr1.prime(requirement)
+    never = (
+        gr1.Conjunct(gr1.Implies(condition, gr1.Not(after)), why),
+        gr1.Conjunct(gr1.Not(gr1.And((gr1.prime(condition), after))), why),
+    )
+    game = replace(spec, sys_safety=(*spec.sys_safety, *never), sys_liveness=tuple(goals))
+    return isinstance(solve(game, strategy=False), Realizable)
+
+
+def _robot_hint(spec: gr1.Spec, condition: gr1.Formula) -> str:
+    kinds = {v.name: v.kind for v in spec.variables}
+    names = [name for name, _ in dict.fromkeys(gr1.atoms(condition)) if kinds.get(name) != "sensor"]
+    shown = ", ".join(repr(name) for name in names)
+    if all(kinds.get(name) in _MEMORY_KINDS for name in names):
+        return (
+            f"nothing makes the robot set {shown}: it need never do what sets it; make that a goal of its "
+            "own, or drop the condition"
+        )
+    return (
+        f"the robot may never make {shown} true, or wait for the condition to turn false: say when it must "
+        "hold and keep it until the goal is met (for example 'Do guide if and only if you are sensing person "
+        "or (you were activating guide and you are not in any Safe)')"
+    )
+
+
+# ---------------------------------------------------------------- sentences that ask nothing
+
+# A sentence's conjuncts are checked by enumerating their variables, at most this many.
+_MOST_ATOMS = 14
+
+
+def always_true(spec: gr1.Spec) -> list[tuple[int, gr1.Conjunct]]:
+    """Return (sentence index, first conjunct) for each sentence every conjunct of which holds in every
+    pair of steps where the region bits name regions: such a sentence asks nothing."""
+    parts: dict[int, list[gr1.Conjunct]] = {}
+    parts_checked: tuple[gr1.Part, ...] = ("env_safety", "env_liveness", "sys_safety", "sys_liveness")
+    for part in parts_checked:
+        for conjunct in spec.part(part):
+            if conjunct.provenance.sentence is not None and conjunct.provenance.origin in (
+                "sentence",
+                "quantifier",
+            ):
+                parts.setdefault(conjunct.provenance.sentence, []).append(conjunct)
+    codes = _region_codes(spec)
+    found = []
+    for index, conjuncts in sorted(parts.items()):
+        if all(_valid(c.formula, codes) for c in conjuncts):
+            found.append((index, conjuncts[0]))
+    return found
+
+
+def _region_codes(spec: gr1.Spec) -> tuple[tuple[str, ...], list[dict[str, bool]]]:
+    if spec.regions is None:
+        return (), []
+    from hindsight.compiler import maps
+
+    bits = tuple(spec.regions.bits)
+    return bits, [maps.code(spec.regions, name) for name in spec.regions.regions]
+
+
+def _valid(formula: gr1.Formula, codes: tuple[tuple[str, ...], list[dict[str, bool]]]) -> bool:
+    """Tell whether a formula is true on every pair of steps whose region bits name regions."""
+    import itertools
+
+    atoms = sorted(set(gr1.atoms(formula)))
+    if len(atoms) > _MOST_ATOMS:
+        return False
+    bits, valid = codes
+    for values in itertools.product((False, True), repeat=len(atoms)):
+        given = dict(zip(atoms, values, strict=True))
+        now = {name: value for (name, primed), value in given.items() if not primed}
+        after = {name: value for (name, primed), value in given.items() if primed}
+        if valid and not all(
+            any(all(code[b] == step[b] for b in bits if b in step) for code in valid) for step in (now, after)
+        ):
+            continue  # the bits name no region: no run has these values
+        if not gr1.evaluate(formula, now, after):
+            return False
+    return True
+
+
+def vacuity_diagnostics(spec: gr1.Spec, source: Any) -> list[Any]:
+    """Return the located warnings `hindsight compile` gives: goals met by doing nothing
+    (`vacuous-goal`) and sentences that ask nothing (`asks-nothing`)."""
+    from hindsight.compiler.diagnostics import Diagnostic
+
+    spans = {c.provenance.sentence: c.provenance.span for c in _conjuncts(spec) if c.provenance.span}
+    found: list[Any] = []
+    for warning in vacuous_goals(spec):
+        index = warning["sentence"] - 1 if warning["sentence"] is not None else None
+        span = spans.get(index)
+        found.append(Diagnostic("warning", "vacuous-goal", warning["message"], source, span, warning["hint"]))
+    for index, _ in always_true(spec):
+        found.append(
+            Diagnostic(
+                "warning",
+                "asks-nothing",
+                "this sentence is always true, so it asks nothing of the robot or the environment",
+                source,
+                spans.get(index),
+                "a sentence true at every step constrains nothing; check what it should say (the robot is "
+                "in one region at a time, so 'not (you are in a and you are in b)' always holds)",
+            )
+        )
+    return found
+
+
+def _conjuncts(spec: gr1.Spec) -> list[gr1.Conjunct]:
+    return [c for part in gr1.PARTS for c in spec.part(part)]
 
 
 def _environment_can_keep_false(spec: gr1.Spec, condition: gr1.Formula) -> bool:

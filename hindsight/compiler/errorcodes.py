@@ -114,6 +114,8 @@ REGIONS_AT_ONCE = _code(
     "regions-at-once", "(warning) a sentence that needs the robot in two regions at one step", "gr1"
 )
 IFF_STAY = _code("iff-stay", "'stay there' as the requirement of 'if and only if'", "gr1")
+VACUOUS_GOAL = _code("vacuous-goal", "(warning) a goal 'If C then R' met for ever by keeping C false", "gr1")
+ASKS_NOTHING = _code("asks-nothing", "(warning) a sentence that is always true", "gr1")
 
 # ---------------------------------------------------------------- maps
 
@@ -165,6 +167,9 @@ NO_RESYNTHESIS = _code(
     "no-resynthesis", "(warning) no sentence re-synthesizes on a hidden region's sensor", "scenario"
 )
 COARSE_STEP = _code("coarse-step", "(warning) speed x dt above 0.25 m", "scenario")
+IMMEDIATE_ACTIONS = _code(
+    "immediate-actions", "(warning) 'actions: immediate' for a spec synthesized without fastslow", "scenario"
+)
 
 # ---------------------------------------------------------------- bugs of Hindsight
 

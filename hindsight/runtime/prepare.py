@@ -96,6 +96,16 @@ def check_scenario(data: ScenarioFile, diagnostics: Diagnostics) -> Scenario | N
         if _event_fits(check, event, sensors, driven, regions)
     )
     _warn_unused_discoveries(check, hidden, spec)
+    if data.actions == "immediate" and not _fastslow(compilation) and _ties_actions_to_regions(spec):
+        check.diagnostics.warning(
+            "immediate-actions",
+            "'actions: immediate' runs a controller synthesized for actions on arrival: an action tied to a "
+            "region may switch on while the robot is still outside it",
+            data.source,
+            data.actions_span,
+            "put 'fastslow: true' in the spec's header, so that synthesis accounts for it (docs/runtime.md, "
+            "Immediate actions)",
+        )
     latched = _check_latching(check, data, spec, driven)
     numbers = data.numbers
     if check.errors or start is None or numbers is None:
@@ -146,6 +156,14 @@ def _check_latching(
     return frozenset(
         name for name in sensors if declared.get(name, "latched" if name in tracked else "level") == "latched"
     )
+
+
+def _ties_actions_to_regions(spec: gr1.Spec) -> bool:
+    """Tell whether synthesis for immediate actions would add to the spec (`fastslow: true`): a next
+    action tied to the next region, which a switch before the motion can break."""
+    from hindsight.compiler.passes.fastslow import add_intermediate_safety
+
+    return add_intermediate_safety(spec).sys_safety != spec.sys_safety
 
 
 def _fastslow(compilation: Compilation) -> bool:
@@ -311,9 +329,9 @@ def _check_hidden(
     """Check the hidden regions' sensors, names, geometry and neighbours against the map."""
     kept = [entry for entry in entries if _names_fit(check, entry, world, sensors)]
     kept = _check_hidden_names(check, kept, world)
-    kept = [entry for entry in kept if _check_hidden_shape(check, entry, world, kept)]
-    if len(kept) != len(entries):
-        return ()
+    kept = [entry for entry in kept if _check_hidden_polygon(check, entry)]
+    kept = [entry for entry in kept if _check_hidden_overlap(check, entry, world, kept)]
+    # the regions that passed are checked on: every problem is reported at once, not one a run
     everything = (*world.regions, *(e.region for e in kept))
     adjacency = maps.compute_adjacency(everything)
     hidden: list[HiddenRegion] = []
@@ -340,7 +358,7 @@ def _check_hidden(
         if found is not None:
             sensor, area = found
             hidden.append(HiddenRegion(entry.region, sensor, seen_from, entry.opens_at, area))
-    return tuple(hidden) if len(hidden) == len(kept) else ()
+    return tuple(hidden) if len(hidden) == len(entries) else ()
 
 
 def _names_fit(check: _Check, entry: HiddenEntry, world: maps.Map, sensors: Sequence[str]) -> bool:
@@ -375,21 +393,37 @@ def _check_hidden_names(check: _Check, entries: list[HiddenEntry], world: maps.M
     return kept
 
 
-def _check_hidden_shape(
-    check: _Check, entry: HiddenEntry, world: maps.Map, entries: Sequence[HiddenEntry]
-) -> bool:
-    """Report a hidden region that is not a simple polygon or overlaps a region or obstacle."""
+def _check_hidden_polygon(check: _Check, entry: HiddenEntry) -> bool:
+    """Report a hidden region that is not a simple polygon."""
     name = entry.region.name
-    polygon = Polygon(entry.region.points)
-    if len(set(entry.region.points)) < 3 or not polygon.is_valid or polygon.area <= 0:
-        code = "too-few-points" if len(set(entry.region.points)) < 3 else "self-intersecting-region"
+    hint = "list at least 3 corners in order around the boundary, without crossings"
+    if len(set(entry.region.points)) < 3:  # shapely refuses to make a polygon of fewer
+        count = len(set(entry.region.points))
         check.error(
-            code,
-            f"hidden region '{name}' is not a simple polygon ({shapely.is_valid_reason(polygon)})",
+            "too-few-points",
+            f"hidden region '{name}' has {count} distinct corner{'s' if count != 1 else ''}, not a polygon",
             entry.points_span,
-            "list at least 3 corners in order around the boundary, without crossings",
+            hint,
         )
         return False
+    polygon = Polygon(entry.region.points)
+    if not polygon.is_valid or polygon.area <= 0:
+        check.error(
+            "self-intersecting-region",
+            f"hidden region '{name}' is not a simple polygon ({shapely.is_valid_reason(polygon)})",
+            entry.points_span,
+            hint,
+        )
+        return False
+    return True
+
+
+def _check_hidden_overlap(
+    check: _Check, entry: HiddenEntry, world: maps.Map, entries: Sequence[HiddenEntry]
+) -> bool:
+    """Report a hidden region (a simple polygon) that overlaps a region, an obstacle or another one."""
+    name = entry.region.name
+    polygon = entry.region.polygon
     others = [*world.regions, *world.obstacles, *(e.region for e in entries if e is not entry)]
     for other in others:
         area = maps.overlap_area(polygon, other.polygon)

@@ -197,6 +197,7 @@ class ScenarioFile:
     arrival: motion.Arrival = motion.POINT  # 'arrival:' (point, crossing or {depth: METRES})
     latched: tuple[Named, ...] = ()  # 'latched:', sensors declared latched
     level: tuple[Named, ...] = ()  # 'level:', sensors declared level-triggered
+    actions_span: Span | None = None  # where 'actions:' is written
 
     @property
     def spec_path(self) -> Path:
@@ -314,6 +315,7 @@ def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | No
         arrival=_read_arrival(reader, keys.get("arrival")),
         latched=_read_sensor_list(reader, keys.get("latched"), "latched"),
         level=_read_sensor_list(reader, keys.get("level"), "level"),
+        actions_span=node_span(keys["actions"]) if "actions" in keys else None,
     )
 
 

@@ -133,9 +133,11 @@ def _automaton_json(automaton: Any, spec: Any) -> str:
 
 
 def _assumption_warnings(spec: Any) -> list[str]:
+    from hindsight.backends.explain import vacuity_diagnostics  # what `hindsight compile` warns of too
     from hindsight.backends.solver.diagnosis import check_assumptions
 
-    return [f"{w.message} [{w.kind}]" for w in check_assumptions(spec)]
+    vacuity = [f"{d.message} [{d.code}]" for d in vacuity_diagnostics(spec, None)]
+    return [f"{w.message} [{w.kind}]" for w in check_assumptions(spec)] + vacuity
 
 
 def states_by_goal(automaton: Any, spec: Any) -> list[dict[str, Any]]:
