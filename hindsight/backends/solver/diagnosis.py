@@ -349,10 +349,15 @@ def category_message(spec: gr1.Spec, kind: CategoryKind, goal: int | None) -> st
                 f"Robot goal {j}, {words}, cannot be reached from the start, even if the environment "
                 f"helps{earlier}."
             )
-        case "goal-unrealizable":
+        case "goal-unrealizable" if j == 0:
             return (
                 f"The environment can keep the robot from ever meeting goal {j}, {words}, while keeping "
-                f"all of its own assumptions{earlier}."
+                f"all of its own assumptions."
+            )
+        case "goal-unrealizable":  # found by adding goals one at a time: the env may block another one
+            return (
+                f"With goal {j}, {words}, the robot cannot meet all of its goals: the environment can keep "
+                f"it from meeting one of them for ever, while keeping all of its own assumptions{earlier}."
             )
         case "realizable":
             return "The spec is realizable: there is nothing to explain."
