@@ -45,3 +45,22 @@ def test_every_goal_the_diagnosis_names_is_in_its_core(path: str) -> None:
     message = diagnosis.category.message
     if "keep the robot from ever meeting goal" in message:  # says which goal is blocked: the play-out's
         assert diagnosis.playout is None or diagnosis.playout.goal == diagnosis.category.goal, message
+
+
+def test_when_fastslow_makes_a_spec_unrealizable_the_diagnosis_names_its_header_line(tmp_path: Path) -> None:
+    from hindsight.backends.diagnosis_report import explain_unrealizable
+    from hindsight.compiler.pipeline import compile_source
+    from hindsight.compiler.source import Source
+
+    map_path = (REPO / "specs" / "maps" / "example1.map.yaml").as_posix()
+    header = f"map: {map_path}\nsensors: [person]\nactions: [camera]\nfastslow: true\n---\n"
+    path = tmp_path / "camera.spec"
+    for body, named in (
+        ("Robot starts in r0\nDo camera if and only if you are in r1\nVisit r1\nVisit r3\n", True),
+        ("Robot starts in r0\nAlways not r1\nVisit r1\nIf you are in r3 then do camera\n", False),
+    ):
+        path.write_text(header + body)
+        spec = compile_source(Source(str(path), header + body)).spec
+        text, _ = explain_unrealizable(spec, str(path))
+        note = f"{path}:4: 'fastslow: true' makes the spec unrealizable: with actions on arrival it is"
+        assert (note in text) == named, text

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 from hindsight.backends.solver.counterplay import Playout, Step
@@ -25,7 +26,8 @@ def explain_unrealizable(spec: gr1.Spec, path: str | None = None) -> tuple[str, 
     """Diagnose an unrealizable spec; return (text for the user, JSON for the .diagnosis.json file)."""
     diagnosis = diagnose(spec)
     try:
-        return render_diagnosis_text(diagnosis, path), diagnosis_json(diagnosis, path)
+        text = render_diagnosis_text(diagnosis, path) + _fastslow_note(spec, path)
+        return text, diagnosis_json(diagnosis, path)
     except Exception as error:  # the command line prints this instead of a traceback
         problem = f"{type(error).__name__}: {error}"
         text = f"{path or spec.name}: unrealizable\nnote: the diagnosis could not be rendered: {problem}\n"
@@ -33,6 +35,51 @@ def explain_unrealizable(spec: gr1.Spec, path: str | None = None) -> tuple[str, 
 
 
 # ---------------------------------------------------------------- text
+
+FASTSLOW_NOTE = "fastslow:"  # how compiler/passes/fastslow.py marks the copies it adds
+
+
+def _fastslow_note(spec: gr1.Spec, path: str | None) -> str:
+    """Say so when the header's `fastslow: true` is what makes the spec unrealizable: without the
+    copies it added (a next action tied to the next region, read while the robot is still in the old
+    one), the spec is realizable. Names the header line when the file can be read."""
+    import dataclasses
+
+    from hindsight.backends.solver import Realizable, solve
+
+    copies = [c for c in spec.sys_safety if FASTSLOW_NOTE in c.provenance.note]
+    if not copies:
+        return ""
+    plain = tuple(c for c in spec.sys_safety if FASTSLOW_NOTE not in c.provenance.note)
+    try:
+        if not isinstance(solve(dataclasses.replace(spec, sys_safety=plain), strategy=False), Realizable):
+            return ""
+    except Exception:  # a note, never a reason to fail the diagnosis
+        return ""
+    where = path or spec.name or "spec"
+    line = _header_line(path, "fastslow")
+    head = f"{where}:{line}: " if line is not None else f"{where}: "
+    return (
+        f"{head}'fastslow: true' makes the spec unrealizable: with actions on arrival it is realizable. "
+        "Immediate actions switch before the robot moves, so an action tied to a region must also hold "
+        "while the robot is still in its old region (docs/runtime.md, Immediate actions)\n"
+    )
+
+
+def _header_line(path: str | None, key: str) -> int | None:
+    """Return the line of `key:` in the spec file's header, if the file can be read."""
+    if path is None:
+        return None
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+    for number, line in enumerate(text.splitlines(), start=1):
+        if line.strip() == "---":
+            return None
+        if line.split(":", 1)[0].strip() == key:
+            return number
+    return None
 
 
 def render_diagnosis_text(diagnosis: Diagnosis, path: str | None = None) -> str:
