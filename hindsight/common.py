@@ -126,8 +126,13 @@ def read_spec(path: str) -> Source:
     return Source(path, read_text(Path(path), "spec"))
 
 
-def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilation:
-    """Compile a source; render warnings to stderr, or every diagnostic and fail on an error."""
+def compile_or_fail(
+    source: Source,
+    stop_after: str | None = None,
+    more: Callable[[Compilation], Sequence[Diagnostic]] | None = None,
+) -> Compilation:
+    """Compile a source; render warnings to stderr (and those `more` finds in a Hindsight mission), or
+    every diagnostic and fail on an error."""
     from hindsight.compiler.diagnostics import CompileError, render_all
     from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
     from hindsight.compiler.pipeline import compile_source
@@ -147,7 +152,8 @@ def compile_or_fail(source: Source, stop_after: str | None = None) -> Compilatio
         raise Failure(render_all(error.diagnostics).rstrip("\n")) from None
     if large:
         print(f"hindsight: compiled in {time.perf_counter() - started:.1f} s", file=sys.stderr)
-    report(compilation.diagnostics, sys.stderr)
+    extra = more(compilation) if more is not None and compile_ is compile_source else ()
+    report((*compilation.diagnostics, *extra), sys.stderr)
     return compilation
 
 

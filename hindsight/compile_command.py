@@ -28,11 +28,15 @@ from hindsight.common import (
     staging,
     write_text,
 )
+from hindsight.compiler.errorcodes import ASKS_NOTHING, REGIONS_AT_ONCE
 from hindsight.synth_command import add_limit_options, limits_of
 
 if TYPE_CHECKING:
     from hindsight.backends.solver.limits import Limits
+    from hindsight.backends.vacuity import VacuousGoal
     from hindsight.compiler import gr1
+    from hindsight.compiler.diagnostics import Diagnostic
+    from hindsight.compiler.pipeline import Compilation
 
 
 def targets() -> dict[str, str]:
@@ -92,10 +96,42 @@ def _pass_name(text: str) -> str:
     return text
 
 
+# Goals met by doing nothing are found by solving a game per conditional goal: only for missions of at
+# most this many variables (every bundled one), so that a large mission compiles without solving.
+VACUITY_VARIABLES = 40
+
+
+def _vacuity(
+    compilation: Compilation, limits: Limits | None, analysed: list[tuple[VacuousGoal, ...]]
+) -> Sequence[Diagnostic]:
+    """Return the warnings of goals met by doing nothing and sentences that ask nothing (`vacuous-goal`,
+    `asks-nothing`; backends/vacuity.py, within `limits`) when the mission is small; the vacuous goals
+    found go into `analysed`, for the explain reports."""
+    if len(compilation.spec.variables) > VACUITY_VARIABLES:
+        return ()
+    from hindsight.backends.vacuity import find_vacuous_goals
+    from hindsight.backends.vacuity_warnings import vacuity_diagnostics
+
+    vacuous = find_vacuous_goals(compilation.spec, limits)
+    analysed.append(vacuous)
+    # a sentence that needs two regions at once already has its warning (regions-at-once)
+    told = {d.span for d in compilation.diagnostics if d.code == REGIONS_AT_ONCE.code}
+    found = vacuity_diagnostics(compilation.spec, compilation.unit.source, vacuous=vacuous)
+    return [d for d in found if not (d.code == ASKS_NOTHING.code and d.span in told)]
+
+
 def run(args: argparse.Namespace) -> int:
     """Compile a spec; write its emitted files (and the automaton with --synth) atomically into DIR."""
     source = read_spec(args.spec)
-    compilation = compile_or_fail(source, stop_after=args.dump_after)
+    limits = limits_of(args)
+    analysed: list[tuple[VacuousGoal, ...]] = []  # the analysis runs once: for the warnings and the reports
+
+    def more(compilation: Compilation) -> Sequence[Diagnostic]:
+        return _vacuity(compilation, limits, analysed)
+
+    compilation = compile_or_fail(
+        source, stop_after=args.dump_after, more=more if args.dump_after is None else None
+    )
     if args.dump_after is not None:
         sys.stdout.write(dict(compilation.dumps)[args.dump_after])
         return OK
@@ -110,26 +146,32 @@ def run(args: argparse.Namespace) -> int:
     output = Path(args.output) if args.output is not None else default_output(args.spec, stem)
     status = OK
     with staging(output) as stage:
-        for name, text in emitted(compilation.spec, args.emit, limits_of(args)).items():
+        vacuous = analysed[0] if analysed else None
+        for name, text in emitted(compilation.spec, args.emit, limits, vacuous).items():
             write_text(stage / f"{stem}{name}", text)
         if args.synth:
             from hindsight.synth_command import LIMIT, synthesize_to
 
-            status = synthesize_to(
-                compilation.spec, stage, compilation.unit.source.path, limits=limits_of(args)
-            )
+            status = synthesize_to(compilation.spec, stage, compilation.unit.source.path, limits=limits)
             if status == LIMIT:  # the solve was stopped: no output at all rather than some of it
                 raise Failure("hindsight compile: nothing written", LIMIT)
     return status
 
 
-def emitted(spec: gr1.Spec, chosen: Sequence[str], limits: Limits | None = None) -> dict[str, str]:
-    """Return each chosen target's text by its file suffix; the reports' analysis runs once, within limits."""
+def emitted(
+    spec: gr1.Spec,
+    chosen: Sequence[str],
+    limits: Limits | None = None,
+    vacuous: Sequence[VacuousGoal] | None = None,
+) -> dict[str, str]:
+    """Return each chosen target's text by its file suffix; the reports' analysis (`vacuous`, when
+    compile's warnings already found it) runs once, within limits."""
     from hindsight.backends import REPORTS, TARGETS
     from hindsight.backends.vacuity import find_vacuous_goals
 
     reports = [name for name in chosen if name in REPORTS]
-    vacuous = find_vacuous_goals(spec, limits) if reports else ()
+    if vacuous is None:
+        vacuous = find_vacuous_goals(spec, limits) if reports else ()
     texts = {}
     for name in chosen:
         if name in REPORTS:

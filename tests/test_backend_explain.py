@@ -69,12 +69,20 @@ EXPECTED = "\n".join(
         "  0: !bit0 & bit1    <- s3 (line 7): Visit hall.",
         "  1: m_porch -> !bit0 & !bit1    <- s4 (line 8): After you have been in porch, go to kitchen.",
         "",
+        # the robot need never enter the porch, so the goal never sends it to the kitchen
+        "warning: s4 (line 8): goal 1 is met whenever 'm_porch' is false, and the robot can meet all its"
+        " goals without ever meeting this one's requirement, keeping the condition false or waiting until it"
+        " is: then the robot never has to do anything for it",
+        "  hint: nothing makes the robot set 'm_porch': it need never do what sets it; make that a goal of"
+        " its own, or drop the condition",
+        "",
     ]
 )
 
 
 def test_emit_explain_lists_sentences_then_other_origins_then_goals() -> None:
-    assert emit_explain(small_spec()) == EXPECTED
+    spec = small_spec()
+    assert emit_explain(spec, find_vacuous_goals(spec)) == EXPECTED
 
 
 def test_emit_explain_json_has_the_same_content_with_sorted_keys() -> None:

@@ -3,8 +3,11 @@
 Each source sentence is listed with the GR(1) conjuncts it produced, grouped by part; then the
 conjuncts no sentence produced (topology, encoding, ...) grouped by origin; then the system goals
 in goal order with the sentence of each; then a warning for each vacuous goal the analysis found
-(`backends/vacuity.py`: a conditional goal whose sensor condition the environment can keep false for
-ever). The emitter is pure: it solves nothing.
+(`backends/vacuity.py`: a conditional goal `[]<>(C -> R)` whose condition C the environment can keep
+false for ever, or whose condition names the robot's own propositions and which never makes the robot
+meet R: it keeps C false, or waits for C to become false). The emitter is pure: it solves nothing;
+`goal_warnings` is the text of each warning, which compile's located warnings print too
+(`backends/vacuity_warnings.py`).
 `describe_provenance` is the one-line provenance comment that the other text backends write beside
 each conjunct.
 """
@@ -136,35 +139,61 @@ def explain(spec: gr1.Spec, vacuous: Sequence[VacuousGoal] = ()) -> dict[str, An
         "other": others,
         "goals": goals,
     }
-    warnings = _warnings(spec, vacuous)
+    warnings = goal_warnings(spec, vacuous)
     if warnings:  # only then, so that a report without warnings keeps its shape
         report["warnings"] = warnings
     return report
 
 
-# ---------------------------------------------------------------- goals the environment can void
+# ---------------------------------------------------------------- goals met by doing nothing
 
 
-def _warnings(spec: gr1.Spec, vacuous: Sequence[VacuousGoal]) -> list[dict[str, Any]]:
-    """Return a warning for each vacuous goal, with its sentence and a rewording."""
+def goal_warnings(spec: gr1.Spec, vacuous: Sequence[VacuousGoal]) -> list[dict[str, Any]]:
+    """Return a warning for each vacuous goal, with its sentence and a hint: a rewording when the
+    environment keeps the condition false, what the robot may leave undone when it is the robot's."""
     by_index = {sentence.index: sentence for sentence in spec.sentences}
     warnings: list[dict[str, Any]] = []
     for found in vacuous:
         provenance = spec.sys_liveness[found.goal].provenance
         sentence = by_index.get(provenance.sentence) if provenance.sentence is not None else None
         shown = gr1.show(found.condition)
+        by_environment = found.kind == "environment"
+        who = (
+            "the environment can keep it false for ever"
+            if by_environment
+            else "the robot can meet all its goals without ever meeting this one's requirement, keeping "
+            "the condition false or waiting until it is"
+        )
         warnings.append(
             {
                 "goal": found.goal,
                 "sentence": sentence.index + 1 if sentence else None,
                 "line": sentence.line if sentence else None,
                 "text": sentence.text if sentence else None,
-                "message": f"goal {found.goal} is met whenever '{shown}' is false, and the environment can "
-                "keep it false for ever: then the robot never has to do anything for it",
-                "hint": _after_form(sentence.text if sentence else None),
+                "message": f"goal {found.goal} is met whenever '{shown}' is false, and {who}: then the robot "
+                "never has to do anything for it",
+                "hint": _after_form(sentence.text if sentence else None)
+                if by_environment
+                else _robot_hint(spec, found.condition),
             }
         )
     return warnings
+
+
+def _robot_hint(spec: gr1.Spec, condition: gr1.Formula) -> str:
+    kinds = {v.name: v.kind for v in spec.variables}
+    names = [name for name, _ in dict.fromkeys(gr1.atoms(condition)) if kinds.get(name) != "sensor"]
+    shown = ", ".join(repr(name) for name in names)
+    if all(kinds.get(name) in MEMORY_KINDS for name in names):
+        return (
+            f"nothing makes the robot set {shown}: it need never do what sets it; make that a goal of its "
+            "own, or drop the condition"
+        )
+    return (
+        f"the robot may never make {shown} true, or wait for the condition to turn false: say when it must "
+        "hold and keep it until the goal is met (for example 'Do guide if and only if you are sensing person "
+        "or (you were activating guide and you are not in any Safe)')"
+    )
 
 
 # The classic condition's present tense, and the perfect tense of the memory dialect's "after each time".

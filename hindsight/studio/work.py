@@ -67,7 +67,7 @@ def synthesize(root: str, path: str, text: str, limits: Budget, report: Report) 
         "variables": [{"name": v.name, "kind": v.kind} for v in spec.variables],
         "by_goal": states_by_goal(automaton, spec),
         "pictures": pictures(automaton, spec),
-        "warnings": _assumption_warnings(spec),
+        "warnings": _assumption_warnings(spec, limits),
     }
 
 
@@ -120,10 +120,16 @@ def _automaton_json(automaton: Any, spec: Any) -> str:
     return emit_automaton_json(automaton, spec)
 
 
-def _assumption_warnings(spec: Any) -> list[str]:
+def _assumption_warnings(spec: Any, limits: Budget) -> list[str]:
     from hindsight.backends.solver.diagnosis import check_assumptions
+    from hindsight.backends.solver.limits import Limits
+    from hindsight.backends.vacuity_warnings import (
+        vacuity_diagnostics,
+    )  # what `hindsight compile` warns of too
 
-    return [f"{w.message} [{w.kind}]" for w in check_assumptions(spec)]
+    bounds = Limits(timeout=limits.get("timeout"), max_memory=limits.get("max_memory"))
+    vacuity = [f"{d.message} [{d.code}]" for d in vacuity_diagnostics(spec, None, bounds)]
+    return [f"{w.message} [{w.kind}]" for w in check_assumptions(spec)] + vacuity
 
 
 def states_by_goal(automaton: Any, spec: Any) -> list[dict[str, Any]]:
