@@ -27,18 +27,21 @@ LIMIT = 4
 def test_memory_held_outside_cudd_is_bounded_at_the_ticks() -> None:
     bound = resident_bytes() // MB + 60
     held: list[bytearray] = []
+    at_stop: list[int] = []
 
     def grow(watch: Watch) -> None:
         watch.process_bound = bound * MB  # as attach sets it, without a BDD manager
         for _ in range(400):  # 400 MB if nothing stopped it
             held.append(bytearray(MB))
             held[-1][::4096] = b"x" * len(held[-1][::4096])  # touch every page: resident, not reserved
+            at_stop[:] = [resident_bytes()]
             watch.encoding()
 
     with pytest.raises(LimitExceeded) as stopped:
         run_watched(Limits(max_memory=bound), None, grow)
     assert stopped.value.limit == "memory"
-    assert len(held) < 75  # stopped within a few ticks of the bound
+    assert len(held) < 400
+    assert at_stop[0] <= (bound + 2) * MB  # stopped at the first tick past the bound
     held.clear()
 
 
