@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import html
 import io
+import itertools
 import json
 import subprocess
 import sys
@@ -138,6 +139,33 @@ def test_one_worker_or_two_give_the_same_table_and_more_runs_resume(
     two = table.deterministic_bytes(pq.read_table(out2 / "results.parquet"))
     assert one == two
     assert not (out1 / table.PARTS).exists()
+
+
+def test_runs_carried_several_to_a_task_give_the_same_table(
+    small: Path,
+    two_workers: tuple[Path, subprocess.CompletedProcess[str]],
+    cluster: str,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    out2, _ = two_workers
+    monkeypatch.setattr(driver, "TASK_SECONDS", 1000.0)  # after the first rows: the rest in one task
+    monkeypatch.setattr(driver, "FLUSH_SECONDS", 0.0)  # the runs per task set again at every row
+    monkeypatch.setattr(driver, "MIN_WINDOW", 1)  # one task in flight: the first run goes alone
+    monkeypatch.setattr(driver, "WINDOW_PER_THREAD", 1)
+    sizes: list[int] = []
+
+    def counted(runs: Iterator[Any], count: int) -> Iterator[Any]:  # how the driver cuts its tasks
+        batch = list(itertools.islice(runs, count))
+        sizes.append(len(batch))
+        return iter(batch)
+
+    monkeypatch.setattr(driver, "islice", counted)
+    campaign, found = load(small)
+    out = small.parent / "batched"
+    driver.run_campaign(campaign, found, out, scheduler=cluster, stderr=io.StringIO())
+    assert max(sizes) > 1 and sum(sizes) == 6
+    batched = table.deterministic_bytes(pq.read_table(out / "results.parquet"))
+    assert batched == table.deterministic_bytes(pq.read_table(out2 / "results.parquet"))
 
 
 def test_a_run_that_raises_is_an_error_row_and_the_campaign_goes_on(small: Path, cluster: str) -> None:

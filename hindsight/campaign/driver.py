@@ -37,6 +37,7 @@ FLUSH_SECONDS = 2.0  # finished rows are written at least this often
 FLUSH_ROWS = 500
 TASK_SECONDS = 1.0  # a task carries as many runs as last about this long (measured as rows come)
 MAX_PER_TASK = 64
+MIN_WINDOW, WINDOW_PER_THREAD = 8, 4  # tasks in flight: at least 8, else 4 per worker thread
 
 
 class Mismatch(Exception):
@@ -227,7 +228,7 @@ def _run_tasks(
     flushed = time.monotonic()
     try:
         threads = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
-        window = max(8, 4 * threads)
+        window = max(MIN_WINDOW, WINDOW_PER_THREAD * threads)
         per_task = 1  # runs a task carries: grows so that a task lasts about TASK_SECONDS
         walls: list[float] = []
         by_key: dict[str, tuple[Task, ...]] = {}
@@ -267,7 +268,8 @@ def _run_tasks(
             if len(buffer) >= FLUSH_ROWS or time.monotonic() - flushed >= FLUSH_SECONDS:
                 table.write_part(output, buffer, number)
                 number, buffer, flushed = number + 1, [], time.monotonic()
-                window = max(8, 4 * sum(client.nthreads().values()))  # type: ignore[no-untyped-call]
+                now = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
+                window = max(MIN_WINDOW, WINDOW_PER_THREAD * now)  # workers that joined or left
                 per_task = _per_task(walls)
             submit()
         return threads
