@@ -9,13 +9,13 @@ tests/test_campaign_cluster.py.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import html
 import io
 import itertools
 import json
 import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -46,9 +46,13 @@ vary:
 
 
 def hindsight(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *args], capture_output=True, text=True, check=False, cwd=REPO
-    )
+    """Run the command line in this process (its cluster's workers fork from it), as a finished process."""
+    from hindsight import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = cli.main(list(args))
+    return subprocess.CompletedProcess(["hindsight", *args], code, out.getvalue(), err.getvalue())
 
 
 def load(path: Path) -> tuple[Campaign, tuple[missions.Mission, ...]]:
