@@ -81,6 +81,15 @@ def run(args: argparse.Namespace) -> int:
     report(diagnostics.items, sys.stderr)
     if campaign is None or missions is None:
         return FAILED
+    from hindsight.campaign.campaign_file import MAX_RUNS
+
+    if args.runs is not None and args.runs * len(missions) > MAX_RUNS:
+        print(
+            f"hindsight campaign: error: --runs {args.runs:,} of {len(missions)} scenarios is more than"
+            f" {MAX_RUNS:,} runs; split the campaign",
+            file=sys.stderr,
+        )
+        return USAGE
     unrealizable = _unrealizable(missions)
     if unrealizable:
         print(

@@ -49,6 +49,10 @@ def check(text: str, name: str = "t.campaign.yaml") -> str:
         ("runs: 3\nseed: 1\n", "error: the campaign has no 'scenario' [campaign-schema]"),
         (f"scenario: {RESTAURANT}\nruns: 0\nseed: 1\n", "2:7: error: 'runs' must be a whole number from 1"),
         (f"scenario: {RESTAURANT}\nruns: 2.5\nseed: 1\n", "2:7: error: 'runs' must be a whole number"),
+        (
+            f"scenarios: [{RESTAURANT}, {CLASSROOM}]\nruns: 600000\nseed: 1\n",
+            "2:7: error: 600,000 runs of 2 scenarios is more than 1,000,000 runs [campaign-schema]",
+        ),
         ("scenario: [a\n", "error: the campaign is not YAML: expected ',' or ']'"),
         ("- 1\n", "1:1: error: a campaign is a mapping [campaign-schema]"),
         (
@@ -191,6 +195,7 @@ def test_a_replay_scenario_is_the_run(tmp_path: Path) -> None:
     [
         (["--scheduler", "http//x::"], "error: --scheduler 'http//x::': invalid address"),
         (["--scheduler", "tcp://127.0.0.1:8786", "--workers", "2"], "--workers is for the local cluster"),
+        (["--runs", "1000001"], "error: --runs 1,000,001 of 1 scenarios is more than 1,000,000 runs"),
     ],
 )
 def test_a_wrong_option_is_a_usage_error(

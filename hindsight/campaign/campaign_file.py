@@ -33,7 +33,7 @@ from hindsight.runtime.scenario import MAX_DURATION, Named
 T = TypeVar("T")
 Range = tuple[float, float]  # (low, high), drawn uniformly; low == high: a fixed value
 
-MAX_RUNS = 10_000_000  # runs per scenario
+MAX_RUNS = 1_000_000  # runs of a campaign, all scenarios together: the client holds every row (~3.5 KB)
 MAX_PULSES = 1_000  # expected random pulses of one sensor in one run (rate x window)
 _KEYS = ("scenario", "scenarios", "runs", "seed", "duration", "vary")
 _VARY_KEYS = ("start", "speed", "noise", "sensors", "hidden")
@@ -138,6 +138,12 @@ def read_campaign(source: Source, diagnostics: Diagnostics) -> Campaign | None:
         )
     vary = keys.get("vary")
     parts = _read_vary(reader, vary)
+    if runs is not None and scenarios and runs * len(scenarios) > MAX_RUNS:
+        reader.schema(
+            f"{runs:,} runs of {len(scenarios)} scenarios is more than {MAX_RUNS:,} runs",
+            node_span(keys["runs"]),
+            "split the campaign: its client holds every run's row until the end",
+        )
     if reader.errors or runs is None or seed is None or parts is None:
         return None
     start, speed, noise, sensors, hidden = parts
