@@ -236,3 +236,18 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
     assert [(g.text, g.met, g.vacuous, g.first) for g in outcome.goals] == [
         (g["goal"], g["met"], g["vacuous"], g["first_s"]) for g in row["goals"]
     ]
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_a_progress_bar_shows_runs_done_failures_and_the_rate(small: Path, cluster: str) -> None:
+    campaign, found = load(small)
+    terminal = _Terminal()
+    driver.run_campaign(
+        campaign, found, small.parent / "bar", scheduler=cluster, runs=3, progress=True, stderr=terminal
+    )
+    shown = terminal.getvalue()
+    assert "3/3" in shown and "failed=" in shown and ("run/s" in shown or "s/run" in shown)
