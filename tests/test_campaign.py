@@ -143,6 +143,17 @@ def test_one_worker_or_two_give_the_same_table_and_more_runs_resume(
     two = table.deterministic_bytes(pq.read_table(out2 / "results.parquet"))
     assert one == two
     assert not (out1 / table.PARTS).exists()
+    from distributed import Client
+
+    with Client(cluster) as client:  # type: ignore[no-untyped-call]
+        cached = client.run(_missions_cached)  # type: ignore[no-untyped-call]
+    assert list(cached.values()) == [1]  # its 6 runs in two calls: the mission synthesized once
+
+
+def _missions_cached() -> int:
+    from hindsight.campaign import worker
+
+    return len(worker._MISSIONS)
 
 
 def test_runs_carried_several_to_a_task_give_the_same_table(
