@@ -19,6 +19,7 @@ import hashlib
 import json
 import logging
 import os
+import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -161,17 +162,18 @@ def run_campaign(
 
 
 def _local_cluster(workers: int) -> Any:
-    """Start the embedded cluster: single-threaded worker processes, forked where the system can fork.
+    """Start the embedded cluster: single-threaded worker processes, forked on Linux, else spawned.
 
-    A forked worker starts with the modules this process has loaded (the runtime, the solver): 1.1 s
-    against 16 s for two spawned workers that import them again, on the loaded 2-core machine
+    A forked worker starts with the modules this process has loaded (the runtime, the solver): two
+    workers ready in 1.2-1.8 s against 30-32 s spawned, on a loaded 2-core machine
     (docs/decisions/0081-local-cluster-forks.md)."""
     import multiprocessing
 
     import dask
     from distributed import LocalCluster
 
-    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    linux = sys.platform.startswith("linux")  # macOS offers fork, but forking its frameworks is unsafe
+    method = "fork" if linux and "fork" in multiprocessing.get_all_start_methods() else "spawn"
     with dask.config.set({"distributed.worker.multiprocessing-method": method}):
         return LocalCluster(  # type: ignore[no-untyped-call]
             n_workers=workers,
