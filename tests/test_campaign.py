@@ -9,12 +9,13 @@ tests/test_campaign_cluster.py.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import html
 import io
+import itertools
 import json
 import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -45,9 +46,13 @@ vary:
 
 
 def hindsight(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *args], capture_output=True, text=True, check=False, cwd=REPO
-    )
+    """Run the command line in this process (its cluster's workers fork from it), as a finished process."""
+    from hindsight import cli
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = cli.main(list(args))
+    return subprocess.CompletedProcess(["hindsight", *args], code, out.getvalue(), err.getvalue())
 
 
 def load(path: Path) -> tuple[Campaign, tuple[missions.Mission, ...]]:
@@ -138,6 +143,44 @@ def test_one_worker_or_two_give_the_same_table_and_more_runs_resume(
     two = table.deterministic_bytes(pq.read_table(out2 / "results.parquet"))
     assert one == two
     assert not (out1 / table.PARTS).exists()
+    from distributed import Client
+
+    with Client(cluster) as client:  # type: ignore[no-untyped-call]
+        cached = client.run(_missions_cached)  # type: ignore[no-untyped-call]
+    assert list(cached.values()) == [1]  # its 6 runs in two calls: the mission synthesized once
+
+
+def _missions_cached() -> int:
+    from hindsight.campaign import worker
+
+    return len(worker._MISSIONS)
+
+
+def test_runs_carried_several_to_a_task_give_the_same_table(
+    small: Path,
+    two_workers: tuple[Path, subprocess.CompletedProcess[str]],
+    cluster: str,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    out2, _ = two_workers
+    monkeypatch.setattr(driver, "TASK_SECONDS", 1000.0)  # after the first rows: the rest in one task
+    monkeypatch.setattr(driver, "FLUSH_SECONDS", 0.0)  # the runs per task set again at every row
+    monkeypatch.setattr(driver, "MIN_WINDOW", 1)  # one task in flight: the first run goes alone
+    monkeypatch.setattr(driver, "WINDOW_PER_THREAD", 1)
+    sizes: list[int] = []
+
+    def counted(runs: Iterator[Any], count: int) -> Iterator[Any]:  # how the driver cuts its tasks
+        batch = list(itertools.islice(runs, count))
+        sizes.append(len(batch))
+        return iter(batch)
+
+    monkeypatch.setattr(driver, "islice", counted)
+    campaign, found = load(small)
+    out = small.parent / "batched"
+    driver.run_campaign(campaign, found, out, scheduler=cluster, stderr=io.StringIO())
+    assert max(sizes) > 1 and sum(sizes) == 6
+    batched = table.deterministic_bytes(pq.read_table(out / "results.parquet"))
+    assert batched == table.deterministic_bytes(pq.read_table(out2 / "results.parquet"))
 
 
 def test_a_run_that_raises_is_an_error_row_and_the_campaign_goes_on(small: Path, cluster: str) -> None:
@@ -204,3 +247,18 @@ def test_a_bundled_campaign_reports_and_its_worst_run_replays_alone(
     assert [(g.text, g.met, g.vacuous, g.first) for g in outcome.goals] == [
         (g["goal"], g["met"], g["vacuous"], g["first_s"]) for g in row["goals"]
     ]
+
+
+class _Terminal(io.StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_a_progress_bar_shows_runs_done_failures_and_the_rate(small: Path, cluster: str) -> None:
+    campaign, found = load(small)
+    terminal = _Terminal()
+    driver.run_campaign(
+        campaign, found, small.parent / "bar", scheduler=cluster, runs=3, progress=True, stderr=terminal
+    )
+    shown = terminal.getvalue()
+    assert "3/3" in shown and "failed=" in shown and ("run/s" in shown or "s/run" in shown)

@@ -19,6 +19,7 @@ import hashlib
 import json
 import logging
 import os
+import sys
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -37,6 +38,7 @@ FLUSH_SECONDS = 2.0  # finished rows are written at least this often
 FLUSH_ROWS = 500
 TASK_SECONDS = 1.0  # a task carries as many runs as last about this long (measured as rows come)
 MAX_PER_TASK = 64
+MIN_WINDOW, WINDOW_PER_THREAD = 8, 4  # tasks in flight: at least 8, else 4 per worker thread
 
 
 class Mismatch(Exception):
@@ -160,17 +162,18 @@ def run_campaign(
 
 
 def _local_cluster(workers: int) -> Any:
-    """Start the embedded cluster: single-threaded worker processes, forked where the system can fork.
+    """Start the embedded cluster: single-threaded worker processes, forked on Linux, else spawned.
 
-    A forked worker starts with the modules this process has loaded (the runtime, the solver): 1.1 s
-    against 16 s for two spawned workers that import them again, on the loaded 2-core machine
+    A forked worker starts with the modules this process has loaded (the runtime, the solver): two
+    workers ready in 1.2-1.8 s against 30-32 s spawned, on a loaded 2-core machine
     (docs/decisions/0081-local-cluster-forks.md)."""
     import multiprocessing
 
     import dask
     from distributed import LocalCluster
 
-    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    linux = sys.platform.startswith("linux")  # macOS offers fork, but forking its frameworks is unsafe
+    method = "fork" if linux and "fork" in multiprocessing.get_all_start_methods() else "spawn"
     with dask.config.set({"distributed.worker.multiprocessing-method": method}):
         return LocalCluster(  # type: ignore[no-untyped-call]
             n_workers=workers,
@@ -227,7 +230,7 @@ def _run_tasks(
     flushed = time.monotonic()
     try:
         threads = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
-        window = max(8, 4 * threads)
+        window = max(MIN_WINDOW, WINDOW_PER_THREAD * threads)
         per_task = 1  # runs a task carries: grows so that a task lasts about TASK_SECONDS
         walls: list[float] = []
         by_key: dict[str, tuple[Task, ...]] = {}
@@ -267,7 +270,8 @@ def _run_tasks(
             if len(buffer) >= FLUSH_ROWS or time.monotonic() - flushed >= FLUSH_SECONDS:
                 table.write_part(output, buffer, number)
                 number, buffer, flushed = number + 1, [], time.monotonic()
-                window = max(8, 4 * sum(client.nthreads().values()))  # type: ignore[no-untyped-call]
+                now = sum(client.nthreads().values())  # type: ignore[no-untyped-call]
+                window = max(MIN_WINDOW, WINDOW_PER_THREAD * now)  # workers that joined or left
                 per_task = _per_task(walls)
             submit()
         return threads
