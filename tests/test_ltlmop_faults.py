@@ -10,9 +10,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from hindsight.backends import solver
-from hindsight.compiler.ltlmop.project import compile_project
+from hindsight.compiler.diagnostics import Diagnostic, Diagnostics
+from hindsight.compiler.ltlmop.project import compile_project, relocate, translate_project
 from hindsight.compiler.pipeline import Compilation
-from hindsight.compiler.source import Source
+from hindsight.compiler.source import Source, Span
 from tests.golden_update import run_cli
 
 
@@ -218,3 +219,36 @@ def test_a_region_cut_for_convexify_is_exported_whole_under_its_name(tmp_path: P
     world = again.unit.world
     assert world is not None and "hall" in world.names
     assert verdict(again) == verdict(compile_ltlmop(tmp_path / "p" / "yard.spec")) == "realizable"
+
+
+def test_an_error_on_a_piece_of_the_map_points_at_its_region_in_the_regions_file(tmp_path: Path) -> None:
+    # the overlap the map reader reports between two pieces, as it said it before snapping
+    spec = write_project(tmp_path, project_text(L_SENTENCES), L_SHAPED)
+    translation = translate_project(
+        Source(str(spec), spec.read_text(encoding="utf-8")),
+        lambda p: Path(p).read_text(encoding="utf-8"),
+        Diagnostics(),
+    )
+    assert translation is not None
+    imported = translation.imported
+    map_source = Source(str(tmp_path / imported.map_name), imported.map_text)
+    at = imported.map_text.index("name: others_1") + len("name: ")
+    found = Diagnostic(
+        "error",
+        "overlapping-regions",
+        "regions 'hall_only_1' and 'others_1' overlap (0 m²)",
+        map_source,
+        Span(at, at + len("others_1")),
+        "'hall_only_1' is on line 5; regions may share edges but not area",
+    )
+    (moved,) = relocate((found,), translation)
+    regions = (tmp_path / "yard.regions").read_text(encoding="utf-8").splitlines()
+    assert moved.source is not None and moved.source.path.endswith("yard.regions")
+    assert moved.span is not None
+    line = moved.source.line_col(moved.span.start)[0]
+    assert regions[line - 1].startswith("boundary\t")  # the free space: the boundary's line
+    hall = next(i for i, text in enumerate(regions, 1) if text.startswith("hall\t"))
+    assert (
+        moved.hint
+        == f"'hall_only_1' is a piece of the region on line {hall}; regions may share edges but not area"
+    )
