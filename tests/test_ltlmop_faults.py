@@ -101,6 +101,10 @@ def test_a_sensor_and_an_action_of_the_same_name_are_kept_apart(tmp_path: Path) 
     outputs = set(compilation.spec.outputs)
     assert "None" in inputs and "None_action" in outputs and "None" not in outputs
     assert verdict(compilation) == "realizable"
+    code, _, stderr = run_cli("import-ltlmop", str(spec), "-o", str(tmp_path / "imported"))
+    assert code == 0, stderr
+    report = (tmp_path / "imported" / "yard.import.txt").read_text(encoding="utf-8")
+    assert "None (the output; the sensor keeps None) -> None_action" in report
 
 
 def test_an_action_named_resynthesize_is_renamed_and_compile_check_agrees(tmp_path: Path) -> None:

@@ -109,7 +109,12 @@ def import_project(
     units = "topology only: synthetic geometry in metres" if regions.topology_only else transform.description
     origin = f"{Path(regions.source.path).name} ({regions.layout} layout), {units}"
     map_text = map_yaml(decomposition, origin)
-    report = write_report(project, regions, transform, decomposition, rewrites, renames)
+    # an output that shares a sensor's name is listed with the renames
+    named = {
+        **renames,
+        **{f"{old} (the output; the sensor keeps {old})": new for old, new in outputs.items()},
+    }
+    report = write_report(project, regions, transform, decomposition, rewrites, named)
     return Imported(project, mission, aligned, map_name, map_text, report, decomposition, regions)
 
 
