@@ -29,6 +29,9 @@ needs_ltlmop = pytest.mark.skipif(
 
 def ltlmop_verdict(spec: Path) -> str:
     found = reference.verdict(spec)
+    if found not in reference.VERDICTS and not reference.prepared():
+        # its first run installs numpy and Polygon2 for Python 2.7 from PyPI and compiles JTLV
+        pytest.skip("ltlmop-verdict could not prepare its cache (numpy, Polygon2 from PyPI; javac)")
     assert found in reference.VERDICTS, f"ltlmop-verdict gave no verdict on {spec}: {found}"
     return found
 

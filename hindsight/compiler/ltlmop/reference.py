@@ -50,7 +50,8 @@ def why_not_runnable() -> str | None:
     return None
 
 
-def _prepared() -> bool:
+def prepared() -> bool:
+    """Whether the first run's cache is there: numpy and Polygon2 for Python 2.7, JTLV compiled."""
     cache = _cache()
     compiled = cache / "ltlmop" / "src" / "etc" / "jtlv" / "GROne" / "GROneMain.class"
     return (cache / "numpy").is_dir() and (cache / "Polygon").is_dir() and compiled.is_file()
@@ -58,7 +59,7 @@ def _prepared() -> bool:
 
 def verdict(spec: Path, timeout: float = 300.0) -> str:
     """Return LTLMoP's verdict on a project (its .regions beside it)."""
-    if _prepared():
+    if prepared():
         return _run(spec, timeout)
     lock = Path(tempfile.gettempdir()) / "hindsight-ltlmop-verdict.lock"
     with lock.open("w") as handle:
