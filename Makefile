@@ -13,7 +13,7 @@ SCENARIO ?= specs/search_and_rescue.scenario.yaml
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: compile run test test-all golden fuzz bench ltlmop-sweep lint format lock upgrade wheel nox clean
+.PHONY: compile run test test-all golden fuzz bench lint format lock upgrade wheel nox clean
 
 $(UV): uv.lock
 	$(PYTHON) -m venv --clear $(UVENV)
@@ -51,6 +51,7 @@ bench: $(READY)
 	$(BIN)/python bench/solver.py
 
 # LTLMoP both ways against real LTLMoP (ltlmop-verdict); EXAMPLES=DIR adds LTLMoP's src/examples.
+.PHONY: ltlmop-sweep
 ltlmop-sweep: $(READY)
 	$(BIN)/python bench/ltlmop_round_trip.py $(if $(EXAMPLES),--examples $(EXAMPLES))
 
