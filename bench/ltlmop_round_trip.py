@@ -288,7 +288,7 @@ def table(rows: list[Row], skipped: list[str], command: str) -> str:
     if not any(r.name.startswith("example") for r in rows):
         lines.append(
             "- examples: none (no `--examples DIR`, or no structured LTLMoP project below it; LTLMoP's "
-            "`src/examples` are not part of ../shared/tools/ltlmop-reference)."
+            "`src/examples` are not part of the reference tool's tree)."
         )
     differ = [r for r in rows if r.ours in SOLVED and r.expected in SOLVED and r.ours != r.expected]
     if differ:
