@@ -13,7 +13,7 @@ SCENARIO ?= specs/search_and_rescue.scenario.yaml
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: compile run test golden fuzz bench ltlmop-sweep lint format lock upgrade wheel wheel-smoke nox clean
+.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox clean
 
 $(UV): uv.lock
 	$(PYTHON) -m venv --clear $(UVENV)
@@ -53,6 +53,7 @@ bench: $(READY)
 	HINDSIGHT_SLOW=1 $(BIN)/python -m pytest -p no:xdist -q tests/test_campaign_cluster.py
 
 # LTLMoP both ways against real LTLMoP (ltlmop-verdict); EXAMPLES=DIR adds LTLMoP's src/examples.
+.PHONY: ltlmop-sweep
 ltlmop-sweep: $(READY)
 	$(BIN)/python bench/ltlmop_round_trip.py $(if $(EXAMPLES),--examples $(EXAMPLES))
 
