@@ -121,7 +121,9 @@ def test_a_scenario_is_checked_as_run_checks_it() -> None:
 def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
     shutil.copytree(SPECS / "maps", tmp_path / "maps")
     folder = Folder(tmp_path)
-    for text in (FIREFIGHTING, *BROKEN):
+    # a mission that compiles, with no conditional goal (whose vacuity check would solve a game)
+    valid = HEADER.format(dialect="memory") + "Robot starts in porch\nVisit all Rooms\nAlways do pick_up\n"
+    for text in (valid, *BROKEN):
         analysis = analyze_spec("mission.spec", text, confined_reader(folder))
         studio = check_mission(folder, "mission.spec", text)
         assert studio["ok"] == (analysis.compilation is not None)
@@ -129,16 +131,14 @@ def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
         assert [d["message"] for d in studio["diagnostics"]] == [d.message for d in analysis.diagnostics]
         assert studio["names"] == queries.completion_names(analysis)
         assert studio["keywords"] == queries.keywords()
+        if "nowhere.map.yaml" not in text:  # the map is drawn even while a sentence is wrong
+            assert studio["map"]["regions"][0]["name"] == "porch"
         compilation, diagnostics = compile_text(folder, "mission.spec", text)
         assert (compilation is None) == (not studio["ok"]) and diagnostics == analysis.diagnostics
-    checked = check_mission(folder, "mission.spec", FIREFIGHTING)
-    parsed = [
-        s
-        for s in analyze_spec("mission.spec", FIREFIGHTING, confined_reader(folder)).sentences
-        if s.index is not None
-    ]
-    assert [(p["start"], p["end"]) for p in checked["sentences"]] == [
-        (s.span.start, s.span.end) for s in parsed
-    ]
+        if studio["ok"]:
+            parsed = [s for s in analysis.sentences if s.index is not None]
+            places = [(p["index"], p["start"], p["end"]) for p in studio["sentences"]]
+            assert places == [(s.index, s.span.start, s.span.end) for s in parsed] and len(places) == 4
+    assert check_mission(folder, "mission.spec", valid)["ok"]
     broken_map = check_map("maps/broken.map.yaml", "regions:\n  - name: a\n    points: [[0, 0], [1, 0]]\n")
     assert not broken_map["ok"] and [d["code"] for d in broken_map["diagnostics"]] == ["too-few-points"]
