@@ -142,3 +142,24 @@ def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
     assert check_mission(folder, "mission.spec", valid)["ok"]
     broken_map = check_map("maps/broken.map.yaml", "regions:\n  - name: a\n    points: [[0, 0], [1, 0]]\n")
     assert not broken_map["ok"] and [d["code"] for d in broken_map["diagnostics"]] == ["too-few-points"]
+
+
+@pytest.mark.parametrize(
+    ("written", "first"),
+    [
+        ("If you are sensing ", "sensor"),
+        ("If you are sensing person then do ", "action"),
+        ("If you are sensing person then do not pi", "action"),
+        ("Always sense not f", "sensor"),
+        ("Visit ki", "region"),
+        ("If you were in ", "region"),
+        ("", "region"),  # a sentence's start: the names in declaration order, the map's first
+    ],
+)
+def test_the_names_the_words_before_ask_for_come_first(written: str, first: str) -> None:
+    text = HEADER.format(dialect="memory") + written
+    analysis = analyze_spec(str(SPECS / "template.spec"), text)
+    offered = queries.completions(analysis, len(text))
+    assert offered[0].kind == first
+    names = [c for c in offered if c.kind not in ("template", "keyword")]
+    assert {c.label for c in names} == {d.name for d in analysis.declarations}  # every name is offered

@@ -109,7 +109,10 @@ def _line_prefix(text: str, offset: int) -> str:
 
 
 def completions(analysis: Analysis, offset: int) -> list[Completion]:
-    """Return what may be written at the offset: names, and sentence templates at a sentence's start."""
+    """Return what may be written at the offset: names, and sentence templates at a sentence's start.
+
+    Every name is offered; those of the kinds the word before asks for come first ("do" an action or
+    custom, "sensing" a sensor, "visit" or "in" a region or group)."""
     if analysis.kind == "map":
         return []
     text = analysis.source.text
@@ -119,11 +122,35 @@ def completions(analysis: Analysis, offset: int) -> list[Completion]:
     items = [Completion(d.name, d.kind, d.detail) for d in analysis.declarations if d.kind != "obstacle"]
     if analysis.kind == "scenario":
         return items
+    expected = _expected_kinds(prefix)
+    items.sort(key=lambda item: item.kind not in expected)  # stable: the kinds the words before ask first
     if re.fullmatch(r"\s*[A-Za-z_]*", prefix):  # the first word of a sentence: its forms too
         for template in templates_for(_dialect(analysis)):
             items.append(Completion(template.label, "template", "sentence", template.snippet))
     items.extend(Completion(word, "keyword", "word of the language") for word in keywords())
     return items
+
+
+# the last word before the name being written, and the kinds of name that usually follow it
+_FOLLOWS: tuple[tuple[frozenset[str], frozenset[str]], ...] = (
+    (frozenset({"do", "activate", "activating", "activated"}), frozenset({"action", "custom"})),
+    (frozenset({"sense", "sensing", "sensed", "of"}), frozenset({"sensor"})),
+    (
+        frozenset({"in", "visit", "visited", "to", "reach", "reached", "patrol", "all", "any", "is", "are"}),
+        frozenset({"region", "group"}),
+    ),
+)
+
+
+def _expected_kinds(prefix: str) -> frozenset[str]:
+    """Return the kinds of name the words before the offset ask for ('do' an action, ...)."""
+    words = re.findall(r"[A-Za-z_]\w*", prefix)
+    if words and re.search(r"[A-Za-z_0-9]$", prefix):
+        words = words[:-1]  # the word being written
+    last = words[-1].lower() if words else ""
+    if last == "not" and len(words) > 1:
+        last = words[-2].lower()  # "do not X", "sense not X"
+    return next((kinds for before, kinds in _FOLLOWS if last in before), frozenset())
 
 
 def _header_completions(prefix: str) -> list[Completion]:
