@@ -13,6 +13,7 @@ from hindsight.analysis import queries
 from hindsight.analysis.document import analyze, analyze_scenario, analyze_spec
 from hindsight.analysis.templates import PLACEHOLDER, TEMPLATES, Template, templates_for
 from hindsight.compiler.diagnostics import CompileError, Diagnostic
+from hindsight.compiler.header import HEADER_KEYS
 from hindsight.compiler.pipeline import compile_source
 from hindsight.compiler.source import Source
 from hindsight.studio.analysis import check_map, check_mission, compile_text, confined_reader
@@ -163,3 +164,15 @@ def test_the_names_the_words_before_ask_for_come_first(written: str, first: str)
     assert offered[0].kind == first
     names = [c for c in offered if c.kind not in ("template", "keyword")]
     assert {c.label for c in names} == {d.name for d in analysis.declarations}  # every name is offered
+
+
+def test_a_header_setting_hovers_with_what_it_does() -> None:
+    analysis = analyze_spec(str(SPECS / "firefighting.spec"), FIREFIGHTING)
+    dialect_line = FIREFIGHTING.index("dialect: classic")
+    for at in (dialect_line + 1, dialect_line + len("dialect: c")):  # the key, then its value
+        found = queries.hover(analysis, at)
+        assert found is not None and found.markdown.startswith("**dialect**: `memory`: an unconditional")
+        assert found.markdown.endswith("(one of memory, classic; the first is the default)")
+    person = queries.hover(analysis, FIREFIGHTING.index("person"))
+    assert person is not None and person.markdown.startswith("**person**: sensor")  # a name: its declaration
+    assert set(queries.SETTINGS) == set(HEADER_KEYS)

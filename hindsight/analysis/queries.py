@@ -182,12 +182,31 @@ def _declaration_at(analysis: Analysis, offset: int) -> Declaration | None:
     return analysis.declared(found[0])
 
 
+# what each header setting does (docs/language.md, "The header")
+SETTINGS = {
+    "map": "the map file (`*.map.yaml`, relative to the spec); its region names become robot outputs",
+    "sensors": "the environment's inputs",
+    "actions": "robot outputs that drive actuators",
+    "customs": "robot outputs with no actuator: memory the mission sets, resets or toggles",
+    "dialect": "`memory`: an unconditional 'visit X' means at least once (thesis chapter 5); "
+    "`classic`: 'visit X' is the patrol []<> X, as LTLMoP reads it",
+    "initial": "`robotics`: every state env init and sys init allow must be winning (LTLMoP's); "
+    "`standard`: for every env init there is a winning sys init",
+    "encoding": "regions as the bits bit0..bitK-1 (`binary`, LTLMoP's) or one variable each (`one-hot`)",
+    "exploration": "the goal order after a re-synthesis (thesis Algorithm 3)",
+    "kinds": "`lenient`: a phrase of the wrong kind is a warning, not an error (for imported LTLMoP specs)",
+    "fastslow": "`true`: actions take effect before the motion (LTLMoP's fast-slow synthesis)",
+}
+
+
 def hover(analysis: Analysis, offset: int) -> Hover | None:
-    """Return what the offset points at: a name's declaration, or what the sentence means and its GR(1)."""
+    """Return what the offset points at: a name's declaration, a header setting, or a sentence's meaning."""
     found = word_at(analysis.source.text, offset)
     declaration = _declaration_at(analysis, offset)
     if found is not None and declaration is not None:
         return Hover(f"**{declaration.name}**: {declaration.detail}", found[1])
+    if found is not None and analysis.kind == "spec" and _in_header(analysis, offset):
+        return _setting_hover(analysis.source.text, found[1])
     sentence = sentence_at(analysis, offset)
     if sentence is None:
         return None
@@ -198,6 +217,18 @@ def hover(analysis: Analysis, offset: int) -> Hover | None:
     else:
         lines.extend(sentence_lines(analysis.compilation, sentence.index))
     return Hover("\n".join(lines), sentence.span)
+
+
+def _setting_hover(text: str, word: Span) -> Hover | None:
+    """A header line's setting, hovered on its key or its value."""
+    line_start = text.rfind("\n", 0, word.start) + 1
+    setting = re.match(r"([A-Za-z_]\w*)[ \t]*:", text[line_start:])
+    if setting is None or setting.group(1) not in SETTINGS:
+        return None
+    key = setting.group(1)
+    choices = CHOICES.get(key, ())
+    values = f" (one of {', '.join(choices)}; the first is the default)" if choices else ""
+    return Hover(f"**{key}**: {SETTINGS[key]}{values}", word)
 
 
 def sentence_at(analysis: Analysis, offset: int) -> SentencePlace | None:
