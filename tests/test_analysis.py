@@ -13,6 +13,7 @@ from hindsight.analysis import queries
 from hindsight.analysis.document import analyze, analyze_scenario, analyze_spec
 from hindsight.analysis.templates import PLACEHOLDER, TEMPLATES, Template, templates_for
 from hindsight.compiler.diagnostics import CompileError, Diagnostic
+from hindsight.compiler.header import HEADER_KEYS
 from hindsight.compiler.pipeline import compile_source
 from hindsight.compiler.source import Source
 from hindsight.studio.analysis import check_map, check_mission, compile_text, confined_reader
@@ -121,7 +122,9 @@ def test_a_scenario_is_checked_as_run_checks_it() -> None:
 def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
     shutil.copytree(SPECS / "maps", tmp_path / "maps")
     folder = Folder(tmp_path)
-    for text in (FIREFIGHTING, *BROKEN):
+    # a mission that compiles, with no conditional goal (whose vacuity check would solve a game)
+    valid = HEADER.format(dialect="memory") + "Robot starts in porch\nVisit all Rooms\nAlways do pick_up\n"
+    for text in (valid, *BROKEN):
         analysis = analyze_spec("mission.spec", text, confined_reader(folder))
         studio = check_mission(folder, "mission.spec", text)
         assert studio["ok"] == (analysis.compilation is not None)
@@ -129,16 +132,47 @@ def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
         assert [d["message"] for d in studio["diagnostics"]] == [d.message for d in analysis.diagnostics]
         assert studio["names"] == queries.completion_names(analysis)
         assert studio["keywords"] == queries.keywords()
+        if "nowhere.map.yaml" not in text:  # the map is drawn even while a sentence is wrong
+            assert studio["map"]["regions"][0]["name"] == "porch"
         compilation, diagnostics = compile_text(folder, "mission.spec", text)
         assert (compilation is None) == (not studio["ok"]) and diagnostics == analysis.diagnostics
-    checked = check_mission(folder, "mission.spec", FIREFIGHTING)
-    parsed = [
-        s
-        for s in analyze_spec("mission.spec", FIREFIGHTING, confined_reader(folder)).sentences
-        if s.index is not None
-    ]
-    assert [(p["start"], p["end"]) for p in checked["sentences"]] == [
-        (s.span.start, s.span.end) for s in parsed
-    ]
+        if studio["ok"]:
+            parsed = [s for s in analysis.sentences if s.index is not None]
+            places = [(p["index"], p["start"], p["end"]) for p in studio["sentences"]]
+            assert places == [(s.index, s.span.start, s.span.end) for s in parsed] and len(places) == 4
+    assert check_mission(folder, "mission.spec", valid)["ok"]
     broken_map = check_map("maps/broken.map.yaml", "regions:\n  - name: a\n    points: [[0, 0], [1, 0]]\n")
     assert not broken_map["ok"] and [d["code"] for d in broken_map["diagnostics"]] == ["too-few-points"]
+
+
+@pytest.mark.parametrize(
+    ("written", "first"),
+    [
+        ("If you are sensing ", "sensor"),
+        ("If you are sensing person then do ", "action"),
+        ("If you are sensing person then do not pi", "action"),
+        ("Always sense not f", "sensor"),
+        ("Visit ki", "region"),
+        ("If you were in ", "region"),
+        ("", "region"),  # a sentence's start: the names in declaration order, the map's first
+    ],
+)
+def test_the_names_the_words_before_ask_for_come_first(written: str, first: str) -> None:
+    text = HEADER.format(dialect="memory") + written
+    analysis = analyze_spec(str(SPECS / "template.spec"), text)
+    offered = queries.completions(analysis, len(text))
+    assert offered[0].kind == first
+    names = [c for c in offered if c.kind not in ("template", "keyword")]
+    assert {c.label for c in names} == {d.name for d in analysis.declarations}  # every name is offered
+
+
+def test_a_header_setting_hovers_with_what_it_does() -> None:
+    analysis = analyze_spec(str(SPECS / "firefighting.spec"), FIREFIGHTING)
+    dialect_line = FIREFIGHTING.index("dialect: classic")
+    for at in (dialect_line + 1, dialect_line + len("dialect: c")):  # the key, then its value
+        found = queries.hover(analysis, at)
+        assert found is not None and found.markdown.startswith("**dialect**: `memory`: an unconditional")
+        assert found.markdown.endswith("(one of memory, classic; the first is the default)")
+    person = queries.hover(analysis, FIREFIGHTING.index("person"))
+    assert person is not None and person.markdown.startswith("**person**: sensor")  # a name: its declaration
+    assert set(queries.SETTINGS) == set(HEADER_KEYS)
