@@ -48,7 +48,7 @@ COMMANDS = (
     Command("run", "hindsight.run_command", "simulate a mission on its scenario, re-synthesizing on the way"),
     Command("campaign", "hindsight.campaign_command", "thousands of randomized runs of a mission, on Dask"),
     Command(
-        "studio", "hindsight.studio.command", "write, check, solve, simulate and play missions in the browser"
+        "studio", "hindsight.studio_command", "write, check, solve, simulate and play missions in the browser"
     ),
     Command("lsp", "hindsight.lsp.command", "the language server (LSP over stdio) for editors"),
     Command("import-ltlmop", "hindsight.import_ltlmop_command", "an LTLMoP project as our mission and map"),

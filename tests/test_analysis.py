@@ -121,7 +121,7 @@ def test_a_scenario_is_checked_as_run_checks_it() -> None:
 
 def test_studios_check_is_the_analysis(tmp_path: Path) -> None:
     shutil.copytree(SPECS / "maps", tmp_path / "maps")
-    folder = Folder(tmp_path)
+    folder = Folder.at(tmp_path)
     # a mission that compiles, with no conditional goal (whose vacuity check would solve a game)
     valid = HEADER.format(dialect="memory") + "Robot starts in porch\nVisit all Rooms\nAlways do pick_up\n"
     for text in (valid, *BROKEN):

@@ -182,7 +182,7 @@ def _declaration_at(analysis: Analysis, offset: int) -> Declaration | None:
     return analysis.declared(found[0])
 
 
-# what each header setting does (docs/language.md, "The header")
+# what each header setting does (docs/language.md, "Header settings")
 SETTINGS = {
     "map": "the map file (`*.map.yaml`, relative to the spec); its region names become robot outputs",
     "sensors": "the environment's inputs",

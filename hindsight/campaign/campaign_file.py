@@ -18,6 +18,7 @@ import yaml
 
 from hindsight.compiler import files
 from hindsight.compiler.diagnostics import CompileError, Diagnostics
+from hindsight.compiler.errorcodes import CAMPAIGN_NOT_FOUND, CAMPAIGN_SYNTAX
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import (
     YamlReader,
@@ -102,7 +103,7 @@ def read_campaign_file(path: str | Path, diagnostics: Diagnostics) -> Campaign |
     except (OSError, UnicodeDecodeError) as error:
         reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
         diagnostics.error(
-            "campaign-not-found", f"cannot read campaign '{Path(path)}': {reason or error}", None, None
+            CAMPAIGN_NOT_FOUND, f"cannot read campaign '{Path(path)}': {reason or error}", None, None
         )
         return None
     return read_campaign(Source(str(path), text), diagnostics)
@@ -116,7 +117,7 @@ def read_campaign(source: Source, diagnostics: Diagnostics) -> Campaign | None:
     except yaml.YAMLError as error:
         offset = error_offset(error)
         problem = getattr(error, "problem", None) or "it cannot be read"
-        reader.error("campaign-syntax", f"the campaign is not YAML: {problem}", Span(offset, offset + 1))
+        reader.error(CAMPAIGN_SYNTAX, f"the campaign is not YAML: {problem}", Span(offset, offset + 1))
         return None
     if root is None or not isinstance(root, yaml.MappingNode):
         span = node_span(root) if root is not None else Span(0, 1)

@@ -23,6 +23,7 @@ import yaml
 from hindsight.campaign.campaign_file import Campaign
 from hindsight.campaign.sampling import RunParams
 from hindsight.compiler.diagnostics import CompileError, Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import CAMPAIGN_SCHEMA, SCENARIO_NOT_FOUND, UNKNOWN_NAME
 from hindsight.runtime.prepare import open_scenario
 from hindsight.runtime.scenario import MAX_TICKS, At, Named, Scenario, SensorEvent
 
@@ -65,7 +66,7 @@ def load(campaign: Campaign, diagnostics: Diagnostics) -> tuple[Mission, ...] | 
         name = scenario_name(path)
         if name in names:
             diagnostics.error(
-                "campaign-schema",
+                CAMPAIGN_SCHEMA,
                 f"two scenarios are named '{name}'",
                 campaign.source,
                 written.span,
@@ -75,7 +76,7 @@ def load(campaign: Campaign, diagnostics: Diagnostics) -> tuple[Mission, ...] | 
         names[name] = written
         if not path.is_file():  # said here, pointing at the name in the campaign
             diagnostics.error(
-                "scenario-not-found",
+                SCENARIO_NOT_FOUND,
                 f"cannot read scenario '{written.text}': no such file",
                 campaign.source,
                 written.span,
@@ -110,7 +111,7 @@ def _check(campaign: Campaign, mission: Mission, diagnostics: Diagnostics) -> No
         listed = f"its {kind}s are {', '.join(known)}" if known else f"it has no {kind}s"
         hint = did_you_mean(name.text, known) or listed
         diagnostics.error(
-            "unknown-name",
+            UNKNOWN_NAME,
             f"scenario '{mission.name}' has no {kind} '{name.text}'",
             campaign.source,
             name.span,
@@ -123,7 +124,7 @@ def _check(campaign: Campaign, mission: Mission, diagnostics: Diagnostics) -> No
         unknown(pulses.sensor, "sensor", sensors)
         if pulses.sensor.text in driven:
             diagnostics.error(
-                "campaign-schema",
+                CAMPAIGN_SCHEMA,
                 f"'{pulses.sensor.text}' is a new-region sensor of scenario '{mission.name}'",
                 campaign.source,
                 pulses.sensor.span,
@@ -136,7 +137,7 @@ def _check(campaign: Campaign, mission: Mission, diagnostics: Diagnostics) -> No
                 unknown(region, "region", regions)
     if campaign.duration is not None and campaign.duration / scenario.dt > MAX_TICKS:
         diagnostics.error(
-            "campaign-schema",
+            CAMPAIGN_SCHEMA,
             f"'duration' is more than {MAX_TICKS:,} timesteps of scenario '{mission.name}'",
             campaign.source,
             None,

@@ -94,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run `hindsight studio` alone (also `python -m studio.command`)."""
+    """Run `hindsight studio` alone (also `python -m hindsight.studio_command`)."""
     parser = argparse.ArgumentParser(prog="hindsight")
     add_parser(parser.add_subparsers(dest="command", required=True))
     return run(parser.parse_args(["studio", *(sys.argv[1:] if argv is None else argv)]))
