@@ -17,6 +17,7 @@ import pytest
 from hindsight.compiler import errorcodes
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from hindsight.compiler.errorcodes import REGISTRY, ErrorCode
+from hindsight.compiler.ltlmop import codes as ltlmop_codes
 from hindsight.compiler.pipeline import compile_source
 from hindsight.compiler.source import Source, Span
 
@@ -180,3 +181,13 @@ def test_docs_list_every_registered_code() -> None:
     for code in listed:
         entry = REGISTRY[code]
         assert f"| `{code}` | {entry.category} | {entry.description} |" in table, code
+
+
+def test_the_ltlmop_family_registers_itself_and_the_registry_imports_nothing_of_it() -> None:
+    assert all(REGISTRY[entry.code] is entry for entry in ltlmop_codes.CODES)
+    assert {entry.category for entry in ltlmop_codes.CODES} == {"ltlmop"}
+    tree = ast.parse((REPO / "hindsight" / "compiler" / "errorcodes.py").read_text(encoding="utf-8"))
+    imported = [node.module or "" for node in tree.body if isinstance(node, ast.ImportFrom)] + [
+        alias.name for node in tree.body if isinstance(node, ast.Import) for alias in node.names
+    ]
+    assert not [name for name in imported if "ltlmop" in name], imported  # (its __main__ block aside)

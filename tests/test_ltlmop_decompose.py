@@ -48,7 +48,7 @@ def test_pixel_gaps_are_crossed_through_the_free_space_others() -> None:
     assert len(free) > 1 and all(name.startswith("others_") for name in free)  # convexify: True
     for room in ("office", "lab", "store"):  # 4 px apart: no room shares an edge with another
         assert world.neighbours(room) and set(world.neighbours(room)) <= set(free)
-    mismatches = [d for d in diagnostics.items if d.code == codes.TRANSITION_MISMATCH]
+    mismatches = [d for d in diagnostics.items if d.code == codes.TRANSITION_MISMATCH.code]
     assert [d.message.split(",")[0] for d in mismatches] == [
         "Transitions lists lab-office",
         "Transitions lists lab-store",
@@ -69,7 +69,7 @@ def test_free_space_is_the_boundary_minus_regions_minus_obstacles() -> None:
 
 def test_self_touching_wall_and_spike_are_repaired_and_said() -> None:
     result, diagnostics = imported("walls/walls.spec")
-    repaired = [d for d in diagnostics.items if d.code == codes.REPAIRED_POLYGON]
+    repaired = [d for d in diagnostics.items if d.code == codes.REPAIRED_POLYGON.code]
     assert len(repaired) == 2
     wall = next(d for d in repaired if "'wall'" in d.message)
     assert "make_valid made 2 polygons" in wall.message and "(2, 2)" in wall.message

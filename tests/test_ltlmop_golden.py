@@ -129,8 +129,9 @@ def test_a_run_of_the_ltlmop_project_matches_its_golden(name: str) -> None:
 def test_every_ltlmop_code_is_shown_by_a_fixture() -> None:
     shown = {f"ltlmop-{name}" for name in ERRORS}
     texts = [p.read_text(encoding="utf-8") for p in GOLDEN.glob("*/compile.txt")]
-    shown |= {code for code in CODES if any(f"[{code}]" in text for text in texts)}
-    assert shown >= set(CODES), sorted(set(CODES) - shown)
+    every = {entry.code for entry in CODES}
+    shown |= {code for code in every if any(f"[{code}]" in text for text in texts)}
+    assert shown >= every, sorted(every - shown)
 
 
 def rewrite() -> list[str]:

@@ -212,14 +212,14 @@ def test_slurp_projects_get_not_supported_at_the_parser_option() -> None:
     translation, diagnostics = translate("customs/customs.spec", text)
     assert translation is None
     (error,) = [d for d in diagnostics.items if d.severity == "error"]
-    assert error.code == codes.UNSUPPORTED_PARSER and "'slurp' parser is not supported" in error.message
+    assert error.code == codes.UNSUPPORTED_PARSER.code and "'slurp' parser is not supported" in error.message
     assert render_all([error]).splitlines()[1].strip().endswith("parser: slurp")
 
 
 def test_a_missing_region_file_is_reported_at_the_setting() -> None:
     text = read_file(FIXTURES / "customs/customs.spec").replace("customs.regions", "custom.regions")
     translation, diagnostics = translate("customs/customs.spec", text)
-    assert translation is None and diagnostics.items[0].code == codes.REGION_FILE_MISSING
+    assert translation is None and diagnostics.items[0].code == codes.REGION_FILE_MISSING.code
     assert "custom.regions" in render_all(diagnostics.items)
 
 

@@ -80,7 +80,7 @@ def test_bad_json_is_located_where_the_reader_stopped() -> None:
     regions, diagnostics = read(BAD_JSON)
     assert regions is None
     (item,) = diagnostics.items
-    assert item.code == codes.REGIONS_SYNTAX
+    assert item.code == codes.REGIONS_SYNTAX.code
     text = render_all(diagnostics.items)
     assert text.startswith("x.regions:3:106: error: the Regions section is not valid JSON")
     assert "^" in text and "hint:" in text
@@ -91,7 +91,7 @@ def test_schema_errors_point_at_the_region_name() -> None:
     regions, diagnostics = read(text)
     assert regions is None
     (item,) = diagnostics.items
-    assert item.code == codes.REGIONS_SCHEMA
+    assert item.code == codes.REGIONS_SCHEMA.code
     assert render_all(diagnostics.items).startswith(
         "x.regions:3:12: error: region 'hall' has type \"circle\""
     )
@@ -104,7 +104,7 @@ def test_unknown_names_in_obstacles_and_transitions_get_did_you_mean() -> None:
     assert regions is None
     messages = [(d.code, d.message, d.hint) for d in diagnostics.items]
     assert (
-        codes.UNKNOWN_REGION,
+        codes.UNKNOWN_REGION.code,
         "Obstacles names region 'kitchn', which the file does not define",
         "did you mean 'kitchen'?",
     ) in messages
@@ -122,7 +122,7 @@ def test_a_bad_number_in_the_tab_layout_is_underlined() -> None:
 
 def test_a_file_without_regions_is_an_error() -> None:
     regions, diagnostics = read("Background:\nNone\n")
-    assert regions is None and diagnostics.items[0].code == codes.REGIONS_SYNTAX
+    assert regions is None and diagnostics.items[0].code == codes.REGIONS_SYNTAX.code
 
 
 # ---------------------------------------------------------------- fuzzing

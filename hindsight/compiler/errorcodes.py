@@ -10,10 +10,9 @@ tests/test_errorcodes.py for `scenario`, and a fixture of the LTLMoP importer fo
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Final, Literal
-
-from hindsight.compiler.ltlmop import codes as ltlmop_codes
 
 Category = Literal[
     "spec",  # the spec file's layout and sentences (parse)
@@ -26,7 +25,7 @@ Category = Literal[
     "limit",  # input beyond what Hindsight reads (nesting depth)
     "slugsin",  # a .slugsin file given to synth or verify (backends/slugsin.py)
     "scenario",  # a scenario of `hindsight run` (runtime/scenario.py)
-    "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py)
+    "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py registers them)
     "internal",  # a bug in Hindsight, never the user's input
 ]
 
@@ -171,14 +170,16 @@ COARSE_STEP = _code("coarse-step", "(warning) speed x dt above 0.25 m", "scenari
 INTERNAL_ERROR = _code("internal-error", "a pass met what an earlier pass should have ruled out", "internal")
 INVALID_GR1 = _code("invalid-gr1", "a lowered formula outside the GR(1) fragment", "internal")
 
-# ---------------------------------------------------------------- the LTLMoP importer
-
-LTLMOP_CODES: Final = tuple(
-    _code(code, description, "ltlmop") for code, description in ltlmop_codes.CODES.items()
-)
-
 REGISTRY: Final[dict[str, ErrorCode]] = {entry.code: entry for entry in _CODES}
 assert len(REGISTRY) == len(_CODES), "a code is registered twice"
+
+
+def register(family: Sequence[ErrorCode]) -> tuple[ErrorCode, ...]:
+    """Add a family of codes kept beside the readers that report them (compiler/ltlmop/codes.py)."""
+    for entry in family:
+        if REGISTRY.setdefault(entry.code, entry) != entry:
+            raise ValueError(f"diagnostic code '{entry.code}' is registered twice")
+    return tuple(family)
 
 
 def lookup(code: str | ErrorCode) -> ErrorCode:
@@ -197,5 +198,8 @@ def markdown_table() -> str:
     return "\n".join(rows) + "\n"
 
 
-if __name__ == "__main__":
-    print(markdown_table(), end="")
+if __name__ == "__main__":  # the registry as imported, with the families that register themselves
+    from hindsight.compiler import errorcodes
+    from hindsight.compiler.ltlmop import codes  # noqa: F401 (the table lists its family too)
+
+    print(errorcodes.markdown_table(), end="")

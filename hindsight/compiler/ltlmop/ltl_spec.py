@@ -21,7 +21,7 @@ from typing import Literal
 
 from hindsight.compiler import gr1, lowered
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
-from hindsight.compiler.errorcodes import UNKNOWN_NAME, WRONG_KIND
+from hindsight.compiler.errorcodes import UNKNOWN_NAME, WRONG_KIND, ErrorCode
 from hindsight.compiler.ltlmop import codes
 from hindsight.compiler.ltlmop.sections import Line
 from hindsight.compiler.source import Source, Span
@@ -73,7 +73,7 @@ class Formula:
 class _Problem(Exception):
     """A located problem with a formula: raised while reading or sorting one, reported by the caller."""
 
-    def __init__(self, code: str, message: str, span: Span, hint: str) -> None:
+    def __init__(self, code: ErrorCode, message: str, span: Span, hint: str) -> None:
         super().__init__(message)
         self.code, self.message, self.span, self.hint = code, message, span, hint
 
@@ -414,28 +414,28 @@ class _Translate:
         if kind is None or kind == "group":
             known = [n for n, k in self.names.kinds.items() if k != "group"]
             raise _Problem(
-                UNKNOWN_NAME.code,
+                UNKNOWN_NAME,
                 f"unknown name '{written}' in an LTL formula",
                 node.span,
                 did_you_mean(name, known) or "raw LTL names sensors (e.x), outputs (s.x) and regions",
             )
         if kind in ("sensor", "action") and name not in self.names.enabled:
             raise _Problem(
-                UNKNOWN_NAME.code,
+                UNKNOWN_NAME,
                 f"'{written}' is disabled in the project ({written}, 0)",
                 node.span,
                 f"LTLMoP compiles only enabled propositions: set '{written}, 1'",
             )
         if prefix == "e" and kind != "sensor":
             raise _Problem(
-                WRONG_KIND.code,
+                WRONG_KIND,
                 f"'{written}' is a robot proposition ({kind}); 'e.' marks sensors",
                 node.span,
                 f"write 's.{written}'",
             )
         if prefix == "s" and kind == "sensor":
             raise _Problem(
-                WRONG_KIND.code,
+                WRONG_KIND,
                 f"'{written}' is a sensor; 's.' marks outputs",
                 node.span,
                 f"write 'e.{written}'",

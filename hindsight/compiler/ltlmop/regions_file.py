@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from hindsight.compiler.diagnostics import Diagnostics, did_you_mean
+from hindsight.compiler.errorcodes import ErrorCode
 from hindsight.compiler.ltlmop import codes
 from hindsight.compiler.ltlmop.sections import Line, Section, read_sections
 from hindsight.compiler.source import Source, Span
@@ -72,11 +73,11 @@ class _Report:
     def __init__(self, source: Source, diagnostics: Diagnostics) -> None:
         self.source, self.diagnostics, self.errors = source, diagnostics, 0
 
-    def error(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def error(self, code: ErrorCode, message: str, span: Span, hint: str | None = None) -> None:
         self.errors += 1
         self.diagnostics.error(code, message, self.source, span, hint)
 
-    def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def warning(self, code: ErrorCode, message: str, span: Span, hint: str | None = None) -> None:
         self.diagnostics.warning(code, message, self.source, span, hint)
 
 
