@@ -10,7 +10,6 @@ from hindsight.backends.explain import (
     emit_explain,
     emit_explain_json,
     explain,
-    memory_variables,
 )
 from hindsight.backends.solver.limits import Limits
 from hindsight.backends.vacuity import find_vacuous_goals
@@ -100,14 +99,14 @@ def test_emit_explain_json_has_the_same_content_with_sorted_keys() -> None:
 
 def test_memory_field_is_empty_without_memory_conjuncts() -> None:
     spec = small_spec()
-    assert memory_variables(spec, 0) == ()
+    assert explain(spec)["sentences"][0]["memory"] == []
     # a memory conjunct whose note names no declared memory variable introduces none
     lone = gr1.Spec(
         variables=(gr1.Variable("m_x", "memory"), gr1.Variable("m_xy", "memory")),
         sys_safety=(Conjunct(Var("m_xy"), Provenance("memory", 0, None, "m_xy: set by ...")),),
         sentences=(gr1.Sentence(0, 1, "s"),),
     )
-    assert memory_variables(lone, 0) == ("m_xy",)
+    assert explain(lone)["sentences"][0]["memory"] == ["m_xy"]
 
 
 def test_sentences_without_conjuncts_and_goals_without_sentences() -> None:

@@ -155,9 +155,3 @@ def test_the_arrival_point_keeps_clear_of_an_obstacle_on_the_centroid() -> None:
     assert table.distance(Point(point)) == pytest.approx(motion.CLEARANCE)
     _, poses = _drive(world, (2.0, 2.0), "hall", "room", motion.POINT)
     assert all(table.distance(Point(p)) >= ROBOT_RADIUS for p in poses)
-
-
-def test_each_arrival_setting_is_written_as_in_a_scenario() -> None:
-    assert motion.describe_arrival(motion.POINT) == "point"
-    assert motion.describe_arrival(motion.CROSSING) == "crossing"
-    assert motion.describe_arrival(motion.Inside(0.8)) == "{depth: 0.8}"

@@ -55,11 +55,6 @@ def describe_provenance(provenance: gr1.Provenance, sentences: Mapping[int, gr1.
     return f"{text}: {' -- '.join(details)}" if details else text
 
 
-def memory_variables(spec: gr1.Spec, sentence_index: int) -> tuple[str, ...]:
-    """Return the memory variables that the memory conjuncts of one sentence name in their notes."""
-    return _memory_variables(spec, _by_sentence(spec).get(sentence_index, []))
-
-
 Located = tuple[gr1.Part, gr1.Conjunct]
 
 

@@ -9,7 +9,6 @@ else with an `AutomatonFormatError`. The layout is documented in docs/automaton.
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -172,8 +171,3 @@ def _whole(value: object, what: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
         raise AutomatonFormatError(f"{what}: expected a whole number, got {value!r}")
     return value
-
-
-def variable_names(inputs: Sequence[str], outputs: Sequence[str], bits: Sequence[str]) -> tuple[str, ...]:
-    """Return the `variables` list of a strategy over these names."""
-    return tuple(v for name in (*inputs, *outputs, *bits) for v in (name, f"{name}'"))

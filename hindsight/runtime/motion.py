@@ -52,17 +52,6 @@ POINT = AtPoint()
 CROSSING = Inside(ARRIVAL_MARGIN)  # LTLMoP: a visit counts the moment the robot is across the door
 
 
-def describe_arrival(arrival: Arrival) -> str:
-    """Return how an arrival setting is written in a scenario (`point`, `crossing`, `{depth: D}`)."""
-    match arrival:
-        case AtPoint():
-            return "point"
-        case Inside(depth) if depth == ARRIVAL_MARGIN:
-            return "crossing"
-        case Inside(depth):
-            return f"{{depth: {depth:g}}}"
-
-
 @dataclass(frozen=True, slots=True)
 class Face:
     """The exit face from one region into another: a straight shared segment and its normal."""

@@ -56,19 +56,6 @@ def goal_cube(bdd: BDD, bits: Sequence[str], j: int) -> Function:
     return bdd.cube({name: bool(j >> (width - 1 - k) & 1) for k, name in enumerate(bits)})
 
 
-def extract_symbolic(
-    encoding: Encoding,
-    fixpoint: Fixpoint,
-    semantics: gr1.Initial,
-    goals: tuple[str, ...],
-    region_bits: tuple[str, ...] = (),
-) -> SymbolicStrategy:
-    """Return the symbolic strategy of a realizable game (every initial state winning)."""
-    roots = symbolic_roots(encoding, fixpoint, semantics, region_bits)
-    bits = _goal_names(encoding)
-    return export(encoding.bdd, encoding.inputs, encoding.outputs, bits, goals, semantics, roots)
-
-
 def _goal_names(encoding: Encoding) -> tuple[str, ...]:
     return goal_bits(len(encoding.sys_liveness), encoding.variables)
 
