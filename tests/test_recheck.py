@@ -22,7 +22,7 @@ def test_a_dump_that_differs_is_found() -> None:
     dumps = tuple(
         (name, text + "x" if name == "desugar_memory" else text) for name, text in compilation.dumps
     )
-    tampered = dataclasses.replace(compilation, dumps=dumps)
+    tampered = dataclasses.replace(compilation, outputs=dumps)
     assert recheck_passes(compilation.unit.source, tampered) == [
         "after desugar_memory: the dump differs between two runs"
     ]

@@ -8,8 +8,8 @@ Each stage is a typed value: the compilation `Unit` (the spec's source and the m
 read by parse: the only I/O, with the folder listing for a close name when the map is missing) and
 the program in that stage's language (`syntax`, `expanded`, `ir`, `lowered`, `gr1`). `CHAIN` states the
 chain, and mypy checks that each pass takes what the one before it gives. The pipeline stops before
-the next pass when a pass reported an error, and keeps each pass's output as a span-free dump for
-`--dump-after` and the golden files.
+the next pass when a pass reported an error, and keeps each pass's output, printed as a span-free dump
+only when asked (`--dump-after`, the golden files).
 """
 
 from __future__ import annotations
@@ -98,6 +98,7 @@ class Validated:
 
 
 Stage: TypeAlias = Source | Parsed | Checked | Expanded | Desugared | Lowered | Encoded | Validated
+Output: TypeAlias = Stage | str  # what a pass gave: a stage, printed on demand, or its dump's text
 ReadFile = Callable[[Path], str]
 
 # ---------------------------------------------------------------- the passes on stages
@@ -217,13 +218,14 @@ def run_passes(
     *,
     start: str = PASS_NAMES[0],
     stop_after: str | None = None,
-) -> tuple[tuple[Stage, ...], tuple[tuple[str, str], ...]]:
-    """Run the passes from `start` (to `stop_after`) on the stage `start` takes, dumping after each.
+) -> tuple[tuple[Stage, ...], tuple[tuple[str, Output], ...]]:
+    """Run the passes from `start` (to `stop_after`) on the stage `start` takes.
 
-    Return every stage reached and the dumps; raise CompileError when a pass reported an error.
+    Return every stage reached and each pass's name with its output; raise CompileError when a pass
+    reported an error.
     """
     stages: list[Stage] = []
-    dumps: list[tuple[str, str]] = []
+    dumps: list[tuple[str, Output]] = []
     for name, step, accepts in PASSES[PASS_NAMES.index(start) :]:
         if not isinstance(stage, accepts):
             raise TypeError(f"{name} takes a {accepts.__name__} stage, not a {type(stage).__name__}")
@@ -231,7 +233,7 @@ def run_passes(
         if diagnostics.has_errors:
             raise CompileError(diagnostics.items)
         stages.append(stage)
-        dumps.append((name, dump_stage(stage)))
+        dumps.append((name, stage))
         if name == stop_after:
             break
     return tuple(stages), tuple(dumps)
@@ -245,13 +247,19 @@ StageT = TypeVar("StageT", Parsed, Checked, Expanded, Desugared, Lowered, Encode
 
 @dataclass(frozen=True, slots=True)
 class Compilation:
-    """A successful compilation: its unit, the GR(1) spec, each stage reached, the dumps, the warnings."""
+    """A successful compilation: its unit, the GR(1) spec, each stage reached, each pass's output, the
+    warnings."""
 
     unit: Unit
     spec: gr1.Spec
     stages: tuple[Stage, ...]
-    dumps: tuple[tuple[str, str], ...]
+    outputs: tuple[tuple[str, Output], ...]  # (pass name, output), in pass order
     diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def dumps(self) -> tuple[tuple[str, str], ...]:
+        """Return each pass's name and its output printed span-free (printed now, not at compile time)."""
+        return tuple((name, out if isinstance(out, str) else dump_stage(out)) for name, out in self.outputs)
 
     def stage(self, kind: type[StageT]) -> StageT:
         """Return the stage of that kind (ValueError if the compilation stopped before it)."""
@@ -267,7 +275,7 @@ class Compilation:
 
 
 def compilation_of(
-    stages: tuple[Stage, ...], dumps: tuple[tuple[str, str], ...], diagnostics: Diagnostics, name: str
+    stages: tuple[Stage, ...], dumps: tuple[tuple[str, Output], ...], diagnostics: Diagnostics, name: str
 ) -> Compilation:
     """Return the compilation a run of the passes reached, its GR(1) spec named `name`."""
     last = stages[-1]

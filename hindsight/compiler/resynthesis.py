@@ -33,7 +33,6 @@ from hindsight.compiler.pipeline import (
     Parsed,
     Unit,
     compilation_of,
-    dump_stage,
     run_passes,
 )
 from hindsight.compiler.source import Source, Span
@@ -107,7 +106,7 @@ def resynthesize_spec(compilation: Compilation, discovery: Discovery, snapshot: 
     validated, validated_dumps = run_passes(restarted, diagnostics, _no_files, start="validate_gr1")
     return compilation_of(
         (grown, *stages, *validated),
-        (("parse", dump_stage(grown)), *dumps, *validated_dumps),
+        (("parse", grown), *dumps, *validated_dumps),
         diagnostics,
         old.name,
     )

@@ -24,7 +24,7 @@ from hindsight.compiler.source import Source, Span
 from hindsight.compiler.syntax import Encoding
 
 if TYPE_CHECKING:
-    from hindsight.compiler.pipeline import Compilation, Stage
+    from hindsight.compiler.pipeline import Compilation, Output, Stage
 
 ReadFile = Callable[[Path], str]
 
@@ -137,7 +137,7 @@ def _compile_formulas(
         ("lower_to_gr1", dump(spec)),
     )
     assert tuple(name for name, _ in dumps) == PASS_NAMES[: first + 1]
-    later: tuple[tuple[Stage, ...], tuple[tuple[str, str], ...]] = ((), ())
+    later: tuple[tuple[Stage, ...], tuple[tuple[str, Output], ...]] = ((), ())
     if stop_after is None or PASS_NAMES.index(stop_after) > first:
         try:
             later = run_passes(stage, found, translation.read, start="encode_regions", stop_after=stop_after)
