@@ -6,7 +6,9 @@
   a test cannot forget. A strategy the verifier rejects fails the test that asked for it.
 - Every unrealizable verdict is checked too: the environment's counter-strategy is extracted
   (`backends.solver.counterstrategy`) and checked by `backends.verifier.counter`, unless it has more than
-  `COUNTER_STATES` states. A rejected counter-strategy fails the test that asked for the verdict.
+  `COUNTER_STATES` states or `COUNTER_MOVES` moves (the explain analysis' game of a robot bound by
+  nothing, on firefighting, has 1,024 states and half a million moves: a minute to build and check). A
+  rejected counter-strategy fails the test that asked for the verdict.
   A spec whose unrealizable verdict has been checked is remembered for the session (the solver is
   deterministic), so a game solved again and again, such as `explain`'s check of a conditional goal on
   firefighting, is checked once rather than in every test that compiles it.
@@ -26,7 +28,8 @@ from hindsight.backends.verifier.counter import verify_counter
 from hindsight.backends.verifier.verify import verify
 from hindsight.compiler import gr1
 
-COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated (at most 10^5 states)
+COUNTER_STATES = 100_000  # larger counter-strategies are not enumerated ...
+COUNTER_MOVES = 20_000  # ... nor those with more moves
 # (spec, extractor) pairs whose counter-strategy passed or was too large; a test that swaps the
 # extractor (tests/test_strategies_are_verified.py) is checked afresh
 _CHECKED_UNREALIZABLE: set[tuple[gr1.Spec, Any]] = set()
@@ -42,7 +45,7 @@ def _solve_and_verify(spec: gr1.Spec, **options: Any) -> backends.solver.Result:
         )
     extract = _solve_and_verify.__counter_strategy__  # type: ignore[attr-defined]
     if isinstance(result, backends.solver.Unrealizable) and (spec, extract) not in _CHECKED_UNREALIZABLE:
-        counter = extract(spec, max_states=COUNTER_STATES)
+        counter = extract(spec, max_states=COUNTER_STATES, max_moves=COUNTER_MOVES)
         if counter is not None:
             verdict = verify_counter(counter, spec)
             assert verdict.ok, (

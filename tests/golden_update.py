@@ -153,6 +153,7 @@ def expected_files(spec: str) -> dict[str, str]:
 
 
 cached_expected_files = functools.cache(expected_files)
+cached_expected_error = functools.cache(expected_error)
 
 
 def expected_goldens() -> dict[Path, str]:

@@ -86,6 +86,18 @@ def test_the_state_limit_gives_none() -> None:
     assert extract_counter_strategy(spec, max_states=size) is not None
 
 
+def test_the_move_limit_gives_none() -> None:
+    moves = []
+    for _, spec in unrealizable_games(31_000, 40):
+        counter = extract_counter_strategy(spec)
+        assert counter is not None
+        moves.append((sum(len(state.successors) for state in counter.states), spec))
+    most, spec = max(moves, key=lambda entry: entry[0])
+    assert most > 1
+    assert extract_counter_strategy(spec, max_moves=most - 1) is None
+    assert extract_counter_strategy(spec, max_moves=most) is not None
+
+
 # ---------------------------------------------------------------- soundness
 
 

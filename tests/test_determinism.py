@@ -35,10 +35,11 @@ def snapshot(directory: Path) -> dict[str, bytes]:
 
 @pytest.mark.parametrize("spec", SPECS)
 def test_compiling_twice_gives_the_same_output(spec: str) -> None:
+    """The goldens' own run (computed once per process, shared with test_golden) against a second one."""
     if golden.is_error_spec(spec):
-        assert golden.expected_error(spec) == golden.expected_error(spec)
+        assert golden.cached_expected_error(spec) == golden.expected_error(spec)
     else:
-        assert golden.expected_files(spec) == golden.expected_files(spec)
+        assert golden.cached_expected_files(spec) == golden.expected_files(spec)
 
 
 def test_outputs_do_not_depend_on_the_hash_seed(tmp_path: Path) -> None:

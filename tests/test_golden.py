@@ -41,7 +41,7 @@ def test_spec_matches_its_golden_directory(spec: str) -> None:
 
 @pytest.mark.parametrize("spec", [s for s in SPECS if golden.is_error_spec(s)])
 def test_error_spec_matches_its_golden_stderr(spec: str) -> None:
-    _compare(golden.golden_path(spec), golden.expected_error(spec))
+    _compare(golden.golden_path(spec), golden.cached_expected_error(spec))
 
 
 @pytest.mark.parametrize("scenario", golden.scenario_paths())

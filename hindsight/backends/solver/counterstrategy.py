@@ -53,11 +53,11 @@ def write_counter_strategy(
 
 
 def extract_counter_strategy(
-    spec: gr1.Spec, *, max_states: int | None = None, reorder: bool = True
+    spec: gr1.Spec, *, max_states: int | None = None, max_moves: int | None = None, reorder: bool = True
 ) -> CounterStrategy | None:
-    """Return the environment's winning strategy, or None when it has more than `max_states` states."""
+    """Return the environment's winning strategy, or None past `max_states` states or `max_moves` moves."""
     encoding = encode_spec(spec, reorder=reorder)
-    return _Builder(spec, encoding, counter_fixpoint(encoding)).build(max_states)
+    return _Builder(spec, encoding, counter_fixpoint(encoding)).build(max_states, max_moves)
 
 
 @dataclass(frozen=True, slots=True)
@@ -86,7 +86,7 @@ class _Builder:
 
     # ------------------------------------------------------------ the unfolding
 
-    def build(self, max_states: int | None) -> CounterStrategy | None:
+    def build(self, max_states: int | None, max_moves: int | None = None) -> CounterStrategy | None:
         keys: list[_Key] = []
         numbers: dict[_Key, int] = {}
         successors: list[tuple[int, ...]] = []
@@ -100,12 +100,18 @@ class _Builder:
 
         queue: deque[_Key] = deque()
         initial = tuple(number(key) for key in self._starts())
+        moves = 0
         while queue:
             if max_states is not None and len(keys) > max_states:
                 return None
+            if max_moves is not None and moves > max_moves:
+                return None
             key = queue.popleft()
             successors.append(tuple(number(target) for target in self._successors(key)))
+            moves += len(successors[-1])
         if max_states is not None and len(keys) > max_states:
+            return None
+        if max_moves is not None and moves > max_moves:
             return None
         states = tuple(
             CounterState(k, key.values, (key.assumption, key.goal), successors[k], key.deadlock)
