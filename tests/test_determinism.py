@@ -42,6 +42,7 @@ def test_compiling_twice_gives_the_same_output(spec: str) -> None:
         assert golden.cached_expected_files(spec) == golden.expected_files(spec)
 
 
+@pytest.mark.slow  # two processes compile every bundled spec
 def test_outputs_do_not_depend_on_the_hash_seed(tmp_path: Path) -> None:
     outputs = []
     for seed in ("0", "12345"):

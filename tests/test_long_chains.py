@@ -77,7 +77,7 @@ def test_do_x_and_do_y_chains_are_balanced_too() -> None:
     assert walk.depth(expr) <= 10
 
 
-@pytest.mark.parametrize("terms", [400, 2000, 20_000])
+@pytest.mark.parametrize("terms", [400, 2000, pytest.param(20_000, marks=pytest.mark.slow)])
 def test_a_long_chain_compiles_and_goes_through_every_emitter_and_the_solver(terms: int) -> None:
     compilation = compile_source(Source("long.spec", _chain_spec(terms)))
     for name, (emit, _) in backends.TARGETS.items():
