@@ -190,4 +190,4 @@ def test_the_ltlmop_family_registers_itself_and_the_registry_imports_nothing_of_
     imported = [node.module or "" for node in tree.body if isinstance(node, ast.ImportFrom)] + [
         alias.name for node in tree.body if isinstance(node, ast.Import) for alias in node.names
     ]
-    assert not [name for name in imported if "ltlmop" in name], imported  # (its __main__ block aside)
+    assert not [name for name in imported if "ltlmop" in name], imported

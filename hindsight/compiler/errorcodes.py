@@ -1,7 +1,8 @@
 """Every diagnostic code Hindsight reports, in one registry: the code, what it means, its category.
 
-In: nothing (a data module). Out: one `ErrorCode` constant per code, `REGISTRY` (code -> ErrorCode)
-and `lookup`. `compiler.diagnostics` accepts only codes found here; docs/cli.md's table of codes and
+In: nothing (a data module). Out: one `ErrorCode` constant per code, `REGISTRY` (code -> ErrorCode),
+`register` (for the LTLMoP importer's family, which registers itself from compiler/ltlmop/codes.py;
+compiler/all_codes.py loads every family) and `lookup`. `compiler.diagnostics` accepts only codes found here; docs/cli.md's table of codes and
 the test that demonstrates each code (tests/test_golden.py, tests/test_errorcodes.py) iterate over
 `REGISTRY`. A new code is one constant here, a row in docs/cli.md, and a file that shows it: a
 `specs/errors/<code>.spec` for the mission's categories, an example scenario in
@@ -192,14 +193,7 @@ def lookup(code: str | ErrorCode) -> ErrorCode:
 
 
 def markdown_table() -> str:
-    """Return the registry as docs/cli.md's table of codes (`python -m compiler.errorcodes` prints it)."""
+    """Return the registry as docs/cli.md's table of codes (`python -m hindsight.compiler.all_codes`)."""
     rows = ["| code | category | meaning |", "|---|---|---|"]
     rows += [f"| `{entry.code}` | {entry.category} | {entry.description} |" for entry in REGISTRY.values()]
     return "\n".join(rows) + "\n"
-
-
-if __name__ == "__main__":  # the registry as imported, with the families that register themselves
-    from hindsight.compiler import errorcodes
-    from hindsight.compiler.ltlmop import codes  # noqa: F401 (the table lists its family too)
-
-    print(errorcodes.markdown_table(), end="")
