@@ -2,11 +2,11 @@
 
 In: nothing (a data module). Out: one `ErrorCode` constant per code, `REGISTRY` (code -> ErrorCode),
 `register` (for the LTLMoP importer's family, which registers itself from compiler/ltlmop/codes.py;
-compiler/all_codes.py loads every family) and `lookup`. `compiler.diagnostics` accepts only codes found here; docs/cli.md's table of codes and
-the test that demonstrates each code (tests/test_golden.py, tests/test_errorcodes.py) iterate over
-`REGISTRY`. A new code is one constant here, a row in docs/cli.md, and a file that shows it: a
-`specs/errors/<code>.spec` for the mission's categories, an example scenario in
-tests/test_errorcodes.py for `scenario`, and a fixture of the LTLMoP importer for `ltlmop`.
+compiler/all_codes.py loads every family) and `lookup`. `compiler.diagnostics` accepts only codes found
+here; docs/cli.md's table of codes and the test that demonstrates each code (tests/test_golden.py,
+tests/test_errorcodes.py) iterate over `REGISTRY`. A new code is one constant here, a row in docs/cli.md,
+and a file that shows it: a `specs/errors/<code>.spec` for the mission's categories, an example scenario
+in tests/test_errorcodes.py for `scenario`, and a fixture of the LTLMoP importer for `ltlmop`.
 """
 
 from __future__ import annotations
