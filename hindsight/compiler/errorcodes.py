@@ -1,19 +1,19 @@
 """Every diagnostic code Hindsight reports, in one registry: the code, what it means, its category.
 
-In: nothing (a data module). Out: one `ErrorCode` constant per code, `REGISTRY` (code -> ErrorCode)
-and `lookup`. `compiler.diagnostics` accepts only codes found here; docs/cli.md's table of codes and
-the test that demonstrates each code (tests/test_golden.py, tests/test_errorcodes.py) iterate over
-`REGISTRY`. A new code is one constant here, a row in docs/cli.md, and a file that shows it: a
-`specs/errors/<code>.spec` for the mission's categories, an example scenario in
-tests/test_errorcodes.py for `scenario`, and a fixture of the LTLMoP importer for `ltlmop`.
+In: nothing (a data module). Out: one `ErrorCode` constant per code, `REGISTRY` (code -> ErrorCode),
+`register` (for the LTLMoP importer's family, which registers itself from compiler/ltlmop/codes.py;
+compiler/all_codes.py loads every family) and `lookup`. `compiler.diagnostics` accepts only codes found
+here; docs/cli.md's table of codes and the test that demonstrates each code (tests/test_golden.py,
+tests/test_errorcodes.py) iterate over `REGISTRY`. A new code is one constant here, a row in docs/cli.md,
+and a file that shows it: a `specs/errors/<code>.spec` for the mission's categories, an example scenario
+in tests/test_errorcodes.py for `scenario`, and a fixture of the LTLMoP importer for `ltlmop`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Final, Literal
-
-from hindsight.compiler.ltlmop import codes as ltlmop_codes
 
 Category = Literal[
     "spec",  # the spec file's layout and sentences (parse)
@@ -27,7 +27,7 @@ Category = Literal[
     "slugsin",  # a .slugsin file given to synth or verify (backends/slugsin.py)
     "scenario",  # a scenario of `hindsight run` (runtime/scenario.py)
     "campaign",  # a campaign of `hindsight campaign` (campaign/campaign_file.py)
-    "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py)
+    "ltlmop",  # the LTLMoP importer (compiler/ltlmop/codes.py registers them)
     "internal",  # a bug in Hindsight, never the user's input
 ]
 
@@ -185,14 +185,16 @@ CAMPAIGN_SCHEMA = _code(
 INTERNAL_ERROR = _code("internal-error", "a pass met what an earlier pass should have ruled out", "internal")
 INVALID_GR1 = _code("invalid-gr1", "a lowered formula outside the GR(1) fragment", "internal")
 
-# ---------------------------------------------------------------- the LTLMoP importer
-
-LTLMOP_CODES: Final = tuple(
-    _code(code, description, "ltlmop") for code, description in ltlmop_codes.CODES.items()
-)
-
 REGISTRY: Final[dict[str, ErrorCode]] = {entry.code: entry for entry in _CODES}
 assert len(REGISTRY) == len(_CODES), "a code is registered twice"
+
+
+def register(family: Sequence[ErrorCode]) -> tuple[ErrorCode, ...]:
+    """Add a family of codes kept beside the readers that report them (compiler/ltlmop/codes.py)."""
+    for entry in family:
+        if REGISTRY.setdefault(entry.code, entry) != entry:
+            raise ValueError(f"diagnostic code '{entry.code}' is registered twice")
+    return tuple(family)
 
 
 def lookup(code: str | ErrorCode) -> ErrorCode:
@@ -205,11 +207,7 @@ def lookup(code: str | ErrorCode) -> ErrorCode:
 
 
 def markdown_table() -> str:
-    """Return the registry as docs/cli.md's table of codes (`python -m compiler.errorcodes` prints it)."""
+    """Return the registry as docs/cli.md's table of codes (`python -m hindsight.compiler.all_codes`)."""
     rows = ["| code | category | meaning |", "|---|---|---|"]
     rows += [f"| `{entry.code}` | {entry.category} | {entry.description} |" for entry in REGISTRY.values()]
     return "\n".join(rows) + "\n"
-
-
-if __name__ == "__main__":
-    print(markdown_table(), end="")

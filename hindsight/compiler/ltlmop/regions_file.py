@@ -76,12 +76,12 @@ class _Report:
         self.source, self.diagnostics, self.errors = source, diagnostics, 0
 
     def error(
-        self, code: ErrorCode | str, message: str, span: Span, hint: str | None = None, *, quote: bool = True
+        self, code: ErrorCode, message: str, span: Span, hint: str | None = None, *, quote: bool = True
     ) -> None:
         self.errors += 1
         self.diagnostics.error(code, message, self.source, span, hint, quote=quote)
 
-    def warning(self, code: str, message: str, span: Span, hint: str | None = None) -> None:
+    def warning(self, code: ErrorCode, message: str, span: Span, hint: str | None = None) -> None:
         self.diagnostics.warning(code, message, self.source, span, hint)
 
 
