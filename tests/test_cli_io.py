@@ -20,7 +20,7 @@ from hindsight import cli
 from hindsight.common import LARGE_SPEC_LINES, PIPE_CLOSED, remove_stale_stages
 from tests.golden_update import REPO, in_repo
 
-SPEC = "specs/firefighting.spec"
+SPEC = "specs/cafe.spec"  # a mission that compiles without warnings: its stderr is the output under test
 
 
 def hindsight(*argv: str, stdout: int | None = subprocess.PIPE) -> subprocess.CompletedProcess[bytes]:
@@ -58,7 +58,7 @@ def test_a_closed_stdout_costs_no_file(command: tuple[str, ...], tmp_path: Path)
     stderr = done.stderr.decode()
     assert done.returncode == PIPE_CLOSED, stderr
     assert "Traceback" not in stderr and "Exception ignored" not in stderr, stderr
-    assert (out / "firefighting.json").is_file() and (out / "firefighting.aut").is_file()
+    assert (out / "cafe.json").is_file() and (out / "cafe.aut").is_file()
     assert [p.name for p in tmp_path.iterdir()] == ["out"], "no staging directory is left behind"
 
 
@@ -128,7 +128,7 @@ def test_a_stale_staging_folder_is_removed_and_said(
     out = tmp_path / "out"
     stale = tmp_path / f".out.{dead_pid()}-k9x2.tmp"  # a run killed while writing
     stale.mkdir()
-    (stale / "firefighting.gr1").write_text("half written", encoding="utf-8")
+    (stale / "cafe.gr1").write_text("half written", encoding="utf-8")
     alive = tmp_path / f".out.{os.getppid()}-live.tmp"  # our parent runs: its staging stays
     alive.mkdir()
     other = tmp_path / f".other.{dead_pid()}-abcd.tmp"  # another output's: not ours to remove

@@ -12,7 +12,7 @@ import pytest
 from hindsight.compiler.parse import grammar_cache
 
 ROOT = Path(__file__).resolve().parent.parent
-SPEC = ROOT / "specs" / "firefighting.spec"
+SPEC = ROOT / "specs" / "cafe.spec"  # compiles without warnings
 
 
 def _compile(cache_home: str, tmp_path: Path) -> subprocess.CompletedProcess[str]:

@@ -66,3 +66,9 @@ def test_every_runtime_dependency_has_its_licence_in_the_docs() -> None:
         name = re.split(r"[<>=!~ ]", requirement, maxsplit=1)[0]
         assert name in rows, f"docs/dependencies.md does not list {name}"
         assert rows[name] == importlib.metadata.version(name), f"docs/dependencies.md: {name}'s version"
+
+
+def test_the_files_hindsight_writes_name_its_version() -> None:
+    from hindsight.backends.explain import GENERATOR
+
+    assert GENERATOR == f"hindsight {hindsight.__version__}"

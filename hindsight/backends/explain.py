@@ -22,7 +22,7 @@ from typing import Any
 from hindsight.backends.vacuity import MEMORY_KINDS, VacuousGoal
 from hindsight.compiler import gr1
 
-GENERATOR = "hindsight 0.1.0"
+GENERATOR = "hindsight 0.2.0"
 
 PART_TITLES: dict[gr1.Part, str] = {
     "env_init": "env init",
@@ -186,8 +186,8 @@ def _robot_hint(spec: gr1.Spec, condition: gr1.Formula) -> str:
         )
     return (
         f"the robot may never make {shown} true, or wait for the condition to turn false: say when it must "
-        "hold and keep it until the goal is met (for example 'Do guide if and only if you are sensing person "
-        "or (you were activating guide and you are not in any Safe)')"
+        "hold and keep it until the goal is met, as Example 1 does: Do guide if and only if you are sensing "
+        "person or (you were activating guide and you are not in any Safe)"
     )
 
 
