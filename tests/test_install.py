@@ -71,4 +71,4 @@ def test_every_runtime_dependency_has_its_licence_in_the_docs() -> None:
 def test_the_files_hindsight_writes_name_its_version() -> None:
     from hindsight.backends.explain import GENERATOR
 
-    assert GENERATOR == f"hindsight {hindsight.__version__}"
+    assert f"hindsight {hindsight.__version__}" == GENERATOR
