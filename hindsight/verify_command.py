@@ -136,8 +136,8 @@ def _is_counter(path: Path) -> bool:
 
     try:
         data = json.loads(_read(path))
-    except ValueError:
-        return False  # not JSON: the automaton reader says so, located
+    except (ValueError, RecursionError):
+        return False  # not JSON, or nested past what json reads: the automaton reader says so, located
     return isinstance(data, dict) and data.get("format") == FORMAT
 
 

@@ -148,8 +148,11 @@ def test_a_region_within_pixels_but_outside_the_metre_range_is_refused_at_the_re
     done = hindsight("import-ltlmop", str(project), "-o", str(tmp_path / "out"))
     refused_at(done, "compat.regions:", "ltlmop-regions-schema")
     assert "outside the map's range" in done.stderr, done.stderr
+    # at 1e-6 m per pixel the region is in range; the rest of the drawing shrinks to specks, which the
+    # import's own compile then refuses with located errors (import-ltlmop writes only what compiles)
     fine = hindsight("import-ltlmop", str(project), "-o", str(tmp_path / "fine"), "--scale", "1e-6")
-    assert fine.returncode == 0, fine.stderr
+    assert "outside the map's range" not in fine.stderr, fine.stderr
+    assert fine.returncode in (0, 1) and "Traceback" not in fine.stderr, fine.stderr
 
 
 def test_a_transition_face_out_of_range_is_a_located_error() -> None:
