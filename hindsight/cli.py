@@ -318,7 +318,7 @@ def _run(words: list[str]) -> int:
             status: int | None = args.run(args)
         return OK if status is None else int(status)
     except Failure as failure:
-        print(failure, file=sys.stderr)
+        print(_printable(str(failure)), file=sys.stderr)
         return failure.code
     except KeyboardInterrupt:
         print("hindsight: interrupted", file=sys.stderr)
@@ -326,12 +326,20 @@ def _run(words: list[str]) -> int:
     except BrokenPipeError:  # a pipe closed under stderr, or a library's own write to stdout
         return PIPE_CLOSED
     except OSError as error:  # the file system refused (a path through a file, a full disk): not a bug
-        where = f" '{error.filename}'" if error.filename else ""
-        print(f"hindsight: error: cannot read or write{where}: {error.strerror or error}", file=sys.stderr)
+        where = f" '{os.fsdecode(error.filename)}'" if error.filename else ""
+        message = f"hindsight: error: cannot read or write{where}: {error.strerror or error}"
+        print(_printable(message), file=sys.stderr)
         return SPEC_ERROR
     except Exception as error:
         print(
-            f"hindsight: internal error: {type(error).__name__}: {error}\nhindsight: {REPORT}",
+            _printable(f"hindsight: internal error: {type(error).__name__}: {error}\nhindsight: {REPORT}"),
             file=sys.stderr,
         )
         return INTERNAL
+
+
+def _printable(message: str) -> str:
+    """A message as it may reach the terminal: what the user wrote in it, escaped and cut short."""
+    from hindsight.compiler.source import printable
+
+    return printable(message)

@@ -65,7 +65,9 @@ def run(args: argparse.Namespace) -> int:
         print(error, file=sys.stderr)
         return USAGE
     except UsageError as error:
-        print(f"hindsight verify: error: {error}", file=sys.stderr)
+        from hindsight.compiler.source import printable
+
+        print(printable(f"hindsight verify: error: {error}"), file=sys.stderr)
         return USAGE
     semantics = args.semantics or (
         automaton.semantics if Path(args.spec).suffix == ".slugsin" else spec.initial

@@ -11,6 +11,7 @@ import json
 import subprocess
 import sys
 import warnings
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -103,7 +104,7 @@ def test_a_regions_file_nested_too_deep_is_a_located_error(tmp_path: Path, depth
 
 
 @pytest.fixture()
-def studio(tmp_path: Path) -> TestClient:
+def studio(tmp_path: Path) -> Iterator[TestClient]:
     (tmp_path / "maps").mkdir()
     (tmp_path / "maps" / "example1.map.yaml").write_text(
         (SPECS / "maps" / "example1.map.yaml").read_text(encoding="utf-8"), encoding="utf-8"

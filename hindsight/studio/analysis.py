@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from hindsight.compiler import maps
+from hindsight.compiler import files, maps
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics, render
 from hindsight.compiler.names import RESERVED
 from hindsight.compiler.pipeline import Compilation, compile_source
@@ -36,7 +36,7 @@ def confined_reader(folder: Folder) -> Any:
     """Return the pipeline's file reader for maps, refusing paths outside the folder."""
 
     def read(path: Path) -> str:
-        resolved = (folder.root / path).resolve() if not path.is_absolute() else path.resolve()
+        resolved = files.resolved(folder.root / path)  # a link loop stays, and reads as ELOOP
         if not folder.contains(resolved):
             raise PermissionError(13, "the map is outside the Studio's folder")
         try:

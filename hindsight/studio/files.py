@@ -13,6 +13,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from hindsight.compiler.files import resolved
+
 MAX_FILE_BYTES = 1_000_000  # a mission, map or scenario is a few kilobytes
 MAX_LISTED = 2_000  # files listed per kind, so a huge folder cannot stall the page
 MAX_WALKED = 5_000  # directories looked into when listing
@@ -33,7 +35,7 @@ class Folder:
     @staticmethod
     def at(path: str | Path) -> Folder:
         """Return the folder at a path, which must be an existing directory."""
-        root = Path(path).resolve()
+        root = resolved(path)
         if not root.is_dir():
             raise FileRefused(f"'{path}' is not a directory")
         return Folder(root)
@@ -49,18 +51,18 @@ class Folder:
             raise FileRefused(f"'{relative[:80]}' is outside the Studio's folder")
         if kind is not None and not relative.endswith(KINDS[kind]):
             raise FileRefused(f"'{relative[:80]}' is not a {KINDS[kind]} file")
-        path = (self.root / pure).resolve()  # follows symbolic links: an escape shows up here
+        path = resolved(self.root / pure)  # follows symbolic links: an escape shows up here
         if not path.is_relative_to(self.root):
             raise FileRefused(f"'{relative[:80]}' leads outside the Studio's folder")
         return path
 
     def relative(self, path: Path) -> str:
         """Return a path inside the folder as the browser names it (posix, relative)."""
-        return path.resolve().relative_to(self.root).as_posix()
+        return resolved(path).relative_to(self.root).as_posix()
 
     def contains(self, path: Path) -> bool:
         """Return whether a path (after following links) lies inside the folder."""
-        return path.resolve().is_relative_to(self.root)
+        return resolved(path).is_relative_to(self.root)
 
     def read(self, relative: str, *, kind: str | None = None) -> str:
         """Return a file's text (UTF-8, at most MAX_FILE_BYTES), or refuse it."""
