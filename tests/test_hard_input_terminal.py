@@ -50,16 +50,19 @@ def test_printable_cuts_long_quoted_input_and_long_messages() -> None:
     assert len(printable("z" * 10_000)) == MESSAGE_MAX + 3
 
 
-@pytest.mark.parametrize("escape", ESCAPES)
+# The same codes as YAML writes them in a double-quoted string: the header reader decodes them.
+YAML_ESCAPES = ["\\e[2J", "\\e]0;owned\\a", "\\x9b31m", "\\u202e", "\\r", "\\x00"]
+
+
+@pytest.mark.parametrize("escape", YAML_ESCAPES)
 def test_escape_codes_in_a_header_reach_the_terminal_escaped(tmp_path: Path, escape: str) -> None:
     spec = tmp_path / "e.spec"
-    spec.write_text(
-        f'actions: ["a{escape}b"]\n"k{escape}": 1\n---\nAlways beep.\n', encoding="utf-8", newline=""
-    )
+    spec.write_text(f'actions: ["a{escape}b"]\n"k{escape}": 1\n---\nAlways beep.\n', encoding="utf-8")
     done = hindsight("explain", str(spec))
     assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
     assert not raw_controls(done.stderr), repr(done.stderr)
-    assert "[bad-name]" in done.stderr or "[header-syntax]" in done.stderr
+    assert "[bad-name]" in done.stderr and "[unknown-setting]" in done.stderr, done.stderr
+    assert "error: 'a\\" in done.stderr and "unknown header setting 'k\\" in done.stderr
 
 
 def test_a_rendered_diagnostic_escapes_its_message_hint_and_path() -> None:
