@@ -340,6 +340,6 @@ def _run(words: list[str]) -> int:
 
 def _printable(message: str) -> str:
     """A message as it may reach the terminal: what the user wrote in it, escaped and cut short."""
-    from hindsight.compiler.source import printable
+    from hindsight.compiler.text import printable
 
     return printable(message)

@@ -14,10 +14,17 @@ import os
 import re
 import sys
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
+
+from hindsight.compiler.options import (  # noqa: F401 (the commands' numeric options)
+    MAX_MEMORY_MB,
+    MAX_TIMEOUT,
+    memory_option,
+    timeout_option,
+)
 
 if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile; the
     # diagnostics and the staging helpers (tempfile, shutil) only where they are used (start-up)
@@ -71,32 +78,6 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
         metavar="DIR",
         help="read the files a spec or scenario refers to only from inside DIR (default: $HINDSIGHT_ROOT)",
     )
-
-
-# The numeric options of every command are read by these, so each is checked once and alike.
-MAX_TIMEOUT = 366 * 24 * 3600.0  # seconds: a year; beyond it a timer is no limit
-MAX_MEMORY_MB = 1 << 24  # 16 TiB: CUDD's byte count must fit its unsigned long
-
-
-def positive_option(kind: type[float] | type[int], unit: str, most: float) -> Callable[[str], float | int]:
-    """argparse's type of a numeric option: a `kind` above 0 and at most `most` (nan and inf refused)."""
-
-    def parse(text: str) -> float | int:
-        wanted = f"expected a positive number of {unit}, at most {most:,.0f}, got {text!r}"
-        try:
-            value = kind(text)
-        except (ValueError, OverflowError):
-            raise argparse.ArgumentTypeError(wanted) from None
-        if not 0 < value <= most:  # false for nan; inf is above `most`
-            raise argparse.ArgumentTypeError(wanted)
-        return value
-
-    parse.__name__ = kind.__name__
-    return parse
-
-
-timeout_option = positive_option(float, "seconds", MAX_TIMEOUT)
-memory_option = positive_option(int, "megabytes", MAX_MEMORY_MB)
 
 
 def output_folder(text: str) -> str:

@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         print(error, file=sys.stderr)
         return USAGE
     except UsageError as error:
-        from hindsight.compiler.source import printable
+        from hindsight.compiler.text import printable
 
         print(printable(f"hindsight verify: error: {error}"), file=sys.stderr)
         return USAGE

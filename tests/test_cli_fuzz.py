@@ -20,7 +20,7 @@ from hypothesis import strategies as st
 
 from hindsight import cli
 
-DOCUMENTED_EXITS = {0, 1, 2, 141}
+DOCUMENTED_EXITS = {0, 1, 2, 4, 141}  # 4: a limit (--timeout, --max-memory) stopped a solve (docs/solver.md)
 
 MISSION = (
     "sensors: [s]\nactions: [a]\ninitial: robotics\n---\n"

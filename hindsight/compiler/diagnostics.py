@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from typing import Literal
 
 from hindsight.compiler.errorcodes import ErrorCode, lookup
-from hindsight.compiler.source import Source, Span, printable
+from hindsight.compiler.source import Source, Span
+from hindsight.compiler.text import printable
 
 Severity = Literal["error", "warning"]
 

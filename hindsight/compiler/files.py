@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO, Literal
 
-from hindsight.compiler.source import normalized
+from hindsight.compiler.text import normalized
 
 DEFAULT_MAX_MB = 16
 MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"

@@ -13,7 +13,7 @@ import sys
 import threading
 import webbrowser
 
-from hindsight.common import memory_option, timeout_option
+from hindsight.compiler.options import memory_option, timeout_option
 
 HOST = "127.0.0.1"  # never another interface: the token is the only guard on the files
 
