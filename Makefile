@@ -43,8 +43,9 @@ test: $(READY)
 golden: $(READY)
 	$(BIN)/python -m tests.golden_update
 
+# `make fuzz SEED=N` draws hypothesis's inputs from seed N (a run is repeatable); HINDSIGHT_FUZZ_SCALE=0.1 runs a tenth.
 fuzz: $(READY)
-	HINDSIGHT_FUZZ=1 $(BIN)/python -m pytest -m fuzz -p no:cacheprovider
+	HINDSIGHT_FUZZ=1 $(BIN)/python -m pytest -m fuzz -p no:cacheprovider $(if $(SEED),--hypothesis-seed=$(SEED))
 
 bench: $(READY)
 	$(BIN)/python bench/compile.py
