@@ -84,6 +84,8 @@ def output_folder(text: str) -> str:
     """argparse's type of `-o DIR`: a folder name, not empty (`-o ''` would write into the working folder)."""
     if not text.strip():
         raise argparse.ArgumentTypeError("expected a folder to write into, not an empty name")
+    if "\0" in text:  # no file system takes one (os.mkdir raises ValueError)
+        raise argparse.ArgumentTypeError("a folder name cannot hold a NUL character")
     return text
 
 

@@ -232,3 +232,33 @@ def test_a_report_to_a_full_stdout_is_an_error_that_says_so(tmp_path: Path) -> N
         )
     assert done.returncode == 1 and "cannot write to stdout: No space left on device" in done.stderr
     assert os.path.exists("/dev/full")
+
+
+@pytest.mark.parametrize(
+    ("words", "code"),
+    [
+        (["import-ltlmop", str(SPECS / "ltlmop" / "compat" / "compat.spec"), "-o", "out\x00put"], 2),
+        (["explain", "x\x00.spec"], 1),
+        (["run", "x\x00.scenario.yaml"], 1),
+        (["verify", "a\x00.aut", str(SPECS / "firefighting.spec")], 2),
+        (["explain", str(SPECS / "firefighting.spec"), "--root", "/tmp\x00x"], 1),
+    ],
+)
+def test_a_nul_character_in_a_path_is_an_error_not_a_crash(
+    tmp_path: Path,
+    words: list[str],
+    code: int,
+    monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A NUL cannot reach a real command line, but it reaches main() (the fuzz campaign's find)."""
+    from hindsight.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    try:
+        status = main(words)
+    except SystemExit as exit_:
+        status = exit_.code
+    err = capsys.readouterr().err
+    assert status == code and "internal error" not in err, err
+    assert "\x00" not in err and list(tmp_path.iterdir()) == []

@@ -13,6 +13,7 @@ so callers that already report unreadable files report these the same way.
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import sys
@@ -113,6 +114,8 @@ def resolved(path: str | Path) -> Path:
     (Python 3.11, 3.12). A loop is left as it is, so that opening the file says why it cannot be
     read (ELOOP: too many levels of symbolic links), as for any other unreadable file.
     """
+    if "\0" in str(path):  # realpath raises ValueError; no such file exists, and reading it says so
+        return Path(path).absolute()
     return Path(os.path.realpath(path))
 
 
@@ -130,6 +133,8 @@ def confine(path: str | Path, root: Path | None) -> Path:
 
 def read_bytes(path: str | Path, limits: ReadLimits = ReadLimits(), *, confined: bool = False) -> bytes:
     """Read a regular file of at most `limits.max_bytes` bytes (`confined`: it must lie inside the root)."""
+    if "\0" in str(path):  # os.open raises ValueError on one; to the user it is a file that is not there
+        raise FileNotFoundError(errno.ENOENT, "a file name cannot hold a NUL character", str(path))
     target = confine(path, limits.root) if confined else Path(path)
     # O_NONBLOCK: opening a FIFO must not wait for a writer; the check below refuses it anyway
     descriptor = os.open(target, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
