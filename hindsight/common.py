@@ -73,36 +73,12 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
-# The numeric options of every command are read by these, so each is checked once and alike.
-MAX_TIMEOUT = 366 * 24 * 3600.0  # seconds: a year; beyond it a timer is no limit
-MAX_MEMORY_MB = 1 << 24  # 16 TiB: CUDD's byte count must fit its unsigned long
-
-
-def positive_option(kind: type[float] | type[int], unit: str, most: float) -> Callable[[str], float | int]:
-    """argparse's type of a numeric option: a `kind` above 0 and at most `most` (nan and inf refused)."""
-
-    def parse(text: str) -> float | int:
-        wanted = f"expected a positive number of {unit}, at most {most:,.0f}, got {text!r}"
-        try:
-            value = kind(text)
-        except (ValueError, OverflowError):
-            raise argparse.ArgumentTypeError(wanted) from None
-        if not 0 < value <= most:  # false for nan; inf is above `most`
-            raise argparse.ArgumentTypeError(wanted)
-        return value
-
-    parse.__name__ = kind.__name__
-    return parse
-
-
-timeout_option = positive_option(float, "seconds", MAX_TIMEOUT)
-memory_option = positive_option(int, "megabytes", MAX_MEMORY_MB)
-
-
 def output_folder(text: str) -> str:
     """argparse's type of `-o DIR`: a folder name, not empty (`-o ''` would write into the working folder)."""
     if not text.strip():
         raise argparse.ArgumentTypeError("expected a folder to write into, not an empty name")
+    if "\0" in text:  # no file system takes one (os.mkdir raises ValueError)
+        raise argparse.ArgumentTypeError("a folder name cannot hold a NUL character")
     return text
 
 

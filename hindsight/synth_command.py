@@ -20,15 +20,9 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import (
-    add_root_option,
-    closing_status,
-    memory_option,
-    output_folder,
-    timeout_option,
-    write_text,
-)
+from hindsight.common import add_root_option, closing_status, output_folder, write_text
 from hindsight.compiler import gr1
+from hindsight.compiler.options import memory_option, timeout_option
 
 if TYPE_CHECKING:
     from hindsight.backends.solver.limits import Limits, ProgressCallback
