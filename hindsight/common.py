@@ -19,6 +19,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
+from hindsight.compiler.files import write_text as write_text  # the commands write through it
+
 if TYPE_CHECKING:  # the pipeline (lark, shapely) is imported only by the commands that compile; the
     # diagnostics and the staging helpers (tempfile, shutil) only where they are used (start-up)
     from hindsight.compiler import files
@@ -204,16 +206,6 @@ def _written_file(error: OSError, stage: Path, output: Path) -> Path | None:
             return output / written.relative_to(stage)
         return None
     return output if error.errno in _WRITE_ERRORS else None
-
-
-def write_text(path: Path, text: str) -> None:
-    """Write a UTF-8 text file; a failure names it (a full disk's ENOSPC names no file by itself)."""
-    try:
-        path.write_text(text, encoding="utf-8")
-    except OSError as error:
-        if error.filename is None:
-            error.filename = str(path)
-        raise
 
 
 def _move_into_place(stage: Path, output: Path) -> None:

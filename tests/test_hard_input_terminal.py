@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from hindsight.compiler.options import MAX_MEMORY_MB, MAX_TIMEOUT, memory_option, timeout_option
 from hindsight.compiler.diagnostics import Diagnostic, render
+from hindsight.compiler.options import MAX_MEMORY_MB, MAX_TIMEOUT, memory_option, timeout_option
 from hindsight.compiler.source import MESSAGE_MAX, QUOTED_MAX, Source, Span, printable
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
@@ -111,10 +111,10 @@ def test_a_closed_stdout_is_an_error_not_a_traceback() -> None:
 def test_a_command_that_prints_nothing_runs_with_stdout_closed(tmp_path: Path) -> None:
     out = tmp_path / "out"
     done = hindsight(
-        "compile", str(SPECS / "firefighting.spec"), "-o", str(out), stdout=None, preexec_fn=_close(1)
-    )
+        "compile", str(SPECS / "cafe.spec"), "-o", str(out), stdout=None, preexec_fn=_close(1)
+    )  # the cafe: a mission that compiles without warnings
     assert done.returncode == 0 and done.stderr == "", done.stderr
-    assert (out / "firefighting.gr1").is_file()
+    assert (out / "cafe.gr1").is_file()
 
 
 def test_closed_stdout_and_stderr_end_quietly_with_the_exit_code(tmp_path: Path) -> None:

@@ -12,6 +12,7 @@ from pathlib import Path
 
 from hindsight.backends.automaton import Automaton
 from hindsight.compiler import gr1
+from hindsight.compiler.files import write_text
 
 # Graphviz's layout time grows steeply with edges and with the automaton's shape: 364 edges took 2.6 s
 # on a thesis spec, but search_and_rescue's 424 took 2-3 minutes and 872 edges take longer still.
@@ -35,7 +36,7 @@ def write_controller(
     """Write the controller's files beside `stem`; return why the automaton was not drawn, if so."""
     from hindsight.backends.automaton_json import emit_automaton_json
 
-    stem.with_name(f"{stem.name}.json").write_text(emit_automaton_json(automaton, spec), encoding="utf-8")
+    write_text(stem.with_name(f"{stem.name}.json"), emit_automaton_json(automaton, spec))
     if json_only:
         return None
     from hindsight.backends.automaton_aut import emit_aut
@@ -43,14 +44,14 @@ def write_controller(
     from hindsight.backends.automaton_json import emit_slugs_json
 
     if slugs_json:
-        stem.with_name(f"{stem.name}.slugs.json").write_text(emit_slugs_json(automaton), encoding="utf-8")
-    stem.with_name(f"{stem.name}.aut").write_text(emit_aut(automaton), encoding="utf-8")
+        write_text(stem.with_name(f"{stem.name}.slugs.json"), emit_slugs_json(automaton))
+    write_text(stem.with_name(f"{stem.name}.aut"), emit_aut(automaton))
     dot = emit_automaton_dot(automaton, spec)
-    stem.with_name(f"{stem.name}.dot").write_text(dot, encoding="utf-8")
+    write_text(stem.with_name(f"{stem.name}.dot"), dot)
     regions = emit_region_dot(automaton, spec)
     if regions is not None:
         summary = stem.with_name(f"{stem.name}-regions")
-        summary.with_name(f"{summary.name}.dot").write_text(regions, encoding="utf-8")
+        write_text(summary.with_name(f"{summary.name}.dot"), regions)
         render_dot(regions, summary)
     if drawable(automaton):
         render_dot(dot, stem)

@@ -210,3 +210,13 @@ def _kind(mode: int) -> str:
 def _size(count: int) -> str:
     megabytes = count / (1024 * 1024)
     return f"{megabytes:g} MB" if megabytes >= 1 else f"{count} bytes"
+
+
+def write_text(path: Path, text: str) -> None:
+    """Write a UTF-8 text file; a failure names it (a full disk's ENOSPC names no file by itself)."""
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as error:
+        if error.filename is None:
+            error.filename = str(path)
+        raise
