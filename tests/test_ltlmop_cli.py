@@ -45,7 +45,7 @@ def test_an_error_writes_nothing_and_exits_1(tmp_path: Path) -> None:
     output = tmp_path / "out"
     code, _, stderr = run_cli("import-ltlmop", "specs/ltlmop/errors/regions-syntax.spec", "-o", str(output))
     assert code == 1 and not output.exists()
-    assert stderr.startswith("specs/ltlmop/errors/regions-syntax.regions:49:5: error:")
+    assert stderr.startswith("specs/ltlmop/errors/regions-syntax.regions:48:23: error:")
 
 
 def test_a_mission_is_not_a_project(tmp_path: Path) -> None:

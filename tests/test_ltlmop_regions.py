@@ -82,7 +82,7 @@ def test_bad_json_is_located_where_the_reader_stopped() -> None:
     (item,) = diagnostics.items
     assert item.code == codes.REGIONS_SYNTAX.code
     text = render_all(diagnostics.items)
-    assert text.startswith("x.regions:3:106: error: the Regions section is not valid JSON")
+    assert text.startswith("x.regions:3:105: error: the Regions section is not valid JSON: a comma before")
     assert "^" in text and "hint:" in text
 
 

@@ -137,6 +137,23 @@ def read_regions(source: Source, diagnostics: Diagnostics) -> RegionsFile | None
 # ---------------------------------------------------------------- JSON layout
 
 
+def _trailing_comma(text: str, at: int) -> tuple[int, int] | None:
+    """Return (the comma, the bracket it precedes) when json stopped at a comma before a closing bracket.
+
+    json stops at the comma itself (Python 3.13 on) or at the bracket after it (3.11, 3.12)."""
+    before = at - 1
+    while before >= 0 and text[before] in " \t\r\n":
+        before -= 1
+    after = at + 1 if at < len(text) and text[at] == "," else at
+    while after < len(text) and text[after] in " \t\r\n":
+        after += 1
+    if at < len(text) and text[at] == "," and after < len(text) and text[after] in "}]":
+        return at, after
+    if at < len(text) and text[at] in "}]" and before >= 0 and text[before] == ",":
+        return before, at
+    return None
+
+
 def _read_json_regions(section: Section, report: _Report) -> list[RegionShape]:
     text, offset = section.raw(report.source)
     deep = json_too_deep(text)
@@ -151,6 +168,15 @@ def _read_json_regions(section: Section, report: _Report) -> list[RegionShape]:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as error:
+        comma = _trailing_comma(text, error.pos)
+        if comma is not None:  # Python's json words and places this one differently from 3.13 on
+            report.error(
+                codes.REGIONS_SYNTAX,
+                f"the Regions section is not valid JSON: a comma before the closing '{text[comma[1]]}'",
+                Span(offset + comma[0], offset + comma[0] + 1),
+                "JSON allows no comma after the last item of a list or an object: remove it",
+            )
+            return []
         report.error(
             codes.REGIONS_SYNTAX,
             f"the Regions section is not valid JSON: {error.msg}",
