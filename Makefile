@@ -38,14 +38,14 @@ test: $(READY)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -n auto
+	$(BIN)/python -m pytest -n auto -m "not slow"
 
 golden: $(READY)
 	$(BIN)/python -m tests.golden_update
 
 # `make fuzz SEED=N` draws hypothesis's inputs from seed N (a run is repeatable); HINDSIGHT_FUZZ_SCALE=0.1 runs a tenth.
 fuzz: $(READY)
-	HINDSIGHT_FUZZ=1 $(BIN)/python -m pytest -m fuzz -p no:cacheprovider $(if $(SEED),--hypothesis-seed=$(SEED))
+	HINDSIGHT_FUZZ=1 $(BIN)/python -m pytest -m "fuzz or slow" -p no:cacheprovider $(if $(SEED),--hypothesis-seed=$(SEED))
 
 bench: $(READY)
 	$(BIN)/python bench/compile.py

@@ -63,7 +63,8 @@ def test_synth_reports_a_bound_below_the_start_in_one_line(
     assert not (tmp_path / "out").exists()
 
 
-@pytest.mark.parametrize("headroom", [12, 80])  # CUDD's own bound gives up first; the process's bound
+# with 12 MB to spare CUDD's own bound gives up first; with 80 the process's bound stops it
+@pytest.mark.parametrize("headroom", [12, pytest.param(80, marks=pytest.mark.slow)])
 def test_without_capi_the_memory_bound_still_stops_the_solve(tmp_path: Path, headroom: int) -> None:
     spec = tmp_path / "big.slugsin"
     spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB without a bound
