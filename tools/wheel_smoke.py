@@ -193,6 +193,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--uv", default=str(ROOT / ".venv-uv" / "bin" / "uv"), help="the uv to build with")
     parser.add_argument("--keep", action="store_true", help="keep the temporary folder and print it")
     args = parser.parse_args(argv)
+    if "/" in args.uv:  # a path, relative to where we were started: the steps run elsewhere
+        args.uv = str(Path(args.uv).resolve())
     scratch = Path(tempfile.mkdtemp(prefix="hindsight-wheel-"))
     try:
         started = time.monotonic()
