@@ -97,6 +97,7 @@ def test_repository_specs_agree_and_verify(name: str, spec: gr1.Spec) -> None:
     _check(spec)
 
 
+@pytest.mark.slow  # random games: make fuzz; the bundled specs and the cases above stay in make test
 def test_random_games_agree_and_verify() -> None:
     realizable = 0
     for seed, spec in seeded_specs(91_000, RANDOM_GAMES):
