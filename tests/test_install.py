@@ -57,15 +57,18 @@ def test_every_runtime_dependency_has_its_licence_in_the_docs() -> None:
 
     table = (ROOT / "docs" / "dependencies.md").read_text(encoding="utf-8")
     rows = {
-        name.strip(): version.strip()
-        for names, version in re.findall(r"^\| ([a-z][^|]*?) \| ([0-9][^|]*?) \|", table, re.MULTILINE)
+        name.strip(): set(re.findall(r"[0-9][0-9.]*[0-9]", versions))
+        for names, versions in re.findall(r"^\| ([a-z][^|]*?) \| ([0-9][^|]*?) \|", table, re.MULTILINE)
         for name in names.split(",")
     }
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
+    locked = uvlock.locked_versions()
     for requirement in project["project"]["dependencies"]:
         name = re.split(r"[<>=!~ ]", requirement, maxsplit=1)[0]
         assert name in rows, f"docs/dependencies.md does not list {name}"
-        assert rows[name] == importlib.metadata.version(name), f"docs/dependencies.md: {name}'s version"
+        listed, pinned = rows[name], locked[name]
+        assert listed == pinned, f"docs/dependencies.md: {name} {listed}, uv.lock {pinned}"
+        assert importlib.metadata.version(name) in rows[name]
 
 
 def test_the_files_hindsight_writes_name_its_version() -> None:
