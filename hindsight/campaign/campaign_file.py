@@ -95,18 +95,8 @@ def open_campaign(path: str | Path) -> Campaign:
 
 def read_campaign_file(path: str | Path, diagnostics: Diagnostics) -> Campaign | None:
     """Read a campaign file's text and data; report every problem; None when it cannot be used."""
-    try:
-        text = files.read_text(path, files.limits_from_environment())
-    except files.FileProblem as problem:
-        diagnostics.error(problem.code, f"cannot read campaign: {problem.message}", None, None)
-        return None
-    except (OSError, UnicodeDecodeError) as error:
-        reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
-        diagnostics.error(
-            CAMPAIGN_NOT_FOUND, f"cannot read campaign '{Path(path)}': {reason or error}", None, None
-        )
-        return None
-    return read_campaign(Source(str(path), text), diagnostics)
+    source = files.read_source(path, diagnostics, "campaign", CAMPAIGN_NOT_FOUND)
+    return None if source is None else read_campaign(source, diagnostics)
 
 
 def read_campaign(source: Source, diagnostics: Diagnostics) -> Campaign | None:

@@ -22,9 +22,14 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
-from typing import BinaryIO, Literal
+from typing import TYPE_CHECKING, BinaryIO, Literal
 
 from hindsight.compiler.text import normalized
+
+if TYPE_CHECKING:
+    from hindsight.compiler.diagnostics import Diagnostics
+    from hindsight.compiler.errorcodes import ErrorCode
+    from hindsight.compiler.source import Source
 
 DEFAULT_MAX_MB = 16
 MAX_FILE_ENV = "HINDSIGHT_MAX_FILE_MB"
@@ -220,3 +225,23 @@ def write_text(path: Path, text: str) -> None:
         if error.filename is None:
             error.filename = str(path)
         raise
+
+
+def read_source(
+    path: str | Path, diagnostics: Diagnostics, what: str, unreadable: ErrorCode
+) -> Source | None:
+    """Return a user file's text as a Source, or None after reporting why it cannot be read.
+
+    `what` names the kind of file in the message ("scenario", "campaign"); `unreadable` is the code of
+    a file that cannot be opened or is not UTF-8 (a refused path keeps its own code)."""
+    from hindsight.compiler.source import Source
+
+    try:
+        return Source(str(path), read_text(path, limits_from_environment()))
+    except FileProblem as problem:
+        diagnostics.error(problem.code, f"cannot read {what}: {problem.message}", None, None)
+        return None
+    except (OSError, UnicodeDecodeError) as error:
+        reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
+        diagnostics.error(unreadable, f"cannot read {what} '{Path(path)}': {reason or error}", None, None)
+        return None

@@ -250,17 +250,7 @@ def load_scenario(path: str | Path) -> ScenarioFile:
 
 def read_scenario_text(path: str | Path, diagnostics: Diagnostics) -> Source | None:
     """Return a scenario file's text, or None after reporting why it cannot be read."""
-    try:
-        return Source(str(path), files.read_text(path, files.limits_from_environment()))
-    except files.FileProblem as problem:
-        diagnostics.error(problem.code, f"cannot read scenario: {problem.message}", None, None)
-        return None
-    except (OSError, UnicodeDecodeError) as error:
-        reason = error.strerror if isinstance(error, OSError) else "it is not UTF-8 text"
-        diagnostics.error(
-            SCENARIO_NOT_FOUND, f"cannot read scenario '{Path(path)}': {reason or error}", None, None
-        )
-        return None
+    return files.read_source(path, diagnostics, "scenario", SCENARIO_NOT_FOUND)
 
 
 def read_scenario(source: Source, diagnostics: Diagnostics) -> ScenarioFile | None:
