@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
 from hindsight.common import add_root_option, output_folder, write_text
-from hindsight.compiler import gr1
 
 if TYPE_CHECKING:  # the runtime (pymunk, matplotlib) and the solver load only when a run starts
     from hindsight.backends.automaton import Automaton
@@ -187,12 +186,12 @@ def simulate(
         from hindsight.studio.export import replay_html
 
         write_text(directory / f"{name}.html", replay_html(scenario, trace, hook.steps, name, automaton))
-    from hindsight.runtime.progress import summary, summary_to_json
+    from hindsight.runtime.progress import goal_texts, summary, summary_to_json
 
     done = [s for s in hook.steps if s.compilation is not None and s.automaton is not None]
     specs = [spec, *(s.compilation.spec for s in done if s.compilation is not None)]
     automata = [automaton, *(s.automaton for s in done if s.automaton is not None)]
-    data = summary(trace, specs, _goal_texts, automata)  # what Studio shows too (studio/replay.py)
+    data = summary(trace, specs, goal_texts, automata)  # what Studio shows too (studio/replay.py)
     write_text(directory / f"{name}.summary.json", summary_to_json(data))
     _summarize(name, data, hook, stdout)
     return OK if trace.end == "duration" else STOPPED
@@ -218,6 +217,8 @@ def _realizes(automaton: Automaton, scenario: Scenario) -> bool:
 def _summarize(name: str, data: Mapping[str, Any], hook: Resynthesizer, out: TextIO) -> None:
     """Print what happened: how long, how many moves, each discovery and re-synthesis, how it ended,
     and how often each goal was met (the run's summary data, `runtime.progress.summary`)."""
+    from hindsight.runtime.progress import goal_texts
+
     print(
         f"{name}: {data['seconds']:g} simulated s, {data['states']} automaton states entered,"
         f" ended by {data['end']}",
@@ -231,7 +232,7 @@ def _summarize(name: str, data: Mapping[str, Any], hook: Resynthesizer, out: Tex
                 print(f"    {line}" if line else "", file=out)
             continue
         print(f"{head}: re-synthesized, {len(step.automaton.states)} states; the goals now:", file=out)
-        for number, goal in enumerate(_goal_texts(step.compilation.spec)):
+        for number, goal in enumerate(goal_texts(step.compilation.spec)):
             print(f"    {number}. {goal}", file=out)
     if data["violations"]:
         print(f"  {data['violations']} environment-assumption violations (see the trace)", file=out)
@@ -241,13 +242,3 @@ def _summarize(name: str, data: Mapping[str, Any], hook: Resynthesizer, out: Tex
         # an `If C then visit R` met while C was false asked nothing of the robot
         vacuous = f" (and {goal['vacuous']} vacuously: its condition was false)" if goal["vacuous"] else ""
         print(f"{times}  {goal['text']}{vacuous}", file=out)
-
-
-def _goal_texts(spec: gr1.Spec) -> list[str]:
-    """Return each system goal as its sentence, with the quantifier member it stands for."""
-    texts = []
-    for conjunct in spec.sys_liveness:
-        why = conjunct.provenance
-        sentence = spec.sentences[why.sentence].text if why.sentence is not None else gr1.describe(why)
-        texts.append(f"{sentence} ({why.note})" if why.note else sentence)
-    return texts

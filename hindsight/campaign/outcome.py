@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from hindsight.backends.automaton import Automaton
 from hindsight.compiler import gr1
+from hindsight.runtime.progress import goal_texts
 from hindsight.runtime.run import Trace
 
 
@@ -69,13 +70,3 @@ def summarize(trace: Trace, specs: Sequence[gr1.Spec], automata: Sequence[Automa
         discoveries=kinds.count("discovery"),
         end=trace.end,
     )
-
-
-def goal_texts(spec: gr1.Spec) -> list[str]:
-    """Return each system goal of a spec as its sentence, with the quantifier member it stands for."""
-    texts = []
-    for conjunct in spec.sys_liveness:
-        why = conjunct.provenance
-        sentence = spec.sentences[why.sentence].text if why.sentence is not None else gr1.describe(why)
-        texts.append(f"{sentence} ({why.note})" if why.note else sentence)
-    return texts

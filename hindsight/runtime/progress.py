@@ -73,6 +73,20 @@ def goals_met(
     return [Tally(text, counts[text]["met"], counts[text]["vacuous"]) for text in (*last, *others)]
 
 
+def goal_texts(spec: gr1.Spec) -> list[str]:
+    """Return each system goal as its sentence, with the quantifier member it stands for (how a run's
+    summary, Studio's replay and a campaign's report word the goals)."""
+    texts = []
+    for conjunct in spec.sys_liveness:
+        why = conjunct.provenance
+        if why.sentence is not None and 0 <= why.sentence < len(spec.sentences):
+            text = spec.sentences[why.sentence].text
+        else:
+            text = gr1.describe(why)
+        texts.append(f"{text} ({why.note})" if why.note else text)
+    return texts
+
+
 def summary(
     trace: Trace,
     specs: Sequence[gr1.Spec],

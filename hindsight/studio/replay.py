@@ -17,6 +17,7 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
+from hindsight.runtime.progress import goal_texts
 from hindsight.studio.analysis import map_data
 
 _GROUPS = {"sensor": "sensors", "action": "actions", "memory": "memories"}  # timeline group -> CSS row
@@ -86,22 +87,6 @@ def relative_to(data: Any, root: str) -> Any:
     if isinstance(data, dict):
         return {key: relative_to(value, root) for key, value in data.items()}
     return data
-
-
-def goal_texts(spec: Any) -> list[str]:
-    """Return each system goal as its sentence with the quantifier member it stands for (as `hindsight
-    run`'s summary words it)."""
-    from hindsight.compiler import gr1
-
-    texts = []
-    for conjunct in spec.sys_liveness:
-        why = conjunct.provenance
-        if why.sentence is not None and 0 <= why.sentence < len(spec.sentences):
-            text = spec.sentences[why.sentence].text
-        else:
-            text = gr1.describe(why)
-        texts.append(f"{text} ({why.note})" if why.note else text)
-    return texts
 
 
 def summary(trace: Any, spec: Any, steps: Sequence[Any], automaton: Any = None) -> dict[str, Any]:
