@@ -12,6 +12,10 @@ NAME    = $(basename $(notdir $(SPEC)))
 SCENARIO ?= specs/search_and_rescue.scenario.yaml
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
+# The suite starts about a thousand Python processes (every CLI test is a real `hindsight` process):
+# the locked packages are byte-compiled once at install (--compile-bytecode), and our own modules once
+# on first import, instead of every process compiling them anew when the caller's shell sets this.
+unexport PYTHONDONTWRITEBYTECODE
 
 .PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox clean
 
@@ -24,7 +28,7 @@ $(UV): uv.lock
 
 # --locked: refuse to install when pyproject.toml and uv.lock disagree (`make lock` settles it).
 $(READY): $(UV) uv.lock pyproject.toml
-	$(UV) sync --locked --python $(PYTHON) --quiet
+	$(UV) sync --locked --compile-bytecode --python $(PYTHON) --quiet
 	touch $(READY)
 
 compile: $(READY)

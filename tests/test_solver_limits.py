@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+import time
 
 import pytest
 
@@ -42,13 +43,15 @@ def test_a_timeout_raises_with_how_far_the_solve_got() -> None:
 
 
 def test_a_timeout_inside_the_fixpoint_names_the_iteration() -> None:
-    spec = grid_spec(24, 4, "standard")  # a second or two of fixpoint
-    seen: list[Progress] = []
-    solve(spec, strategy=False, progress=seen.append)
-    started = next(p.elapsed for p in seen if p.phase == "fixpoint")
-    timeout = started + (seen[-1].elapsed - started) / 2  # half way through the fixpoint
+    """The deadline passes while the fixpoint runs (the callback holds the first Z iteration past it)."""
+    timeout = 2.0  # the encoding of this grid takes about a quarter of a second
+
+    def hold(progress: Progress) -> None:
+        if progress.phase == "fixpoint" and progress.z_iteration >= 1:
+            time.sleep(max(0.0, timeout - progress.elapsed) + 0.05)
+
     with pytest.raises(LimitExceeded) as stopped:
-        solve(spec, strategy=False, limits=Limits(timeout=timeout))
+        solve(grid_spec(8, 4, "standard"), strategy=False, limits=Limits(timeout=timeout), progress=hold)
     progress = stopped.value.progress
     assert progress.phase == "fixpoint" and progress.z_iteration >= 1 and progress.goals == 4
     assert "Z iteration 1, goal" in str(stopped.value)

@@ -14,7 +14,13 @@ from hindsight.backends.automaton_json import emit_automaton_json, emit_slugs_js
 from hindsight.backends.slugsin import emit_slugsin, read_slugsin
 from hindsight.backends.verifier import verify
 from hindsight.backends.verifier.scc import strongly_connected_components
-from hindsight.backends.verifier.valuations import compile_formula, models, partial_evaluate, project
+from hindsight.backends.verifier.valuations import (
+    compile_formula,
+    compile_next_inputs,
+    models,
+    partial_evaluate,
+    project,
+)
 from hindsight.cli import main
 from hindsight.compiler import gr1
 from tests import bruteforce
@@ -332,6 +338,22 @@ def test_compiled_formulas_agree_with_evaluate_and_share_nodes() -> None:
     assert compile_formula(shared, names)((True, False, False), (False, False, False)) is True
     assert partial_evaluate(shared, {"x": False}, {}) is True
     assert partial_evaluate(shared, {}, {}) is None
+
+
+def test_the_next_inputs_of_a_state_at_once_are_the_moves_compile_formula_admits() -> None:
+    rng = random.Random(4)
+    names = ("x", "y", "z", "u")  # x and y are the inputs; z and u the outputs, false when next
+    atoms: list[gr1.Formula] = [gr1.Var(n) for n in names] + [gr1.Next(gr1.Var(n)) for n in names]
+    for _ in range(200):
+        formula = random_formula(rng.randint, atoms, 4)
+        compiled, at_once = compile_formula(formula, names), compile_next_inputs(formula, names, ("x", "y"))
+        for code in range(16):
+            now = tuple(bool(code >> k & 1) for k in range(4))
+            moves = [(a, b) for a in (False, True) for b in (False, True)]  # lexicographic order
+            expected = [m for m, move in enumerate(moves) if compiled(now, (*move, False, False))]
+            mask = at_once(now)
+            assert [m for m in range(4) if mask >> m & 1] == expected, gr1.show(formula)
+            assert mask >> 4 == 0
 
 
 def test_verify_command_reads_slugs_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -3,7 +3,8 @@
 In: a `gr1.Formula` and a partial valuation of the current and next steps. Out: True, False or None
 (undecided), and iterators over the assignments to chosen variables that make a formula true. Pruning on
 undecided prefixes keeps the enumeration proportional to the number of models, not to 2^n. For the many
-evaluations on full valuations, `compile_formula` turns a formula into straight-line Python.
+evaluations on full valuations, `compile_formula` turns a formula into straight-line Python, and
+`compile_next_inputs` into one that decides every next-input valuation of a state in one call.
 """
 
 from __future__ import annotations
@@ -152,6 +153,67 @@ def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Evaluator
     namespace: dict[str, Evaluator] = {}
     exec(compile(source, "<compiled formula>", "exec"), namespace)
     return namespace["evaluate"]
+
+
+NextInputs = Callable[[Sequence[bool]], int]
+
+
+def compile_next_inputs(formula: gr1.Formula, variables: Sequence[str], inputs: Sequence[str]) -> NextInputs:
+    """Return a function of a state's values giving the set of next inputs that make the formula true.
+
+    The set is a bit mask over the 2^len(inputs) next-input valuations in lexicographic order (bit m is
+    the valuation whose k-th input is bit len(inputs)-1-k of m), with every next variable that is not an
+    input false. Each node is one operation on Python integers, so a state's whole set of moves costs
+    one pass over the formula's DAG instead of one pass per move.
+    """
+    width = len(inputs)
+    full = (1 << (1 << width)) - 1
+    masks = [0] * len(variables)
+    for k, name in enumerate(inputs):
+        shift = width - 1 - k
+        masks[variables.index(name)] = sum(1 << m for m in range(1 << width) if m >> shift & 1)
+    position = {name: k for k, name in enumerate(variables)}
+    lines: list[str] = []
+    slots: dict[tuple[int, bool], str] = {}
+    keep: list[gr1.Formula] = []  # ids stay unique while the nodes are alive
+    for node, primed, operands in gr1.post_order(formula):
+        keep.append(node)
+        values = [slots[id(child), child_primed] for child, child_primed in operands]
+        slot = slots[id(node), primed] = f"v{len(slots)}"
+        lines.append(f"    {slot} = {_mask_operation(node, primed, values, position)}")
+    source = (
+        "def admitted(values):\n"
+        "    now = [FULL if value else 0 for value in values]\n"
+        + "\n".join(lines)
+        + f"\n    return {slots[id(formula), False]}\n"
+    )
+    namespace: dict[str, object] = {"FULL": full, "AFTER": masks}
+    exec(compile(source, "<compiled next inputs>", "exec"), namespace)
+    admitted = namespace["admitted"]
+    assert callable(admitted)
+    return admitted  # type: ignore[no-any-return]
+
+
+def _mask_operation(node: gr1.Formula, primed: bool, values: list[str], position: Mapping[str, int]) -> str:
+    match node:
+        case gr1.Const(value):
+            return "FULL" if value else "0"
+        case gr1.Var(name):
+            return f"{'AFTER' if primed else 'now'}[{position[name]}]"
+        case gr1.Next():
+            return values[0]
+        case gr1.Not():
+            return f"FULL ^ {values[0]}"
+        case gr1.And():
+            return " & ".join(values) if values else "FULL"
+        case gr1.Or():
+            return " | ".join(values) if values else "0"
+        case gr1.Implies():
+            return f"(FULL ^ {values[0]}) | {values[1]}"
+        case gr1.Iff():
+            return f"FULL ^ ({values[0]} ^ {values[1]})"
+        case _:
+            assert_never(node)
 
 
 def _operation(node: gr1.Formula, primed: bool, values: list[str], position: Mapping[str, int]) -> str:

@@ -18,7 +18,9 @@ from hindsight.backends.automaton import Automaton
 from hindsight.backends.verifier.scc import shortest_path, strongly_connected_components
 from hindsight.backends.verifier.valuations import (
     Evaluator,
+    NextInputs,
     compile_formula,
+    compile_next_inputs,
     models,
     partial_evaluate,
     project,
@@ -58,7 +60,7 @@ def verify(automaton: Automaton, spec: gr1.Spec) -> Verdict:
     shape = check_shape(automaton, spec) + check_spec(spec)
     if shape:
         return Verdict(tuple(shape))
-    formulas = Formulas.of(spec, automaton.variables)
+    formulas = Formulas.of(spec, automaton.variables, automaton.inputs)
     reachable, edges, noise = admissible_graph(automaton, spec, formulas)
     problems = [
         *check_initial(automaton, spec, formulas),
@@ -78,9 +80,10 @@ class Formulas:
     sys_safety: Evaluator
     env_goals: tuple[Evaluator, ...]  # at least one: no goals means the goal true
     sys_goals: tuple[Evaluator, ...]
+    env_moves: NextInputs | None  # a state's admissible next inputs at once; None beyond ENUMERATE_INPUTS
 
     @staticmethod
-    def of(spec: gr1.Spec, variables: Sequence[str]) -> Formulas:
+    def of(spec: gr1.Spec, variables: Sequence[str], inputs: Sequence[str]) -> Formulas:
         def part(conjuncts: Sequence[gr1.Conjunct]) -> Evaluator:
             return compile_formula(_conj(conjuncts), variables)
 
@@ -93,6 +96,9 @@ class Formulas:
             part(spec.sys_safety),
             goals(spec.env_liveness),
             goals(spec.sys_liveness),
+            compile_next_inputs(_conj(spec.env_safety), variables, inputs)
+            if len(inputs) <= ENUMERATE_INPUTS
+            else None,
         )
 
 
@@ -301,18 +307,20 @@ def check_transitions(
     return problems
 
 
-ENUMERATE_INPUTS = 10  # up to this many inputs, try every next input; beyond, enumerate with pruning
+ENUMERATE_INPUTS = (
+    10  # up to this many inputs, decide every next input at once; beyond, enumerate with pruning
+)
 
 
 def admissible_inputs(
     automaton: Automaton, formulas: Formulas, env_safety: gr1.Formula, values: tuple[bool, ...]
 ) -> list[tuple[bool, ...]]:
     """Return every next input valuation env_safety allows from a state's values, in lexicographic order."""
-    width = len(automaton.inputs)
-    if width <= ENUMERATE_INPUTS:
-        padding = (False,) * len(automaton.outputs)  # env_safety reads no next outputs (check_spec)
-        candidates = product((False, True), repeat=width)
-        return [move for move in candidates if formulas.env_safety(values, move + padding)]
+    if formulas.env_moves is not None:
+        # env_safety reads no next outputs (check_spec): the mask sets them false
+        admitted = formulas.env_moves(values)
+        candidates = product((False, True), repeat=len(automaton.inputs))
+        return [move for m, move in enumerate(candidates) if admitted >> m & 1]
     now = dict(zip(automaton.variables, values, strict=True))
     found = models(env_safety, automaton.inputs, now, {}, primed=True)
     return [tuple(move[name] for name in automaton.inputs) for move in found]
