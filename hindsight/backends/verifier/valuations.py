@@ -10,7 +10,7 @@ evaluations on full valuations, `compile_formula` turns a formula into straight-
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from typing import assert_never
+from typing import Any, assert_never
 
 from hindsight.compiler import gr1
 
@@ -187,11 +187,10 @@ def compile_next_inputs(formula: gr1.Formula, variables: Sequence[str], inputs: 
         + "\n".join(lines)
         + f"\n    return {slots[id(formula), False]}\n"
     )
-    namespace: dict[str, object] = {"FULL": full, "AFTER": masks}
+    namespace: dict[str, Any] = {"FULL": full, "AFTER": masks}
     exec(compile(source, "<compiled next inputs>", "exec"), namespace)
-    admitted = namespace["admitted"]
-    assert callable(admitted)
-    return admitted  # type: ignore[no-any-return]
+    admitted: NextInputs = namespace["admitted"]
+    return admitted
 
 
 def _mask_operation(node: gr1.Formula, primed: bool, values: list[str], position: Mapping[str, int]) -> str:
