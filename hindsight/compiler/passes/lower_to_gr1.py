@@ -104,6 +104,7 @@ def lower_to_gr1(spec: ir.Spec, regions: tuple[str, ...], diagnostics: Diagnosti
         _lower_sentence(body, provenance, table, spec, parts, diagnostics)
     for memory in spec.memories:
         _lower_memory(memory, table, spec, parts, diagnostics)
+    _memory_requirements_from_the_first_step(parts, frozenset(m.name for m in spec.memories))
     variables = (
         tuple(gr1.Variable(d.name, "sensor") for d in header.sensors)
         + tuple(gr1.Variable(m.name, "env_memory") for m in spec.memories if m.side == "env")
@@ -225,6 +226,52 @@ def _lower_memory(
     provenance = gr1.Provenance("memory", memory.sentence, memory.span, note)
     parts.add(side, "init", gr1.Iff(m, initial), provenance)
     parts.add(side, "safety", gr1.Iff(gr1.Next(m), update), provenance)
+
+
+def _memory_requirements_from_the_first_step(parts: _Parts, memories: frozenset[str]) -> None:
+    """Hold a memory's safety requirement in the initial state too: Table 5.1's `[](m -> R)`.
+
+    The tense rule reads a safety at the next step (`m' -> R'`), which leaves the first state free; a
+    memory can be set there (a robot that starts sensing truck has sensed it), so each requirement that
+    reads a memory and only the next step is also read at the first step, as an initial condition.
+    """
+    for side in ("env", "sys"):
+        for conjunct in tuple(getattr(parts, f"{side}_safety")):
+            if conjunct.provenance.origin == "memory" or not _names(conjunct.formula) & memories:
+                continue
+            now = _at_the_first_step(conjunct.formula)
+            if now is not None:
+                parts.add(side, "init", now, conjunct.provenance)
+
+
+def _names(formula: lowered.Formula) -> set[str]:
+    stack, found = [formula], set()
+    while stack:
+        node = stack.pop()
+        if isinstance(node, gr1.Var):
+            found.add(node.name)
+        stack.extend(lowered.children(node))
+    return found
+
+
+def _at_the_first_step(formula: lowered.Formula) -> lowered.Formula | None:
+    """Return a formula of the next step only read at the current one, or None if it reads both (or Stay)."""
+    match formula:
+        case gr1.Next(arg):
+            return arg if lowered.next_depth(arg) == 0 and not lowered.has_stay(arg) else None
+        case gr1.Const():
+            return formula
+        case gr1.Var() | lowered.Stay():
+            return None
+        case _:
+            operands: list[lowered.Formula] = []
+            for child in lowered.children(formula):
+                operand = _at_the_first_step(child)
+                if operand is None:
+                    return None
+                operands.append(operand)
+            rebuilt = iter(operands)
+            return lowered.map_children(formula, lambda _child: next(rebuilt))
 
 
 def _lower_sentence(
