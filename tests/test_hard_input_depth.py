@@ -8,8 +8,6 @@ before a recursive reader sees them (compiler/nesting.py): past 50 levels the co
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 import warnings
 from collections.abc import Iterator
 from pathlib import Path
@@ -24,19 +22,14 @@ from hindsight.compiler.nesting import MAX_NESTING, json_too_deep, yaml_too_deep
 from hindsight.studio.files import Folder
 from hindsight.studio.jobs import Jobs
 from hindsight.studio.server import create_app
+from tests.in_process import Ran, hindsight
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"
 DEPTHS = [MAX_NESTING + 1, 300, 100_000]  # just past the limit, past Python's recursion, past libyaml's cap
 
 
-def hindsight(*words: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words], capture_output=True, text=True, cwd=cwd, timeout=120
-    )
-
-
-def refused_as_too_deep(done: subprocess.CompletedProcess[str], where: str) -> None:
+def refused_as_too_deep(done: Ran, where: str) -> None:
     assert done.returncode == 1, done.stderr
     assert "Traceback" not in done.stderr and "internal error" not in done.stderr, done.stderr
     assert where in done.stderr and "[too-deep]" in done.stderr, done.stderr

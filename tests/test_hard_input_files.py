@@ -26,22 +26,12 @@ with warnings.catch_warnings():
 from hindsight.studio.files import Folder
 from hindsight.studio.jobs import Jobs
 from hindsight.studio.server import create_app
+from tests.in_process import hindsight, hindsight_process
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"
 # Lines in the manner of /etc/shadow: each ends in ':', so YAML reads every line as a key.
 SHADOW = "".join(f"user{k}:$6$secret{k}$hash:20228:0:99999:7:::\n" for k in range(25))
-
-
-def hindsight(*words: str, cwd: Path | None = None, **options: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=120,
-        **options,  # type: ignore[call-overload]
-    )
 
 
 def mission(folder: Path, map_line: str) -> Path:
@@ -210,7 +200,7 @@ def _small_file_limit() -> None:  # in the child: writes past 2,000 bytes fail w
 )
 def test_a_write_that_fails_names_the_file(tmp_path: Path, words: list[str], written: str) -> None:
     out = tmp_path / "out"
-    done = hindsight(
+    done = hindsight_process(
         words[0], str(SPECS / words[1]), *words[2:], "-o", str(out), preexec_fn=_small_file_limit
     )
     assert done.returncode == 1, done.stderr

@@ -7,8 +7,6 @@ an editor, which also breaks lines there (docs/decisions/0050-line-ends.md).
 from __future__ import annotations
 
 import shutil
-import subprocess
-import sys
 import warnings
 from collections.abc import Callable
 from pathlib import Path
@@ -23,6 +21,7 @@ from hindsight.compiler.source import Source, normalized
 from hindsight.studio.files import Folder
 from hindsight.studio.jobs import Jobs
 from hindsight.studio.server import create_app
+from tests.in_process import hindsight
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 TOKEN = "test-token-0123456789"
@@ -34,12 +33,6 @@ CONVERSIONS: dict[str, Convert] = {
     "bom": lambda text: b"\xef\xbb\xbf" + text.encode(),
     "bom-crlf": lambda text: b"\xef\xbb\xbf" + text.replace("\n", "\r\n").encode(),
 }
-
-
-def hindsight(*words: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words], capture_output=True, text=True, cwd=cwd, timeout=120
-    )
 
 
 def converted_copy(source: Path, target: Path, convert: Convert) -> None:

@@ -8,8 +8,6 @@ file reached shapely and ended in a GEOSException; `export-ltlmop --scale 1e-300
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -20,6 +18,7 @@ from hindsight.compiler.ltlmop.units import MAX_METRES, MAX_PIXEL, MIN_SCALE
 from hindsight.compiler.map_reader import MAX_COORDINATE
 from hindsight.compiler.source import Source
 from tests.fuzz_readers import check_ltlmop_regions
+from tests.in_process import Ran, hindsight
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 HUGE = "9" * 400  # past a float
@@ -27,13 +26,7 @@ LONGER = "9" * 5000  # past int()'s digit limit
 COMPAT = SPECS / "ltlmop" / "compat"
 
 
-def hindsight(*words: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words], capture_output=True, text=True, cwd=cwd, timeout=120
-    )
-
-
-def refused_at(done: subprocess.CompletedProcess[str], where: str, code: str) -> None:
+def refused_at(done: Ran, where: str, code: str) -> None:
     assert done.returncode == 1, done.stderr
     assert "Traceback" not in done.stderr and "internal error" not in done.stderr, done.stderr
     assert where in done.stderr and f"[{code}]" in done.stderr, done.stderr

@@ -12,6 +12,7 @@ import pytest
 
 from hindsight.compiler.diagnostics import Diagnostic, render
 from hindsight.compiler.source import Source, Span
+from tests.in_process import Ran, hindsight
 
 
 def _rendered(text: str, start: int, end: int) -> str:
@@ -47,16 +48,10 @@ def test_control_bytes_are_shown_escaped_with_carets_under_them() -> None:
 MAPS = Path(__file__).resolve().parent.parent / "specs" / "maps"
 
 
-def _hindsight(*words: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+def _hindsight(*words: str, env: dict[str, str] | None = None) -> Ran:
     environment = {key: value for key, value in os.environ.items() if key != "HINDSIGHT_ROOT"}
     environment.update(env or {})
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words],
-        capture_output=True,
-        text=True,
-        env=environment,
-        timeout=120,
-    )
+    return hindsight(*words, env=environment)
 
 
 def _spec(folder: Path, map_line: str) -> Path:
@@ -268,14 +263,7 @@ def test_a_malformed_size_cap_is_a_usage_error_before_anything_is_read(
     ],
 )
 def test_every_command_refuses_a_malformed_cap_with_exit_2(words: list[str]) -> None:
-    result = subprocess.run(
-        [sys.executable, "-m", "hindsight", *words],
-        capture_output=True,
-        text=True,
-        cwd=REPO,
-        env={**os.environ, "HINDSIGHT_MAX_FILE_MB": "twelve"},
-        timeout=120,
-    )
+    result = hindsight(*words, cwd=REPO, env={**os.environ, "HINDSIGHT_MAX_FILE_MB": "twelve"})
     assert result.returncode == 2 and "HINDSIGHT_MAX_FILE_MB" in result.stderr, result.stderr
     assert "internal error" not in result.stderr
 
