@@ -399,6 +399,30 @@ def test_a_declared_name_that_is_a_region_bit_is_an_error() -> None:
     assert [underlined(e) for e in found] == ["bit0"]
 
 
+@pytest.mark.parametrize("key", ["sensors", "actions", "customs"])
+def test_a_declared_name_that_is_the_generated_resynthesize_action_is_an_error(key: str) -> None:
+    # the compiler declares `resynthesize` itself (the action `re-synthesize` names): declared by the
+    # user as well, it was emitted twice in .slugsin and .smv and compile --check ended in exit 3
+    found = compile_errors(f"map: h.map.yaml\n{key}: [resynthesize]\n---\nVisit porch\n")
+    where = [(e.code, position(e), underlined(e)) for e in found]
+    assert where == [("reserved-name", (2, len(key) + 4), "resynthesize")]
+
+
+def test_a_region_named_resynthesize_is_an_error() -> None:
+    house = HOUSE_MAP.replace("name: living", "name: resynthesize")
+    with pytest.raises(CompileError) as raised:
+        compile_source(Source("test.spec", "map: h.map.yaml\n---\nVisit porch\n"), lambda _path: house)
+    messages = [d.message for d in raised.value.diagnostics if d.severity == "error"]
+    assert len(messages) == 1 and "re-synthesize action" in messages[0]
+
+
+def test_re_synthesize_without_a_declaration_still_compiles_once() -> None:
+    sentences = "If you are sensing fire then do re-synthesize\nVisit porch\n"
+    text = "map: h.map.yaml\nsensors: [fire]\n---\n" + sentences
+    compilation = compile_source(Source("test.spec", text), lambda _path: HOUSE_MAP)
+    assert list(compilation.spec.outputs).count("resynthesize") == 1
+
+
 def test_a_missing_map_is_reported_at_the_map_setting() -> None:
     def missing(_path: object) -> str:
         raise FileNotFoundError(2, "No such file or directory")

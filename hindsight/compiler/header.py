@@ -22,7 +22,7 @@ from hindsight.compiler.errorcodes import (
     RESERVED_NAME,
     UNKNOWN_SETTING,
 )
-from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
+from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED, RESYNTHESIZE
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.yaml_reader import YamlReader, node_span, read_boolean
 
@@ -181,6 +181,13 @@ def _header_value(reader: YamlReader, key: str, node: yaml.Node) -> Any:
                 RESERVED_NAME,
                 f"'{name}' is a word of the language and cannot name a proposition",
                 item_span,
+            )
+        elif name.lower() == RESYNTHESIZE:
+            reader.error(
+                RESERVED_NAME,
+                f"'{name}' is the name of the re-synthesize action, which the compiler declares itself",
+                item_span,
+                "write 're-synthesize' in a sentence without declaring it, or choose another name",
             )
         else:
             names.append(s.Declared(name, item_span))

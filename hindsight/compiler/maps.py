@@ -17,7 +17,7 @@ import shapely
 from shapely import Polygon, STRtree
 
 from hindsight.compiler.gr1 import RegionEncoding
-from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED
+from hindsight.compiler.names import BIT_PATTERN, NAME_PATTERN, RESERVED, RESYNTHESIZE
 from hindsight.compiler.source import Source, Span
 
 Point = tuple[float, float]
@@ -99,6 +99,8 @@ def name_problem(name: str) -> str | None:
         return f"is the reserved word '{name.lower()}'"
     if BIT_PATTERN.match(name):
         return "is reserved for the binary region encoding (bit0, bit1, ...)"
+    if name.lower() == RESYNTHESIZE:
+        return "is the name of the re-synthesize action, which the compiler declares itself"
     return None
 
 
