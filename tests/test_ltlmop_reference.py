@@ -19,7 +19,14 @@ from hindsight.compiler.ltlmop.exporter import export_mission
 from hindsight.compiler.ltlmop.project import compile_project
 from hindsight.compiler.pipeline import Compilation, compile_file
 from hindsight.compiler.source import Source
-from tests.test_ltlmop_faults import compile_ltlmop, exported_l_shape, project_text, verdict, write_project
+from tests.test_ltlmop_faults import (
+    YARD,
+    compile_ltlmop,
+    exported_l_shape,
+    project_text,
+    verdict,
+    write_project,
+)
 
 REPO = Path(__file__).resolve().parent.parent
 needs_ltlmop = pytest.mark.skipif(
@@ -168,6 +175,34 @@ def test_a_sensor_and_an_action_of_the_same_name_as_in_ltlmop(tmp_path: Path) ->
             actions="None, 1\nbeep, 1",
         ),
     )
+    assert verdict(compile_ltlmop(spec)) == ltlmop_verdict(spec) == "realizable"
+
+
+def shared_map_project(tmp_path: Path) -> Path:
+    """A project whose region file is in a sibling folder, as LTLMoP's unsynth examples share
+    ../firefighting/floorplan.regions."""
+    (tmp_path / "maps").mkdir()
+    (tmp_path / "maps" / "yard.regions").write_text(YARD, encoding="utf-8")
+    text = project_text("Visit store\nVisit hall\n", region_file="../maps/yard.regions")
+    (tmp_path / "p").mkdir()
+    (tmp_path / "p" / "p.spec").write_text(text, encoding="utf-8")
+    return tmp_path / "p" / "p.spec"
+
+
+def test_a_region_file_outside_the_project_folder_is_staged_beside_the_spec(tmp_path: Path) -> None:
+    # ltlmop-verdict copies only the spec's folder: ../maps/yard.regions was missing there (exception)
+    spec = shared_map_project(tmp_path)
+    copied = reference.staged(spec, tmp_path / "stage")
+    assert copied is not None and copied.parent != spec.parent
+    assert (copied.parent / "yard.regions").read_text(encoding="utf-8") == YARD
+    text = copied.read_text(encoding="utf-8")
+    assert text == spec.read_text(encoding="utf-8").replace("../maps/yard.regions", "yard.regions")
+    assert reference.staged(write_project(tmp_path / "q", project_text("Visit store\n")), tmp_path) is None
+
+
+@needs_ltlmop
+def test_ltlmop_gives_a_verdict_on_a_project_whose_region_file_is_in_another_folder(tmp_path: Path) -> None:
+    spec = shared_map_project(tmp_path)
     assert verdict(compile_ltlmop(spec)) == ltlmop_verdict(spec) == "realizable"
 
 

@@ -7,6 +7,10 @@ $HINDSIGHT_LTLMOP_VERDICT, else ../shared/tools/ltlmop-reference/ltlmop-verdict 
 `why_not_runnable` says what is missing where it cannot run. Its first run installs numpy and Polygon2
 for Python 2.7 and compiles JTLV's classes into a cache; `verdict` holds a file lock around a run until
 that cache exists, so parallel test workers do not install it twice at once.
+
+The tool runs on a copy of the project's folder, so a region file outside it (LTLMoP's examples share
+`../firefighting/floorplan.regions`) would be missing there: `staged` copies such a project's folder
+with the region file beside the spec, and the RegionFile setting names it there; nothing else changes.
 """
 
 from __future__ import annotations
@@ -67,12 +71,37 @@ def verdict(spec: Path, timeout: float = 300.0) -> str:
         return _run(spec, timeout)
 
 
+REGION_FILE = re.compile(r"^(RegionFile:[^\r\n]*\r?\n)([^\r\n]*)", re.MULTILINE)
+
+
+def staged(spec: Path, into: Path) -> Path | None:
+    """Copy a project whose region file lies outside its folder into `into`, the region file beside the
+    spec and the setting naming it there; return the copied spec, or None when nothing needs staging."""
+    text = spec.read_bytes().decode("utf-8", errors="surrogateescape")
+    found = REGION_FILE.search(text)
+    if found is None:
+        return None
+    named = found[2].strip().replace("\\", "/")
+    source = (spec.parent / named).resolve()
+    if not named or source.parent == spec.parent.resolve() or not source.is_file():
+        return None
+    folder = into / spec.parent.name
+    shutil.copytree(spec.parent, folder)
+    shutil.copyfile(source, folder / source.name)
+    text = text[: found.start(2)] + source.name + text[found.end(2) :]
+    copied = folder / spec.name
+    copied.write_bytes(text.encode("utf-8", errors="surrogateescape"))
+    return copied
+
+
 def _run(spec: Path, timeout: float) -> str:
-    try:
-        done = subprocess.run(
-            [str(tool()), str(spec)], capture_output=True, text=True, timeout=timeout, check=False
-        )
-    except subprocess.TimeoutExpired:
-        return "timeout"
+    with tempfile.TemporaryDirectory() as scratch:
+        run = staged(spec, Path(scratch)) or spec
+        try:
+            done = subprocess.run(
+                [str(tool()), str(run)], capture_output=True, text=True, timeout=timeout, check=False
+            )
+        except subprocess.TimeoutExpired:
+            return "timeout"
     found = re.findall(r"^VERDICT (\S+)", done.stdout, re.MULTILINE)
     return str(found[-1]) if found else "no-verdict"
