@@ -51,15 +51,7 @@ def hindsight(*words: str, cwd: Path | str | None = None, env: dict[str, str] | 
     return Ran(words, code, out.getvalue(), err.getvalue())
 
 
-def hindsight_process(
-    *words: str, cwd: Path | str | None = None, **options: object
-) -> subprocess.CompletedProcess[str]:
+def hindsight_process(*words: str, **options: object) -> subprocess.CompletedProcess[str]:
     """Run `python -m hindsight WORDS...` as a process of its own, for what only a process has."""
-    return subprocess.run(  # type: ignore[call-overload, no-any-return]
-        [sys.executable, "-m", "hindsight", *words],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=120,
-        **options,
-    )
+    options = {"capture_output": True, "text": True, "timeout": 120} | options
+    return subprocess.run([sys.executable, "-m", "hindsight", *words], **options)  # type: ignore[call-overload, no-any-return]

@@ -19,14 +19,10 @@ import pytest
 from hindsight.compiler.diagnostics import Diagnostic, render
 from hindsight.compiler.options import MAX_MEMORY_MB, MAX_TIMEOUT, memory_option, timeout_option
 from hindsight.compiler.source import MESSAGE_MAX, QUOTED_MAX, Source, Span, printable
+from tests.in_process import hindsight, hindsight_process
 
 SPECS = Path(__file__).resolve().parent.parent / "specs"
 ESCAPES = ["\x1b[2J", "\x1b]0;owned\x07", "\x9b31m", "\u202e", "\r"]
-
-
-def hindsight(*words: str, **options: object) -> subprocess.CompletedProcess[str]:
-    options = {"capture_output": True, "text": True, "timeout": 120} | options
-    return subprocess.run([sys.executable, "-m", "hindsight", *words], **options)  # type: ignore[call-overload,no-any-return]
 
 
 def raw_controls(text: str) -> list[str]:
@@ -103,14 +99,14 @@ def _close(*descriptors: int) -> Callable[[], None]:
 
 
 def test_a_closed_stdout_is_an_error_not_a_traceback() -> None:
-    done = hindsight("explain", str(SPECS / "firefighting.spec"), stdout=None, preexec_fn=_close(1))
+    done = hindsight_process("explain", str(SPECS / "firefighting.spec"), stdout=None, preexec_fn=_close(1))
     assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr
     assert done.stderr == "hindsight: error: cannot write to stdout: it was closed when hindsight started\n"
 
 
 def test_a_command_that_prints_nothing_runs_with_stdout_closed(tmp_path: Path) -> None:
     out = tmp_path / "out"
-    done = hindsight(
+    done = hindsight_process(
         "compile", str(SPECS / "cafe.spec"), "-o", str(out), stdout=None, preexec_fn=_close(1)
     )  # the cafe: a mission that compiles without warnings
     assert done.returncode == 0 and done.stderr == "", done.stderr
@@ -198,7 +194,7 @@ def test_every_command_refuses_a_bad_numeric_option_with_exit_2(
         "compile": str(SPECS / "firefighting.spec"),
         "run": str(SPECS / "firefighting.scenario.yaml"),
     }[command]
-    done = hindsight(
+    done = hindsight_process(  # a process: were the option taken, studio would serve until the timeout
         command,
         target,
         f"{option}={value}",

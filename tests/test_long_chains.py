@@ -7,8 +7,6 @@ every later pass and emitter stays shallow; shorter chains keep the left-nested 
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -21,6 +19,7 @@ from hindsight.compiler.diagnostics import CompileError, Diagnostics
 from hindsight.compiler.parse import MAX_NESTING, parse
 from hindsight.compiler.pipeline import compile_source
 from hindsight.compiler.source import Source
+from tests.in_process import Ran, hindsight
 
 HEADER = "sensors: [alarm]\nactions: [siren, beep]\n---\n"
 
@@ -37,14 +36,9 @@ def _chain_spec(terms: int) -> str:
     )
 
 
-def _hindsight(*words: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *words],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        env={**{k: v for k, v in os.environ.items() if k != "HINDSIGHT_ROOT"}, "HINDSIGHT_DOT": "none"},
-    )
+def _hindsight(*words: str) -> Ran:
+    environment = {k: v for k, v in os.environ.items() if k != "HINDSIGHT_ROOT"}
+    return hindsight(*words, env={**environment, "HINDSIGHT_DOT": "none"})
 
 
 def _first_expr(text: str) -> s.Expr:
