@@ -145,7 +145,6 @@ def simulate(
     `limits` bound each re-synthesis (one stopped by a limit is refused, as an unrealizable one)."""
     from hindsight.backends.controller_files import write_controller
     from hindsight.backends.gr1_text import emit_gr1
-    from hindsight.runtime.picture import actions_along, draw_run, picture_to_json
     from hindsight.runtime.resynthesizer import Resynthesizer
     from hindsight.runtime.run import run as run_scenario
     from hindsight.runtime.run import trace_to_json
@@ -172,6 +171,8 @@ def simulate(
         write_text(directory / f"{stem}.gr1", emit_gr1(step.compilation.spec))
         write_controller(step.automaton, step.compilation.spec, directory / stem, json_only=True)
     if picture:  # the PNG, and what it shows as data (NAME.picture.json, pinned by the goldens)
+        from hindsight.runtime.picture import actions_along, draw_run, picture_to_json  # matplotlib: 0.4 s
+
         drawn = draw_run(
             scenario.world,
             scenario.hidden,
