@@ -38,10 +38,11 @@ if str(ROOT) not in sys.path:
 from hindsight.backends import solver  # noqa: E402 - after making the repository importable
 from hindsight.compiler.diagnostics import CompileError, Diagnostics  # noqa: E402
 from hindsight.compiler.ltlmop import reference  # noqa: E402
+from hindsight.compiler.ltlmop.detect import is_ltlmop_spec  # noqa: E402
 from hindsight.compiler.ltlmop.exporter import export_mission  # noqa: E402
 from hindsight.compiler.ltlmop.project import compile_project, imported_files, translate_project  # noqa: E402
 from hindsight.compiler.ltlmop.regions_file import read_regions  # noqa: E402
-from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec, read_project  # noqa: E402
+from hindsight.compiler.ltlmop.spec_file import read_project  # noqa: E402
 from hindsight.compiler.pipeline import Compilation, compile_file  # noqa: E402
 from hindsight.compiler.source import Source  # noqa: E402
 

@@ -112,7 +112,7 @@ def compile_or_fail(
     """Compile a source; render warnings to stderr (and those `more` finds in a Hindsight mission), or
     every diagnostic and fail on an error."""
     from hindsight.compiler.diagnostics import CompileError, render_all
-    from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
+    from hindsight.compiler.ltlmop.detect import is_ltlmop_spec
     from hindsight.compiler.pipeline import compile_source
 
     compile_ = compile_source

@@ -73,3 +73,20 @@ def test_errors_still_render_with_code_and_caret() -> None:
         assert "a word of Hindsight's GR(1) text" in str(error)
     else:
         raise AssertionError("a reserved word was accepted as a name")
+
+
+MISSION = ROOT / "specs" / "firefighting.spec"
+# Loaded only when needed: LTLMoP's project reader for an LTLMoP .spec, multiprocessing where capi
+# cannot reach CUDD, difflib for a misspelt name.
+NOT_ON_THE_MISSION_PATH = ("hindsight.compiler.ltlmop.spec_file", "multiprocessing", "difflib")
+
+
+def test_mission_synth_loads_no_ltlmop_reader() -> None:
+    done = subprocess.run(
+        [sys.executable, "-c", _PROBE, str(MISSION)], capture_output=True, text=True, check=True, cwd=ROOT
+    )
+    report = json.loads(done.stdout)
+    assert (report["status"], report["out"]) == (0, "realizable\n")
+    loaded = set(report["modules"])
+    assert "hindsight.compiler.ltlmop.detect" in loaded
+    assert loaded.isdisjoint(NOT_ON_THE_MISSION_PATH), sorted(loaded.intersection(NOT_ON_THE_MISSION_PATH))

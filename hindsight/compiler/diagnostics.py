@@ -8,7 +8,6 @@ there is a bug in Hindsight, raised as ValueError when the diagnostic is made.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
@@ -95,6 +94,8 @@ class CompileError(Exception):
 
 def did_you_mean(word: str, candidates: Iterable[str]) -> str | None:
     """Return a 'did you mean' hint for a misspelt name, or None when nothing is close."""
+    import difflib  # only for a misspelt name: not on a mission's path
+
     matches = difflib.get_close_matches(word, sorted(set(candidates)), n=1, cutoff=0.6)
     return f"did you mean '{matches[0]}'?" if matches else None
 

@@ -14,7 +14,6 @@ only when asked (`--dump-after`, the golden files).
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Callable
 from dataclasses import dataclass, replace
@@ -340,6 +339,8 @@ def _problem_hint(problem: files.FileProblem) -> str:
 
 def _map_hint(path: Path, written: str) -> str:
     """Suggest a map file of the same folder with a close name (the one place that lists a folder)."""
+    import difflib  # only for a map that is not there
+
     try:
         neighbours = sorted(p.name for p in path.parent.iterdir() if p.name.endswith(".map.yaml"))
     except OSError:

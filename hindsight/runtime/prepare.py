@@ -29,7 +29,7 @@ from hindsight.compiler.errorcodes import (
     TOO_FEW_POINTS,
     UNKNOWN_NAME,
 )
-from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
+from hindsight.compiler.ltlmop.detect import is_ltlmop_spec
 from hindsight.compiler.map_reader import check_region_name
 from hindsight.compiler.pipeline import Checked, Compilation, compile_source
 from hindsight.compiler.source import Source

@@ -16,14 +16,12 @@ terminal), throttled copies of the snapshots reach the parent.
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 import sys
 import time
 from collections.abc import Callable
 from dataclasses import replace
-from multiprocessing.connection import Connection
-from typing import Any, TypeVar, cast
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 from hindsight.backends.solver import capi
 from hindsight.backends.solver.limits import (
@@ -36,6 +34,9 @@ from hindsight.backends.solver.limits import (
     resident_bytes,
     run_watched,
 )
+
+if TYPE_CHECKING:
+    from multiprocessing.connection import Connection
 
 T = TypeVar("T")
 
@@ -88,6 +89,8 @@ PROGRESS_EVERY = 0.1  # seconds between two progress snapshots sent to the paren
 
 def run_supervised(limits: Limits, progress: ProgressCallback | None, body: Callable[[Watch], T]) -> T:
     """Run `body` under `limits` in a forked child process; return its result or raise its error."""
+    import multiprocessing  # only where capi cannot reach CUDD: not on every solve's path
+
     context = multiprocessing.get_context("fork")
     receiver, sender = context.Pipe(duplex=False)
     started = time.monotonic()

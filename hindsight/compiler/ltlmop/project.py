@@ -18,8 +18,8 @@ from hindsight.compiler import files, syntax
 from hindsight.compiler.diagnostics import CompileError, Diagnostic, Diagnostics
 from hindsight.compiler.lowered import Spec as LoweredSpec
 from hindsight.compiler.lowered import dump
+from hindsight.compiler.ltlmop.detect import is_ltlmop_spec
 from hindsight.compiler.ltlmop.importer import Imported, import_project
-from hindsight.compiler.ltlmop.spec_file import is_ltlmop_spec
 from hindsight.compiler.map_reader import load_map
 from hindsight.compiler.source import Source, Span
 from hindsight.compiler.syntax import Encoding

@@ -2,8 +2,8 @@
 
 In: a Source. Out: a `Project` with every setting and its span (Sensors/Actions with their enabled
 flags, Customs, RegionFile, CurrentConfigName, CompileOptions, RegionMapping, the Spec lines), or None
-after located diagnostics. `is_ltlmop_spec` tells an LTLMoP project from a Hindsight mission (both are
-`.spec` files) by its content: a line `======== SETTINGS ========`.
+after located diagnostics. `detect.is_ltlmop_spec` tells an LTLMoP project from a Hindsight
+mission (both are `.spec` files) by its content: a line `======== SETTINGS ========`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,6 @@ from hindsight.compiler.ltlmop import codes
 from hindsight.compiler.ltlmop.sections import Line, Section, read_sections
 from hindsight.compiler.source import Source, Span
 
-_SETTINGS_LINE = re.compile(r"^=+[ \t]*SETTINGS[ \t]*=+[ \t]*$", re.MULTILINE)
 SETTING_HEADERS = ("Actions", "Sensors", "Customs", "RegionFile", "CurrentConfigName", "CompileOptions")
 SPEC_HEADERS = ("RegionMapping", "Spec")
 OLD_HEADERS = ("currentExperimentName",)  # before 2012: which EXPERIMENT CONFIG is in use
@@ -39,11 +38,6 @@ DEFAULT_OPTIONS = {
     "synthesizer": "jtlv",
     "use_region_bit_encoding": "True",
 }
-
-
-def is_ltlmop_spec(text: str) -> bool:
-    """Tell whether a .spec file is an LTLMoP project (it has a SETTINGS title line)."""
-    return _SETTINGS_LINE.search(text) is not None
 
 
 @dataclass(frozen=True, slots=True)
