@@ -13,7 +13,7 @@ SCENARIO ?= specs/search_and_rescue.scenario.yaml
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
 
-.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox clean
+.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox jscheck clean
 
 $(UV): uv.lock
 	$(PYTHON) -m venv --clear $(UVENV)
@@ -83,6 +83,20 @@ wheel-smoke: $(READY)
 # The suite on each supported Python (3.11, 3.12, 3.13), each in its own locked virtualenv.
 nox: $(READY)
 	$(BIN)/nox
+
+# Studio's and the VS Code extension's JavaScript (`// @ts-check`, JSDoc types) type-checked strictly by
+# TypeScript's checker, which npm installs from tools/jscheck's lock. Needs Node and npm; using Hindsight
+# does not (docs/decisions/0102-javascript-type-check.md). .ci/run runs it; make test does not.
+JSCHECK := tools/jscheck
+TSC     := $(JSCHECK)/node_modules/.bin/tsc
+
+$(JSCHECK)/node_modules/.installed: $(JSCHECK)/package.json $(JSCHECK)/package-lock.json
+	cd $(JSCHECK) && npm ci --no-audit --no-fund --silent
+	touch $@
+
+jscheck: $(JSCHECK)/node_modules/.installed
+	$(TSC) -p $(JSCHECK)/tsconfig.studio.json
+	$(TSC) -p $(JSCHECK)/tsconfig.vscode.json
 
 clean:
 	rm -rf build dist

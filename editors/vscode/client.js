@@ -1,3 +1,4 @@
+// @ts-check
 // A small Language Server Protocol client over stdio, plain Node.js with no dependencies.
 //
 // It starts the server (`hindsight lsp`), frames JSON-RPC messages with Content-Length headers,
@@ -5,28 +6,49 @@
 // nothing of VS Code: extension.js joins it to the editor, test/smoke.js drives it from Node alone.
 "use strict";
 
+/**
+ * A JSON-RPC message as it travels: a request (id and method), a notification (method only) or a
+ * response (id, and result or error).
+ * @typedef {{ id?: number, method?: string, params?: unknown, result?: unknown, error?: { code: number, message: string } }} Message
+ */
+/**
+ * A request waiting for its response.
+ * @typedef {{ resolve: (result: any) => void, reject: (error: Error) => void, method: string }} Pending
+ */
+
 const { spawn } = require("child_process");
 
 class Client {
-  // command: the program; args: its arguments; options: spawn options (cwd, env).
+  /**
+   * @param {string} command the program
+   * @param {string[]} args its arguments
+   * @param {import("child_process").SpawnOptions} [options] spawn options (cwd, env)
+   */
   constructor(command, args, options) {
     this.command = command;
     this.args = args;
     this.options = options || {};
     this.nextId = 1;
-    this.pending = new Map(); // id -> {resolve, reject, method}
-    this.handlers = new Map(); // notification method -> function(params)
+    /** @type {Map<number, Pending>} */
+    this.pending = new Map();
+    /** @type {Map<string, (params: any) => unknown>} */
+    this.handlers = new Map(); // a notification's or a server request's method: its handler
     this.buffer = Buffer.alloc(0);
+    /** @type {import("child_process").ChildProcessWithoutNullStreams | null} */
     this.process = null;
+    /** @type {(text: string) => void} */
     this.onStderr = function () {};
+    /** @type {(code: number | null, signal: NodeJS.Signals | null) => void} */
     this.onExit = function () {};
   }
 
   start() {
-    const child = spawn(this.command, this.args, Object.assign({ stdio: ["pipe", "pipe", "pipe"] }, this.options));
+    const child = /** @type {import("child_process").ChildProcessWithoutNullStreams} */ (
+      spawn(this.command, this.args, Object.assign({}, this.options, { stdio: "pipe" }))
+    );
     this.process = child;
-    child.stdout.on("data", (chunk) => this.receive(chunk));
-    child.stderr.on("data", (chunk) => this.onStderr(chunk.toString("utf8")));
+    child.stdout.on("data", (/** @type {Buffer} */ chunk) => this.receive(chunk));
+    child.stderr.on("data", (/** @type {Buffer} */ chunk) => this.onStderr(chunk.toString("utf8")));
     child.on("error", (error) => this.fail(error));
     child.on("exit", (code, signal) => {
       this.fail(new Error(`the language server exited (${signal || code})`));
@@ -35,11 +57,13 @@ class Client {
     return this;
   }
 
+  /** @param {Error} error */
   fail(error) {
     for (const waiting of this.pending.values()) waiting.reject(error);
     this.pending.clear();
   }
 
+  /** @param {Message} message */
   send(message) {
     if (!this.process || this.process.exitCode !== null) return;
     const body = Buffer.from(JSON.stringify(Object.assign({ jsonrpc: "2.0" }, message)), "utf8");
@@ -47,6 +71,11 @@ class Client {
     this.process.stdin.write(body);
   }
 
+  /**
+   * @param {string} method
+   * @param {unknown} params
+   * @returns {Promise<any>} the response's result
+   */
   request(method, params) {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
@@ -55,14 +84,23 @@ class Client {
     });
   }
 
+  /**
+   * @param {string} method
+   * @param {unknown} params
+   */
   notify(method, params) {
     this.send({ method, params });
   }
 
+  /**
+   * @param {string} method
+   * @param {(params: any) => unknown} handler
+   */
   on(method, handler) {
     this.handlers.set(method, handler);
   }
 
+  /** @param {Buffer} chunk */
   receive(chunk) {
     this.buffer = Buffer.concat([this.buffer, chunk]);
     for (;;) {
@@ -82,10 +120,11 @@ class Client {
     }
   }
 
+  /** @param {Message} message */
   dispatch(message) {
     if (message.method === undefined) {
-      const waiting = this.pending.get(message.id);
-      if (!waiting) return;
+      const waiting = message.id === undefined ? undefined : this.pending.get(message.id);
+      if (!waiting || message.id === undefined) return;
       this.pending.delete(message.id);
       if (message.error) waiting.reject(new Error(`${waiting.method}: ${message.error.message}`));
       else waiting.resolve(message.result);
@@ -104,6 +143,11 @@ class Client {
   }
 
   // initialize, then initialized; resolves to the server's InitializeResult.
+  /**
+   * @param {string | null} rootUri
+   * @param {object} capabilities
+   * @returns {Promise<any>}
+   */
   async initialize(rootUri, capabilities) {
     const result = await this.request("initialize", {
       processId: process.pid,
@@ -116,13 +160,14 @@ class Client {
   }
 
   async stop() {
-    if (!this.process || this.process.exitCode !== null) return;
-    const exited = new Promise((resolve) => this.process.once("exit", resolve));
+    const child = this.process;
+    if (!child || child.exitCode !== null) return;
+    const exited = new Promise((resolve) => child.once("exit", resolve));
     try {
       await this.request("shutdown", null);
       this.notify("exit", null);
     } catch (error) {
-      this.process.kill();
+      child.kill();
     }
     await exited;
   }

@@ -1,3 +1,4 @@
+// @ts-check
 // Drive `hindsight lsp` with the extension's own client (client.js), from Node alone.
 //
 // Usage: node smoke.js JOB.json. The job names the server command, a document (uri, text), an edit to
@@ -7,20 +8,27 @@
 "use strict";
 
 const fs = require("fs");
-const path = require("path");
-const { Client, CAPABILITIES } = require(path.join(__dirname, "..", "client.js"));
+const { Client, CAPABILITIES } = require("../client.js");
 
 async function main() {
   const job = JSON.parse(fs.readFileSync(process.argv[2], "utf8"));
   const client = new Client(job.command[0], job.command.slice(1), { cwd: job.cwd });
   let stderr = "";
   client.onStderr = (text) => { stderr += text; };
+  /** @type {{ uri: string, version?: number, diagnostics: any[] }[]} */
   const published = [];
+  /** @type {(() => void) | null} */
   let wake = null;
-  client.on("textDocument/publishDiagnostics", (params) => {
+  client.on("textDocument/publishDiagnostics", (/** @type {(typeof published)[number]} */ params) => {
     published.push(params);
     if (wake) wake();
   });
+  /**
+   * The diagnostics published for a version of a document, when they come.
+   * @param {string} uri
+   * @param {number} version
+   * @returns {Promise<any[]>}
+   */
   const next = (uri, version) => new Promise((resolve, reject) => {
     const timer = setTimeout(() => reject(new Error("no diagnostics within 60 s: " + stderr)), 60000);
     const look = () => {
@@ -52,7 +60,7 @@ async function main() {
     capabilities: initialized.capabilities,
     opened: opened,
     changed: changed,
-    completion: items.map((item) => ({ label: item.label, kind: item.kind })),
+    completion: items.map((/** @type {{ label: string, kind?: number }} */ item) => ({ label: item.label, kind: item.kind })),
     definition: definition,
     actions: actions,
   }) + "\n");

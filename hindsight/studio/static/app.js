@@ -1,23 +1,40 @@
+// @ts-check
 // Hindsight Studio: the page. Files, live checks, explanations, the map, synthesis, simulation, play.
 // Talks to the server's JSON API only; every text from a file or a result is put in as text. Past 400 lines
 // because it is the page's wiring in one place (tabs, files, checks, synthesis, simulation), each small.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null, runs: {}, listed: "", session: "" };
+  /** @type {App} */
+  var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null, runs: {}, listed: "", session: "",
+    exported: null };
   HS.app = app;
-  var $ = function (id) { return document.getElementById(id); };
+  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
+    var node = document.getElementById(id);
+    if (!node) throw new Error("the page has no element #" + id);
+    return node;
+  });
   var UNREACHABLE = "The Studio is not answering: it has stopped, or it was restarted on another port. " +
     "Start `hindsight studio` again if it is not running, and open the URL (with its token) that it prints; " +
     "unsaved edits in this tab are still here to copy.";
 
   // Every call to the server: a refusal becomes an Error with the server's own message (never a bare
   // status), an ended session (a restarted Studio) and an unreachable server are said in the banner.
+  /**
+   * @param {string} method
+   * @param {string} url
+   * @param {unknown} [body]
+   * @returns {Promise<any>}
+   */
   function call(method, url, body) {
-    var init = { method: method, credentials: "same-origin", headers: {} };
-    if (body !== undefined) { init.headers["Content-Type"] = "application/json"; init.body = JSON.stringify(body); }
+    /** @type {Record<string, string>} */
+    var headers = {};
+    /** @type {RequestInit} */
+    var init = { method: method, credentials: "same-origin", headers: headers };
+    if (body !== undefined) { headers["Content-Type"] = "application/json"; init.body = JSON.stringify(body); }
     return fetch(url, init).then(null, function () {
       session("unreachable", UNREACHABLE);
       throw new Error(UNREACHABLE);
@@ -29,9 +46,7 @@ var HS = window.HS || (window.HS = {});
           var message = (data && data.error) || raw.trim().slice(0, 400) ||
             ("the Studio answered " + response.status + " " + response.statusText + " without a message");
           if (data && data.session === "ended") session("ended", message);
-          var error = new Error(message);
-          error.status = response.status; error.data = data;
-          throw error;
+          throw Object.assign(new Error(message), { status: response.status, data: data });
         }
         if (app.session === "unreachable") session("", "");
         if (data === null) throw new Error("the Studio's answer to " + url.split("?")[0] + " is not JSON: " + raw.slice(0, 200));
@@ -41,6 +56,10 @@ var HS = window.HS || (window.HS = {});
   }
   HS.call = call;
 
+  /**
+   * @param {string} state
+   * @param {string} message
+   */
   function session(state, message) {
     if (app.session === "ended" && state !== "ended") return;  // a new token is needed: nothing else helps
     app.session = state;
@@ -48,32 +67,43 @@ var HS = window.HS || (window.HS = {});
     node.textContent = message;
     node.classList.toggle("hidden", !state);
   }
+  /**
+   * @param {string} text
+   * @param {boolean} [isError]
+   */
   function status(text, isError) {
     var node = $("status");
     node.textContent = text;
     node.title = text;  // the whole sentence, when the bar has room for its start only
     node.classList.toggle("error", !!isError);
   }
+  /**
+   * @template {Node} T
+   * @param {T} node
+   * @returns {T}
+   */
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
 
   // ---------------------------------------------------------------- tabs
 
+  /** @param {string} name */
   function showTab(name) {
-    Array.prototype.forEach.call(document.querySelectorAll(".tab"), function (tab) {
-      tab.classList.toggle("active", tab.dataset.tab === name);
+    document.querySelectorAll(".tab").forEach(function (tab) {
+      if (tab instanceof HTMLElement) tab.classList.toggle("active", tab.dataset.tab === name);
     });
-    Array.prototype.forEach.call(document.querySelectorAll(".panel"), function (panel) {
+    document.querySelectorAll(".panel").forEach(function (panel) {
       panel.classList.toggle("active", panel.id === "panel-" + name);
     });
   }
   HS.showTab = showTab;
-  Array.prototype.forEach.call(document.querySelectorAll(".tab"), function (tab) {
-    tab.addEventListener("click", function () { showTab(tab.dataset.tab); });
+  document.querySelectorAll(".tab").forEach(function (tab) {
+    if (tab instanceof HTMLElement) tab.addEventListener("click", function () { showTab(tab.dataset.tab || ""); });
   });
 
   // ---------------------------------------------------------------- editor and files
 
-  var timer = null;
+  /** @type {number | undefined} */
+  var timer;
   var editor = new HS.Editor($("editor-host"), {
     change: function () {
       markDirty();
@@ -86,7 +116,9 @@ var HS = window.HS || (window.HS = {});
   });
   HS.editor = editor;
 
+  /** @type {[FileKind, string, string][]} */
   var KINDS = [["spec", "Missions", ".spec"], ["map", "Maps", ".map.yaml"], ["scenario", "Scenarios", ".scenario.yaml"]];
+  /** @param {string} path */
   function kindOf(path) {
     for (var i = 0; i < KINDS.length; i++) if (path.slice(-KINDS[i][2].length) === KINDS[i][2]) return KINDS[i][0];
     return null;
@@ -97,7 +129,7 @@ var HS = window.HS || (window.HS = {});
   function loadFiles() {
     return call("GET", "/api/files").then(function (data) {
       var listed = JSON.stringify([data.files, data.runs]);
-      var gone = app.path && allFiles().indexOf(app.path) >= 0 && data.files[app.kind].indexOf(app.path) < 0;
+      var gone = app.path && app.kind && allFiles().indexOf(app.path) >= 0 && data.files[app.kind].indexOf(app.path) < 0;
       app.files = data.files; app.runs = data.runs || {};
       if (listed !== app.listed) { app.listed = listed; fillFiles(); fillScenarios(); }
       if (gone) status(app.path + " is no longer in the folder (deleted or renamed outside the Studio); Save writes it again", true);
@@ -107,10 +139,10 @@ var HS = window.HS || (window.HS = {});
   HS.loadFiles = loadFiles;
 
   function fillFiles() {
-    var select = clear($("file"));
+    var select = clear($("file")), files = app.files;
     KINDS.forEach(function (kind) {
       var group = HS.el("optgroup", { label: kind[1] }, select);
-      app.files[kind[0]].forEach(function (path) { HS.el("option", { value: path }, group, path); });
+      if (files) files[kind[0]].forEach(function (path) { HS.el("option", { value: path }, group, path); });
     });
     if (app.path && allFiles().indexOf(app.path) < 0) {  // the file in the editor stays named, on disk or not
       HS.el("option", { value: app.path }, HS.el("optgroup", { label: "Not on disk" }, select), app.path);
@@ -123,7 +155,11 @@ var HS = window.HS || (window.HS = {});
   function fillScenarios() {
     var select = $("scenario"), before = select.value;
     if (!app.files) return;
-    var mission = app.kind === "spec" ? app.path : null, mine = [], others = [];
+    var mission = app.kind === "spec" ? app.path : null;
+    /** @type {string[]} */
+    var mine = [];  // the scenarios that run the mission
+    /** @type {string[]} */
+    var others = [];
     app.files.scenario.forEach(function (path) { (mission && app.runs[path] === mission ? mine : others).push(path); });
     clear(select);
     if (mission) {
@@ -133,7 +169,7 @@ var HS = window.HS || (window.HS = {});
     }
     var rest = HS.el("optgroup", { label: mission ? "other scenarios" : "scenarios" }, select);
     others.forEach(function (path) { HS.el("option", { value: path }, rest, path); });
-    if (app.kind === "scenario") select.value = app.path;
+    if (app.kind === "scenario") select.value = app.path || "";
     else if (mine.length) select.value = mine.indexOf(before) >= 0 ? before : mine[0];
     else if (allFiles().indexOf(before) >= 0) select.value = before;
   }
@@ -151,6 +187,7 @@ var HS = window.HS || (window.HS = {});
     document.title = (unsaved ? "\u25cf " : "") + (app.path ? app.path + " - " : "") + "Hindsight Studio";
   }
   // Before unsaved edits would be lost: true when there are none or the user agrees to lose them.
+  /** @param {string} doing */
   function mayLeave(doing) {
     if (!dirty()) return true;
     return window.confirm(app.path + " has unsaved edits. " + doing + " and lose them?");
@@ -163,6 +200,7 @@ var HS = window.HS || (window.HS = {});
 
   // An open is all or nothing: until the file has been read, the editor, the dropdown and Save stay on
   // the file that was open.
+  /** @param {string} path */
   function open(path) {
     return call("GET", "/api/file?path=" + encodeURIComponent(path)).then(function (data) {
       app.path = data.path; app.kind = data.kind; app.saved = data.text; app.synth = null; app.check = null;
@@ -204,7 +242,13 @@ var HS = window.HS || (window.HS = {});
 
   // ---------------------------------------------------------------- new, save as, rename, delete
 
+  /** @param {string | null} path */
   function folderOf(path) { return path && path.indexOf("/") >= 0 ? path.slice(0, path.lastIndexOf("/") + 1) : ""; }
+  /**
+   * @param {string} folder
+   * @param {string} stem
+   * @param {string} suffix
+   */
   function freeName(folder, stem, suffix) {
     var taken = allFiles();
     for (var k = 1; ; k++) {
@@ -212,10 +256,15 @@ var HS = window.HS || (window.HS = {});
       if (taken.indexOf(name) < 0) return name;
     }
   }
+  /**
+   * @param {string} question
+   * @param {string} suggestion
+   */
   function askName(question, suggestion) {
     var name = window.prompt(question, suggestion);
     return name === null ? null : name.trim() || null;
   }
+  /** @param {FileKind | null} kind */
   function suffixOf(kind) { return KINDS.filter(function (k) { return k[0] === kind; })[0][2]; }
 
   function newFile() {
@@ -225,16 +274,17 @@ var HS = window.HS || (window.HS = {});
     if (!kindOf(path)) { status("not made: the name must end in .spec, .map.yaml or .scenario.yaml", true); return; }
     if (!mayLeave("Open the new file " + path)) return;
     var mission = app.kind === "spec" ? app.path : null;
-    call("POST", "/api/files/new", { path: path, mission: mission }).then(function () {
-      return loadFiles().then(function () { return open(path); });
-    }).then(function () { if (app.path === path) status("made " + path + " from a template"); })
+    var made = path;
+    call("POST", "/api/files/new", { path: made, mission: mission }).then(function () {
+      return loadFiles().then(function () { return open(made); });
+    }).then(function () { if (app.path === made) status("made " + made + " from a template"); })
       .catch(function (error) { status("not made: " + error.message, true); });
   }
 
   function saveAs() {
     if (!app.path) return;
     var path = askName("Save as: a new name in the folder (ending in " + suffixOf(app.kind) + ")",
-      freeName(folderOf(app.path), app.path.split("/").pop().slice(0, -suffixOf(app.kind).length) + "-copy", suffixOf(app.kind)));
+      freeName(folderOf(app.path), (app.path.split("/").pop() || "").slice(0, -suffixOf(app.kind).length) + "-copy", suffixOf(app.kind)));
     if (!path) return;
     if (kindOf(path) !== app.kind) { status("not saved: a " + app.kind + " keeps its ending " + suffixOf(app.kind), true); return; }
     var text = editor.value();
@@ -311,6 +361,7 @@ var HS = window.HS || (window.HS = {});
   }
   HS.check = check;
 
+  /** @param {Diagnostic[]} items */
   function showProblems(items) {
     var box = clear($("problems"));
     if (!items.length) {
@@ -325,6 +376,7 @@ var HS = window.HS || (window.HS = {});
 
   // ---------------------------------------------------------------- explain
 
+  /** @param {number} offset */
   function sentenceAt(offset) {
     var places = (app.check && app.check.sentences) || [];
     for (var i = 0; i < places.length; i++) {
@@ -333,11 +385,14 @@ var HS = window.HS || (window.HS = {});
     return null;
   }
 
+  /** @param {number} offset */
   function explainAt(offset) {
     if (!app.check || !app.check.explain) return;
     var place = sentenceAt(offset), box = $("explain");
     if (!place) return;
-    var sentence = app.check.explain.sentences.filter(function (s) { return s.index === place.index; })[0];
+    var index = place.index;
+    var explain = app.check.explain;
+    var sentence = explain.sentences.filter(function (s) { return s.index === index; })[0];
     if (!sentence) return;
     clear(box);
     HS.el("div", { class: "explain-sentence" }, box, "s" + sentence.number + " (line " + sentence.line + "): " + sentence.text);
@@ -351,14 +406,17 @@ var HS = window.HS || (window.HS = {});
         if (c.origin !== "sentence" || c.note) HS.el("span", { class: "origin" }, line, "   [" + c.origin + (c.note ? ": " + c.note : "") + "]");
       });
     });
-    var goals = app.check.explain.goals.filter(function (g) { return g.sentence === sentence.number; });
+    var goals = explain.goals.filter(function (g) { return g.sentence === sentence.number; });
     goals.forEach(function (g) { HS.el("div", { class: "muted" }, box, "system goal " + g.goal + (g.note ? " (" + g.note + ")" : "")); });
   }
 
   // ---------------------------------------------------------------- map
 
+  /** @type {MapView | null} */
   var mapView = null;
+  /** @returns {Group[]} */
   function groupsOf() { return (app.check && app.check.explain && app.check.groups) || (app.check && app.check.groups) || []; }
+  /** @param {StudioMap | null | undefined} map */
   function drawMap(map) {
     if (HS.mapEditor && HS.mapEditor.active) return;
     var host = clear($("map"));
@@ -376,11 +434,14 @@ var HS = window.HS || (window.HS = {});
       });
     }
   }
-  HS.currentMap = function () { return app.check && app.check.map; };
+  HS.currentMap = function () { return (app.check && app.check.map) || null; };
 
+  /** @param {string} region */
   function mentions(region) {
-    mapView.highlight([region]);
-    var places = (app.check && app.check.sentences) || [], lines = [], box = clear($("mentions"));
+    if (mapView) mapView.highlight([region]);
+    var places = (app.check && app.check.sentences) || [], box = clear($("mentions"));
+    /** @type {number[]} */
+    var lines = [];
     var text = editor.value();
     HS.el("h4", {}, box, "sentences that mention " + region);
     var list = HS.el("ul", {}, box);
@@ -398,6 +459,12 @@ var HS = window.HS || (window.HS = {});
 
   // ---------------------------------------------------------------- jobs
 
+  // A job's view, asked for until it is no longer running.
+  /**
+   * @param {{id: string}} job
+   * @param {(view: any) => void} onProgress
+   * @returns {Promise<any>}
+   */
   function poll(job, onProgress) {
     return new Promise(function (resolve, reject) {
       function again() {
@@ -413,6 +480,7 @@ var HS = window.HS || (window.HS = {});
 
   // ---------------------------------------------------------------- synthesize
 
+  /** @type {{id: string} | null} */
   var running = null;
   $("synthesize").addEventListener("click", synthesize);
   $("cancel").addEventListener("click", function () {
@@ -440,6 +508,10 @@ var HS = window.HS || (window.HS = {});
   }
   HS.synthesize = synthesize;
 
+  /**
+   * @param {any} view
+   * @param {{path: string, text: string}} asked
+   */
   function showSynthesis(view, asked) {
     if (asked.path !== app.path) return;  // another file was opened meanwhile
     var verdict = $("verdict"), box = clear($("synth-result"));
@@ -468,6 +540,11 @@ var HS = window.HS || (window.HS = {});
     markStale();
   }
 
+  /**
+   * @param {string} svgText
+   * @param {HTMLElement} box
+   * @param {string} label
+   */
   function picture(svgText, box, label) {
     var url = URL.createObjectURL(new Blob([svgText], { type: "image/svg+xml" }));
     var image = HS.el("img", { class: "picture", alt: label, src: url }, box);
@@ -475,6 +552,10 @@ var HS = window.HS || (window.HS = {});
     return image;
   }
 
+  /**
+   * @param {SynthesisResult} result
+   * @param {HTMLElement} box
+   */
   function showRealizable(result, box) {
     HS.el("p", { class: "muted" }, box, result.automaton.states.length + " states, checked by the independent verifier.");
     result.warnings.forEach(function (w) { HS.el("p", { class: "problem warning" }, box, "warning: " + w); });
@@ -503,6 +584,10 @@ var HS = window.HS || (window.HS = {});
     });
   }
 
+  /**
+   * @param {SynthesisResult} result
+   * @param {HTMLElement} box
+   */
   function showUnrealizable(result, box) {
     var diagnosis = result.diagnosis;
     if (!diagnosis) { HS.el("pre", { class: "explanation" }, box, result.reason); return; }
@@ -572,7 +657,7 @@ var HS = window.HS || (window.HS = {});
     HS.el("input", { class: "ev-at", type: "number", min: 0, step: 0.5, value: 10 }, HS.el("td", {}, row));
     HS.el("input", { class: "ev-for", type: "number", min: 0, step: 0.5, value: 5 }, HS.el("td", {}, row));
     var remove = HS.el("button", { type: "button" }, HS.el("td", {}, row), "remove");
-    remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
+    remove.addEventListener("click", function () { row.remove(); });
   }
 
   function addHiddenRow() {
@@ -585,7 +670,17 @@ var HS = window.HS || (window.HS = {});
     HS.el("input", { class: "hid-seen", type: "text", size: 8, placeholder: "r2" }, HS.el("td", {}, row));
     HS.el("input", { class: "hid-opens", type: "number", min: 0, step: 0.5, placeholder: "open", "aria-label": "door opens at (s)" }, HS.el("td", {}, row));
     var remove = HS.el("button", { type: "button" }, HS.el("td", {}, row), "remove");
-    remove.addEventListener("click", function () { row.parentNode.removeChild(row); });
+    remove.addEventListener("click", function () { row.remove(); });
+  }
+
+  // The value a row of the scenario form holds in one of its fields.
+  /**
+   * @param {Element} row
+   * @param {string} selector
+   */
+  function fieldValue(row, selector) {
+    var node = row.querySelector(selector);
+    return node instanceof HTMLInputElement || node instanceof HTMLSelectElement ? node.value : "";
   }
 
   function madeScenario() {
@@ -597,27 +692,28 @@ var HS = window.HS || (window.HS = {});
     if (rows.length) {
       lines.push("events:");
       Array.prototype.forEach.call(rows, function (row) {
-        var forValue = Number(row.querySelector(".ev-for").value);
-        lines.push("  - {sensor: " + JSON.stringify(row.querySelector(".ev-sensor").value) + ", value: " + row.querySelector(".ev-value").value +
-          ", at: " + Number(row.querySelector(".ev-at").value) + (forValue > 0 ? ", for: " + forValue : "") + "}");
+        var forValue = Number(fieldValue(row, ".ev-for"));
+        lines.push("  - {sensor: " + JSON.stringify(fieldValue(row, ".ev-sensor")) + ", value: " + fieldValue(row, ".ev-value") +
+          ", at: " + Number(fieldValue(row, ".ev-at")) + (forValue > 0 ? ", for: " + forValue : "") + "}");
       });
     }
     var hidden = document.querySelectorAll("#make-hidden tr");
     if (hidden.length) {
       lines.push("hidden:");
       Array.prototype.forEach.call(hidden, function (row) {
-        var seen = row.querySelector(".hid-seen").value.split(",").map(function (w) { return w.trim(); }).filter(function (w) { return w; });
+        var seen = fieldValue(row, ".hid-seen").split(",").map(function (w) { return w.trim(); }).filter(function (w) { return w; });
         // the points go in as the user typed them: the scenario reader checks them (YAML flow syntax)
-        lines.push("  - {name: " + JSON.stringify(row.querySelector(".hid-name").value) + ", sensor: " +
-          JSON.stringify(row.querySelector(".hid-sensor").value) + ", points: " + (row.querySelector(".hid-points").value.replace(/[\n{}]/g, " ") || "[]") +
+        lines.push("  - {name: " + JSON.stringify(fieldValue(row, ".hid-name")) + ", sensor: " +
+          JSON.stringify(fieldValue(row, ".hid-sensor")) + ", points: " + (fieldValue(row, ".hid-points").replace(/[\n{}]/g, " ") || "[]") +
           (seen.length ? ", seen_from: " + JSON.stringify(seen) : "") +
-          (row.querySelector(".hid-opens").value !== "" ? ", opens_at: " + Number(row.querySelector(".hid-opens").value) : "") + "}");
+          (fieldValue(row, ".hid-opens") !== "" ? ", opens_at: " + Number(fieldValue(row, ".hid-opens")) : "") + "}");
       });
     }
     var folder = app.path.indexOf("/") >= 0 ? app.path.slice(0, app.path.lastIndexOf("/") + 1) : "";
     return { path: folder + "studio.scenario.yaml", text: lines.join("\n") + "\n" };
   }
 
+  /** @param {{path: string, text?: string}} body */
   function simulate(body) {
     var note = $("sim-status");
     var unsaved = app.kind === "spec" && editor.value() !== app.saved;
@@ -633,7 +729,7 @@ var HS = window.HS || (window.HS = {});
       if (result.kind === "error") {
         note.textContent = "the scenario has errors:";
         var box = $("replay");
-        result.diagnostics.forEach(function (d) { HS.el("pre", { class: "problem " + d.severity }, box, d.rendered); });
+        result.diagnostics.forEach(function (/** @type {Diagnostic} */ d) { HS.el("pre", { class: "problem " + d.severity }, box, d.rendered); });
         return;
       }
       if (result.kind !== "run") { note.textContent = result.message; return; }
@@ -659,7 +755,7 @@ var HS = window.HS || (window.HS = {});
   // ---------------------------------------------------------------- start
 
   loadFiles().then(function (data) {
-    var first = data.files.spec.filter(function (p) { return p.indexOf("errors/") !== 0; })[0] || data.files.spec[0];
+    var first = data.files.spec.filter(function (/** @type {string} */ p) { return p.indexOf("errors/") !== 0; })[0] || data.files.spec[0];
     var wanted = new URLSearchParams(window.location.hash.slice(1)).get("open");
     if (wanted) return open(wanted);
     if (first) return open(first);

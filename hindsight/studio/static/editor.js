@@ -1,26 +1,41 @@
+// @ts-check
 // Hindsight Studio: a code editor over a textarea. A highlighted copy of the text lies under a
 // transparent textarea (same font, same scroll): YAML header keys, keywords, region, sensor, action
 // and group names, comments; diagnostics underlined (hover for the message and hint); whole lines
 // marked (the unrealizable core, the sentences a map click selects); completion of names.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
-HS.Editor = function (container, hooks) {
+/**
+ * @constructor
+ * @param {HTMLElement} container
+ * @param {EditorHooks} [hooks]
+ */
+function Editor(container, hooks) {
   this.hooks = hooks || {};
+  /** @type {EditorNames} */
   this.names = { regions: [], groups: [], sensors: [], actions: [] };
+  /** @type {string[]} */
   this.keywords = [];
+  /** @type {Diagnostic[]} */
   this.diagnostics = [];
-  this.lineMarks = {};
+  /** @type {Record<string, number[]>} */
+  this.lineMarks = {};  // a class: the (1-based) lines it marks
+  /** @type {number | null} */
+  this.charWidth = null;
   var box = HS.el("div", { class: "editor" }, container);
   this.gutter = HS.el("div", { class: "gutter-lines" }, HS.el("div", { class: "gutter", "aria-hidden": "true" }, box));
   var body = HS.el("div", { class: "editor-body" }, box);
   this.layer = HS.el("div", { class: "highlight", "aria-hidden": "true" }, body);
   this.area = HS.el("textarea", { class: "source", spellcheck: "false", autocapitalize: "off",
     autocomplete: "off", wrap: "off", "aria-label": "mission text" }, body);
+  this.container = container;  // holds the tooltip and the completion list
   this.tip = HS.el("div", { class: "tip", role: "tooltip" }, container);
   this.popup = HS.el("ul", { class: "completion", role: "listbox" }, container);
-  this.popupItems = [];
+  /** @type {[string, string][]} */
+  this.popupItems = [];  // [name, kind]
   this.choice = 0;
   var self = this;
   this.area.addEventListener("input", function () { self.render(); self.complete(); if (self.hooks.change) self.hooks.change(); });
@@ -28,18 +43,20 @@ HS.Editor = function (container, hooks) {
   this.area.addEventListener("keydown", function (event) { self.key(event); });
   ["click", "keyup"].forEach(function (name) {
     self.area.addEventListener(name, function (event) {
-      if (name === "keyup" && ["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight", "Home", "End", "PageUp", "PageDown"].indexOf(event.key) < 0) return;
+      if (name === "keyup" && event instanceof KeyboardEvent && ["ArrowUp", "ArrowDown", "ArrowLeft", "ArrowRight", "Home", "End", "PageUp", "PageDown"].indexOf(event.key) < 0) return;
       if (self.hooks.caret) self.hooks.caret(self.area.selectionStart);
     });
   });
   this.area.addEventListener("mousemove", function (event) { self.hover(event); });
   this.area.addEventListener("mouseleave", function () { self.tip.classList.remove("shown"); });
   this.area.addEventListener("blur", function () { window.setTimeout(function () { self.closePopup(); }, 150); });
-};
+}
+HS.Editor = Editor;
 
-HS.Editor.prototype.value = function () { return this.area.value; };
+Editor.prototype.value = function () { return this.area.value; };
 
-HS.Editor.prototype.setValue = function (text) {
+/** @param {string} text */
+Editor.prototype.setValue = function (text) {
   this.area.value = text;
   this.diagnostics = [];
   this.lineMarks = {};
@@ -47,12 +64,17 @@ HS.Editor.prototype.setValue = function (text) {
   this.render();
 };
 
-HS.Editor.prototype.setDiagnostics = function (items) { this.diagnostics = items || []; this.render(); };
+/** @param {Diagnostic[] | null | undefined} items */
+Editor.prototype.setDiagnostics = function (items) { this.diagnostics = items || []; this.render(); };
 
 // Mark lines (1-based numbers) with a class: marks are {className: [line, ...]}.
-HS.Editor.prototype.markLines = function (className, lines) { this.lineMarks[className] = lines || []; this.render(); };
+/**
+ * @param {string} className
+ * @param {number[]} [lines]
+ */
+Editor.prototype.markLines = function (className, lines) { this.lineMarks[className] = lines || []; this.render(); };
 
-HS.Editor.prototype.metrics = function () {
+Editor.prototype.metrics = function () {
   var style = window.getComputedStyle(this.area);
   if (!this.charWidth) {
     var probe = HS.el("span", { class: "probe" }, this.layer, "MMMMMMMMMM");
@@ -63,7 +85,8 @@ HS.Editor.prototype.metrics = function () {
     top: parseFloat(style.paddingTop) || 8, char: this.charWidth };
 };
 
-HS.Editor.prototype.classifyWord = function (word) {
+/** @param {string} word */
+Editor.prototype.classifyWord = function (word) {
   var n = this.names;
   if (n.regions.indexOf(word) >= 0) return "tok-region";
   if (n.groups.indexOf(word) >= 0) return "tok-group";
@@ -74,7 +97,9 @@ HS.Editor.prototype.classifyWord = function (word) {
 };
 
 // Per-character classes of the text: tokens, then diagnostics over them.
-HS.Editor.prototype.classes = function (text) {
+/** @param {string} text */
+Editor.prototype.classes = function (text) {
+  /** @type {(string | null | undefined)[]} */
   var classes = new Array(text.length), inHeader = /^\s*---\s*$/m.test(text), lineStart = 0, self = this;
   var lines = text.split("\n");
   lines.forEach(function (line) {
@@ -83,8 +108,9 @@ HS.Editor.prototype.classes = function (text) {
     var hash = line.indexOf("#");
     var code = hash >= 0 ? line.slice(0, hash) : line;
     if (hash >= 0) for (var c = hash; c < line.length; c++) classes[lineStart + c] = "tok-comment";
+    var key = null;
     if (header) {
-      var key = /^(\s*)([A-Za-z_][\w-]*)\s*:/.exec(code);
+      key = /^(\s*)([A-Za-z_][\w-]*)\s*:/.exec(code);
       if (key) for (var k = key[1].length; k < key[1].length + key[2].length; k++) classes[lineStart + k] = "tok-key";
     }
     var word = /[A-Za-z_]\w*/g, match;
@@ -98,17 +124,21 @@ HS.Editor.prototype.classes = function (text) {
   return classes;
 };
 
-HS.Editor.prototype.render = function () {
-  var text = this.area.value, classes = this.classes(text), marks = {};
-  var under = new Array(text.length + 1);
+Editor.prototype.render = function () {
+  var text = this.area.value, classes = this.classes(text);
+  /** @type {Record<number, string[]>} */
+  var marks = {};  // a line: the classes that mark it
+  /** @type {(number | undefined)[]} */
+  var under = new Array(text.length + 1);  // a character: the diagnostic under it
   this.diagnostics.forEach(function (d, index) {
     if (d.start === null || d.start === undefined) return;
     var end = Math.max(d.end, d.start + 1);
     for (var i = d.start; i < end && i <= text.length; i++) if (under[i] === undefined || d.severity === "error") under[i] = index;
   });
-  Object.keys(this.lineMarks).forEach(function (name) {
-    this.lineMarks[name].forEach(function (line) { (marks[line] = marks[line] || []).push(name); });
-  }, this);
+  var lineMarks = this.lineMarks;
+  Object.keys(lineMarks).forEach(function (name) {
+    lineMarks[name].forEach(function (line) { (marks[line] = marks[line] || []).push(name); });
+  });
   var layer = this.layer, gutter = this.gutter, self = this;
   while (layer.firstChild) layer.removeChild(layer.firstChild);
   while (gutter.firstChild) gutter.removeChild(gutter.firstChild);
@@ -124,14 +154,14 @@ HS.Editor.prototype.render = function () {
       var span = HS.el("span", {}, row, line.slice(i, j));
       var names = [];
       if (cls) names.push(cls);
-      if (diag !== undefined) { names.push(self.diagnostics[diag].severity === "error" ? "err" : "warn"); span.dataset.diagnostic = diag; }
+      if (diag !== undefined) { names.push(self.diagnostics[diag].severity === "error" ? "err" : "warn"); span.dataset.diagnostic = String(diag); }
       span.className = names.join(" ");
       i = j;
     }
     var atEnd = under[offset + line.length];
     if (atEnd !== undefined) {
       var mark = HS.el("span", { class: self.diagnostics[atEnd].severity === "error" ? "err" : "warn" }, row, " ");
-      mark.dataset.diagnostic = atEnd;
+      mark.dataset.diagnostic = String(atEnd);
     } else if (!line.length) {
       row.appendChild(document.createTextNode(" "));
     }
@@ -140,12 +170,16 @@ HS.Editor.prototype.render = function () {
   this.syncScroll();
 };
 
-HS.Editor.prototype.syncScroll = function () {
+Editor.prototype.syncScroll = function () {
   this.layer.style.transform = "translate(" + (-this.area.scrollLeft) + "px," + (-this.area.scrollTop) + "px)";
   this.gutter.style.transform = "translateY(" + (-this.area.scrollTop) + "px)";
 };
 
-HS.Editor.prototype.offsetAt = function (clientX, clientY) {
+/**
+ * @param {number} clientX
+ * @param {number} clientY
+ */
+Editor.prototype.offsetAt = function (clientX, clientY) {
   var box = this.area.getBoundingClientRect(), m = this.metrics();
   var line = Math.floor((clientY - box.top - m.top + this.area.scrollTop) / m.line);
   var col = Math.floor((clientX - box.left - m.pad + this.area.scrollLeft) / m.char);
@@ -156,25 +190,29 @@ HS.Editor.prototype.offsetAt = function (clientX, clientY) {
   return offset + Math.min(col, lines[line].length);
 };
 
-HS.Editor.prototype.hover = function (event) {
-  var offset = this.offsetAt(event.clientX, event.clientY), found = null;
-  this.diagnostics.forEach(function (d) {
-    if (found || d.start === null || d.start === undefined) return;
-    if (offset >= d.start && offset < Math.max(d.end, d.start + 1)) found = d;
-  });
+/** @param {MouseEvent} event */
+Editor.prototype.hover = function (event) {
+  var offset = this.offsetAt(event.clientX, event.clientY);
+  var found = this.diagnostics.filter(function (d) {
+    return d.start !== null && d.start !== undefined && offset >= d.start && offset < Math.max(d.end, d.start + 1);
+  })[0];
   var tip = this.tip;
   if (!found) { tip.classList.remove("shown"); return; }
   while (tip.firstChild) tip.removeChild(tip.firstChild);
   HS.el("div", { class: "tip-message " + found.severity }, tip, found.severity + ": " + found.message + " [" + found.code + "]");
   if (found.hint) HS.el("div", { class: "tip-hint" }, tip, "hint: " + found.hint);
-  var host = tip.parentNode.getBoundingClientRect();
+  var host = this.container.getBoundingClientRect();
   tip.style.left = (event.clientX - host.left + 12) + "px";
   tip.style.top = (event.clientY - host.top + 16) + "px";
   tip.classList.add("shown");
 };
 
 // Put the caret at an offset and scroll it into view.
-HS.Editor.prototype.reveal = function (start, end) {
+/**
+ * @param {number} start
+ * @param {number} [end]
+ */
+Editor.prototype.reveal = function (start, end) {
   this.area.focus();
   this.area.setSelectionRange(start, end === undefined ? start : end);
   var m = this.metrics(), line = this.area.value.slice(0, start).split("\n").length - 1;
@@ -185,7 +223,8 @@ HS.Editor.prototype.reveal = function (start, end) {
   if (this.hooks.caret) this.hooks.caret(start);
 };
 
-HS.Editor.prototype.revealLine = function (line) {
+/** @param {number} line */
+Editor.prototype.revealLine = function (line) {
   var lines = this.area.value.split("\n"), offset = 0;
   for (var k = 0; k < line - 1 && k < lines.length; k++) offset += lines[k].length + 1;
   this.reveal(offset);
@@ -193,9 +232,19 @@ HS.Editor.prototype.revealLine = function (line) {
 
 // ------------------------------------------------------------------ completion
 
-HS.Editor.prototype.candidates = function (prefix) {
-  var n = this.names, seen = {}, out = [];
-  [["region", n.regions], ["group", n.groups], ["sensor", n.sensors], ["action", n.actions], ["keyword", this.keywords]].forEach(function (pair) {
+/**
+ * @param {string} prefix
+ * @returns {[string, string][]}
+ */
+Editor.prototype.candidates = function (prefix) {
+  var n = this.names;
+  /** @type {Record<string, boolean>} */
+  var seen = {};
+  /** @type {[string, string][]} */
+  var out = [];
+  /** @type {[string, string[]][]} */
+  var kinds = [["region", n.regions], ["group", n.groups], ["sensor", n.sensors], ["action", n.actions], ["keyword", this.keywords]];
+  kinds.forEach(function (pair) {
     pair[1].forEach(function (name) {
       if (!seen[name] && name.toLowerCase().indexOf(prefix.toLowerCase()) === 0 && name !== prefix) {
         seen[name] = true; out.push([name, pair[0]]);
@@ -205,13 +254,13 @@ HS.Editor.prototype.candidates = function (prefix) {
   return out.slice(0, 10);
 };
 
-HS.Editor.prototype.wordBefore = function () {
+Editor.prototype.wordBefore = function () {
   var caret = this.area.selectionStart, text = this.area.value;
   var match = /[A-Za-z_]\w*$/.exec(text.slice(0, caret));
   return match ? { word: match[0], start: caret - match[0].length, end: caret } : null;
 };
 
-HS.Editor.prototype.complete = function () {
+Editor.prototype.complete = function () {
   var found = this.wordBefore();
   if (!found || this.area.selectionStart !== this.area.selectionEnd) { this.closePopup(); return; }
   var items = this.candidates(found.word);
@@ -228,15 +277,15 @@ HS.Editor.prototype.complete = function () {
   });
   var m = this.metrics(), text = this.area.value.slice(0, found.start).split("\n");
   var line = text.length - 1, col = text[text.length - 1].length;
-  var area = this.area.getBoundingClientRect(), host = popup.parentNode.getBoundingClientRect();
+  var area = this.area.getBoundingClientRect(), host = this.container.getBoundingClientRect();
   popup.style.left = (area.left - host.left + m.pad + col * m.char - this.area.scrollLeft) + "px";
   popup.style.top = (area.top - host.top + m.top + (line + 1) * m.line - this.area.scrollTop + 2) + "px";
   popup.classList.add("shown");
 };
 
-HS.Editor.prototype.closePopup = function () { this.popup.classList.remove("shown"); this.popupItems = []; };
+Editor.prototype.closePopup = function () { this.popup.classList.remove("shown"); this.popupItems = []; };
 
-HS.Editor.prototype.accept = function () {
+Editor.prototype.accept = function () {
   var found = this.wordBefore(), item = this.popupItems[this.choice];
   if (!found || !item) { this.closePopup(); return; }
   this.area.setRangeText(item[0], found.start, found.end, "end");
@@ -245,12 +294,14 @@ HS.Editor.prototype.accept = function () {
   if (this.hooks.change) this.hooks.change();
 };
 
-HS.Editor.prototype.key = function (event) {
+/** @param {KeyboardEvent} event */
+Editor.prototype.key = function (event) {
   var open = this.popup.classList.contains("shown") && this.popupItems.length;
   if (open && (event.key === "ArrowDown" || event.key === "ArrowUp")) {
     event.preventDefault();
     this.choice = (this.choice + (event.key === "ArrowDown" ? 1 : this.popupItems.length - 1)) % this.popupItems.length;
-    Array.prototype.forEach.call(this.popup.childNodes, function (li, k) { li.classList.toggle("chosen", k === this.choice); }, this);
+    var choice = this.choice;
+    Array.prototype.forEach.call(this.popup.children, function (/** @type {Element} */ li, /** @type {number} */ k) { li.classList.toggle("chosen", k === choice); });
   } else if (open && (event.key === "Enter" || event.key === "Tab")) {
     event.preventDefault();
     this.accept();

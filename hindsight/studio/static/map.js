@@ -1,23 +1,25 @@
+// @ts-check
 // Hindsight Studio: drawing a map (regions, doors, groups, obstacles) as SVG, shared by the Studio and
 // the static replay export. Every text from a file goes in through textContent, never as markup.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 HS.svg = function (name, attributes, parent) {
-  var node = document.createElementNS("http://www.w3.org/2000/svg", name);
-  Object.keys(attributes || {}).forEach(function (key) {
-    node.setAttribute(key, String(attributes[key]));
+  var node = document.createElementNS("http://www.w3.org/2000/svg", name), given = attributes || {};
+  Object.keys(given).forEach(function (key) {
+    node.setAttribute(key, String(given[key]));
   });
   if (parent) parent.appendChild(node);
   return node;
 };
 
 HS.el = function (name, attributes, parent, text) {
-  var node = document.createElement(name);
-  Object.keys(attributes || {}).forEach(function (key) {
-    if (key === "class") node.className = attributes[key];
-    else node.setAttribute(key, String(attributes[key]));
+  var node = document.createElement(name), given = attributes || {};
+  Object.keys(given).forEach(function (key) {
+    if (key === "class") node.className = String(given[key]);
+    else node.setAttribute(key, String(given[key]));
   });
   if (text !== undefined && text !== null) node.textContent = String(text);
   if (parent) parent.appendChild(node);
@@ -49,10 +51,17 @@ HS.centroid = function (points) {
 };
 
 // A view of a map: world coordinates (metres, y up) to SVG coordinates (y down), with a margin.
-HS.MapView = function (container, map, options) {
+/**
+ * @constructor
+ * @param {Element} container
+ * @param {StudioMap} map
+ * @param {MapViewOptions} [options]
+ */
+function MapView(container, map, options) {
   options = options || {};
   this.map = map;
   this.options = options;
+  /** @type {Point[]} */
   var all = [];
   map.regions.concat(map.obstacles || [], options.hidden || []).forEach(function (r) {
     all = all.concat(r.points);
@@ -76,35 +85,49 @@ HS.MapView = function (container, map, options) {
   this.root.style.setProperty("--ui", this.ui.toFixed(3));
   container.appendChild(this.root);
   var defs = HS.svg("defs", {}, this.root);
-  var hatch = HS.svg("pattern", { id: "hatch" + HS.MapView.count, width: 8, height: 8, patternUnits: "userSpaceOnUse",
+  var hatch = HS.svg("pattern", { id: "hatch" + MapView.count, width: 8, height: 8, patternUnits: "userSpaceOnUse",
     patternTransform: "rotate(45)" }, defs);
   HS.svg("line", { x1: 0, y1: 0, x2: 0, y2: 8, class: "hatch" }, hatch);
-  this.hatchId = "hatch" + HS.MapView.count++;
+  this.hatchId = "hatch" + MapView.count++;
+  /** @type {Record<string, SVGGElement>} */
   this.layers = {};
+  var layers = this.layers, root = this.root;
   ["hidden", "regions", "doors", "obstacles", "labels", "path", "marks", "robot", "edit"].forEach(function (name) {
-    this.layers[name] = HS.svg("g", { class: "layer-" + name }, this.root);
-  }, this);
+    layers[name] = HS.svg("g", { class: "layer-" + name }, root);
+  });
+  /** @type {Record<string, SVGPolygonElement>} */
   this.regionNodes = {};
   this.draw();
-};
-HS.MapView.count = 0;
+}
+MapView.count = 0;
+HS.MapView = MapView;
 
-HS.MapView.prototype.x = function (x) { return (x - this.minX) * this.scale; };
-HS.MapView.prototype.y = function (y) { return (this.maxY - y) * this.scale; };
-HS.MapView.prototype.world = function (sx, sy) { return [sx / this.scale + this.minX, this.maxY - sy / this.scale]; };
-HS.MapView.prototype.pointsAttr = function (points) {
+/** @param {number} x */
+MapView.prototype.x = function (x) { return (x - this.minX) * this.scale; };
+/** @param {number} y */
+MapView.prototype.y = function (y) { return (this.maxY - y) * this.scale; };
+/**
+ * @param {number} sx
+ * @param {number} sy
+ * @returns {Point}
+ */
+MapView.prototype.world = function (sx, sy) { return [sx / this.scale + this.minX, this.maxY - sy / this.scale]; };
+/** @param {Point[]} points */
+MapView.prototype.pointsAttr = function (points) {
   var self = this;
   return points.map(function (p) { return self.x(p[0]).toFixed(1) + "," + self.y(p[1]).toFixed(1); }).join(" ");
 };
 
-HS.MapView.prototype.clear = function () {
-  Object.keys(this.layers).forEach(function (name) {
-    var layer = this.layers[name];
+MapView.prototype.clear = function () {
+  var layers = this.layers;
+  Object.keys(layers).forEach(function (name) {
+    var layer = layers[name];
     while (layer.firstChild) layer.removeChild(layer.firstChild);
-  }, this);
+  });
 };
 
-HS.MapView.prototype.groupColour = function (name) {
+/** @param {string} name */
+MapView.prototype.groupColour = function (name) {
   var groups = this.options.groups || [];
   for (var i = 0; i < groups.length; i++) {
     if (groups[i][1].indexOf(name) >= 0) return HS.GROUP_COLOURS[i % HS.GROUP_COLOURS.length];
@@ -112,8 +135,10 @@ HS.MapView.prototype.groupColour = function (name) {
   return null;
 };
 
-HS.MapView.prototype.draw = function () {
-  var self = this, map = this.map, labels = [];
+MapView.prototype.draw = function () {
+  var self = this, map = this.map;
+  /** @type {[Region, SVGTextElement][]} */
+  var labels = [];
   this.clear();
   this.regionNodes = {};
   (this.options.hidden || []).forEach(function (region) {
@@ -189,6 +214,7 @@ HS.labelPoint = function (points) {
   var best = c, clearance = HS.inside(c, points) ? HS.edgeDistance(c, points) : -1;
   for (var i = 0; i <= 16; i++) {
     for (var j = 0; j <= 16; j++) {
+      /** @type {Point} */
       var p = [x0 + (x1 - x0) * (i + 0.5) / 17, y0 + (y1 - y0) * (j + 0.5) / 17];
       if (!HS.inside(p, points)) continue;
       var d = HS.edgeDistance(p, points);
@@ -202,15 +228,26 @@ HS.labelPoint = function (points) {
 // smaller (down to 60 %) to fit its room, moved up or down when another name is there, and left to the
 // region's tooltip when there is no room at all. Sizes are estimated from the text (no layout needed,
 // so a map drawn in a hidden tab is placed the same).
-HS.MapView.prototype.placeLabels = function (labels) {
-  var self = this, base = this.labelSize, placed = [];
+/** @param {[Region, SVGTextElement][]} labels */
+MapView.prototype.placeLabels = function (labels) {
+  var self = this, base = this.labelSize;
+  /** @type {number[][]} */
+  var placed = [];
+  /**
+   * @param {number} x
+   * @param {number} y
+   * @param {number} size
+   * @param {string} text
+   */
   function box(x, y, size, text) {
     var w = 0.6 * size * text.length, h = 1.2 * size;
     return [x - w / 2, y - h / 2, x + w / 2, y + h / 2];
   }
+  /** @param {number[]} b */
   function free(b) {
     return placed.every(function (o) { return b[2] <= o[0] || b[0] >= o[2] || b[3] <= o[1] || b[1] >= o[3]; });
   }
+  /** @param {Point[]} points */
   function area(points) {
     var sum = 0;
     for (var i = 0; i < points.length; i++) { var p = points[i], q = points[(i + 1) % points.length]; sum += p[0] * q[1] - q[0] * p[1]; }
@@ -221,7 +258,9 @@ HS.MapView.prototype.placeLabels = function (labels) {
       var region = pair[0], label = pair[1], name = region.name, at = HS.labelPoint(region.points);
       var xs = region.points.map(function (p) { return self.x(p[0]); }), roomWide = Math.max.apply(null, xs) - Math.min.apply(null, xs);
       var size = Math.max(0.6 * base, Math.min(base, 1.1 * roomWide / (0.6 * name.length)));
-      var x = self.x(at[0]), y = self.y(at[1]), chosen = null;
+      var x = self.x(at[0]), y = self.y(at[1]);
+      /** @type {[number, number, number[]] | null} */
+      var chosen = null;
       [size, 0.6 * base].some(function (s) {
         var h = 1.2 * s;
         return [0, -1, 1, -2, 2].some(function (k) {
@@ -230,25 +269,33 @@ HS.MapView.prototype.placeLabels = function (labels) {
           return false;
         });
       });
-      if (!chosen) { label.classList.add("label-crowded"); return; }  // the region's tooltip still names it
+      /** @type {[number, number, number[]] | null} */
+      var found = /** @type {[number, number, number[]] | null} */ (chosen);  // set inside the callbacks above, which the checker does not follow
+      if (!found) { label.classList.add("label-crowded"); return; }  // the region's tooltip still names it
       label.setAttribute("x", x.toFixed(1));
-      label.setAttribute("y", chosen[1].toFixed(1));
-      if (chosen[0] < base) label.style.fontSize = chosen[0].toFixed(1) + "px";
-      placed.push(chosen[2]);
+      label.setAttribute("y", found[1].toFixed(1));
+      if (found[0] < base) label.style.fontSize = found[0].toFixed(1) + "px";
+      placed.push(found[2]);
     });
 };
 
-HS.MapView.prototype.highlight = function (names, className) {
-  className = className || "picked";
-  Object.keys(this.regionNodes).forEach(function (name) {
-    this.regionNodes[name].classList.toggle(className, names.indexOf(name) >= 0);
-  }, this);
+/**
+ * @param {string[]} names
+ * @param {string} [className]
+ */
+MapView.prototype.highlight = function (names, className) {
+  var chosen = className || "picked", nodes = this.regionNodes;
+  Object.keys(nodes).forEach(function (name) {
+    nodes[name].classList.toggle(chosen, names.indexOf(name) >= 0);
+  });
 };
 
-HS.MapView.prototype.onRegionClick = function (handler) {
+/** @param {(name: string, event: MouseEvent) => void} handler */
+MapView.prototype.onRegionClick = function (handler) {
   var self = this;
   this.layers.regions.addEventListener("click", function (event) {
-    var name = event.target && event.target.dataset ? event.target.dataset.region : null;
+    var target = event.target;
+    var name = target instanceof SVGElement ? target.dataset.region : null;
     if (name) handler(name, event);
   });
   Object.keys(self.regionNodes).forEach(function (name) { self.regionNodes[name].classList.add("clickable"); });
@@ -263,7 +310,12 @@ HS.timeColour = function (f) {
 // The strategy drawn on the map: an arrow per move between regions, labelled with how many automaton
 // transitions make it; the start regions ringed. Needs no Graphviz, so every machine gets a picture.
 HS.drawStrategy = function (view, automaton) {
-  var moves = {}, starts = {}, centres = {};
+  /** @type {Record<string, number>} */
+  var moves = {};
+  /** @type {Record<string, boolean>} */
+  var starts = {};
+  /** @type {Record<string, Point>} */
+  var centres = {};
   view.map.regions.forEach(function (r) { centres[r.name] = HS.centroid(r.points); });
   automaton.states.forEach(function (state) {
     state.successors.forEach(function (target) {
@@ -275,7 +327,7 @@ HS.drawStrategy = function (view, automaton) {
     });
   });
   automaton.initial.forEach(function (id) { if (automaton.states[id].region) starts[automaton.states[id].region] = true; });
-  var defs = view.root.querySelector("defs");
+  var defs = view.root.querySelector("defs");  // made by the view
   var marker = HS.svg("marker", { id: "arrow" + view.hatchId, viewBox: "0 0 10 10", refX: 9, refY: 5, markerWidth: 7, markerHeight: 7,
     orient: "auto-start-reverse" }, defs);
   HS.svg("path", { d: "M 0 0 L 10 5 L 0 10 z", class: "move-head" }, marker);
@@ -305,7 +357,11 @@ HS.drawStrategy = function (view, automaton) {
 // from the initial states, each a box with its number, region, true actions and goal; an arrow per
 // transition. Plain SVG, readable up to a hundred or so transitions.
 HS.drawAutomaton = function (container, automaton) {
-  var depth = {}, columns = [], queue = automaton.initial.slice();
+  /** @type {Record<number, number>} */
+  var depth = {};
+  /** @type {number[][]} */
+  var columns = [];
+  var queue = automaton.initial.slice();
   queue.forEach(function (id) { depth[id] = 0; });
   for (var head = 0; head < queue.length; head++) {
     var id = queue[head];
@@ -316,7 +372,9 @@ HS.drawAutomaton = function (container, automaton) {
   automaton.states.forEach(function (s) { if (!(s.id in depth)) { depth[s.id] = 0; queue.push(s.id); } });
   queue.forEach(function (id) { (columns[depth[id]] = columns[depth[id]] || []).push(id); });
   var bits = automaton.regions ? automaton.regions.bits : [], names = automaton.inputs.concat(automaton.outputs);
-  var width = 118, height = 46, gapX = 56, gapY = 18, place = {};
+  var width = 118, height = 46, gapX = 56, gapY = 18;
+  /** @type {Record<number, Point>} */
+  var place = {};
   var tallest = Math.max.apply(null, columns.map(function (c) { return c.length; }));
   var svg = HS.svg("svg", { viewBox: "0 0 " + (columns.length * (width + gapX) + 10) + " " + (tallest * (height + gapY) + 30),
     class: "automaton-svg", role: "img", "aria-label": "automaton" }, container);
@@ -340,6 +398,7 @@ HS.drawAutomaton = function (container, automaton) {
         x2: b[0] + (forward ? 0 : width / 2), y2: b[1] + (forward ? height / 2 : height), class: "edge" }, edges);
       line.setAttribute("marker-end", "url(#state-arrow)");
     });
+    /** @type {Record<string, boolean>} */
     var values = {};
     names.forEach(function (name, k) { values[name] = state.values[k]; });
     var actions = automaton.outputs.filter(function (n) { return values[n] && bits.indexOf(n) < 0; });

@@ -1,3 +1,4 @@
+// @ts-check
 // Hindsight Studio: a plain map editor. Drag a region's vertices, add a region (a square you then
 // shape) or draw one corner by corner, rename or delete one, show a floor plan under the map at a
 // scale (pixels per metre, its top-left corner at the map's top-left), and save the map as YAML;
@@ -5,19 +6,33 @@
 // Needs map.js and app.js.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = function (id) { return document.getElementById(id); };
+  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
+    var node = document.getElementById(id);
+    if (!node) throw new Error("the page has no element #" + id);
+    return node;
+  });
+  /** @param {Element} node */
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  /**
+   * @param {string} method
+   * @param {string} url
+   * @param {unknown} body
+   */
   function send(method, url, body) { return HS.call(method, url, body); }
 
-  var editor = { active: false, map: null, path: null, view: null, selected: null, timer: null, drawing: null,
-    image: null, imageSize: null };
+  /** @type {MapEditorState} */
+  var editor = { active: false, map: null, path: null, view: null, selected: null, timer: undefined, drawing: null,
+    image: null, imageSize: null, extent: [], ok: false };
   HS.mapEditor = editor;
 
+  /** @param {number} v */
   function round(v) { return Math.round(v * 20) / 20; } // 5 cm grid
-  function number(v) { var s = String(round(v)); return s.indexOf(".") >= 0 ? s : s; }
+  /** @param {number} v */
+  function number(v) { return String(round(v)); }
 
   // The map as YAML, in the reader's layout (regions in order, then obstacles).
   HS.mapYaml = function (map) {
@@ -40,12 +55,15 @@ var HS = window.HS || (window.HS = {});
     var map = HS.currentMap();
     if (!map) { $("map-note").textContent = "this mission has no map to edit"; return; }
     editor.active = true;
-    editor.path = map.path;
+    editor.path = map.path || null;
     editor.map = JSON.parse(JSON.stringify(map));
     editor.selected = null;
     // the editor's view keeps the map's extent and a metre or two around it, so a deleted room leaves
     // its space to draw in and a new room fits beside the map
-    var xs = [], ys = [];
+    /** @type {number[]} */
+    var xs = [];
+    /** @type {number[]} */
+    var ys = [];
     map.regions.forEach(function (r) { r.points.forEach(function (p) { xs.push(p[0]); ys.push(p[1]); }); });
     if (!xs.length) { xs = [0, 4]; ys = [0, 4]; }
     var pad = Math.max(1, 0.1 * Math.max(Math.max.apply(null, xs) - Math.min.apply(null, xs), Math.max.apply(null, ys) - Math.min.apply(null, ys)));
@@ -68,6 +86,7 @@ var HS = window.HS || (window.HS = {});
   }
 
   function redraw() {
+    if (!editor.map) return;
     var host = clear($("map"));
     var view = new HS.MapView(host, editor.map, { extent: editor.extent });
     editor.view = view;
@@ -83,11 +102,17 @@ var HS = window.HS || (window.HS = {});
     drawCorners();
   }
 
-  function worldAt(event) {
-    var svg = editor.view.root, point = svg.createSVGPoint();
+  // Where a pointer event is on the map, in metres on the 5 cm grid.
+  /**
+   * @param {MapView} view
+   * @param {MouseEvent} event
+   * @returns {Point}
+   */
+  function worldAt(view, event) {
+    var svg = view.root, point = svg.createSVGPoint(), screen = svg.getScreenCTM();
     point.x = event.clientX; point.y = event.clientY;
-    var local = point.matrixTransform(svg.getScreenCTM().inverse());
-    var world = editor.view.world(local.x, local.y);
+    var local = screen ? point.matrixTransform(screen.inverse()) : point;
+    var world = view.world(local.x, local.y);
     return [round(world[0]), round(world[1])];
   }
 
@@ -102,29 +127,36 @@ var HS = window.HS || (window.HS = {});
     redraw();
   }
 
+  /** @param {MouseEvent} event */
   function corner(event) {
-    var p = worldAt(event), last = editor.drawing[editor.drawing.length - 1];
+    var drawing = editor.drawing;
+    if (!drawing || !editor.view) return;
+    var p = worldAt(editor.view, event), last = drawing[drawing.length - 1];
     if (last && last[0] === p[0] && last[1] === p[1]) return;  // the two clicks of a double-click
-    editor.drawing.push(p);
+    drawing.push(p);
     drawCorners();
   }
 
   function drawCorners() {
-    if (!editor.drawing || !editor.view) return;
-    var view = editor.view, layer = view.layers.edit;
-    Array.prototype.forEach.call(layer.querySelectorAll(".drawing"), function (node) { layer.removeChild(node); });
-    if (editor.drawing.length > 1) {
-      HS.svg("polyline", { points: view.pointsAttr(editor.drawing), class: "drawing drawing-line" }, layer);
+    var drawing = editor.drawing, view = editor.view;
+    if (!drawing || !view) return;
+    var layer = view.layers.edit;
+    layer.querySelectorAll(".drawing").forEach(function (node) { layer.removeChild(node); });
+    if (drawing.length > 1) {
+      HS.svg("polyline", { points: view.pointsAttr(drawing), class: "drawing drawing-line" }, layer);
     }
-    editor.drawing.forEach(function (p) { HS.svg("circle", { cx: view.x(p[0]), cy: view.y(p[1]), r: 5, class: "drawing drawing-corner" }, layer); });
+    for (var i = 0; i < drawing.length; i++) {
+      HS.svg("circle", { cx: view.x(drawing[i][0]), cy: view.y(drawing[i][1]), r: 5, class: "drawing drawing-corner" }, layer);
+    }
   }
 
+  /** @param {boolean} keep */
   function endDrawing(keep) {
     var points = editor.drawing;
     editor.drawing = null;
     $("map-draw").classList.remove("hidden");
     $("map-draw-done").classList.add("hidden");
-    if (!keep || !points) { if (editor.active) redraw(); return; }
+    if (!keep || !points || !editor.map) { if (editor.active) redraw(); return; }
     if (points.length < 3) { $("map-note").textContent = "a region needs three corners at least: nothing added"; redraw(); return; }
     var name = freeName("room");
     editor.map.regions.push({ name: name, points: points });
@@ -135,6 +167,7 @@ var HS = window.HS || (window.HS = {});
   }
 
   function removeRegion() {
+    if (!editor.map) return;
     if (!editor.selected) { $("map-note").textContent = "select a region first (click it)"; return; }
     var name = editor.selected;
     editor.map.regions = editor.map.regions.filter(function (r) { return r.name !== name; });
@@ -147,21 +180,22 @@ var HS = window.HS || (window.HS = {});
   // ---------------------------------------------------------------- a floor plan under the map
 
   function pickImage() {
-    var file = $("map-image").files[0];
+    var files = $("map-image").files, file = files && files[0];
     if (!file) return;
     if (editor.image) URL.revokeObjectURL(editor.image);
-    editor.image = URL.createObjectURL(file);
+    var url = URL.createObjectURL(file), name = file.name;
+    editor.image = url;
     var probe = new Image();
     probe.onload = function () { editor.imageSize = [probe.naturalWidth, probe.naturalHeight]; drawBackground(); };
-    probe.onerror = function () { $("map-note").textContent = file.name + " is not an image the browser can show"; };
-    probe.src = editor.image;
+    probe.onerror = function () { $("map-note").textContent = name + " is not an image the browser can show"; };
+    probe.src = url;
   }
 
   function drawBackground() {
     var view = editor.view;
     if (!view || !editor.image || !editor.imageSize) return;
     var old = view.root.querySelector(".map-image");
-    if (old) old.parentNode.removeChild(old);
+    if (old) old.remove();
     var perMetre = Number($("map-image-scale").value);
     if (!(perMetre > 0)) { $("map-note").textContent = "pixels per metre must be a number above 0"; return; }
     var width = editor.imageSize[0] / perMetre, height = editor.imageSize[1] / perMetre;  // metres
@@ -173,33 +207,44 @@ var HS = window.HS || (window.HS = {});
   }
 
   function drawVertices() {
-    var view = editor.view, layer = clear(view.layers.edit);
+    if (editor.view && editor.map) drawHandles(editor.view, editor.map);
+  }
+
+  /**
+   * @param {MapView} view
+   * @param {StudioMap} map
+   */
+  function drawHandles(view, map) {
+    var layer = clear(view.layers.edit);
     if (editor.drawing) return;  // while drawing, a click is a corner, never a vertex to drag
-    editor.map.regions.forEach(function (region) {
+    map.regions.forEach(function (region) {
       if (editor.selected && region.name !== editor.selected) return;
       region.points.forEach(function (p, k) {
         var handle = HS.svg("circle", { cx: view.x(p[0]), cy: view.y(p[1]), r: 7, class: "vertex" }, layer);
         handle.dataset.region = region.name;
-        handle.dataset.index = k;
-        handle.addEventListener("pointerdown", function (event) { drag(event, region, k, handle); });
+        handle.dataset.index = String(k);
+        handle.addEventListener("pointerdown", function (event) { drag(view, event, region, k, handle); });
       });
     });
   }
 
-  function drag(event, region, k, handle) {
+  /**
+   * @param {MapView} view
+   * @param {PointerEvent} event
+   * @param {Region} region
+   * @param {number} k
+   * @param {SVGCircleElement} handle
+   */
+  function drag(view, event, region, k, handle) {
     event.preventDefault();
-    var svg = editor.view.root;
     handle.setPointerCapture(event.pointerId);
+    /** @param {PointerEvent} e */
     function move(e) {
-      var point = svg.createSVGPoint();
-      point.x = e.clientX; point.y = e.clientY;
-      var local = point.matrixTransform(svg.getScreenCTM().inverse());
-      var world = editor.view.world(local.x, local.y);
-      region.points[k] = [round(world[0]), round(world[1])];
-      handle.setAttribute("cx", editor.view.x(region.points[k][0]));
-      handle.setAttribute("cy", editor.view.y(region.points[k][1]));
-      var polygon = editor.view.regionNodes[region.name];
-      polygon.setAttribute("points", editor.view.pointsAttr(region.points));
+      region.points[k] = worldAt(view, e);
+      handle.setAttribute("cx", String(view.x(region.points[k][0])));
+      handle.setAttribute("cy", String(view.y(region.points[k][1])));
+      var polygon = view.regionNodes[region.name];
+      polygon.setAttribute("points", view.pointsAttr(region.points));
     }
     function up() {
       handle.removeEventListener("pointermove", move);
@@ -214,23 +259,26 @@ var HS = window.HS || (window.HS = {});
   function validate() {
     window.clearTimeout(editor.timer);
     editor.timer = window.setTimeout(function () {
+      if (!editor.map) return;
       send("POST", "/api/check", { path: editor.path, text: HS.mapYaml(editor.map) }).then(function (result) {
         var box = clear($("map-problems"));
         if (!result.diagnostics.length) HS.el("div", { class: "ok" }, box, "the map reads without problems");
-        result.diagnostics.forEach(function (d) { HS.el("pre", { class: "problem " + d.severity }, box, d.rendered); });
+        result.diagnostics.forEach(function (/** @type {Diagnostic} */ d) { HS.el("pre", { class: "problem " + d.severity }, box, d.rendered); });
         editor.ok = result.ok;
       }).catch(function (error) { $("map-note").textContent = error.message; });
     }, 150);
   }
 
+  /** @param {string} base */
   function freeName(base) {
-    var names = editor.map.regions.map(function (r) { return r.name; }), k = 1;
+    var names = (editor.map ? editor.map.regions : []).map(function (r) { return r.name; }), k = 1;
     while (names.indexOf(base + k) >= 0) k++;
     return base + k;
   }
 
   function add() {
     var view = editor.view;
+    if (!view || !editor.map) return;
     var x = view.maxX + 0.5, y = view.minY;
     var name = freeName("room");
     editor.map.regions.push({ name: name, points: [[x, y], [x + 2, y], [x + 2, y + 2], [x, y + 2]] });
@@ -240,16 +288,20 @@ var HS = window.HS || (window.HS = {});
   }
 
   function rename() {
-    if (!editor.selected) { $("map-note").textContent = "select a region first (click it)"; return; }
-    var name = window.prompt("new name for " + editor.selected, editor.selected);
-    if (!name || name === editor.selected) return;
-    editor.map.regions.forEach(function (r) { if (r.name === editor.selected) r.name = name; });
+    var map = editor.map, selected = editor.selected;
+    if (!map) return;
+    if (!selected) { $("map-note").textContent = "select a region first (click it)"; return; }
+    var name = window.prompt("new name for " + selected, selected);
+    if (!name || name === selected) return;
+    var renamed = name;
+    map.regions.forEach(function (r) { if (r.name === selected) r.name = renamed; });
     editor.selected = name;
     redraw();
     validate();
   }
 
   function save() {
+    if (!editor.map) return;
     send("PUT", "/api/file", { path: editor.path, text: HS.mapYaml(editor.map) }).then(function () {
       $("map-note").textContent = "saved " + editor.path + (editor.ok ? "" : " (it still has errors)");
     }).catch(function (error) { $("map-note").textContent = error.message; });

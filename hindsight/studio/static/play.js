@@ -1,15 +1,27 @@
+// @ts-check
 // Hindsight Studio: play mode. On a realizable mission the user sets the sensors step by step and the
 // controller answers (the runtime's executor, on the server). Needs app.js (HS.app) and map.js.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = function (id) { return document.getElementById(id); };
+  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
+    var node = document.getElementById(id);
+    if (!node) throw new Error("the page has no element #" + id);
+    return node;
+  });
+  /** @param {HTMLElement} node */
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  /**
+   * @param {string} url
+   * @param {unknown} body
+   */
   function post(url, body) { return HS.call("POST", url, body); }
 
-  var play = { state: null, view: null, step: 0 };
+  /** @type {PlayState} */
+  var play = { state: null, view: null, step: 0, live: false, answer: null, log: null };
   HS.play = play;
 
   HS.setupPlay = function () {
@@ -22,6 +34,7 @@ var HS = window.HS || (window.HS = {});
       else HS.el("p", { class: "muted" }, box, "The mission is unrealizable: see its core and play-out under Synthesize.");
       return;
     }
+    /** @type {Automaton} */
     var automaton = synth.result.automaton;
     var grid = HS.el("div", { class: "play-grid" }, box);
     var controls = HS.el("div", { class: "play-controls" }, grid);
@@ -55,13 +68,18 @@ var HS = window.HS || (window.HS = {});
   };
 
   function sensors() {
+    /** @type {Record<string, boolean>} */
     var values = {};
-    Array.prototype.forEach.call(document.querySelectorAll(".sensor-box"), function (box) { values[box.dataset.sensor] = box.checked; });
+    document.querySelectorAll(".sensor-box").forEach(function (box) {
+      if (box instanceof HTMLInputElement) values[box.dataset.sensor || ""] = box.checked;
+    });
     return values;
   }
 
+  /** @param {PlayAnswer} answer */
   function show(answer) {
     var node = play.answer;
+    if (!node) return;
     clear(node);
     if (!answer.moved) {
       node.className = "answer refused";
@@ -78,21 +96,26 @@ var HS = window.HS || (window.HS = {});
       return;
     }
     node.className = "answer";
-    play.state = answer.state;
+    play.state = answer.state === undefined ? null : answer.state;
+    var outputs = answer.outputs || [];
     HS.el("div", { class: "answer-region" }, node, "The robot goes to " + answer.region + " (state " + answer.state + ")");
-    HS.el("div", { class: "answer-outputs" }, node, "true: " + (answer.outputs.length ? answer.outputs.join(", ") : "-"));
+    HS.el("div", { class: "answer-outputs" }, node, "true: " + (outputs.length ? outputs.join(", ") : "-"));
     HS.el("div", { class: "answer-goal" }, node, "pursuing goal " + answer.goal + ": " + (answer.goal_text || ""));
     if (play.view) play.view.highlight(answer.region ? [answer.region] : [], "robot-here");
     var row = HS.el("tr", {}, play.log);
-    [play.step++, answer.sensors.join(", ") || "-", answer.state, answer.region || "?", answer.outputs.join(", ") || "-", answer.goal].forEach(function (v) {
+    [play.step++, (answer.sensors || []).join(", ") || "-", answer.state, answer.region || "?", outputs.join(", ") || "-", answer.goal].forEach(function (v) {
       HS.el("td", {}, row, v);
     });
   }
 
+  // While a new synthesis runs there is no controller (app.synth is null) though these controls stay.
+  var NO_CONTROLLER = "no controller now: a synthesis is running, or the mission changed; synthesize it again";
+
   function begin() {
     var synth = HS.app.synth;
+    if (!synth) { show({ moved: false, reason: NO_CONTROLLER }); return; }
     play.step = 0;
-    clear(play.log);
+    if (play.log) clear(play.log);
     var region = $("play-start").value;
     post("/api/play", { job: synth.job, sensors: sensors(), region: region || null }).then(show).catch(function (error) {
       show({ moved: false, reason: error.message });
@@ -102,6 +125,7 @@ var HS = window.HS || (window.HS = {});
   function stepOnce() {
     var synth = HS.app.synth;
     if (play.state === null) { begin(); return; }
+    if (!synth) { show({ moved: false, reason: NO_CONTROLLER }); return; }
     post("/api/play", { job: synth.job, state: play.state, sensors: sensors() }).then(show).catch(function (error) {
       show({ moved: false, reason: error.message });
     });
@@ -111,11 +135,13 @@ var HS = window.HS || (window.HS = {});
 // ------------------------------------------------------------------ against the counter-strategy (mopsy)
 
 (function () {
-  var $ = function (id) { return document.getElementById(id); };
+  /** @param {HTMLElement} node */
   function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  /** @param {unknown} body */
   function post(body) { return HS.call("POST", "/api/counterplay", body); }
 
-  var mopsy = { job: null, view: null, box: null, step: 0 };
+  /** @type {CounterPlay} */
+  var mopsy = { job: null, view: null, box: null, step: 0, panel: null, log: null, why: null, position: null };
   HS.mopsy = mopsy;
 
   HS.setupCounterPlay = function (box, synth) {
@@ -142,11 +168,17 @@ var HS = window.HS || (window.HS = {});
     go(null);
   };
 
+  /** @param {number | null} state */
   function go(state) {
-    post({ job: mopsy.job, state: state }).then(show).catch(function (error) { clear(mopsy.panel); HS.el("p", { class: "answer refused" }, mopsy.panel, error.message); });
+    post({ job: mopsy.job, state: state }).then(show).catch(function (error) {
+      if (!mopsy.panel) return;
+      HS.el("p", { class: "answer refused" }, clear(mopsy.panel), error.message);
+    });
   }
 
+  /** @param {CounterPosition} position */
   function show(position) {
+    if (!mopsy.panel) return;
     var panel = clear(mopsy.panel);
     mopsy.position = position;
     HS.el("div", { class: "answer" }, panel, "The robot is in " + position.region + (position.actions.length ? ", doing " + position.actions.join(", ") : "") +
@@ -172,17 +204,19 @@ var HS = window.HS || (window.HS = {});
     mopsy.why = HS.el("div", { class: "mopsy-why", id: "mopsy-why" }, panel, "Click a region on the map to ask why the robot may not go there.");
   }
 
+  /** @param {string} region */
   function whyNot(region) {
     if (!mopsy.position) return;
     post({ job: mopsy.job, state: mopsy.position.state, why: region }).then(function (answer) {
+      if (!mopsy.why) return;
       var box = clear(mopsy.why);
       if (answer.allowed) { HS.el("div", {}, box, "Moving to " + region + " is allowed: pick it among the moves."); return; }
       HS.el("div", { class: "answer refused" }, box, "The robot may not go to " + region + " now:");
       var list = HS.el("ul", {}, box);
-      answer.because.forEach(function (rule) {
+      answer.because.forEach(function (/** @type {Rule} */ rule) {
         HS.el("li", {}, list, (rule.line ? "line " + rule.line + ": " : "") + rule.text + (rule.origin !== "sentence" && rule.note ? " [" + rule.origin + ": " + rule.note + "]" : ""));
         if (rule.line) HS.editor.markLines("mention", [rule.line]);
       });
-    }).catch(function (error) { mopsy.why.textContent = error.message; });
+    }).catch(function (error) { if (mopsy.why) mopsy.why.textContent = error.message; });
   }
 })();

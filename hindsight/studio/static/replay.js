@@ -1,10 +1,12 @@
+// @ts-check
 // Hindsight Studio: the replay of a run (robot on the map, trajectory coloured by time, memory spans
 // beside it, a time slider with play/pause, the events, the automaton state, a sensors/actions/memories
 // timeline in the manner of the thesis's Fig. 5.2, and the run's summary). Shared by the Studio and
 // `hindsight run --html`; needs map.js. Every number drawn comes from studio/replay.py.
 "use strict";
 
-var HS = window.HS || (window.HS = {});
+/** @type {HSNamespace} */
+var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 // The memories' colours and dashes, in the spec's order (the run picture's, runtime/picture.py).
 HS.MEMORY_STYLES = [["#d62728", "2 3"], ["#1f77b4", "8 4"], ["#ff7f0e", "12 4 2 4"], ["#8c564b", "4 4"],
@@ -51,7 +53,12 @@ HS.explanationOf = function (event) {
   return event.kind === "resynthesis-failed" && event.detail && event.detail.explanation ? event.detail.explanation : null;
 };
 
-HS.Replay = function (container, data) {
+/**
+ * @constructor
+ * @param {HTMLElement} container
+ * @param {ReplayData} data
+ */
+function Replay(container, data) {
   this.data = data;
   this.duration = data.duration || 0;
   this.t = 0;
@@ -60,12 +67,19 @@ HS.Replay = function (container, data) {
   var self = this;
   var events = data.trace.events;
   this.track = HS.track(data.trace.poses, events);
-  this.reveals = {};
-  this.opened = {};
+  /** @type {Record<string, number>} */
+  this.reveals = {};  // a hidden region's name: when its re-synthesis revealed it
+  /** @type {Record<string, number>} */
+  this.opened = {};  // a hidden region's name: when its door opened
+  /** @type {SVGLineElement[]} */
+  this.doorNodes = [];
+  /** @type {SVGLineElement | null} */
+  this.cursor = null;  // the timeline's, once drawn
   events.forEach(function (e) {
     if (e.kind === "resynthesis" && !(e.detail.region in self.reveals)) self.reveals[e.detail.region] = e.t;
     if (e.kind === "door" && !(e.detail.region in self.opened)) self.opened[e.detail.region] = e.t;
   });
+  /** @type {Record<string, number>} */
   this.memoryStyle = {};
   (data.timeline || []).filter(function (row) { return row.group === "memories"; }).forEach(function (row, k) {
     self.memoryStyle[row.name] = k;
@@ -97,10 +111,12 @@ HS.Replay = function (container, data) {
   speed.addEventListener("change", function () { self.speed = Number(speed.value); });
   // step a tick either way, or jump to the event before or after (the events the list shows)
   this.dt = data.trace.dt || 0.1;
-  [["prev-event", "\u23ee", "previous event", function () { self.jump(-1); }],
+  /** @type {[string, string, string, () => void][]} */
+  var buttons = [["prev-event", "\u23ee", "previous event", function () { self.jump(-1); }],
     ["step-back", "\u25c0", "back one step", function () { self.step(-1); }],
     ["step", "\u25b6", "forward one step", function () { self.step(1); }],
-    ["next-event", "\u23ed", "next event", function () { self.jump(1); }]].forEach(function (button) {
+    ["next-event", "\u23ed", "next event", function () { self.jump(1); }]];
+  buttons.forEach(function (button) {
     var node = HS.el("button", { type: "button", class: "replay-" + button[0], title: button[2], "aria-label": button[2] }, controls, button[1]);
     node.addEventListener("click", function () { if (self.playing) self.toggle(); button[3](); });
   });
@@ -111,6 +127,7 @@ HS.Replay = function (container, data) {
   this.now = HS.el("div", { class: "now" }, right);
   HS.el("h4", {}, right, "Events");
   this.list = HS.el("ol", { class: "events" }, right);
+  /** @type {[RunEvent, HTMLLIElement][]} */
   this.items = [];
   events.forEach(function (e) {
     if (e.kind === "state") return; // shown under "Now"; the list keeps what a reader looks for
@@ -131,12 +148,12 @@ HS.Replay = function (container, data) {
   this.drawTimeline(HS.el("div", { class: "timeline" }, container));
   this.drawSummary(HS.el("div", { class: "run-summary" }, container));
   this.seek(0);
-};
+}
+HS.Replay = Replay;
 
 // A hidden region's door (its edges with the known map) is drawn shut until its `door` event.
-HS.Replay.prototype.drawDoors = function () {
+Replay.prototype.drawDoors = function () {
   var view = this.view, self = this;
-  this.doorNodes = [];
   (this.data.hidden || []).forEach(function (region) {
     (region.doors || []).forEach(function (edge) {
       var line = HS.svg("line", { x1: view.x(edge[0][0]), y1: view.y(edge[0][1]), x2: view.x(edge[1][0]),
@@ -144,14 +161,14 @@ HS.Replay.prototype.drawDoors = function () {
       line.dataset.region = region.name;
       var title = HS.svg("title", {}, line);
       title.textContent = "the door to " + region.name + ": opens at " + region.opens_at + " s";
-      line.addEventListener("click", function () { self.seek(region.opens_at); });
+      line.addEventListener("click", function () { self.seek(region.opens_at || 0); });
       self.doorNodes.push(line);
     });
   });
 };
 
 // Each memory proposition: a line of its own colour and dashes beside the path while it is true.
-HS.Replay.prototype.drawMemorySpans = function () {
+Replay.prototype.drawMemorySpans = function () {
   var self = this, view = this.view;
   (this.data.timeline || []).forEach(function (row) {
     if (row.group !== "memories") return;
@@ -179,6 +196,7 @@ HS.beside = function (points, offset) {
     return k === 0 || Math.hypot(p[0] - points[k - 1][0], p[1] - points[k - 1][1]) > 1e-6;
   });
   if (kept.length < 2) return kept;
+  /** @type {Point[]} */
   var normals = [];
   for (var i = 1; i < kept.length; i++) {
     var dx = kept[i][0] - kept[i - 1][0], dy = kept[i][1] - kept[i - 1][1], n = Math.hypot(dx, dy);
@@ -193,7 +211,7 @@ HS.beside = function (points, offset) {
   });
 };
 
-HS.Replay.prototype.drawPath = function () {
+Replay.prototype.drawPath = function () {
   var poses = this.track, view = this.view, duration = this.duration || 1;
   for (var i = 1; i < poses.length; i++) {
     var a = poses[i - 1], b = poses[i];
@@ -210,6 +228,7 @@ HS.Replay.prototype.drawPath = function () {
   });
   this.data.trace.events.forEach(function (e) {
     if (["discovery", "resynthesis", "resynthesis-failed", "violation", "stuck"].indexOf(e.kind) < 0) return;
+    if (typeof e.x !== "number" || typeof e.y !== "number") return;  // an event without a place has no mark
     var mark = HS.svg("circle", { cx: view.x(e.x), cy: view.y(e.y), r: 7 * view.ui, class: "mark mark-" + e.kind }, view.layers.marks);
     var title = HS.svg("title", {}, mark);
     title.textContent = e.t.toFixed(1) + " s: " + HS.describeEvent(e);
@@ -217,20 +236,21 @@ HS.Replay.prototype.drawPath = function () {
   });
 };
 
-HS.Replay.prototype.drawLegend = function (box) {
+/** @param {HTMLElement} box */
+Replay.prototype.drawLegend = function (box) {
   var legend = HS.el("div", { class: "legend replay-legend" }, box);
   var entry = HS.el("span", { class: "legend-entry" }, legend);
   HS.el("span", { class: "swatch time-swatch" }, entry);
   HS.el("span", {}, entry, "path: time, blue to red");
-  var memories = Object.keys(this.memoryStyle);
+  var memories = Object.keys(this.memoryStyle), memoryStyle = this.memoryStyle;
   memories.forEach(function (name) {
-    var style = HS.MEMORY_STYLES[this.memoryStyle[name] % HS.MEMORY_STYLES.length];
+    var style = HS.MEMORY_STYLES[memoryStyle[name] % HS.MEMORY_STYLES.length];
     var item = HS.el("span", { class: "legend-entry" }, legend);
     var sample = HS.svg("svg", { width: 26, height: 8, class: "memory-sample" }, item);
     var line = HS.svg("line", { x1: 1, y1: 4, x2: 25, y2: 4 }, sample);
-    line.style.stroke = style[0]; line.style.strokeDasharray = style[1].split(" ").map(function (n) { return n / 2; }).join(" ");
+    line.style.stroke = style[0]; line.style.strokeDasharray = style[1].split(" ").map(function (n) { return Number(n) / 2; }).join(" ");
     HS.el("span", { class: "memory-name" }, item, name + " true");
-  }, this);
+  });
   if ((this.data.changes || []).length) {
     var set = HS.el("span", { class: "legend-entry" }, legend);
     HS.el("span", { class: "dot memory-set" }, set);
@@ -244,6 +264,7 @@ HS.Replay.prototype.drawLegend = function (box) {
 // The robot's track: the sampled poses with every event's own position put in at its time, so the dot
 // stands where the event (an arrival, a discovery) happened, the place the Now panel names.
 HS.track = function (poses, events) {
+  /** @type {Record<string, [number, number, number]>} */
   var byTime = {};
   poses.forEach(function (p) { byTime[p[0].toFixed(6)] = p; });
   events.forEach(function (e) {
@@ -252,19 +273,25 @@ HS.track = function (poses, events) {
   return Object.keys(byTime).map(function (key) { return byTime[key]; }).sort(function (a, b) { return a[0] - b[0]; });
 };
 
-HS.Replay.prototype.step = function (direction) {
+/** @param {number} direction */
+Replay.prototype.step = function (direction) {
   var ticks = Math.round(this.t / this.dt) + direction;
   this.seek(Math.round(ticks * this.dt * 1000) / 1000);
 };
 
-HS.Replay.prototype.jump = function (direction) {
+/** @param {number} direction */
+Replay.prototype.jump = function (direction) {
   var self = this, times = this.items.map(function (pair) { return pair[0].t; });
   var later = times.filter(function (t) { return t > self.t + 1e-9; }), earlier = times.filter(function (t) { return t < self.t - 1e-9; });
   if (direction > 0) this.seek(later.length ? later[0] : this.duration);
   else this.seek(earlier.length ? earlier[earlier.length - 1] : 0);
 };
 
-HS.Replay.prototype.poseAt = function (t) {
+/**
+ * @param {number} t
+ * @returns {Point}
+ */
+Replay.prototype.poseAt = function (t) {
   var poses = this.track;
   if (!poses.length) return [0, 0];
   var lo = 0, hi = poses.length - 1;
@@ -278,7 +305,8 @@ HS.Replay.prototype.poseAt = function (t) {
   return [a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2])];
 };
 
-HS.Replay.prototype.hiddenLines = function (region) {
+/** @param {HiddenRegion} region */
+Replay.prototype.hiddenLines = function (region) {
   var revealed = this.reveals[region.name], opens = this.opened[region.name];
   if (revealed !== undefined && this.t >= revealed) return [region.name, "revealed at " + revealed.toFixed(1) + " s"];
   if (region.opens_at !== undefined && region.opens_at !== null) {
@@ -288,36 +316,44 @@ HS.Replay.prototype.hiddenLines = function (region) {
   return [region.name + " (hidden)"];
 };
 
-HS.Replay.prototype.seek = function (t) {
+/** @param {number} t */
+Replay.prototype.seek = function (t) {
   this.t = Math.max(0, Math.min(this.duration, t));
   this.slider.value = String(this.t);
   this.clock.textContent = this.t.toFixed(1) + " s / " + HS.seconds(this.duration);
   var pose = this.poseAt(this.t);
-  this.robot.setAttribute("cx", this.view.x(pose[0]));
-  this.robot.setAttribute("cy", this.view.y(pose[1]));
+  this.robot.setAttribute("cx", String(this.view.x(pose[0])));
+  this.robot.setAttribute("cy", String(this.view.y(pose[1])));
   var self = this;
-  Array.prototype.forEach.call(this.view.layers.hidden.childNodes, function (node) {
-    var at = self.reveals[node.dataset.region];
+  Array.prototype.forEach.call(this.view.layers.hidden.children, function (/** @type {SVGElement} */ node) {
+    var at = self.reveals[node.dataset.region || ""];
     node.classList.toggle("revealed", at !== undefined && self.t >= at);
   });
+  /** @type {Record<string, HiddenRegion>} */
   var byName = {};
   (this.data.hidden || []).forEach(function (region) { byName[region.name] = region; });
-  Array.prototype.forEach.call(this.view.layers.labels.querySelectorAll(".hidden-label"), function (label) {
-    var region = byName[label.dataset.region];
+  Array.prototype.forEach.call(this.view.layers.labels.querySelectorAll(".hidden-label"), function (/** @type {SVGTextElement} */ label) {
+    var region = byName[label.dataset.region || ""];
     if (region) HS.setLines(label, self.hiddenLines(region));
   });
   this.doorNodes.forEach(function (line) {
-    var at = self.opened[line.dataset.region];
+    var at = self.opened[line.dataset.region || ""];
     line.classList.toggle("open", at !== undefined && self.t >= at);
   });
-  var state = null, last = null, acting = null;
-  this.data.trace.events.forEach(function (e) {
+  /** @type {RunEvent | null} */
+  var state = null;
+  /** @type {RunEvent | null} */
+  var last = null;
+  /** @type {RunEvent | null} */
+  var acting = null;
+  for (var k = 0; k < this.data.trace.events.length; k++) {
+    var e = this.data.trace.events[k];
     if (e.t <= self.t + 1e-9) {
       if (e.kind === "state") { state = e; acting = null; }
       else last = e;
       if (e.kind === "actions") acting = e;
     }
-  });
+  }
   this.items.forEach(function (pair) { pair[1].classList.toggle("past", pair[0].t <= self.t + 1e-9); });
   this.items.forEach(function (pair) { pair[1].classList.toggle("current", !!last && pair[0].t === last.t); });
   var now = this.now;
@@ -335,8 +371,9 @@ HS.Replay.prototype.seek = function (t) {
     }
   }
   if (last) {  // every event of that tick: a discovery and its re-synthesis happen together
+    var tick = last.t;
     this.data.trace.events.forEach(function (e) {
-      if (e.kind === "state" || e.t !== last.t) return;
+      if (e.kind === "state" || e.t !== tick) return;
       HS.el("div", { class: "now-event ev-" + e.kind }, now, e.t.toFixed(1) + " s: " + HS.describeEvent(e));
       var why = HS.explanationOf(e);
       if (why) HS.el("pre", { class: "explanation now-why" }, now, why);
@@ -344,12 +381,16 @@ HS.Replay.prototype.seek = function (t) {
   }
   if (this.cursor) {
     var x = this.timeX(this.t);
-    this.cursor.setAttribute("x1", x); this.cursor.setAttribute("x2", x);
+    this.cursor.setAttribute("x1", String(x)); this.cursor.setAttribute("x2", String(x));
   }
 };
 
 // Whether a point is in a region or on its edge (an arrival is at the edge, within 5 cm).
-HS.Replay.prototype.near = function (point, name) {
+/**
+ * @param {Point} point
+ * @param {string} name
+ */
+Replay.prototype.near = function (point, name) {
   var regions = this.data.map.regions.concat(this.data.hidden || []);
   for (var i = 0; i < regions.length; i++) {
     if (regions[i].name === name) return HS.inside(point, regions[i].points) || HS.edgeDistance(point, regions[i].points) < 0.05;
@@ -358,19 +399,24 @@ HS.Replay.prototype.near = function (point, name) {
 };
 
 // The region the robot is in at a point: a known one, or a hidden one once revealed; null on a wall.
-HS.Replay.prototype.regionAt = function (point) {
-  var self = this, found = null;
-  this.data.map.regions.forEach(function (r) { if (found === null && HS.inside(point, r.points)) found = r.name; });
-  (this.data.hidden || []).forEach(function (r) {
-    var at = self.reveals[r.name];
-    if (found === null && at !== undefined && self.t >= at && HS.inside(point, r.points)) found = r.name;
-  });
-  return found;
+/**
+ * @param {Point} point
+ * @returns {string | null}
+ */
+Replay.prototype.regionAt = function (point) {
+  var regions = this.data.map.regions, hidden = this.data.hidden || [];
+  for (var i = 0; i < regions.length; i++) if (HS.inside(point, regions[i].points)) return regions[i].name;
+  for (var j = 0; j < hidden.length; j++) {
+    var at = this.reveals[hidden[j].name];
+    if (at !== undefined && this.t >= at && HS.inside(point, hidden[j].points)) return hidden[j].name;
+  }
+  return null;
 };
 
 // The goals in force at time t: the first mission's, then each successful re-synthesis's (goal order
 // changes with Algorithm 3, so a state's goal number is read in the mission it ran in).
-HS.Replay.prototype.goalsAt = function (t) {
+/** @param {number} t */
+Replay.prototype.goalsAt = function (t) {
   var goals = this.data.goals || [];
   (this.data.resyntheses || []).forEach(function (step) {
     if (step.states !== null && step.states !== undefined && step.goals && step.goals.length && step.time <= t + 1e-9) goals = step.goals;
@@ -378,13 +424,15 @@ HS.Replay.prototype.goalsAt = function (t) {
   return goals;
 };
 
-HS.Replay.prototype.toggle = function () {
+Replay.prototype.toggle = function () {
   var self = this;
   this.playing = !this.playing;
   this.playButton.textContent = this.playing ? "Pause" : "Play";
   if (!this.playing) return;
   if (this.t >= this.duration) this.seek(0);
+  /** @type {number | null} */
   var before = null;
+  /** @param {number} now */
   function frame(now) {
     if (!self.playing) return;
     if (before !== null) self.seek(self.t + (now - before) / 1000 * self.speed);
@@ -395,12 +443,14 @@ HS.Replay.prototype.toggle = function () {
   window.requestAnimationFrame(frame);
 };
 
-HS.Replay.prototype.timeX = function (t) { return 160 + (t / (this.duration || 1)) * 590; };
+/** @param {number} t */
+Replay.prototype.timeX = function (t) { return 160 + (t / (this.duration || 1)) * 590; };
 
 HS.TIMELINE_MARKS = { door: "door opened", discovery: "discovery", resynthesis: "re-synthesis",
   "resynthesis-failed": "re-synthesis failed", violation: "assumption broken" };
 
-HS.Replay.prototype.drawTimeline = function (box) {
+/** @param {HTMLElement} box */
+Replay.prototype.drawTimeline = function (box) {
   var rows = this.data.timeline || [], self = this, height = 16, top = 18;
   var svg = HS.svg("svg", { viewBox: "0 0 760 " + (top + rows.length * height + 24), class: "timeline-svg",
     role: "img", "aria-label": "timeline" }, box);
@@ -443,7 +493,8 @@ HS.Replay.prototype.drawTimeline = function (box) {
 
 // The run's summary, as `hindsight run` prints it: each re-synthesis (a failed one with its full
 // explanation) and how often each goal was met, the vacuous visits counted apart.
-HS.Replay.prototype.drawSummary = function (box) {
+/** @param {HTMLElement} box */
+Replay.prototype.drawSummary = function (box) {
   var data = this.data, summary = data.summary, self = this;
   HS.el("h4", {}, box, "Summary");
   var line = data.duration + " simulated s, ended by " + data.end;
@@ -469,6 +520,7 @@ HS.Replay.prototype.drawSummary = function (box) {
     });
   }
   if (!summary || !summary.goals.length) return;
+  var known = summary.vacuous_known;
   var table = HS.el("table", { class: "goals-met" }, box);
   var head = HS.el("tr", {}, HS.el("thead", {}, table));
   HS.el("th", {}, head, "met");
@@ -478,7 +530,7 @@ HS.Replay.prototype.drawSummary = function (box) {
   summary.goals.forEach(function (goal) {
     var row = HS.el("tr", { class: goal.met ? "" : "never" }, body);
     HS.el("td", { class: "num" }, row, goal.met ? goal.met : "never");
-    HS.el("td", { class: "num" }, row, summary.vacuous_known ? (goal.vacuous ? goal.vacuous : "-") : "");
+    HS.el("td", { class: "num" }, row, known ? (goal.vacuous ? goal.vacuous : "-") : "");
     HS.el("td", {}, row, goal.text);
   });
   HS.el("p", { class: "muted goals-note" }, box, summary.vacuous_known ?
