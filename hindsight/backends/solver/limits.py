@@ -228,11 +228,19 @@ def run_watched(limits: Limits | None, progress: ProgressCallback | None, body: 
     raise limit.with_traceback(None) from None
 
 
+# /proc/self/statm, kept open by the process that opened it: a solve reads it at every tick (hundreds of
+# times for a small one), and reading it again at offset 0 costs 3 us of CPU where opening it costs 20.
+_statm: tuple[int, int] | None = None  # (pid, file descriptor)
+
+
 def resident_bytes() -> int:
     """Return this process's resident memory (Linux's /proc; 0 where it cannot be read)."""
+    global _statm
     try:
-        with open("/proc/self/statm", "rb") as statm:
-            return int(statm.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+        pid = os.getpid()
+        if _statm is None or _statm[0] != pid:  # a forked child reads its own, not its parent's
+            _statm = (pid, os.open("/proc/self/statm", os.O_RDONLY | os.O_CLOEXEC))
+        return int(os.pread(_statm[1], 256, 0).split()[1]) * os.sysconf("SC_PAGE_SIZE")
     except (OSError, ValueError, IndexError):
         return 0
 
