@@ -106,13 +106,19 @@ def _checked() -> tuple[Any, str | None]:
     return lib, None
 
 
+_TEST_MEMORY = 2**22  # bytes: the self-test's manager holds four variables
+_TEST_CACHE = 2**8  # its computed table's slots
+
+
 def self_test(lib: Any, bdd_type: Any) -> str | None:
     """Check the layout on a fresh manager against dd's and CUDD's answers; return what failed, or None.
 
     Only words inside the object are read before CUDD is called: the type pointer and the three object
     fields around the manager must be the objects dd gives, so the word between them is the manager.
+    The manager is a small one: CUDD sizes a default manager's tables from the memory it may use, and
+    making and freeing one took 16 ms of CPU (solving firefighting takes about 20), this one 0.02 ms.
     """
-    bdd = bdd_type()
+    bdd = bdd_type(memory_estimate=_TEST_MEMORY, initial_cache_size=_TEST_CACHE)
     bdd.declare("a", "b", "c")
     word, at = _words(bdd), _MANAGER_OFFSET // _POINTER
     fields = [id(getattr(bdd, field)) for field in _FIELDS]
