@@ -17,7 +17,7 @@ export UV_PYTHON_DOWNLOADS := never
 # on first import, instead of every process compiling them anew when the caller's shell sets this.
 unexport PYTHONDONTWRITEBYTECODE
 
-.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox clean
+.PHONY: compile run test golden fuzz bench lint format lock upgrade wheel wheel-smoke nox jscheck clean
 
 $(UV): uv.lock
 	$(PYTHON) -m venv --clear $(UVENV)
@@ -87,6 +87,20 @@ wheel-smoke: $(READY)
 # The suite on each supported Python (3.11, 3.12, 3.13), each in its own locked virtualenv.
 nox: $(READY)
 	$(BIN)/nox
+
+# Studio's and the VS Code extension's JavaScript (`// @ts-check`, JSDoc types) type-checked strictly by
+# TypeScript's checker, which npm installs from tools/jscheck's lock. Needs Node and npm; using Hindsight
+# does not (docs/decisions/0103-javascript-type-check.md). .ci/run runs it; make test does not.
+JSCHECK := tools/jscheck
+TSC     := $(JSCHECK)/node_modules/.bin/tsc
+
+$(JSCHECK)/node_modules/.installed: $(JSCHECK)/package.json $(JSCHECK)/package-lock.json
+	cd $(JSCHECK) && npm ci --no-audit --no-fund --silent
+	touch $@
+
+jscheck: $(JSCHECK)/node_modules/.installed
+	$(TSC) -p $(JSCHECK)/tsconfig.studio.json
+	$(TSC) -p $(JSCHECK)/tsconfig.vscode.json
 
 clean:
 	rm -rf build dist
