@@ -140,6 +140,18 @@ def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Evaluator
     The formula becomes straight-line Python, one line per distinct node, so a formula that shares
     sub-formulas (slugsin memory buffers make DAGs) costs its DAG size, not its tree size, per call.
     """
+    body = _straight_line(formula, variables, _operation)
+    source = "def evaluate(now, after):\n" + body
+    namespace: dict[str, Evaluator] = {}
+    exec(compile(source, "<compiled formula>", "exec"), namespace)
+    return namespace["evaluate"]
+
+
+Operation = Callable[[gr1.Formula, bool, list[str], Mapping[str, int]], str]
+
+
+def _straight_line(formula: gr1.Formula, variables: Sequence[str], operation: Operation) -> str:
+    """Return a function body with one line per distinct (node, step) in post order, then its return."""
     position = {name: k for k, name in enumerate(variables)}
     lines: list[str] = []
     slots: dict[tuple[int, bool], str] = {}
@@ -148,11 +160,8 @@ def compile_formula(formula: gr1.Formula, variables: Sequence[str]) -> Evaluator
         keep.append(node)
         values = [slots[id(child), child_primed] for child, child_primed in operands]
         slot = slots[id(node), primed] = f"v{len(slots)}"
-        lines.append(f"    {slot} = {_operation(node, primed, values, position)}")
-    source = "def evaluate(now, after):\n" + "\n".join(lines) + f"\n    return {slots[id(formula), False]}\n"
-    namespace: dict[str, Evaluator] = {}
-    exec(compile(source, "<compiled formula>", "exec"), namespace)
-    return namespace["evaluate"]
+        lines.append(f"    {slot} = {operation(node, primed, values, position)}")
+    return "\n".join(lines) + f"\n    return {slots[id(formula), False]}\n"
 
 
 NextInputs = Callable[[Sequence[bool]], int]
@@ -172,21 +181,8 @@ def compile_next_inputs(formula: gr1.Formula, variables: Sequence[str], inputs: 
     for k, name in enumerate(inputs):
         shift = width - 1 - k
         masks[variables.index(name)] = sum(1 << m for m in range(1 << width) if m >> shift & 1)
-    position = {name: k for k, name in enumerate(variables)}
-    lines: list[str] = []
-    slots: dict[tuple[int, bool], str] = {}
-    keep: list[gr1.Formula] = []  # ids stay unique while the nodes are alive
-    for node, primed, operands in gr1.post_order(formula):
-        keep.append(node)
-        values = [slots[id(child), child_primed] for child, child_primed in operands]
-        slot = slots[id(node), primed] = f"v{len(slots)}"
-        lines.append(f"    {slot} = {_mask_operation(node, primed, values, position)}")
-    source = (
-        "def admitted(values):\n"
-        "    now = [FULL if value else 0 for value in values]\n"
-        + "\n".join(lines)
-        + f"\n    return {slots[id(formula), False]}\n"
-    )
+    body = _straight_line(formula, variables, _mask_operation)
+    source = "def admitted(values):\n    now = [FULL if value else 0 for value in values]\n" + body
     namespace: dict[str, Any] = {"FULL": full, "AFTER": masks}
     exec(compile(source, "<compiled next inputs>", "exec"), namespace)
     admitted: NextInputs = namespace["admitted"]
