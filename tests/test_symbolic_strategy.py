@@ -12,7 +12,6 @@ import dataclasses
 import os
 import random
 import subprocess
-import sys
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -30,6 +29,7 @@ from hindsight.backends.symbolic_step import NoMove, SymbolicController
 from hindsight.backends.verifier.symbolic import _Checker, verify_symbolic
 from hindsight.compiler import gr1
 from tests.games import seeded_specs
+from tests.in_process import Ran, hindsight, hindsight_process
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN_SLUGSIN = sorted((ROOT / "golden").glob("*/*.slugsin"))
@@ -234,16 +234,13 @@ def test_missing_initial_states_and_nondeterminism_are_caught() -> None:
 # ---------------------------------------------------------------- the file and the CLI
 
 
-def _hindsight(*args: str, seed: str = "0") -> subprocess.CompletedProcess[str]:
-    env = dict(os.environ, PYTHONHASHSEED=seed)
-    return subprocess.run(
-        [sys.executable, "-m", "hindsight", *args],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-        env=env,
-        check=False,
-    )
+def _hindsight(*args: str) -> Ran:
+    return hindsight(*args, cwd=ROOT)
+
+
+def _hindsight_seeded(*args: str, seed: str) -> subprocess.CompletedProcess[str]:
+    """A process of its own under a hash seed: the file must not depend on it."""
+    return hindsight_process(*args, cwd=ROOT, env=dict(os.environ, PYTHONHASHSEED=seed))
 
 
 def test_synth_symbolic_writes_the_same_bytes_and_verify_accepts_it(tmp_path: Path) -> None:
@@ -251,7 +248,7 @@ def test_synth_symbolic_writes_the_same_bytes_and_verify_accepts_it(tmp_path: Pa
     texts = []
     for seed in ("1", "2"):
         out = tmp_path / seed
-        result = _hindsight("synth", spec, "-o", str(out), "--symbolic", seed=seed)
+        result = _hindsight_seeded("synth", spec, "-o", str(out), "--symbolic", seed=seed)
         assert result.returncode == 0, result.stderr
         assert result.stdout == "realizable\n"
         assert sorted(p.name for p in out.iterdir()) == ["firefighting.symbolic.json"]
