@@ -12,6 +12,14 @@ import pytest
 from tests import golden_update as golden
 
 SPECS = golden.spec_paths()
+# make test compiles these twice in one process (memories, re-synthesis, an unrealizable core, LTLMoP's
+# forms, an error); make fuzz every bundled spec
+TWICE = {
+    "specs/firefighting_unrealizable.spec",
+    "specs/thesis/listing2_classroom.spec",
+    "specs/thesis/listing3_restaurant.spec",
+    "specs/ltlmop_forms.spec",
+}
 SYNTH = ("--synth",)
 # One process compiles every bundled spec through the command line (with --synth when the solver is
 # installed), each into its own directory, and saves the exit code and stderr beside the files.
@@ -33,7 +41,10 @@ def snapshot(directory: Path) -> dict[str, bytes]:
     return {p.relative_to(directory).as_posix(): p.read_bytes() for p in directory.rglob("*") if p.is_file()}
 
 
-@pytest.mark.parametrize("spec", SPECS)
+@pytest.mark.parametrize(
+    "spec",
+    [s if s in TWICE or golden.is_error_spec(s) else pytest.param(s, marks=pytest.mark.slow) for s in SPECS],
+)
 def test_compiling_twice_gives_the_same_output(spec: str) -> None:
     """The goldens' own run (computed once per process, shared with test_golden) against a second one."""
     if golden.is_error_spec(spec):
