@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import io
 import os
 import shutil
 import sys
@@ -27,6 +26,7 @@ from pathlib import Path
 from hindsight import cli
 from hindsight.backends.automaton_dot import RENDERER_ENV
 from hindsight.compiler.pipeline import PASS_NAMES, compile_file
+from tests.in_process import hindsight
 
 REPO = Path(__file__).resolve().parent.parent
 SPECS = REPO / "specs"
@@ -99,10 +99,9 @@ def in_repo() -> Iterator[None]:
 
 def run_cli(*argv: str) -> tuple[int, str, str]:
     """Run the command line in this process, drawing no pictures; return (exit code, stdout, stderr)."""
-    out, err = io.StringIO(), io.StringIO()
-    with in_repo(), no_pictures(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = cli.main(list(argv))
-    return code, out.getvalue(), err.getvalue()
+    with no_pictures():
+        ran = hindsight(*argv, cwd=REPO)
+    return ran.returncode, ran.stdout, ran.stderr
 
 
 def path_without_graphviz(path: str) -> str:
