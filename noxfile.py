@@ -35,12 +35,31 @@ def _tests(session: nox.Session, version: str) -> None:
     env = {"UV_PROJECT_ENVIRONMENT": str(environment), "UV_PYTHON_DOWNLOADS": "never"}
     uv = str(ROOT / ".venv-uv" / "bin" / "uv")
     session.run(
-        uv, "sync", "--locked", "--quiet", "--python", _interpreter(session, version), env=env, external=True
+        uv,
+        "sync",
+        "--locked",
+        "--compile-bytecode",
+        "--quiet",
+        "--python",
+        _interpreter(session, version),
+        env=env,
+        external=True,
     )
     python = str(environment / "bin" / "python")
     workers = os.environ.get("NOX_WORKERS", "auto")
     path = f"{environment / 'bin'}:{os.environ['PATH']}"
-    session.run(python, "-m", "pytest", "-n", workers, *session.posargs, external=True, env={"PATH": path})
+    session.run(
+        python,
+        "-m",
+        "pytest",
+        "-n",
+        workers,
+        "--dist",
+        "worksteal",
+        *session.posargs,
+        external=True,
+        env={"PATH": path},
+    )
 
 
 for _version in PYTHONS:
