@@ -170,6 +170,41 @@ def test_a_killed_run_leaves_its_staging_folder_for_the_next_run(tmp_path: Path)
     assert [p.name for p in tmp_path.iterdir()] == ["out"]
 
 
+def test_sigterm_during_a_write_removes_the_staging_folder_and_writes_nothing(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    # The real command line (`main()` reads sys.argv and turns SIGTERM into Ctrl-C), held inside its
+    # first write to the staging folder until the signal comes.
+    script = (
+        "import sys, time\n"
+        "from hindsight import cli, common\n"
+        "real = common.write_text\n"
+        "def held(path, text):\n"
+        "    real(path, text)\n"
+        "    sys.__stdout__.write(f'{path.parent}\\n')\n"
+        "    sys.__stdout__.flush()\n"
+        "    time.sleep(600)\n"
+        "common.write_text = held\n"
+        "sys.argv = ['hindsight', 'compile', sys.argv[1], '--emit', 'gr1', '-o', sys.argv[2]]\n"
+        "sys.exit(cli.main())\n"
+    )
+    child = subprocess.Popen(
+        [sys.executable, "-c", script, SPEC, str(out)],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert child.stdout is not None and child.stderr is not None
+    stage = Path(child.stdout.readline().strip())
+    assert stage.is_dir() and stage.parent == tmp_path
+    child.terminate()  # SIGTERM
+    assert child.wait(timeout=60) == 130
+    assert child.stderr.read() == "hindsight: interrupted\n"
+    child.stdout.close()
+    child.stderr.close()
+    assert list(tmp_path.iterdir()) == []  # neither the staging folder nor a half-written output
+
+
 # ---------------------------------------------------------------- defect 13: the docs list every option
 
 
