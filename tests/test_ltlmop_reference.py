@@ -138,20 +138,7 @@ Visit between pillar and store
 Visit hall
 Do beep if and only if you are sensing alarm
 """
-LOCATIVE_OBSTACLE_REGIONS = """Background:
-None
-
-Obstacles:
-pillar
-
-Regions:
-boundary\trect\t0\t0\t400\t200\t255\t255\t255
-hall\trect\t0\t0\t100\t200\t255\t0\t0
-pillar\trect\t180\t80\t40\t40\t0\t0\t255
-store\trect\t300\t0\t100\t200\t0\t255\t0
-
-Transitions:
-"""
+LOCATIVE_OBSTACLE_REGIONS = YARD  # the pillar between hall and store is an obstacle
 
 
 @needs_ltlmop
