@@ -9,13 +9,11 @@ tests/test_campaign_cluster.py.
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import html
 import io
 import itertools
 import json
-import subprocess
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -28,6 +26,7 @@ from hindsight.campaign.campaign_file import Campaign, open_campaign
 from hindsight.campaign.report import figures, report_html, summary_json
 from hindsight.compiler.diagnostics import Diagnostics
 from hindsight.runtime.scenario import Named
+from tests.in_process import Ran, hindsight  # in this process: its cluster's workers fork from it
 
 REPO = Path(__file__).resolve().parent.parent
 RESTAURANT = REPO / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
@@ -43,16 +42,6 @@ vary:
     customer: {{rate: 0.05, for: [1, 4]}}
     order: {{rate: 0.05, for: [0.5, 2]}}
 """
-
-
-def hindsight(*args: str) -> subprocess.CompletedProcess[str]:
-    """Run the command line in this process (its cluster's workers fork from it), as a finished process."""
-    from hindsight import cli
-
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = cli.main(list(args))
-    return subprocess.CompletedProcess(["hindsight", *args], code, out.getvalue(), err.getvalue())
 
 
 def load(path: Path) -> tuple[Campaign, tuple[missions.Mission, ...]]:
@@ -80,14 +69,14 @@ def cluster() -> Iterator[str]:
 
 
 @pytest.fixture(scope="module")
-def two_workers(small: Path) -> tuple[Path, subprocess.CompletedProcess[str]]:
+def two_workers(small: Path) -> tuple[Path, Ran]:
     """The command on the embedded cluster of two worker processes."""
     out = small.parent / "out2"
     return out, hindsight("campaign", str(small), "-o", str(out), "--workers", "2")
 
 
 def test_the_command_writes_the_table_the_report_and_the_summary(
-    two_workers: tuple[Path, subprocess.CompletedProcess[str]],
+    two_workers: tuple[Path, Ran],
 ) -> None:
     out, done = two_workers
     assert "Traceback" not in done.stderr
@@ -111,9 +100,7 @@ def test_the_command_writes_the_table_the_report_and_the_summary(
     assert "6 runs:" in done.stdout and f"wrote {out}/" in done.stdout
 
 
-def test_the_same_command_again_resumes(
-    small: Path, two_workers: tuple[Path, subprocess.CompletedProcess[str]]
-) -> None:
+def test_the_same_command_again_resumes(small: Path, two_workers: tuple[Path, Ran]) -> None:
     out, _ = two_workers
     before = table.deterministic_bytes(pq.read_table(out / "results.parquet"))
     again = hindsight("campaign", str(small), "-o", str(out), "--workers", "2")
@@ -128,7 +115,7 @@ def test_the_same_command_again_resumes(
 
 
 def test_one_worker_or_two_give_the_same_table_and_more_runs_resume(
-    small: Path, two_workers: tuple[Path, subprocess.CompletedProcess[str]], cluster: str
+    small: Path, two_workers: tuple[Path, Ran], cluster: str
 ) -> None:
     out2, _ = two_workers
     campaign, found = load(small)
@@ -158,7 +145,7 @@ def _missions_cached() -> int:
 
 def test_runs_carried_several_to_a_task_give_the_same_table(
     small: Path,
-    two_workers: tuple[Path, subprocess.CompletedProcess[str]],
+    two_workers: tuple[Path, Ran],
     cluster: str,
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
