@@ -314,9 +314,15 @@ def test_every_solver_agrees_on_ten_thousand_random_games() -> None:
 
 
 @settings(max_examples=60, deadline=None)
-@given(specs(Shape(max_inputs=2, max_outputs=3)), st.booleans(), st.booleans(), st.booleans())
+@given(
+    specs(Shape(max_inputs=2, max_outputs=3)),
+    st.booleans(),
+    st.booleans(),
+    st.booleans(),
+    st.sampled_from((None, True, False)),
+)
 def test_brute_force_and_our_solver_agree_on_hypothesis_games(
-    spec: gr1.Spec, reorder: bool, recycle: bool, early_exit: bool
+    spec: gr1.Spec, reorder: bool, recycle: bool, early_exit: bool, ordered: bool | None
 ) -> None:
     game = bruteforce.build_game(spec)
     solution = bruteforce.solve(spec)
@@ -324,7 +330,14 @@ def test_brute_force_and_our_solver_agree_on_hypothesis_games(
     result = solver.solve(spec)
     assert isinstance(result, solver.Realizable) == solution.realizable
     # the solver's options change how it computes, never what it decides
-    decided = solver.solve(spec, strategy=False, reorder=reorder, recycle=recycle, early_exit=early_exit)
+    decided = solver.solve(
+        spec,
+        strategy=False,
+        reorder=reorder,
+        recycle=recycle,
+        early_exit=early_exit,
+        ordered_conjuncts=ordered,
+    )
     assert isinstance(decided, solver.Realizable) == solution.realizable
     for automaton in (
         solution.automaton,

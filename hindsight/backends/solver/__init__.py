@@ -65,6 +65,7 @@ def solve(
     static_order: bool = True,
     recycle: bool = True,
     early_exit: bool | None = None,
+    ordered_conjuncts: bool | None = None,
     limits: Limits | None = None,
     progress: ProgressCallback | None = None,
 ) -> Result:
@@ -83,6 +84,7 @@ def solve(
             static_order=static_order,
             recycle=recycle,
             early_exit=early_exit,
+            ordered_conjuncts=ordered_conjuncts,
         ),
     )
 
@@ -96,9 +98,12 @@ def _solve(
     static_order: bool,
     recycle: bool,
     early_exit: bool | None,
+    ordered_conjuncts: bool | None,
 ) -> Result:
     started = time.perf_counter()
-    encoding = encode_spec(spec, reorder=reorder, static_order=static_order, watch=watch)
+    encoding = encode_spec(
+        spec, reorder=reorder, static_order=static_order, ordered_conjuncts=ordered_conjuncts, watch=watch
+    )
     encoded = time.perf_counter()
     if early_exit is None:
         early_exit = not strategy

@@ -85,6 +85,7 @@ def encode_spec(
     static_order: bool = True,
     cluster_nodes: int = CLUSTER_NODES,
     group_primes: bool | None = None,
+    ordered_conjuncts: bool | None = None,
     watch: Watch | None = None,
 ) -> Encoding:
     """Build the BDD encoding of a spec in a fresh manager.
@@ -138,8 +139,20 @@ def encode_spec(
         outputs=spec.outputs,
         env_init=conjoin(spec.env_init),
         sys_init=conjoin(spec.sys_init),
-        env_safety=partition(bdd, _split(translate_all(spec.env_safety), bdd), env_primed, cluster_nodes),
-        sys_safety=partition(bdd, _split(translate_all(spec.sys_safety), bdd), sys_primed, cluster_nodes),
+        env_safety=partition(
+            bdd,
+            _split(translate_all(spec.env_safety), bdd),
+            env_primed,
+            cluster_nodes,
+            ordered=ordered_conjuncts,
+        ),
+        sys_safety=partition(
+            bdd,
+            _split(translate_all(spec.sys_safety), bdd),
+            sys_primed,
+            cluster_nodes,
+            ordered=ordered_conjuncts,
+        ),
         env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
         sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
         primer=primer,
@@ -162,6 +175,37 @@ def partition(
     quantified: Sequence[str],
     cluster_nodes: int,
     merge_nodes: int = MERGE_NODES,
+    *,
+    ordered: bool | None = None,
+) -> Relation:
+    """Cluster the conjuncts, in the spec's order or in `quantification_order`, and schedule quantification.
+
+    With `ordered` None, both orders are clustered and the one whose quantified variables stay in the
+    product for fewer clusters in all (`lifetime`) is kept, the spec's order on a tie: on slugs' bench
+    files the quantification order halves cinderella's lifetime and its fixpoint time, and leaves
+    factory_assembly's and moving_obstacle's lifetime as it is, where it only changes the clusters'
+    shapes (bench/results/clustering.md).
+    """
+    if ordered is False or len(parts) < 2:
+        return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
+    supports = [frozenset(bdd.support(u)) for u in parts]
+    order = quantification_order(supports, frozenset(quantified))
+    if order == sorted(order):
+        return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
+    reordered = _cluster(bdd, [parts[k] for k in order], quantified, cluster_nodes, merge_nodes)
+    if ordered:
+        return reordered
+    plain = _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
+    return reordered if lifetime(reordered) < lifetime(plain) else plain
+
+
+def lifetime(relation: Relation) -> int:
+    """Return how many clusters the quantified variables stay in the product for, summed over them."""
+    return sum((k + 1) * len(names) for k, names in enumerate(relation.quantify))
+
+
+def _cluster(
+    bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cluster_nodes: int, merge_nodes: int
 ) -> Relation:
     """Cluster conjuncts greedily in order up to a size bound and schedule early quantification.
 
@@ -188,6 +232,41 @@ def partition(
                 continue
         k += 1
     return Relation(tuple(clusters), quantify, quantify_first)
+
+
+def quantification_order(supports: Sequence[frozenset[str]], quantified: frozenset[str]) -> list[int]:
+    """Return an order of the conjuncts (indices into `supports`) in which each variable dies early.
+
+    A variable of `quantified` is quantified after the last cluster that mentions it, so the order
+    should finish one variable's conjuncts before starting on another's. A greedy choice in the spirit
+    of the IWLS95 heuristic (Ranjan et al., "Efficient BDD algorithms for FSM synthesis and
+    verification", IWLS 1995): at each step take the conjunct with the most progress towards
+    quantifying its variables, where a variable still mentioned by `n` remaining conjuncts counts `1/n`
+    (1 when this conjunct is its last: it can be quantified right after), per variable of `quantified`
+    it mentions; then the conjunct that brings in the fewest other variables not yet in the product;
+    then the spec's order.
+    """
+    remaining = {name: 0 for name in quantified}
+    for support in supports:
+        for name in support & quantified:
+            remaining[name] += 1
+    left = list(range(len(supports)))
+    introduced: set[str] = set()
+    order: list[int] = []
+
+    def benefit(k: int) -> tuple[float, int, int]:
+        mentioned = supports[k] & quantified
+        progress = sum(1 / remaining[name] for name in mentioned) / len(mentioned) if mentioned else 0.0
+        return (progress, -len(supports[k] - quantified - introduced), -k)
+
+    while left:
+        best = max(left, key=benefit)
+        left.remove(best)
+        order.append(best)
+        introduced.update(supports[best] - quantified)
+        for name in supports[best] & quantified:
+            remaining[name] -= 1
+    return order
 
 
 def _schedule(

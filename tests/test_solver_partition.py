@@ -1,0 +1,89 @@
+"""The partitioned safety relations (encoding.partition): conjunct order, clusters, quantification."""
+
+from __future__ import annotations
+
+import random
+
+from hindsight.backends.solver import engine
+from hindsight.backends.solver.encoding import (
+    Relation,
+    lifetime,
+    partition,
+    quantification_order,
+)
+from hindsight.backends.solver.fixpoint import exists_conjunction
+
+
+def test_the_quantification_order_finishes_one_variable_before_the_next() -> None:
+    # each of a, b, c is mentioned by three conjuncts, interleaved as cinderella's buckets are
+    supports = [frozenset({name, "s"}) for _ in range(3) for name in "abc"]
+    order = quantification_order(supports, frozenset("abc"))
+    assert sorted(order) == list(range(9))
+    names = [next(iter(supports[k] - {"s"})) for k in order]
+    assert names == ["a"] * 3 + ["b"] * 3 + ["c"] * 3
+
+
+def test_a_conjunct_without_quantified_variables_comes_last_and_ties_keep_the_spec_order() -> None:
+    supports = [frozenset({"s", "t"}), frozenset({"a"}), frozenset({"b"})]
+    assert quantification_order(supports, frozenset("ab")) == [1, 2, 0]
+
+
+def _interleaved(bdd: engine.BDD) -> list[engine.Function]:
+    """Conjuncts a' <-> s, b' <-> s, ... three times over, each too big to share a cluster (see below)."""
+    for name in ("a'", "b'", "c'", "s", "t", "u"):
+        bdd.declare(name)
+    parts = []
+    for other in ("s", "t", "u"):
+        for name in ("a'", "b'", "c'"):
+            parts.append(bdd.add_expr(f"{name} <-> {other}"))
+    return parts
+
+
+def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
+    bdd = engine.BDD()
+    parts = _interleaved(bdd)
+    quantified = ("a'", "b'", "c'")
+    # small clusters that are not merged: in the spec's order, every variable lives to the last three
+    plain = partition(bdd, parts, quantified, 5, 5, ordered=False)
+    ordered = partition(bdd, parts, quantified, 5, 5, ordered=True)
+    chosen = partition(bdd, parts, quantified, 5, 5)
+    assert lifetime(ordered) < lifetime(plain)
+    assert chosen == ordered
+
+    def dies(relation: Relation, name: str) -> int:
+        return next(k for k, names in enumerate(relation.quantify) if name in names)
+
+    assert dies(ordered, "a'") < dies(ordered, "b'") < dies(ordered, "c'")
+    assert dies(ordered, "a'") < dies(plain, "a'")
+    # on a tie the spec's order stays
+    same = [bdd.add_expr(expr) for expr in ("a' <-> s", "b' <-> t")]
+    assert partition(bdd, same, quantified, 5) == partition(bdd, same, quantified, 5, ordered=False)
+
+
+def test_every_clustering_computes_the_same_image() -> None:
+    rng = random.Random(7)
+    bdd = engine.BDD()
+    names = ["p", "q", "r", "p'", "q'", "r'", "s'"]
+    for name in names:
+        bdd.declare(name)
+    quantified = ("p'", "q'", "r'", "s'")
+
+    def literal() -> str:
+        name = rng.choice(names)
+        return name if rng.random() < 0.5 else f"!{name}"
+
+    for _ in range(60):
+        parts = [
+            bdd.add_expr(f"({literal()} | {literal()}) & ({literal()} -> {literal()})")
+            for _ in range(rng.randint(1, 6))
+        ]
+        parts = [u for u in parts if u != bdd.true and u != bdd.false]
+        target = bdd.add_expr(f"{literal()} | ({literal()} & {literal()})")
+        whole = bdd.true
+        for u in parts:
+            whole &= u
+        expected = bdd.exist(quantified, whole & target)
+        for ordered in (None, True, False):
+            for bound in (1, 5, 1000):
+                relation: Relation = partition(bdd, parts, quantified, bound, ordered=ordered)
+                assert exists_conjunction(bdd, relation, target) == expected
