@@ -53,6 +53,12 @@ bench: $(READY)
 	$(BIN)/python bench/campaign.py
 	HINDSIGHT_SLOW=1 $(BIN)/python -m pytest -p no:xdist -q tests/test_campaign_cluster.py
 
+# Each family of ../shared/bench/slugs/ at growing sizes until LIMIT seconds a file, plotted against slugs.
+LIMIT ?= 300
+.PHONY: bench-scaling
+bench-scaling: $(READY)
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python bench/scaling.py --limit $(LIMIT) --png bench/results/scaling.png
+
 # LTLMoP both ways against real LTLMoP (ltlmop-verdict); EXAMPLES=DIR adds LTLMoP's src/examples.
 .PHONY: ltlmop-sweep
 ltlmop-sweep: $(READY)

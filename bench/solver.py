@@ -9,9 +9,12 @@ sampling the realizability run, when `perf` is installed. Prints a table; see do
     .venv/bin/python bench/solver.py [--sizes 4,8,12,16,20,24,28] [--goals 4] [--timeout 300] [--no-omega]
                                      [--no-slugs] [--no-strategy] [--no-reorder]
     .venv/bin/python bench/solver.py --against-slugs [bench/against_slugs.py's options]
+    .venv/bin/python bench/solver.py --scaling [bench/scaling.py's options]
 
 `--against-slugs` compares whole processes with slugs instead, on every file of ../shared/bench/slugs/
 (slugs itself when it is on PATH, alternating; else the times its README records): bench/against_slugs.py.
+`--scaling` runs each family of those files at growing sizes until a time limit and plots time against
+size, ours and slugs' (`make bench-scaling`): bench/scaling.py.
 """
 
 from __future__ import annotations
@@ -220,6 +223,13 @@ def main() -> None:
 
         sys.argv[1:2] = []
         against_slugs.main()
+        return
+    if sys.argv[1:2] == ["--scaling"]:
+        sys.path.insert(0, str(ROOT))
+        from bench import scaling
+
+        sys.argv[1:2] = []
+        scaling.main()
         return
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
