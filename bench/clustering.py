@@ -10,6 +10,10 @@ product) and, from one extra instrumented run per configuration, the largest int
 and-exists chain (the instrumentation calls dag_size on every intermediate, so it is not timed).
 
     .venv/bin/python bench/clustering.py [--runs 5] [--timeout 300] FILE ...
+    .venv/bin/python bench/clustering.py --solve CONFIGURATION FILE   # one solve, for farm-bench
+
+`--solve` reads one file and decides it with one configuration, nothing else (the whole process is
+what `hindsight synth FILE --only-realizability` does but the command line and the output).
 """
 
 from __future__ import annotations
@@ -80,11 +84,21 @@ def main() -> None:
     )
     parser.add_argument("--child", nargs=2, metavar=("CONFIGURATION", "FILE"), help=argparse.SUPPRESS)
     parser.add_argument("--peak", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--solve", nargs=2, metavar=("CONFIGURATION", "FILE"), help="decide one file")
     parser.add_argument("--runs", type=int, default=5, help="paired runs per file (default 5)")
     parser.add_argument("--timeout", type=float, default=300, help="seconds per run (default 300)")
     parser.add_argument("--no-peak", action="store_true", help="skip the instrumented runs")
     parser.add_argument("files", nargs="*", help="files of the shared bench directory")
     args = parser.parse_args()
+    if args.solve:
+        from hindsight.backends.slugsin import read_slugsin
+        from hindsight.backends.solver import Realizable, solve
+
+        path = Path(args.solve[1])
+        spec = read_slugsin(path.read_text(), str(path))
+        outcome = solve(spec, strategy=False, ordered_conjuncts=ORDERED[args.solve[0]])
+        print("realizable" if isinstance(outcome, Realizable) else "unrealizable")
+        return
     if args.child:
         print(json.dumps(child(args.child[0], Path(args.child[1]), args.peak)))
         return

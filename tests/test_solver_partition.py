@@ -55,9 +55,13 @@ def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
 
     assert dies(ordered, "a'") < dies(ordered, "b'") < dies(ordered, "c'")
     assert dies(ordered, "a'") < dies(plain, "a'")
-    # on a tie the spec's order stays
+    # the spec's order stays when it is the quantification order, and when the other lives longer
     same = [bdd.add_expr(expr) for expr in ("a' <-> s", "b' <-> t")]
     assert partition(bdd, same, quantified, 5) == partition(bdd, same, quantified, 5, ordered=False)
+    longer = [bdd.add_expr(expr) for expr in ("b' <-> s", "b'", "a' -> s", "t")]
+    plain = partition(bdd, longer, quantified, 3, 3, ordered=False)
+    assert lifetime(partition(bdd, longer, quantified, 3, 3, ordered=True)) > lifetime(plain)
+    assert partition(bdd, longer, quantified, 3, 3) == plain
 
 
 def test_every_clustering_computes_the_same_image() -> None:

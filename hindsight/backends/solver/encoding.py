@@ -180,11 +180,11 @@ def partition(
 ) -> Relation:
     """Cluster the conjuncts, in the spec's order or in `quantification_order`, and schedule quantification.
 
-    With `ordered` None, both orders are clustered and the one whose quantified variables stay in the
-    product for fewer clusters in all (`lifetime`) is kept, the spec's order on a tie: on slugs' bench
-    files the quantification order halves cinderella's lifetime and its fixpoint time, and leaves
-    factory_assembly's and moving_obstacle's lifetime as it is, where it only changes the clusters'
-    shapes (bench/results/clustering.md).
+    With `ordered` None, both orders are clustered and the quantification order is kept unless its
+    quantified variables stay in the product for more clusters in all (`lifetime`) than the spec's:
+    paired on slugs' bench files, it is 0.2-0.7x the fixpoint time on cinderella and moving_obstacle
+    (where its lifetime is lower or the same), and 1.1-1.2x on the factory files whose lifetime it
+    raises (bench/results/clustering.md, docs/decisions/0020-quantification-order.md).
     """
     if ordered is False or len(parts) < 2:
         return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
@@ -196,7 +196,7 @@ def partition(
     if ordered:
         return reordered
     plain = _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
-    return reordered if lifetime(reordered) < lifetime(plain) else plain
+    return reordered if lifetime(reordered) <= lifetime(plain) else plain
 
 
 def lifetime(relation: Relation) -> int:
