@@ -13,6 +13,7 @@ Out: a Markdown table on stdout and a PNG (`--png`): per family, CPU seconds (lo
 variables, ours and slugs'; a file not decided within the limit is drawn at the limit, open.
 
     .venv/bin/python bench/scaling.py [--limit 300] [--runs 3] [--single 10] [--png FILE] [FAMILY ...]
+    .venv/bin/python bench/scaling.py --replot TABLE --png FILE   # redraw from a printed table
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import re
 import shutil
 import statistics
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -143,13 +145,14 @@ def plot(curves: dict[str, list[Point]], png: Path, limit: float, slugs_measured
             if decided:
                 axis.plot(*zip(*decided, strict=True), marker=marker, color=colour, label=label)
             bounds = [(x, y) for x, y, ok in chosen if not ok]
-            if bounds:
+            if bounds:  # ours drawn larger, so that both show where they fall on one spot
                 axis.scatter(
                     *zip(*bounds, strict=True),
                     marker="^",
                     facecolors="none",
                     edgecolors=colour,
-                    s=60,
+                    s=130 if label == "ours" else 45,
+                    linewidths=1.5,
                     label=f"{label}: not decided in (lower bound)",
                 )
         axis.axhline(limit, color="grey", linestyle=":", linewidth=1)
@@ -158,10 +161,39 @@ def plot(curves: dict[str, list[Point]], png: Path, limit: float, slugs_measured
         axis.set_xlabel(size_label(family))
         axis.set_ylabel("whole-process CPU s (realizability)")
         axis.grid(True, which="both", alpha=0.3)
-        axis.legend(fontsize=7, loc="upper left")
+    legend: dict[str, object] = {}
+    for axis in axes[0]:
+        for handle, label in zip(*axis.get_legend_handles_labels(), strict=True):
+            legend.setdefault(label, handle)
+    figure.legend(legend.values(), legend.keys(), loc="lower center", ncol=len(legend), fontsize=8)
     figure.suptitle(f"hindsight synth --only-realizability against slugs, limit {limit:g} s", fontsize=10)
-    figure.tight_layout()
+    figure.tight_layout(rect=(0, 0.07, 1, 1))
     figure.savefig(png, dpi=110)
+
+
+def read_table(
+    text: str, rows: list[Recorded], families: Sequence[str]
+) -> tuple[dict[str, list[Point]], float]:
+    """Return the points (and the limit) of a table this script printed, for `--replot`."""
+    limit = float(re.search(r"limit ([\d.]+) s", text).group(1))  # type: ignore[union-attr]
+    found: dict[str, tuple[str, float, float, bool]] = {}
+    for line in text.splitlines():
+        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
+        if len(cells) != 5 or not cells[0].startswith(FAMILIES):
+            continue
+        name, _, verdict, ours, theirs = cells
+        seconds = float(ours) if verdict in DECIDED else limit
+        found[name + ".slugsin"] = (verdict, seconds, float(theirs.lstrip("> ")), not theirs.startswith(">"))
+    curves = {}
+    for family in families:
+        points = []
+        for row in family_rows(rows, family):
+            verdict, seconds, slugs_seconds, decided = found.get(
+                row.name, ("not run", limit, row.seconds, row.verdict in DECIDED)
+            )
+            points.append(Point(row, seconds, verdict, slugs_seconds, decided))
+        curves[family] = points
+    return curves, limit
 
 
 def main() -> None:
@@ -176,8 +208,19 @@ def main() -> None:
     parser.add_argument("--runs", type=int, default=3, help="runs per file, median reported (default 3)")
     parser.add_argument("--single", type=float, default=10, help="a file slower than this runs once (10)")
     parser.add_argument("--png", type=Path, help="where to write the plot (default: no plot)")
+    parser.add_argument(
+        "--replot",
+        type=Path,
+        metavar="TABLE",
+        help="draw --png from a table this script printed, running nothing",
+    )
     args = parser.parse_args()
     rows = recorded_times(args.dir / "README.md")
+    if args.replot is not None:
+        curves, limit = read_table(args.replot.read_text(encoding="utf-8"), rows, args.families or FAMILIES)
+        plot(curves, args.png, limit, "measured (" in args.replot.read_text(encoding="utf-8"))
+        print(f"plot: {args.png}")
+        return
     slugs = shutil.which("slugs")
     source = f"measured ({slugs})" if slugs else "times recorded in README.md"
     print(f"slugs: {source}; limit {args.limit:g} s")
