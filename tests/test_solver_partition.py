@@ -10,6 +10,7 @@ from hindsight.backends.solver.encoding import (
     lifetime,
     partition,
     quantification_order,
+    work,
 )
 from hindsight.backends.solver.fixpoint import exists_conjunction
 
@@ -48,6 +49,7 @@ def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
     ordered = partition(bdd, parts, quantified, 5, 5, ordered=True)
     chosen = partition(bdd, parts, quantified, 5, 5)
     assert lifetime(ordered) < lifetime(plain)
+    assert work(ordered) < work(plain)
     assert chosen == ordered
 
     def dies(relation: Relation, name: str) -> int:
@@ -60,7 +62,7 @@ def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
     assert partition(bdd, same, quantified, 5) == partition(bdd, same, quantified, 5, ordered=False)
     longer = [bdd.add_expr(expr) for expr in ("b' <-> s", "b'", "a' -> s", "t")]
     plain = partition(bdd, longer, quantified, 3, 3, ordered=False)
-    assert lifetime(partition(bdd, longer, quantified, 3, 3, ordered=True)) > lifetime(plain)
+    assert work(partition(bdd, longer, quantified, 3, 3, ordered=True)) > work(plain)
     assert partition(bdd, longer, quantified, 3, 3) == plain
 
 

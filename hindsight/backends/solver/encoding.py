@@ -181,10 +181,10 @@ def partition(
     """Cluster the conjuncts, in the spec's order or in `quantification_order`, and schedule quantification.
 
     With `ordered` None, both orders are clustered and the quantification order is kept unless its
-    quantified variables stay in the product for more clusters in all (`lifetime`) than the spec's:
-    paired on slugs' bench files, it is 0.2-0.7x the fixpoint time on cinderella and moving_obstacle
-    (where its lifetime is lower or the same), and 1.1-1.2x on the factory files whose lifetime it
-    raises (bench/results/clustering.md, docs/decisions/0020-quantification-order.md).
+    `work` is larger than the spec's order's: paired on slugs' bench files, it is 0.26-0.71x the
+    fixpoint time on cinderella and 0.32-0.95x on moving_obstacle, where its work is lower, and 1.13-1.17x
+    on the factory files whose work it raises (bench/results/clustering.md,
+    docs/decisions/0020-quantification-order.md).
     """
     if ordered is False or len(parts) < 2:
         return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
@@ -196,7 +196,21 @@ def partition(
     if ordered:
         return reordered
     plain = _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
-    return reordered if lifetime(reordered) <= lifetime(plain) else plain
+    return reordered if work(reordered) <= work(plain) else plain
+
+
+def work(relation: Relation) -> int:
+    """Return the sum over the clusters of its size times the quantified variables still in the product.
+
+    A proxy for an and-exists chain's cost: each step's product still carries every quantified variable
+    of this and later clusters.
+    """
+    live = sum(len(names) for names in relation.quantify)
+    total = 0
+    for part, names in zip(relation.parts, relation.quantify, strict=True):
+        total += part.dag_size * live
+        live -= len(names)
+    return total
 
 
 def lifetime(relation: Relation) -> int:
