@@ -1,13 +1,14 @@
 """Clustering of the safety parts: the spec's conjunct order against the quantification order, paired.
 
 For each file of the shared bench directory and each configuration (`file`: greedy clustering in the
-spec's order; `ordered`: the same clustering after `encoding.quantification_order`), run
-`solve(spec, strategy=False)` in a fresh interpreter, the configurations alternating (file, ordered,
-ordered, file, ...) so that a drifting machine load falls on both alike. Reports the medians of
-`--runs` runs: the fixpoint's CPU seconds, the clusters of the environment's and the system's relation,
-the summed lifetime of the quantified variables (for each variable, the clusters it stays in the
-product) and, from one extra instrumented run per configuration, the largest intermediate BDD of any
-and-exists chain (the instrumentation calls dag_size on every intermediate, so it is not timed).
+spec's order; `ordered`: the same clustering after `encoding.quantification_order`; `auto`: the
+choice `partition` makes), run `solve(spec, strategy=False)` in a fresh interpreter, the three taking
+turns at going first so that a drifting machine load falls on all alike. Reports the medians of
+`--runs` runs of the fixpoint's CPU seconds and their paired ratios to `file`; the clusters of the
+environment's and the system's relation, the summed lifetime of the quantified variables (for each
+variable, the clusters it stays in the product), the work the choice goes by (`encoding.work`); and,
+from one extra instrumented run per configuration, the largest intermediate BDD of any and-exists
+chain (the instrumentation calls dag_size on every intermediate, so that run is not timed).
 
     .venv/bin/python bench/clustering.py [--runs 5] [--timeout 300] FILE ...
     .venv/bin/python bench/clustering.py --solve CONFIGURATION FILE   # one solve, for farm-bench
@@ -44,6 +45,7 @@ def child(configuration: str, path: Path, peak: bool) -> dict[str, Any]:
     result: dict[str, Any] = {
         "clusters": [len(shape.env_safety.parts), len(shape.sys_safety.parts)],
         "lifetime": [encoding.lifetime(shape.env_safety), encoding.lifetime(shape.sys_safety)],
+        "work": [encoding.work(shape.env_safety), encoding.work(shape.sys_safety)],
     }
     del shape
     largest = [0]
@@ -104,9 +106,10 @@ def main() -> None:
         return
     print(
         "| file | verdict | clusters env/sys file -> ordered | lifetime env/sys file -> ordered "
-        "| peak file -> ordered | fixpoint s file | ordered | auto | ordered / file | auto / file |"
+        "| work env/sys file -> ordered | peak file -> ordered | fixpoint s file | ordered | auto "
+        "| ordered / file | auto / file |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in args.files:
         path = Path(name) if Path(name).exists() else SHARED / name
         runs: dict[str, list[dict[str, Any]]] = {c: [] for c in CONFIGURATIONS}
@@ -148,6 +151,7 @@ def row(
     return (
         f"| {name} | {verdict} | {shape('file', 'clusters')} -> {shape('ordered', 'clusters')} "
         f"| {shape('file', 'lifetime')} -> {shape('ordered', 'lifetime')} (auto {shape('auto', 'lifetime')}) "
+        f"| {shape('file', 'work')} -> {shape('ordered', 'work')} "
         f"| {peaks['file'].get('peak', '-')} -> {peaks['ordered'].get('peak', '-')} "
         f"| {median['file']:.3f} | {median['ordered']:.3f} | {median['auto']:.3f} "
         f"| {paired('ordered'):.2f} | {paired('auto'):.2f} |"
