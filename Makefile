@@ -10,6 +10,10 @@ READY  := $(VENV)/.ready
 SPEC   ?= specs/firefighting.spec
 NAME    = $(basename $(notdir $(SPEC)))
 SCENARIO ?= specs/search_and_rescue.scenario.yaml
+# make test runs one pytest worker more than the cores it may use: many tests wait on a process of
+# their own (Chromium, Studio, LTLMoP's JVM, Dask, the CLI), and the extra worker uses that time
+# (bench/results/test-time.md: 162 s with 2 workers, 142 s with 3 on 2 cores).
+WORKERS ?= $(shell $(PYTHON) -c "import os; print((len(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else os.cpu_count() or 1) + 1)")
 export UV_PROJECT_ENVIRONMENT := $(VENV)
 export UV_PYTHON_DOWNLOADS := never
 # The suite starts about a thousand Python processes (every CLI test is a real `hindsight` process):
@@ -42,7 +46,7 @@ test: $(READY)
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -n auto --dist worksteal -m "not slow"
+	$(BIN)/python -m pytest -n $(WORKERS) --dist worksteal -m "not slow"
 
 golden: $(READY)
 	$(BIN)/python -m tests.golden_update
