@@ -45,13 +45,18 @@ def test_names_agree_with_gr1_text() -> None:
     assert frozenset(gr1_text.KEYWORDS) == gr1.TEXT_WORDS
 
 
-def test_synth_loads_no_emitter_or_diagnostics() -> None:
+def _modules_of_a_realizable_synth(path: Path) -> set[str]:
+    """Run `synth PATH` in a fresh process and return the modules it loaded (it must say realizable)."""
     done = subprocess.run(
-        [sys.executable, "-c", _PROBE, str(SMALL)], capture_output=True, text=True, check=True, cwd=ROOT
+        [sys.executable, "-c", _PROBE, str(path)], capture_output=True, text=True, check=True, cwd=ROOT
     )
     report = json.loads(done.stdout)
     assert (report["status"], report["out"]) == (0, "realizable\n")
-    loaded = set(report["modules"])
+    return set(report["modules"])
+
+
+def test_synth_loads_no_emitter_or_diagnostics() -> None:
+    loaded = _modules_of_a_realizable_synth(SMALL)
     assert "hindsight.backends.slugsin" in loaded and "hindsight.backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
     assert "dd.cudd" in loaded
@@ -82,11 +87,6 @@ NOT_ON_THE_MISSION_PATH = ("hindsight.compiler.ltlmop.spec_file", "multiprocessi
 
 
 def test_mission_synth_loads_no_ltlmop_reader() -> None:
-    done = subprocess.run(
-        [sys.executable, "-c", _PROBE, str(MISSION)], capture_output=True, text=True, check=True, cwd=ROOT
-    )
-    report = json.loads(done.stdout)
-    assert (report["status"], report["out"]) == (0, "realizable\n")
-    loaded = set(report["modules"])
+    loaded = _modules_of_a_realizable_synth(MISSION)
     assert "hindsight.compiler.ltlmop.detect" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_MISSION_PATH), sorted(loaded.intersection(NOT_ON_THE_MISSION_PATH))

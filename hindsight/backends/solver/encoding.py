@@ -133,26 +133,19 @@ def encode_spec(
 
     env_primed = tuple(primed(v.name) for v in spec.variables if v.is_input)
     sys_primed = tuple(primed(v.name) for v in spec.variables if not v.is_input)
+
+    def safety(conjuncts: Sequence[gr1.Conjunct], quantified: tuple[str, ...]) -> Relation:
+        parts = _split(translate_all(conjuncts), bdd)
+        return partition(bdd, parts, quantified, cluster_nodes, ordered=ordered_conjuncts)
+
     encoding = Encoding(
         bdd=bdd,
         inputs=spec.inputs,
         outputs=spec.outputs,
         env_init=conjoin(spec.env_init),
         sys_init=conjoin(spec.sys_init),
-        env_safety=partition(
-            bdd,
-            _split(translate_all(spec.env_safety), bdd),
-            env_primed,
-            cluster_nodes,
-            ordered=ordered_conjuncts,
-        ),
-        sys_safety=partition(
-            bdd,
-            _split(translate_all(spec.sys_safety), bdd),
-            sys_primed,
-            cluster_nodes,
-            ordered=ordered_conjuncts,
-        ),
+        env_safety=safety(spec.env_safety, env_primed),
+        sys_safety=safety(spec.sys_safety, sys_primed),
         env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
         sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
         primer=primer,
