@@ -41,11 +41,18 @@ compile: $(READY)
 run: $(READY)
 	$(BIN)/hindsight run $(SCENARIO)
 
+# mypy and the suite are independent: they run side by side (-j2), each line printed as it comes.
 test: $(READY)
 	$(UV) lock --check --quiet
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
+	$(MAKE) --no-print-directory -j2 --output-sync=line test-types test-suite
+
+.PHONY: test-types test-suite
+test-types: $(READY)
 	$(BIN)/mypy
+
+test-suite: $(READY)
 	$(BIN)/python -m pytest -n $(WORKERS) --dist worksteal -m "not slow"
 
 golden: $(READY)

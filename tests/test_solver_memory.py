@@ -63,8 +63,9 @@ def test_synth_reports_a_bound_below_the_start_in_one_line(
     assert not (tmp_path / "out").exists()
 
 
-# with 12 MB to spare CUDD's own bound gives up first; with 80 the process's bound stops it
-@pytest.mark.parametrize("headroom", [12, pytest.param(80, marks=pytest.mark.slow)])
+# with 12 MB to spare CUDD's own bound gives up first; with 80 the process's bound stops it (make fuzz:
+# 2-10 s each; make test bounds memory without capi in tests/test_supervised_timeout.py's child)
+@pytest.mark.parametrize("headroom", [pytest.param(h, marks=pytest.mark.slow) for h in (12, 80)])
 def test_without_capi_the_memory_bound_still_stops_the_solve(tmp_path: Path, headroom: int) -> None:
     spec = tmp_path / "big.slugsin"
     spec.write_text(exponential_slugsin(24))  # 2^24 nodes: about 600 MB without a bound
