@@ -30,10 +30,14 @@ from tests.in_process import Ran, hindsight  # in this process: its cluster's wo
 
 REPO = Path(__file__).resolve().parent.parent
 RESTAURANT = REPO / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
-SMALL = f"""\
+
+
+def small_campaign(runs: int, seed: int) -> str:
+    """A short restaurant campaign: `runs` runs from `seed`, the speed and three sensors varied."""
+    return f"""\
 scenario: {RESTAURANT}
-runs: 6
-seed: 3
+runs: {runs}
+seed: {seed}
 duration: 40
 vary:
   speed: [0.8, 1.3]
@@ -42,6 +46,9 @@ vary:
     customer: {{rate: 0.05, for: [1, 4]}}
     order: {{rate: 0.05, for: [0.5, 2]}}
 """
+
+
+SMALL = small_campaign(runs=6, seed=3)
 
 
 def load(path: Path) -> tuple[Campaign, tuple[missions.Mission, ...]]:

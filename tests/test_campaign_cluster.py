@@ -26,6 +26,7 @@ import pytest
 from hindsight.campaign import driver, missions, table, worker
 from hindsight.campaign.campaign_file import open_campaign
 from hindsight.compiler.diagnostics import Diagnostics
+from tests.test_campaign import small_campaign
 
 pytestmark = pytest.mark.skipif(
     os.environ.get("HINDSIGHT_SLOW") != "1",
@@ -34,19 +35,7 @@ pytestmark = pytest.mark.skipif(
 
 REPO = Path(__file__).resolve().parent.parent
 DASK = Path(sys.executable).with_name("dask")
-RESTAURANT = REPO / "specs" / "thesis" / "listing3_restaurant.scenario.yaml"
-SMALL = f"""\
-scenario: {RESTAURANT}
-runs: 10
-seed: 11
-duration: 40
-vary:
-  speed: [0.8, 1.3]
-  sensors:
-    truck: {{count: 1, within: [0, 30], for: [0.5, 3]}}
-    customer: {{rate: 0.05, for: [1, 4]}}
-    order: {{rate: 0.05, for: [0.5, 2]}}
-"""
+SMALL = small_campaign(runs=10, seed=11)
 
 
 class Cluster:

@@ -16,6 +16,7 @@ from hindsight.runtime.prepare import open_scenario
 from hindsight.runtime.run import Trace, run
 from hindsight.runtime.scenario import Scenario
 from hindsight.runtime.sensing import tracked_sensors
+from tests.test_run_scenario_checks import cafe
 
 ROOT = Path(__file__).resolve().parent.parent
 CAFE = ROOT / "specs" / "cafe.scenario.yaml"
@@ -67,24 +68,15 @@ def test_the_same_pulse_on_a_level_sensor_is_lost() -> None:
     assert not any(e.kind == "held" for e in trace.events)
 
 
-def write(tmp_path: Path, extra: str) -> Path:
-    (tmp_path / "cafe.spec").write_text((ROOT / "specs" / "cafe.spec").read_text().replace("maps/", "m/"))
-    (tmp_path / "m").mkdir(exist_ok=True)
-    (tmp_path / "m" / "cafe.map.yaml").write_text((ROOT / "specs" / "maps" / "cafe.map.yaml").read_text())
-    path = tmp_path / "x.scenario.yaml"
-    path.write_text(f"spec: cafe.spec\nstart: door\nduration: 5\n{extra}")
-    return path
-
-
 def test_a_scenario_declares_latched_and_level(tmp_path: Path) -> None:
-    scenario = open_scenario(write(tmp_path, "level: [delivery]\n"))
+    scenario = open_scenario(cafe(tmp_path, "level: [delivery]\n"))
     assert scenario.latched == {"request"}
-    scenario = open_scenario(write(tmp_path, "level: [delivery, request]\n"))
+    scenario = open_scenario(cafe(tmp_path, "level: [delivery, request]\n"))
     assert scenario.latched == set()
 
 
 def test_latching_errors_are_located_and_reported_together(tmp_path: Path) -> None:
-    path = write(tmp_path, "latched: [delivery, requets]\nlevel: [delivery]\n")
+    path = cafe(tmp_path, "latched: [delivery, requets]\nlevel: [delivery]\n")
     with pytest.raises(CompileError) as caught:
         open_scenario(path)
     text = path.read_text()
