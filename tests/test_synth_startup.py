@@ -60,6 +60,46 @@ def test_synth_loads_no_emitter_or_diagnostics() -> None:
     assert "hindsight.backends.slugsin" in loaded and "hindsight.backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
     assert "dd.cudd" in loaded
+    assert "networkx" not in loaded  # dd loads without it (engine._without_networkx)
+
+
+_THREADED = """
+import sys, threading
+started, stop = threading.Event(), threading.Event()
+thread = threading.Thread(target=lambda: (started.set(), stop.wait()))
+thread.start()
+started.wait()
+from hindsight.backends.solver import engine
+stop.set()
+thread.join()
+import dd._utils
+print("networkx" in sys.modules, dd._utils._nx is not None)
+"""
+
+_AFTER = """
+import sys
+from hindsight.backends.solver import engine
+import dd._utils
+before = "networkx" in sys.modules, dd._utils._nx is None
+from hindsight.compiler.ltlmop.topology import synthetic_plan
+plan = synthetic_plan(["a", "b", "c"], [("a", "b"), ("b", "c")])
+print(before, "networkx" in sys.modules, sorted(plan or ()))
+"""
+
+
+def _run(probe: str) -> str:
+    return subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, cwd=ROOT
+    ).stdout.strip()
+
+
+def test_dd_loads_networkx_as_usual_beside_another_thread() -> None:
+    # a thread could be importing networkx while dd loads: nothing is hidden then
+    assert _run(_THREADED) == "True True"
+
+
+def test_networkx_is_importable_after_dd_loaded_without_it() -> None:
+    assert _run(_AFTER) == "(False, True) True ['a', 'b', 'c']"
 
 
 def test_errors_still_render_with_code_and_caret() -> None:
