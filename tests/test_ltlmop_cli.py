@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -104,3 +106,23 @@ def test_compile_check_accepts_every_fixture_as_it_is(spec: str) -> None:
     with in_repo():
         source = Source(spec, (REPO / spec).read_text(encoding="utf-8"))
         assert check_compilation(source, compile_project(source)) == []
+
+
+@pytest.mark.parametrize("fixture", ["customs/customs", "topology/topology"])
+def test_a_project_whose_regions_are_all_obstacles_gets_an_empty_map_error(
+    tmp_path: Path, fixture: str
+) -> None:
+    # found by make fuzz: a topology-only map with no region left for the robot ended in a ValueError
+    project = tmp_path / "project"
+    shutil.copytree(REPO / "specs" / "ltlmop" / fixture.split("/")[0], project)
+    regions = project / f"{fixture.split('/')[1]}.regions"
+    text = regions.read_text(encoding="utf-8")
+    names = [n for n in re.findall(r'"name": "([^"]+)"', text) if n.lower() != "boundary"]
+    heading = "Obstacles: # Names of regions to treat as obstacles\n"
+    regions.write_text(text.replace(heading, heading + "".join(f"{n}\n" for n in names)), encoding="utf-8")
+    spec = str(project / f"{fixture.split('/')[1]}.spec")
+    compile_it = ("compile", spec, "-o", str(tmp_path / "out"))
+    for words in (compile_it, ("import-ltlmop", spec, "-o", str(tmp_path / "in"))):
+        code, _, stderr = run_cli(*words)
+        assert code == 1 and "[empty-map]" in stderr and "internal error" not in stderr, stderr
+    assert not (tmp_path / "out").exists() and not (tmp_path / "in").exists()

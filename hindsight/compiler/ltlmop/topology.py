@@ -24,6 +24,8 @@ Coordinate = tuple[float, float]
 
 def synthetic_plan(names: Sequence[str], pairs: Sequence[tuple[str, str]]) -> dict[str, Polygon] | None:
     """Return a polygon per region realizing exactly the adjacency `pairs`, or None if not planar."""
+    if not names:  # every region is the boundary or an obstacle: the map reader says the map is empty
+        return {}
     import networkx  # only topology-only LTLMoP maps need it, and it takes 0.1-0.2 s to import
 
     # networkx works on integer nodes: with names its sets would follow the string hash seed, and the
