@@ -2,8 +2,8 @@
 
 In: LTLMoP projects (every fixture under specs/ltlmop with sentences, and with `--examples DIR` every
 structured-English `.spec` below DIR, e.g. LTLMoP's own src/examples) and Hindsight missions (every
-mission under specs/ that compiles and that LTLMoP's structured English can say: the export has no
-notes). An LTLMoP project is opened by `ltlmop-verdict` as it is (LTLMoP's verdict), imported as
+mission under specs/ that compiles and whose export means what it means here: as sentences, or as raw
+LTL where LTLMoP's English cannot say it). An LTLMoP project is opened by `ltlmop-verdict` as it is (LTLMoP's verdict), imported as
 `import-ltlmop` does and solved (ours), and its mission exported and opened in LTLMoP again. A mission
 is solved, exported and opened in LTLMoP.
 

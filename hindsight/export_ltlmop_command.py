@@ -1,8 +1,9 @@
 """`hindsight export-ltlmop MISSION.spec -o DIR`: our mission as an LTLMoP project (.spec + .regions).
 
 In: a mission (compiled first: its errors are reported as `compile` reports them). Out: DIR/<name>.spec
-and DIR/<name>.regions, written all at once, that LTLMoP's SpecEditor opens; notes on stderr for
-sentences LTLMoP's structured English does not have. The logic is compiler/ltlmop/exporter.py.
+and DIR/<name>.regions, written all at once, that LTLMoP's SpecEditor opens: the sentences, or the
+compiled spec as raw LTL where LTLMoP's structured English cannot say them (`--form`); notes on
+stderr. The logic is compiler/ltlmop/exporter.py.
 """
 
 from __future__ import annotations
@@ -36,6 +37,14 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         help="output directory (default: build/<name>-ltlmop)",
     )
     parser.add_argument("--scale", type=float, metavar="M", help="metres per pixel (default 0.01)")
+    parser.add_argument(
+        "--form",
+        choices=("auto", "structured", "ltl"),
+        default="auto",
+        help="the Spec section: the sentences (structured), the compiled GR(1) spec as raw LTL (ltl), or "
+        "the sentences where LTLMoP's structured English says what they say here, else raw LTL (auto, "
+        "the default)",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
@@ -50,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     compilation = compile_or_fail(read_spec(args.spec))
     stem = Path(args.spec).stem
     output = Path(args.output) if args.output is not None else default_output(args.spec, stem, "-ltlmop")
-    exported = export_mission(compilation, stem, scale)
+    exported = export_mission(compilation, stem, scale, args.form)
     for note in exported.notes:
         sys.stderr.write(f"hindsight: note: {note}\n")
     with staging(output) as stage:

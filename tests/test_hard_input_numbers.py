@@ -173,7 +173,9 @@ def test_a_scale_too_fine_is_a_usage_error_on_import_and_export(
 
 def test_an_export_at_the_finest_scale_imports_and_compiles(tmp_path: Path) -> None:
     spec = SPECS / "thesis" / "listing2_classroom.spec"
-    exported = hindsight("export-ltlmop", str(spec), "-o", str(tmp_path / "x"), "--scale", "1e-6")
+    # as sentences, so that the import gives a mission to compile (a raw LTL export imports as GR(1))
+    words = ("export-ltlmop", str(spec), "-o", str(tmp_path / "x"), "--scale", "1e-6", "--form", "structured")
+    exported = hindsight(*words)
     assert exported.returncode == 0, exported.stderr
     project = tmp_path / "x" / "listing2_classroom.spec"
     imported = hindsight("import-ltlmop", str(project), "-o", str(tmp_path / "m"), "--scale", "1e-6")

@@ -2,18 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
 import pytest
 
+from hindsight.compiler import gr1
 from hindsight.compiler.diagnostics import Diagnostics, render_all
 from hindsight.compiler.gr1 import Conjunct, Const, Not
 from hindsight.compiler.ltlmop.exporter import export_mission
-from hindsight.compiler.ltlmop.project import imported_files, translate_project
+from hindsight.compiler.ltlmop.ltl_export import NotSayable, ltl_lines
+from hindsight.compiler.ltlmop.project import compile_project, imported_files, translate_project
 from hindsight.compiler.ltlmop.regions_file import read_regions
 from hindsight.compiler.pipeline import compile_file, compile_source
 from hindsight.compiler.source import Source
+from tests.test_ltlmop_import import verdict
 
 REPO = Path(__file__).resolve().parent.parent
 # Every fixture with sentences (a raw LTL project, parser: ltl, has no mission to export).
@@ -110,9 +114,66 @@ def test_the_memory_dialect_is_flagged_on_export() -> None:
             "sensed fire, visit deck\n",
         )
     )
-    notes = export_mission(compilation, "x").notes
+    notes = export_mission(compilation, "x", form="structured").notes
     assert any("memory dialect" in note for note in notes)
     assert any("After each time" in note for note in notes)
+
+
+def test_a_mission_its_english_cannot_say_goes_out_as_raw_ltl() -> None:
+    compilation = compile_file(REPO / "specs" / "thesis" / "listing3_restaurant.spec")
+    exported = export_mission(compilation, "listing3_restaurant")
+    assert "parser: ltl\n" in exported.spec and exported.same_meaning
+    assert any("exported as raw LTL" in note for note in exported.notes)
+    body = exported.spec.split("Spec: # Specification in structured English\n")[1].splitlines()
+    # each conjunct after the comment that says where it came from; regions by name, the robot's s.
+    assert body[body.index("----") - 1] == "[]<>(TRUE)"
+    assert "# s1 (line 7): Robot starts in entrance with false" in body
+    assert "(entrance & !s.wear_tux)" in body
+    assert "[]((next(s.m_truck) <-> (next(e.truck) | s.m_truck)))" in body
+    assert not any("bit0" in line for line in body if not line.startswith("#"))
+    customs = exported.spec.split("Customs: # List of custom propositions\n")[1].split("\n\n")[0]
+    assert customs.splitlines() == [v.name for v in compilation.spec.variables if v.kind == "memory"]
+
+
+def test_the_compilers_names_ltlmop_drops_are_renamed_in_a_raw_ltl_export() -> None:
+    compilation = compile_file(REPO / "specs" / "ltlmop_forms.spec")
+    exported = export_mission(compilation, "ltlmop_forms", form="ltl")
+    assert "\nhs_add_to_Rooms\nhs_remove_from_Rooms\n" in exported.spec
+    assert "[]((next(e.new_room) <-> next(s.hs_add_to_Rooms)))" in exported.spec
+    assert "_add_to_Rooms" not in exported.spec.replace("hs_add_to_Rooms", "")
+
+
+def test_a_goal_read_at_the_next_step_has_no_raw_ltl_and_the_sentences_go_out() -> None:
+    spec = gr1.Spec(
+        variables=(gr1.Variable("x", "sensor"), gr1.Variable("y", "action")),
+        sys_liveness=(gr1.Conjunct(gr1.Next(gr1.Var("y")), gr1.Provenance("gr1")),),
+    )
+    with pytest.raises(NotSayable, match="next step"):
+        ltl_lines(spec)
+    assert ltl_lines(dataclasses.replace(spec, sys_liveness=())) == ["[]<>(TRUE)", "----", "[]<>(TRUE)"]
+
+
+RAW_LTL_ROUND_TRIP = [
+    "thesis/listing3_restaurant",
+    "table-5.1/type4_until",
+    "table-5.1/star2_env_eventually_only_once",
+    "ltlmop_forms",
+    "firefighting_unrealizable",
+]
+
+
+@pytest.mark.parametrize("name", RAW_LTL_ROUND_TRIP)
+def test_a_raw_ltl_export_imports_back_with_the_same_verdict(name: str, tmp_path: Path) -> None:
+    compilation = compile_file(REPO / "specs" / f"{name}.spec")
+    stem = Path(name).name
+    exported = export_mission(compilation, stem, form="ltl")
+    assert "parser: ltl\n" in exported.spec
+    (tmp_path / f"{stem}.spec").write_text(exported.spec, encoding="utf-8")
+    (tmp_path / f"{stem}.regions").write_text(exported.regions, encoding="utf-8")
+    again = compile_project(
+        Source(str(tmp_path / f"{stem}.spec"), exported.spec), lambda p: Path(p).read_text(encoding="utf-8")
+    )
+    assert verdict(again.spec) == verdict(compilation.spec)
 
 
 def test_a_goal_goes_out_with_bare_names_as_ltlmop_reads_it() -> None:

@@ -204,3 +204,17 @@ def test_an_export_keeps_a_region_cut_for_convexify_whole_and_its_verdict(tmp_pa
 def test_the_bundled_firefighting_missions_keep_their_verdicts_in_ltlmop(name: str, tmp_path: Path) -> None:
     compilation = compile_file(REPO / "specs" / f"{name}.spec")
     assert ltlmop_verdict(exported_project(compilation, name, tmp_path)) == our_verdict(compilation)
+
+
+@needs_ltlmop
+@pytest.mark.parametrize(
+    "name", ["ltlmop_forms", pytest.param("thesis/listing3_restaurant", marks=pytest.mark.slow)]
+)
+def test_a_mission_its_english_cannot_say_goes_out_as_raw_ltl_and_keeps_its_verdict(
+    name: str, tmp_path: Path
+) -> None:
+    # 'Visit each Room' (ltlmop_forms) and the memory dialect (listing3) are not LTLMoP's English
+    compilation = compile_file(REPO / "specs" / f"{name}.spec")
+    project = exported_project(compilation, Path(name).name, tmp_path)
+    assert "\nparser: ltl\n" in project.read_text(encoding="utf-8")
+    assert ltlmop_verdict(project) == our_verdict(compilation) == "realizable"

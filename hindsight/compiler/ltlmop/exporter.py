@@ -16,6 +16,7 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import shapely
 from shapely import Polygon
@@ -24,10 +25,12 @@ from shapely.geometry.polygon import orient
 from hindsight.compiler import maps
 from hindsight.compiler.diagnostics import Diagnostics
 from hindsight.compiler.ltlmop.decompose import GRID
+from hindsight.compiler.ltlmop.ltl_export import NotSayable, ltl_lines, ltlmop_names
 from hindsight.compiler.ltlmop.units import DEFAULT_SCALE
 from hindsight.compiler.parse import parse
 from hindsight.compiler.pipeline import Compilation
 
+Form = Literal["auto", "structured", "ltl"]
 _COLOURS = (
     (255, 170, 100),
     (100, 200, 255),
@@ -53,26 +56,45 @@ class Exported:
     same_meaning: bool = True
 
 
-def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_SCALE) -> Exported:
-    """Return the LTLMoP project of a compiled mission; the regions file is `<stem>.regions`."""
+def export_mission(
+    compilation: Compilation, stem: str, scale: float = DEFAULT_SCALE, form: Form = "auto"
+) -> Exported:
+    """Return the LTLMoP project of a compiled mission; the regions file is `<stem>.regions`.
+
+    `form` "structured" writes the sentences, "ltl" the compiled GR(1) spec as raw LTL, and "auto" the
+    sentences where LTLMoP's structured English says what they say here, else the raw LTL."""
     source = compilation.unit.source
     syntax = parse(source, Diagnostics())
     header = syntax.header
     world = compilation.unit.world
     notes: list[str] = []
-    if header.dialect != "classic":
-        notes.append(
-            "the mission uses the memory dialect: LTLMoP reads a bare 'visit X' as a patrol, not 'at least "
-            "once' (write 'dialect: classic' to export without a change of meaning)"
-        )
-    for sentence in syntax.sentences:
-        if _NOT_IN_LTLMOP.search(sentence.text):
+    unsaid = [s.text for s in syntax.sentences if _NOT_IN_LTLMOP.search(s.text)]
+    same_meaning = header.dialect == "classic" and not unsaid
+    body: list[str] | None = None
+    if form == "ltl" or (form == "auto" and not same_meaning):
+        body = _raw_ltl(compilation, notes, asked=form == "ltl")
+    if body is not None:
+        if form == "auto":
+            why = "the memory dialect" if header.dialect != "classic" else f"{len(unsaid)} sentence(s)"
             notes.append(
-                f"LTLMoP's structured English has no such sentence (kept as written): {sentence.text}"
+                f"LTLMoP's structured English cannot say {why} of this mission as it means here: exported "
+                "as raw LTL (parser: ltl), the compiled GR(1) spec with each sentence in a comment "
+                "(--form structured writes the sentences)"
             )
-    sentences = [_for_ltlmop(line, notes) for line in _spec_lines(source.text)]
-    places = _places(world, sentences) if world is not None else []
-    sentences = [_with_region_names(line, places) for line in sentences]
+        places = [_Place(r.name, r.polygon, (r.name,)) for r in world.regions] if world is not None else []
+        sentences = body
+        same_meaning = True
+    else:
+        if header.dialect != "classic":
+            notes.append(
+                "the mission uses the memory dialect: LTLMoP reads a bare 'visit X' as a patrol, not 'at "
+                "least once' (write 'dialect: classic' to export without a change of meaning)"
+            )
+        for text in unsaid:
+            notes.append(f"LTLMoP's structured English has no such sentence (kept as written): {text}")
+        sentences = [_for_ltlmop(line, notes) for line in _spec_lines(source.text)]
+        places = _places(world, sentences) if world is not None else []
+        sentences = [_with_region_names(line, places) for line in sentences]
     if world is not None and world.obstacles:
         names = ", ".join(dict.fromkeys(o.name for o in world.obstacles))
         notes.append(
@@ -84,12 +106,20 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
         "convexify": "False",
         "decompose": "False",
         "fastslow": "True" if header.fastslow else "False",
-        "parser": "structured",
+        "parser": "structured" if body is None else "ltl",
         "symbolic": "False",
         # JTLV: LTLMoP's default, the only synthesizer it runs with fastslow, symbolic or its analysis.
         "synthesizer": "jtlv",
         "use_region_bit_encoding": "True" if header.encoding == "binary" else "False",
     }
+    customs, sensors = (
+        (tuple(c.name for c in header.customs), tuple(s.name for s in header.sensors))
+        if body is None
+        else (
+            _of_kinds(compilation, ("custom", "memory", "resynthesize")),
+            _of_kinds(compilation, ("sensor", "env_memory")),
+        )
+    )
     lines = [
         "# This is a specification definition file for the LTLMoP toolkit.",
         "# Format details are described at the beginning of each section below.",
@@ -105,13 +135,13 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
         *(f"{key}: {value}" for key, value in options.items()),
         "",
         "Customs: # List of custom propositions",
-        *(c.name for c in header.customs),
+        *customs,
         "",
         "RegionFile: # Relative path of region description file",
         f"{stem}.regions",
         "",
         "Sensors: # List of sensor propositions and their state (enabled = 1, disabled = 0)",
-        *(f"{s.name}, 1" for s in header.sensors),
+        *(f"{name}, 1" for name in sensors),
         "",
         "",
         "======== SPECIFICATION ========",
@@ -119,10 +149,33 @@ def export_mission(compilation: Compilation, stem: str, scale: float = DEFAULT_S
         "Spec: # Specification in structured English",
         *sentences,
     ]
-    same_meaning = header.dialect == "classic" and not any(
-        _NOT_IN_LTLMOP.search(sentence.text) for sentence in syntax.sentences
-    )
     return Exported("\n".join(lines) + "\n", regions_text, tuple(notes), same_meaning)
+
+
+def _raw_ltl(compilation: Compilation, notes: list[str], asked: bool) -> list[str] | None:
+    """Return the raw LTL `Spec:` lines, or None (with a note) where the spec has no such form."""
+    spec, world = compilation.spec, compilation.unit.world
+    why = ""
+    if spec.initial != "robotics":
+        why = f"its initial semantics is {spec.initial}; LTLMoP's JTLV reads robotics"
+    elif spec.regions is not None and (world is None or tuple(world.names) != spec.regions.regions):
+        why = "its regions are not in the map's order"
+    else:
+        try:
+            return ltl_lines(spec)
+        except NotSayable as error:
+            why = str(error)
+    if asked:
+        notes.append(f"not exported as raw LTL ({why}): the sentences are written instead")
+    return None
+
+
+def _of_kinds(compilation: Compilation, kinds: tuple[str, ...]) -> tuple[str, ...]:
+    """The spec's variables of these kinds, under their names in the raw LTL export: the raw LTL
+    declares every variable it uses (the compiler's memories and re-synthesis action as customs, the
+    environment's memories as sensors)."""
+    written = ltlmop_names(compilation.spec)
+    return tuple(written[v.name] for v in compilation.spec.variables if v.kind in kinds)
 
 
 def _spec_lines(text: str) -> list[str]:
