@@ -68,7 +68,7 @@ def without_obstacles(lines: list[str]) -> list[str]:
 def test_import_export_import_gives_the_same_mission(name: str, tmp_path: Path) -> None:
     first = import_into(REPO / "specs" / "ltlmop" / name / f"{name}.spec", tmp_path / "first")
     compilation = compile_file(tmp_path / "first" / f"{name}.spec")
-    exported = export_mission(compilation, name)
+    exported = export_mission(compilation, name, form="structured")  # the sentences' round trip
     project = tmp_path / "project"
     project.mkdir()
     (project / f"{name}.spec").write_text(exported.spec, encoding="utf-8")
@@ -184,3 +184,11 @@ def test_a_goal_goes_out_with_bare_names_as_ltlmop_reads_it() -> None:
     assert "you were in living" not in exported.spec
     assert any("LTLMoP's goals take bare names" in note for note in exported.notes)
     assert exported.same_meaning
+
+
+def test_dynamic_groups_which_real_ltlmop_refuses_go_out_as_raw_ltl(tmp_path: Path) -> None:
+    # LTLMoP's compiler refuses 'Add to Corners ...', 'remove from Corners' and 'always do X and do not Y'
+    # (the groups fixture, as LTLMoP wrote it: compile-failed); the raw LTL of it LTLMoP solves
+    import_into(REPO / "specs" / "ltlmop" / "groups" / "groups.spec", tmp_path)
+    exported = export_mission(compile_file(tmp_path / "groups.spec"), "groups")
+    assert "\nparser: ltl\n" in exported.spec and "hs_add_to_Corners" in exported.spec

@@ -39,10 +39,12 @@ _COLOURS = (
     (200, 170, 255),
     (255, 240, 120),
 )
-# Sentences of Hindsight's grammar that LTLMoP's structured English does not have.
+# Sentences of Hindsight's grammar that LTLMoP's structured English does not have, or that real LTLMoP
+# refuses although its documentation has them (dynamic groups, `always do X and do not Y`).
 _NOT_IN_LTLMOP = re.compile(
     r"^\s*(?:once|after|while|eventually|repeatedly|only\s+(?:once|after))\b|\beach\b|\b(?:have|has)\s+"
-    r"(?:not\s+)?(?:sensed|activated|visited|been)\b|\bre-?synthesi[sz]e\b|\bat\s+least\s+once\b",
+    r"(?:not\s+)?(?:sensed|activated|visited|been)\b|\bre-?synthesi[sz]e\b|\bat\s+least\s+once\b"
+    r"|\b(?:add\s+to|remove\s+from)\s+[A-Za-z_]|\balways\s+do\b.*\band\s+do\b",
     re.IGNORECASE,
 )
 
