@@ -208,8 +208,8 @@ class _Checker:
                     " invariant (a losing state or an unused goal counter value)",
                 )
             )
-        several = ambiguous(bdd, moves, self.next_outputs)
-        if several != bdd.false:
+        if not deterministic(bdd, moves, self.next_outputs):
+            several = ambiguous(bdd, moves, self.next_outputs)
             values = self.witness(several)
             problems.append(
                 Problem(
@@ -285,6 +285,29 @@ class _Checker:
 
     def inputs(self, values: Mapping[str, bool]) -> str:
         return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+
+
+def deterministic(bdd: BDD, u: Function, names: Sequence[str]) -> bool:
+    """Return whether u allows at most one valuation of `names` for each valuation of the other variables.
+
+    Two valuations of `names` inside u that agree on the others first differ at some names[k]; then the
+    projection P_k = exists names[k+1:]. u holds with names[k] and with not names[k] for one valuation
+    of the others and names[:k]. Conversely such a pair in P_k extends to two valuations in u. So u is
+    deterministic iff no P_k's two cofactors by names[k] meet: each P_k quantifies one more name than
+    P_(k+1), and each meet is a containment test that builds no BDD (cinderella 14x6's moves, 28 names:
+    1.1 s, where `ambiguous` takes 10 s).
+    """
+    projection = u
+    projections = [projection]
+    for name in reversed(names[1:]):
+        projection = bdd.exist([name], projection)
+        projections.append(projection)
+    for name, projection in zip(reversed(names), projections, strict=True):
+        with_it = bdd.let({name: True}, projection)
+        without_it = bdd.let({name: False}, projection)
+        if not with_it <= ~without_it:
+            return False
+    return True
 
 
 def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
