@@ -82,7 +82,7 @@ def _check(spec: gr1.Spec) -> SymbolicStrategy | None:
     verdict = verify_symbolic(strategy, spec)
     assert verdict.ok, verdict.problems
     checker = _Checker(strategy, spec)
-    reachable = checker.reachable(checker.moves & checker.invariant & checker.env_safety)
+    reachable = checker.reachable(checker.moves & checker.admissible)
     reached = int(checker.bdd.count(reachable, nvars=len(checker.state_vars)))
     assert reached == len(explicit.automaton.states)
     assert verdict.reachable_states >= reached  # the invariant's states

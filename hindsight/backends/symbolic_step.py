@@ -17,7 +17,10 @@ from hindsight.backends.symbolic_json import SymbolicStrategy
 
 
 class NoMove(ValueError):
-    """The state lies outside the strategy's invariant, or the next inputs break env_safety."""
+    """The state lies outside the strategy's invariant, or the strategy has no move for the next inputs.
+
+    The moves for next inputs that env_safety forbids are unspecified (docs/automaton.md): the
+    controller does not know env_safety, so such inputs may get a move or NoMove."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,6 +75,8 @@ class SymbolicController:
         strategy = self.strategy
         assignment = {name: bool(state[name]) for name in strategy.inputs + strategy.outputs}
         assignment.update(self._counter(goal))
+        if self.bdd.let(assignment, self.invariant) == self.bdd.false:  # the moves say nothing there
+            raise NoMove(f"{_show(state)} at goal {goal} lies outside the strategy's invariant")
         assignment.update({f"{name}'": bool(inputs[name]) for name in strategy.inputs})
         u = self.bdd.let(assignment, self.moves)
         if u == self.bdd.false:

@@ -76,10 +76,15 @@ def symbolic_roots(
     next_counter = [goal_cube(bdd, next_bits, j) for j in range(n)]
     z = fixpoint.z
     z_next = encoding.prime(z)
+    # the system's safety alone: Z (over x, y) and env_safety (over x, y, x') restrict which (state,
+    # next input) pairs are asked, not the moves of one pair, and every priority and tie-break below is
+    # per pair, so the moves of winning states and admissible inputs are the same without them; the
+    # file's invariant is Z, and the checker asks only admissible pairs. Conjoined, they made the
+    # relation larger (cinderella 14x6: 183,729 nodes against 136,503) and on factory 7x5_2_0errors
+    # blew up (Z & Z' & sys_safety past 15 million nodes, env_safety alone past 20 million)
     allowed = bdd.true
-    for part in encoding.env_safety.parts + encoding.sys_safety.parts:
+    for part in encoding.sys_safety.parts:
         allowed &= part
-    allowed &= z  # moves from winning states only
     choice = bdd.false
     for j in range(n):
         choice |= counter[j] & _choice(encoding, fixpoint, j, allowed, z_next)

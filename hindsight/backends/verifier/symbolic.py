@@ -107,7 +107,13 @@ class _Checker:
             return u
 
         self.env_init, self.sys_init = part(spec.env_init), part(spec.sys_init)
-        self.env_safety, self.sys_safety = part(spec.env_safety), part(spec.sys_safety)
+        self.sys_safety = part(spec.sys_safety)
+        # the (state, next input) pairs the environment may give: the invariant first, then each
+        # env_safety conjunct (env_safety alone can be far larger: factory 7x5_2_0errors' passed 20
+        # million nodes)
+        self.admissible = self.invariant
+        for conjunct in spec.env_safety:
+            self.admissible &= translate(bdd, conjunct.formula, memo)
         self.env_goals = [translate(bdd, c.formula, memo) for c in spec.env_liveness] or [bdd.true]
         self.sys_goals = [translate(bdd, c.formula, memo) for c in spec.sys_liveness] or [bdd.true]
         width = len(strategy.goal_bits)
@@ -122,7 +128,7 @@ class _Checker:
         problems = [*self.check_initial(), *self.check_closure()]
         if problems:
             return Verdict(tuple(problems))
-        closed = self.moves & self.invariant & self.env_safety
+        closed = self.moves & self.admissible
         # the invariant is closed under the moves (checked above) and holds every reachable state, so
         # no bad cycle in it means none among the reachable states; only a cycle found there needs the
         # reachable states, to tell one that can happen from one that cannot (the forward image is
@@ -175,7 +181,7 @@ class _Checker:
     def check_closure(self) -> list[Problem]:
         bdd = self.bdd
         problems = []
-        admissible = self.invariant & self.env_safety  # (state, next inputs) the environment may give
+        admissible = self.admissible
         moves = self.moves & admissible
         answered = bdd.exist(list(self.next_outputs), moves)
         missing = admissible & ~answered
