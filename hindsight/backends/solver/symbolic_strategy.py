@@ -88,6 +88,10 @@ def symbolic_roots(
     choice = bdd.false
     for j in range(n):
         choice |= counter[j] & _choice(encoding, fixpoint, j, allowed, z_next)
+    # ... but simplified with them as care sets (restrict agrees with choice on every pair inside the
+    # care set, so on every pair that is asked): moving_obstacle 24x24_7glitches' strategy 311,443
+    # nodes, a 35 MB file without it
+    choice = _care(bdd, choice, (z, *encoding.env_safety.parts))
     choice = _tie_break(bdd, choice, encoding.outputs, region_bits)
     advance = bdd.false
     for j in range(n):
@@ -106,6 +110,17 @@ def symbolic_roots(
             assert_never(semantics)
     init &= counter[0]
     return {"init": init, "invariant": invariant, "strategy": strategy}
+
+
+def _care(bdd: BDD, u: Function, cares: Sequence[Function]) -> Function:
+    """Return u simplified (CUDD's restrict) with each care set in turn, where dd.cudd offers it."""
+    try:
+        from dd.cudd import restrict
+    except ImportError:
+        return u
+    for care in cares:
+        u = restrict(u, care)
+    return u
 
 
 def canonical_order(bdd: BDD) -> None:
