@@ -76,13 +76,22 @@ def symbolic_roots(
     next_counter = [goal_cube(bdd, next_bits, j) for j in range(n)]
     z = fixpoint.z
     z_next = encoding.prime(z)
+    # the system's safety alone: Z (over x, y) and env_safety (over x, y, x') restrict which (state,
+    # next input) pairs are asked, not the moves of one pair, and every priority and tie-break below is
+    # per pair, so the moves of winning states and admissible inputs are the same without them; the
+    # file's invariant is Z, and the checker asks only admissible pairs. Conjoined, they made the
+    # relation larger (cinderella 14x6: 183,729 nodes against 136,503) and on factory 7x5_2_0errors
+    # blew up (Z & Z' & sys_safety past 15 million nodes, env_safety alone past 20 million)
     allowed = bdd.true
-    for part in encoding.env_safety.parts + encoding.sys_safety.parts:
+    for part in encoding.sys_safety.parts:
         allowed &= part
-    allowed &= z  # moves from winning states only
     choice = bdd.false
     for j in range(n):
         choice |= counter[j] & _choice(encoding, fixpoint, j, allowed, z_next)
+    # ... but simplified with them as care sets (restrict agrees with choice on every pair inside the
+    # care set, so on every pair that is asked): moving_obstacle 24x24_7glitches' strategy 311,443
+    # nodes, a 35 MB file without it
+    choice = _care(bdd, choice, (z, *encoding.env_safety.parts))
     choice = _tie_break(bdd, choice, encoding.outputs, region_bits)
     advance = bdd.false
     for j in range(n):
@@ -101,6 +110,17 @@ def symbolic_roots(
             assert_never(semantics)
     init &= counter[0]
     return {"init": init, "invariant": invariant, "strategy": strategy}
+
+
+def _care(bdd: BDD, u: Function, cares: Sequence[Function]) -> Function:
+    """Return u simplified (CUDD's restrict) with each care set in turn, where dd.cudd offers it."""
+    try:
+        from dd.cudd import restrict
+    except ImportError:
+        return u
+    for care in cares:
+        u = restrict(u, care)
+    return u
 
 
 def canonical_order(bdd: BDD) -> None:

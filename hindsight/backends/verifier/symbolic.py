@@ -107,7 +107,13 @@ class _Checker:
             return u
 
         self.env_init, self.sys_init = part(spec.env_init), part(spec.sys_init)
-        self.env_safety, self.sys_safety = part(spec.env_safety), part(spec.sys_safety)
+        self.sys_safety = part(spec.sys_safety)
+        # the (state, next input) pairs the environment may give: the invariant first, then each
+        # env_safety conjunct (env_safety alone can be far larger: factory 7x5_2_0errors' passed 20
+        # million nodes)
+        self.admissible = self.invariant
+        for conjunct in spec.env_safety:
+            self.admissible &= translate(bdd, conjunct.formula, memo)
         self.env_goals = [translate(bdd, c.formula, memo) for c in spec.env_liveness] or [bdd.true]
         self.sys_goals = [translate(bdd, c.formula, memo) for c in spec.sys_liveness] or [bdd.true]
         width = len(strategy.goal_bits)
@@ -122,7 +128,7 @@ class _Checker:
         problems = [*self.check_initial(), *self.check_closure()]
         if problems:
             return Verdict(tuple(problems))
-        closed = self.moves & self.invariant & self.env_safety
+        closed = self.moves & self.admissible
         # the invariant is closed under the moves (checked above) and holds every reachable state, so
         # no bad cycle in it means none among the reachable states; only a cycle found there needs the
         # reachable states, to tell one that can happen from one that cannot (the forward image is
@@ -175,7 +181,7 @@ class _Checker:
     def check_closure(self) -> list[Problem]:
         bdd = self.bdd
         problems = []
-        admissible = self.invariant & self.env_safety  # (state, next inputs) the environment may give
+        admissible = self.admissible
         moves = self.moves & admissible
         answered = bdd.exist(list(self.next_outputs), moves)
         missing = admissible & ~answered
@@ -208,8 +214,8 @@ class _Checker:
                     " invariant (a losing state or an unused goal counter value)",
                 )
             )
-        several = ambiguous(bdd, moves, self.next_outputs)
-        if several != bdd.false:
+        if not deterministic(bdd, moves, self.next_outputs):
+            several = ambiguous(bdd, moves, self.next_outputs)
             values = self.witness(several)
             problems.append(
                 Problem(
@@ -285,6 +291,29 @@ class _Checker:
 
     def inputs(self, values: Mapping[str, bool]) -> str:
         return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+
+
+def deterministic(bdd: BDD, u: Function, names: Sequence[str]) -> bool:
+    """Return whether u allows at most one valuation of `names` for each valuation of the other variables.
+
+    Two valuations of `names` inside u that agree on the others first differ at some names[k]; then the
+    projection P_k = exists names[k+1:]. u holds with names[k] and with not names[k] for one valuation
+    of the others and names[:k]. Conversely such a pair in P_k extends to two valuations in u. So u is
+    deterministic iff no P_k's two cofactors by names[k] meet: each P_k quantifies one more name than
+    P_(k+1), and each meet is a containment test that builds no BDD (cinderella 14x6's moves, 28 names:
+    1.1 s, where `ambiguous` takes 10 s).
+    """
+    projection = u
+    projections = [projection]
+    for name in reversed(names[1:]):
+        projection = bdd.exist([name], projection)
+        projections.append(projection)
+    for name, projection in zip(reversed(names), projections, strict=True):
+        with_it = bdd.let({name: True}, projection)
+        without_it = bdd.let({name: False}, projection)
+        if not with_it <= ~without_it:
+            return False
+    return True
 
 
 def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
