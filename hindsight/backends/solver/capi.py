@@ -44,6 +44,8 @@ _NODE_OFFSET = 2  # dd's int(u) is the DdNode pointer plus 2 (0 and 1 name the c
 _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
     "Cudd_ReadSize": (ctypes.c_int, [ctypes.c_void_p]),
     "Cudd_AutodynEnable": (None, [ctypes.c_void_p, ctypes.c_int]),
+    "Cudd_AutodynDisable": (None, [ctypes.c_void_p]),
+    "Cudd_ReduceHeap": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]),
     "Cudd_ReorderingStatus": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]),
     "Cudd_SetNextReordering": (None, [ctypes.c_void_p, ctypes.c_uint]),
     "Cudd_ReadNextReordering": (ctypes.c_uint, [ctypes.c_void_p]),
@@ -172,6 +174,27 @@ def enable_reordering(bdd: Any) -> None:
     first_reordering = max(FIRST_REORDERING, GROWTH * len(bdd))
     if lib.Cudd_ReadNextReordering(manager) < first_reordering:
         lib.Cudd_SetNextReordering(manager, first_reordering)
+
+
+def pause_reordering(bdd: Any) -> bool:
+    """Turn dynamic reordering off where this module turned it on; return whether it was on."""
+    if not tuned(bdd):
+        return False
+    _cudd().Cudd_AutodynDisable(_manager(bdd))
+    return True
+
+
+def sift(bdd: Any) -> None:
+    """Sift now (plain sifting, the variable tree's groups as blocks), whatever dynamic reordering says.
+
+    A sifting cut short by the termination callback (a timeout) leaves a valid order; the next
+    operation then fails and the limits report it.
+    """
+    manager = _manager(bdd)
+    if manager is None:
+        bdd.reorder()
+        return
+    _cudd().Cudd_ReduceHeap(manager, CUDD_REORDER_SIFT, 1)
 
 
 def set_max_memory(bdd: Any, limit: int) -> None:

@@ -11,6 +11,13 @@ Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bound
 above and is where the new nu X starts. As exists distributes over |, the system's moves into
 (J_j & Z') | Y' are computed once per Y step and shared by every assumption's X steps, each of which
 then needs only exists y'. sys_safety & !A_i & X' (grids 1.3x faster; docs/solver.md).
+A goal J_j that is TRUE needs one Y step per Z iteration: Y_1 contains cpre(Z'), which contains the
+winning region (a winning region is closed under cpre), so Z & Y_1 stays above it and the Z iteration
+reaches the same greatest fixpoint (moving_obstacle's safety games: one cpre per Z iteration, not two).
+Reordering: CUDD's dynamic sifting runs through the first Z iteration, where the relation's first
+products are built; from the second on, sifting runs between Z iterations, once the live nodes have
+grown `SIFT_GROWTH` times since the last (dynamic sifting inside a cpre sifts its intermediate
+products: 149 of moving_obstacle 64x64_27glitches' 211 CPU seconds; docs/decisions/0110).
 """
 
 from __future__ import annotations
@@ -19,9 +26,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import assert_never
 
+from hindsight.backends.solver import capi
 from hindsight.backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
 from hindsight.backends.solver.limits import Watch
 from hindsight.compiler import gr1
+
+SIFT_GROWTH = 2.0  # from the second Z iteration on, sift between Z iterations once the live nodes doubled
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,6 +90,33 @@ class _Counter:
             self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
 
 
+class _Sifting:
+    """Where the fixpoint reorders: CUDD's dynamic sifting in Z iteration 1, then between Z iterations."""
+
+    __slots__ = ("bdd", "last", "paused")
+
+    def __init__(self, bdd: BDD) -> None:
+        self.bdd = bdd
+        self.paused = False
+        self.last = 0
+
+    def z_iteration(self, k: int) -> None:
+        """Called before Z iteration k starts."""
+        if k == 2:
+            # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
+            self.paused = capi.pause_reordering(self.bdd)
+            self.last = len(self.bdd)
+        elif self.paused and len(self.bdd) > SIFT_GROWTH * self.last:
+            capi.sift(self.bdd)
+            self.last = len(self.bdd)
+
+    def restore(self) -> None:
+        """Turn dynamic sifting back on for what follows the fixpoint (the strategy's extraction)."""
+        if self.paused:
+            capi.enable_reordering(self.bdd)
+            self.paused = False
+
+
 def cpre(encoding: Encoding, target: Function) -> Function:
     """Return the states from which the system forces a transition into `target` (over current, next)."""
     return forced(encoding, system_moves(encoding, target))
@@ -109,12 +146,29 @@ def solve_game(
     *,
     lost: Callable[[Function], bool] | None = None,
     recycle: bool = True,
+    sift_between: bool = True,
     watch: Watch | None = None,
 ) -> Fixpoint | Lost:
     """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning.
 
     `watch` (limits.py) is told of every cpre call and raises `LimitExceeded` once a limit is passed.
+    With `sift_between`, dynamic reordering (where it is on) gives way to sifting between Z iterations
+    from the second on, and is turned back on before returning.
     """
+    sifting = _Sifting(encoding.bdd)
+    try:
+        return _solve_game(encoding, lost, recycle, sifting if sift_between else None, watch)
+    finally:
+        sifting.restore()
+
+
+def _solve_game(
+    encoding: Encoding,
+    lost: Callable[[Function], bool] | None,
+    recycle: bool,
+    sifting: _Sifting | None,
+    watch: Watch | None,
+) -> Fixpoint | Lost:
     bdd = encoding.bdd
     counter = _Counter(watch, len(encoding.sys_liveness))
     z = bdd.true
@@ -122,6 +176,8 @@ def solve_game(
     z_iterations = 0
     while True:
         z_iterations += 1
+        if sifting is not None:
+            sifting.z_iteration(z_iterations)
         counter.z_iteration = z_iterations
         z_old = z
         goals: list[GoalIterates] = []
@@ -148,9 +204,12 @@ def reach_goal(
     """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates.
 
     The iteration stops as soon as Y covers Z: the caller keeps only Z & Y, and the strategy never
-    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z').
+    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z'). A TRUE
+    goal stops after one step: Y_1 already contains the winning region (the module's docstring), and
+    on the last Z iteration it covers Z anyway.
     """
     bdd = encoding.bdd
+    safety = goal == bdd.true
     goal_in_z = goal & encoding.prime(z)
     y = bdd.false
     ys: list[Function] = []
@@ -169,7 +228,7 @@ def reach_goal(
         ys.append(y_new)
         xs.append(tuple(x_rank))
         r += 1
-        if y_new == y or z <= y_new:
+        if y_new == y or z <= y_new or safety:
             return GoalIterates(tuple(ys), tuple(xs))
         y = y_new
 
