@@ -25,7 +25,9 @@ from hindsight.backends.counter_strategy import (
 )
 from hindsight.backends.slugsin import read_slugsin
 from hindsight.backends.solver import Realizable, solve
-from hindsight.backends.solver.counterstrategy import NotUnrealizable, extract_counter_strategy
+from hindsight.backends.solver.counterplay import counter_fixpoint
+from hindsight.backends.solver.counterstrategy import NotUnrealizable, extract_counter_strategy, lost_start
+from hindsight.backends.solver.encoding import encode_spec
 from hindsight.backends.verifier.counter import verify_counter
 from hindsight.compiler import gr1
 from hindsight.compiler.gr1 import Conjunct, Next, Not, Provenance, Var, Variable
@@ -55,6 +57,40 @@ def test_every_unrealizable_random_game_has_a_verified_counter_strategy() -> Non
         aut = read_aut(emit_counter_slugs(counter), counter.inputs)
         assert [s.values for s in aut.states] == [s.values for s in counter.states], seed
         assert [s.goal for s in aut.states] == [s.rank[1] for s in counter.states], seed
+
+
+# a robot that must count up (0 to 3 in bits a, b, saturating) and may never reach 3, starting at 1:
+# the environment wins from W_1 = {2, 3} (no legal robot move), W_2 adds 1, W_3 adds 0
+COUNTDOWN = """[INPUT]
+d
+
+[OUTPUT]
+a
+b
+
+[SYS_TRANS]
+! ^ a' | ! a b
+! ^ b' | a b
+! & a' b'
+
+[SYS_INIT]
+& a ! b
+"""
+
+
+def test_the_dual_fixpoint_stops_at_the_first_layer_that_wins_a_start() -> None:
+    spec = read_slugsin(COUNTDOWN, "countdown")
+    encoding = encode_spec(spec)
+    full = counter_fixpoint(encoding)
+    early = counter_fixpoint(encoding, lambda w: lost_start(encoding, w, "standard") != encoding.bdd.false)
+    assert (len(early), len(full)) == (2, 4)  # W_1, W_2; the full one goes to W_3 and sees it stable
+    assert [layer.w for layer in early] == [layer.w for layer in full[:2]]
+    counter = extract_counter_strategy(spec)
+    assert counter is not None and verify_counter(counter, spec).ok
+    assert counter == extract_counter_strategy(spec, early_exit=False)
+    robotics = dataclasses.replace(spec, initial="robotics")
+    counter = extract_counter_strategy(robotics)
+    assert counter is not None and verify_counter(counter, robotics).ok
 
 
 def test_the_files_are_deterministic() -> None:

@@ -176,11 +176,11 @@ def enable_reordering(bdd: Any) -> None:
         lib.Cudd_SetNextReordering(manager, first_reordering)
 
 
-def pause_reordering(bdd: Any) -> bool:
-    """Turn dynamic reordering off where this module turned it on; return whether it was on."""
+def next_reordering(bdd: Any, nodes: int) -> bool:
+    """Put the next dynamic reordering at `nodes` live nodes; return whether the sifting is this module's."""
     if not tuned(bdd):
         return False
-    _cudd().Cudd_AutodynDisable(_manager(bdd))
+    _cudd().Cudd_SetNextReordering(_manager(bdd), nodes)
     return True
 
 

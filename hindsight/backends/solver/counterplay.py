@@ -10,7 +10,7 @@ that heads for the goal (or, in a safety game, just stays legal); the run ends i
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Literal
 
@@ -370,8 +370,15 @@ class CounterLayer:
     goals: tuple[tuple[Function, tuple[tuple[Function, ...], ...]], ...]
 
 
-def counter_fixpoint(encoding: Encoding) -> tuple[CounterLayer, ...]:
-    """Return the iterates of the environment's winning region W (the complement of the system's Z)."""
+def counter_fixpoint(
+    encoding: Encoding, until: Callable[[Function], bool] | None = None
+) -> tuple[CounterLayer, ...]:
+    """Return the iterates of the environment's winning region W (the complement of the system's Z).
+
+    With `until`, stop after the first layer W_k for which `until(W_k)` holds (the environment wins a
+    start from W_k): a play of the counter-strategy from there never leaves W_k (from W_k it keeps the
+    robot in V_kj or drops to W_(k-1)), so the layers above are never read.
+    """
     bdd = encoding.bdd
     layers: list[CounterLayer] = []
     below = bdd.false
@@ -393,7 +400,7 @@ def counter_fixpoint(encoding: Encoding) -> tuple[CounterLayer, ...]:
             per_goal.append((v, us))
             w |= v
         layers.append(CounterLayer(w, below, tuple(per_goal)))
-        if w == below:
+        if w == below or (until is not None and until(w)):
             return tuple(layers)
         below = w
 

@@ -53,11 +53,34 @@ def write_counter_strategy(
 
 
 def extract_counter_strategy(
-    spec: gr1.Spec, *, max_states: int | None = None, max_moves: int | None = None, reorder: bool = True
+    spec: gr1.Spec,
+    *,
+    max_states: int | None = None,
+    max_moves: int | None = None,
+    reorder: bool = True,
+    early_exit: bool = True,
 ) -> CounterStrategy | None:
-    """Return the environment's winning strategy, or None past `max_states` states or `max_moves` moves."""
+    """Return the environment's winning strategy, or None past `max_states` states or `max_moves` moves.
+
+    The dual fixpoint stops at the first layer from which the environment wins a start (`early_exit`
+    off: at its fixpoint); the strategy's plays never leave that layer (counterplay.counter_fixpoint).
+    """
     encoding = encode_spec(spec, reorder=reorder)
-    return _Builder(spec, encoding, counter_fixpoint(encoding)).build(max_states, max_moves)
+
+    def lost(w: Function) -> bool:
+        return lost_start(encoding, w, spec.initial) != encoding.bdd.false
+
+    layers = counter_fixpoint(encoding, lost if early_exit else None)
+    return _Builder(spec, encoding, layers).build(max_states, max_moves)
+
+
+def lost_start(encoding: Encoding, losing: Function, semantics: gr1.Initial) -> Function:
+    """Return the starts the environment wins from `losing`: states (robotics) or inputs (standard)."""
+    bdd = encoding.bdd
+    allowed = encoding.env_init & encoding.sys_init
+    if semantics == "robotics":
+        return allowed & losing
+    return encoding.env_init & ~bdd.exist(encoding.outputs, allowed & ~losing)
 
 
 @dataclass(frozen=True, slots=True)
@@ -133,13 +156,13 @@ class _Builder:
         losing = self.layers[-1].w
         inputs, outputs = encoding.inputs, encoding.outputs
         if self.spec.initial == "robotics":
-            starts = encoding.env_init & encoding.sys_init & losing
+            starts = lost_start(encoding, losing, "robotics")
             if starts == bdd.false:
                 raise NotUnrealizable("every start allowed by both initial conditions is won by the robot")
             start = _pick(bdd, prefer_zero(bdd, starts, self.variables), self.variables)
             return [self._normalized(start, None, 0)]
         allowed = encoding.env_init & encoding.sys_init
-        lost = encoding.env_init & ~bdd.exist(outputs, allowed & ~losing)
+        lost = lost_start(encoding, losing, "standard")
         if lost == bdd.false:
             raise NotUnrealizable("the robot has a winning start for every initial input")
         chosen = _pick(bdd, prefer_zero(bdd, bdd.exist(outputs, lost), inputs), inputs)

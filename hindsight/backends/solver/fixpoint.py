@@ -15,9 +15,10 @@ A goal J_j that is TRUE needs one Y step per Z iteration: Y_1 contains cpre(Z'),
 winning region (a winning region is closed under cpre), so Z & Y_1 stays above it and the Z iteration
 reaches the same greatest fixpoint (moving_obstacle's safety games: one cpre per Z iteration, not two).
 Reordering: CUDD's dynamic sifting runs through the first Z iteration, where the relation's first
-products are built; from the second on, sifting runs between Z iterations, once the live nodes have
-grown `SIFT_GROWTH` times since the last (dynamic sifting inside a cpre sifts its intermediate
-products: 149 of moving_obstacle 64x64_27glitches' 211 CPU seconds; docs/decisions/0110).
+products are built; from the second on, sifting runs at the start of a Y step once the live nodes have
+grown `SIFT_GROWTH` times since the last, and dynamic sifting waits for `DYNAMIC_GROWTH` times the
+step's live nodes (dynamic sifting inside a cpre sifts its intermediate products: 149 of moving_obstacle
+64x64_27glitches' 211 CPU seconds; docs/decisions/0110-sifting-between-steps.md).
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ from hindsight.backends.solver.encoding import BDD, Encoding, Function, Relation
 from hindsight.backends.solver.limits import Watch
 from hindsight.compiler import gr1
 
-SIFT_GROWTH = 2.0  # from the second Z iteration on, sift between Z iterations once the live nodes doubled
+SIFT_GROWTH = 2.0  # from the second Z iteration on, sift before a Y step once the live nodes doubled
+DYNAMIC_GROWTH = 16  # ... and dynamic sifting waits for this many times the live nodes at the step's start
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,10 +72,11 @@ class Lost:
 class _Counter:
     """The cpre calls so far, and where the fixpoint is (for the limits and the progress report)."""
 
-    __slots__ = ("calls", "goal", "goals", "watch", "z_iteration")
+    __slots__ = ("calls", "goal", "goals", "sifting", "watch", "z_iteration")
 
     def __init__(self, watch: Watch | None, goals: int) -> None:
         self.calls = 0
+        self.sifting: _Sifting | None = None
         self.watch = watch
         self.z_iteration = self.goal = 0
         self.goals = goals
@@ -91,30 +94,38 @@ class _Counter:
 
 
 class _Sifting:
-    """Where the fixpoint reorders: CUDD's dynamic sifting in Z iteration 1, then between Z iterations."""
+    """Where the fixpoint reorders: CUDD's dynamic sifting in Z iteration 1; from the second, sifting
+    at the start of a Y step once the live nodes have grown `SIFT_GROWTH` times since the last, and
+    dynamic sifting only past `DYNAMIC_GROWTH` times the step's live nodes."""
 
-    __slots__ = ("bdd", "last", "paused")
+    __slots__ = ("bdd", "last", "on")
 
     def __init__(self, bdd: BDD) -> None:
         self.bdd = bdd
-        self.paused = False
+        self.on = False
         self.last = 0
 
-    def z_iteration(self, k: int) -> None:
-        """Called before Z iteration k starts."""
-        if k == 2:
-            # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
-            self.paused = capi.pause_reordering(self.bdd)
-            self.last = len(self.bdd)
-        elif self.paused and len(self.bdd) > SIFT_GROWTH * self.last:
+    def start(self) -> None:
+        """Called before Z iteration 2: from here on, sifting between steps."""
+        self.last = len(self.bdd)
+        # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
+        self.on = capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * self.last))
+
+    def step(self) -> None:
+        """Called before each Y step."""
+        if not self.on:
+            return
+        live = len(self.bdd)
+        if live > SIFT_GROWTH * self.last:
             capi.sift(self.bdd)
-            self.last = len(self.bdd)
+            self.last = live = len(self.bdd)
+        capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * live))
 
     def restore(self) -> None:
-        """Turn dynamic sifting back on for what follows the fixpoint (the strategy's extraction)."""
-        if self.paused:
-            capi.enable_reordering(self.bdd)
-            self.paused = False
+        """Give dynamic sifting back CUDD's own threshold (twice the live nodes) for the extraction."""
+        if self.on:
+            capi.next_reordering(self.bdd, max(capi.FIRST_REORDERING, 2 * len(self.bdd)))
+            self.on = False
 
 
 def cpre(encoding: Encoding, target: Function) -> Function:
@@ -152,8 +163,8 @@ def solve_game(
     """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning.
 
     `watch` (limits.py) is told of every cpre call and raises `LimitExceeded` once a limit is passed.
-    With `sift_between`, dynamic reordering (where it is on) gives way to sifting between Z iterations
-    from the second on, and is turned back on before returning.
+    With `sift_between`, dynamic reordering (where it is on) gives way to sifting between Y steps from
+    the second Z iteration on, and gets its usual threshold back before returning.
     """
     sifting = _Sifting(encoding.bdd)
     try:
@@ -176,8 +187,9 @@ def _solve_game(
     z_iterations = 0
     while True:
         z_iterations += 1
-        if sifting is not None:
-            sifting.z_iteration(z_iterations)
+        if sifting is not None and z_iterations == 2:
+            sifting.start()
+            counter.sifting = sifting
         counter.z_iteration = z_iterations
         z_old = z
         goals: list[GoalIterates] = []
@@ -216,6 +228,8 @@ def reach_goal(
     xs: list[tuple[Function, ...]] = []
     r = 0
     while True:
+        if counter.sifting is not None:
+            counter.sifting.step()
         # the robot's moves into (J_j & Z') | Y', the same for every assumption's X and X step
         reach_moves = system_moves(encoding, goal_in_z | encoding.prime(y))
         x_rank: list[Function] = []
