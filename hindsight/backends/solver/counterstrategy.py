@@ -68,7 +68,7 @@ def extract_counter_strategy(
     encoding = encode_spec(spec, reorder=reorder)
 
     def lost(w: Function) -> bool:
-        return lost_start(encoding, w, spec.initial) != encoding.bdd.false
+        return bool(lost_start(encoding, w, spec.initial) != encoding.bdd.false)
 
     layers = counter_fixpoint(encoding, lost if early_exit else None)
     return _Builder(spec, encoding, layers).build(max_states, max_moves)
