@@ -11,6 +11,14 @@ Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bound
 above and is where the new nu X starts. As exists distributes over |, the system's moves into
 (J_j & Z') | Y' are computed once per Y step and shared by every assumption's X steps, each of which
 then needs only exists y'. sys_safety & !A_i & X' (grids 1.3x faster; docs/solver.md).
+A goal J_j that is TRUE needs one Y step per Z iteration: Y_1 contains cpre(Z'), which contains the
+winning region (a winning region is closed under cpre), so Z & Y_1 stays above it and the Z iteration
+reaches the same greatest fixpoint (moving_obstacle's safety games: one cpre per Z iteration, not two).
+Reordering: CUDD's dynamic sifting runs through the first Z iteration, where the relation's first
+products are built; from the second on, sifting runs at the start of a Y step once the live nodes have
+grown `SIFT_GROWTH` times since the last, and dynamic sifting waits for `DYNAMIC_GROWTH` times the
+step's live nodes (dynamic sifting inside a cpre sifts its intermediate products: 149 of moving_obstacle
+64x64_27glitches' 211 CPU seconds; docs/decisions/0110-sifting-between-steps.md).
 """
 
 from __future__ import annotations
@@ -19,9 +27,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import assert_never
 
+from hindsight.backends.solver import capi
 from hindsight.backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
 from hindsight.backends.solver.limits import Watch
 from hindsight.compiler import gr1
+
+SIFT_GROWTH = 2.0  # from the second Z iteration on, sift before a Y step once the live nodes doubled
+DYNAMIC_GROWTH = 16  # ... and dynamic sifting waits for this many times the live nodes at the step's start
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,10 +72,11 @@ class Lost:
 class _Counter:
     """The cpre calls so far, and where the fixpoint is (for the limits and the progress report)."""
 
-    __slots__ = ("calls", "goal", "goals", "watch", "z_iteration")
+    __slots__ = ("calls", "goal", "goals", "sifting", "watch", "z_iteration")
 
     def __init__(self, watch: Watch | None, goals: int) -> None:
         self.calls = 0
+        self.sifting: _Sifting | None = None
         self.watch = watch
         self.z_iteration = self.goal = 0
         self.goals = goals
@@ -78,6 +91,41 @@ class _Counter:
         self.calls += 1
         if self.watch is not None:
             self.watch.fixpoint(self.z_iteration, self.goal, self.goals, self.calls)
+
+
+class _Sifting:
+    """Where the fixpoint reorders: CUDD's dynamic sifting in Z iteration 1; from the second, sifting
+    at the start of a Y step once the live nodes have grown `SIFT_GROWTH` times since the last, and
+    dynamic sifting only past `DYNAMIC_GROWTH` times the step's live nodes."""
+
+    __slots__ = ("bdd", "last", "on")
+
+    def __init__(self, bdd: BDD) -> None:
+        self.bdd = bdd
+        self.on = False
+        self.last = 0
+
+    def start(self) -> None:
+        """Called before Z iteration 2: from here on, sifting between steps."""
+        self.last = len(self.bdd)
+        # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
+        self.on = capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * self.last))
+
+    def step(self) -> None:
+        """Called before each Y step."""
+        if not self.on:
+            return
+        live = len(self.bdd)
+        if live > SIFT_GROWTH * self.last:
+            capi.sift(self.bdd)
+            self.last = live = len(self.bdd)
+        capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * live))
+
+    def restore(self) -> None:
+        """Give dynamic sifting back CUDD's own threshold (twice the live nodes) for the extraction."""
+        if self.on:
+            capi.next_reordering(self.bdd, max(capi.FIRST_REORDERING, 2 * len(self.bdd)))
+            self.on = False
 
 
 def cpre(encoding: Encoding, target: Function) -> Function:
@@ -109,12 +157,29 @@ def solve_game(
     *,
     lost: Callable[[Function], bool] | None = None,
     recycle: bool = True,
+    sift_between: bool = True,
     watch: Watch | None = None,
 ) -> Fixpoint | Lost:
     """Compute Z; with `lost`, stop as soon as `lost(Z)` says an initial state is no longer winning.
 
     `watch` (limits.py) is told of every cpre call and raises `LimitExceeded` once a limit is passed.
+    With `sift_between`, dynamic reordering (where it is on) gives way to sifting between Y steps from
+    the second Z iteration on, and gets its usual threshold back before returning.
     """
+    sifting = _Sifting(encoding.bdd)
+    try:
+        return _solve_game(encoding, lost, recycle, sifting if sift_between else None, watch)
+    finally:
+        sifting.restore()
+
+
+def _solve_game(
+    encoding: Encoding,
+    lost: Callable[[Function], bool] | None,
+    recycle: bool,
+    sifting: _Sifting | None,
+    watch: Watch | None,
+) -> Fixpoint | Lost:
     bdd = encoding.bdd
     counter = _Counter(watch, len(encoding.sys_liveness))
     z = bdd.true
@@ -122,6 +187,9 @@ def solve_game(
     z_iterations = 0
     while True:
         z_iterations += 1
+        if sifting is not None and z_iterations == 2:
+            sifting.start()
+            counter.sifting = sifting
         counter.z_iteration = z_iterations
         z_old = z
         goals: list[GoalIterates] = []
@@ -148,15 +216,20 @@ def reach_goal(
     """Return mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X')) with its iterates.
 
     The iteration stops as soon as Y covers Z: the caller keeps only Z & Y, and the strategy never
-    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z').
+    leaves Y's iterates so far (it moves down the ranks, stays in an X, or reaches J_j & Z'). A TRUE
+    goal stops after one step: Y_1 already contains the winning region (the module's docstring), and
+    on the last Z iteration it covers Z anyway.
     """
     bdd = encoding.bdd
+    safety = goal == bdd.true
     goal_in_z = goal & encoding.prime(z)
     y = bdd.false
     ys: list[Function] = []
     xs: list[tuple[Function, ...]] = []
     r = 0
     while True:
+        if counter.sifting is not None:
+            counter.sifting.step()
         # the robot's moves into (J_j & Z') | Y', the same for every assumption's X and X step
         reach_moves = system_moves(encoding, goal_in_z | encoding.prime(y))
         x_rank: list[Function] = []
@@ -169,7 +242,7 @@ def reach_goal(
         ys.append(y_new)
         xs.append(tuple(x_rank))
         r += 1
-        if y_new == y or z <= y_new:
+        if y_new == y or z <= y_new or safety:
             return GoalIterates(tuple(ys), tuple(xs))
         y = y_new
 
