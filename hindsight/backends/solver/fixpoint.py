@@ -18,7 +18,7 @@ Reordering: CUDD's dynamic sifting runs through the first Z iteration, where the
 products are built; from the second on, sifting runs at the start of a Y step once the live nodes have
 grown `SIFT_GROWTH` times since the last, and dynamic sifting waits for `DYNAMIC_GROWTH` times the
 step's live nodes (dynamic sifting inside a cpre sifts its intermediate products: 149 of moving_obstacle
-64x64_27glitches' 211 CPU seconds; docs/decisions/0110-sifting-between-steps.md).
+64x64_27glitches' 211 CPU seconds; docs/decisions/0106-sifting-between-steps.md).
 """
 
 from __future__ import annotations
