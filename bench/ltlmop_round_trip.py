@@ -3,9 +3,9 @@
 In: LTLMoP projects (every fixture under specs/ltlmop with sentences, and with `--examples DIR` every
 structured-English `.spec` below DIR, e.g. LTLMoP's own src/examples) and Hindsight missions (every
 mission under specs/ that compiles and whose export means what it means here: as sentences, or as raw
-LTL where LTLMoP's English cannot say it). An LTLMoP project is opened by `ltlmop-verdict` as it is (LTLMoP's verdict), imported as
-`import-ltlmop` does and solved (ours), and its mission exported and opened in LTLMoP again. A mission
-is solved, exported and opened in LTLMoP.
+LTL where LTLMoP's English cannot say it). An LTLMoP project is opened by `ltlmop-verdict` as it is
+(LTLMoP's verdict), imported as `import-ltlmop` does and solved (ours), and its mission exported and
+opened in LTLMoP again. A mission is solved, exported and opened in LTLMoP.
 
 Out: a table, one row a project: ours, LTLMoP's on the original, LTLMoP's on the export, whether the
 export keeps our verdict, how many of the user's region names the export keeps and how many sentences
