@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+import os
 import random
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
 
 from hindsight.backends.solver import engine
 from hindsight.backends.solver.encoding import (
@@ -93,3 +99,35 @@ def test_every_clustering_computes_the_same_image() -> None:
             for bound in (1, 5, 1000):
                 relation: Relation = partition(bdd, parts, quantified, bound, ordered=ordered)
                 assert exists_conjunction(bdd, relation, target) == expected
+
+
+SLUGS = Path(__file__).resolve().parent.parent.parent / "shared" / "bench" / "slugs"
+_CLUSTERS = """
+import sys
+from pathlib import Path
+from hindsight.backends.slugsin import read_slugsin
+from hindsight.backends.solver.encoding import encode_spec
+path = sys.argv[1]
+spec = read_slugsin(Path(path).read_text(encoding="utf-8"), path)
+encoding = encode_spec(spec, reorder=False, static_order=False, watch=None)
+for part in (encoding.sys_safety, encoding.env_safety):
+    print([sorted(encoding.bdd.support(u)) for u in part.parts], part.quantify)
+"""
+
+
+@pytest.mark.skipif(not SLUGS.exists(), reason="../shared/bench/slugs is not beside the repository")
+def test_the_clusters_do_not_follow_the_string_hash_seed() -> None:
+    # the conjunct order summed 1/n over a set of names: the sum's last bit followed the set's order,
+    # so cinderella 13x9's clusters (and its symbolic strategy file) changed with PYTHONHASHSEED
+    path = str(SLUGS / "cinderella_stepmother_n5c3_13_by_9.slugsin")
+    printed = {
+        subprocess.run(
+            [sys.executable, "-c", _CLUSTERS, path],
+            capture_output=True,
+            text=True,
+            check=True,
+            env={**os.environ, "PYTHONHASHSEED": seed},
+        ).stdout
+        for seed in ("0", "7")
+    }
+    assert len(printed) == 1

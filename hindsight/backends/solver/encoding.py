@@ -8,6 +8,7 @@ Formulas are translated once per node (`id`): slugsin DAGs share sub-formulas.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import assert_never
@@ -263,7 +264,9 @@ def quantification_order(supports: Sequence[frozenset[str]], quantified: frozens
 
     def benefit(k: int) -> tuple[float, int, int]:
         mentioned = supports[k] & quantified
-        progress = sum(1 / remaining[name] for name in mentioned) / len(mentioned) if mentioned else 0.0
+        # fsum: the correctly rounded sum whatever the set's order, which follows the string hash seed
+        # (a plain sum's last bit did, and with it the choice between equal conjuncts)
+        progress = math.fsum(1 / remaining[name] for name in mentioned) / len(mentioned) if mentioned else 0.0
         return (progress, -len(supports[k] - quantified - introduced), -k)
 
     while left:
