@@ -114,14 +114,13 @@ def export_mission(
         "synthesizer": "jtlv",
         "use_region_bit_encoding": "True" if header.encoding == "binary" else "False",
     }
-    customs, sensors = (
-        (tuple(c.name for c in header.customs), tuple(s.name for s in header.sensors))
-        if body is None
-        else (
-            _of_kinds(compilation, ("custom", "memory", "resynthesize")),
-            _of_kinds(compilation, ("sensor", "env_memory")),
-        )
-    )
+    if body is None:
+        customs, sensors = tuple(c.name for c in header.customs), tuple(s.name for s in header.sensors)
+    else:  # the raw LTL declares every variable it uses, under its name there
+        written = ltlmop_names(compilation.spec)
+        kinds = {v.name: v.kind for v in compilation.spec.variables}
+        customs = tuple(written[n] for n, k in kinds.items() if k in ("custom", "memory", "resynthesize"))
+        sensors = tuple(written[n] for n, k in kinds.items() if k in ("sensor", "env_memory"))
     lines = [
         "# This is a specification definition file for the LTLMoP toolkit.",
         "# Format details are described at the beginning of each section below.",
@@ -170,14 +169,6 @@ def _raw_ltl(compilation: Compilation, notes: list[str], asked: bool) -> list[st
     if asked:
         notes.append(f"not exported as raw LTL ({why}): the sentences are written instead")
     return None
-
-
-def _of_kinds(compilation: Compilation, kinds: tuple[str, ...]) -> tuple[str, ...]:
-    """The spec's variables of these kinds, under their names in the raw LTL export: the raw LTL
-    declares every variable it uses (the compiler's memories and re-synthesis action as customs, the
-    environment's memories as sensors)."""
-    written = ltlmop_names(compilation.spec)
-    return tuple(written[v.name] for v in compilation.spec.variables if v.kind in kinds)
 
 
 def _spec_lines(text: str) -> list[str]:

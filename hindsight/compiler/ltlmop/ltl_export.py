@@ -58,17 +58,13 @@ def ltl_lines(spec: gr1.Spec) -> list[str]:
     for side, init, safety, liveness in _PARTS:
         if side == "sys":
             lines.append("----")
-        written = 0
         for part in (init, safety, liveness):
             for conjunct in spec.part(part):
                 lines.append(f"# {_origin(spec, conjunct.provenance)}")
                 text = _formula(conjunct.formula, names, primed=False, allow_next=part == safety)
                 lines.append({init: text, safety: f"[]({text})", liveness: f"[]<>({text})"}[part])
-                written += 1
         if not spec.part(liveness):
             lines.append("[]<>(TRUE)")  # no goal: the one that always holds, so the part is not empty
-        elif not written:
-            lines.append("TRUE")
     return lines
 
 
