@@ -77,10 +77,19 @@ def add_root_option(parser: argparse.ArgumentParser) -> None:
 
 def output_folder(text: str) -> str:
     """argparse's type of `-o DIR`: a folder name, not empty (`-o ''` would write into the working folder)."""
+    return _output_name(text, "folder")
+
+
+def output_file(text: str) -> str:
+    """argparse's type of an option naming a file to write (`--counter-strategy FILE`): the same rules."""
+    return _output_name(text, "file")
+
+
+def _output_name(text: str, kind: str) -> str:
     if not text.strip():
-        raise argparse.ArgumentTypeError("expected a folder to write into, not an empty name")
-    if "\0" in text:  # no file system takes one (os.mkdir raises ValueError)
-        raise argparse.ArgumentTypeError("a folder name cannot hold a NUL character")
+        raise argparse.ArgumentTypeError(f"expected a {kind} to write into, not an empty name")
+    if "\0" in text:  # no file system takes one (os.mkdir and open raise ValueError)
+        raise argparse.ArgumentTypeError(f"a {kind} name cannot hold a NUL character")
     return text
 
 

@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from hindsight.common import add_root_option, closing_status, output_folder, write_text
+from hindsight.common import add_root_option, closing_status, output_file, output_folder, write_text
 from hindsight.compiler import gr1
 from hindsight.compiler.options import memory_option, timeout_option
 
@@ -75,6 +75,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     parser.add_argument(
         "--counter-strategy",
         metavar="FILE",
+        type=output_file,
         help="on an unrealizable spec, write the environment's winning strategy to FILE (Hindsight's JSON"
         " for FILE.json, else slugs' --counterStrategy text; docs/automaton.md)",
     )

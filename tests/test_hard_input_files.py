@@ -232,6 +232,8 @@ def test_a_report_to_a_full_stdout_is_an_error_that_says_so(tmp_path: Path) -> N
         (["run", "x\x00.scenario.yaml"], 1),
         (["verify", "a\x00.aut", str(SPECS / "firefighting.spec")], 2),
         (["explain", str(SPECS / "firefighting.spec"), "--root", "/tmp\x00x"], 1),
+        # found by test_cli_fuzz: the counter-strategy's file name reached open() (ValueError, exit 3)
+        (["synth", str(SPECS / "firefighting_unrealizable.spec"), "--counter-strategy", "c\x00s.json"], 2),
     ],
 )
 def test_a_nul_character_in_a_path_is_an_error_not_a_crash(
