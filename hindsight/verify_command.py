@@ -118,9 +118,14 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
     spec = dataclasses.replace(spec, initial=semantics)
     verdict = verify_symbolic(strategy, spec)
     if verdict.ok:
+        moves = (
+            "their transitions (not counted: too many admissible inputs to list as one BDD)"
+            if verdict.transitions is None
+            else f"{verdict.transitions} transitions from them"
+        )
         print(
-            f"ok: symbolic strategy, {verdict.reachable_states} invariant states and {verdict.transitions}"
-            f" transitions from them satisfy {spec.name or args.spec} ({semantics} semantics)"
+            f"ok: symbolic strategy, {verdict.reachable_states} invariant states and {moves}"
+            f" satisfy {spec.name or args.spec} ({semantics} semantics)"
         )
         return OK
     return _report_problems(

@@ -26,7 +26,8 @@ from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solv
 from hindsight.backends.solver.symbolic_strategy import export, goal_bits, solve_symbolic, symbolic_roots
 from hindsight.backends.symbolic_json import SymbolicStrategy, emit_symbolic_json, read_symbolic_json
 from hindsight.backends.symbolic_step import NoMove, SymbolicController
-from hindsight.backends.verifier.symbolic import _Checker, verify_symbolic
+from hindsight.backends.verifier import symbolic as checker_module
+from hindsight.backends.verifier.symbolic import _Checker, translate, verify_symbolic
 from hindsight.compiler import gr1
 from tests.games import seeded_specs
 from tests.in_process import Ran, hindsight, hindsight_process
@@ -82,7 +83,7 @@ def _check(spec: gr1.Spec) -> SymbolicStrategy | None:
     verdict = verify_symbolic(strategy, spec)
     assert verdict.ok, verdict.problems
     checker = _Checker(strategy, spec)
-    reachable = checker.reachable(checker.moves & checker.admissible)
+    reachable = checker.reachable()
     reached = int(checker.bdd.count(reachable, nvars=len(checker.state_vars)))
     assert reached == len(explicit.automaton.states)
     assert verdict.reachable_states >= reached  # the invariant's states
@@ -175,7 +176,14 @@ def _one_cell(bdd: object, u: Function, names: list[str]) -> Function:
 FIREFIGHTING = ROOT / "golden" / "firefighting" / "firefighting.slugsin"
 
 
-def test_dropping_a_move_is_caught() -> None:
+@pytest.fixture(params=["clusters", "a part per conjunct"])
+def parts(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The checker's admissible pairs in its own clusters, and with each env_safety conjunct apart."""
+    if request.param != "clusters":
+        monkeypatch.setattr(checker_module, "CLUSTER_NODES", 1)
+
+
+def test_dropping_a_move_is_caught(parts: None) -> None:
     spec = _slugsin(FIREFIGHTING, "robotics")
     encoding, roots, bits = _roots(spec)
     assert _checked(spec, encoding, roots, bits) == []
@@ -186,7 +194,7 @@ def test_dropping_a_move_is_caught() -> None:
     assert "missing-successor" in _checked(spec, encoding, broken, bits)
 
 
-def test_breaking_safety_is_caught() -> None:
+def test_breaking_safety_is_caught(parts: None) -> None:
     spec = _slugsin(FIREFIGHTING, "robotics")
     encoding, roots, bits = _roots(spec)
     bdd = encoding.bdd  # type: ignore[attr-defined]
@@ -206,7 +214,7 @@ def test_breaking_safety_is_caught() -> None:
     assert "unsafe-transition" in _checked(spec, encoding, broken, bits)
 
 
-def test_never_reaching_a_goal_is_caught() -> None:
+def test_never_reaching_a_goal_is_caught(parts: None) -> None:
     """A spec whose goal the robot meets only by moving; a strategy that never moves misses it."""
     spec = read_slugsin("[INPUT]\nx\n[OUTPUT]\ny\n[SYS_LIVENESS]\ny\n", "tiny.slugsin")
     spec = dataclasses.replace(spec, initial="robotics")
@@ -217,7 +225,7 @@ def test_never_reaching_a_goal_is_caught() -> None:
     assert "goal-cycle" in _checked(spec, encoding, dict(roots, strategy=lazy), bits)
 
 
-def test_missing_initial_states_and_nondeterminism_are_caught() -> None:
+def test_missing_initial_states_and_nondeterminism_are_caught(parts: None) -> None:
     spec = _slugsin(FIREFIGHTING, "robotics")
     encoding, roots, bits = _roots(spec)
     bdd = encoding.bdd  # type: ignore[attr-defined]
@@ -312,3 +320,53 @@ def test_reader_refuses_malformed_files(mutate: object, message: str) -> None:
     text = mutate(emit_symbolic_json(strategy))  # type: ignore[operator]
     with pytest.raises(AutomatonFormatError, match=message):
         read_symbolic_json(text)
+
+
+# ---------------------------------------------------------------- the admissible pairs in parts
+
+
+def test_admissible_parts_agree_with_one_bdd(monkeypatch: pytest.MonkeyPatch) -> None:
+    """What the checks ask of the pairs in parts is what they would ask of the pairs as one BDD."""
+    monkeypatch.setattr(checker_module, "CLUSTER_NODES", 1)
+    compared = split = 0
+    for seed, spec in seeded_specs(93_000, 40):
+        strategy, _ = solve_symbolic(spec)
+        if strategy is None or len(spec.env_safety) < 2:
+            continue
+        checker = _Checker(strategy, spec)
+        bdd, admissible = checker.bdd, checker.admissible
+        split += len(admissible.parts) > 2  # two env_safety parts and the invariant
+        whole = checker.invariant
+        for conjunct in spec.env_safety:
+            whole &= translate(bdd, conjunct.formula, {})
+        pairs = checker.state_vars + checker.next_inputs
+        unanswered = ~bdd.exist(list(checker.next_outputs), checker.moves)
+        for u in (bdd.true, checker.init, unanswered, bdd.var(pairs[-1]), ~checker.sys_goals[0]):
+            for names in (checker.next_inputs, checker.state_vars, pairs):
+                assert admissible.exists(u, names) == bdd.exist(list(names), u & whole), seed
+            assert admissible.meets(u) == (u & whole != bdd.false), seed
+            if admissible.meets(u):
+                values = admissible.witness(u, pairs)
+                assert u & whole & bdd.cube(values) != bdd.false, seed
+        assert admissible.conjunction(10**9) == whole, seed
+        compared += 1
+    assert compared >= 5 and split >= 3  # enough games had a strategy and env_safety in parts
+
+
+def test_transitions_past_the_budget_are_not_counted(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    strategy, _ = solve_symbolic(_slugsin(FIREFIGHTING, "standard"))
+    assert strategy is not None
+    counted = verify_symbolic(strategy, _slugsin(FIREFIGHTING, "standard"))
+    assert counted.ok and counted.transitions is not None and counted.transitions > 0
+    path = tmp_path / "firefighting.symbolic.json"
+    path.write_text(emit_symbolic_json(strategy), encoding="utf-8")
+    monkeypatch.setattr(checker_module, "COUNT_NODES", 0)
+    uncounted = verify_symbolic(strategy, _slugsin(FIREFIGHTING, "standard"))
+    assert uncounted.ok and uncounted.transitions is None
+    assert uncounted.reachable_states == counted.reachable_states
+    result = _hindsight("verify", str(path), str(FIREFIGHTING))
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == (
+        f"ok: symbolic strategy, {counted.reachable_states} invariant states and their transitions (not"
+        " counted: too many admissible inputs to list as one BDD) satisfy firefighting (standard semantics)\n"
+    )

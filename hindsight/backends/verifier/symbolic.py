@@ -17,8 +17,12 @@ here, by this module's own translation: nothing is shared with the solver (backe
   every reachable state); only when it finds a cycle there are the reachable states computed and the
   check repeated on them, so that only a cycle a run can reach is reported.
 
+The admissible (state, next input) pairs are never built as one BDD: the checks ask them through
+`Admissible`, env_safety's conjuncts in clusters with early quantification, the invariant last.
+
 `Verdict.reachable_states` and `transitions` count the invariant's states and the closed loop's moves
-from them (the symbolic checks cover all of them); `reachable(closed)` gives the reachable part.
+from them (the symbolic checks cover all of them; `transitions` is None when the pairs pass
+COUNT_NODES as one BDD); `reachable()` gives the reachable part.
 """
 
 from __future__ import annotations
@@ -95,6 +99,7 @@ class _Checker:
         self.init, self.invariant, self.moves = roots["init"], roots["invariant"], roots["strategy"]
         self.state_vars = tuple(spec.inputs + spec.outputs + strategy.goal_bits)
         self.next_vars = tuple(next_name(name) for name in self.state_vars)
+        self.next_inputs = tuple(next_name(name) for name in spec.inputs)
         self.next_outputs = tuple(next_name(name) for name in spec.outputs + strategy.goal_bits)
         self.to_current = dict(zip(self.next_vars, self.state_vars, strict=True))
         self.to_next = dict(zip(self.state_vars, self.next_vars, strict=True))
@@ -108,38 +113,36 @@ class _Checker:
 
         self.env_init, self.sys_init = part(spec.env_init), part(spec.sys_init)
         self.sys_safety = part(spec.sys_safety)
-        # the (state, next input) pairs the environment may give: the invariant first, then each
-        # env_safety conjunct (env_safety alone can be far larger: factory 7x5_2_0errors' passed 20
-        # million nodes)
-        self.admissible = self.invariant
-        for conjunct in spec.env_safety:
-            self.admissible &= translate(bdd, conjunct.formula, memo)
+        env_safety = [translate(bdd, conjunct.formula, memo) for conjunct in spec.env_safety]
+        self.admissible = Admissible(bdd, self.invariant, clusters(bdd, env_safety))
         self.env_goals = [translate(bdd, c.formula, memo) for c in spec.env_liveness] or [bdd.true]
         self.sys_goals = [translate(bdd, c.formula, memo) for c in spec.sys_liveness] or [bdd.true]
-        width = len(strategy.goal_bits)
-        self.counter = bdd.false
-        for j in range(len(strategy.goals)):
-            self.counter |= bdd.cube(
-                {b: bool(j >> (width - 1 - k) & 1) for k, b in enumerate(strategy.goal_bits)}
-            )
 
     def run(self) -> Verdict:
         bdd = self.bdd
         problems = [*self.check_initial(), *self.check_closure()]
         if problems:
             return Verdict(tuple(problems))
-        closed = self.moves & self.admissible
         # the invariant is closed under the moves (checked above) and holds every reachable state, so
         # no bad cycle in it means none among the reachable states; only a cycle found there needs the
         # reachable states, to tell one that can happen from one that cannot (the forward image is
         # what costs: cinderella 14x6's fourth step took 33 s, the whole cycle check 0.2 s)
-        problems += self.check_goal_cycles(closed, self.invariant)
+        problems += self.check_goal_cycles(self.invariant)
         if problems:
-            reachable = self.reachable(closed)
-            problems = self.check_goal_cycles(closed & reachable, reachable)
+            problems = self.check_goal_cycles(self.reachable())
         states = int(bdd.count(self.invariant, nvars=len(self.state_vars)))
-        transitions = int(bdd.count(closed, nvars=2 * len(self.state_vars)))
-        return Verdict(tuple(problems), states, transitions)
+        return Verdict(tuple(problems), states, self.count_transitions())
+
+    def count_transitions(self) -> int | None:
+        """Count the closed loop's moves from invariant states, or None past COUNT_NODES.
+
+        The checks above found exactly one move for each admissible (state, next input) pair, so the
+        moves are as many as the pairs; counting them needs the pairs as one BDD, which only this does.
+        """
+        pairs = self.admissible.conjunction(COUNT_NODES)
+        if pairs is None:
+            return None
+        return int(self.bdd.count(pairs, nvars=len(self.state_vars) + len(self.next_inputs)))
 
     # ------------------------------------------------------------ (a) initial states
 
@@ -179,14 +182,15 @@ class _Checker:
     # ------------------------------------------------------------ (b) closure
 
     def check_closure(self) -> list[Problem]:
+        """Check every admissible pair's moves: env_safety reads no next output (check_spec), so a set of
+        moves meets the admissible pairs iff its projection on (state, next input) does, and each check
+        asks that of a projection, the pairs kept in parts (Admissible)."""
         bdd = self.bdd
         problems = []
-        admissible = self.admissible
-        moves = self.moves & admissible
-        answered = bdd.exist(list(self.next_outputs), moves)
-        missing = admissible & ~answered
-        if missing != bdd.false:
-            values = self.witness(missing)
+        outputs = self.next_outputs
+        missing = ~bdd.exist(list(outputs), self.moves)
+        if self.admissible.meets(missing):
+            values = self.admissible.witness(missing, self.state_vars + self.next_inputs)
             problems.append(
                 Problem(
                     "missing-successor",
@@ -194,9 +198,9 @@ class _Checker:
                     f" {self.inputs(values)}",
                 )
             )
-        unsafe = moves & ~self.sys_safety
-        if unsafe != bdd.false:
-            values = self.witness(unsafe)
+        unsafe = self.moves & ~self.sys_safety
+        if self.admissible.meets(bdd.exist(list(outputs), unsafe)):
+            values = self.move_witness(unsafe)
             problems.append(
                 Problem(
                     "unsafe-transition",
@@ -204,9 +208,9 @@ class _Checker:
                     f" sys_safety {_failing(self.spec.sys_safety, values)}",
                 )
             )
-        leaving = moves & ~bdd.let(self.to_next, self.invariant)
-        if leaving != bdd.false:
-            values = self.witness(leaving)
+        leaving = self.moves & ~bdd.let(self.to_next, self.invariant)
+        if self.admissible.meets(bdd.exist(list(outputs), leaving)):
+            values = self.move_witness(leaving)
             problems.append(
                 Problem(
                     "leaves-invariant",
@@ -214,44 +218,54 @@ class _Checker:
                     " invariant (a losing state or an unused goal counter value)",
                 )
             )
-        if not deterministic(bdd, moves, self.next_outputs):
-            several = ambiguous(bdd, moves, self.next_outputs)
-            values = self.witness(several)
-            problems.append(
-                Problem(
-                    "nondeterministic",
-                    f"state {self.state(values)} has more than one move for the next inputs"
-                    f" {self.inputs(values)}",
+        # the moves are deterministic on every pair, admissible or not, as the extraction builds them;
+        # only when they are not are the pairs with several moves asked against the admissible ones
+        if not deterministic(bdd, self.moves, outputs):
+            several = ambiguous(bdd, self.moves, outputs)
+            if self.admissible.meets(bdd.exist(list(outputs), several)):
+                values = self.move_witness(several)
+                problems.append(
+                    Problem(
+                        "nondeterministic",
+                        f"state {self.state(values)} has more than one move for the next inputs"
+                        f" {self.inputs(values)}",
+                    )
                 )
-            )
         return problems
 
     # ------------------------------------------------------------ (c) liveness
 
-    def reachable(self, closed: Function) -> Function:
+    def pre(self, states: Function, target: Function) -> Function:
+        """Return the states among `states` with an admissible next input whose move lies in `target`
+        (a set of transitions: current and next variables)."""
+        step = and_exists(self.bdd, self.moves, target, self.next_outputs) & states
+        return self.admissible.exists(step, self.next_inputs)
+
+    def reachable(self) -> Function:
+        """Return the states the closed loop reaches from `init`."""
         bdd = self.bdd
         reached = frontier = self.init
         while frontier != bdd.false:
-            image = bdd.let(self.to_current, bdd.exist(list(self.state_vars), frontier & closed))
+            image = bdd.let(self.to_current, self.admissible.exists(frontier & self.moves, self.state_vars))
             frontier = image & ~reached
             reached |= frontier
         return reached
 
-    def check_goal_cycles(self, closed: Function, reachable: Function) -> list[Problem]:
+    def check_goal_cycles(self, states: Function) -> list[Problem]:
+        """Per sys goal j: nu Z. AND_i mu Y. pre(Z & ~goal_j & ((A_i & Z') | Y')) from `states`, empty
+        iff no closed-loop cycle inside `states` meets every env goal and misses goal j."""
         bdd = self.bdd
         problems = []
         for j, goal in enumerate(self.sys_goals):
-            missing = closed & ~goal
-            z = reachable
+            z = states
             while True:
                 z_next = bdd.let(self.to_next, z)
-                stay = missing & z
                 new = z
                 for assumption in self.env_goals:
                     target = assumption & z_next
                     y = bdd.false
                     while True:
-                        y_new = bdd.exist(list(self.next_vars), stay & (target | bdd.let(self.to_next, y)))
+                        y_new = self.pre(z, ~goal & (target | bdd.let(self.to_next, y)))
                         if y_new == y:
                             break
                         y = y_new
@@ -278,6 +292,13 @@ class _Checker:
         assert values is not None, "a witness of an empty set"
         return {str(name): bool(value) for name, value in values.items()}
 
+    def move_witness(self, moves: Function) -> dict[str, bool]:
+        """Return one of `moves` (current and next variables) from an admissible pair."""
+        pair = self.admissible.witness(
+            self.bdd.exist(list(self.next_outputs), moves), self.state_vars + self.next_inputs
+        )
+        return self.witness(moves & self.bdd.cube(pair))
+
     def state(self, values: Mapping[str, bool], primed: bool = False) -> str:
         """Show a state (inputs, outputs, the goal counter as a number) of a witness, now or next."""
 
@@ -291,6 +312,104 @@ class _Checker:
 
     def inputs(self, values: Mapping[str, bool]) -> str:
         return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+
+
+class Admissible:
+    """The (state, next input) pairs the environment may give: the invariant & env_safety, in parts.
+
+    As one BDD these pairs can be far larger than anything the checks need: factory 7x5_2_0errors'
+    passed 15 million nodes at its 33rd of 39 conjuncts, where the strategy has 75,701. Every check
+    asks `exists V. u & part_1 & ... & part_n & invariant` instead, each variable of V quantified right
+    after the last part that reads it (early quantification, as an image computation does). The
+    invariant comes last: u is a set of pairs to test (a few thousand nodes), which env_safety's parts
+    keep small as they quantify the next inputs, where u & invariant first made 387,466 nodes and took
+    11 s on that file, against 0.2 s.
+    """
+
+    def __init__(self, bdd: BDD, invariant: Function, parts: Sequence[Function]) -> None:
+        self.bdd, self.invariant = bdd, invariant
+        self.parts = (*parts, invariant)
+        self.supports = tuple(frozenset(bdd.support(u)) for u in self.parts)
+        self.names = frozenset().union(*self.supports)
+
+    def exists(self, u: Function, names: Iterable[str]) -> Function:
+        """Return exists names. u & every part & the invariant."""
+        bdd = self.bdd
+        quantified = set(names)
+        last: dict[str, int] = {}
+        for k, support in enumerate(self.supports):
+            for name in support & quantified:
+                last[name] = k
+        early = quantified - last.keys()
+        if early:
+            u = bdd.exist(early, u)
+        for k, part in enumerate(self.parts):
+            if u == bdd.false:
+                break
+            u = and_exists(bdd, u, part, [name for name, at in last.items() if at == k])
+        return u
+
+    def meets(self, u: Function) -> bool:
+        """Return whether some admissible pair lies in u."""
+        return bool(self.exists(u, self.names | frozenset(self.bdd.support(u))) != self.bdd.false)
+
+    def witness(self, u: Function, names: Sequence[str]) -> dict[str, bool]:
+        """Return a valuation of `names` (the state and next inputs) of an admissible pair inside u,
+        fixing one variable at a time (0 first) while some admissible pair stays inside."""
+        bdd = self.bdd
+        values: dict[str, bool] = {}
+        for name in names:
+            for value in (False, True):
+                literal = bdd.var(name) if value else ~bdd.var(name)
+                if value or self.meets(u & literal):
+                    u &= literal
+                    values[name] = value
+                    break
+        assert self.meets(u), "a witness of an empty set"
+        return values
+
+    def conjunction(self, budget: int) -> Function | None:
+        """Return the pairs as one BDD, or None once it passes `budget` nodes."""
+        u = self.invariant
+        for part in self.parts[:-1]:
+            u &= part
+            if u.dag_size > budget:
+                return None
+        return u
+
+
+COUNT_NODES = 250_000  # counting transitions stops here: factory 7x5_2_0errors' pairs pass it in 0.3 s
+CLUSTER_NODES = 5_000  # env_safety conjuncts are conjoined in order while the cluster stays this small
+
+
+def clusters(bdd: BDD, conjuncts: Sequence[Function]) -> list[Function]:
+    """Group env_safety's conjuncts, in their order, into conjunctions of at most CLUSTER_NODES nodes
+    (a conjunct larger than that alone)."""
+    parts: list[Function] = []
+    current = bdd.true
+    for u in conjuncts:
+        joined = current & u
+        if current != bdd.true and joined.dag_size > CLUSTER_NODES:
+            parts.append(current)
+            joined = u
+        current = joined
+    if current != bdd.true or not parts:
+        parts.append(current)
+    return parts
+
+
+def and_exists(bdd: BDD, u: Function, v: Function, names: Iterable[str]) -> Function:
+    """Return exists names. u & v, in one CUDD call where dd.cudd is the manager."""
+    quantified = set(names)
+    if not quantified:
+        return u & v
+    try:
+        from dd import cudd
+    except ImportError:
+        return bdd.exist(quantified, u & v)
+    if isinstance(bdd, cudd.BDD):
+        return cudd.and_exists(u, v, quantified)
+    return bdd.exist(quantified, u & v)
 
 
 def deterministic(bdd: BDD, u: Function, names: Sequence[str]) -> bool:

@@ -48,7 +48,7 @@ class Verdict:
 
     problems: tuple[Problem, ...]
     reachable_states: int = 0
-    transitions: int = 0
+    transitions: int | None = 0  # None: not counted (the symbolic checker, past its budget)
 
     @property
     def ok(self) -> bool:
