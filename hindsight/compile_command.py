@@ -4,7 +4,8 @@ In: a .spec file and the targets to emit (`backends.TARGETS` and `backends.REPOR
 per target in DIR (default `build/<spec name>`), moved into place only when everything was written;
 with `--dump-after PASS` the program after that pass on stdout and nothing written; with `--check` the
 compiler checked against itself first (a disagreement is exit 3); with `--synth` also the automaton
-files. `--timeout` and `--max-memory` bound the reports' analysis and the solve.
+files. `--timeout` and `--max-memory` bound the reports' analysis and the solve, `--max-states` the
+automaton of `--synth` (a usage error without it).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from hindsight.common import (
     INTERNAL,
     OK,
     REPORT,
+    USAGE,
     Failure,
     add_root_option,
     compile_or_fail,
@@ -73,7 +75,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
     )
     parser.add_argument("--check", action="store_true", help="also check every pass and re-read the outputs")
     parser.add_argument("--synth", action="store_true", help="also synthesize the controller and draw it")
-    add_limit_options(parser)  # --timeout, --max-memory for --synth
+    add_limit_options(parser)  # --timeout, --max-memory: the analysis and --synth; --max-states: --synth
 
 
 def _target_list(text: str) -> tuple[str, ...]:
@@ -122,6 +124,12 @@ def _vacuity(
 
 def run(args: argparse.Namespace) -> int:
     """Compile a spec; write its emitted files (and the automaton with --synth) atomically into DIR."""
+    if args.max_states is not None and not args.synth:
+        print(
+            "hindsight compile: error: --max-states bounds the automaton of --synth: it needs --synth",
+            file=sys.stderr,
+        )
+        return USAGE
     source = read_spec(args.spec)
     limits = limits_of(args)
     analysed: list[tuple[VacuousGoal, ...]] = []  # the analysis runs once: for the warnings and the reports

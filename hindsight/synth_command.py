@@ -6,8 +6,9 @@ the pipeline; its header's `initial` decides) or, through `synthesize`, a compil
 verdict on stdout (`realizable` / `unrealizable`), and for a realizable spec the automaton as .json
 (ours; with `--json-slugs` also slugs' layout), .aut, .dot and, when Graphviz's `dot` exists, .svg and
 .png; for an unrealizable one the explanation (with `--explain`, the default for a mission unless only
-realizability is asked). `--timeout` and `--max-memory` bound the solve: past one, a line on stderr
-says which and how far the solve got, nothing is written, and the exit code is 4. `--progress` (the
+realizability is asked). `--timeout` and `--max-memory` bound the solve, `--max-states` the automaton's
+states: past one, a line on stderr says which and how far the solve got, nothing is written, and the
+exit code is 4. `--progress` (the
 default when stderr is a terminal) shows a status line once the solve takes more than 2 s.
 Exit code 0 realizable, 1 unrealizable, a malformed file or a mission with errors, 2 usage, 4 a limit.
 """
@@ -22,7 +23,7 @@ from typing import TYPE_CHECKING, TextIO
 
 from hindsight.common import add_root_option, closing_status, output_file, output_folder, write_text
 from hindsight.compiler import gr1
-from hindsight.compiler.options import memory_option, timeout_option
+from hindsight.compiler.options import memory_option, states_option, timeout_option
 
 if TYPE_CHECKING:
     from hindsight.backends.solver.limits import Limits, ProgressCallback
@@ -94,7 +95,7 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
 
 
 def add_limit_options(parser: argparse.ArgumentParser) -> None:
-    """Add `--timeout SECONDS` and `--max-memory MB` (also for `compile --synth` and `run`)."""
+    """Add `--timeout SECONDS`, `--max-memory MB` and `--max-states N` (also for `compile --synth`, `run`)."""
     parser.add_argument(
         "--timeout",
         type=timeout_option,
@@ -107,16 +108,25 @@ def add_limit_options(parser: argparse.ArgumentParser) -> None:
         metavar="MB",
         help=f"stop the solve when the process holds this much memory (exit code {LIMIT}, nothing written)",
     )
+    parser.add_argument(
+        "--max-states",
+        type=states_option,
+        metavar="N",
+        help=f"stop the automaton's extraction past N states (exit code {LIMIT}, nothing written;"
+        " default: no budget, the memory bound stops it)",
+    )
 
 
 def limits_of(args: argparse.Namespace) -> Limits | None:
-    """Return the solver limits the parsed `--timeout` / `--max-memory` ask for (None: no limit)."""
+    """Return the solver limits the parsed `--timeout` / `--max-memory` / `--max-states` ask for (None: no
+    limit)."""
     from hindsight.backends.solver.limits import Limits
 
     timeout, max_memory = getattr(args, "timeout", None), getattr(args, "max_memory", None)
-    if timeout is None and max_memory is None:
+    max_states = getattr(args, "max_states", None)
+    if timeout is None and max_memory is None and max_states is None:
         return None
-    return Limits(timeout=timeout, max_memory=max_memory)
+    return Limits(timeout=timeout, max_memory=max_memory, max_states=max_states)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -204,6 +214,23 @@ def _synthesize_args(
             file=sys.stderr,
         )
         return USAGE
+    if getattr(args, "max_states", None) is not None:  # it bounds an automaton: refused where none is made
+        needs = [
+            need
+            for need, missing in (
+                ("-o DIR", not args.output),
+                ("no --only-realizability", args.only_realizability),
+                ("no --symbolic", getattr(args, "symbolic", False)),
+            )
+            if missing
+        ]
+        if needs:
+            print(
+                "hindsight synth: error: --max-states bounds the automaton written to -o DIR: it needs "
+                + " and ".join(needs),
+                file=sys.stderr,
+            )
+            return USAGE
     show = args.progress if args.progress is not None else sys.stderr.isatty()
     status = None
     if show:

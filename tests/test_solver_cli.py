@@ -234,3 +234,95 @@ def test_compile_synth_and_run_take_the_limits_too(
     (line,) = [line for line in capsys.readouterr().err.splitlines() if "stopped" in line]
     assert line.startswith("hindsight run: stopped at the timeout of 1e-06 s: ")
     assert not ran.exists()
+
+
+FIREFIGHTING = SLUGS / "firefighting.slugsin"  # realizable: 53 states, 1 initial
+
+
+def test_a_state_budget_stops_the_extraction_with_one_line_and_writes_nothing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    fresh, kept = tmp_path / "fresh", tmp_path / "kept"
+    assert main(["synth", str(FIREFIGHTING), "-o", str(fresh), "--max-states", "10"]) == LIMIT
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    (line,) = captured.err.splitlines()
+    assert line.startswith(
+        "hindsight synth: stopped at the state budget of 10 states: the spec is realizable, and its"
+        " automaton has more states (11 found in "
+    )  # 11: the extraction stops at the first state past the budget, not at the next STATE_CHECK
+    assert line.endswith("raise --max-states, or write a symbolic strategy with synth --symbolic")
+    assert not fresh.exists()
+    kept.mkdir()
+    (kept / "old.txt").write_text("old")
+    assert main(["synth", str(FIREFIGHTING), "-o", str(kept), "--max-states", "52"]) == LIMIT
+    assert "(53 found in " in capsys.readouterr().err
+    assert [path.name for path in kept.iterdir()] == ["old.txt"]
+
+
+def test_a_state_budget_at_or_above_the_automaton_changes_nothing(tmp_path: Path) -> None:
+    plain = tmp_path / "plain"
+    assert main(["synth", str(FIREFIGHTING), "-o", str(plain)]) == 0
+    assert len(json.loads((plain / "firefighting.json").read_text())["states"]) == 53
+    for budget in ("53", "1000000"):
+        limited = tmp_path / budget
+        assert main(["synth", str(FIREFIGHTING), "-o", str(limited), "--max-states", budget]) == 0
+        assert sorted(p.name for p in plain.iterdir()) == sorted(p.name for p in limited.iterdir())
+        for name in ("firefighting.json", "firefighting.aut", "firefighting.dot"):
+            assert (plain / name).read_text() == (limited / name).read_text()
+
+
+@pytest.mark.parametrize("value", ["0", "-3", "1.5", "many", str(10**12 + 1)])
+def test_a_state_budget_must_be_a_positive_integer(
+    value: str, copy_file: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main(["synth", str(copy_file), "-o", str(tmp_path / "out"), "--max-states", value])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert "usage: hindsight synth" in err
+    wanted = "expected a positive number of states, at most 1,000,000,000,000"
+    assert f"argument --max-states: {wanted}, got '{value}'" in err
+
+
+@pytest.mark.parametrize(
+    ("extra", "needs"),
+    [
+        (["--only-realizability", "-o", "OUT"], "no --only-realizability"),
+        (["--symbolic", "-o", "OUT"], "no --symbolic"),
+        ([], "-o DIR"),
+    ],
+)
+def test_a_state_budget_where_no_automaton_is_made_is_a_usage_error(
+    extra: list[str], needs: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    args = [str(out) if word == "OUT" else word for word in extra]
+    assert main(["synth", str(FIREFIGHTING), "--max-states", "10", *args]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err == (
+        f"hindsight synth: error: --max-states bounds the automaton written to -o DIR: it needs {needs}\n"
+    )
+    assert not out.exists()
+
+
+def test_compile_synth_and_run_take_the_state_budget_too(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "compiled"
+    mission = MISSIONS / "search_and_rescue.spec"
+    assert main(["compile", str(mission), "-o", str(out), "--synth", "--max-states", "2"]) == LIMIT
+    assert "stopped at the state budget of 2 states: the spec is realizable" in capsys.readouterr().err
+    assert not out.exists()  # not even the compiled files
+    assert main(["compile", str(mission), "-o", str(out), "--max-states", "2"]) == 2
+    assert capsys.readouterr().err == (
+        "hindsight compile: error: --max-states bounds the automaton of --synth: it needs --synth\n"
+    )
+    assert not out.exists()
+    ran = tmp_path / "ran"
+    scenario = MISSIONS / "search_and_rescue.scenario.yaml"
+    assert main(["run", str(scenario), "-o", str(ran), "--max-states", "2"]) == LIMIT
+    (line,) = [line for line in capsys.readouterr().err.splitlines() if "stopped" in line]
+    assert line.startswith("hindsight run: stopped at the state budget of 2 states: ")
+    assert not ran.exists()

@@ -10,6 +10,7 @@ import pytest
 from bench.grid import grid_spec
 from hindsight.backends.slugsin import read_slugsin
 from hindsight.backends.solver import LimitExceeded, Limits, Progress, Realizable, solve
+from hindsight.backends.solver.limits import STATE_CHECK
 from hindsight.backends.solver.progress import StatusLine
 from tests.test_solver_cli import exponential_slugsin
 
@@ -83,3 +84,22 @@ def test_the_status_line_waits_for_its_delay() -> None:
     solve(grid_spec(4, 2, "standard"), progress=line)
     line.close()
     assert stream.getvalue() == ""
+
+
+def test_a_state_budget_stops_the_extraction_at_the_first_state_past_it() -> None:
+    spec = grid_spec(6, 2, "standard")
+    whole = solve(spec)
+    assert isinstance(whole, Realizable) and whole.automaton is not None
+    size = len(whole.automaton.states)
+    assert size % STATE_CHECK not in (0, 1)  # the budget is compared at every state, not every STATE_CHECK
+    with pytest.raises(LimitExceeded) as stopped:
+        solve(spec, limits=Limits(max_states=size - 1))
+    assert stopped.value.limit == "states" and stopped.value.bound == size - 1
+    assert stopped.value.progress.phase == "strategy" and stopped.value.progress.states == size
+    with pytest.raises(LimitExceeded) as early:
+        solve(spec, limits=Limits(max_states=3))
+    assert early.value.progress.states == 4
+    assert str(early.value).startswith("stopped at the state budget of 3 states: the spec is realizable")
+    at_size = solve(spec, limits=Limits(max_states=size))
+    assert isinstance(at_size, Realizable) and at_size.automaton == whole.automaton
+    assert isinstance(solve(spec, strategy=False, limits=Limits(max_states=1)), Realizable)

@@ -84,3 +84,17 @@ def test_synth_stops_a_long_solve_with_exit_4_without_capi(tmp_path: Path) -> No
     assert "Traceback" not in done.stderr
     assert took < 12  # 2 s, the grace, and start-up on a loaded machine
     assert not list(tmp_path.glob("out*"))
+
+
+def test_the_state_budget_crosses_from_the_child(tmp_path: Path) -> None:
+    """With a timeout the solve runs in the child; the budget's line is rebuilt in the parent."""
+    spec = ROOT / "bench" / "slugs" / "firefighting.slugsin"  # 53 states
+    done = synth_without_capi(str(spec), "--timeout", "60", "--max-states", "20", "-o", str(tmp_path / "out"))
+    assert done.returncode == 4, done.stderr
+    assert "CUDD cannot be interrupted from inside" in done.stderr  # the supervised path
+    (line,) = [line for line in done.stderr.splitlines() if "stopped" in line]
+    assert line.startswith(
+        "hindsight synth: stopped at the state budget of 20 states: the spec is realizable, and its"
+        " automaton has more states (21 found in "
+    )
+    assert not list(tmp_path.glob("out*"))

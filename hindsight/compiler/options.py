@@ -1,6 +1,7 @@
 """The numeric options of the command line, each read one way wherever it appears.
 
-In: the text of `--timeout SECONDS` or `--max-memory MB` (synth, compile --synth, run, studio). Out: the
+In: the text of `--timeout SECONDS` or `--max-memory MB` (synth, compile --synth, run, studio), or of
+`--max-states N` (synth, compile --synth, run). Out: the
 number, or argparse.ArgumentTypeError with one sentence (argparse's usage error, exit 2). 0, negatives,
 nan, inf and values past the range are refused here, once, so no command passes them on to a timer,
 to CUDD's byte count or to a Studio job.
@@ -13,6 +14,7 @@ from collections.abc import Callable
 
 MAX_TIMEOUT = 366 * 24 * 3600.0  # seconds: a year; beyond it a timer is no limit
 MAX_MEMORY_MB = 1 << 24  # 16 TiB: CUDD's byte count must fit its unsigned long
+MAX_STATES = 10**12  # strategy states: far past any automaton that fits in memory
 
 
 def positive_option(kind: type[float] | type[int], unit: str, most: float) -> Callable[[str], float | int]:
@@ -34,3 +36,4 @@ def positive_option(kind: type[float] | type[int], unit: str, most: float) -> Ca
 
 timeout_option = positive_option(float, "seconds", MAX_TIMEOUT)
 memory_option = positive_option(int, "megabytes", MAX_MEMORY_MB)
+states_option = positive_option(int, "states", MAX_STATES)

@@ -1,6 +1,7 @@
-"""Limits and progress for one solve: a wall-clock timeout, a memory bound, and what the solve has done.
+"""Limits and progress for one solve: a wall-clock timeout, a memory bound, a state budget, and what the
+solve has done.
 
-In: `Limits` (seconds, MB; None is no limit) and an optional callback taking a `Progress` snapshot.
+In: `Limits` (seconds, MB, states; None is no limit) and an optional callback taking a `Progress` snapshot.
 Out: a `Watch` that the encoding, the fixpoint and the strategy extraction tick as they go; it calls
 the callback, and raises `LimitExceeded` (which limit, and the last `Progress`) once a limit is passed.
 
@@ -10,6 +11,11 @@ gets the rest of it (the bound minus what the process holds when the manager is 
 limit (`Cudd_SetMaxMemory`, through dd's `configure`), so that a single CUDD operation cannot pass it
 between two ticks. Without `--max-memory` CUDD still gets a bound (most of the memory available when
 the solve starts), so that the solve stops with a message instead of being killed by the kernel.
+
+`max_states` bounds the explicit strategy extraction: it stops as soon as the number of states found
+passes the budget (compared at every new state, not only every `STATE_CHECK`).
+There is no default budget: the memory bound already stops an extraction that outgrows the machine
+(docs/decisions/0109-no-default-state-budget.md).
 
 Inside CUDD a single operation can run for minutes, so the timeout reaches into it too (`capi.py`): a
 termination callback CUDD polls while it allocates nodes and while it reorders makes the operation give
@@ -35,10 +41,11 @@ AVAILABLE_SHARE = 0.9  # without --max-memory, CUDD may use this share of the me
 
 @dataclass(frozen=True, slots=True)
 class Limits:
-    """The bounds of one solve: wall-clock seconds and megabytes (None: unbounded)."""
+    """The bounds of one solve: wall-clock seconds, megabytes and strategy states (None: unbounded)."""
 
     timeout: float | None = None  # wall-clock seconds for the whole solve
     max_memory: int | None = None  # MB of resident memory for the whole process while it solves
+    max_states: int | None = None  # states of the explicit strategy (the extraction stops past it)
 
 
 @dataclass(frozen=True, slots=True)
@@ -68,13 +75,24 @@ class Progress:
         return ", ".join(parts)
 
 
-class LimitExceeded(Exception):
-    """The solve passed a limit; nothing was decided. `limit` is "timeout" or "memory"."""
+Limit = Literal["timeout", "memory", "states"]
 
-    def __init__(
-        self, limit: Literal["timeout", "memory"], bound: float, progress: Progress, detail: str = ""
-    ) -> None:
+
+class LimitExceeded(Exception):
+    """The solve passed a limit; nothing was returned. `limit` is "timeout", "memory" or "states".
+
+    Past "timeout" or "memory" nothing was decided; past "states" the spec is realizable (the explicit
+    extraction runs only then) and its automaton has more states than the budget."""
+
+    def __init__(self, limit: Limit, bound: float, progress: Progress, detail: str = "") -> None:
         self.limit, self.bound, self.progress = limit, bound, progress
+        if limit == "states":
+            super().__init__(
+                f"stopped at the state budget of {bound:,.0f} states: the spec is realizable, and its"
+                f" automaton has more states ({progress.states:,} found in {progress.elapsed:.1f} s):"
+                " raise --max-states, or write a symbolic strategy with synth --symbolic"
+            )
+            return
         what = f"the timeout of {bound:g} s" if limit == "timeout" else f"the memory limit of {bound:g} MB"
         super().__init__(f"stopped at {what}: {detail or progress.describe()}")
 
@@ -133,7 +151,12 @@ class Watch:
         self._check()
 
     def strategy(self, states: int) -> None:
-        """Note the strategy states found so far (cheap: looks at the clock every `STATE_CHECK` states)."""
+        """Note the strategy states found so far: stop past the state budget (compared at every call), and
+        look at the clock and the memory every `STATE_CHECK` states."""
+        budget = self.limits.max_states
+        if budget is not None and states > budget:
+            self.snapshot = replace(self.snapshot, phase="strategy", elapsed=self._elapsed(), states=states)
+            raise LimitExceeded("states", budget, self.snapshot)
         if states - self.states_seen < STATE_CHECK:
             return
         self.states_seen = states
