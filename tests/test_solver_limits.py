@@ -12,7 +12,7 @@ from hindsight.backends.slugsin import read_slugsin
 from hindsight.backends.solver import LimitExceeded, Limits, Progress, Realizable, solve
 from hindsight.backends.solver.limits import STATE_CHECK
 from hindsight.backends.solver.progress import StatusLine
-from tests.test_solver_cli import exponential_slugsin
+from tests.test_solver_cli import COPY, exponential_slugsin
 
 
 def test_progress_sees_every_phase_in_order() -> None:
@@ -103,3 +103,14 @@ def test_a_state_budget_stops_the_extraction_at_the_first_state_past_it() -> Non
     at_size = solve(spec, limits=Limits(max_states=size))
     assert isinstance(at_size, Realizable) and at_size.automaton == whole.automaton
     assert isinstance(solve(spec, strategy=False, limits=Limits(max_states=1)), Realizable)
+
+
+def test_a_state_budget_below_the_initial_states_stops_before_the_first_step() -> None:
+    spec = read_slugsin(COPY, "copy")  # 3 states, 2 of them initial
+    with pytest.raises(LimitExceeded) as stopped:
+        solve(spec, limits=Limits(max_states=1))
+    assert stopped.value.limit == "states" and stopped.value.progress.states == 2
+    with pytest.raises(LimitExceeded) as next_:
+        solve(spec, limits=Limits(max_states=2))
+    assert next_.value.progress.states == 3
+    assert isinstance(solve(spec, limits=Limits(max_states=3)), Realizable)

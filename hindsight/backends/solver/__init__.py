@@ -3,9 +3,10 @@
 In: a `compiler.gr1.Spec` (inputs are the sensors, outputs everything else; turn order Mealy, environment
 first; initial semantics from `spec.initial`). Out: the verdict with statistics and, unless only
 realizability was asked, the explicit strategy automaton. Modules: `encoding` (spec -> BDDs), `fixpoint`
-(Z, Y, X, cpre), `strategy` (iterates -> automaton), `limits` (timeout, memory bound, progress).
+(Z, Y, X, cpre), `strategy` (iterates -> automaton), `limits` (timeout, memory bound, state budget,
+progress).
 With `limits`, a solve that passes one raises `LimitExceeded` (which limit, and how far it got)
-instead of deciding; `progress` is called with a `Progress` snapshot at every cpre call and every
+instead of returning; `progress` is called with a `Progress` snapshot at every cpre call and every
 256 strategy states.
 """
 
