@@ -251,18 +251,28 @@ def _hindsight_seeded(*args: str, seed: str) -> subprocess.CompletedProcess[str]
     return hindsight_process(*args, cwd=ROOT, env=dict(os.environ, PYTHONHASHSEED=seed))
 
 
-def test_synth_symbolic_writes_the_same_bytes_and_verify_accepts_it(tmp_path: Path) -> None:
-    spec = str(FIREFIGHTING)
+CINDERELLA = ROOT / "bench" / "slugs" / "cinderella_stepmother_n6c2_14_by_6.slugsin"
+
+
+@pytest.mark.parametrize(
+    "path",
+    [FIREFIGHTING, pytest.param(CINDERELLA, marks=pytest.mark.slow)],  # sifting in the fixpoint: 3 s each
+    ids=lambda path: path.stem,
+)
+def test_synth_symbolic_writes_the_same_bytes_and_verify_accepts_it(tmp_path: Path, path: Path) -> None:
+    """The file's order is the fixpoint's own: it must not depend on the hash seed (nor the run)."""
+    spec = str(path)
+    name = f"{path.stem}.symbolic.json"
     texts = []
     for seed in ("1", "2"):
         out = tmp_path / seed
         result = _hindsight_seeded("synth", spec, "-o", str(out), "--symbolic", seed=seed)
         assert result.returncode == 0, result.stderr
         assert result.stdout == "realizable\n"
-        assert sorted(p.name for p in out.iterdir()) == ["firefighting.symbolic.json"]
-        texts.append((out / "firefighting.symbolic.json").read_bytes())
+        assert sorted(p.name for p in out.iterdir()) == [name]
+        texts.append((out / name).read_bytes())
     assert texts[0] == texts[1]
-    checked = _hindsight("verify", str(tmp_path / "1" / "firefighting.symbolic.json"), spec)
+    checked = _hindsight("verify", str(tmp_path / "1" / name), spec)
     assert checked.returncode == 0, checked.stdout + checked.stderr
     assert checked.stdout.startswith("ok: symbolic strategy, ")
 

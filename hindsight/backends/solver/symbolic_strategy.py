@@ -124,28 +124,22 @@ def _care(bdd: BDD, u: Function, cares: Sequence[Function]) -> Function:
 
 
 def canonical_order(bdd: BDD) -> None:
-    """Turn reordering off and shuffle the manager back to its variables' declaration order.
+    """Turn reordering off and keep the order the fixpoint ended with.
 
-    Sifting's result varies from run to run (CUDD's tables hash node addresses), so the order the
-    fixpoint ends with would make the file's order, DAG and tie-break differ between runs; the
-    declaration order (the support order, order.py) is a function of the spec. Sifting while the
-    relation is built also took cinderella 14x6 from seconds to minutes (docs/solver.md).
+    That order is a function of the spec: the fixpoint's siftings (dynamic and between Y steps) run at
+    points and over live nodes that depend only on the spec and the solver's operations, not on the
+    hash seed or the run (tests/test_symbolic_strategy.py). Shuffling the manager back to the
+    declaration order and sifting once from there, as before, could blow the solver's BDDs up on the
+    way (factory_assembly 7x5_2_10errors: past 2 minutes, where the fixpoint took 11 s) and ended in a
+    worse order (cinderella 14x6: 248,117 strategy nodes against about 190,000). Sifting while the
+    relation is built also took cinderella 14x6 from seconds to minutes, so it stays off.
     """
     bdd.configure(reordering=False)
-    index = bdd._index_of_var if hasattr(bdd, "_index_of_var") else None
-    if index is None:
-        return  # dd.autoref: no dynamic reordering was on, the order is the declaration order
+    # the extraction's BDDs are built without reordering, so garbage Python has not collected yet
+    # (cycles, a traceback's frames) changes no order; collecting it frees CUDD's nodes before the work
     import gc
 
-    from dd import cudd
-
-    # sifting sees every live node: BDDs held only by garbage that Python has not collected yet (cycles,
-    # a traceback's frames) would make the order depend on when Python's collector last ran
     gc.collect()
-    levels = {name: index[name] for name in bdd.vars}
-    if levels != bdd.var_levels:
-        cudd.reorder(bdd, levels)
-    cudd.reorder(bdd)
 
 
 def _choice(encoding: Encoding, fixpoint: Fixpoint, j: int, allowed: Function, z_next: Function) -> Function:
