@@ -39,23 +39,28 @@ def synthesize_symbolic(
     line on stderr, nothing written, exit code 4 (as `synth_command.synthesize`).
     """
     from hindsight.backends.explain import GENERATOR
-    from hindsight.backends.solver.limits import LimitExceeded
-    from hindsight.backends.solver.symbolic_strategy import solve_symbolic
-    from hindsight.backends.symbolic_json import emit_symbolic_json
+    from hindsight.backends.solver.limits import LimitExceeded, Watch
+    from hindsight.backends.solver.supervised import watched
+    from hindsight.backends.solver.symbolic_strategy import solve_symbolic_watched
+    from hindsight.backends.symbolic_json import SymbolicStrategy, emit_symbolic_json
     from hindsight.backends.synthesis import VerificationError
     from hindsight.backends.verifier.symbolic import verify_symbolic
+    from hindsight.backends.verifier.verify import Verdict
+
+    def solve_and_check(watch: Watch) -> tuple[SymbolicStrategy, Verdict] | None:
+        """The solve, the extraction and the check, all under the same limits."""
+        found, _ = solve_symbolic_watched(spec, watch, reorder=reorder, static_order=static_order)
+        return None if found is None else (found, verify_symbolic(found, spec, attach=watch.attach))
 
     try:
         with closing_status(progress):
-            strategy, _ = solve_symbolic(
-                spec, reorder=reorder, static_order=static_order, limits=limits, progress=progress
-            )
+            checked = watched(limits, progress, solve_and_check)
     except LimitExceeded as stopped:
         print(f"hindsight synth: {stopped}", file=sys.stderr)
         return LIMIT
-    if strategy is None:
+    if checked is None:
         return None
-    verdict = verify_symbolic(strategy, spec)
+    strategy, verdict = checked
     if not verdict.ok:
         raise VerificationError(f"the solver's symbolic strategy fails verification: {verdict.problems[:3]}")
     text = emit_symbolic_json(strategy, GENERATOR)

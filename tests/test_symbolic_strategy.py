@@ -12,6 +12,7 @@ import dataclasses
 import os
 import random
 import subprocess
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -380,3 +381,22 @@ def test_transitions_past_the_budget_are_not_counted(monkeypatch: pytest.MonkeyP
         f"ok: symbolic strategy, {counted.reachable_states} invariant states and their transitions (not"
         " counted: too many admissible inputs to list as one BDD) satisfy firefighting (standard semantics)\n"
     )
+
+
+def test_the_checker_stops_at_the_solves_deadline() -> None:
+    """synth --symbolic's limits reach the checker's own manager: past the deadline CUDD gives up there."""
+    from hindsight.backends.solver.limits import LimitExceeded, Limits, Watch, run_watched
+
+    spec = _slugsin(FIREFIGHTING, "standard")
+    strategy, _ = solve_symbolic(spec)
+    assert strategy is not None
+
+    def late_check(watch: Watch) -> object:
+        while time.monotonic() < (watch.deadline or 0.0):
+            time.sleep(0.01)
+        return verify_symbolic(strategy, spec, attach=watch.attach)
+
+    with pytest.raises(LimitExceeded) as stopped:
+        run_watched(Limits(timeout=0.05), None, late_check)
+    assert stopped.value.limit == "timeout"
+    assert verify_symbolic(strategy, spec).ok  # unbounded, the same check passes

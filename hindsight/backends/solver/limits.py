@@ -116,7 +116,12 @@ class Watch:
     # ------------------------------------------------------------ the manager
 
     def attach(self, bdd: Any) -> None:
-        """Give the limits to a fresh manager (CUDD's memory bound and termination callback)."""
+        """Give the limits to a fresh manager (CUDD's memory bound and termination callback).
+
+        A manager attached before (the solver's, when the symbolic checker's follows) loses its deadline:
+        the limits watch one manager at a time."""
+        if self.bdd is not None and self.bdd is not bdd:
+            self.detach()
         self.bdd = bdd
         budget = self._cudd_budget()
         if budget is not None:

@@ -287,13 +287,15 @@ def solve_symbolic(
     return watched(
         limits,
         progress,
-        lambda watch: _solve_symbolic(spec, watch, reorder=reorder, static_order=static_order),
+        lambda watch: solve_symbolic_watched(spec, watch, reorder=reorder, static_order=static_order),
     )
 
 
-def _solve_symbolic(
-    spec: gr1.Spec, watch: Watch, *, reorder: bool, static_order: bool
+def solve_symbolic_watched(
+    spec: gr1.Spec, watch: Watch, *, reorder: bool = True, static_order: bool = True
 ) -> tuple[SymbolicStrategy | None, SymbolicStatistics]:
+    """`solve_symbolic`'s work under a `Watch` the caller runs (supervised.watched), so that what the
+    caller does next with the strategy (symbolic_synth: the check) stays under the same limits."""
     from hindsight.backends.solver import describe_goals
 
     encoding = encode_spec(spec, reorder=reorder, static_order=static_order, watch=watch)

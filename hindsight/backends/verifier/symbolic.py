@@ -27,7 +27,7 @@ COUNT_NODES as one BDD); `reachable()` gives the reachable part.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any, assert_never
 
 from hindsight.backends.symbolic_json import SymbolicStrategy
@@ -38,12 +38,19 @@ BDD = Any
 Function = Any
 
 
-def verify_symbolic(strategy: SymbolicStrategy, spec: gr1.Spec) -> Verdict:
-    """Check that every run of the symbolic strategy from its initial states satisfies the spec."""
+def verify_symbolic(
+    strategy: SymbolicStrategy, spec: gr1.Spec, attach: Callable[[BDD], None] | None = None
+) -> Verdict:
+    """Check that every run of the symbolic strategy from its initial states satisfies the spec.
+
+    `attach` is given the checker's fresh manager before any work: `synth --symbolic` passes its
+    limits' `Watch.attach`, so that CUDD gives up at the solve's deadline or memory bound here too (dd
+    then raises, and the caller's watch tells that from a fault).
+    """
     shape = _check_shape(strategy, spec) + check_spec(spec)
     if shape:
         return Verdict(tuple(shape))
-    return _Checker(strategy, spec).run()
+    return _Checker(strategy, spec, attach).run()
 
 
 def _check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
@@ -89,9 +96,13 @@ def next_name(name: str) -> str:
 
 
 class _Checker:
-    def __init__(self, strategy: SymbolicStrategy, spec: gr1.Spec) -> None:
+    def __init__(
+        self, strategy: SymbolicStrategy, spec: gr1.Spec, attach: Callable[[BDD], None] | None = None
+    ) -> None:
         self.strategy, self.spec = strategy, spec
         bdd = self.bdd = _new_manager()
+        if attach is not None:
+            attach(bdd)
         for k in strategy.order:
             bdd.add_var(strategy.variables[k])
         bdd.configure(reordering=False)
