@@ -200,6 +200,7 @@ class _Checker:
         problems = []
         outputs = self.next_outputs
         missing = ~bdd.exist(list(outputs), self.moves)
+        values: dict[str, bool] | None
         if self.admissible.meets(missing):
             values = self.admissible.witness(missing, self.state_vars + self.next_inputs)
             problems.append(
@@ -209,9 +210,8 @@ class _Checker:
                     f" {self.inputs(values)}",
                 )
             )
-        unsafe = self.moves & ~self.sys_safety
-        if self.admissible.meets(bdd.exist(list(outputs), unsafe)):
-            values = self.move_witness(unsafe)
+        values = self.admissible_move(self.moves & ~self.sys_safety)
+        if values is not None:
             problems.append(
                 Problem(
                     "unsafe-transition",
@@ -219,9 +219,8 @@ class _Checker:
                     f" sys_safety {_failing(self.spec.sys_safety, values)}",
                 )
             )
-        leaving = self.moves & ~bdd.let(self.to_next, self.invariant)
-        if self.admissible.meets(bdd.exist(list(outputs), leaving)):
-            values = self.move_witness(leaving)
+        values = self.admissible_move(self.moves & ~bdd.let(self.to_next, self.invariant))
+        if values is not None:
             problems.append(
                 Problem(
                     "leaves-invariant",
@@ -232,9 +231,8 @@ class _Checker:
         # the moves are deterministic on every pair, admissible or not, as the extraction builds them;
         # only when they are not are the pairs with several moves asked against the admissible ones
         if not deterministic(bdd, self.moves, outputs):
-            several = ambiguous(bdd, self.moves, outputs)
-            if self.admissible.meets(bdd.exist(list(outputs), several)):
-                values = self.move_witness(several)
+            values = self.admissible_move(ambiguous(bdd, self.moves, outputs))
+            if values is not None:
                 problems.append(
                     Problem(
                         "nondeterministic",
@@ -303,11 +301,13 @@ class _Checker:
         assert values is not None, "a witness of an empty set"
         return {str(name): bool(value) for name, value in values.items()}
 
-    def move_witness(self, moves: Function) -> dict[str, bool]:
-        """Return one of `moves` (current and next variables) from an admissible pair."""
-        pair = self.admissible.witness(
-            self.bdd.exist(list(self.next_outputs), moves), self.state_vars + self.next_inputs
-        )
+    def admissible_move(self, moves: Function) -> dict[str, bool] | None:
+        """Return one of `moves` (current and next variables) from an admissible pair, or None if none is:
+        env_safety reads no next output, so that is whether their projection meets the pairs."""
+        pairs = self.bdd.exist(list(self.next_outputs), moves)
+        if not self.admissible.meets(pairs):
+            return None
+        pair = self.admissible.witness(pairs, self.state_vars + self.next_inputs)
         return self.witness(moves & self.bdd.cube(pair))
 
     def state(self, values: Mapping[str, bool], primed: bool = False) -> str:
