@@ -85,16 +85,13 @@ def symbolic_roots(
     allowed = bdd.true
     for part in encoding.sys_safety.parts:
         allowed &= part
-    # ... but simplified with them as care sets at every step (restrict agrees with its argument on
-    # every pair inside the care set, so on every pair that is asked): moving_obstacle 24x24_7glitches'
-    # strategy 311,443 nodes, a 35 MB file without it; and every intermediate too, which keeps the
-    # ranks' moves and the pairs they cover small (basicEvasion, 36 ranks a goal: the moves passed 2
-    # million nodes by the 12th rank, and 37,056 nodes for the whole first goal with the care sets)
-    cares = (z, *encoding.env_safety.parts)
     choice = bdd.false
     for j in range(n):
-        choice |= counter[j] & _choice(encoding, fixpoint, j, _care(bdd, allowed, cares), z_next, cares)
-    choice = _care(bdd, choice, cares)
+        choice |= counter[j] & _choice(encoding, fixpoint, j, allowed, z_next)
+    # ... but simplified with them as care sets (restrict agrees with choice on every pair inside the
+    # care set, so on every pair that is asked): moving_obstacle 24x24_7glitches' strategy 311,443
+    # nodes, a 35 MB file without it
+    choice = _care(bdd, choice, (z, *encoding.env_safety.parts))
     choice = _tie_break(bdd, choice, encoding.outputs, region_bits)
     advance = bdd.false
     for j in range(n):
@@ -145,36 +142,21 @@ def canonical_order(bdd: BDD) -> None:
     gc.collect()
 
 
-def _choice(
-    encoding: Encoding,
-    fixpoint: Fixpoint,
-    j: int,
-    allowed: Function,
-    z_next: Function,
-    cares: Sequence[Function],
-) -> Function:
-    """Return goal j's chosen moves (over x, y, x', y'), before the tie-break, by priority.
-
-    Every step is simplified with `cares` (Z and env_safety's clusters): the result agrees with the
-    exact priorities on every winning state and admissible next input, the only pairs ever asked.
-    """
+def _choice(encoding: Encoding, fixpoint: Fixpoint, j: int, allowed: Function, z_next: Function) -> Function:
+    """Return goal j's chosen moves (over x, y, x', y'), before the tie-break, by priority."""
     bdd = encoding.bdd
     outputs = encoding.primed_outputs
     iterates = fixpoint.goals[j]
     ys = iterates.y
-
-    def care(u: Function) -> Function:
-        return _care(bdd, u, cares)
-
-    reach = care(allowed & encoding.sys_liveness[j] & z_next)
+    reach = allowed & encoding.sys_liveness[j] & z_next
     choice = reach
-    covered = care(bdd.exist(outputs, reach))  # the (state, next input) pairs with a move so far
+    covered = bdd.exist(outputs, reach)  # the (state, next input) pairs with a move so far
     # a lower rank, the lowest reachable first: moves into Y_r from states of a higher rank
     for r in range(len(ys) - 1):
-        lower = care(care(allowed & ~covered) & ~ys[r]) & encoding.prime(ys[r])
+        lower = allowed & ~ys[r] & encoding.prime(ys[r]) & ~covered
         if lower != bdd.false:
-            choice = care(choice | lower)
-            covered = care(covered | bdd.exist(outputs, lower))
+            choice |= lower
+            covered |= bdd.exist(outputs, lower)
     # no progress: stay in the X of the first assumption whose X (at the state's rank) holds the state
     below = bdd.false
     for r, xs in enumerate(iterates.x):
@@ -185,8 +167,8 @@ def _choice(
             if first == bdd.false:
                 continue
             remaining &= ~x
-            stay = care(care(allowed & ~covered) & first & ~encoding.env_liveness[i]) & encoding.prime(x)
-            choice = care(choice | stay)
+            stay = first & allowed & ~encoding.env_liveness[i] & encoding.prime(x) & ~covered
+            choice |= stay
             if remaining == bdd.false:
                 break
     return choice
