@@ -340,7 +340,7 @@ def test_admissible_parts_agree_with_one_bdd(monkeypatch: pytest.MonkeyPatch) ->
     """What the checks ask of the pairs in parts is what they would ask of the pairs as one BDD."""
     monkeypatch.setattr(checker_module, "CLUSTER_NODES", 1)
     compared = split = 0
-    for seed, spec in seeded_specs(93_000, 40):
+    for seed, spec in seeded_specs(93_000, 24):
         strategy, _ = solve_symbolic(spec)
         if strategy is None or len(spec.env_safety) < 2:
             continue

@@ -135,11 +135,6 @@ def canonical_order(bdd: BDD) -> None:
     relation is built also took cinderella 14x6 from seconds to minutes, so it stays off.
     """
     bdd.configure(reordering=False)
-    # the extraction's BDDs are built without reordering, so garbage Python has not collected yet
-    # (cycles, a traceback's frames) changes no order; collecting it frees CUDD's nodes before the work
-    import gc
-
-    gc.collect()
 
 
 def _choice(encoding: Encoding, fixpoint: Fixpoint, j: int, allowed: Function, z_next: Function) -> Function:
