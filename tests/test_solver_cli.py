@@ -220,19 +220,39 @@ def test_limits_must_be_positive_numbers(
     assert "expected a positive number" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    ("limit", "stopped", "run_starts"),
+    [
+        (
+            ("--timeout", "0.000001"),
+            "stopped at the timeout of 1e-06 s",
+            "stopped at the timeout of 1e-06 s: ",
+        ),
+        (
+            ("--max-states", "2"),
+            "stopped at the state budget of 2 states: the spec is realizable",
+            "stopped at the state budget of 2 states: ",
+        ),
+    ],
+    ids=["timeout", "state budget"],
+)
 def test_compile_synth_and_run_take_the_limits_too(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    limit: tuple[str, str],
+    stopped: str,
+    run_starts: str,
 ) -> None:
     out = tmp_path / "compiled"
     mission = MISSIONS / "search_and_rescue.spec"
-    assert main(["compile", str(mission), "-o", str(out), "--synth", "--timeout", "0.000001"]) == LIMIT
-    assert "stopped at the timeout of 1e-06 s" in capsys.readouterr().err
+    assert main(["compile", str(mission), "-o", str(out), "--synth", *limit]) == LIMIT
+    assert stopped in capsys.readouterr().err
     assert not out.exists()  # not even the compiled files: nothing is half-written
     ran = tmp_path / "ran"
     scenario = MISSIONS / "search_and_rescue.scenario.yaml"
-    assert main(["run", str(scenario), "-o", str(ran), "--timeout", "0.000001"]) == LIMIT
+    assert main(["run", str(scenario), "-o", str(ran), *limit]) == LIMIT
     (line,) = [line for line in capsys.readouterr().err.splitlines() if "stopped" in line]
-    assert line.startswith("hindsight run: stopped at the timeout of 1e-06 s: ")
+    assert line.startswith(f"hindsight run: {run_starts}")
     assert not ran.exists()
 
 
@@ -307,22 +327,13 @@ def test_a_state_budget_where_no_automaton_is_made_is_a_usage_error(
     assert not out.exists()
 
 
-def test_compile_synth_and_run_take_the_state_budget_too(
+def test_compile_takes_the_state_budget_only_with_synth(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "compiled"
     mission = MISSIONS / "search_and_rescue.spec"
-    assert main(["compile", str(mission), "-o", str(out), "--synth", "--max-states", "2"]) == LIMIT
-    assert "stopped at the state budget of 2 states: the spec is realizable" in capsys.readouterr().err
-    assert not out.exists()  # not even the compiled files
     assert main(["compile", str(mission), "-o", str(out), "--max-states", "2"]) == 2
     assert capsys.readouterr().err == (
         "hindsight compile: error: --max-states bounds the automaton of --synth: it needs --synth\n"
     )
     assert not out.exists()
-    ran = tmp_path / "ran"
-    scenario = MISSIONS / "search_and_rescue.scenario.yaml"
-    assert main(["run", str(scenario), "-o", str(ran), "--max-states", "2"]) == LIMIT
-    (line,) = [line for line in capsys.readouterr().err.splitlines() if "stopped" in line]
-    assert line.startswith("hindsight run: stopped at the state budget of 2 states: ")
-    assert not ran.exists()

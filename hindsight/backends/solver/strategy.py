@@ -88,12 +88,10 @@ def _extract(
         return index[key]
 
     initial = tuple(number((values, 0)) for values in _initial_valuations(encoding, fixpoint.z, semantics))
-    # the state budget is compared at every new state (`Watch.strategy` raises past it); -1: no budget
-    budget = -1
-    if watch is not None and watch.limits.max_states is not None:
-        budget = watch.limits.max_states
-        if len(found) > budget:
-            watch.strategy(len(found))
+    # the watch is told of every state found: it stops at once past a state budget, and looks at the
+    # clock and the memory every STATE_CHECK states
+    if watch is not None:
+        watch.strategy(len(found))
     queue = deque(initial)
     while queue:
         values, goal = found[queue.popleft()]
@@ -104,13 +102,10 @@ def _extract(
                 k = index[key] = len(found)
                 found.append(key)
                 queue.append(k)
-                if k == budget:  # state number `budget` is one past the budget
-                    assert watch is not None
+                if watch is not None:
                     watch.strategy(k + 1)
             ids.append(k)
         successors.append(tuple(ids))
-        if watch is not None:
-            watch.strategy(len(found))
     states = tuple(
         State(id=k, values=values, goal=goal, successors=successors[k])
         for k, (values, goal) in enumerate(found)

@@ -66,7 +66,11 @@ def symbolic_roots(
 ) -> dict[str, Function]:
     """Return the roots `init`, `invariant` and `strategy` as BDDs (declaring the goal bits)."""
     bdd = encoding.bdd
-    canonical_order(bdd)
+    # reordering off, the fixpoint's order kept: it is a function of the spec (its siftings depend only
+    # on the spec and the solver's operations), so the file is the same on every run and hash seed;
+    # shuffling back to the declaration order first blew factory 7x5_2_10errors up, and sifting while
+    # the relation is built took cinderella 14x6 from seconds to minutes (decision 0110)
+    bdd.configure(reordering=False)
     n = len(encoding.sys_liveness)
     bits = _goal_names(encoding)
     for name in bits:
@@ -121,20 +125,6 @@ def _care(bdd: BDD, u: Function, cares: Sequence[Function]) -> Function:
     for care in cares:
         u = restrict(u, care)
     return u
-
-
-def canonical_order(bdd: BDD) -> None:
-    """Turn reordering off and keep the order the fixpoint ended with.
-
-    That order is a function of the spec: the fixpoint's siftings (dynamic and between Y steps) run at
-    points and over live nodes that depend only on the spec and the solver's operations, not on the
-    hash seed or the run (tests/test_symbolic_strategy.py). Shuffling the manager back to the
-    declaration order and sifting once from there, as before, could blow the solver's BDDs up on the
-    way (factory_assembly 7x5_2_10errors: past 2 minutes, where the fixpoint took 11 s) and ended in a
-    worse order (cinderella 14x6: 248,117 strategy nodes against about 190,000). Sifting while the
-    relation is built also took cinderella 14x6 from seconds to minutes, so it stays off.
-    """
-    bdd.configure(reordering=False)
 
 
 def _choice(encoding: Encoding, fixpoint: Fixpoint, j: int, allowed: Function, z_next: Function) -> Function:
