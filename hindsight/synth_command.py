@@ -87,6 +87,12 @@ def add_parser(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) 
         " (for strategies too large to list; docs/automaton.md)",
     )
     parser.add_argument(
+        "--ranks",
+        action="store_true",
+        help="write a checked rank strategy (the fixpoint's iterates as BDDs, NAME.ranks.json: the moves"
+        " are chosen from them at each step) instead of the automaton files (docs/automaton.md)",
+    )
+    parser.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
         default=None,
@@ -207,9 +213,21 @@ def _synthesize_args(
 ) -> int:
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
-    if getattr(args, "symbolic", False) and (not args.output or args.only_realizability):
+    kind = (
+        "--ranks"
+        if getattr(args, "ranks", False)
+        else "--symbolic"
+        if getattr(args, "symbolic", False)
+        else None
+    )
+    if getattr(args, "ranks", False) and getattr(args, "symbolic", False):
         print(
-            "hindsight synth: error: --symbolic writes a strategy: it needs -o DIR"
+            "hindsight synth: error: --symbolic and --ranks write different files: give one", file=sys.stderr
+        )
+        return USAGE
+    if kind is not None and (not args.output or args.only_realizability):
+        print(
+            f"hindsight synth: error: {kind} writes a strategy: it needs -o DIR"
             + (" and no --only-realizability" if args.only_realizability else ""),
             file=sys.stderr,
         )
@@ -220,7 +238,7 @@ def _synthesize_args(
             for need, missing in (
                 ("-o DIR", not args.output),
                 ("no --only-realizability", args.only_realizability),
-                ("no --symbolic", getattr(args, "symbolic", False)),
+                (f"no {kind}", kind is not None),
             )
             if missing
         ]
@@ -238,12 +256,13 @@ def _synthesize_args(
 
         status = StatusLine()
     try:
-        if getattr(args, "symbolic", False):
+        if kind is not None:
             from hindsight.symbolic_synth import synthesize_symbolic  # None: unrealizable, explained below
 
             written = synthesize_symbolic(
                 spec,
                 Path(args.output),
+                ranks=kind == "--ranks",
                 reorder=not args.no_reorder,
                 static_order=not args.declared_order,
                 limits=limits_of(args),

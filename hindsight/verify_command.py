@@ -100,9 +100,11 @@ def _is_symbolic(path: Path) -> bool:
 
 
 def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
-    """Check a symbolic strategy (`synth --symbolic`) with the independent symbolic checker."""
+    """Check a symbolic strategy (`synth --symbolic`) or a rank strategy (`synth --ranks`) with the
+    independent checker of its kind."""
     from hindsight.backends.automaton_json import AutomatonFormatError
     from hindsight.backends.symbolic_json import read_symbolic_json
+    from hindsight.backends.verifier.ranks import verify_ranks
     from hindsight.backends.verifier.symbolic import verify_symbolic
 
     path = Path(args.automaton)
@@ -116,6 +118,18 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
         strategy.semantics if Path(args.spec).suffix == ".slugsin" else spec.initial
     )
     spec = dataclasses.replace(spec, initial=semantics)
+    if strategy.kind == "ranks":
+        verdict = verify_ranks(strategy, spec)
+        if verdict.ok:
+            ranks = strategy.ranks()
+            print(
+                f"ok: rank strategy, {verdict.reachable_states} winning states and {sum(ranks)} ranks over"
+                f" {len(ranks)} goals satisfy {spec.name or args.spec} ({semantics} semantics)"
+            )
+            return OK
+        return _report_problems(
+            verdict.problems, args.max_problems, f"the ranks do not realize {spec.name or args.spec}"
+        )
     verdict = verify_symbolic(strategy, spec)
     if verdict.ok:
         moves = (

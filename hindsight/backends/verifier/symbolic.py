@@ -28,6 +28,7 @@ COUNT_NODES as one BDD); `reachable()` gives the reachable part.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any, assert_never
 
 from hindsight.backends.symbolic_json import SymbolicStrategy
@@ -47,13 +48,13 @@ def verify_symbolic(
     limits' `Watch.attach`, so that CUDD gives up at the solve's deadline or memory bound here too (dd
     then raises, and the caller's watch tells that from a fault).
     """
-    shape = _check_shape(strategy, spec) + check_spec(spec)
+    shape = check_shape(strategy, spec) + check_spec(spec)
     if shape:
         return Verdict(tuple(shape))
     return _Checker(strategy, spec, attach).run()
 
 
-def _check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
+def check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
     problems: list[Problem] = []
     for role, ours, theirs in (
         ("input", strategy.inputs, spec.inputs),
@@ -80,7 +81,7 @@ def _check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
     return problems
 
 
-def _new_manager() -> BDD:
+def new_manager() -> BDD:
     try:
         from dd import cudd
 
@@ -100,13 +101,13 @@ class _Checker:
         self, strategy: SymbolicStrategy, spec: gr1.Spec, attach: Callable[[BDD], None] | None = None
     ) -> None:
         self.strategy, self.spec = strategy, spec
-        bdd = self.bdd = _new_manager()
+        bdd = self.bdd = new_manager()
         if attach is not None:
             attach(bdd)
         for k in strategy.order:
             bdd.add_var(strategy.variables[k])
         bdd.configure(reordering=False)
-        roots = _rebuild(bdd, strategy)
+        roots = rebuild(bdd, strategy)
         self.init, self.invariant, self.moves = roots["init"], roots["invariant"], roots["strategy"]
         self.state_vars = tuple(spec.inputs + spec.outputs + strategy.goal_bits)
         self.next_vars = tuple(next_name(name) for name in self.state_vars)
@@ -158,37 +159,14 @@ class _Checker:
     # ------------------------------------------------------------ (a) initial states
 
     def check_initial(self) -> list[Problem]:
-        bdd = self.bdd
-        problems = []
-        init = self.init
-        both = self.env_init & self.sys_init
-        bad = init & ~(both & self.invariant)
-        if bad != bdd.false:
-            problems.append(
-                Problem(
-                    "initial-invalid",
-                    f"initial state {self.state(self.witness(bad))} violates env_init & sys_init or lies"
-                    " outside the invariant",
-                )
-            )
-        bits = list(self.strategy.goal_bits)
-        match self.spec.initial:
-            case "robotics":
-                missing = both & ~bdd.exist(bits, init) if bits else both & ~init
-                what = "valuation satisfying env_init & sys_init has no initial state"
-                names: Sequence[str] = self.spec.inputs + self.spec.outputs
-            case "standard":
-                outputs = list(self.spec.outputs) + bits
-                missing = bdd.exist(list(self.spec.outputs), self.env_init) & ~bdd.exist(outputs, init)
-                what = "input valuation allowed by env_init has no initial state"
-                names = self.spec.inputs
-            case _:
-                assert_never(self.spec.initial)
-        if missing != bdd.false:
-            values = self.witness(missing)
-            shown = _show_values({name: values.get(name, False) for name in names})
-            problems.append(Problem("initial-missing", f"{what}: {shown}"))
-        return problems
+        return initial_problems(
+            self.bdd,
+            Initial(self.init, self.invariant, self.env_init, self.sys_init),
+            self.spec,
+            self.strategy.goal_bits,
+            self.witness,
+            self.state,
+        )
 
     # ------------------------------------------------------------ (b) closure
 
@@ -316,13 +294,64 @@ class _Checker:
         def value(name: str) -> bool:
             return values.get(next_name(name) if primed else name, False)
 
-        shown = _show_values({name: value(name) for name in self.spec.inputs + self.spec.outputs})
+        shown = show_values({name: value(name) for name in self.spec.inputs + self.spec.outputs})
         bits = self.strategy.goal_bits
         goal = sum(value(name) << (len(bits) - 1 - k) for k, name in enumerate(bits))
         return f"{shown} at goal {goal}"
 
     def inputs(self, values: Mapping[str, bool]) -> str:
-        return _show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+        return show_values({name: values.get(next_name(name), False) for name in self.spec.inputs})
+
+
+@dataclass(frozen=True, slots=True)
+class Initial:
+    """What the initial check reads: the file's `init` and invariant, and the spec's two inits."""
+
+    init: Function
+    invariant: Function
+    env_init: Function
+    sys_init: Function
+
+
+def initial_problems(
+    bdd: BDD,
+    roots: Initial,
+    spec: gr1.Spec,
+    bits: Sequence[str],
+    witness: Callable[[Function], dict[str, bool]],
+    show: Callable[[Mapping[str, bool]], str],
+) -> list[Problem]:
+    """(a): every `init` state satisfies env_init & sys_init inside the invariant, and `init` covers
+    what the initial semantics demands (`bits`: the goal counter's, which `init` may fix)."""
+    problems = []
+    init = roots.init
+    both = roots.env_init & roots.sys_init
+    bad = init & ~(both & roots.invariant)
+    if bad != bdd.false:
+        problems.append(
+            Problem(
+                "initial-invalid",
+                f"initial state {show(witness(bad))} violates env_init & sys_init or lies"
+                " outside the invariant",
+            )
+        )
+    match spec.initial:
+        case "robotics":
+            missing = both & ~bdd.exist(list(bits), init) if bits else both & ~init
+            what = "valuation satisfying env_init & sys_init has no initial state"
+            names: Sequence[str] = spec.inputs + spec.outputs
+        case "standard":
+            outputs = list(spec.outputs) + list(bits)
+            missing = bdd.exist(list(spec.outputs), roots.env_init) & ~bdd.exist(outputs, init)
+            what = "input valuation allowed by env_init has no initial state"
+            names = spec.inputs
+        case _:
+            assert_never(spec.initial)
+    if missing != bdd.false:
+        values = witness(missing)
+        shown = show_values({name: values.get(name, False) for name in names})
+        problems.append(Problem("initial-missing", f"{what}: {shown}"))
+    return problems
 
 
 class Admissible:
@@ -460,7 +489,7 @@ def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
     return u & several
 
 
-def _rebuild(bdd: BDD, strategy: SymbolicStrategy) -> dict[str, Function]:
+def rebuild(bdd: BDD, strategy: SymbolicStrategy) -> dict[str, Function]:
     """Return the roots of the file's DAG as BDDs of `bdd` (node k + 2 is `if var then high else low`)."""
     built: list[Function] = [bdd.false, bdd.true]
     literals = [bdd.var(name) for name in strategy.variables]
@@ -515,5 +544,5 @@ def _failing(conjuncts: Iterable[gr1.Conjunct], values: Mapping[str, bool]) -> s
     return ", ".join(false) or "(undecided)"
 
 
-def _show_values(values: Mapping[str, bool]) -> str:
+def show_values(values: Mapping[str, bool]) -> str:
     return "{" + ", ".join(f"{name}={int(value)}" for name, value in values.items()) + "}"
