@@ -123,8 +123,9 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
         if verdict.ok:
             ranks = strategy.ranks()
             print(
-                f"ok: rank strategy, {verdict.reachable_states} winning states and {sum(ranks)} ranks over"
-                f" {len(ranks)} goals satisfy {spec.name or args.spec} ({semantics} semantics)"
+                f"ok: rank strategy, {verdict.reachable_states} winning states and"
+                f" {_count(sum(ranks), 'rank')} over {_count(len(ranks), 'goal')} satisfy"
+                f" {spec.name or args.spec} ({semantics} semantics)"
             )
             return OK
         return _report_problems(
@@ -145,6 +146,10 @@ def _verify_symbolic(args: argparse.Namespace, spec: gr1.Spec) -> int:
     return _report_problems(
         verdict.problems, args.max_problems, f"the strategy does not realize {spec.name or args.spec}"
     )
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def _is_counter(path: Path) -> bool:

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 from hindsight.compiler.diagnostics import Diagnostic, Diagnostics, render
 from hindsight.compiler.map_reader import load_map
-from hindsight.compiler.maps import Map, Region, add_region, build_map, code, decode
+from hindsight.compiler.maps import Map, Region, add_region, build_map, code
 from hindsight.compiler.passes.encode_regions import EncodingKind, region_encoding
 from hindsight.compiler.source import Source, Span
 
@@ -193,8 +193,8 @@ def test_code_and_decode_are_inverse_over_the_region_encoding(kind: EncodingKind
     encoding = region_encoding(world, kind)
     for name in world.names:
         bits = code(encoding, name)
-        assert set(bits) == set(encoding.bits) and decode(encoding, bits) == name
-    assert decode(encoding, {bit: True for bit in encoding.bits}) is None  # 111 and all-on name no region
+        assert set(bits) == set(encoding.bits) and encoding.decode(bits) == name
+    assert encoding.decode({bit: True for bit in encoding.bits}) is None  # 111 and all-on name no region
 
 
 def test_numbers_may_be_ints_floats_or_exponents_and_a_closing_point_is_allowed() -> None:

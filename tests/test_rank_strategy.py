@@ -58,7 +58,9 @@ def _ranks(spec: gr1.Spec) -> tuple[SymbolicStrategy | None, object, Fixpoint | 
 
 
 def _valuations(names: tuple[str, ...]) -> list[dict[str, bool]]:
-    return [dict(zip(names, bits, strict=True)) for bits in itertools.product((False, True), repeat=len(names))]
+    return [
+        dict(zip(names, bits, strict=True)) for bits in itertools.product((False, True), repeat=len(names))
+    ]
 
 
 def closed_loop(strategy: SymbolicStrategy, spec: gr1.Spec) -> Automaton | None:
@@ -159,7 +161,10 @@ def _with_roots(spec: gr1.Spec, change: dict[str, object]) -> list[str]:
         roots[name] = make(encoding, outcome, roots[name])  # type: ignore[operator]
     broken = export(encoding.bdd, encoding.inputs, encoding.outputs, (), found.goals, spec.initial, roots)
     broken = dataclasses.replace(broken, kind="ranks")
-    return [problem.check for problem in verify_ranks(read_symbolic_json(emit_symbolic_json(broken)), spec).problems]
+    return [
+        problem.check
+        for problem in verify_ranks(read_symbolic_json(emit_symbolic_json(broken)), spec).problems
+    ]
 
 
 def _one_state(encoding: object, u: object) -> object:

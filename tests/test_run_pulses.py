@@ -30,7 +30,6 @@ import pytest
 
 from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.synthesis import Verified, synthesize_verified
-from hindsight.compiler import maps
 from hindsight.runtime.prepare import open_scenario
 from hindsight.runtime.run import Trace, run
 from hindsight.runtime.scenario import At, Scenario, SensorEvent
@@ -92,7 +91,7 @@ def agrees(automaton: Automaton, state: State, readings: Mapping[str, bool]) -> 
 
 def region(scenario: Scenario, automaton: Automaton, state: State) -> str | None:
     assert scenario.spec.regions is not None
-    return maps.decode(scenario.spec.regions, automaton.valuation(state))
+    return scenario.spec.regions.decode(automaton.valuation(state))
 
 
 def check_run(

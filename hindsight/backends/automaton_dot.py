@@ -20,7 +20,7 @@ import graphviz
 
 from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.explain import GENERATOR
-from hindsight.compiler import gr1, maps
+from hindsight.compiler import gr1
 
 
 def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> str:
@@ -37,7 +37,7 @@ def emit_automaton_dot(automaton: Automaton, spec: gr1.Spec | None = None) -> st
         values = automaton.valuation(state)
         lines = [f"{state.id}"]
         if regions is not None:
-            lines.append(f"region: {maps.decode(regions, values) or '?'}")
+            lines.append(f"region: {regions.decode(values) or '?'}")
         actions = [name for name in automaton.outputs if values[name] and name not in hidden]
         lines.append("actions: " + (", ".join(actions) if actions else "-"))
         lines.append(f"goal {state.goal}")
@@ -55,9 +55,7 @@ def emit_region_dot(automaton: Automaton, spec: gr1.Spec) -> str | None:
     regions = spec.regions
     if regions is None:
         return None
-    region_of = {
-        state.id: maps.decode(regions, automaton.valuation(state)) or "?" for state in automaton.states
-    }
+    region_of = {state.id: regions.decode(automaton.valuation(state)) or "?" for state in automaton.states}
     goals: dict[str, set[int]] = {name: set() for name in regions.regions}
     moves: dict[tuple[str, str], int] = {}
     for state in automaton.states:

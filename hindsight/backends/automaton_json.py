@@ -14,7 +14,7 @@ from typing import Any
 
 from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.explain import GENERATOR
-from hindsight.compiler import gr1, maps
+from hindsight.compiler import gr1
 from hindsight.compiler.diagnostics import (
     _shown_line as shown_line,  # the same cut and escapes as a spec error
 )
@@ -84,7 +84,7 @@ def emit_automaton_json(automaton: Automaton, spec: gr1.Spec | None = None) -> s
     for k, state in enumerate(automaton.states):
         entry: dict[str, Any] = {"id": state.id, "goal": state.goal}
         if regions is not None:
-            entry["region"] = maps.decode(regions, dict(zip(variables, state.values, strict=True)))
+            entry["region"] = regions.decode(dict(zip(variables, state.values, strict=True)))
         entry["values"] = [int(value) for value in state.values]
         entry["successors"] = list(state.successors)
         comma = "," if k + 1 < len(automaton.states) else ""

@@ -436,6 +436,14 @@ class RegionEncoding:
     codes: tuple[tuple[bool, ...], ...]
     adjacency: tuple[tuple[str, ...], ...]  # neighbours of regions[i], sorted
 
+    def decode(self, values: Mapping[str, bool]) -> str | None:
+        """Return the region whose code the bits hold in `values`, or None when no region has that code."""
+        bits = tuple(values[bit] for bit in self.bits)
+        for name, code in zip(self.regions, self.codes, strict=True):
+            if code == bits:
+                return name
+        return None
+
 
 @dataclass(frozen=True, slots=True)
 class Sentence:

@@ -10,7 +10,7 @@ live elsewhere (`map_reader.py` for map files).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import shapely
@@ -152,12 +152,3 @@ def candidate_pairs(polygons: Sequence[Polygon]) -> list[tuple[int, int]]:
 def code(encoding: RegionEncoding, region: str) -> dict[str, bool]:
     """Return the values of the encoding variables that mean `region`."""
     return dict(zip(encoding.bits, encoding.codes[encoding.regions.index(region)], strict=True))
-
-
-def decode(encoding: RegionEncoding, values: Mapping[str, bool]) -> str | None:
-    """Return the region whose code the encoding variables hold, or None when no region has that code."""
-    bits = tuple(values[bit] for bit in encoding.bits)
-    for name, region_code in zip(encoding.regions, encoding.codes, strict=True):
-        if region_code == bits:
-            return name
-    return None

@@ -482,7 +482,7 @@ def region_of(spec: gr1.Spec, automaton: Automaton, state: State) -> str:
     """Return the region a state is in, decoded from its region bits with the spec's encoding."""
     encoding = spec.regions
     assert encoding is not None, "a spec that runs has regions"
-    region = maps.decode(encoding, automaton.valuation(state))
+    region = encoding.decode(automaton.valuation(state))
     assert region is not None, f"state {state.id} has no valid region encoding"
     return region
 

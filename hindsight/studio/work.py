@@ -134,13 +134,12 @@ def _assumption_warnings(spec: Any, limits: Budget) -> list[str]:
 
 def states_by_goal(automaton: Any, spec: Any) -> list[dict[str, Any]]:
     """Return, for each system goal, its text and the states that pursue it (id, region, actions)."""
-    decode_region = _region_decoder()
     hidden = set(spec.regions.bits) if spec.regions is not None else set()
     texts = list(automaton.goals)
     rows: list[dict[str, Any]] = [{"goal": j, "text": t, "states": []} for j, t in enumerate(texts)]
     for state in automaton.states:
         values = automaton.valuation(state)
-        region = decode_region(spec.regions, values) if spec.regions is not None else None
+        region = spec.regions.decode(values) if spec.regions is not None else None
         actions = [n for n in automaton.outputs if values[n] and n not in hidden]
         sensors = [n for n in automaton.inputs if values[n]]
         if 0 <= state.goal < len(rows):
@@ -148,18 +147,6 @@ def states_by_goal(automaton: Any, spec: Any) -> list[dict[str, Any]]:
                 {"id": state.id, "region": region, "actions": actions, "sensors": sensors}
             )
     return rows
-
-
-def _region_decoder() -> Callable[..., str | None]:
-    """Return the function that names the region a valuation's bits encode (it is moving modules)."""
-    try:
-        from hindsight.compiler.maps import decode
-
-        return decode
-    except ImportError:  # pragma: no cover - the older layout
-        from hindsight.backends.automaton_json import decode_region  # type: ignore[attr-defined]
-
-        return decode_region  # type: ignore[no-any-return]
 
 
 def pictures(automaton: Any, spec: Any) -> dict[str, Any]:

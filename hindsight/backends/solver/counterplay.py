@@ -25,7 +25,7 @@ from hindsight.backends.solver.diagnosis_game import (
 )
 from hindsight.backends.solver.encoding import BDD, Encoding, Function, primed
 from hindsight.backends.solver.strategy import prefer, prefer_zero
-from hindsight.compiler import gr1, maps
+from hindsight.compiler import gr1
 
 MAX_STEPS = 20  # a play-out longer than this is cut: a user reads it as a table
 GOAL_TEXT_LIMIT = 80  # a goal without a sentence is named by its formula up to this length
@@ -178,7 +178,7 @@ class _Board:
     def step(self, index: int, values: Mapping[str, bool], note: str, *, stuck: bool = False) -> Step:
         """Return a step of the run in words: true sensors, the region, true actions."""
         spec = self.spec
-        region = maps.decode(spec.regions, values) if spec.regions is not None else None
+        region = spec.regions.decode(values) if spec.regions is not None else None
         bits = set(self.region_bits)
         return Step(
             index=index,
