@@ -114,3 +114,27 @@ def test_the_self_test_refuses_a_shifted_layout(monkeypatch: pytest.MonkeyPatch,
     assert lib is not None
     monkeypatch.setattr(capi, "_MANAGER_OFFSET", capi._MANAGER_OFFSET + words * capi._POINTER)
     assert capi.self_test(lib, BDD) == "its BDD object has another layout than the one checked"
+
+
+@pytest.mark.skipif(not CHECKED, reason=f"capi is off: {capi.unavailable_reason()}")
+def test_a_cpre_caught_by_the_dynamic_net_gives_sifting_back_to_cudd() -> None:
+    """Between Y steps the fixpoint sifts itself and keeps CUDD's net far off; a reordering it did not
+    ask for (the net caught a cpre) hands reordering back to CUDD's usual threshold for good."""
+    from hindsight.backends.solver.fixpoint import DYNAMIC_GROWTH, _Sifting
+
+    encoding = encode_spec(grid_spec(8, 2))
+    bdd = encoding.bdd
+    manager = capi._manager(bdd)
+    sifting = _Sifting(bdd)
+    sifting.start()
+    sifting.step()  # nothing grew: no sifting of its own, the net stays at 16x
+    assert sifting.on
+    assert capi._cudd().Cudd_ReadNextReordering(manager) == int(DYNAMIC_GROWTH * len(bdd))
+    before = capi.reorderings(bdd)
+    capi.sift(bdd)  # as CUDD's net would, inside a step
+    assert capi.reorderings(bdd) == before + 1
+    sifting.step()
+    assert not sifting.on
+    assert capi._cudd().Cudd_ReadNextReordering(manager) == max(capi.FIRST_REORDERING, 2 * len(bdd))
+    sifting.step()  # and it stays CUDD's
+    assert capi._cudd().Cudd_ReadNextReordering(manager) == max(capi.FIRST_REORDERING, 2 * len(bdd))

@@ -49,6 +49,7 @@ _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
     "Cudd_ReorderingStatus": (ctypes.c_int, [ctypes.c_void_p, ctypes.POINTER(ctypes.c_int)]),
     "Cudd_SetNextReordering": (None, [ctypes.c_void_p, ctypes.c_uint]),
     "Cudd_ReadNextReordering": (ctypes.c_uint, [ctypes.c_void_p]),
+    "Cudd_ReadReorderings": (ctypes.c_uint, [ctypes.c_void_p]),
     "Cudd_bddIthVar": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_int]),
     "Cudd_SetVarMap": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]),
     "Cudd_bddVarMap": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_void_p]),
@@ -182,6 +183,13 @@ def next_reordering(bdd: Any, nodes: int) -> bool:
         return False
     _cudd().Cudd_SetNextReordering(_manager(bdd), nodes)
     return True
+
+
+def reorderings(bdd: Any) -> int:
+    """Return how many reorderings the manager has run (dynamic and asked for), or 0 without capi."""
+    if not tuned(bdd):
+        return 0
+    return int(_cudd().Cudd_ReadReorderings(_manager(bdd)))
 
 
 def sift(bdd: Any) -> None:

@@ -18,7 +18,9 @@ Reordering: CUDD's dynamic sifting runs through the first Z iteration, where the
 products are built; from the second on, sifting runs at the start of a Y step once the live nodes have
 grown `SIFT_GROWTH` times since the last, and dynamic sifting waits for `DYNAMIC_GROWTH` times the
 step's live nodes (dynamic sifting inside a cpre sifts its intermediate products: 149 of moving_obstacle
-64x64_27glitches' 211 CPU seconds; docs/decisions/0106-sifting-between-steps.md).
+64x64_27glitches' 211 CPU seconds; docs/decisions/0106-sifting-between-steps.md). When a cpre still
+reaches that net, its products dominate, and CUDD's dynamic sifting is back for the rest of the
+fixpoint (cinderella: n6c1_29_by_10 224 s between steps, 46 s so; decisions/0112).
 """
 
 from __future__ import annotations
@@ -96,33 +98,40 @@ class _Counter:
 class _Sifting:
     """Where the fixpoint reorders: CUDD's dynamic sifting in Z iteration 1; from the second, sifting
     at the start of a Y step once the live nodes have grown `SIFT_GROWTH` times since the last, and
-    dynamic sifting only past `DYNAMIC_GROWTH` times the step's live nodes."""
+    dynamic sifting only past `DYNAMIC_GROWTH` times the step's live nodes. Once that net catches a
+    cpre (its products grew 16-fold over the step's start: they, not the iterates, are what the order
+    must suit), CUDD's dynamic sifting takes over for the rest of the fixpoint."""
 
-    __slots__ = ("bdd", "last", "on")
+    __slots__ = ("bdd", "last", "on", "seen")
 
     def __init__(self, bdd: BDD) -> None:
         self.bdd = bdd
         self.on = False
-        self.last = 0
+        self.last = self.seen = 0
 
     def start(self) -> None:
         """Called before Z iteration 2: from here on, sifting between steps."""
         self.last = len(self.bdd)
         # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
         self.on = capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * self.last))
+        self.seen = capi.reorderings(self.bdd)
 
     def step(self) -> None:
         """Called before each Y step."""
         if not self.on:
+            return
+        if capi.reorderings(self.bdd) > self.seen:  # the net caught the last step's cpre
+            self.restore()
             return
         live = len(self.bdd)
         if live > SIFT_GROWTH * self.last:
             capi.sift(self.bdd)
             self.last = live = len(self.bdd)
         capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * live))
+        self.seen = capi.reorderings(self.bdd)
 
     def restore(self) -> None:
-        """Give dynamic sifting back CUDD's own threshold (twice the live nodes) for the extraction."""
+        """Give dynamic sifting back CUDD's own threshold (twice the live nodes)."""
         if self.on:
             capi.next_reordering(self.bdd, max(capi.FIRST_REORDERING, 2 * len(self.bdd)))
             self.on = False
