@@ -34,9 +34,8 @@ from hindsight.backends.verifier.symbolic import (
     check_shape,
     clusters,
     initial_problems,
-    new_manager,
+    load,
     next_name,
-    rebuild,
     show_values,
     translate,
 )
@@ -71,13 +70,8 @@ class _RankChecker:
         self, strategy: SymbolicStrategy, spec: gr1.Spec, attach: Callable[[BDD], None] | None
     ) -> None:
         self.strategy, self.spec = strategy, spec
-        bdd = self.bdd = new_manager()
-        if attach is not None:
-            attach(bdd)
-        for k in strategy.order:
-            bdd.add_var(strategy.variables[k])
-        bdd.configure(reordering=False)
-        roots = rebuild(bdd, strategy)
+        bdd, roots = load(strategy, attach)
+        self.bdd = bdd
         self.init, self.z = roots["init"], roots["invariant"]
         self.ranks = strategy.ranks()
         assumptions = max(1, len(spec.env_liveness))

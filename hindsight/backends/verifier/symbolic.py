@@ -101,13 +101,8 @@ class _Checker:
         self, strategy: SymbolicStrategy, spec: gr1.Spec, attach: Callable[[BDD], None] | None = None
     ) -> None:
         self.strategy, self.spec = strategy, spec
-        bdd = self.bdd = new_manager()
-        if attach is not None:
-            attach(bdd)
-        for k in strategy.order:
-            bdd.add_var(strategy.variables[k])
-        bdd.configure(reordering=False)
-        roots = rebuild(bdd, strategy)
+        bdd, roots = load(strategy, attach)
+        self.bdd = bdd
         self.init, self.invariant, self.moves = roots["init"], roots["invariant"], roots["strategy"]
         self.state_vars = tuple(spec.inputs + spec.outputs + strategy.goal_bits)
         self.next_vars = tuple(next_name(name) for name in self.state_vars)
@@ -487,6 +482,18 @@ def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
         without_it = bdd.exist(quantified, u & ~bdd.var(name))
         several |= with_it & without_it
     return u & several
+
+
+def load(strategy: SymbolicStrategy, attach: Callable[[BDD], None] | None) -> tuple[BDD, dict[str, Function]]:
+    """Return a fresh manager (given to `attach` before any work) holding the file's variables in its
+    order, reordering off, and the file's roots rebuilt in it."""
+    bdd = new_manager()
+    if attach is not None:
+        attach(bdd)
+    for k in strategy.order:
+        bdd.add_var(strategy.variables[k])
+    bdd.configure(reordering=False)
+    return bdd, rebuild(bdd, strategy)
 
 
 def rebuild(bdd: BDD, strategy: SymbolicStrategy) -> dict[str, Function]:
