@@ -33,7 +33,7 @@ import contextlib, io, sys
 from hindsight.cli import main
 out, err = io.StringIO(), io.StringIO()
 with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-    status = main(["synth", "--only-realizability", sys.argv[1]])
+    status = main(sys.argv[1:])
 loaded = sorted(name for name, module in sys.modules.items() if module)
 import json  # the probe's own report: loaded after the list was taken
 print(json.dumps({"status": status, "out": out.getvalue(), "modules": loaded}))
@@ -48,7 +48,11 @@ def test_names_agree_with_gr1_text() -> None:
 def _modules_of_a_realizable_synth(path: Path) -> set[str]:
     """Run `synth PATH` in a fresh process and return the modules it loaded (it must say realizable)."""
     done = subprocess.run(
-        [sys.executable, "-c", _PROBE, str(path)], capture_output=True, text=True, check=True, cwd=ROOT
+        [sys.executable, "-c", _PROBE, "synth", "--only-realizability", str(path)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
     )
     report = json.loads(done.stdout)
     assert (report["status"], report["out"]) == (0, "realizable\n")
@@ -60,7 +64,23 @@ def test_synth_loads_no_emitter_or_diagnostics() -> None:
     assert "hindsight.backends.slugsin" in loaded and "hindsight.backends.solver" in loaded
     assert loaded.isdisjoint(NOT_ON_THE_SYNTH_PATH), sorted(loaded.intersection(NOT_ON_THE_SYNTH_PATH))
     assert "dd.cudd" in loaded
-    assert "networkx" not in loaded  # dd loads without it (engine._without_networkx)
+    assert "networkx" not in loaded  # dd loads without it (dd_modules.without_networkx)
+
+
+def test_verify_of_a_rank_strategy_loads_dd_without_networkx(tmp_path: Path) -> None:
+    from hindsight.cli import main
+
+    assert main(["synth", str(SMALL), "-o", str(tmp_path), "--ranks"]) == 0
+    done = subprocess.run(
+        [sys.executable, "-c", _PROBE, "verify", str(tmp_path / "firefighting.ranks.json"), str(SMALL)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    report = json.loads(done.stdout)
+    assert report["status"] == 0 and report["out"].startswith("ok: rank strategy"), report
+    assert "dd.cudd" in report["modules"] and "networkx" not in report["modules"]
 
 
 _THREADED = """

@@ -10,55 +10,20 @@ CUDD on Linux; elsewhere `pip install dd` may build dd without it, and the solve
 
 from __future__ import annotations
 
-import contextlib
 import os
 import sys
-from collections.abc import Collection, Iterable, Iterator, Sequence
+from collections.abc import Collection, Iterable, Sequence
 from typing import TYPE_CHECKING, Any, Literal, TypeAlias
 
-
-@contextlib.contextmanager
-def _without_networkx() -> Iterator[None]:
-    """Load dd without networkx, which dd imports only for `to_nx` graph exports the solver never makes.
-
-    networkx is most of a small verdict's CPU (0.23 s of 0.39 s on firefighting.slugsin). dd catches
-    the ImportError and leaves `to_nx` unusable. Only while dd loads, and only where nothing can
-    notice: dd and networkx not loaded yet and no other Python thread running (a thread importing
-    networkx meanwhile would fail). networkx stays importable afterwards (LTLMoP's topology maps use it).
-    """
-    threading = sys.modules.get("threading")
-    if (
-        "dd" in sys.modules
-        or "networkx" in sys.modules
-        or (threading is not None and threading.active_count() > 1)
-    ):
-        yield
-        return
-    sys.modules["networkx"] = None  # type: ignore[assignment]  # the import system's "not installed"
-    try:
-        yield
-    finally:
-        if sys.modules.get("networkx", False) is None:
-            del sys.modules["networkx"]
-
-
-def _import_cudd() -> Any | None:
-    """Import dd.cudd, or return None when dd was built without CUDD."""
-    try:
-        with _without_networkx():
-            import dd.cudd
-    except ImportError:
-        return None
-    return dd.cudd
+from hindsight.backends.dd_modules import import_autoref, import_cudd
 
 
 def _choose() -> tuple[Literal["cudd", "autoref"], Any]:
     wanted = os.environ.get("HINDSIGHT_BDD", "cudd")
-    cudd = _import_cudd() if wanted != "autoref" else None
+    cudd = import_cudd() if wanted != "autoref" else None
     if cudd is not None:
         return "cudd", cudd
-    with _without_networkx():
-        import dd.autoref
+    autoref = import_autoref()
 
     if wanted != "autoref":
         print(
@@ -66,7 +31,7 @@ def _choose() -> tuple[Literal["cudd", "autoref"], Any]:
             "(dd.autoref), which are much slower. Install dd with CUDD for speed: see docs/solver.md.",
             file=sys.stderr,
         )
-    return "autoref", dd.autoref
+    return "autoref", autoref
 
 
 NAME, _MODULE = _choose()

@@ -82,14 +82,10 @@ def check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
 
 
 def new_manager() -> BDD:
-    try:
-        from dd import cudd
+    from hindsight.backends.dd_modules import import_autoref, import_cudd
 
-        return cudd.BDD()
-    except ImportError:  # dd without CUDD
-        from dd import autoref
-
-        return autoref.BDD()
+    cudd = import_cudd()
+    return cudd.BDD() if cudd is not None else import_autoref().BDD()  # dd without CUDD: autoref
 
 
 def next_name(name: str) -> str:
