@@ -81,11 +81,23 @@ def check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
     return problems
 
 
-def new_manager() -> BDD:
+CACHE_PER_NODE = 16  # the checker's first computed table: this many slots per node of the file ...
+CACHE_SLOTS = (2**18, 2**22)  # ... between CUDD's own first size and 4 million slots (about 128 MB)
+
+
+def new_manager(nodes: int = 0) -> BDD:
+    """Return a fresh manager for a file of `nodes` nodes. Its first computed table grows with the file:
+    the checks start from scratch on BDDs the solver built step by step, and CUDD grows its table only
+    as hits accrue (moving_obstacle 64x64_27glitches' moves into Z took 12.3 s from 262,144 slots,
+    6.8 s from 2,097,152)."""
     from hindsight.backends.dd_modules import import_autoref, import_cudd
 
     cudd = import_cudd()
-    return cudd.BDD() if cudd is not None else import_autoref().BDD()  # dd without CUDD: autoref
+    if cudd is None:  # dd without CUDD: its pure Python BDDs
+        return import_autoref().BDD()
+    low, high = CACHE_SLOTS
+    slots = min(high, max(low, 1 << (CACHE_PER_NODE * nodes - 1).bit_length()))
+    return cudd.BDD(initial_cache_size=slots)
 
 
 def next_name(name: str) -> str:
@@ -483,7 +495,7 @@ def ambiguous(bdd: BDD, u: Function, names: Sequence[str]) -> Function:
 def load(strategy: SymbolicStrategy, attach: Callable[[BDD], None] | None) -> tuple[BDD, dict[str, Function]]:
     """Return a fresh manager (given to `attach` before any work) holding the file's variables in its
     order, reordering off, and the file's roots rebuilt in it."""
-    bdd = new_manager()
+    bdd = new_manager(len(strategy.nodes))
     if attach is not None:
         attach(bdd)
     for k in strategy.order:
