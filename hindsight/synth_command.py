@@ -213,14 +213,9 @@ def _synthesize_args(
 ) -> int:
     """Solve with the command line's options, a status line when asked (or stderr is a terminal)."""
     explain = args.explain if args.explain is not None else explain_default and not args.only_realizability
-    kind = (
-        "--ranks"
-        if getattr(args, "ranks", False)
-        else "--symbolic"
-        if getattr(args, "symbolic", False)
-        else None
-    )
-    if getattr(args, "ranks", False) and getattr(args, "symbolic", False):
+    ranks, symbolic = getattr(args, "ranks", False), getattr(args, "symbolic", False)
+    kind = "--ranks" if ranks else "--symbolic" if symbolic else None  # the strategy file asked for
+    if ranks and symbolic:
         print(
             "hindsight synth: error: --symbolic and --ranks write different files: give one", file=sys.stderr
         )

@@ -21,7 +21,7 @@ from hindsight.backends.slugsin import read_slugsin
 from hindsight.backends.solver import describe_goals
 from hindsight.backends.solver.encoding import encode_spec
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
-from hindsight.backends.solver.rank_strategy import rank_strategy
+from hindsight.backends.solver.rank_strategy import export_ranks, rank_roots, rank_strategy
 from hindsight.backends.symbolic_json import (
     SymbolicStrategy,
     emit_symbolic_json,
@@ -146,21 +146,10 @@ def _with_roots(spec: gr1.Spec, change: dict[str, object]) -> list[str]:
     encoding = encode_spec(spec)
     outcome = solve_game(encoding)
     assert isinstance(outcome, Fixpoint)
-    found = rank_strategy(encoding, outcome, spec.initial, describe_goals(spec))
-    from hindsight.backends.solver.symbolic_strategy import export
-
-    roots: dict[str, object] = {}
-    for name, _ in found.roots:
-        roots[name] = outcome.z if name == "invariant" else None
-    roots["init"] = encoding.env_init & encoding.sys_init & outcome.z
-    for j, iterates in enumerate(outcome.goals):
-        for r, rank in enumerate(iterates.x):
-            for i, x in enumerate(rank):
-                roots[rank_root(j, r, i)] = x
+    roots = rank_roots(encoding, outcome)
     for name, make in change.items():
         roots[name] = make(encoding, outcome, roots[name])  # type: ignore[operator]
-    broken = export(encoding.bdd, encoding.inputs, encoding.outputs, (), found.goals, spec.initial, roots)
-    broken = dataclasses.replace(broken, kind="ranks")
+    broken = export_ranks(encoding, roots, spec.initial, describe_goals(spec))
     return [
         problem.check
         for problem in verify_ranks(read_symbolic_json(emit_symbolic_json(broken)), spec).problems

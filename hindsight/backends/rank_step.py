@@ -16,7 +16,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from hindsight.backends.symbolic_json import SymbolicStrategy, rank_root
-from hindsight.backends.symbolic_step import Move, NoMove
+from hindsight.backends.symbolic_step import Move, NoMove, rebuild, show
 from hindsight.backends.verifier.symbolic import translate
 from hindsight.compiler import gr1
 
@@ -25,20 +25,11 @@ class RankController:
     """A rank strategy rebuilt as BDDs beside the spec's safety and goals, stepped one move at a time."""
 
     def __init__(self, strategy: SymbolicStrategy, spec: gr1.Spec) -> None:
-        from hindsight.backends.solver import engine
-
         if strategy.kind != "ranks":
             raise ValueError("not a rank strategy")
         self.strategy, self.spec = strategy, spec
-        bdd = self.bdd = engine.new_manager(len(strategy.variables))
-        for k in strategy.order:
-            bdd.declare(strategy.variables[k])
-        bdd.configure(reordering=False)
-        built = [bdd.false, bdd.true]
-        literals = [bdd.var(name) for name in strategy.variables]
-        for var, low, high in strategy.nodes:
-            built.append(bdd.ite(literals[var], built[high], built[low]))
-        roots = {name: built[index] for name, index in strategy.roots}
+        bdd, roots = rebuild(strategy)
+        self.bdd = bdd
         self.init, self.z = roots["init"], roots["invariant"]
         assumptions = max(1, len(spec.env_liveness))
         self.x = [
@@ -70,7 +61,7 @@ class RankController:
         bdd, strategy = self.bdd, self.strategy
         now = {name: bool(state[name]) for name in strategy.inputs + strategy.outputs}
         if bdd.let(now, self.z) == bdd.false:
-            raise NoMove(f"{_show(state)} lies outside the strategy's winning region")
+            raise NoMove(f"{show(state)} lies outside the strategy's winning region")
         pair = {**now, **{f"{name}'": bool(inputs[name]) for name in strategy.inputs}}
         moves = bdd.let(pair, self.safety)  # over the next outputs
         reached = moves & bdd.let(pair, self.goals[goal] & self.z_next)
@@ -79,7 +70,7 @@ class RankController:
         ranks = self.y[goal]
         rank = next((r for r, y in enumerate(ranks) if bdd.let(now, y) == bdd.true), None)
         if rank is None:
-            raise NoMove(f"{_show(state)} has no rank for goal {goal}")
+            raise NoMove(f"{show(state)} has no rank for goal {goal}")
         for lower in ranks[:rank]:
             into = moves & bdd.let(pair, bdd.let(self.to_next, lower))
             if into != bdd.false:
@@ -90,7 +81,7 @@ class RankController:
                 if stay != bdd.false:
                     return self._pick(stay, goal)
                 break
-        raise NoMove(f"no move from {_show(state)} at goal {goal} for the next inputs {_show(inputs)}")
+        raise NoMove(f"no move from {show(state)} at goal {goal} for the next inputs {show(inputs)}")
 
     def _pick(self, u: Any, goal: int) -> Move:
         care = {f"{name}'" for name in self.strategy.outputs}
@@ -104,7 +95,3 @@ def _union(bdd: Any, us: Sequence[Any]) -> Any:
     for u in us:
         result |= u
     return result
-
-
-def _show(values: Mapping[str, bool]) -> str:
-    return "{" + ", ".join(f"{name}={int(value)}" for name, value in values.items()) + "}"

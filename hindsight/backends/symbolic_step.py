@@ -29,22 +29,28 @@ class Move:
     goal: int  # the goal pursued from the next state
 
 
+def rebuild(strategy: SymbolicStrategy) -> tuple[Any, dict[str, Any]]:
+    """Return a manager of its own holding the file's variables in the file's order (reordering off)
+    and the file's roots rebuilt in it (node k + 2 is `if variable then high else low`)."""
+    from hindsight.backends.solver import engine
+
+    bdd = engine.new_manager(len(strategy.variables))
+    for k in strategy.order:
+        bdd.declare(strategy.variables[k])
+    bdd.configure(reordering=False)
+    built: list[Any] = [bdd.false, bdd.true]
+    literals = [bdd.var(name) for name in strategy.variables]
+    for var, low, high in strategy.nodes:
+        built.append(bdd.ite(literals[var], built[high], built[low]))
+    return bdd, {name: built[index] for name, index in strategy.roots}
+
+
 class SymbolicController:
     """A symbolic strategy rebuilt as BDDs, to be stepped one environment move at a time."""
 
     def __init__(self, strategy: SymbolicStrategy) -> None:
-        from hindsight.backends.solver import engine
-
         self.strategy = strategy
-        bdd = self.bdd = engine.new_manager(len(strategy.variables))
-        for k in strategy.order:
-            bdd.declare(strategy.variables[k])
-        bdd.configure(reordering=False)
-        built: list[Any] = [bdd.false, bdd.true]
-        literals = [bdd.var(name) for name in strategy.variables]
-        for var, low, high in strategy.nodes:
-            built.append(bdd.ite(literals[var], built[high], built[low]))
-        roots = {name: built[index] for name, index in strategy.roots}
+        self.bdd, roots = rebuild(strategy)
         self.init, self.invariant, self.moves = roots["init"], roots["invariant"], roots["strategy"]
         self.bits = strategy.goal_bits
 
@@ -76,11 +82,11 @@ class SymbolicController:
         assignment = {name: bool(state[name]) for name in strategy.inputs + strategy.outputs}
         assignment.update(self._counter(goal))
         if self.bdd.let(assignment, self.invariant) == self.bdd.false:  # the moves say nothing there
-            raise NoMove(f"{_show(state)} at goal {goal} lies outside the strategy's invariant")
+            raise NoMove(f"{show(state)} at goal {goal} lies outside the strategy's invariant")
         assignment.update({f"{name}'": bool(inputs[name]) for name in strategy.inputs})
         u = self.bdd.let(assignment, self.moves)
         if u == self.bdd.false:
-            raise NoMove(f"no move from {_show(state)} at goal {goal} for the next inputs {_show(inputs)}")
+            raise NoMove(f"no move from {show(state)} at goal {goal} for the next inputs {show(inputs)}")
         care = {f"{name}'" for name in strategy.outputs + self.bits}
         values = self.bdd.pick(u, care_vars=care)
         assert values is not None
@@ -88,5 +94,5 @@ class SymbolicController:
         return Move(outputs, self._goal(values, primed=True))
 
 
-def _show(values: Mapping[str, bool]) -> str:
+def show(values: Mapping[str, bool]) -> str:
     return "{" + ", ".join(f"{name}={int(value)}" for name, value in values.items()) + "}"

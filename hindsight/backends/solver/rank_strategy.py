@@ -13,10 +13,9 @@ checked strategy, written as fast as the fixpoint: the export is the only work a
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
-from typing import assert_never
+from dataclasses import dataclass, replace
 
-from hindsight.backends.solver.encoding import Encoding, encode_spec
+from hindsight.backends.solver.encoding import Encoding, Function, encode_spec
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
 from hindsight.backends.solver.limits import Watch
 from hindsight.backends.solver.symbolic_strategy import export
@@ -33,38 +32,32 @@ class RankStatistics:
     nodes: int
 
 
-def rank_strategy(
-    encoding: Encoding, fixpoint: Fixpoint, semantics: gr1.Initial, goals: tuple[str, ...]
-) -> SymbolicStrategy:
-    """Return the fixpoint's iterates as a rank strategy (the fixpoint's variable order, as 0110)."""
-    bdd = encoding.bdd
-    bdd.configure(reordering=False)  # the export reads the levels: no sifting may move them meanwhile
+def rank_roots(encoding: Encoding, fixpoint: Fixpoint) -> dict[str, Function]:
+    """Return the roots as BDDs: `init` (every allowed initial state inside Z: robotics semantics needs
+    all of them in Z, standard one per input; the checker asks that), `invariant` Z, and `x.j.r.i`."""
     z = fixpoint.z
-    match semantics:
-        case "robotics" | "standard":
-            # every allowed initial state inside Z: the controller starts from any of them (robotics
-            # semantics needs all of them to be in Z, standard one per input; the checker asks that)
-            init = encoding.env_init & encoding.sys_init & z
-        case _:
-            assert_never(semantics)
-    roots = {"init": init, "invariant": z}
+    roots = {"init": encoding.env_init & encoding.sys_init & z, "invariant": z}
     for j, iterates in enumerate(fixpoint.goals):
         for r, rank in enumerate(iterates.x):
             for i, x in enumerate(rank):
                 roots[rank_root(j, r, i)] = x
-    found = export(bdd, encoding.inputs, encoding.outputs, (), goals, semantics, roots)
-    return SymbolicStrategy(
-        semantics=found.semantics,
-        inputs=found.inputs,
-        outputs=found.outputs,
-        goal_bits=(),
-        goals=found.goals,
-        variables=found.variables,
-        order=found.order,
-        roots=found.roots,
-        nodes=found.nodes,
-        kind="ranks",
-    )
+    return roots
+
+
+def export_ranks(
+    encoding: Encoding, roots: dict[str, Function], semantics: gr1.Initial, goals: tuple[str, ...]
+) -> SymbolicStrategy:
+    """Return the roots' DAG as a rank strategy, in the manager's order (the fixpoint's, as 0110)."""
+    encoding.bdd.configure(reordering=False)  # the export reads the levels: no sifting may move them
+    found = export(encoding.bdd, encoding.inputs, encoding.outputs, (), goals, semantics, roots)
+    return replace(found, kind="ranks")
+
+
+def rank_strategy(
+    encoding: Encoding, fixpoint: Fixpoint, semantics: gr1.Initial, goals: tuple[str, ...]
+) -> SymbolicStrategy:
+    """Return the fixpoint's iterates as a rank strategy."""
+    return export_ranks(encoding, rank_roots(encoding, fixpoint), semantics, goals)
 
 
 def solve_ranks_watched(
