@@ -12,7 +12,7 @@ import re
 import sys
 import unicodedata
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 from importlib import resources
 from typing import Any, Literal
 
@@ -59,6 +59,13 @@ def _parser() -> lark.Lark:
         maybe_placeholders=False,
         cache=grammar_cache(),
     )
+
+
+@lru_cache(maxsize=4096)
+def _tree(text: str) -> lark.Tree[Token]:
+    """Parse one sentence (positions relative to its start). Kept: an editor's live check, Studio and
+    the resynthesis compile the same sentences again and again, and `_Build` only reads the tree."""
+    return _parser().parse(text)
 
 
 def grammar_cache() -> str | bool:
@@ -139,7 +146,7 @@ def _parse_sentences(source: Source, body_start: int, diagnostics: Diagnostics) 
         text = blanked[chunk.start : end]
         words = " ".join(text.split())
         try:
-            tree = _parser().parse(text)
+            tree = _tree(text)
         except lark.exceptions.UnexpectedInput as error:
             _report_syntax_error(source, chunk.start, text, error, diagnostics)
             continue
