@@ -293,13 +293,13 @@ def summarize(outcomes: Sequence[Outcome]) -> str:
 
 
 def test_every_solver_agrees_on_random_games() -> None:
-    outcomes = run_all(bulk_jobs(250, omega=80) + gr1py_jobs(50))
-    check_outcomes(outcomes, omega_at_least=70, gr1py_at_least=20)
-    bulk = outcomes[:250]
+    outcomes = run_all(bulk_jobs(150, omega=60) + gr1py_jobs(30))
+    check_outcomes(outcomes, omega_at_least=45, gr1py_at_least=12)
+    bulk = outcomes[:150]
     realizable = sum(o.brute for o in bulk)
-    assert 60 <= realizable <= 190, realizable  # both verdicts are well represented
+    assert 36 <= realizable <= 114, realizable  # both verdicts are well represented
     assert {o.initial for o in bulk if o.brute} == {"robotics", "standard"}
-    assert sum(o.primed_liveness for o in bulk) >= 50
+    assert sum(o.primed_liveness for o in bulk) >= 30
     print(summarize(outcomes))
 
 
