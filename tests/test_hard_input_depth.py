@@ -8,15 +8,11 @@ before a recursive reader sees them (compiler/nesting.py): past 50 levels the co
 from __future__ import annotations
 
 import json
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore", DeprecationWarning)
-    from starlette.testclient import TestClient
+from starlette.testclient import TestClient
 
 from hindsight.compiler.nesting import MAX_NESTING, json_too_deep, yaml_too_deep
 from hindsight.studio.files import Folder

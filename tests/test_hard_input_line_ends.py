@@ -7,15 +7,11 @@ an editor, which also breaks lines there (docs/decisions/0050-line-ends.md).
 from __future__ import annotations
 
 import shutil
-import warnings
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-
-with warnings.catch_warnings():
-    warnings.simplefilter("ignore", DeprecationWarning)
-    from starlette.testclient import TestClient
+from starlette.testclient import TestClient
 
 from hindsight.compiler.source import Source, normalized
 from hindsight.studio.files import Folder

@@ -10,16 +10,12 @@ from __future__ import annotations
 import json
 import shutil
 import time
-import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
-
-with warnings.catch_warnings():  # Starlette 1.x suggests httpx2; httpx is what the project installs
-    warnings.simplefilter("ignore", DeprecationWarning)
-    from starlette.testclient import TestClient
+from starlette.testclient import TestClient
 
 from hindsight.compiler.diagnostics import CompileError, render
 from hindsight.compiler.files import limits_from_environment
