@@ -12,13 +12,15 @@ import pytest
 
 from hindsight.backends.solver import engine
 from hindsight.backends.solver.encoding import (
+    Encoding,
     Relation,
     lifetime,
     partition,
     quantification_order,
+    system_game,
     work,
 )
-from hindsight.backends.solver.fixpoint import exists_conjunction
+from hindsight.backends.solver.fixpoint import cpre, exists_conjunction
 
 
 def test_the_quantification_order_finishes_one_variable_before_the_next() -> None:
@@ -99,6 +101,65 @@ def test_every_clustering_computes_the_same_image() -> None:
             for bound in (1, 5, 1000):
                 relation: Relation = partition(bdd, parts, quantified, bound, ordered=ordered)
                 assert exists_conjunction(bdd, relation, target) == expected
+
+
+def test_the_conjuncts_without_next_outputs_leave_the_image_and_the_cpre_stays() -> None:
+    # x, y, x', y' with inputs p, q and outputs r, s: some of sys_safety's conjuncts mention no y'
+    # (r', s') and become the invariant forall x'. env_safety -> B, conjoined after the image
+    rng = random.Random(11)
+    bdd = engine.BDD()
+    names = ["p", "p'", "q", "q'", "r", "r'", "s", "s'"]
+    for name in names:
+        bdd.declare(name)
+    env_primed, sys_primed = ("p'", "q'"), ("r'", "s'")
+
+    def literal(pool: list[str]) -> str:
+        name = rng.choice(pool)
+        return name if rng.random() < 0.5 else f"!{name}"
+
+    def conjunct(pool: list[str]) -> engine.Function:
+        return bdd.add_expr(f"({literal(pool)} | {literal(pool)}) & ({literal(pool)} -> {literal(pool)})")
+
+    free, split = 0, 0
+    for _ in range(80):
+        env_parts = [conjunct(names[:6]) for _ in range(rng.randint(0, 3))]
+        sys_parts = [
+            conjunct(
+                names if rng.random() < 0.5 else names[:6] if rng.random() < 0.5 else ["p", "q", "r", "s"]
+            )
+            for _ in range(rng.randint(0, 4))
+        ]
+        if rng.random() < 0.1:
+            sys_parts.append(bdd.false)
+        sys_parts = [u for u in sys_parts if u != bdd.true]
+        env_safety = partition(bdd, [u for u in env_parts if u != bdd.true], env_primed, 1000)
+        sys_safety = partition(bdd, sys_parts, sys_primed, 1000)
+        moves, invariant = system_game(bdd, env_safety, sys_safety, sys_parts, sys_primed, 1000)
+        free += invariant != bdd.true
+        split += moves != sys_safety
+        encoding = Encoding(
+            bdd,
+            ("p", "q"),
+            ("r", "s"),
+            bdd.true,
+            bdd.true,
+            env_safety,
+            sys_safety,
+            (bdd.true,),
+            (bdd.true,),
+            lambda u: bdd.let({"p": "p'", "q": "q'", "r": "r'", "s": "s'"}, u),
+            moves,
+            invariant,
+        )
+        env, sys = bdd.true, bdd.true
+        for u in env_parts:
+            env &= u
+        for u in sys_parts:
+            sys &= u
+        target = conjunct(names)
+        expected = bdd.forall(env_primed, ~env | bdd.exist(sys_primed, sys & target))
+        assert cpre(encoding, target) == expected
+    assert free > 20 and split > 20  # both cases were met
 
 
 SLUGS = Path(__file__).resolve().parent.parent.parent / "shared" / "bench" / "slugs"

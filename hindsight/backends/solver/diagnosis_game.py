@@ -19,13 +19,14 @@ from hindsight.backends.solver.encoding import (
     CLUSTER_NODES,
     Encoding,
     Function,
-    Relation,
     declaration_order,
+    exists_conjunction,
     partition,
     primed,
+    system_game,
     translate,
 )
-from hindsight.backends.solver.fixpoint import Lost, cpre, exists_conjunction, solve_game
+from hindsight.backends.solver.fixpoint import Lost, cpre, solve_game
 from hindsight.compiler import gr1
 
 # Which conjuncts of each part a sub-game keeps: part name -> indices into that part.
@@ -83,29 +84,39 @@ class ConjunctBdds:
                 result &= u
             return result
 
-        def relation(part: gr1.Part, names: tuple[str, ...]) -> Relation:
+        def safety_parts(part: gr1.Part) -> list[Function]:
             parts = chosen(part)
             if part == "sys_safety" and within is not None:
                 parts.append(self.primer(within))
             if any(u == bdd.false for u in parts):
                 parts = [bdd.false]
-            return partition(bdd, [u for u in parts if u != bdd.true], names, CLUSTER_NODES)
+            return [u for u in parts if u != bdd.true]
 
         spec = self.spec
         sys_goals = tuple(chosen("sys_liveness"))
         if goals is not None:
             sys_goals = sys_goals[:goals]
+        env_primed = tuple(primed(name) for name in spec.inputs)
+        sys_primed = tuple(primed(name) for name in spec.outputs)
+        env_safety = partition(bdd, safety_parts("env_safety"), env_primed, CLUSTER_NODES)
+        sys_parts = safety_parts("sys_safety")
+        sys_safety = partition(bdd, sys_parts, sys_primed, CLUSTER_NODES)
+        sys_moves, sys_invariant = system_game(
+            bdd, env_safety, sys_safety, sys_parts, sys_primed, CLUSTER_NODES
+        )
         return Encoding(
             bdd=bdd,
             inputs=spec.inputs,
             outputs=spec.outputs,
             env_init=conjoin("env_init"),
             sys_init=conjoin("sys_init"),
-            env_safety=relation("env_safety", tuple(primed(name) for name in spec.inputs)),
-            sys_safety=relation("sys_safety", tuple(primed(name) for name in spec.outputs)),
+            env_safety=env_safety,
+            sys_safety=sys_safety,
             env_liveness=tuple(chosen("env_liveness")) or (bdd.true,),
             sys_liveness=sys_goals or (bdd.true,),
             primer=self.primer,
+            sys_moves=sys_moves,
+            sys_invariant=sys_invariant,
         )
 
 

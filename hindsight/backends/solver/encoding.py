@@ -51,6 +51,10 @@ class Encoding:
     env_liveness: tuple[Function, ...]  # A_i over (x, y, x', y')
     sys_liveness: tuple[Function, ...]  # J_j over (x, y, x', y')
     primer: Callable[[Function], Function]  # swaps every variable with its primed copy (capi.primer)
+    # the cpre's parts (`system_game`): sys_safety's conjuncts that mention y' (sys_safety itself when
+    # all do), and forall x'. env_safety -> (the conjuncts that do not)
+    sys_moves: Relation
+    sys_invariant: Function
 
     @property
     def variables(self) -> tuple[str, ...]:
@@ -135,25 +139,73 @@ def encode_spec(
     env_primed = tuple(primed(v.name) for v in spec.variables if v.is_input)
     sys_primed = tuple(primed(v.name) for v in spec.variables if not v.is_input)
 
-    def safety(conjuncts: Sequence[gr1.Conjunct], quantified: tuple[str, ...]) -> Relation:
-        parts = _split(translate_all(conjuncts), bdd)
-        return partition(bdd, parts, quantified, cluster_nodes, ordered=ordered_conjuncts)
-
+    env_init, sys_init = conjoin(spec.env_init), conjoin(spec.sys_init)
+    env_safety = partition(
+        bdd, _split(translate_all(spec.env_safety), bdd), env_primed, cluster_nodes, ordered=ordered_conjuncts
+    )
+    sys_parts = _split(translate_all(spec.sys_safety), bdd)
+    sys_safety = partition(bdd, sys_parts, sys_primed, cluster_nodes, ordered=ordered_conjuncts)
+    sys_moves, sys_invariant = system_game(
+        bdd, env_safety, sys_safety, sys_parts, sys_primed, cluster_nodes, ordered=ordered_conjuncts
+    )
     encoding = Encoding(
         bdd=bdd,
         inputs=spec.inputs,
         outputs=spec.outputs,
-        env_init=conjoin(spec.env_init),
-        sys_init=conjoin(spec.sys_init),
-        env_safety=safety(spec.env_safety, env_primed),
-        sys_safety=safety(spec.sys_safety, sys_primed),
+        env_init=env_init,
+        sys_init=sys_init,
+        env_safety=env_safety,
+        sys_safety=sys_safety,
         env_liveness=tuple(translate_all(spec.env_liveness)) or (bdd.true,),
         sys_liveness=tuple(translate_all(spec.sys_liveness)) or (bdd.true,),
         primer=primer,
+        sys_moves=sys_moves,
+        sys_invariant=sys_invariant,
     )
     if reorder:
         capi.enable_reordering(bdd)
     return encoding
+
+
+def system_game(
+    bdd: BDD,
+    env_safety: Relation,
+    sys_safety: Relation,
+    sys_parts: Sequence[Function],
+    sys_primed: Sequence[str],
+    cluster_nodes: int,
+    *,
+    ordered: bool | None = None,
+) -> tuple[Relation, Function]:
+    """Return the cpre's relation and invariant: sys_safety's conjuncts that mention y', clustered, and
+    I = forall x'. env_safety -> B, B the conjunction of the conjuncts that do not (TRUE when all do).
+
+    forall x' distributes over & and B needs no y', so forall x'. env_safety -> exists y'. sys_safety &
+    T = I & forall x'. env_safety -> exists y'. rest & T: I is computed once, and the system's image
+    never carries B, which relates current variables that the target does not (moving_obstacle's
+    collision test of the two positions: the image of 64x64_27glitches' Z was 1.2 million nodes with
+    it, 167,000 without; decisions/0113).
+    """
+    primed_names = frozenset(sys_primed)
+    free = [bdd.support(u).isdisjoint(primed_names) for u in sys_parts]
+    if not any(free):
+        return sys_safety, bdd.true
+    rest = [u for u, is_free in zip(sys_parts, free, strict=True) if not is_free]
+    moves = partition(bdd, rest, sys_primed, cluster_nodes, ordered=ordered)
+    unsafe = bdd.false
+    for u, is_free in zip(sys_parts, free, strict=True):
+        if is_free:
+            unsafe |= ~u
+    return moves, ~exists_conjunction(bdd, env_safety, unsafe)
+
+
+def exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
+    """Return exists primed. relation & u, quantifying each variable as soon as no later part needs it."""
+    if relation.quantify_first:
+        u = bdd.exist(relation.quantify_first, u)
+    for part, names in zip(relation.parts, relation.quantify, strict=True):
+        u = and_exists(u, part, names)
+    return u
 
 
 def _split(parts: list[Function], bdd: BDD) -> list[Function]:

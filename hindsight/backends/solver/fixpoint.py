@@ -6,7 +6,9 @@ In: an `Encoding`. Out: the winning set Z and, for each system goal j, its itera
     Z = nu Z. AND_j mu Y. OR_i nu X. cpre((J_j & Z') | Y' | (!A_i & X'))
 
 where J_j (goal j) and A_i (assumption i) hold on a pair (current, next), and
-cpre(T) = forall x'. env_safety -> exists y'. sys_safety & T, as two partitioned and_exists passes.
+cpre(T) = forall x'. env_safety -> exists y'. sys_safety & T, as two partitioned and_exists passes;
+sys_safety's conjuncts without y' leave the first pass as the invariant I = forall x'. env_safety ->
+B, computed once (encoding.system_game): cpre(T) = I & forall x'. env_safety -> exists y'. rest & T.
 Fixpoint recycling: Z only shrinks, so every X of the previous Z iteration bounds the new one from
 above and is where the new nu X starts. As exists distributes over |, the system's moves into
 (J_j & Z') | Y' are computed once per Y step and shared by every assumption's X steps, each of which
@@ -30,7 +32,7 @@ from dataclasses import dataclass, field
 from typing import assert_never
 
 from hindsight.backends.solver import capi
-from hindsight.backends.solver.encoding import BDD, Encoding, Function, Relation, and_exists
+from hindsight.backends.solver.encoding import BDD, Encoding, Function, exists_conjunction
 from hindsight.backends.solver.limits import Watch
 from hindsight.compiler import gr1
 
@@ -143,22 +145,16 @@ def cpre(encoding: Encoding, target: Function) -> Function:
 
 
 def system_moves(encoding: Encoding, target: Function) -> Function:
-    """Return exists y'. sys_safety & target: the (x, y, x') where some robot move reaches `target`."""
-    return exists_conjunction(encoding.bdd, encoding.sys_safety, target)
+    """Return exists y'. sys_moves & target: the (x, y, x') where some robot move reaches `target`, as
+    far as sys_safety's conjuncts over y' tell (the others are `forced`'s invariant)."""
+    return exists_conjunction(encoding.bdd, encoding.sys_moves, target)
 
 
 def forced(encoding: Encoding, moves: Function) -> Function:
-    """Return forall x'. env_safety -> moves: the states where every environment move has an answer."""
-    return ~exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
-
-
-def exists_conjunction(bdd: BDD, relation: Relation, u: Function) -> Function:
-    """Return exists primed. relation & u, quantifying each variable as soon as no later part needs it."""
-    if relation.quantify_first:
-        u = bdd.exist(relation.quantify_first, u)
-    for part, names in zip(relation.parts, relation.quantify, strict=True):
-        u = and_exists(u, part, names)
-    return u
+    """Return I & forall x'. env_safety -> moves: the states where every environment move has an answer
+    (I: encoding.sys_invariant, sys_safety's conjuncts without y' forced alike)."""
+    answered = ~exists_conjunction(encoding.bdd, encoding.env_safety, ~moves)
+    return answered & encoding.sys_invariant
 
 
 def solve_game(
