@@ -189,6 +189,21 @@ def test_a_rank_claiming_too_much_is_caught() -> None:
     assert _with_roots(spec, {rank_root(0, 0, 0): lambda _e, outcome, _x: outcome.z}) == ["rank-not-forced"]
 
 
+def test_a_state_that_breaks_a_safety_conjunct_without_next_outputs_is_caught() -> None:
+    """The checker keeps sys_safety's conjuncts without y' out of the moves (B): a state of Z where B
+    fails has moves into Z, and must still be rejected. Here B is !(a & b), over the current state."""
+    text = "[INPUT]\na\n\n[OUTPUT]\nb\n\n[SYS_TRANS]\n! & a b\n| ! a' ! b'\n"
+    spec = dataclasses.replace(read_slugsin(text, "b.slugsin"), initial="standard")
+
+    def with_a_and_b(encoding: object, _outcome: Fixpoint, u: object) -> object:
+        bdd = encoding.bdd  # type: ignore[attr-defined]
+        return u | bdd.add_expr("a & b")  # type: ignore[operator]
+
+    assert _with_roots(spec, {}) == []
+    change = {"invariant": with_a_and_b, rank_root(0, 0, 0): with_a_and_b}
+    assert _with_roots(spec, change) == ["rank-not-forced"]
+
+
 def test_a_rank_outside_the_winning_region_is_caught() -> None:
     spec = _firefighting()
     codes = _with_roots(

@@ -97,8 +97,18 @@ class _RankChecker:
 
         self.env_init, self.sys_init = conjunction(spec.env_init), conjunction(spec.sys_init)
         # both safety parts in clusters with early quantification: the robot's moves exists y'. T &
-        # sys_safety, and the admissible pairs of Z (env_safety, Z last) that must all have one
-        self.moves = Admissible(bdd, bdd.true, clusters(bdd, each(spec.sys_safety)))
+        # sys_safety, and the admissible pairs of Z (env_safety, Z last) that must all have one.
+        # sys_safety's conjuncts that name no next output (B) stay out of the moves: exists y'. B & M
+        # & T = B & exists y'. M & T, so a pair is unanswered where B or the moves of M fail, and B's
+        # part is one set for every rank (moving_obstacle's collision test: the moves into its Z
+        # were 7 times larger with it)
+        next_outputs = frozenset(self.next_outputs)
+        sys_safety = each(spec.sys_safety)
+        free = [u for u in sys_safety if bdd.support(u).isdisjoint(next_outputs)]
+        self.moves = Admissible(bdd, bdd.true, clusters(bdd, [u for u in sys_safety if u not in free]))
+        self.unsafe = bdd.false  # ~B
+        for u in free:
+            self.unsafe |= ~u
         env_safety = clusters(bdd, each(spec.env_safety))
         self.env_safety = Admissible(bdd, bdd.true, env_safety)
         self.admissible = Admissible(bdd, self.z, env_safety)
@@ -156,6 +166,8 @@ class _RankChecker:
         computed once and joined, and only the moves that stay need one chain per (r, i)."""
         bdd = self.bdd
         z_next = bdd.let(self.to_next, self.z)
+        # the states with an admissible next input where sys_safety's conjuncts without y' fail
+        unsafe = self.env_safety.exists(self.unsafe, self.next_inputs)
         for j, ranks in enumerate(self.x):
             reach = self.moves.exists(self.sys_goals[j] & z_next, self.next_outputs)
             for r, rank in enumerate(ranks):
@@ -165,8 +177,9 @@ class _RankChecker:
                     # the states with an admissible next input that has no move into the target,
                     # env_safety's parts quantifying the next inputs before X is met: x & unanswered
                     # first made 677,713 nodes from 2,104 and 5,463 on basicEvasion (half the check)
-                    unforced = x & self.env_safety.exists(unanswered, self.next_inputs)
+                    unforced = x & (unsafe | self.env_safety.exists(unanswered, self.next_inputs))
                     if unforced != bdd.false:
+                        unanswered |= self.unsafe
                         picked = self.witness(unforced)
                         state = bdd.cube({name: picked[name] for name in self.state_vars})
                         values = self.admissible.witness(
