@@ -41,6 +41,29 @@ def test_the_manager_pointer_is_checked_against_the_variable_count() -> None:
     assert capi._cudd().Cudd_ReadSize(capi._manager(bdd)) == 4
 
 
+@pytest.mark.skipif(not CHECKED, reason=f"capi is off: {capi.unavailable_reason()}")
+def test_the_live_node_count_is_dds_own() -> None:
+    # CUDD's running count against dd's walk of the unique table, with dead nodes in it and after a
+    # sifting: the fixpoint's reorderings read it, so it must be the same number. (They differ by the
+    # constant 1 while nothing but variables is alive, which a solve never sees.)
+    rng = random.Random(3)
+    bdd = BDD()
+    names = [f"v{k}" for k in range(12)]
+    bdd.declare(*names)
+    kept = [bdd.var("v0") & bdd.var("v1")]
+    for step in range(200):
+        u = bdd.var(rng.choice(names))
+        for _ in range(6):
+            v = bdd.var(rng.choice(names))
+            u = u & v if rng.random() < 0.5 else u.equiv(~v)
+        if rng.random() < 0.3:
+            kept.append(u)  # the others die at once
+        if step % 50 == 0:
+            capi.sift(bdd)
+        assert capi.live_nodes(bdd) == len(bdd)
+    assert len(bdd) > 12
+
+
 def test_reordering_off_stays_off() -> None:
     encoding = encode_spec(grid_spec(8, 2), reorder=False)
     assert encoding.bdd.configure()["reordering"] is False

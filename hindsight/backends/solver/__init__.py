@@ -16,6 +16,7 @@ import time
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, assert_never
 
+from hindsight.backends.solver import capi
 from hindsight.backends.solver.encoding import Function, encode_spec
 from hindsight.backends.solver.fixpoint import Fixpoint, initially_winning, solve_game
 from hindsight.backends.solver.limits import LimitExceeded, Limits, Progress, ProgressCallback, Watch
@@ -135,7 +136,7 @@ def _solve(
         encode_seconds=encoded - started,
         fixpoint_seconds=solved - encoded,
         strategy_seconds=finished - solved,
-        bdd_nodes=len(encoding.bdd),
+        bdd_nodes=capi.live_nodes(encoding.bdd),
     )
     if winning:
         return Realizable(automaton, statistics)

@@ -50,6 +50,7 @@ _SIGNATURES: dict[str, tuple[Any, list[Any]]] = {
     "Cudd_SetNextReordering": (None, [ctypes.c_void_p, ctypes.c_uint]),
     "Cudd_ReadNextReordering": (ctypes.c_uint, [ctypes.c_void_p]),
     "Cudd_ReadReorderings": (ctypes.c_uint, [ctypes.c_void_p]),
+    "Cudd_ReadNodeCount": (ctypes.c_long, [ctypes.c_void_p]),
     "Cudd_bddIthVar": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_int]),
     "Cudd_SetVarMap": (ctypes.c_int, [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int]),
     "Cudd_bddVarMap": (ctypes.c_void_p, [ctypes.c_void_p, ctypes.c_void_p]),
@@ -164,6 +165,20 @@ def _manager(bdd: Any) -> int | None:
     return pointer
 
 
+def live_nodes(bdd: Any) -> int:
+    """Return the manager's live nodes: CUDD's running count (`Cudd_ReadNodeCount`), else dd's `len`.
+
+    dd's `len(bdd)` is `Cudd_CheckZeroRef`, which walks the whole unique table, dead nodes included:
+    46 ms a call on moving_obstacle 64x64_27glitches, 11 of its 96 CPU seconds under a profiler. The
+    two counts agree once any node but a variable is alive (before, CUDD's counts the constant 1 and
+    dd's does not), so the fixpoint's reorderings, which read them, are unchanged (tests/test_capi.py).
+    """
+    manager = _manager(bdd)
+    if manager is None:
+        return len(bdd)
+    return int(_cudd().Cudd_ReadNodeCount(manager))
+
+
 def enable_reordering(bdd: Any) -> None:
     """Turn dynamic reordering on: sifting, first past a threshold of live nodes (else dd's way)."""
     bdd.configure(reordering=True)
@@ -172,7 +187,7 @@ def enable_reordering(bdd: Any) -> None:
         return
     lib = _cudd()
     lib.Cudd_AutodynEnable(manager, CUDD_REORDER_SIFT)
-    first_reordering = max(FIRST_REORDERING, GROWTH * len(bdd))
+    first_reordering = max(FIRST_REORDERING, GROWTH * live_nodes(bdd))
     if lib.Cudd_ReadNextReordering(manager) < first_reordering:
         lib.Cudd_SetNextReordering(manager, first_reordering)
 

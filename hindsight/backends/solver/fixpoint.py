@@ -113,7 +113,7 @@ class _Sifting:
 
     def start(self) -> None:
         """Called before Z iteration 2: from here on, sifting between steps."""
-        self.last = len(self.bdd)
+        self.last = capi.live_nodes(self.bdd)
         # only where dynamic sifting is on through capi (CUDD, plain sifting): else nothing changes
         self.on = capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * self.last))
         self.seen = capi.reorderings(self.bdd)
@@ -125,17 +125,17 @@ class _Sifting:
         if capi.reorderings(self.bdd) > self.seen:  # the net caught the last step's cpre
             self.restore()
             return
-        live = len(self.bdd)
+        live = capi.live_nodes(self.bdd)
         if live > SIFT_GROWTH * self.last:
             capi.sift(self.bdd)
-            self.last = live = len(self.bdd)
+            self.last = live = capi.live_nodes(self.bdd)
         capi.next_reordering(self.bdd, int(DYNAMIC_GROWTH * live))
         self.seen = capi.reorderings(self.bdd)
 
     def restore(self) -> None:
         """Give dynamic sifting back CUDD's own threshold (twice the live nodes)."""
         if self.on:
-            capi.next_reordering(self.bdd, max(capi.FIRST_REORDERING, 2 * len(self.bdd)))
+            capi.next_reordering(self.bdd, max(capi.FIRST_REORDERING, 2 * capi.live_nodes(self.bdd)))
             self.on = False
 
 

@@ -223,13 +223,14 @@ class Watch:
         return time.monotonic() - self.started
 
     def _live_nodes(self) -> int:
-        return len(self.bdd) if self.bdd is not None else 0
+        return capi.live_nodes(self.bdd) if self.bdd is not None else 0
 
     def _watched_nodes(self) -> int:
         """Return the live nodes when someone will read them (a progress callback or a timeout's message).
 
-        Counting walks CUDD's whole unique table (`Cudd_CheckZeroRef`); at every cpre call of a small
-        solve that was half its time. Unwatched, the last count is kept; `stopped` counts afresh."""
+        Without capi, counting walks CUDD's whole unique table (dd's `len`, `Cudd_CheckZeroRef`); at
+        every cpre call of a small solve that was half its time. Unwatched, the last count is kept;
+        `stopped` counts afresh."""
         if self.callback is None and self.deadline is None:
             return self.snapshot.live_nodes
         return self._live_nodes()
