@@ -271,7 +271,10 @@ def test_a_state_budget_stops_the_extraction_with_one_line_and_writes_nothing(
         "hindsight synth: stopped at the state budget of 10 states: the spec is realizable, and its"
         " automaton has more states (11 found in "
     )  # 11: the extraction stops at the first state past the budget, not at the next STATE_CHECK
-    assert line.endswith("raise --max-states, or write a symbolic strategy with synth --symbolic")
+    assert line.endswith(
+        "raise --max-states, or write the strategy as BDDs: synth --ranks (the fixpoint's iterates)"
+        " or synth --symbolic (the moves)"
+    )
     assert not fresh.exists()
     kept.mkdir()
     (kept / "old.txt").write_text("old")

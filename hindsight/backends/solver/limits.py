@@ -90,7 +90,8 @@ class LimitExceeded(Exception):
             super().__init__(
                 f"stopped at the state budget of {bound:,.0f} states: the spec is realizable, and its"
                 f" automaton has more states ({progress.states:,} found in {progress.elapsed:.1f} s):"
-                " raise --max-states, or write a symbolic strategy with synth --symbolic"
+                " raise --max-states, or write the strategy as BDDs: synth --ranks (the fixpoint's"
+                " iterates) or synth --symbolic (the moves)"
             )
             return
         what = f"the timeout of {bound:g} s" if limit == "timeout" else f"the memory limit of {bound:g} MB"
