@@ -131,6 +131,7 @@ class _Run:
     acting: tuple[str, ...] | None = None  # the actions in effect (immediate actions)
     violation: tuple[int, tuple[tuple[str, bool], ...]] | None = None
     heading: tuple[str, str, float] | None = None  # (from region, to region, since when)
+    allowed: tuple[maps.Map, str, str, float] | None = None  # the last `patience`: (map, from, to, seconds)
     events: list[Event] = field(default_factory=list)
     met: set[GoalKey] = field(default_factory=set)  # goals met at least once, not only vacuously
     latched: frozenset[str] = frozenset()  # sensors whose rises reach the next step (docs/runtime.md)
@@ -283,6 +284,14 @@ def patience(world: maps.Map, here: str, there: str, speed: float) -> float:
     return 5.0 + 3.0 * diagonals / speed
 
 
+def _allowed(loop: _Run, known: maps.Map, here: str, there: str, speed: float) -> float:
+    """Return `patience` for this move, computed once per map and move (every tick asks)."""
+    last = loop.allowed
+    if last is None or last[0] is not known or last[1:3] != (here, there):
+        last = loop.allowed = (known, here, there, patience(known, here, there, speed))
+    return last[3]
+
+
 def _borders_known_map(known: maps.Map, region: maps.Region) -> bool:
     """Return whether a hidden region opens onto the known map (a region beyond another hidden one
     cannot be seen, nor join the map, until that one is known)."""
@@ -368,7 +377,7 @@ def _decide(
             _act(loop, t, pose, target)
         if loop.heading is None or loop.heading[:2] != (here, there):
             loop.heading = (here, there, t)
-        elif t - loop.heading[2] > patience(known, here, there, scenario.speed):
+        elif t - loop.heading[2] > _allowed(loop, known, here, there, scenario.speed):
             detail: dict[str, Detail] = {"from": here, "to": there, "seconds": round(t - loop.heading[2], 3)}
             _log(loop, t, "stuck", pose, detail)
             return "stuck"
