@@ -23,9 +23,15 @@ class NoMove:
     reason: str
 
 
-def _matches(automaton: Automaton, state: State, readings: Mapping[str, bool]) -> bool:
-    values = automaton.valuation(state)
-    return all(values[name] == value for name, value in readings.items() if name in values)
+def _positions(automaton: Automaton, readings: Mapping[str, bool]) -> list[tuple[int, bool]]:
+    """Return each reading of a variable of the automaton as (its place in a state's values, value)."""
+    index = {name: k for k, name in enumerate(automaton.variables)}
+    return [(index[name], value) for name, value in readings.items() if name in index]
+
+
+def _matches(state: State, positions: list[tuple[int, bool]]) -> bool:
+    values = state.values
+    return all(values[k] == value for k, value in positions)
 
 
 def initial_state(automaton: Automaton, readings: Mapping[str, bool]) -> State | NoMove:
@@ -33,9 +39,10 @@ def initial_state(automaton: Automaton, readings: Mapping[str, bool]) -> State |
     unknown = sorted(set(readings) - set(automaton.variables))
     if unknown:
         return NoMove(-1, tuple(sorted(readings.items())), f"unknown propositions: {', '.join(unknown)}")
+    positions = _positions(automaton, readings)
     for index in automaton.initial:
         state = automaton.states[index]
-        if _matches(automaton, state, readings):
+        if _matches(state, positions):
             return state
     return NoMove(-1, tuple(sorted(readings.items())), "no initial state agrees with the readings")
 
@@ -45,9 +52,8 @@ def step(automaton: Automaton, current: State, sensors: Mapping[str, bool]) -> S
     missing = sorted(set(automaton.inputs) - set(sensors))
     if missing:
         return NoMove(current.id, tuple(sorted(sensors.items())), f"no reading for {', '.join(missing)}")
-    candidates = [
-        automaton.states[i] for i in current.successors if _matches(automaton, automaton.states[i], sensors)
-    ]
+    positions = _positions(automaton, sensors)
+    candidates = [automaton.states[i] for i in current.successors if _matches(automaton.states[i], positions)]
     if not candidates:
         return NoMove(
             current.id,
