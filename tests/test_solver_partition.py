@@ -14,13 +14,14 @@ from hindsight.backends.solver import engine
 from hindsight.backends.solver.encoding import (
     Encoding,
     Relation,
+    exists_conjunction,
     lifetime,
     partition,
     quantification_order,
     system_game,
     work,
 )
-from hindsight.backends.solver.fixpoint import cpre, exists_conjunction
+from hindsight.backends.solver.fixpoint import cpre
 
 
 def test_the_quantification_order_finishes_one_variable_before_the_next() -> None:

@@ -183,19 +183,20 @@ def system_game(
     forall x' distributes over & and B needs no y', so forall x'. env_safety -> exists y'. sys_safety &
     T = I & forall x'. env_safety -> exists y'. rest & T: I is computed once, and the system's image
     never carries B, which relates current variables that the target does not (moving_obstacle's
-    collision test of the two positions: the image of 64x64_27glitches' Z was 1.2 million nodes with
-    it, 167,000 without; decisions/0113).
+    collision test of the two positions: the image of 64x64_27glitches' Z was 1.33 million nodes with
+    it, 159,000 without; decisions/0113).
     """
     primed_names = frozenset(sys_primed)
-    free = [bdd.support(u).isdisjoint(primed_names) for u in sys_parts]
-    if not any(free):
-        return sys_safety, bdd.true
-    rest = [u for u, is_free in zip(sys_parts, free, strict=True) if not is_free]
-    moves = partition(bdd, rest, sys_primed, cluster_nodes, ordered=ordered)
-    unsafe = bdd.false
-    for u, is_free in zip(sys_parts, free, strict=True):
-        if is_free:
+    rest: list[Function] = []
+    unsafe = bdd.false  # ~B
+    for u in sys_parts:
+        if bdd.support(u).isdisjoint(primed_names):
             unsafe |= ~u
+        else:
+            rest.append(u)
+    if len(rest) == len(sys_parts):
+        return sys_safety, bdd.true
+    moves = partition(bdd, rest, sys_primed, cluster_nodes, ordered=ordered)
     return moves, ~exists_conjunction(bdd, env_safety, unsafe)
 
 

@@ -104,11 +104,10 @@ class _RankChecker:
         # were 7 times larger with it)
         next_outputs = frozenset(self.next_outputs)
         sys_safety = each(spec.sys_safety)
-        free = [u for u in sys_safety if bdd.support(u).isdisjoint(next_outputs)]
-        self.moves = Admissible(bdd, bdd.true, clusters(bdd, [u for u in sys_safety if u not in free]))
-        self.unsafe = bdd.false  # ~B
-        for u in free:
-            self.unsafe |= ~u
+        free = [bdd.support(u).isdisjoint(next_outputs) for u in sys_safety]
+        moves = [u for u, is_free in zip(sys_safety, free, strict=True) if not is_free]
+        self.moves = Admissible(bdd, bdd.true, clusters(bdd, moves))
+        self.unsafe = _union(bdd, [~u for u, is_free in zip(sys_safety, free, strict=True) if is_free])  # ~B
         env_safety = clusters(bdd, each(spec.env_safety))
         self.env_safety = Admissible(bdd, bdd.true, env_safety)
         self.admissible = Admissible(bdd, self.z, env_safety)
