@@ -315,6 +315,8 @@ interface HSNamespace {
     parent?: Node | null,
     text?: string | number | null,
   ): HTMLElementTagNameMap[K];
+  byId: ById;
+  clear<T extends Node>(node: T): T;
   GROUP_COLOURS: string[];
   setLines(text: SVGTextElement, lines: string[]): void;
   centroid(points: Point[]): Point;

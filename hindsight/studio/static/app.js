@@ -12,11 +12,7 @@ var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled 
   var app = { path: null, kind: null, check: null, synth: null, saved: "", seq: 0, files: null, runs: {}, listed: "", session: "",
     exported: null };
   HS.app = app;
-  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
-    var node = document.getElementById(id);
-    if (!node) throw new Error("the page has no element #" + id);
-    return node;
-  });
+  var $ = HS.byId, clear = HS.clear;
   var UNREACHABLE = "The Studio is not answering: it has stopped, or it was restarted on another port. " +
     "Start `hindsight studio` again if it is not running, and open the URL (with its token) that it prints; " +
     "unsaved edits in this tab are still here to copy.";
@@ -77,12 +73,6 @@ var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled 
     node.title = text;  // the whole sentence, when the bar has room for its start only
     node.classList.toggle("error", !!isError);
   }
-  /**
-   * @template {Node} T
-   * @param {T} node
-   * @returns {T}
-   */
-  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
 
   // ---------------------------------------------------------------- tabs
 

@@ -26,6 +26,18 @@ HS.el = function (name, attributes, parent, text) {
   return node;
 };
 
+/** The page's element with this id; a missing one is a bug in the page, said at once. */
+HS.byId = /** @type {ById} */ (function (/** @type {string} */ id) {
+  var node = document.getElementById(id);
+  if (!node) throw new Error("the page has no element #" + id);
+  return node;
+});
+
+HS.clear = function (node) {
+  while (node.firstChild) node.removeChild(node.firstChild);
+  return node;
+};
+
 HS.GROUP_COLOURS = ["#cfe3f7", "#f9dcc4", "#d8f0d2", "#eadcf5", "#fbf3c4", "#d4efee", "#f6d4dc"];
 
 // A text's lines as tspans, centred on its (x, y): a long label stays inside a small room.

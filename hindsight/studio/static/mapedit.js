@@ -10,13 +10,8 @@
 var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
-    var node = document.getElementById(id);
-    if (!node) throw new Error("the page has no element #" + id);
-    return node;
-  });
-  /** @param {Element} node */
-  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  var $ = HS.byId;
+  var clear = HS.clear;
   /**
    * @param {string} method
    * @param {string} url

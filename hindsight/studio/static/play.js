@@ -7,13 +7,8 @@
 var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = /** @type {ById} */ (function (/** @type {string} */ id) {
-    var node = document.getElementById(id);
-    if (!node) throw new Error("the page has no element #" + id);
-    return node;
-  });
-  /** @param {HTMLElement} node */
-  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  var $ = HS.byId;
+  var clear = HS.clear;
   /**
    * @param {string} url
    * @param {unknown} body
@@ -135,8 +130,7 @@ var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled 
 // ------------------------------------------------------------------ against the counter-strategy (mopsy)
 
 (function () {
-  /** @param {HTMLElement} node */
-  function clear(node) { while (node.firstChild) node.removeChild(node.firstChild); return node; }
+  var clear = HS.clear;
   /** @param {unknown} body */
   function post(body) { return HS.call("POST", "/api/counterplay", body); }
 
