@@ -17,10 +17,10 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import product
 
-from hindsight.backends.counter_strategy import CounterStrategy
+from hindsight.backends.counter_strategy import CounterState, CounterStrategy
 from hindsight.backends.verifier.scc import shortest_path, strongly_connected_components
 from hindsight.backends.verifier.valuations import Evaluator, compile_formula, models
-from hindsight.backends.verifier.verify import Problem, Verdict, check_spec
+from hindsight.backends.verifier.verify import Problem, Verdict, check_spec, table_problems
 from hindsight.compiler import gr1
 
 ENUMERATE_OUTPUTS = 12  # up to this many outputs, try every answer; beyond, enumerate with pruning
@@ -123,24 +123,17 @@ def _check_shape(strategy: CounterStrategy, spec: gr1.Spec) -> list[Problem]:
             )
         )
     size = len(strategy.states)
-    width = len(strategy.variables)
     ranks = (max(1, len(spec.env_liveness)), max(1, len(spec.sys_liveness)))
-    for position, state in enumerate(strategy.states):
-        if state.id != position:
-            problems.append(Problem("state-id", f"state at position {position} has id {state.id}"))
-        if len(state.values) != width:
-            problems.append(
-                Problem("valuation", f"state {position} has {len(state.values)} values for {width} variables")
-            )
-        bad = [target for target in state.successors if not 0 <= target < size]
-        if bad:
-            problems.append(Problem("successor-id", f"state {position} has unknown successors {bad}"))
+
+    def rank_and_deadlock(position: int, state: CounterState) -> list[Problem]:
+        found = []
         if not (0 <= state.rank[0] < ranks[0] and 0 <= state.rank[1] < ranks[1]):
-            problems.append(
-                Problem("rank", f"state {position} has rank {state.rank} of {ranks}", (position,))
-            )
+            found.append(Problem("rank", f"state {position} has rank {state.rank} of {ranks}", (position,)))
         if state.deadlock and state.successors:
-            problems.append(Problem("deadlock-successors", f"deadlock state {position} has successors"))
+            found.append(Problem("deadlock-successors", f"deadlock state {position} has successors"))
+        return found
+
+    problems += table_problems(strategy.states, len(strategy.variables), rank_and_deadlock)
     if any(not 0 <= k < size for k in strategy.initial):
         problems.append(Problem("successor-id", "unknown initial states"))
     return problems

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from typing import Any, assert_never
 
 from hindsight.backends.symbolic_json import SymbolicStrategy
-from hindsight.backends.verifier.verify import Problem, Verdict, check_spec, describe
+from hindsight.backends.verifier.verify import Problem, Verdict, check_spec, describe, interface_problems
 from hindsight.compiler import gr1
 
 BDD = Any
@@ -55,24 +55,7 @@ def verify_symbolic(
 
 
 def check_shape(strategy: SymbolicStrategy, spec: gr1.Spec) -> list[Problem]:
-    problems: list[Problem] = []
-    for role, ours, theirs in (
-        ("input", strategy.inputs, spec.inputs),
-        ("output", strategy.outputs, spec.outputs),
-    ):
-        if set(ours) != set(theirs):
-            missing = sorted(set(theirs) - set(ours))
-            extra = sorted(set(ours) - set(theirs))
-            problems.append(
-                Problem("variables", f"{role}s differ from the spec: missing {missing} extra {extra}")
-            )
-    if strategy.semantics != spec.initial:
-        problems.append(
-            Problem(
-                "semantics",
-                f"strategy was built for {strategy.semantics} initial semantics, spec says {spec.initial}",
-            )
-        )
+    problems = interface_problems("strategy", strategy.inputs, strategy.outputs, strategy.semantics, spec)
     goals = max(1, len(spec.sys_liveness))
     if len(strategy.goals) != goals:
         problems.append(

@@ -9,12 +9,12 @@ symbolic solver. docs/verification.md says what each check proves.
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import product
-from typing import assert_never
+from typing import Protocol, TypeVar, assert_never
 
-from hindsight.backends.automaton import Automaton
+from hindsight.backends.automaton import Automaton, State
 from hindsight.backends.verifier.scc import shortest_path, strongly_connected_components
 from hindsight.backends.verifier.valuations import (
     Evaluator,
@@ -107,28 +107,64 @@ class Formulas:
 
 def check_shape(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
     """Check names, ids, valuation lengths, successor ids, goal numbers and the initial semantics."""
+    problems = interface_problems("automaton", automaton.inputs, automaton.outputs, automaton.semantics, spec)
+    goals = max(1, len(spec.sys_liveness))
+
+    def goal_number(position: int, state: State) -> list[Problem]:
+        if 0 <= state.goal < goals:
+            return []
+        return [Problem("goal-number", f"state {position} pursues goal {state.goal} of {goals}", (position,))]
+
+    problems += table_problems(automaton.states, len(automaton.variables), goal_number)
+    bad_initial = [target for target in automaton.initial if not 0 <= target < len(automaton.states)]
+    if bad_initial:
+        problems.append(Problem("successor-id", f"unknown initial states {bad_initial}"))
+    return problems
+
+
+def interface_problems(
+    kind: str, inputs: Sequence[str], outputs: Sequence[str], semantics: gr1.Initial, spec: gr1.Spec
+) -> list[Problem]:
+    """Check that a strategy file has the spec's variables and semantics (`kind` names it in messages)."""
     problems: list[Problem] = []
-    for role, ours, theirs in (
-        ("input", automaton.inputs, spec.inputs),
-        ("output", automaton.outputs, spec.outputs),
-    ):
+    for role, ours, theirs in (("input", inputs, spec.inputs), ("output", outputs, spec.outputs)):
         if set(ours) != set(theirs):
             missing = sorted(set(theirs) - set(ours))
             extra = sorted(set(ours) - set(theirs))
             problems.append(
                 Problem("variables", f"{role}s differ from the spec: missing {missing} extra {extra}")
             )
-    if automaton.semantics != spec.initial:
+    if semantics != spec.initial:
         problems.append(
             Problem(
-                "semantics",
-                f"automaton was built for {automaton.semantics} initial semantics, spec says {spec.initial}",
+                "semantics", f"{kind} was built for {semantics} initial semantics, spec says {spec.initial}"
             )
         )
-    size = len(automaton.states)
-    goals = max(1, len(spec.sys_liveness))
-    width = len(automaton.variables)
-    for position, state in enumerate(automaton.states):
+    return problems
+
+
+class _Listed(Protocol):
+    """A state of a listed strategy (an automaton's or a counter-strategy's)."""
+
+    @property
+    def id(self) -> int: ...
+    @property
+    def values(self) -> Sequence[bool]: ...
+    @property
+    def successors(self) -> Sequence[int]: ...
+
+
+Listed = TypeVar("Listed", bound=_Listed)
+
+
+def table_problems(
+    states: Sequence[Listed], width: int, also: Callable[[int, Listed], list[Problem]]
+) -> list[Problem]:
+    """Check a state list: each id is its position, has `width` values and only known successors, and
+    what `also` finds in it (the kind's own fields), state by state."""
+    problems: list[Problem] = []
+    size = len(states)
+    for position, state in enumerate(states):
         if state.id != position:
             problems.append(Problem("state-id", f"state at position {position} has id {state.id}"))
         if len(state.values) != width:
@@ -138,13 +174,7 @@ def check_shape(automaton: Automaton, spec: gr1.Spec) -> list[Problem]:
         bad = [target for target in state.successors if not 0 <= target < size]
         if bad:
             problems.append(Problem("successor-id", f"state {position} has unknown successors {bad}"))
-        if not 0 <= state.goal < goals:
-            problems.append(
-                Problem("goal-number", f"state {position} pursues goal {state.goal} of {goals}", (position,))
-            )
-    bad_initial = [target for target in automaton.initial if not 0 <= target < size]
-    if bad_initial:
-        problems.append(Problem("successor-id", f"unknown initial states {bad_initial}"))
+        problems += also(position, state)
     return problems
 
 
