@@ -17,7 +17,7 @@ from hindsight.backends.solver import capi, engine
 from hindsight.backends.solver.engine import BDD as BDD
 from hindsight.backends.solver.engine import Function as Function
 from hindsight.backends.solver.limits import Watch
-from hindsight.backends.solver.order import initial_order
+from hindsight.backends.solver.order import support_order
 from hindsight.compiler import gr1
 
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = engine.and_exists
@@ -75,7 +75,7 @@ class Encoding:
 
 def declaration_order(spec: gr1.Spec, static_order: bool = True) -> tuple[str, ...]:
     """Return the order the variables are declared in (each is followed by its primed copy)."""
-    return initial_order(spec) if static_order else tuple(variable.name for variable in spec.variables)
+    return support_order(spec) if static_order else tuple(variable.name for variable in spec.variables)
 
 
 def primed(name: str) -> str:
