@@ -53,10 +53,10 @@ def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
     bdd = engine.BDD()
     parts = _interleaved(bdd)
     quantified = ("a'", "b'", "c'")
-    # small clusters that are not merged: in the spec's order, every variable lives to the last three
-    plain = partition(bdd, parts, quantified, 5, 5, ordered=False)
-    ordered = partition(bdd, parts, quantified, 5, 5, ordered=True)
-    chosen = partition(bdd, parts, quantified, 5, 5)
+    # small clusters: in the spec's order, every variable lives to the last three
+    plain = partition(bdd, parts, quantified, 5, ordered=False)
+    ordered = partition(bdd, parts, quantified, 5, ordered=True)
+    chosen = partition(bdd, parts, quantified, 5)
     assert lifetime(ordered) < lifetime(plain)
     assert work(ordered) < work(plain)
     assert chosen == ordered
@@ -70,9 +70,9 @@ def test_the_choice_keeps_the_order_whose_variables_die_sooner() -> None:
     same = [bdd.add_expr(expr) for expr in ("a' <-> s", "b' <-> t")]
     assert partition(bdd, same, quantified, 5) == partition(bdd, same, quantified, 5, ordered=False)
     longer = [bdd.add_expr(expr) for expr in ("b' <-> s", "b'", "a' -> s", "t")]
-    plain = partition(bdd, longer, quantified, 3, 3, ordered=False)
-    assert work(partition(bdd, longer, quantified, 3, 3, ordered=True)) > work(plain)
-    assert partition(bdd, longer, quantified, 3, 3) == plain
+    plain = partition(bdd, longer, quantified, 3, ordered=False)
+    assert work(partition(bdd, longer, quantified, 3, ordered=True)) > work(plain)
+    assert partition(bdd, longer, quantified, 3) == plain
 
 
 def test_every_clustering_computes_the_same_image() -> None:

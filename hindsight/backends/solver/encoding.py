@@ -23,8 +23,6 @@ from hindsight.compiler import gr1
 and_exists: Callable[[Function, Function, Sequence[str]], Function] = engine.and_exists
 
 CLUSTER_NODES = 1000  # a cluster grows by conjunction while its BDD stays below this many nodes
-MERGE_NODES = 20_000  # clusters with nothing to quantify merge up to this many nodes
-MERGE_WORK = 300_000  # ... when the product of their sizes is below this
 REORDER_DURING_ENCODING = 50_000  # a conjunct this big turns dynamic reordering on while encoding
 
 
@@ -221,7 +219,6 @@ def partition(
     parts: Sequence[Function],
     quantified: Sequence[str],
     cluster_nodes: int,
-    merge_nodes: int = MERGE_NODES,
     *,
     ordered: bool | None = None,
 ) -> Relation:
@@ -234,15 +231,15 @@ def partition(
     docs/decisions/0020-quantification-order.md).
     """
     if ordered is False or len(parts) < 2:
-        return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
+        return _cluster(bdd, parts, quantified, cluster_nodes)
     supports = [frozenset(bdd.support(u)) for u in parts]
     order = quantification_order(supports, frozenset(quantified))
     if order == sorted(order):
-        return _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
-    reordered = _cluster(bdd, [parts[k] for k in order], quantified, cluster_nodes, merge_nodes)
+        return _cluster(bdd, parts, quantified, cluster_nodes)
+    reordered = _cluster(bdd, [parts[k] for k in order], quantified, cluster_nodes)
     if ordered:
         return reordered
-    plain = _cluster(bdd, parts, quantified, cluster_nodes, merge_nodes)
+    plain = _cluster(bdd, parts, quantified, cluster_nodes)
     return reordered if work(reordered) <= work(plain) else plain
 
 
@@ -265,14 +262,12 @@ def lifetime(relation: Relation) -> int:
     return sum((k + 1) * len(names) for k, names in enumerate(relation.quantify))
 
 
-def _cluster(
-    bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cluster_nodes: int, merge_nodes: int
-) -> Relation:
+def _cluster(bdd: BDD, parts: Sequence[Function], quantified: Sequence[str], cluster_nodes: int) -> Relation:
     """Cluster conjuncts greedily in order up to a size bound and schedule early quantification.
 
-    A cluster after which no variable can be quantified only adds an intermediate product to every
-    cpre, so it is merged with the next one when that is cheap (the product of their sizes stays under
-    `MERGE_WORK`) and the merged BDD stays under `merge_nodes`.
+    Clusters are not merged past the bound, even where no variable can be quantified between them:
+    that saved an intermediate product on some cinderella files and cost more in the encoding and in
+    the fixpoint on others (docs/decisions/0115-no-cluster-merging.md).
     """
     clusters: list[Function] = []
     for u in parts:
@@ -283,15 +278,6 @@ def _cluster(
                 continue
         clusters.append(u)
     quantify, quantify_first = _schedule(bdd, clusters, quantified)
-    k = 0
-    while k + 1 < len(clusters):
-        if not quantify[k] and clusters[k].dag_size * clusters[k + 1].dag_size <= MERGE_WORK:
-            merged = clusters[k] & clusters[k + 1]
-            if merged.dag_size <= merge_nodes:
-                clusters[k : k + 2] = [merged]
-                quantify, quantify_first = _schedule(bdd, clusters, quantified)
-                continue
-        k += 1
     return Relation(tuple(clusters), quantify, quantify_first)
 
 
