@@ -103,11 +103,15 @@ class _RankChecker:
         # part is one set for every rank (moving_obstacle's collision test: the moves into its Z
         # were 7 times larger with it)
         next_outputs = frozenset(self.next_outputs)
-        sys_safety = each(spec.sys_safety)
-        free = [bdd.support(u).isdisjoint(next_outputs) for u in sys_safety]
-        moves = [u for u, is_free in zip(sys_safety, free, strict=True) if not is_free]
+        moves: list[Function] = []
+        broken: list[Function] = []  # ~u for each conjunct u of B
+        for u in each(spec.sys_safety):
+            if bdd.support(u).isdisjoint(next_outputs):
+                broken.append(~u)
+            else:
+                moves.append(u)
         self.moves = Admissible(bdd, bdd.true, clusters(bdd, moves))
-        self.unsafe = _union(bdd, [~u for u, is_free in zip(sys_safety, free, strict=True) if is_free])  # ~B
+        self.unsafe = _union(bdd, broken)  # ~B
         env_safety = clusters(bdd, each(spec.env_safety))
         self.env_safety = Admissible(bdd, bdd.true, env_safety)
         self.admissible = Admissible(bdd, self.z, env_safety)

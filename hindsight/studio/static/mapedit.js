@@ -10,8 +10,7 @@
 var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = HS.byId;
-  var clear = HS.clear;
+  var $ = HS.byId, clear = HS.clear;
   /**
    * @param {string} method
    * @param {string} url

@@ -7,8 +7,7 @@
 var HS = window.HS || (window.HS = /** @type {HSNamespace} */ ({}));  // filled by the scripts in turn
 
 (function () {
-  var $ = HS.byId;
-  var clear = HS.clear;
+  var $ = HS.byId, clear = HS.clear;
   /**
    * @param {string} url
    * @param {unknown} body
